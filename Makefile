@@ -1,0 +1,41 @@
+# symsusp — common tasks. `make help` lists them.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+PIP    := $(VENV)/bin/pip
+OUT    ?= report
+
+.DEFAULT_GOAL := help
+.PHONY: help install derive check-generated test bench report latex clean
+
+help:  ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-16s %s\n", $$1, $$2}'
+
+$(VENV)/.installed: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PIP) install -q --upgrade pip
+	$(PIP) install -q -e '.[test]'
+	touch $@
+
+install: $(VENV)/.installed  ## create .venv and install symsusp with SymPy and pytest
+
+derive: install  ## derive every result with SymPy and write generated/ (deterministic)
+	$(PY) -m derivations
+
+check-generated: install  ## fail if generated/ differs from a fresh derivation
+	$(PY) -m derivations --check
+
+test: install  ## run the test suite
+	$(PY) -m pytest
+
+bench: install  ## run the benchmarks and write bench/results.json
+	$(PY) -m bench
+
+report: install  ## reproduce the thesis on the default rig into $(OUT)/ (index.html)
+	$(VENV)/bin/symsusp reproduce --out $(OUT)
+
+latex: install  ## write the derivations as one LaTeX document into $(OUT)/latex/
+	$(VENV)/bin/symsusp latex --out $(OUT)/latex
+
+clean:  ## remove the virtual environment and outputs
+	rm -rf $(VENV) $(OUT) .pytest_cache

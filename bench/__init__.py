@@ -1,0 +1,1 @@
+"""Benchmarks: each ``bench/<topic>.py`` defines ``run(quiet) -> dict`` of entries."""

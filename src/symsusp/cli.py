@@ -1,0 +1,84 @@
+"""The ``symsusp`` command line.
+
+Each module in :mod:`symsusp.commands` adds its subcommands through
+``register(commands, optimize, chart)``; this module only wires them up and turns
+:class:`~symsusp.errors.InputError` into one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import pkgutil
+import sys
+
+from symsusp import __version__
+from symsusp.errors import InputError
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit status 2) instead of usage + error."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if value != value or value in (float("inf"), float("-inf")):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a finite number")
+    return value
+
+
+number = _finite_float
+"""argparse ``type=`` for a finite float (NaN and inf are refused)."""
+
+
+def common_options(parser: argparse.ArgumentParser, rig: bool = True) -> None:
+    """Add ``--json``, ``--quiet`` and (optionally) ``--rig`` to a subcommand."""
+    if rig:
+        parser.add_argument("--rig", metavar="FILE",
+                            help="TOML rig file (keys: Rig field names, SI units); "
+                                 "default: thesis Table 2.1")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    parser.add_argument("--quiet", action="store_true", help="no progress output on stderr")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="symsusp", description="Energy-regenerative suspension analysis "
+                     "(derived closed forms, design charts, validation).")
+    parser.add_argument("--version", action="version", version=f"symsusp {__version__}")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    commands.required = True
+    opt = commands.add_parser("optimize", help="global and local optima of a design problem")
+    optimize = opt.add_subparsers(dest="problem", metavar="PROBLEM", parser_class=_Parser)
+    optimize.required = True
+    ch = commands.add_parser("chart", help="draw a design chart or figure to a file")
+    chart = ch.add_subparsers(dest="chart", metavar="CHART", parser_class=_Parser)
+    chart.required = True
+    import symsusp.commands as pkg
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda i: i.name):
+        module = importlib.import_module(f"symsusp.commands.{info.name}")
+        module.register(commands, optimize, chart)
+    return parser
+
+
+def main(argv=None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        code = args.func(args)
+    except InputError as exc:
+        print(f"symsusp: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("symsusp: interrupted", file=sys.stderr)
+        return 130
+    return 0 if code is None else code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,108 @@
+"""Render a :class:`~symsusp.codegen.spec.Module` to Python and LaTeX with jinja2."""
+
+from __future__ import annotations
+
+import hashlib
+from pathlib import Path
+
+import jinja2
+import sympy
+
+from symsusp import __version__
+from symsusp.codegen.printer import cse_lines
+from symsusp.codegen.spec import Equation, Module
+
+GENERATOR = f"symsusp.codegen {__version__}"
+
+_env = jinja2.Environment(
+    loader=jinja2.PackageLoader("symsusp.codegen", "templates"),
+    keep_trailing_newline=True,
+    trim_blocks=True,
+    lstrip_blocks=True,
+    undefined=jinja2.StrictUndefined,
+)
+
+
+def source_hash(module: Module) -> str:
+    """SHA-256 of the kernels' argument lists and ``srepr`` of every output expression."""
+    h = hashlib.sha256()
+    for kernel in module.kernels:
+        h.update(kernel.name.encode())
+        for arg in kernel.args:
+            h.update(f"|{arg.pyname}:{sympy.srepr(arg.symbol)}".encode())
+        for out in kernel.outputs:
+            h.update(f"|{out.name}={sympy.srepr(sympy.sympify(out.expr))}".encode())
+    for eq in module.equations:
+        h.update(f"|{eq.label}={_latex(eq.lhs)}={_latex(eq.rhs)}".encode())
+    return h.hexdigest()
+
+
+def _kernel_context(kernel):
+    # Symbols carry thesis names (m, c_f, R_load) for LaTeX; the code uses the spelled-out
+    # argument names (sprung_mass, inherent_damping, load_resistance).
+    rename = {a.symbol: sympy.Symbol(a.pyname) for a in kernel.args}
+    exprs = [sympy.sympify(o.expr).xreplace(rename) for o in kernel.outputs]
+    assignments, outputs = cse_lines(exprs)
+    return {
+        "k": kernel,
+        "assignments": assignments,
+        "returns": list(zip(kernel.outputs, outputs)),
+        "dtype": "complex" if kernel.complex else "float",
+        "result_type": "".join(p.capitalize() for p in kernel.name.split("_")) + "Result",
+    }
+
+
+def render_python(module: Module) -> str:
+    """Return the source of ``generated/<module.name>.py``."""
+    template = _env.get_template("kernels.py.j2")
+    return template.render(
+        module=module,
+        generator=GENERATOR,
+        sympy_version=sympy.__version__,
+        source_hash=source_hash(module),
+        kernels=[_kernel_context(k) for k in module.kernels],
+        constants=sorted(module.constants.items()),
+    )
+
+
+def _latex(obj) -> str:
+    if isinstance(obj, str):
+        return obj
+    return sympy.latex(obj)
+
+
+def render_latex(module: Module) -> str:
+    """Return the source of ``generated/<module.name>.tex`` (a fragment, not a document)."""
+    template = _env.get_template("equations.tex.j2")
+    eqs = [
+        {"eq": eq, "lhs": _latex(eq.lhs), "rhs": _latex(eq.rhs)}
+        for eq in module.equations
+    ]
+    return template.render(
+        module=module,
+        generator=GENERATOR,
+        sympy_version=sympy.__version__,
+        source_hash=source_hash(module),
+        equations=eqs,
+    )
+
+
+def write_module(module: Module, outdir: Path) -> list[Path]:
+    """Write ``<name>.py`` and ``<name>.tex`` into ``outdir``; return the paths written.
+
+    Each file is written to a temporary name and renamed, so a failure leaves the old
+    file in place.
+    """
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for suffix, text in ((".py", render_python(module)), (".tex", render_latex(module))):
+        path = outdir / f"{module.name}{suffix}"
+        tmp = path.with_suffix(suffix + ".tmp")
+        tmp.write_text(text, encoding="utf-8")
+        tmp.replace(path)
+        written.append(path)
+    return written
+
+
+__all__ = ["Equation", "render_latex", "render_python", "source_hash", "write_module"]
