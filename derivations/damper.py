@@ -167,3 +167,48 @@ def derive() -> Module:
         kernels=kernels,
         equations=eqs,
     )
+
+
+s = sympy.Symbol("s")
+
+
+def equations_of_motion():
+    """Newton's law for the sprung mass with the derived damper force.
+
+    Returns
+    -------
+    eom_z, eom_x : sympy.Expr
+        Left-hand side minus right-hand side (``= 0``) in terms of z(t), y(t) and of
+        x(t), y(t), with c and m' as the symbols ``common.c`` and ``common.m_i``.
+    """
+    F_b_t = c * z.diff(t) + m_i * z.diff(t, 2)
+    newton = m * x.diff(t, 2) + k * (x - y) + c_f * (x - y).diff(t) + F_b_t.subs(z, x - y)
+    eom_x = sympy.expand(newton.doit())
+    eom_z = sympy.expand(newton.subs(x, z + y).doit())
+    return eom_z, eom_x
+
+
+def transfer_functions():
+    """Transfer functions from the base displacement Y(s), by the Laplace transform.
+
+    The equations of motion are transformed with zero initial conditions
+    (``sympy.laplace_transform``) and solved for the response.
+
+    Returns
+    -------
+    dict
+        ``{"x": X/Y, "z": Z/Y}`` as rational functions of ``s`` in m, k, c_f, c, m'.
+    """
+    from sympy import laplace_transform
+    X, Y, Z = sympy.symbols("X Y Z")
+    eom_z, eom_x = equations_of_motion()
+    out = {}
+    for name, eom, resp, fn in (("x", eom_x, X, x), ("z", eom_z, Z, z)):
+        lt = laplace_transform(eom, t, s, noconds=True)
+        lt = lt.subs({sympy.LaplaceTransform(fn, t, s): resp,
+                      sympy.LaplaceTransform(y, t, s): Y})
+        lt = lt.subs({fn.subs(t, 0): 0, y.subs(t, 0): 0})
+        lt = lt.subs({sympy.Subs(fn.diff(t), t, 0): 0, sympy.Subs(y.diff(t), t, 0): 0})
+        lt = lt.replace(lambda e: isinstance(e, sympy.Subs), lambda e: 0)
+        out[name] = sympy.factor(sympy.solve(lt, resp)[0] / Y)
+    return out
