@@ -61,7 +61,7 @@ def check(names: list[str]) -> int:
         write_all(fresh_dir, names)
         fresh = {p.name: p for p in fresh_dir.iterdir() if p.is_file()}
         current = {p.name: p for p in GENERATED.iterdir()
-                   if p.is_file() and p.suffix in (".py", ".tex")}
+                   if p.is_file() and p.suffix in (".py", ".tex", ".json")}
         bad = 0
         for name in sorted(set(fresh) | set(current)):
             if name not in current:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+import json
 from pathlib import Path
 
 import jinja2
@@ -10,7 +11,7 @@ import sympy
 
 from symsusp import __version__
 from symsusp.codegen.printer import cse_lines
-from symsusp.codegen.spec import Equation, Module
+from symsusp.codegen.spec import Module
 
 GENERATOR = f"symsusp.codegen {__version__}"
 
@@ -87,8 +88,29 @@ def render_latex(module: Module) -> str:
     )
 
 
+def render_sources(module: Module) -> str:
+    """Return ``generated/<module.name>.json``: every kernel's expressions as ``srepr``.
+
+    The tests rebuild the SymPy expressions from this file (``sympy.sympify`` of the
+    ``srepr`` text) and compare each generated function with an arbitrary-precision
+    evaluation of its source, without re-running the derivation.
+    """
+    data = {}
+    for kernel in module.kernels:
+        data[kernel.name] = {
+            "complex": kernel.complex,
+            "args": [[a.pyname, sympy.srepr(a.symbol), float(a.sample[0]), float(a.sample[1])]
+                     for a in kernel.args],
+            "outputs": [[o.name, sympy.srepr(sympy.sympify(o.expr))] for o in kernel.outputs],
+        }
+    return json.dumps({"module": module.name, "source_hash": source_hash(module),
+                       "kernels": data}, indent=1) + "\n"
+
+
 def write_module(module: Module, outdir: Path) -> list[Path]:
-    """Write ``<name>.py`` and ``<name>.tex`` into ``outdir``; return the paths written.
+    """Write ``<name>.py``, ``<name>.tex`` and ``<name>.json`` into ``outdir``.
+
+    Returns the paths written.
 
     Each file is written to a temporary name and renamed, so a failure leaves the old
     file in place.
@@ -96,7 +118,9 @@ def write_module(module: Module, outdir: Path) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     written = []
-    for suffix, text in ((".py", render_python(module)), (".tex", render_latex(module))):
+    outputs = ((".py", render_python(module)), (".tex", render_latex(module)),
+               (".json", render_sources(module)))
+    for suffix, text in outputs:
         path = outdir / f"{module.name}{suffix}"
         tmp = path.with_suffix(suffix + ".tmp")
         tmp.write_text(text, encoding="utf-8")
@@ -105,4 +129,4 @@ def write_module(module: Module, outdir: Path) -> list[Path]:
     return written
 
 
-__all__ = ["Equation", "render_latex", "render_python", "source_hash", "write_module"]
+__all__ = ["render_latex", "render_python", "render_sources", "source_hash", "write_module"]

@@ -1,0 +1,90 @@
+"""Every generated kernel against an arbitrary-precision evaluation of its SymPy source.
+
+The source expressions are rebuilt from ``generated/<module>.json`` (written by
+``make derive`` beside the kernels; ``make check-generated`` keeps it in step with a
+fresh derivation), evaluated with mpmath at 40 digits, and compared with the NumPy
+kernel at 50 random points drawn from each argument's sample range.
+"""
+
+from __future__ import annotations
+
+import importlib
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import mpmath
+import numpy as np
+import pytest
+import sympy
+
+ROOT = Path(__file__).resolve().parent.parent
+GENERATED = ROOT / "generated"
+MODULES = sorted(p.stem for p in GENERATED.glob("*.json"))
+N_POINTS = 50
+RTOL = 1e-12
+
+
+def _kernels():
+    for name in MODULES:
+        data = json.loads((GENERATED / f"{name}.json").read_text())
+        for kname, spec in data["kernels"].items():
+            yield pytest.param(name, kname, spec, id=f"{name}.{kname}")
+
+
+def _sample(lo, hi, n, rng):
+    if lo > 0 and hi / lo > 20:
+        return np.exp(rng.uniform(np.log(lo), np.log(hi), n))
+    return rng.uniform(lo, hi, n)
+
+
+@pytest.mark.parametrize("module, kernel, spec", list(_kernels()))
+def test_kernel_matches_source(module, kernel, spec):
+    rng = np.random.default_rng(12345)
+    func = getattr(importlib.import_module(f"symsusp.generated.{module}"), kernel)
+    symbols = [sympy.sympify(a[1]) for a in spec["args"]]
+    samples = [_sample(a[2], a[3], N_POINTS, rng) for a in spec["args"]]
+    result = func(*samples)
+    outputs = result if len(spec["outputs"]) > 1 else (result,)
+    mpmath.mp.dps = 40
+    for (oname, srepr), got in zip(spec["outputs"], outputs):
+        expr = sympy.sympify(srepr)
+        ref_fn = sympy.lambdify(symbols, expr, modules="mpmath")
+        ref = []
+        for i in range(N_POINTS):
+            val = ref_fn(*[mpmath.mpf(float(s[i])) for s in samples])
+            ref.append(complex(val) if spec["complex"] else float(mpmath.re(val)))
+        ref = np.array(ref)
+        assert got.shape == (N_POINTS,), f"{oname}: shape {got.shape}"
+        np.testing.assert_allclose(got, ref, rtol=RTOL, atol=0,
+                                   err_msg=f"{module}.{kernel} output {oname}")
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_outputs_broadcast(module):
+    """Scalars in, shape-() arrays out; one array argument sets the shape of every output."""
+    data = json.loads((GENERATED / f"{module}.json").read_text())
+    mod = importlib.import_module(f"symsusp.generated.{module}")
+    for kname, spec in data["kernels"].items():
+        func = getattr(mod, kname)
+        mids = [0.5 * (a[2] + a[3]) for a in spec["args"]]
+        args = list(mids)
+        args[0] = np.full((3, 1), mids[0])
+        args[-1] = np.full((4,), mids[-1])
+        result = func(*args)
+        outputs = result if len(spec["outputs"]) > 1 else (result,)
+        for out in outputs:
+            assert out.shape == (3, 4), f"{module}.{kname}: {out.shape}"
+
+
+def test_generation_is_deterministic_under_another_hash_seed(tmp_path):
+    """A derivation under a different PYTHONHASHSEED writes byte-identical files."""
+    pytest.importorskip("sympy")
+    env = dict(os.environ, PYTHONHASHSEED="12345")
+    subprocess.run([sys.executable, "-m", "derivations", "--quiet", "--out", str(tmp_path),
+                    "damper"], cwd=ROOT, env=env, check=True)
+    for suffix in (".py", ".tex", ".json"):
+        assert (tmp_path / f"damper{suffix}").read_bytes() == \
+            (GENERATED / f"damper{suffix}").read_bytes()
