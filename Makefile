@@ -34,8 +34,14 @@ bench: install  ## run the benchmarks and write bench/results.json
 report: install  ## reproduce the thesis on the default rig into $(OUT)/ (index.html)
 	$(VENV)/bin/symsusp reproduce --out $(OUT)
 
-latex: install  ## write the derivations as one LaTeX document into $(OUT)/latex/
+latex: install  ## write the derivations as one LaTeX document into $(OUT)/latex/ (+ PDF if pdflatex exists)
 	$(VENV)/bin/symsusp latex --out $(OUT)/latex
+	@if command -v pdflatex >/dev/null; then \
+	  cd $(OUT)/latex && for pass in 1 2; do \
+	    pdflatex -interaction=nonstopmode -halt-on-error symsusp-derivations.tex >/dev/null \
+	      || { tail -n 30 symsusp-derivations.log; exit 1; }; done; \
+	  echo "wrote $(OUT)/latex/symsusp-derivations.pdf"; \
+	else echo "pdflatex not found: wrote the .tex only"; fi
 
 clean:  ## remove the virtual environment and outputs
 	rm -rf $(VENV) $(OUT) .pytest_cache

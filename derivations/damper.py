@@ -156,7 +156,7 @@ def derive() -> Module:
         Equation("damper:Pc", sympy.Symbol("P_{inst}"),
                  (c_h_of_c * zd**2).subs(to_d), "30"),
         Equation("damper:cmax", sympy.Symbol("c_{max}"), c_max.subs(to_d), "",
-                 "Feasible damping range: $0 < c \\le c_{max}$ (R_load from 0 to infinity)."),
+                 "Feasible damping range: $0 < c \\le c_{max}$ ($R_{load}$ from $\\infty$ down to 0)."),
         Equation("damper:etagen", r"\eta_{gen}", eta_gen, "20"),
     ]
     return Module(
