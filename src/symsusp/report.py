@@ -75,6 +75,7 @@ def reproduce(outdir, rig, quiet: bool = False, only=None) -> tuple[Path, list[s
         progress(f"[{i}/{len(names)}] section {name} ...", quiet)
         try:
             section = load(name).build(outdir / "figures", rig, quiet)
+            section.key = name  # anchors follow the module names: unique and stable
             sections.append((section, None, time.perf_counter() - t0))
         except Exception:  # a broken chapter must not hide the others
             failures.append(name)

@@ -1,0 +1,94 @@
+"""``symsusp reproduce``: the HTML report has every section, figure and table, non-empty."""
+
+from __future__ import annotations
+
+from html.parser import HTMLParser
+
+import pytest
+
+from symsusp.sections import section_modules
+
+# Thesis figures and tables the report must regenerate / compare (by section).
+REQUIRED_FIGURES = {"Fig. 2.6"}
+REQUIRED_TABLES = {"Table 2.2"}
+
+
+class _Report(HTMLParser):
+    """Collects sections, figures (with their content size) and tables (with row counts)."""
+
+    def __init__(self):
+        super().__init__()
+        self.sections, self.figures, self.tables = [], [], []
+        self._stack = []
+
+    def handle_starttag(self, tag, attrs):
+        attrs = dict(attrs)
+        if tag == "section":
+            self.sections.append(attrs.get("data-section"))
+        elif tag == "figure":
+            self.figures.append({"thesis": attrs.get("data-thesis", ""), "size": 0})
+            self._stack.append("figure")
+        elif tag == "table" and "data-thesis" in attrs:
+            self.tables.append({"thesis": attrs["data-thesis"], "rows": 0})
+        elif tag == "tr" and self.tables and self._in_table:
+            self.tables[-1]["rows"] += 1
+        if self._stack and self._stack[-1] == "figure" and tag in ("path", "img", "use",
+                                                                   "polyline", "line"):
+            self.figures[-1]["size"] += 1
+        if tag == "table":
+            self._in_table = "data-thesis" in attrs
+
+    def handle_endtag(self, tag):
+        if tag == "figure" and self._stack:
+            self._stack.pop()
+        if tag == "table":
+            self._in_table = False
+
+    _in_table = False
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    from symsusp.report import reproduce
+    from symsusp.rig import DEFAULT_RIG
+    out = tmp_path_factory.mktemp("report")
+    path, failures = reproduce(out, DEFAULT_RIG, quiet=True)
+    parser = _Report()
+    parser.feed(path.read_text(encoding="utf-8"))
+    return path, failures, parser
+
+
+def test_every_section_builds(report):
+    path, failures, parsed = report
+    assert failures == []
+    assert parsed.sections == section_modules()
+
+
+def test_figures_and_tables_present_and_non_empty(report):
+    _, _, parsed = report
+    assert parsed.figures and all(f["size"] > 0 for f in parsed.figures)
+    assert all(t["rows"] > 1 for t in parsed.tables)
+    assert REQUIRED_FIGURES <= {f["thesis"] for f in parsed.figures}
+    assert REQUIRED_TABLES <= {t["thesis"] for t in parsed.tables}
+
+
+def test_report_has_errata_validation_and_bench(report):
+    path, _, _ = report
+    html = path.read_text(encoding="utf-8")
+    for anchor in ('id="errata-table"', 'id="validation-table"', 'id="bench"'):
+        assert anchor in html
+    assert "FAIL" not in html
+
+
+def test_reproduce_cli_rejects_unknown_section(cli, tmp_path):
+    proc = cli("reproduce", "--out", tmp_path, "--only", "nope")
+    assert proc.returncode == 2 and "--only 'nope'" in proc.stderr
+    assert not (tmp_path / "index.html").exists()
+
+
+def test_latex_document_is_written(cli, tmp_path):
+    proc = cli("latex", "--out", tmp_path, "--quiet")
+    assert proc.returncode == 0, proc.stderr
+    text = (tmp_path / "symsusp-derivations.tex").read_text()
+    assert text.startswith("\\documentclass") and text.rstrip().endswith("\\end{document}")
+    assert "[thesis (14)]" in text
