@@ -1,0 +1,335 @@
+"""Chapter 3 (and 2.3.2-2.3.4): harmonic base excitation, transmissibilities, band indices.
+
+Starting point: the Laplace-transform transfer functions X/Y and Z/Y of
+:func:`derivations.damper.transfer_functions` (obtained from the equations of motion).
+Substituting s = iω gives the complex frequency responses; their squared magnitudes
+are rational functions of ω² with the common denominator
+
+    D(ω²) = m_eq² ω⁴ + (c_eq² − 2 k m_eq) ω² + k².
+
+The band indices of eqs. 25, 34 (mean of a², of p and of λ² over [ω_low, ω_high]) are
+integrated EXACTLY: polynomial division in σ = ω² leaves a polynomial plus
+(R₁ω² + R₀)/D; with D = m_eq²(σ − s₁)(σ − s₂) the remainder integrals are divided
+differences of F(σ) = ∫ dω/(ω² − σ) = [atan(ω/√−σ)/√−σ] and of σ F(σ) over the two
+characteristic roots s₁, s₂ (never on the positive real axis). Where the roots coalesce
+(critical damping) the divided difference is emitted as its Taylor series about the
+midpoint instead (a separate kernel; the numeric layer selects with ``numpy.where``).
+"""
+
+from __future__ import annotations
+
+import sympy
+from sympy import I, Rational, atan, integrate, pi, sqrt
+
+from derivations.common import ARG, c, c_f, c_h, k, m, m_i, omega
+from derivations.damper import s, transfer_functions
+from symsusp.codegen import Arg, Equation, Kernel, Module, Output
+
+_pos = {"positive": True, "real": True}
+omega_low = sympy.Symbol(r"\omega_{low}", **_pos)
+omega_high = sympy.Symbol(r"\omega_{high}", **_pos)
+amplitude = sympy.Symbol("Y", **_pos)
+sigma = sympy.Symbol("sigma")                   # σ = ω², or a root of D(σ)
+root_mean = sympy.Symbol(r"\bar{s}", real=True)
+root_half = sympy.Symbol(r"\delta", real=True)
+dd_F = sympy.Symbol(r"\Delta_F", real=True)
+dd_H = sympy.Symbol(r"\Delta_H", real=True)
+t = sympy.Symbol("t", real=True)
+phase = sympy.Symbol("phi", real=True)
+
+m_eq = m + m_i
+c_eq = c_f + c
+
+A_LOW = Arg(omega_low, "lower band edge ω_low, rad/s", (1.0, 30.0), "omega_low")
+A_HIGH = Arg(omega_high, "upper band edge ω_high, rad/s", (40.0, 120.0), "omega_high")
+A_AMP = Arg(amplitude, "base excitation amplitude Y, m", (1e-3, 5e-2), "amplitude")
+A_DD_F = Arg(dd_F, "divided difference of F over the roots (from band_divided_differences), "
+             "s³/rad³", (1e-6, 1e-3), "dd_F")
+A_DD_H = Arg(dd_H, "divided difference of σF(σ) over the roots, rad/s", (1e-3, 1.0), "dd_H")
+# Both roots real negative in the generic tests (the atan branch is then unambiguous);
+# complex roots are covered by the quadrature tests of tests/test_harmonic.py.
+A_MEAN = Arg(root_mean, "midpoint s̄ = (s₁ + s₂)/2 of the roots of D(σ), rad²/s²",
+             (-2000.0, -50.0), "root_mean")
+A_HALF = Arg(root_half, "half-difference δ = (s₁ − s₂)/2 of the roots of D(σ), rad²/s²",
+             (10.0, 40.0), "root_half_difference")
+A_HALF_SMALL = Arg(root_half, "half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)",
+                   (0.0, 0.05), "root_half_difference")
+
+PLANT = ("sprung_mass", "spring_constant", "inherent_damping", "electrical_damping",
+         "inertance")
+
+
+def plant_args():
+    return tuple(ARG[n] for n in PLANT)
+
+
+def frequency_responses():
+    """Complex frequency responses at s = iω from the Laplace transfer functions.
+
+    Returns
+    -------
+    dict
+        ``displacement`` X/Y, ``stroke`` Z/Y, ``acceleration`` Ẍ/Y (1/s²),
+        ``stroke_velocity`` Ż/Y (1/s), as expressions in ω and the plant symbols.
+    """
+    tf = transfer_functions()
+    resp = {"displacement": tf["x"], "stroke": tf["z"], "acceleration": s**2 * tf["x"],
+            "stroke_velocity": s * tf["z"]}
+    return {name: sympy.factor(h.subs(s, I * omega)) for name, h in resp.items()}
+
+
+def squared_magnitude(h):
+    """|h(iω)|² = h(iω)·h(−iω) (all parameters real), as a rational function of ω."""
+    return sympy.factor(sympy.expand(h * h.subs(omega, -omega)))
+
+
+def derive_transmissibilities():
+    """a², v², λ² and p as rational functions of ω (eqs. 24, 32, 33, 37)."""
+    fr = frequency_responses()
+    a2 = squared_magnitude(fr["acceleration"])
+    v2 = squared_magnitude(fr["stroke_velocity"])
+    lam2 = squared_magnitude(fr["stroke"])
+    p = Rational(1, 2) * c_h * v2                         # eq. 31/33: P_avg = ½ c_h |Ż|²
+    return {"a2": a2, "v2": v2, "lambda2": lam2, "p": p}
+
+
+def in_sigma(expr):
+    """Numerator and denominator of an even rational function of ω as polynomials in σ = ω²."""
+    num, den = sympy.fraction(sympy.together(expr))
+    to_sigma = {omega: sqrt(sympy.Symbol("S", positive=True))}
+    S = sympy.Symbol("S", positive=True)
+    num_s = sympy.expand(num.subs(to_sigma)).subs(S, sigma)
+    den_s = sympy.expand(den.subs(to_sigma)).subs(S, sigma)
+    assert not sympy.expand(num_s).has(sqrt(sigma)) and num_s.is_polynomial(sigma)
+    return sympy.Poly(num_s, sigma), sympy.Poly(den_s, sigma)
+
+
+def antiderivative_F(root):
+    """F(σ) = ∫_{ω_low}^{ω_high} dω/(ω² − σ) in closed form (principal branches).
+
+    SymPy integrates the indefinite integral for σ = −r² (r > 0); the result,
+    atan(ω/r)/r, continues analytically to every σ off the positive real axis with
+    r = √(−σ) (principal square root, Re r > 0).
+    """
+    r = sympy.Symbol("r", positive=True)
+    anti = integrate(1 / (omega**2 + r**2), omega)
+    assert sympy.simplify(anti - atan(omega / r) / r) == 0
+    rr = sqrt(-root)
+    return (anti.subs({r: rr, omega: omega_high}) - anti.subs({r: rr, omega: omega_low}))
+
+
+def derive() -> Module:
+    fr = frequency_responses()
+    tr = derive_transmissibilities()
+    a2, v2, lam2, p = tr["a2"], tr["v2"], tr["lambda2"], tr["p"]
+
+    # Check: the magnitudes are the eq.-40/43 forms the thesis should have printed.
+    den = (k - m_eq * omega**2)**2 + c_eq**2 * omega**2
+    assert sympy.simplify(a2 - omega**4 * ((k - m_i * omega**2)**2 + c_eq**2 * omega**2) / den) == 0
+    assert sympy.simplify(lam2 - m**2 * omega**4 / den) == 0
+    assert sympy.simplify(v2 - m**2 * omega**6 / den) == 0
+
+    # -- band integrals ------------------------------------------------------------------
+    D = in_sigma(lam2)[1]
+    D_lead = D.LC()
+    roots = sympy.solve(D.as_expr(), sigma)
+    assert len(roots) == 2
+    s1, s2 = roots
+    mean_root = sympy.factor(sympy.simplify((s1 + s2) / 2))
+    half_diff = sympy.simplify((s1 - s2) / 2)
+    # δ² in a form that is exact in complex arithmetic: δ = √(δ²) (principal branch).
+    half_sq = sympy.factor(sympy.expand(half_diff**2))
+    half_diff = sqrt(half_sq)
+    assert sympy.simplify(sympy.expand(D_lead * (sigma - mean_root - half_diff)
+                                       * (sigma - mean_root + half_diff)) - D.as_expr()) == 0
+
+    F = antiderivative_F
+    Hfun = lambda root: root * F(root)                    # ∫ σ'... : σ F(σ)
+    # divided differences [g(s̄+δ) − g(s̄−δ)]/(2δ)
+    dd_exact = {name: (g(root_mean + root_half) - g(root_mean - root_half)) / (2 * root_half)
+                for name, g in (("F", F), ("H", Hfun))}
+    # Taylor form about the midpoint for coalescing roots: g' + δ² g'''/6 + δ⁴ g⁽⁵⁾/120
+    x = sympy.Symbol("x")
+    dd_taylor = {}
+    for name, g in (("F", F), ("H", Hfun)):
+        gx = g(x)
+        terms = [sympy.diff(gx, x, n).subs(x, root_mean) for n in (1, 3, 5)]
+        dd_taylor[name] = (terms[0] + root_half**2 * terms[1] / 6
+                           + root_half**4 * terms[2] / 120)
+
+    def band_mean(expr):
+        """Mean of an even rational function of ω over the band, from dd_F, dd_H."""
+        num, den_p = in_sigma(expr)
+        kappa = sympy.cancel(den_p.as_expr() / D.as_expr())   # e.g. the ½ of p
+        assert not kappa.has(sigma)
+        num = sympy.Poly(sympy.expand(num.as_expr() / kappa), sigma)
+        den_p = D
+        quotient, remainder = sympy.div(num, den_p)
+        poly_part = sum(sympy.factor(coef) * (omega_high**(2 * n + 1) - omega_low**(2 * n + 1))
+                        / (2 * n + 1) for (n,), coef in quotient.terms())
+        assert sympy.simplify(poly_part - integrate(quotient.as_expr().subs(sigma, omega**2),
+                                                    (omega, omega_low, omega_high))) == 0
+        r1 = sympy.factor(remainder.coeff_monomial(sigma))
+        r0 = sympy.factor(remainder.coeff_monomial(1))
+        # ∫ (r1 σ + r0)/D dω = (r1 J1 + r0 J0),  J0 = dd_F/m_eq², J1 = dd_H/m_eq²
+        total = poly_part + (r1 * dd_H + r0 * dd_F) / D_lead
+        return total / (omega_high - omega_low)
+
+    mean_a2 = band_mean(a2)
+    mean_p = band_mean(p)
+    mean_lam2 = band_mean(lam2)
+
+    # -- bounce maximum (eq. 37): d(λ²)/dω = 0 ---------------------------------------------
+    stationary = sympy.solve(sympy.numer(sympy.together(sympy.diff(lam2, omega))), omega)
+    interior = [w for w in stationary if w != 0]
+    w_star_sq = sympy.factor(sympy.simplify(interior[0]**2))
+    assert all(sympy.simplify(w**2 - w_star_sq) == 0 for w in interior)
+    assert sympy.simplify(w_star_sq - 2 * k**2 / (2 * k * m_eq - c_eq**2)) == 0
+    lam_peak_sq = sympy.factor(sympy.simplify(lam2.subs(omega, sqrt(w_star_sq))))
+
+    # -- energies per steady-state cycle (eqs. 19-23) --------------------------------------
+    # Steady state z = Z₀ sin(ωt + φ) with Z₀ = λY.  Energies over one period T = 2π/ω.
+    Z0 = sympy.Symbol("Z_0", positive=True)
+    z_ss = Z0 * sympy.sin(omega * t + phase)
+    period = 2 * pi / omega
+    per_cycle = lambda power: sympy.simplify(integrate(sympy.expand(power), (t, 0, period)))
+    E_c = per_cycle(c * z_ss.diff(t)**2)
+    E_f = per_cycle(c_f * z_ss.diff(t)**2)
+    # Oscillation energy: peak kinetic + peak potential energy of the z oscillator
+    # (½ m_eq ż² and ½ k z², the energy form of the z equation of motion).
+    E_k = Rational(1, 2) * m_eq * (omega * Z0)**2 + Rational(1, 2) * k * Z0**2
+    # Work of the inertial excitation m ω² Y sin ωt on the stroke over a cycle (the
+    # energy balance: must equal E_c + E_f in steady state).
+    stroke = fr["stroke"] * amplitude                     # complex amplitude of z for y = Y e^{iωt}
+    zc_re, zc_im = sympy.re(stroke), sympy.im(stroke)
+    # y = Y sin ωt = Im(Y e^{iωt}); z = Im(Zc e^{iωt}) = Re(Zc) sin ωt + Im(Zc) cos ωt
+    z_t = zc_re * sympy.sin(omega * t) + zc_im * sympy.cos(omega * t)
+    W_in = per_cycle(m * omega**2 * amplitude * sympy.sin(omega * t) * z_t.diff(t))
+    W_in = sympy.factor(sympy.simplify(W_in))
+    Z0_sq = lam2 * amplitude**2
+    balance = sympy.simplify(W_in - (E_c + E_f).subs(Z0, sqrt(Z0_sq)))
+    assert balance == 0, balance
+    energies = {name: sympy.factor(sympy.simplify(e.subs(Z0, sqrt(Z0_sq))))
+                for name, e in (("E_c", E_c), ("E_f", E_f), ("E_k", E_k))}
+    E_all = energies["E_c"] + energies["E_f"] + energies["E_k"]
+    eta_mech = sympy.factor(sympy.simplify(energies["E_c"] / E_all))
+
+    plant = plant_args()
+    w_arg = (ARG["omega"],)
+    kernels = [
+        Kernel("frequency_response", "Complex frequency responses per unit base displacement",
+               w_arg + plant,
+               (Output("displacement", fr["displacement"], "X/Y, 1"),
+                Output("stroke", fr["stroke"], "Z/Y, 1"),
+                Output("acceleration", fr["acceleration"], "Ẍ/Y, 1/s²"),
+                Output("stroke_velocity", fr["stroke_velocity"], "Ż/Y, 1/s")),
+               thesis="eqs. 24, 32, 37 (before |·|)", complex=True,
+               notes="Laplace transfer functions of the equations of motion at s = iω. For "
+                     "y = Y sin ωt the steady response is Im(H·Y e^{iωt})."),
+        Kernel("transmissibilities", "Transmissibilities a, v, λ and p at a frequency",
+               w_arg + plant + (ARG["harvesting_coefficient"],),
+               (Output("acceleration", sqrt(a2), "a = |Ẍ/Y|, 1/s²"),
+                Output("stroke_velocity", sqrt(v2), "v = |Ż/Y|, 1/s"),
+                Output("stroke", sqrt(lam2), "λ = |Z/Y|, 1"),
+                Output("power", p, "p = P_avg/Y² = ½ c_h v², W/m²")),
+               thesis="eqs. 24, 32, 33, 37"),
+        Kernel("characteristic_roots", "Midpoint and half-difference of the roots of D(σ)",
+               plant,
+               (Output("root_mean", mean_root, "s̄ = (s₁ + s₂)/2, rad²/s²"),
+                Output("root_half_difference", half_diff,
+                       "δ = (s₁ − s₂)/2 (complex when under-damped), rad²/s²")),
+               complex=True,
+               notes="D(σ) = m_eq² σ² + (c_eq² − 2 k m_eq) σ + k², σ = ω²; the roots "
+                     "coalesce at critical damping c_eq² = 4 k m_eq."),
+        Kernel("band_divided_differences",
+               "Divided differences of F(σ) and σF(σ) over the two roots (distinct roots)",
+               (A_LOW, A_HIGH, A_MEAN, A_HALF),
+               (Output("dd_F", dd_exact["F"], "[F(s₁) − F(s₂)]/(s₁ − s₂), s³/rad³"),
+                Output("dd_H", dd_exact["H"], "[s₁F(s₁) − s₂F(s₂)]/(s₁ − s₂), s/rad")),
+               complex=True,
+               notes="F(σ) = ∫ dω/(ω² − σ) over [ω_low, ω_high] = [atan(ω/√−σ)/√−σ]. "
+                     "Ill-conditioned where the roots coalesce: use "
+                     "band_divided_differences_coalesced for |δ| < 1e-3 |s̄|."),
+        Kernel("band_divided_differences_coalesced",
+               "Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots)",
+               (A_LOW, A_HIGH, A_MEAN, A_HALF_SMALL),
+               (Output("dd_F", dd_taylor["F"], "F'(s̄) + δ²F'''(s̄)/6 + δ⁴F⁽⁵⁾(s̄)/120, s³/rad³"),
+                Output("dd_H", dd_taylor["H"], "same for σF(σ), s/rad")),
+               complex=True,
+               notes="Truncation error O((δ/|s̄|)⁶): below 1e-18 relative for |δ| < 1e-3 |s̄|."),
+        Kernel("band_means", "Band means of a², p and λ² from the divided differences",
+               (A_LOW, A_HIGH) + plant + (ARG["harvesting_coefficient"], A_DD_F, A_DD_H),
+               (Output("mean_acceleration_squared", mean_a2,
+                       "(1/(ω_high − ω_low)) ∫ a² dω = RMS_a², 1/s⁴"),
+                Output("mean_power", mean_p, "(1/(ω_high − ω_low)) ∫ p dω = AVG_p, W/m²"),
+                Output("mean_stroke_squared", mean_lam2,
+                       "(1/(ω_high − ω_low)) ∫ λ² dω, 1")),
+               thesis="eqs. 25, 34",
+               notes="Exact: polynomial part integrated term by term, remainder "
+                     "(R₁σ + R₀)/D through J₀ = dd_F/m_eq², J₁ = dd_H/m_eq². Pass the real "
+                     "part of the divided differences (they are real in exact arithmetic)."),
+        Kernel("bounce_peak_frequency", "Squared frequency of the interior maximum of λ(ω)",
+               plant,
+               (Output("omega_squared", w_star_sq,
+                       "ω*² = 2k²/(2k m_eq − c_eq²), rad²/s²; no interior maximum unless > 0"),
+                Output("peak_stroke_squared", lam_peak_sq, "λ(ω*)², 1 (valid where ω*² > 0)")),
+               thesis="eq. 37"),
+        Kernel("cycle_energies", "Energies per steady-state cycle of harmonic excitation",
+               w_arg + (A_AMP,) + plant,
+               (Output("electrical", energies["E_c"], "E_c = ∮ c ż² dt, J"),
+                Output("viscous", energies["E_f"], "E_f = ∮ c_f ż² dt, J"),
+                Output("oscillation", energies["E_k"],
+                       "E_k = ½ m_eq ω² Z₀² + ½ k Z₀² (peak kinetic + peak potential), J"),
+                Output("total", E_all, "E_all = E_c + E_f + E_k, J"),
+                Output("mechanical_efficiency", eta_mech, "η_mech = E_c / E_all, 1"),
+                Output("input_work", W_in, "∮ m ω² Y sin(ωt) ż dt (= E_c + E_f), J")),
+               thesis="eq. 19"),
+    ]
+
+    lam_sym, a_sym, v_sym, p_sym = sympy.symbols(r"\lambda a \nu p")
+    printed_a2 = omega**4 * (m / m_eq)**2 * (k**2 + c_eq**2 * omega**2) / den
+    eqs = [
+        Equation("harmonic:Xa", r"a = \left|\ddot X/Y\right|", sqrt(a2), "24",
+                 "Derived from $X/Y$ (eq. 42): numerator $\\omega^2\\sqrt{(k-m'\\omega^2)^2"
+                 "+c_{eq}^2\\omega^2}$, not the printed $(m/m_{eq})\\omega^2\\sqrt{k^2+"
+                 "c_{eq}^2\\omega^2}$."),
+        Equation("harmonic:RMSa", r"RMS_a^2", r"\frac{1}{\omega_{high}-\omega_{low}}"
+                 r"\int_{\omega_{low}}^{\omega_{high}} a^2\,d\omega", "25"),
+        Equation("harmonic:v", r"\nu = \left|\dot Z/Y\right|", sqrt(v2), "32"),
+        Equation("harmonic:p", r"p = \left|P_{avg}/Y^2\right|", p, "33",
+                 "$c_h = P_{inst}/\\dot z^2$ from the damper derivation (eq. 30)."),
+        Equation("harmonic:lambda", r"\lambda = \left|Z/Y\right|", sqrt(lam2), "37"),
+        Equation("harmonic:D", sympy.Symbol("D(\\sigma)"), D.as_expr(), "",
+                 "Common denominator of $a^2$, $\\nu^2$, $\\lambda^2$, $p$ with $\\sigma=\\omega^2$."),
+        Equation("harmonic:roots", r"s_{1,2}", mean_root + sympy.Symbol(r"\pm") * half_diff, ""),
+        Equation("harmonic:F", r"F(\sigma)", r"\int_{\omega_{low}}^{\omega_{high}}"
+                 r"\frac{d\omega}{\omega^2-\sigma} = " + sympy.latex(F(sigma)), ""),
+        Equation("harmonic:meana2", r"RMS_a^2", mean_a2.subs({dd_F: sympy.Symbol("J_0") * D_lead,
+                                                             dd_H: sympy.Symbol("J_1") * D_lead}),
+                 "25", "$J_0 = [F(s_1)-F(s_2)]/(m_{eq}^2(s_1-s_2))$, "
+                 "$J_1 = [s_1F(s_1)-s_2F(s_2)]/(m_{eq}^2(s_1-s_2))$."),
+        Equation("harmonic:AVGp", r"AVG_p", mean_p.subs({dd_F: sympy.Symbol("J_0") * D_lead,
+                                                        dd_H: sympy.Symbol("J_1") * D_lead}),
+                 "34"),
+        Equation("harmonic:wstar", r"\omega^{*2}", w_star_sq, "37",
+                 "Interior maximum of $\\lambda$ where positive; otherwise $\\lambda$ rises "
+                 "monotonically and the band maximum is at $\\omega_{high}$."),
+        Equation("harmonic:lampeak", r"\lambda(\omega^*)^2", lam_peak_sq, "37"),
+        Equation("harmonic:Ec", r"E_c", energies["E_c"], "19"),
+        Equation("harmonic:Ef", r"E_f", energies["E_f"], "19"),
+        Equation("harmonic:Ek", r"E_k", energies["E_k"], "19",
+                 "Counted as the peak kinetic plus peak potential energy of the stroke "
+                 "oscillation (the thesis does not define it)."),
+        Equation("harmonic:Win", r"\oint m\omega^2 Y\sin\omega t\,\dot z\,dt", W_in, "",
+                 "Energy balance: equals $E_c + E_f$ (checked symbolically)."),
+    ]
+    del printed_a2, lam_sym, a_sym, v_sym, p_sym
+    return Module(
+        name="harmonic",
+        title="Harmonic excitation: transmissibilities and band indices (thesis Ch. 2.3, 3)",
+        doc="Frequency responses from the Laplace transfer functions, transmissibilities\n"
+            "a, v, lambda, p, exact band means (eqs. 25, 34), bounce maximum (eq. 37) and\n"
+            "the energy per cycle (eq. 19).",
+        kernels=kernels,
+        equations=eqs,
+    )
