@@ -206,6 +206,12 @@ def derive() -> Module:
     minus = [r for r in sig_roots if sympy.simplify(r - (backbone - width)) == 0]
     assert len(plus) == 1 and len(minus) == 1                                 # eq. 114
     sigma_plus, sigma_minus = backbone + width, backbone - width
+    # The same relation as a cubic in a² (all steady amplitudes at a given σ)
+    A2 = sympy.Symbol("A2", positive=True)
+    cubic_a2 = sympy.Poly(sympy.expand((ss[sg]**2 + ss[cg]**2 - 1) * f**2 / 4)
+                          .subs(a, sqrt(A2)), A2)
+    assert cubic_a2.degree() == 3
+    cubic_coeffs = cubic_a2.all_coeffs()
     # Phase relation (115): a from 112 into 113
     a_of_gamma = sympy.solve(a_prime, a)[0]
     sigma_of_gamma = sympy.solve(gamma_prime.subs(a, a_of_gamma), sigma)[0]
@@ -309,6 +315,11 @@ def derive() -> Module:
                 Output("sigma_minus", sigma_minus, "σ on the left branch, 1")),
                thesis="eq. 114",
                notes="Real only for a ≤ f/(2μ) (the peak amplitude)."),
+        Kernel("amplitude_cubic", "Coefficients of the cubic in a² whose roots are the steady "
+               "amplitudes at σ", (A_["sigma"],) + common_ms,
+               tuple(Output(f"c{3 - i}", cf + 0 * sigma, f"coefficient of (a²)^{3 - i}, 1")
+                     for i, cf in enumerate(cubic_coeffs)),
+               thesis="eq. 114 squared"),
         Kernel("phase_response", "Detuning σ of a steady state with phase γ",
                (A_["gamma"],) + common_ms,
                (Output("sigma", sigma_of_gamma, "σ, 1"),
