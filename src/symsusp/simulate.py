@@ -1,0 +1,367 @@
+"""Batched simulation of the rig under a sampled-data damper controller.
+
+Model
+-----
+The controller samples the state every ``time_step`` h (s) and holds its mode for one
+period (a real SMR controller decides at a finite rate; the thesis' E_d = P_d Δt, eq. 190,
+is the energy of one such period). Within a period the damper force is linear in the state,
+F_d = α z + β ż + γ ẏ, so the rig is a linear time-invariant system
+
+    s' = A_j s + e₂ (b1_j ẏ(t) + b2 ÿ(t)),     s = (z, ż)      (generated.control)
+
+and one period is integrated exactly: s_{n+1} = Φ_j(h) s_n + g_{j,n} with the 2×2 matrix
+exponential in closed form and the input convolution by 4-node Gauss-Legendre quadrature
+(the excitations are closed forms, evaluated at the nodes; error ~ (hω)^8).
+
+Speculative chunks
+------------------
+The mode sequence is sequential (the next mode depends on the state). Rather than a
+Python loop per period, each member advances in chunks of K periods assuming its current
+mode stays: s_{n+k} = Φ^k (s_n + Σ_{i<k} Φ^{-(i+1)} g_{n+i}) (a cumsum), the law is
+evaluated on the whole chunk at once, and the chunk is accepted up to the first period
+whose selected mode differs. All members (strategies, parameter sets, excitations) advance
+together in one vectorised loop; each iteration costs the same few NumPy calls whatever
+the batch size.
+
+Battery
+-------
+For self-powered members the energy delivered at the terminals over one period is an
+exact quadratic form in s_n (Gauss-Legendre over the period); the negative force is
+selected only if the stored energy covers that period's draw, so the stored energy never
+goes below zero. Externally powered strategies have an unbounded store.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from symsusp.control_laws import N_MODES, OFF, law_columns, select_modes
+from symsusp.generated import control as _ctl
+
+GAUSS_NODES = 4
+_xi, _w = np.polynomial.legendre.leggauss(GAUSS_NODES)
+XI = 0.5 * (_xi + 1.0)          # nodes on [0, 1]
+WEIGHTS = 0.5 * _w              # weights, sum 1
+CHUNK = 256
+
+
+def expm2(a21, a22, tau):
+    """exp(A τ) for A = [[0, 1], [a21, a22]] in closed form (broadcasting), shape (..., 2, 2).
+
+    ``a21`` (1/s²), ``a22`` (1/s), ``tau`` (s). Exact for real, repeated or complex
+    eigenvalues: e^{μτ}[cosh(δτ) I + sinh(δτ)/δ (A - μI)], μ = a22/2, δ² = μ² + a21.
+    """
+    a21, a22, tau = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (a21, a22, tau)))
+    mu = 0.5 * a22
+    d2 = mu * mu + a21
+    x2 = d2 * tau * tau
+    small = np.abs(x2) < 1e-6
+    root = np.sqrt(np.abs(np.where(small, 1.0, d2)))
+    hyper = np.cosh(root * tau), np.sinh(root * tau) / root
+    trig = np.cos(root * tau), np.sin(root * tau) / root
+    cosh = np.where(d2 >= 0, hyper[0], trig[0])
+    sinhc = np.where(d2 >= 0, hyper[1], trig[1])
+    cosh = np.where(small, 1 + x2 / 2 + x2 * x2 / 24 + x2**3 / 720, cosh)
+    sinhc = np.where(small, tau * (1 + x2 / 6 + x2 * x2 / 120 + x2**3 / 5040), sinhc)
+    e = np.exp(mu * tau)
+    out = np.empty(a21.shape + (2, 2))
+    out[..., 0, 0] = e * (cosh - mu * sinhc)
+    out[..., 0, 1] = e * sinhc
+    out[..., 1, 0] = e * a21 * sinhc
+    out[..., 1, 1] = e * (cosh + mu * sinhc)
+    return out
+
+
+@dataclass
+class Plant:
+    """Per-member, per-mode coefficients of z̈ = a21 z + a22 ż + b1 ẏ + b2 ÿ (shape (B, J))."""
+
+    a21: np.ndarray
+    a22: np.ndarray
+    b1: np.ndarray
+    b2: np.ndarray
+
+
+def plant(rig, gains):
+    """Mode coefficients from the generated kernel; ``gains`` (B, J, 3) of (α, β, γ)."""
+    r = _ctl.mode_state_space(rig.sprung_mass, rig.spring_constant, rig.inherent_damping,
+                              rig.inertance, gains[..., 0], gains[..., 1], gains[..., 2])
+    return Plant(r.stiffness_coefficient, r.damping_coefficient,
+                 r.base_velocity_coefficient, r.base_acceleration_coefficient)
+
+
+def time_grid(excitations, time_step):
+    """Common period h (s) and number of periods N: every breakpoint on a period boundary."""
+    duration = max(e.duration for e in excitations)
+    bps = sorted({b for e in excitations for b in e.breakpoints if b > 0})
+    h = float(time_step)
+    if bps:
+        first = bps[0]
+        h = first / math.ceil(first / h - 1e-9)
+        for b in bps:
+            if abs(b / h - round(b / h)) > 1e-6:
+                raise ValueError(f"breakpoint {b} s is not on the grid of period {h} s")
+    n = int(math.ceil(duration / h - 1e-9))
+    return h, n
+
+
+def _inputs(excitations, times):
+    """ẏ, ÿ of each member's excitation at ``times``; returns two (B, ...) arrays.
+
+    Members sharing one excitation object are evaluated once.
+    """
+    cache = {}
+    yd, ydd = [], []
+    for e in excitations:
+        if id(e) not in cache:
+            cache[id(e)] = e.evaluate(times)[1:]
+        a, b = cache[id(e)]
+        yd.append(a)
+        ydd.append(b)
+    return np.stack(yd), np.stack(ydd)
+
+
+@dataclass
+class Trajectory:
+    """Result of :func:`integrate` (B members, N periods of h seconds)."""
+
+    time_step: float
+    times: np.ndarray          # (N+1,) s
+    states: np.ndarray         # (B, N+1, 2): z (m), ż (m/s) at the period boundaries
+    modes: np.ndarray          # (B, N) mode held over each period
+    stored_energy: np.ndarray  # (B, N+1) J (self-powered: the battery; others unbounded)
+    spilled_energy: np.ndarray  # (B,) J harvested while the battery was full
+    iterations: int
+    plant: Plant
+    gains: np.ndarray          # (B, J, 3)
+    excitations: list
+    laws: list
+
+
+def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state=None):
+    """Integrate all members in one vectorised run.
+
+    Parameters
+    ----------
+    rig : symsusp.rig.Rig
+    laws : list of symsusp.control_laws.LawTable
+        One per member.
+    excitations : list of symsusp.excitations.Excitation
+        One per member (same length as ``laws``).
+    time_step : float
+        Controller period h, s (the grid is adjusted so breakpoints fall on it).
+    chunk : int
+        Periods per speculative chunk.
+    initial_state : array_like, optional
+        (B, 2) initial z (m), ż (m/s); default at rest.
+
+    Returns
+    -------
+    Trajectory
+    """
+    B = len(laws)
+    h, N = time_grid(excitations, time_step)
+    times = h * np.arange(N + 1)
+    gains = np.stack([t.gains for t in laws])                      # (B, J, 3)
+    pl = plant(rig, gains)
+    cols = law_columns(laws)
+    K = int(chunk)
+
+    # Input convolution over each period: g_{b,j,n} = h Σ_q w_q Φ_j(h(1-ξ_q)) e₂ f(t_n+hξ_q)
+    node_t = times[:-1, None] + h * XI[None, :]                    # (N, Q)
+    yd_q, ydd_q = _inputs(excitations, node_t)                     # (B, N, Q)
+    col = expm2(pl.a21[..., None], pl.a22[..., None], h * (1 - XI))[..., :, 1]  # (B,J,Q,2)
+    force = (pl.b1[:, :, None, None] * yd_q[:, None] + pl.b2[:, :, None, None]
+             * ydd_q[:, None])                                     # (B, J, N, Q)
+    g = h * (force @ (WEIGHTS[:, None] * col))                    # (B, J, N, 2)
+    del force
+    K_max = max(int(chunk), 16)
+    k_steps = h * np.arange(K_max + 1)
+    pow_p = expm2(pl.a21[..., None], pl.a22[..., None], k_steps)  # (B, J, K+1, 2, 2)
+    pow_m = expm2(pl.a21[..., None], pl.a22[..., None], -k_steps)
+    yd_grid = _inputs(excitations, times)[0]                       # (B, N+1) right limits
+
+    self_powered = np.array([t.self_powered for t in laws])
+    capacity = np.array([t.battery_capacity for t in laws])
+    energy_forms = None
+    if self_powered.any():
+        # only the self-powered members need the per-period energy inside the loop
+        sp = np.nonzero(self_powered)[0]
+        sub = Plant(pl.a21[sp], pl.a22[sp], pl.b1[sp], pl.b2[sp])
+        Qs, qs, rs = _energy_forms(rig, sub, gains[sp], [excitations[i] for i in sp], h,
+                                   times, yd_q[sp], ydd_q[sp])
+        Qm = np.zeros((B,) + Qs.shape[1:])
+        qv = np.zeros((B,) + qs.shape[1:])
+        r = np.zeros((B,) + rs.shape[1:])
+        Qm[sp], qv[sp], r[sp] = Qs, qs, rs
+        energy_forms = (Qm, qv, r)
+
+    states = np.zeros((B, N + 1, 2))
+    if initial_state is not None:
+        states[:, 0] = np.asarray(initial_state, dtype=float)
+    modes = np.zeros((B, N), dtype=np.int64)
+    stored = np.zeros((B, N + 1))
+    stored[:, 0] = [t.initial_energy for t in laws]
+    spilled = np.zeros(B)
+
+    def step_energy(members, mode, n_idx, s):
+        """Terminal energy of one period for (members, mode, n_idx) at states s (A, K, 2)."""
+        Qm, qv, r = energy_forms
+        mm, mo = members[:, None], mode if mode.ndim == 2 else mode[:, None]
+        Q = Qm[mm, mo]                                              # (A, K, 2, 2)
+        Qs = (Q @ s[..., None])[..., 0]
+        return ((Qs + qv[mm, mo, n_idx]) * s).sum(axis=-1) + r[mm, mo, n_idx]
+
+    def funded_at(members, n_idx, s, energy):
+        off = np.full(n_idx.shape, OFF)
+        draw = step_energy(members, off, n_idx, s)
+        return energy + draw >= 1e-12 * (np.abs(energy) + np.abs(draw))
+
+    pos = np.zeros(B, dtype=np.int64)
+    s_cur = states[:, 0].copy()
+    e_cur = stored[:, 0].copy()
+    zero = np.zeros((B, 1), dtype=np.int64)
+    fund0 = funded_at(np.arange(B), zero, s_cur[:, None, :], e_cur[:, None]) \
+        if energy_forms is not None else np.ones((B, 1), dtype=bool)
+    m_cur = select_modes(cols, s_cur[:, 0:1], s_cur[:, 1:2], yd_grid[:, 0:1], fund0)[:, 0]
+    iterations = 0
+    K = min(64, K_max)
+    active = np.arange(B)
+    lc = cols
+    while active.size:
+        iterations += 1
+        ks = np.arange(K)
+        n0, j, s0 = pos[active], m_cur[active], s_cur[active]
+        idx = np.minimum(n0[:, None] + ks, N - 1)                  # periods n0 .. n0+K-1
+        a_col, j_col = active[:, None], j[:, None]
+        gk = g[a_col, j_col, idx]                                   # (A, K, 2)
+        u = (pow_m[active, j, 1:K + 1] @ gk[..., None])[..., 0]
+        acc = s0[:, None, :] + np.cumsum(u, axis=1)
+        s_next = (pow_p[active, j, 1:K + 1] @ acc[..., None])[..., 0]   # s_{n0+1..n0+K}
+        idx1 = np.minimum(idx + 1, N)
+        if energy_forms is not None:
+            s_prev = np.concatenate([s0[:, None, :], s_next[:, :-1]], axis=1)
+            de = step_energy(active, j, idx, s_prev)               # (A, K)
+            raw = e_cur[active, None] + np.cumsum(de, axis=1)
+            e_seq = np.minimum(raw, capacity[active, None])
+            fund = funded_at(active, np.minimum(idx1, N - 1), s_next, e_seq)
+        else:
+            raw = e_seq = np.broadcast_to(e_cur[active, None], (active.size, K))
+            fund = np.ones((1, 1), dtype=bool)
+        sel = select_modes(lc, s_next[..., 0], s_next[..., 1], yd_grid[a_col, idx1], fund)
+        change = sel != j_col
+        first = np.where(change.any(axis=1), np.argmax(change, axis=1) + 1, K)
+        L = np.minimum(first, N - n0)
+        keep = ks[None, :] < L[:, None]
+        rows = np.broadcast_to(a_col, keep.shape)[keep]
+        cols_t = (n0[:, None] + 1 + ks)[keep]
+        states[rows, cols_t] = s_next[keep]
+        stored[rows, cols_t] = e_seq[keep]
+        modes[rows, cols_t - 1] = np.broadcast_to(j_col, keep.shape)[keep]
+        last = L - 1
+        ar = np.arange(active.size)
+        spilled[active] += raw[ar, last] - e_seq[ar, last]
+        pos[active] = n0 + L
+        s_cur[active] = s_next[ar, last]
+        e_cur[active] = e_seq[ar, last]
+        m_cur[active] = sel[ar, last]
+        # next chunk length: long when whole chunks were accepted, short when chattering
+        longest = int(first.max())
+        K = min(K_max, 2 * K) if longest >= K else max(16, min(K_max, 2 * longest))
+        if (pos >= N).any():
+            active = np.nonzero(pos < N)[0]
+            lc = {key: v[active] for key, v in cols.items()}
+    if energy_forms is None:
+        stored[:] = stored[:, :1]      # filled in by the ledger (unbounded store)
+    return Trajectory(h, times, states, modes, stored, spilled, iterations, pl, gains,
+                      list(excitations), list(laws))
+
+
+def _motor(rig):
+    kc = _ctl.motor_constants(rig.back_emf_constant, rig.torque_constant, rig.gear_ratio,
+                              rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
+    return float(kc.emf_constant), float(kc.force_constant)
+
+
+def node_states(pl, mode_idx, members, excitations, h, t0, s0):
+    """States at the Gauss nodes t0 + hξ_q of periods starting at ``t0`` in state ``s0``.
+
+    Parameters
+    ----------
+    pl : Plant
+    mode_idx : numpy.ndarray of int, shape (M, P)
+        Mode held in each period.
+    members : numpy.ndarray of int, shape (M,)
+    excitations : list (one per member row)
+    h : float
+        Period, s.
+    t0 : numpy.ndarray, shape (P,)
+        Period start times, s.
+    s0 : numpy.ndarray, shape (M, P, 2)
+        States at the period starts.
+
+    Returns
+    -------
+    z, zdot : (M, P, Q) arrays (m, m/s); ydot, yddot at the nodes (M, P, Q)
+    """
+    mm = members[:, None]
+    rows = np.arange(members.size)[:, None]
+    b1, b2 = pl.b1[mm, mode_idx], pl.b2[mm, mode_idx]
+    tau = h * XI
+    a21m, a22m = pl.a21[members], pl.a22[members]                       # (M, J)
+    phi = expm2(a21m[..., None], a22m[..., None], tau)[rows, mode_idx]  # (M, P, Q, 2, 2)
+    hom = (phi @ s0[:, :, None, :, None])[..., 0]
+    # particular part: ∫_0^τq Φ(τq - σ) e₂ f(t0 + σ) dσ by Gauss on [0, τq]
+    inner_t = t0[:, None, None] + tau[None, :, None] * XI[None, None, :]  # (P, Q, Q')
+    yd_i, ydd_i = _inputs(excitations, inner_t)                          # (M, P, Q, Q')
+    f = b1[..., None, None] * yd_i + b2[..., None, None] * ydd_i
+    lag = tau[:, None] * (1 - XI[None, :])                               # (Q, Q')
+    colq = expm2(a21m[..., None, None], a22m[..., None, None], lag)[..., :, 1]
+    colq = colq[rows, mode_idx]                                          # (M,P,Q,Q',2)
+    part = tau[None, None, :, None] * ((f * WEIGHTS)[..., None, :] @ colq)[..., 0, :]
+    st = hom + part
+    node_t = t0[:, None] + tau[None, :]
+    yd_q, ydd_q = _inputs(excitations, node_t)
+    return st[..., 0], st[..., 1], yd_q, ydd_q
+
+
+def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q):
+    """Quadratic forms ΔE = sᵀQ s + qᵀs + r of the terminal energy of one period.
+
+    Returns Q (B, J, 2, 2), q (B, J, N, 2), r (B, J, N) in J (per member and mode).
+    """
+    ke, kf = _motor(rig)
+    kappa = ke / kf
+    rho = rig.internal_resistance / kf**2
+    B, J = pl.a21.shape
+    N = times.size - 1
+    tau = h * XI
+    phi = expm2(pl.a21[..., None], pl.a22[..., None], tau)               # (B, J, Q, 2, 2)
+    inner_t = times[:-1, None, None] + tau[None, :, None] * XI[None, None, :]
+    yd_i, ydd_i = _inputs(excitations, inner_t)                         # (B, N, Q, Q')
+    lag = tau[:, None] * (1 - XI[None, :])
+    colq = expm2(pl.a21[..., None, None], pl.a22[..., None, None], lag)[..., :, 1]
+    Qm = np.zeros((B, J, 2, 2))
+    qv = np.zeros((B, J, N, 2))
+    r = np.zeros((B, J, N))
+    for jj in range(J):    # four modes; everything inside is vectorised over B, N, Q
+        al, be, ga = gains[:, jj, 0], gains[:, jj, 1], gains[:, jj, 2]
+        f = (pl.b1[:, jj, None, None, None] * yd_i + pl.b2[:, jj, None, None, None] * ydd_i)
+        part = tau[None, None, :, None] * ((f * WEIGHTS)[..., None, :]
+                                           @ colq[:, jj][:, None])[..., 0, :]  # (B,N,Q,2)
+        G = np.stack([al, be], axis=-1)                                 # (B, 2)
+        f1 = np.einsum("bu,bquv->bqv", G, phi[:, jj])                   # (B, Q, 2)
+        d1 = phi[:, jj, :, 1, :]                                        # (B, Q, 2)
+        f0 = np.einsum("bu,bnqu->bnq", G, part) + ga[:, None, None] * yd_q
+        d0 = part[..., 1]
+        wq = h * WEIGHTS
+        Qm[:, jj] = np.einsum("q,bqu,bqv->buv", wq, kappa * f1, d1) \
+            - np.einsum("q,bqu,bqv->buv", wq, rho * f1, f1)
+        Qm[:, jj] = 0.5 * (Qm[:, jj] + np.swapaxes(Qm[:, jj], -1, -2))
+        qv[:, jj] = ((wq * kappa * f0) @ d1 + (wq * kappa * d0) @ f1
+                     - (wq * 2 * rho * f0) @ f1)
+        r[:, jj] = (kappa * f0 * d0 - rho * f0 * f0) @ wq
+    return Qm, qv, r
