@@ -58,7 +58,9 @@ def test_kernel_matches_source(module, kernel, spec):
             ref.append(complex(val) if spec["complex"] else float(mpmath.re(val)))
         ref = np.array(ref)
         assert got.shape == (N_POINTS,), f"{oname}: shape {got.shape}"
-        np.testing.assert_allclose(got, ref, rtol=RTOL, atol=0,
+        # Relative 1e-12 per element; an element near a zero crossing of an oscillating
+        # output (|ref| far below the output's scale) is held to 1e-12 of that scale.
+        np.testing.assert_allclose(got, ref, rtol=RTOL, atol=RTOL * np.max(np.abs(ref)),
                                    err_msg=f"{module}.{kernel} output {oname}")
 
 
