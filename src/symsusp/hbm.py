@@ -140,14 +140,23 @@ class HarmonicBalance:
         X[:2] = np.linalg.solve(M, omega**2 * self.forcing[:2])
         return X
 
-    def solve(self, lam, guess, tol=1e-11, max_iter=40):
-        """Newton solve at fixed λ; returns (X, converged)."""
+    def solve(self, lam, guess, tol=1e-11, max_iter=60):
+        """Damped Newton solve at fixed λ (backtracking on |R|); returns (X, converged)."""
         X = np.array(guess, dtype=float)
+        R, J, _ = self.residual(X, lam)
+        norm = np.linalg.norm(R)
         for _ in range(max_iter):
-            R, J, _ = self.residual(X, lam)
             step = np.linalg.solve(J, -R)
-            X += step
-            if np.max(np.abs(step)) < tol * (1 + np.max(np.abs(X))):
+            t = 1.0
+            while True:
+                Xn = X + t * step
+                Rn, Jn, _ = self.residual(Xn, lam)
+                nn = np.linalg.norm(Rn)
+                if nn < norm or t < 1e-3:
+                    break
+                t /= 2
+            X, R, J, norm = Xn, Rn, Jn, nn
+            if np.max(np.abs(t * step)) < tol * (1 + np.max(np.abs(X))):
                 return X, True
         return X, False
 
@@ -293,7 +302,7 @@ class HarmonicBalance:
         return x, dx
 
 
-def fold_points(points):
+def fold_points(points, tol=1e-4):
     """λ at the turning points of a branch (sign change of dλ/ds), refined quadratically."""
     lam = points[:, -1]
     s = np.r_[0, np.cumsum(np.linalg.norm(np.diff(points, axis=0), axis=1))]
@@ -304,7 +313,23 @@ def fold_points(points):
         ss, ll = s[j - 1:j + 2], lam[j - 1:j + 2]
         p = np.polyfit(ss - ss[1], ll, 2)
         folds.append(p[2] - p[1] ** 2 / (4 * p[0]) if p[0] != 0 else ll[1])
-    return np.array(folds)
+    return _merge_close(np.array(folds), tol)
+
+
+def _merge_close(folds, tol):
+    """Drop wiggles: a run of turning points closer than ``tol`` (relative) counts once
+    if the run has odd length (one real fold) and not at all if even (a numerical kink,
+    e.g. at grazing of a non-smooth spring)."""
+    out = []
+    i = 0
+    while i < len(folds):
+        j = i
+        while j + 1 < len(folds) and abs(folds[j + 1] - folds[j]) <= tol * (1 + abs(folds[j])):
+            j += 1
+        if (j - i) % 2 == 0:
+            out.append(float(np.median(folds[i:j + 1])))
+        i = j + 1
+    return np.array(out)
 
 
 def sweep_from_branch(hb: HarmonicBalance, branch: Branch, grid, direction: str):

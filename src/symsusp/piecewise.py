@@ -18,7 +18,7 @@ from scipy.integrate import odeint
 from symsusp.errors import InputError, require_positive, require_range
 from symsusp.generated import damper as _damper
 from symsusp.generated import piecewise as _gen
-from symsusp.hbm import HarmonicBalance, Oscillator, sweep_from_branch
+from symsusp.hbm import Branch, HarmonicBalance, Oscillator, sweep_from_branch
 
 
 @dataclass(frozen=True)
@@ -237,8 +237,15 @@ def harmonic_balance(pr: PiecewiseRig, harmonics: int = 15, samples: int = 512):
 def hb_branch(pr: PiecewiseRig, f_low, f_high, harmonics=15, samples=512, step=0.01):
     """Continued harmonic-balance branch over [f_low, f_high] Hz."""
     hb = harmonic_balance(pr, harmonics, samples)
-    w_lo, w_hi = pr.frequency_ratio([f_low, f_high])
-    br = hb.continuation(float(w_lo), float(w_hi), step=step, step_max=0.05)
+    w_lo, w_hi = (float(v) for v in pr.frequency_ratio([f_low, f_high]))
+    # start where the response is surely free (linear), then keep λ ≥ w_lo
+    w_start = min(w_lo, 0.5)
+    br = hb.continuation(w_start, w_hi, step=step, step_max=0.05)
+    if w_start < w_lo:
+        keep = np.arange(len(br.parameter)) >= max(
+            int(np.argmax(br.parameter >= w_lo)) - 1, 0)
+        br = Branch(br.parameter[keep], br.coefficients[keep], br.stable[keep],
+                    br.multipliers[keep], br.folds[br.folds >= w_lo])
     return hb, br
 
 
