@@ -206,21 +206,23 @@ def post_process(rig, traj, members=None):
 
 
 def bump_peaks(result):
-    """|ẍ| at the three characteristic peaks of the bump response (Fig. 6.4), in time order.
+    """|ẍ| at the three characteristic points of the bump response (Fig. 6.4), in time order.
 
-    Point 1: largest |ẍ| in the first half of the crossing; Point 2: largest |ẍ| in the
-    second half; Point 3: |ẍ| just before the wheel leaves the hump (t → (w/V)⁻, where ÿ
-    jumps and the response drops to Point 4). m/s².
+    Point 1: the first (positive) maximum of ẍ, on the rising half of the hump
+    (0 ≤ t ≤ w/2V); Point 2: the (negative) trough while the wheel is on the hump;
+    Point 3: ẍ just before the wheel leaves the hump, t → (w/V)⁻, where ÿ jumps and the
+    response drops to Point 4. m/s².
     """
     e = result.excitation
     tc = e.crossing_time
     t = result.times
-    both = np.maximum(np.abs(result.acceleration), np.abs(result.acceleration_left))
-    first = (t >= 0) & (t <= tc / 2)
-    second = (t > tc / 2) & (t < tc)
-    i3 = int(round(tc / (t[1] - t[0])))
-    return [float(both[first].max()), float(both[second].max()),
-            float(abs(result.acceleration_left[i3]))]
+    h = t[1] - t[0]
+    i3 = int(round(tc / h))
+    a_r, a_l = result.acceleration, result.acceleration_left
+    first = slice(0, int(round(tc / (2 * h))) + 1)
+    p1 = max(a_r[first].max(), a_l[first].max())
+    p2 = -min(a_r[:i3].min(), a_l[:i3 + 1].min())
+    return [float(abs(p1)), float(abs(p2)), float(abs(a_l[i3]))]
 
 
 def transmissibility(result, cycles=None):
@@ -286,3 +288,42 @@ def simulate_strategies(rig, strategies, excitations, params, time_step=DEFAULT_
     for r in results:
         r.metrics = summarise(r)
     return results
+
+
+THESIS_FREQUENCIES = np.arange(2.0, 9.0 + 1e-9, 0.5)
+"""Frequencies of the thesis' harmonic frequency response (Figs. 6.5-6.6), Hz."""
+
+
+def frequency_response(rig, strategies, params, frequencies=THESIS_FREQUENCIES,
+                       amplitude=0.02, duration=6.0, time_step=DEFAULT_TIME_STEP):
+    """Steady-state acceleration transmissibility of each strategy at each frequency.
+
+    All (strategy, frequency) pairs run in one batch. The transmissibility is
+    RMS(ẍ)/RMS(ÿ) over the whole cycles of the last 2 s (the transient has decayed by
+    then: e^{-c_f t / 2 m_eq} < 1e-5 at 4 s). Frequencies Hz, amplitude m, duration s.
+
+    Returns
+    -------
+    dict
+        ``transmissibility`` (S, F) array, ``rms_transmissibility`` (S,) (RMS over the
+        frequencies, Fig. 6.6), ``peak`` (S, F) steady-state max |ẍ| (m/s²),
+        ``results`` the members (strategy-major).
+    """
+    excs = [Harmonic(frequency=float(f), amplitude=amplitude, duration=duration)
+            for f in frequencies]
+    results = simulate_strategies(rig, strategies, excs, params, time_step=time_step)
+    S, F = len(strategies), len(excs)
+    tr = np.array([transmissibility(r) for r in results]).reshape(S, F)
+    peak = np.empty((S, F))
+    for i, r in enumerate(results):
+        tail = r.times >= r.times[-1] - 2.0
+        peak.flat[i] = max(np.abs(r.acceleration[tail]).max(),
+                           np.abs(r.acceleration_left[tail]).max())
+    return {"frequencies": np.asarray(frequencies, dtype=float), "transmissibility": tr,
+            "rms_transmissibility": np.sqrt(np.mean(tr**2, axis=1)), "peak": peak,
+            "results": results}
+
+
+def percent_change(value, passive):
+    """Change vs passive, % (negative: a decrease)."""
+    return 100.0 * (np.asarray(value) / np.asarray(passive) - 1.0)

@@ -93,7 +93,8 @@ class SpeedHump(Excitation):
     def evaluate(self, t, side: int = 1):
         t = np.asarray(t, dtype=float)
         tc = self.crossing_time
-        inside = (t >= 0) & (t < tc) if side > 0 else (t > 0) & (t <= tc)
+        eps = 1e-9 * tc     # grid times carry rounding; breakpoints are matched within eps
+        inside = (t >= -eps) & (t < tc - eps) if side > 0 else (t > eps) & (t <= tc + eps)
         w = math.pi * self.speed / self.width
         s, c = np.sin(w * t), np.cos(w * t)
         h = self.height

@@ -1,0 +1,129 @@
+"""Independent reference for the control engine: ``scipy.integrate.solve_ivp`` per period.
+
+The same sampled-data controller as :mod:`symsusp.simulate` (the law decides at each
+period start and holds its choice for one period), but written from the thesis' equations
+directly (scalar code, no mode tables) and integrated with DOP853 at tight tolerance. The
+ODE carries, besides (z, ż), the integrals of ẍ², of the terminal power, and of the Ch. 2
+harvested power of a passive resistor (``generated.damper.electrical_response``), so the
+RMS and energies are independent of the engine's quadrature.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from symsusp.generated import damper as _damper
+
+
+def _force_rule(strategy, p, z, zd, yd, stored, draw_if_negative):
+    """The force rule F(z, ż, ẏ) chosen at a period start (thesis eqs. 174-182, Fig. 6.8)."""
+    xd = zd + yd
+    cs, cmin, cmax, c = (p.skyhook_damping, p.minimum_damping, p.maximum_damping,
+                         p.passive_damping)
+    if strategy == "passive":
+        return lambda z, zd, yd: c * zd
+    if strategy == "skyhook-active":
+        return lambda z, zd, yd: cs * (zd + yd)
+    if strategy == "skyhook-continuous":
+        if xd * zd < 0:
+            return lambda z, zd, yd: cmin * zd
+        if zd == 0:
+            return lambda z, zd, yd: cmax * zd if xd != 0 else cs * (zd + yd)
+        ratio = cs * xd / zd
+        if ratio > cmax:
+            return lambda z, zd, yd: cmax * zd
+        if ratio < cmin:
+            return lambda z, zd, yd: cmin * zd
+        return lambda z, zd, yd: cs * (zd + yd)
+    if strategy == "skyhook-onoff":
+        cc = cmax if xd * zd >= 0 else cmin
+        return lambda z, zd, yd: cc * zd
+    if strategy == "rakheja-sankar":
+        if z * zd <= 0:
+            return lambda z, zd, yd: -p.spring_constant * z
+        return lambda z, zd, yd: 0.0
+    if strategy == "rakheja-sankar-onoff":
+        cc = cmax if z * zd <= 0 else cmin
+        return lambda z, zd, yd: cc * zd
+    if strategy == "modified-skyhook":
+        cc = cs if xd * zd >= 0 else -cs
+        return lambda z, zd, yd: cc * zd
+    if strategy == "modified-skyhook-zero":
+        cc = cs if xd * zd >= 0 else 0.0
+        return lambda z, zd, yd: cc * zd
+    if strategy == "self-powered":
+        if xd * zd >= 0:
+            return lambda z, zd, yd: cs * zd
+        negative = lambda z, zd, yd: -cs * zd
+        if draw_if_negative(negative) + stored >= 0:
+            return negative
+        return lambda z, zd, yd: 0.0
+    raise ValueError(strategy)
+
+
+def simulate(rig, strategy, params, excitation, time_step, rtol=1e-12, atol=1e-14):
+    """Reference run. Returns dict of grid arrays (a⁺, a⁻, z, ż, stored) and integrals.
+
+    ``time_step`` must be the engine's period h (s) for a like-for-like comparison.
+    """
+    m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
+    meq = m + mi
+    ke, kt, rint = rig.back_emf_constant, rig.torque_constant, rig.internal_resistance
+    d = rig.screw_lead / (2 * math.pi)
+    KE = ke * rig.gear_ratio * rig.gearhead_efficiency / (d * rig.screw_efficiency)
+    KF = kt * rig.gear_ratio * rig.gearhead_efficiency / (d * rig.screw_efficiency)
+    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
+             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
+    r_load = float(_damper.load_resistance(params.passive_damping, *chain))
+    N = int(round(excitation.duration / time_step))
+    h = excitation.duration / N
+    sp = strategy == "self-powered"
+    cap = params.battery_capacity if sp else math.inf
+
+    def rhs_factory(rule):
+        def rhs(t, w):
+            z, zd = w[0], w[1]
+            _, yd, ydd = excitation.evaluate(t)
+            yd, ydd = float(yd), float(ydd)
+            F = rule(z, zd, yd)
+            zdd = (-k * z - cf * zd - F - m * ydd) / meq
+            a = zdd + ydd
+            I = F / KF
+            p_term = KE * zd * I - I * I * rint
+            p_ch2 = float(_damper.electrical_response(r_load, *chain, zd).power)
+            return [zd, zdd, a * a, p_term, p_ch2]
+        return rhs
+
+    def run_period(rule, t0, w0, tol=rtol):
+        sol = solve_ivp(rhs_factory(rule), (t0, t0 + h), w0, method="DOP853", rtol=tol,
+                        atol=atol)
+        return sol.y[:, -1]
+
+    w = np.zeros(5)
+    stored = params.initial_energy
+    a_plus, a_minus, zs, zds, store = [], [], [0.0], [0.0], [stored]
+    for n in range(N):
+        t0 = n * h
+        _, yd0, ydd0 = (float(v) for v in excitation.evaluate(t0))
+        draw = lambda rule: run_period(rule, t0, np.r_[w[:2], 0, 0, 0])[3]
+        rule = _force_rule(strategy, params, w[0], w[1], yd0, stored, draw)
+        F0 = rule(w[0], w[1], yd0)
+        a_plus.append((-k * w[0] - cf * w[1] - F0 + mi * ydd0) / meq)
+        w_new = run_period(rule, t0, np.r_[w[:2], 0, 0, 0])
+        t1 = t0 + h
+        _, yd1, ydd1 = (float(v) for v in excitation.evaluate(t1, side=-1))
+        F1 = rule(w_new[0], w_new[1], yd1)
+        a_minus.append((-k * w_new[0] - cf * w_new[1] - F1 + mi * ydd1) / meq)
+        stored = min(cap, stored + w_new[3])
+        w = np.r_[w_new[:2], w[2:] + w_new[2:]]
+        zs.append(w[0])
+        zds.append(w[1])
+        store.append(stored)
+    return {"times": h * np.arange(N + 1), "acceleration": np.array(a_plus),
+            "acceleration_left": np.array(a_minus), "stroke": np.array(zs),
+            "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
+            "mean_square_acceleration": w[2] / excitation.duration,
+            "terminal_energy": w[3], "passive_harvested_ch2": w[4]}
