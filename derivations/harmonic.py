@@ -22,6 +22,7 @@ import sympy
 from sympy import I, Rational, atan, integrate, pi, sqrt
 
 from derivations.common import ARG, c, c_f, c_h, k, m, m_i, omega
+from derivations.common import c_eq as c_total
 from derivations.damper import s, transfer_functions
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
@@ -54,6 +55,12 @@ A_HALF = Arg(root_half, "half-difference δ = (s₁ − s₂)/2 of the roots of 
              (10.0, 40.0), "root_half_difference")
 A_HALF_SMALL = Arg(root_half, "half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)",
                    (0.0, 0.05), "root_half_difference")
+
+
+A_P = Arg(sympy.Symbol("p", positive=True), "real part p > 0 of r = √(−s₁), rad/s",
+          (1.0, 60.0), "root_p")
+A_Q = Arg(sympy.Symbol("q", positive=True), "imaginary part q of r = √(−s₁) (|q| > 0), rad/s",
+          (1.0, 60.0), "root_q")
 
 PLANT = ("sprung_mass", "spring_constant", "inherent_damping", "electrical_damping",
          "inertance")
@@ -105,17 +112,70 @@ def in_sigma(expr):
 
 
 def antiderivative_F(root):
-    """F(σ) = ∫_{ω_low}^{ω_high} dω/(ω² − σ) in closed form (principal branches).
+    """F(σ) = ∫_{ω_low}^{ω_high} dω/(ω² − σ) in closed form, with one arctangent.
 
-    SymPy integrates the indefinite integral for σ = −r² (r > 0); the result,
-    atan(ω/r)/r, continues analytically to every σ off the positive real axis with
-    r = √(−σ) (principal square root, Re r > 0).
+    SymPy integrates the indefinite integral for σ = −r² (r > 0): atan(ω/r)/r. It
+    continues analytically to every σ off the positive real axis with r = √(−σ)
+    (principal root, Re r > 0). The two end values are merged with
+    atan(b/r) − atan(a/r) = atan((b − a) r/(r² + ab)): for Re r > 0 neither side's
+    argument meets an arctangent branch cut (both have positive real part when b > a,
+    because Re(r + ab/r) > 0), so their difference is an analytic function with values
+    in πℤ on the connected half-plane, zero for real r: the identity holds everywhere.
+    It is also checked numerically below.
     """
     r = sympy.Symbol("r", positive=True)
     anti = integrate(1 / (omega**2 + r**2), omega)
     assert sympy.simplify(anti - atan(omega / r) / r) == 0
+    two_ends = anti.subs(omega, omega_high) - anti.subs(omega, omega_low)
+    merged = atan((omega_high - omega_low) * r / (r**2 + omega_high * omega_low)) / r
+    assert sympy.simplify(sympy.expand_trig(sympy.tan(two_ends * r))
+                          - sympy.tan(merged * r)) == 0
+    rng_points = [(3 + 2j, 5.0, 40.0), (-200 + 1e-3j, 2.0, 90.0), (-1e4 - 5j, 1.0, 30.0),
+                  (500 + 900j, 10.0, 11.0), (-0.5 - 40j, 0.5, 200.0)]
+    for sig, lo, hi in rng_points:
+        lo, hi = sympy.nsimplify(lo), sympy.nsimplify(hi)
+        rr_n = sympy.sqrt(-sympy.nsimplify(sig))
+        lhs = (sympy.atan(hi / rr_n) - sympy.atan(lo / rr_n)).evalf(30)
+        rhs = sympy.atan((hi - lo) * rr_n / (-sympy.nsimplify(sig) + hi * lo)).evalf(30)
+        assert abs(complex(lhs - rhs)) < 1e-25, (sig, lhs, rhs)
     rr = sqrt(-root)
-    return (anti.subs({r: rr, omega: omega_high}) - anti.subs({r: rr, omega: omega_low}))
+    return merged.subs(r, rr).subs(rr**2, -root)
+
+
+def conjugate_divided_differences():
+    """Divided differences over a conjugate root pair in real arithmetic.
+
+    With r = p + iq = √(−s₁) (p > 0) and w = (b − a) r/(ab + r²), F(s₁) = atan(w)/r and
+    s₁F(s₁) = −r atan(w). Over s₁, s̄₁ the divided differences are Im g(s₁)/Im s₁ with
+    Im s₁ = −2pq. The complex arctangent is split into real functions: for Re w > 0
+    (always, see :func:`antiderivative_F`) Re atan w = ½ atan2(2 Re w, 1 − |w|²) and
+    Im atan w = ¼ log(((1 + Im w)² + (Re w)²)/((1 − Im w)² + (Re w)²))
+    = ½ atanh(2 Im w/(1 + |w|²)) (the atanh form keeps its accuracy when Im w is small).
+
+    Returns
+    -------
+    dd_F, dd_H, reference
+        The real forms and the complex forms they must equal (checked numerically).
+    """
+    p, q = A_P.symbol, A_Q.symbol
+    r = p + I * q
+    w = (omega_high - omega_low) * r / (omega_high * omega_low + r**2)
+    w_re, w_im = (sympy.simplify(part) for part in sympy.expand_complex(w).as_real_imag())
+    atan_re = sympy.atan2(2 * w_re, 1 - w_re**2 - w_im**2) / 2
+    atan_im = sympy.atanh(2 * w_im / (1 + w_re**2 + w_im**2)) / 2
+    im_s1 = -2 * p * q
+    # Im(atan(w)/r) = (B p − A q)/(p² + q²);  Im(−r atan w) = −(p B + q A)
+    dd_F = (atan_im * p - atan_re * q) / ((p**2 + q**2) * im_s1)
+    dd_H = -(p * atan_im + q * atan_re) / im_s1
+    ref_F = sympy.im(sympy.atan(w) / r) / im_s1
+    ref_H = sympy.im(-r * sympy.atan(w)) / im_s1
+    for vals in ((3.0, 40.0, 7.0, 2.0), (12.0, 56.0, 30.0, 25.0), (1.0, 100.0, 0.5, 45.0),
+                 (20.0, 21.0, 50.0, 0.1)):
+        sub = dict(zip((omega_low, omega_high, p, q), map(sympy.nsimplify, vals)))
+        for mine, ref in ((dd_F, ref_F), (dd_H, ref_H)):
+            a, b = complex(mine.subs(sub).evalf(30)), complex(ref.subs(sub).evalf(30))
+            assert abs(a - b) <= 1e-25 * abs(b), (vals, a, b)
+    return dd_F, dd_H
 
 
 def derive() -> Module:
@@ -130,9 +190,9 @@ def derive() -> Module:
     assert sympy.simplify(v2 - m**2 * omega**6 / den) == 0
 
     # -- band integrals ------------------------------------------------------------------
-    D = in_sigma(lam2)[1]
+    D = in_sigma(sympy.factor(lam2.subs(c, c_total - c_f)))[1]
     D_lead = D.LC()
-    roots = sympy.solve(D.as_expr(), sigma)
+    roots = sympy.solve(D_of_plant := sympy.expand(D.as_expr().subs(c_total, c_f + c)), sigma)
     assert len(roots) == 2
     s1, s2 = roots
     mean_root = sympy.factor(sympy.simplify((s1 + s2) / 2))
@@ -141,9 +201,10 @@ def derive() -> Module:
     half_sq = sympy.factor(sympy.expand(half_diff**2))
     half_diff = sqrt(half_sq)
     assert sympy.simplify(sympy.expand(D_lead * (sigma - mean_root - half_diff)
-                                       * (sigma - mean_root + half_diff)) - D.as_expr()) == 0
+                                       * (sigma - mean_root + half_diff)) - D_of_plant) == 0
 
     F = antiderivative_F
+    dd_conj = conjugate_divided_differences()
     Hfun = lambda root: root * F(root)                    # ∫ σ'... : σ F(σ)
     # divided differences [g(s̄+δ) − g(s̄−δ)]/(2δ)
     dd_exact = {name: (g(root_mean + root_half) - g(root_mean - root_half)) / (2 * root_half)
@@ -157,14 +218,27 @@ def derive() -> Module:
         dd_taylor[name] = (terms[0] + root_half**2 * terms[1] / 6
                            + root_half**4 * terms[2] / 120)
 
+    to_total = {c: c_total - c_f}
+
+    M = sympy.Symbol("M", positive=True)                 # m_eq, restored at the end
+    D_M = sympy.Poly(sympy.expand(D.as_expr().subs(m, M - m_i)), sigma)
+    assert not D_M.as_expr().has(m) and not D_M.as_expr().has(m_i)
+
     def band_mean(expr):
-        """Mean of an even rational function of ω over the band, from dd_F, dd_H."""
+        """Mean of an even rational function of ω over the band, from dd_F, dd_H.
+
+        Written in c_eq = c_f + c (c_f then drops out) and in m_eq and whichever of m, m'
+        the numerator needs, which keeps the kernel short.
+        """
+        expr = sympy.factor(expr.subs(to_total))
+        assert not expr.has(c_f)
+        candidates = [sympy.factor(expr.subs(m, M - m_i)), sympy.factor(expr.subs(m_i, M - m))]
+        expr = min(candidates, key=sympy.count_ops)
         num, den_p = in_sigma(expr)
-        kappa = sympy.cancel(den_p.as_expr() / D.as_expr())   # e.g. the ½ of p
+        kappa = sympy.cancel(den_p.as_expr() / D_M.as_expr())   # e.g. the ½ of p
         assert not kappa.has(sigma)
-        num = sympy.Poly(sympy.expand(num.as_expr() / kappa), sigma)
-        den_p = D
-        quotient, remainder = sympy.div(num, den_p)
+        num = sympy.Poly(sympy.expand(num.as_expr() / kappa), sigma, field=True)
+        quotient, remainder = sympy.div(num, sympy.Poly(D_M.as_expr(), sigma, field=True))
         poly_part = sum(sympy.factor(coef) * (omega_high**(2 * n + 1) - omega_low**(2 * n + 1))
                         / (2 * n + 1) for (n,), coef in quotient.terms())
         assert sympy.simplify(poly_part - integrate(quotient.as_expr().subs(sigma, omega**2),
@@ -172,8 +246,11 @@ def derive() -> Module:
         r1 = sympy.factor(remainder.coeff_monomial(sigma))
         r0 = sympy.factor(remainder.coeff_monomial(1))
         # ∫ (r1 σ + r0)/D dω = (r1 J1 + r0 J0),  J0 = dd_F/m_eq², J1 = dd_H/m_eq²
-        total = poly_part + (r1 * dd_H + r0 * dd_F) / D_lead
-        return total / (omega_high - omega_low)
+        total = poly_part + (r1 * dd_H + r0 * dd_F) / D_M.LC()
+        result = (total / (omega_high - omega_low)).xreplace({M: m + m_i})
+        assert sympy.cancel(quotient.as_expr() * D_M.as_expr() + remainder.as_expr()
+                            - num.as_expr()) == 0
+        return result
 
     mean_a2 = band_mean(a2)
     mean_p = band_mean(p)
@@ -215,6 +292,8 @@ def derive() -> Module:
     eta_mech = sympy.factor(sympy.simplify(energies["E_c"] / E_all))
 
     plant = plant_args()
+    args_total = (ARG["sprung_mass"], ARG["spring_constant"], ARG["total_damping"],
+                  ARG["inertance"])
     w_arg = (ARG["omega"],)
     kernels = [
         Kernel("frequency_response", "Complex frequency responses per unit base displacement",
@@ -233,12 +312,11 @@ def derive() -> Module:
                 Output("stroke", sqrt(lam2), "λ = |Z/Y|, 1"),
                 Output("power", p, "p = P_avg/Y² = ½ c_h v², W/m²")),
                thesis="eqs. 24, 32, 33, 37"),
-        Kernel("characteristic_roots", "Midpoint and half-difference of the roots of D(σ)",
+        Kernel("characteristic_roots", "Midpoint and squared half-difference of the roots of D(σ)",
                plant,
                (Output("root_mean", mean_root, "s̄ = (s₁ + s₂)/2, rad²/s²"),
-                Output("root_half_difference", half_diff,
-                       "δ = (s₁ − s₂)/2 (complex when under-damped), rad²/s²")),
-               complex=True,
+                Output("root_half_difference_squared", half_sq,
+                       "δ² = ((s₁ − s₂)/2)², negative when under-damped, rad⁴/s⁴")),
                notes="D(σ) = m_eq² σ² + (c_eq² − 2 k m_eq) σ + k², σ = ω²; the roots "
                      "coalesce at critical damping c_eq² = 4 k m_eq."),
         Kernel("band_divided_differences",
@@ -250,6 +328,13 @@ def derive() -> Module:
                notes="F(σ) = ∫ dω/(ω² − σ) over [ω_low, ω_high] = [atan(ω/√−σ)/√−σ]. "
                      "Ill-conditioned where the roots coalesce: use "
                      "band_divided_differences_coalesced for |δ| < 1e-3 |s̄|."),
+        Kernel("band_divided_differences_conjugate",
+               "Divided differences of F(σ) and σF(σ) over a conjugate root pair (real arithmetic)",
+               (A_LOW, A_HIGH, A_P, A_Q),
+               (Output("dd_F", dd_conj[0], "Im F(s₁)/Im s₁, s³/rad³"),
+                Output("dd_H", dd_conj[1], "Im(s₁F(s₁))/Im s₁, s/rad")),
+               notes="For an under-damped plant (s₂ = conj s₁) with r = p + iq = √(−s₁). "
+                     "One atan2 and one atanh per point."),
         Kernel("band_divided_differences_coalesced",
                "Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots)",
                (A_LOW, A_HIGH, A_MEAN, A_HALF_SMALL),
@@ -258,7 +343,7 @@ def derive() -> Module:
                complex=True,
                notes="Truncation error O((δ/|s̄|)⁶): below 1e-18 relative for |δ| < 1e-3 |s̄|."),
         Kernel("band_means", "Band means of a², p and λ² from the divided differences",
-               (A_LOW, A_HIGH) + plant + (ARG["harvesting_coefficient"], A_DD_F, A_DD_H),
+               (A_LOW, A_HIGH) + args_total + (ARG["harvesting_coefficient"], A_DD_F, A_DD_H),
                (Output("mean_acceleration_squared", mean_a2,
                        "(1/(ω_high − ω_low)) ∫ a² dω = RMS_a², 1/s⁴"),
                 Output("mean_power", mean_p, "(1/(ω_high − ω_low)) ∫ p dω = AVG_p, W/m²"),
@@ -268,6 +353,9 @@ def derive() -> Module:
                notes="Exact: polynomial part integrated term by term, remainder "
                      "(R₁σ + R₀)/D through J₀ = dd_F/m_eq², J₁ = dd_H/m_eq². Pass the real "
                      "part of the divided differences (they are real in exact arithmetic)."),
+        Kernel("stroke_transmissibility", "Relative-displacement transmissibility λ alone",
+               w_arg + plant, (Output("stroke", sqrt(lam2), "λ = |Z/Y|, 1"),),
+               thesis="eq. 37"),
         Kernel("bounce_peak_frequency", "Squared frequency of the interior maximum of λ(ω)",
                plant,
                (Output("omega_squared", w_star_sq,

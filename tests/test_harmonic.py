@@ -36,8 +36,9 @@ def _random_plant(rng, near_critical=False):
 
 def _exact_means(m, mi, k, cf, c, ch, w_lo, w_hi):
     roots = gen.characteristic_roots(m, k, cf, c, mi)
-    dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean, roots.root_half_difference)
-    means = gen.band_means(w_lo, w_hi, m, k, cf, c, mi, ch, dd_F, dd_H)
+    dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
+                                       roots.root_half_difference_squared)
+    means = gen.band_means(w_lo, w_hi, m, k, cf + c, mi, ch, dd_F, dd_H)
     lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
     return means, float(lam)
 

@@ -120,27 +120,43 @@ class HarmonicIndices:
     electrical_damping: np.ndarray
 
 
-def divided_differences(omega_low, omega_high, root_mean, root_half_difference):
-    """Divided differences of F(σ) and σF(σ) over the characteristic roots (real parts).
+def divided_differences(omega_low, omega_high, root_mean, root_half_difference_squared):
+    """Divided differences of F(σ) and σF(σ) over the characteristic roots s̄ ± δ.
 
-    Selects, per element, the distinct-root kernel or its Taylor form where the roots
-    coalesce (|δ| < ``COALESCED_ROOTS``·|s̄|, i.e. near critical damping).
+    Per element: for an under-damped plant (δ² < 0, conjugate roots) the real-arithmetic
+    kernel (Im g(s₁)/Im s₁, one evaluation); for distinct real roots the two-root kernel; where the
+    roots coalesce (|δ| < ``COALESCED_ROOTS``·|s̄|, near critical damping) its Taylor form.
+
+    Parameters
+    ----------
+    omega_low, omega_high : float
+        Band, rad/s.
+    root_mean, root_half_difference_squared : array_like
+        s̄ (rad²/s²) and δ² (rad⁴/s⁴) from :func:`symsusp.generated.harmonic.characteristic_roots`.
 
     Returns
     -------
     dd_F, dd_H : numpy.ndarray
         Real arrays, s³/rad³ and s/rad.
     """
-    root_mean, root_half_difference = np.broadcast_arrays(
-        np.asarray(root_mean, dtype=complex), np.asarray(root_half_difference, dtype=complex))
-    near = np.abs(root_half_difference) < COALESCED_ROOTS * np.abs(root_mean)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        dd = _h.band_divided_differences(omega_low, omega_high, root_mean,
-                                         root_half_difference)
-    dd_F, dd_H = dd.dd_F.real.copy(), dd.dd_H.real.copy()
+    s_bar, d2 = np.broadcast_arrays(np.asarray(root_mean, dtype=float),
+                                    np.asarray(root_half_difference_squared, dtype=float))
+    near = np.abs(d2) < COALESCED_ROOTS**2 * s_bar**2
+    pair = ~near & (d2 < 0)
+    real = ~near & ~pair
+    dd_F = np.empty(s_bar.shape)
+    dd_H = np.empty(s_bar.shape)
+    if np.any(pair):
+        # r = √(−s₁) for the root s₁ = s̄ − i√(−δ²): principal root, p > 0, q > 0
+        r = np.sqrt(-s_bar[pair] + 1j * np.sqrt(-d2[pair]))
+        dd = _h.band_divided_differences_conjugate(omega_low, omega_high, r.real, r.imag)
+        dd_F[pair], dd_H[pair] = dd.dd_F, dd.dd_H
+    if np.any(real):
+        dd = _h.band_divided_differences(omega_low, omega_high, s_bar[real], np.sqrt(d2[real]))
+        dd_F[real], dd_H[real] = dd.dd_F.real, dd.dd_H.real
     if np.any(near):
-        tay = _h.band_divided_differences_coalesced(omega_low, omega_high, root_mean[near],
-                                                    root_half_difference[near])
+        delta = np.sqrt(d2[near].astype(complex))
+        tay = _h.band_divided_differences_coalesced(omega_low, omega_high, s_bar[near], delta)
         dd_F[near], dd_H[near] = tay.dd_F.real, tay.dd_H.real
     return dd_F, dd_H
 
@@ -163,7 +179,7 @@ def max_stroke_transmissibility(omega_low, omega_high, sprung_mass, spring_const
         w2 = _h.bounce_peak_frequency(*plant).omega_squared
         w_star = np.where((w2 > 0) & np.isfinite(w2), np.sqrt(np.abs(w2)), np.inf)
     w = np.clip(w_star, omega_low, omega_high)
-    lam = _h.transmissibilities(w, *plant, 1.0).stroke
+    lam = _h.stroke_transmissibility(w, *plant)
     return lam, w
 
 
@@ -195,8 +211,10 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
     plant = (plant[0], k_b, plant[2], c_b, plant[4])
     c_h = rig.harvesting_coefficient(c_b)
     roots = _h.characteristic_roots(*plant)
-    dd_F, dd_H = divided_differences(w_lo, w_hi, roots.root_mean, roots.root_half_difference)
-    means = _h.band_means(w_lo, w_hi, *plant, c_h, dd_F, dd_H)
+    dd_F, dd_H = divided_differences(w_lo, w_hi, roots.root_mean,
+                                     roots.root_half_difference_squared)
+    means = _h.band_means(w_lo, w_hi, plant[0], k_b, plant[2] + c_b, plant[4], c_h, dd_F,
+                          dd_H)
     max_lam, _ = max_stroke_transmissibility(w_lo, w_hi, *plant)
     return HarmonicIndices(
         rms_a=np.sqrt(means.mean_acceleration_squared),
