@@ -99,6 +99,20 @@ class HarmonicBalance:
         basis[:, 1::2] = np.sin(kt)
         self.basis = basis
         self.projection = 2.0 / samples * basis.T
+        k = np.repeat(self.orders.astype(float), 2)
+        self._d2 = np.diag(k**2)                   # −d²/dθ² on (a_k, b_k)
+        d1 = np.zeros((self.size, self.size))      # d/dθ: cos → −k sin, sin → k cos
+        i = np.arange(0, self.size, 2)
+        d1[i, i + 1] = self.orders
+        d1[i + 1, i] = -self.orders
+        self._d1 = d1
+        self.samples = samples
+        if 2 * (2 * harmonics - 1) >= samples // 2:
+            raise ValueError("samples too small for the harmonics (aliasing)")
+        jj, kk = np.meshgrid(self.orders, self.orders, indexing="ij")
+        self._diff = np.abs(jj - kk)
+        self._sum = jj + kk
+        self._sgn = np.sign(kk - jj)
         self.forcing = np.zeros(self.size)
         self.forcing[0] = oscillator.forcing_cos
         self.forcing[1] = oscillator.forcing_sin
@@ -106,27 +120,49 @@ class HarmonicBalance:
     # -- residual ---------------------------------------------------------------------
     def _linear(self, omega):
         """Block matrix of x'' + c x' on the coefficients and its ω-derivative."""
-        n = self.size
-        L = np.zeros((n, n))
-        dL = np.zeros((n, n))
         c = self.osc.damping
-        for i, k in enumerate(self.orders):
-            j = 2 * i
-            L[j, j] = L[j + 1, j + 1] = -(k * omega) ** 2
-            dL[j, j] = dL[j + 1, j + 1] = -2 * k * k * omega
-            L[j, j + 1] = c * k * omega
-            L[j + 1, j] = -c * k * omega
-            dL[j, j + 1] = c * k
-            dL[j + 1, j] = -c * k
-        return L, dL
+        return (-omega**2 * self._d2 + c * omega * self._d1,
+                -2 * omega * self._d2 + c * self._d1)
+
+    # -- alternating frequency-time transforms (batched over the first axis) ----------
+    def to_time(self, coeffs):
+        """x(θ_j) at the AFT samples from coefficients (…, 2H), by an inverse real FFT."""
+        coeffs = np.atleast_2d(coeffs)
+        spec = np.zeros((coeffs.shape[0], self.samples // 2 + 1), dtype=complex)
+        spec[:, self.orders] = self.samples / 2 * (coeffs[:, 0::2] - 1j * coeffs[:, 1::2])
+        return np.fft.irfft(spec, n=self.samples, axis=1)
+
+    def _spectrum(self, values):
+        F = np.fft.rfft(values, axis=1) * (2.0 / self.samples)
+        return F.real, -F.imag                     # cos and sin coefficients c_m, s_m
+
+    def to_coefficients(self, values):
+        """Odd-harmonic coefficients (…, 2H) of samples (…, N) (the AFT projection)."""
+        c, s = self._spectrum(np.atleast_2d(values))
+        out = np.empty((c.shape[0], self.size))
+        out[:, 0::2] = c[:, self.orders]
+        out[:, 1::2] = s[:, self.orders]
+        return out
+
+    def jacobian_of_force(self, slopes):
+        """∂G/∂X from samples of g'(x(θ)) (B, N): products of harmonics by index."""
+        c, s = self._spectrum(np.atleast_2d(slopes))
+        d, m, sg = self._diff, self._sum, self._sgn
+        B = c.shape[0]
+        J = np.empty((B, self.size, self.size))
+        J[:, 0::2, 0::2] = 0.5 * (c[:, d] + c[:, m])
+        J[:, 0::2, 1::2] = 0.5 * (s[:, m] + sg * s[:, d])
+        J[:, 1::2, 0::2] = 0.5 * (s[:, m] - sg * s[:, d])
+        J[:, 1::2, 1::2] = 0.5 * (c[:, d] - c[:, m])
+        return J
 
     def residual(self, coeffs, lam):
         """Residual R(X, λ) and the Jacobians ∂R/∂X, ∂R/∂λ."""
         omega = float(self.osc.omega(lam))
         L, dL = self._linear(omega)
-        x = self.basis @ coeffs
-        G = self.projection @ self.osc.restoring(x)
-        dG = self.projection @ (self.osc.stiffness(x)[:, None] * self.basis)
+        x = self.to_time(coeffs)
+        G = self.to_coefficients(self.osc.restoring(x))[0]
+        dG = self.jacobian_of_force(self.osc.stiffness(x))[0]
         R = L @ coeffs + G - omega**2 * self.forcing
         dR_dlam = (dL @ coeffs - 2 * omega * self.forcing) * self.osc.omega_scale
         return R, L + dG, dR_dlam
@@ -159,6 +195,32 @@ class HarmonicBalance:
             if np.max(np.abs(t * step)) < tol * (1 + np.max(np.abs(X))):
                 return X, True
         return X, False
+
+    def solve_many(self, lams, guesses, tol=1e-11, max_iter=30):
+        """Newton solves at many λ at once (batched linear algebra).
+
+        Returns
+        -------
+        X : ndarray (B, 2H)
+        converged : ndarray of bool (B,)
+        """
+        X = np.array(guesses, dtype=float)
+        omega = np.atleast_1d(self.osc.omega(lams))[:, None, None]
+        c = self.osc.damping
+        L = -omega**2 * self._d2 + c * omega * self._d1
+        Fw = omega[:, :, 0] ** 2 * self.forcing
+        done = np.zeros(len(X), dtype=bool)
+        for _ in range(max_iter):
+            x = self.to_time(X)
+            R = (np.einsum("bij,bj->bi", L, X) + self.to_coefficients(self.osc.restoring(x))
+                 - Fw)
+            J = L + self.jacobian_of_force(self.osc.stiffness(x))
+            step = np.linalg.solve(J, -R[..., None])[..., 0]
+            X += step
+            done = np.max(np.abs(step), axis=1) < tol * (1 + np.max(np.abs(X), axis=1))
+            if done.all():
+                break
+        return X, done
 
     # -- continuation -----------------------------------------------------------------
     def _tangent(self, y, previous):
@@ -227,7 +289,7 @@ class HarmonicBalance:
         return Branch(lam, coeffs, stable, mult, fold_points(pts))
 
     # -- stability --------------------------------------------------------------------
-    def floquet(self, coeffs, lam, steps=1200):
+    def floquet(self, coeffs, lam, steps=800):
         """Floquet multipliers of the periodic solutions (RK4 monodromy, vectorised).
 
         Parameters
@@ -249,25 +311,29 @@ class HarmonicBalance:
         basis[:, 0::2] = np.cos(kt)
         basis[:, 1::2] = np.sin(kt)
         x = coeffs @ basis.T                                     # (M, 2S+1)
-        kx = self.osc.stiffness(x)
-        M = len(omega)
-        Phi = np.zeros((M, 2, 2))
-        Phi[:, 0, 0] = Phi[:, 1, 1] = 1.0
-        inv_w = (1.0 / omega)[:, None, None]
-
-        def apply(i, P):
-            A = np.zeros((M, 2, 2))
-            A[:, 0, 1] = 1.0
-            A[:, 1, 0] = -kx[:, i]
-            A[:, 1, 1] = -c
-            return inv_w * (A @ P)
-        for s in range(steps):
-            i = 2 * s
-            k1 = apply(i, Phi)
-            k2 = apply(i + 1, Phi + h / 2 * k1)
-            k3 = apply(i + 1, Phi + h / 2 * k2)
-            k4 = apply(i + 2, Phi + h * k3)
-            Phi = Phi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        kx = self.osc.stiffness(x) / omega[:, None]              # g'/ω at half steps
+        cw = (c / omega)[:, None]
+        iw = (1.0 / omega)[:, None]
+        # both columns of Φ at once: y = (displacement row, rate row), each (M, 2)
+        y0 = np.tile([1.0, 0.0], (len(omega), 1))
+        y1 = np.tile([0.0, 1.0], (len(omega), 1))
+        for s_ in range(steps):
+            i = 2 * s_
+            ka, km, kb = kx[:, i:i + 1], kx[:, i + 1:i + 2], kx[:, i + 2:i + 3]
+            a0 = iw * y1
+            a1 = -ka * y0 - cw * y1
+            t0, t1 = y0 + h / 2 * a0, y1 + h / 2 * a1
+            b0 = iw * t1
+            b1 = -km * t0 - cw * t1
+            t0, t1 = y0 + h / 2 * b0, y1 + h / 2 * b1
+            c0 = iw * t1
+            c1 = -km * t0 - cw * t1
+            t0, t1 = y0 + h * c0, y1 + h * c1
+            d0 = iw * t1
+            d1 = -kb * t0 - cw * t1
+            y0 = y0 + h / 6 * (a0 + 2 * b0 + 2 * c0 + d0)
+            y1 = y1 + h / 6 * (a1 + 2 * b1 + 2 * c1 + d1)
+        Phi = np.stack([y0, y1], axis=1)                         # rows: x, x'; cols: ICs
         return np.linalg.eigvals(Phi)
 
     # -- signals ----------------------------------------------------------------------
@@ -352,27 +418,26 @@ def sweep_from_branch(hb: HarmonicBalance, branch: Branch, grid, direction: str)
         order = np.argsort(-grid, kind="stable")
     else:
         order = np.argsort(grid, kind="stable")
-    out = np.zeros((len(grid), hb.size))
+    guesses = np.zeros((len(grid), hb.size))
     jumps = []
     r = 0
     for idx in order:
         lam = grid[idx]
-        while True:
-            lo, hi = runs[r][0].min(), runs[r][0].max()
-            if lo - 1e-12 <= lam <= hi + 1e-12:
-                break
+        lo, hi = runs[r][0].min(), runs[r][0].max()
+        if not (lo - 1e-12 <= lam <= hi + 1e-12):
             nxt = next((q for q in range(r + 1, len(runs))
                         if runs[q][0].min() - 1e-12 <= lam <= runs[q][0].max() + 1e-12), None)
-            if nxt is None:
-                break
-            r = nxt
-            jumps.append(lam)
-            break
+            if nxt is not None:
+                r = nxt
+                jumps.append(lam)
         lam_run, X_run = runs[r]
         srt = np.argsort(lam_run)
-        guess = np.array([np.interp(lam, lam_run[srt], X_run[srt, j]) for j in range(hb.size)])
-        X, ok = hb.solve(lam, guess)
-        out[idx] = X if ok else guess
+        ls, Xs = lam_run[srt], X_run[srt]
+        j = int(np.clip(np.searchsorted(ls, lam), 1, len(ls) - 1))
+        wgt = np.clip((lam - ls[j - 1]) / (ls[j] - ls[j - 1]), 0.0, 1.0)
+        guesses[idx] = (1 - wgt) * Xs[j - 1] + wgt * Xs[j]
+    out, ok = hb.solve_many(grid, guesses)
+    out[~ok] = guesses[~ok]
     return out, jumps
 
 

@@ -240,7 +240,7 @@ def hb_branch(pr: PiecewiseRig, f_low, f_high, harmonics=15, samples=512, step=0
     w_lo, w_hi = (float(v) for v in pr.frequency_ratio([f_low, f_high]))
     # start where the response is surely free (linear), then keep λ ≥ w_lo
     w_start = min(w_lo, 0.5)
-    br = hb.continuation(w_start, w_hi, step=step, step_max=0.05)
+    br = hb.continuation(w_start, w_hi, step=step, step_max=0.1)
     if w_start < w_lo:
         keep = np.arange(len(br.parameter)) >= max(
             int(np.argmax(br.parameter >= w_lo)) - 1, 0)
