@@ -64,10 +64,12 @@ def _force_rule(strategy, p, z, zd, yd, stored, draw_if_negative):
     raise ValueError(strategy)
 
 
-def simulate(rig, strategy, params, excitation, time_step, rtol=1e-12, atol=1e-14):
+def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=1e-12,
+             atol=1e-14):
     """Reference run. Returns dict of grid arrays (a⁺, a⁻, z, ż, stored) and integrals.
 
-    ``time_step`` must be the engine's period h (s) for a like-for-like comparison.
+    ``time_step`` (s) and ``n_periods`` must be the engine's grid for a like-for-like
+    comparison (default: ``round(duration / time_step)`` periods of ``time_step``).
     """
     m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
     meq = m + mi
@@ -78,15 +80,16 @@ def simulate(rig, strategy, params, excitation, time_step, rtol=1e-12, atol=1e-1
     chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
              rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
     r_load = float(_damper.load_resistance(params.passive_damping, *chain))
-    N = int(round(excitation.duration / time_step))
-    h = excitation.duration / N
+    h = float(time_step)
+    N = int(round(excitation.duration / h)) if n_periods is None else int(n_periods)
     sp = strategy == "self-powered"
     cap = params.battery_capacity if sp else math.inf
 
-    def rhs_factory(rule):
+    def rhs_factory(rule, t_mid):
         def rhs(t, w):
             z, zd = w[0], w[1]
-            _, yd, ydd = excitation.evaluate(t)
+            # one-sided input at the period ends: ÿ may jump at a breakpoint there
+            _, yd, ydd = excitation.evaluate(t, side=1 if t < t_mid else -1)
             yd, ydd = float(yd), float(ydd)
             F = rule(z, zd, yd)
             zdd = (-k * z - cf * zd - F - m * ydd) / meq
@@ -98,7 +101,7 @@ def simulate(rig, strategy, params, excitation, time_step, rtol=1e-12, atol=1e-1
         return rhs
 
     def run_period(rule, t0, w0, tol=rtol):
-        sol = solve_ivp(rhs_factory(rule), (t0, t0 + h), w0, method="DOP853", rtol=tol,
+        sol = solve_ivp(rhs_factory(rule, t0 + 0.5 * h), (t0, t0 + h), w0, method="DOP853", rtol=tol,
                         atol=atol)
         return sol.y[:, -1]
 
@@ -125,5 +128,5 @@ def simulate(rig, strategy, params, excitation, time_step, rtol=1e-12, atol=1e-1
     return {"times": h * np.arange(N + 1), "acceleration": np.array(a_plus),
             "acceleration_left": np.array(a_minus), "stroke": np.array(zs),
             "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
-            "mean_square_acceleration": w[2] / excitation.duration,
+            "mean_square_acceleration": w[2] / (N * h),
             "terminal_energy": w[3], "passive_harvested_ch2": w[4]}

@@ -1,0 +1,172 @@
+"""Control engine (thesis Ch. 6) against independent numerics.
+
+* the batched engine vs a per-period tight-tolerance ``solve_ivp`` of the same
+  sampled-data controller (independent scalar law code), for every excitation;
+* the energy ledger closes for every strategy and excitation (also with k_e ≠ k_t);
+* the self-powered store never goes below zero (nor above its capacity);
+* the passive harvested energy equals the solve_ivp integral of the Ch. 2 harvested power;
+* the closed-form 2×2 matrix exponential vs ``scipy.linalg.expm``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+from symsusp import control as C
+from symsusp.control_laws import STRATEGIES
+from symsusp.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
+from symsusp.generated import damper as _damper
+from symsusp.reference import control_ivp as R
+from symsusp.rig import DEFAULT_RIG
+from symsusp.simulate import expm2
+
+H = 1e-3
+RTOL_ENGINE = 1e-8     # issue asks 1e-4; the engine is exact per period, so ask much more
+
+
+def _ref_member(ref, excitation):
+    """Wrap reference grid arrays like a MemberResult for the metric functions."""
+    class _M:
+        pass
+    r = _M()
+    r.excitation = excitation
+    r.times = ref["times"]
+    r.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
+    r.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
+    return r
+
+
+def _peaks(member):
+    if isinstance(member.excitation, SpeedHump):
+        return np.array(C.bump_peaks(member))
+    return np.array([max(np.abs(member.acceleration).max(),
+                         np.abs(member.acceleration_left).max())])
+
+
+CASES = [
+    (SpeedHump(duration=0.4), STRATEGIES),
+    (Harmonic(frequency=6.3, duration=0.6), ("passive", "skyhook-continuous",
+                                             "rakheja-sankar", "self-powered")),
+    (Chirp(duration=1.0, start_frequency=3.0, sweep_rate=2.0),
+     ("skyhook-onoff", "modified-skyhook", "rakheja-sankar-onoff")),
+    (RandomRoad(duration=0.3, components=16), ("skyhook-active", "modified-skyhook-zero",
+                                               "self-powered")),
+]
+
+
+@pytest.mark.parametrize("excitation, strategies", CASES, ids=lambda v: getattr(v, "name", ""))
+def test_engine_matches_solve_ivp(excitation, strategies):
+    rig = DEFAULT_RIG
+    params = C.control_parameters(rig, initial_energy=0.5)
+    results = C.simulate_strategies(rig, strategies, [excitation], params, time_step=H)
+    for res in results:
+        ref = R.simulate(rig, res.strategy, params, excitation, res.times[1] - res.times[0],
+                         n_periods=res.times.size - 1)
+        assert res.times.size == ref["times"].size
+        np.testing.assert_allclose(_peaks(res), _peaks(_ref_member(ref, excitation)),
+                                   rtol=RTOL_ENGINE, err_msg=res.strategy)
+        np.testing.assert_allclose(res.mean_square_acceleration,
+                                   ref["mean_square_acceleration"], rtol=2 * RTOL_ENGINE,
+                                   err_msg=res.strategy)
+        scale = np.abs(ref["stroke"]).max()
+        assert np.abs(res.stroke - ref["stroke"]).max() <= RTOL_ENGINE * scale, res.strategy
+        net = res.ledger["harvested"] - res.ledger["spent_active"]
+        assert abs(net - ref["terminal_energy"]) <= 1e-7 * (abs(ref["terminal_energy"])
+                                                             + res.ledger["harvested"])
+        if res.strategy == "self-powered":
+            np.testing.assert_allclose(res.stored_energy, ref["stored_energy"], rtol=1e-7,
+                                       atol=1e-9)
+
+
+@pytest.mark.parametrize("ke", [0.170, 0.140])
+def test_ledger_closes_every_strategy_and_excitation(ke):
+    rig = DEFAULT_RIG.replace(back_emf_constant=ke)
+    params = C.control_parameters(rig, initial_energy=0.2)
+    excitations = [SpeedHump(), Harmonic(frequency=4.1, duration=3.0),
+                   Chirp(duration=8.0, sweep_rate=0.9), RandomRoad(duration=3.0)]
+    results = C.simulate_strategies(rig, STRATEGIES, excitations, params)
+    assert len(results) == len(STRATEGIES) * len(excitations)
+    for r in results:
+        L = r.ledger
+        assert L["balance_error"] < 1e-6, (r.strategy, r.excitation.name, L)
+        assert L["store_error"] < 1e-6, (r.strategy, r.excitation.name, L)
+        if r.strategy in ("passive", "skyhook-onoff", "rakheja-sankar-onoff"):
+            assert L["work_input"] > 0           # dissipative laws only take energy in
+        assert L["dissipated_inherent"] > 0 and L["dissipated_internal"] >= 0
+        if ke == rig.torque_constant:
+            assert L["conversion_loss"] == pytest.approx(0.0, abs=1e-12 * L["work_input"])
+        elif r.strategy == "passive":
+            # (1 - k_e/k_t) of the electrical work is a conversion loss when k_e < k_t
+            elec = L["dissipated_internal"] + L["harvested"] + L["conversion_loss"]
+            assert L["conversion_loss"] == pytest.approx((1 - ke / rig.torque_constant)
+                                                         * elec, rel=1e-9)
+
+
+def test_self_powered_store_never_negative_and_capped():
+    rig = DEFAULT_RIG
+    chirp = Chirp(duration=30.0)
+    for capacity, e0 in ((3.0, 0.0), (86.4e6, 0.0), (5.0, 5.0)):
+        params = C.control_parameters(rig, battery_capacity=capacity, initial_energy=e0)
+        res = C.simulate_strategies(rig, ["self-powered", "modified-skyhook"], [chirp],
+                                    params)
+        sp = res[0]
+        assert sp.stored_energy.min() >= 0.0
+        assert sp.stored_energy.max() <= capacity * (1 + 1e-12)
+        assert sp.ledger["balance_error"] < 1e-6 and sp.ledger["store_error"] < 1e-6
+        # the negative force is used (the battery pays for it) and never when unfunded
+        assert sp.ledger["spent_active"] > 0
+        neg = sp.modes == 1
+        drop = np.diff(sp.stored_energy) < -1e-12
+        assert np.all(neg[drop])
+        if capacity == 3.0:
+            assert sp.ledger["spilled"] > 0
+        # externally powered modified skyhook needs the external store (goes negative)
+        assert res[1].stored_energy.min() < 0
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_passive_harvest_equals_ch2_integral(seed):
+    rng = np.random.default_rng(seed)
+    rig = DEFAULT_RIG.replace(inherent_damping=float(rng.uniform(50, 400)),
+                              sprung_mass=float(rng.uniform(10, 40)),
+                              back_emf_constant=float(rng.uniform(0.12, 0.2)))
+    r_load = float(rng.uniform(5, 200))
+    params = C.control_parameters(rig, load_resistance=r_load)
+    bump = SpeedHump(speed=float(rng.uniform(2, 6)), duration=0.3)
+    res = C.simulate_strategies(rig, ["passive"], [bump], params)[0]
+    ref = R.simulate(rig, "passive", params, bump, res.times[1] - res.times[0],
+                     n_periods=res.times.size - 1)
+    assert res.ledger["harvested"] == pytest.approx(ref["passive_harvested_ch2"], rel=1e-9)
+    # outputs of every run: I_ref (eq. 184) and the synthesised load resistance (eq. 183)
+    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
+             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
+    moving = np.abs(res.stroke_velocity) > 1e-9
+    np.testing.assert_allclose(res.load_resistance[moving], r_load, rtol=1e-9)
+    current = _damper.electrical_response(r_load, *chain, res.stroke_velocity).current
+    np.testing.assert_allclose(res.reference_current, current, rtol=1e-9, atol=1e-15)
+
+
+def test_expm2_matches_scipy(rng):
+    cases = [(-700.0, -25.8), (-700.0, 12.8), (0.0, -6.5), (-100.0, -20.0), (0.0, 0.0),
+             (50.0, -3.0)] + [tuple(v) for v in np.c_[rng.uniform(-2e3, 100, 20),
+                                                      rng.uniform(-60, 30, 20)]]
+    for a21, a22 in cases:
+        for tau in (1e-4, 1e-3, 0.05, -0.02):
+            ref = expm(np.array([[0.0, 1.0], [a21, a22]]) * tau)
+            got = expm2(a21, a22, tau)
+            np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
+
+
+def test_chunk_length_does_not_change_the_result():
+    rig = DEFAULT_RIG
+    params = C.control_parameters(rig)
+    from symsusp.control_laws import law_table
+    from symsusp.simulate import integrate
+    laws = [law_table(s, params) for s in STRATEGIES]
+    exc = [Chirp(duration=4.0, sweep_rate=1.5)] * len(laws)
+    a = integrate(rig, laws, exc, chunk=16)
+    b = integrate(rig, laws, exc, chunk=512)
+    np.testing.assert_array_equal(a.modes, b.modes)
+    np.testing.assert_allclose(a.states, b.states, rtol=0, atol=1e-12)
