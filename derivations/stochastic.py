@@ -1,0 +1,274 @@
+"""Chapter 4: comfort, power and rattle space on ISO 8608 random roads, optimal damping.
+
+Chain (all from the Laplace transform of the equation of motion, ``damper.transfer_functions``):
+
+* road: displacement PSD ``G_d(n) = G_d(n0) (n/n0)^-2`` (n0 = 0.1 cycle/m, w = 2), so the
+  road velocity ẏ is white with one-sided PSD ``2π G0 V`` per rad/s (eq. 46,
+  ``G0 = G_d(n0) n0²``); ``Y(s) = ẏ(s)/s``;
+* tire footprint: ``H_T = ω_c/(s + ω_c)``, ``ω_c = 0.8 π V / W`` (eq. 47);
+* comfort weighting: the thesis' second-order filter (eq. 49);
+* responses: absolute acceleration ``H_a = s² X/Y`` (eq. 48), relative velocity
+  ``H_v = s Z/Y`` (eq. 61), relative displacement ``Z/Y``.
+
+Each response to ẏ is a rational ``B(s)/A(s)``; its variance is
+``∫_0^∞ |B/A|² 2πG0V dω = π G0 V I_n`` with ``I_n = ∫_{-∞}^{∞} |B(iω)/A(iω)|² dω``
+from ``derivations.spectral``. (The thesis normalises with ``1/(2π)∫_{-∞}^{∞}`` instead,
+which is smaller by the factor π; see the errata of the report.)
+
+Optimal damping: ``E_P = c_h(c) E[ż²]`` with ``c_h`` from ``derivations.damper``;
+``∂E_P/∂c = 0`` is cleared of its positive denominator and of positive factors, leaving
+a quartic in c whose coefficients are generated; its roots come from Ferrari's method in
+complex arithmetic at run time (``symsusp.polyroots``). The same is done for ``∂E[a²]/∂c = 0`` (comfort), whose
+polynomial is solved by a batched companion-matrix eigenvalue solve at run time.
+"""
+
+from __future__ import annotations
+
+import sympy
+from sympy import Rational
+
+from derivations import damper, spectral
+from derivations.common import ARG, MOTOR_CHAIN, args, c, c_f, k, m, m_i
+from symsusp.codegen import Arg, Equation, Kernel, Module, Output
+
+s = sympy.Symbol("s")
+V = sympy.Symbol("V", positive=True)          # speed, m/s
+G_d = sympy.Symbol("G_d", positive=True)      # G_d(n0), m³
+W = sympy.Symbol("W", positive=True)          # footprint length, m
+REFERENCE_SPATIAL_FREQUENCY = Rational(1, 10)  # n0, cycle/m
+omega_c = Rational(4, 5) * sympy.pi * V / W    # eq. 47
+G0 = G_d * REFERENCE_SPATIAL_FREQUENCY**2      # eq. 45 with w = 2, m
+
+# Thesis eq. 49 (Zuo & Nayfeh 2003 fit of ISO 2631-1), kept exact.
+FILTER_NUM = (Rational("546.1"), Rational("86.51"))          # ascending powers of s
+FILTER_DEN = (Rational(1892), Rational("82.17"), Rational(1))
+H_weight = (FILTER_NUM[0] + FILTER_NUM[1] * s) / (FILTER_DEN[0] + FILTER_DEN[1] * s + s**2)
+H_tire = omega_c / (s + omega_c)
+
+ARGS_SPEED = Arg(V, "vehicle speed V, m/s", (10 / 3.6, 150 / 3.6), "speed")
+ARGS_ROUGH = Arg(G_d, "road roughness G_d(n0) at n0 = 0.1 cycle/m, m³", (4e-6, 5e-4),
+                 "road_roughness")
+ARGS_FOOT = Arg(W, "tire footprint length W, m", (0.05, 0.5), "footprint")
+MECH = args("spring_constant", "electrical_damping", "sprung_mass", "inherent_damping",
+            "inertance")
+MECH_NO_C = args("spring_constant", "sprung_mass", "inherent_damping", "inertance")
+
+
+def responses():
+    """Transfer functions from the road velocity ẏ to each response (rational in s)."""
+    tf = damper.transfer_functions()
+    H_a = sympy.factor(s**2 * tf["x"])          # eq. 48 (to the road displacement)
+    H_v = sympy.factor(s * tf["z"])             # eq. 61
+    H_z = sympy.factor(tf["z"])
+    per_velocity = {
+        "acceleration_weighted": H_a / s * H_tire * H_weight,
+        "acceleration": H_a / s * H_tire,
+        "relative_velocity": H_v / s * H_tire,
+        "relative_displacement": H_z / s * H_tire,
+    }
+    return {"H_a": H_a, "H_v": H_v, "H_z": H_z}, per_velocity
+
+
+def coefficients(H):
+    """Ascending numerator and denominator coefficients of a rational function of s."""
+    num, den = sympy.fraction(sympy.cancel(sympy.together(H)))
+    num_p, den_p = sympy.Poly(num, s), sympy.Poly(den, s)
+    lead = den_p.LC()
+    den_c = [sympy.factor(den_p.coeff_monomial(s**i) / lead) for i in range(den_p.degree() + 1)]
+    num_c = [sympy.factor(num_p.coeff_monomial(s**i) / lead) for i in range(num_p.degree() + 1)]
+    return num_c, den_c
+
+
+def variance(H, cache):
+    """π G0 V ∫|H(iω)|² dω: the variance of the response to ẏ (H from ẏ), in SI units."""
+    num_c, den_c = coefficients(H)
+    n = len(den_c) - 1
+    if n not in cache:
+        cache[n] = spectral.integral_by_partial_fractions(n)[0]
+    a, b = spectral.coefficient_symbols(n)
+    num_c = num_c + [0] * (n - len(num_c))
+    subs = dict(zip(a, den_c)) | dict(zip(b, num_c))
+    return sympy.pi * G0 * V * cache[n].xreplace(subs), num_c, den_c
+
+
+def _strip_positive_factors(expr, variable):
+    """Sign-preserving polynomial part of ``expr`` in ``variable``.
+
+    Factors free of ``variable`` must be positive (checked with SymPy's assumptions);
+    they, and the sign of the numeric coefficient, are removed.
+    """
+    coeff, factors = sympy.factor_list(expr)
+    poly = sympy.Integer(1) if coeff > 0 else sympy.Integer(-1)
+    for f, mult in factors:
+        if f.has(variable):
+            poly *= f**mult
+        else:
+            assert f.is_positive or mult % 2 == 0, f
+    return sympy.Poly(sympy.expand(poly), variable)
+
+
+def optimum_polynomial(objective, variable):
+    """Polynomial with the sign of ∂objective/∂variable (positive denominator removed)."""
+    num, den = sympy.fraction(sympy.together(sympy.diff(objective, variable)))
+    coeff, factors = sympy.factor_list(den)
+    assert coeff > 0
+    for f, mult in factors:   # every factor positive for positive parameters, or squared
+        assert mult % 2 == 0 or f.is_positive, f
+    return _strip_positive_factors(num, variable)
+
+
+def printed_coefficients():
+    """Thesis eq. 55 (A_i, B_i) and eq. 66 (C_i, D_2), transcribed for comparison only."""
+    wc, ceq, meq = omega_c, c_f + c, m + m_i
+    A = [1892 * wc * k,
+         1892 * wc * ceq + (Rational("82.17") * wc + 1892) * k,
+         1892 * wc * meq + (Rational("82.17") * wc + 1892) * ceq + (wc + Rational("82.17")) * k,
+         (Rational("82.17") * wc + 1892) * meq + (wc + Rational("82.17")) * ceq + k,
+         (wc + Rational("82.17")) * meq + ceq,
+         meq]
+    B = [0, Rational("546.1") * k, Rational("546.1") * ceq + Rational("86.51") * k,
+         Rational("546.1") * m_i + Rational("86.51") * ceq, Rational("86.51") * m_i]
+    C = [wc * k, wc * ceq + k, wc * meq + ceq, meq]
+    return A, B, C, [0, 0, m]
+
+
+def derive() -> Module:
+    tfs, per_velocity = responses()
+    cache = {}
+    E_a2, num_aw, den_aw = variance(per_velocity["acceleration_weighted"], cache)
+    E_a2_raw, _, _ = variance(per_velocity["acceleration"], cache)
+    E_v2, num_v, den_v = variance(per_velocity["relative_velocity"], cache)
+    E_z2, _, _ = variance(per_velocity["relative_displacement"], cache)
+    num_a, den_a = coefficients(per_velocity["acceleration"])
+    E_v2 = sympy.factor(E_v2)
+    E_z2 = sympy.factor(E_z2)
+
+    # Checks against the printed transfer functions and coefficients (eqs. 48, 55, 61, 66).
+    meq, ceq = m + m_i, c_f + c
+    assert sympy.simplify(tfs["H_a"] - (m_i * s**4 + ceq * s**3 + k * s**2) /
+                          (meq * s**2 + ceq * s + k)) == 0
+    assert sympy.simplify(tfs["H_v"] - (-m * s**3) / (meq * s**2 + ceq * s + k)) == 0
+    A_pr, B_pr, C_pr, D_pr = printed_coefficients()
+    # Printed coefficients are those of ω_c⁻¹ × (B/A) with A scaled by m_eq's coefficient:
+    # compare the rational functions themselves.
+    H_pr_a = omega_c * sum(B_pr[i] * s**i for i in range(5)) / sum(A_pr[i] * s**i for i in range(6))
+    H_der_a = sum(num_aw[i] * s**i for i in range(len(num_aw))) / \
+        sum(den_aw[i] * s**i for i in range(len(den_aw)))
+    acceleration_coefficients_agree = sympy.simplify(H_pr_a - H_der_a) == 0
+    H_pr_v = omega_c * m * s**2 / sum(C_pr[i] * s**i for i in range(4))
+    H_der_v = sum(num_v[i] * s**i for i in range(len(num_v))) / \
+        sum(den_v[i] * s**i for i in range(len(den_v)))
+    velocity_coefficients_agree = sympy.simplify(sympy.factor(H_pr_v + H_der_v)) == 0 or \
+        sympy.simplify(H_pr_v - H_der_v) == 0
+
+    c_h = damper.derive().kernel("harvesting_coefficient").outputs[0].expr
+    E_P = c_h * E_v2
+    power_poly = optimum_polynomial(E_P, c)
+    assert power_poly.degree() == 4
+    comfort_poly = optimum_polynomial(E_a2, c)
+
+    mc = args(*MOTOR_CHAIN)
+    road = (ARGS_SPEED, ARGS_ROUGH, ARGS_FOOT)
+    geometry = (ARGS_SPEED, ARGS_FOOT)
+    power_coeffs = [sympy.factor(power_poly.coeff_monomial(c**i)) for i in range(5)]
+    comfort_coeffs = [comfort_poly.coeff_monomial(c**i) for i in range(comfort_poly.degree() + 1)]
+    # scale the comfort polynomial by its leading coefficient's positive factors
+    kernels = [
+        Kernel("tire_cutoff", "Cut-off angular frequency of the tire-footprint low-pass",
+               geometry, (Output("omega_c", omega_c + 0 * V, "ω_c = 0.8πV/W, rad/s"),),
+               thesis="eq. 47"),
+        Kernel("acceleration_spectrum_coefficients",
+               "Coefficients of the weighted-acceleration response to the road velocity",
+               MECH + geometry,
+               tuple(Output(f"A_{i}", den_aw[i] + 0 * V,
+                            f"denominator coefficient of s^{i} (monic), s^{i - 5}")
+                     for i in range(len(den_aw))) +
+               tuple(Output(f"B_{i}", num_aw[i] + 0 * V,
+                            f"numerator coefficient of s^{i}, s^{i - 4}·(m/s²)/(m/s)")
+                     for i in range(len(num_aw))),
+               thesis="eqs. 54-55",
+               notes="B(s)/A(s) maps the road velocity ẏ (m/s) to the comfort-weighted "
+                     "sprung-mass acceleration (m/s²); A is scaled to be monic."),
+        Kernel("acceleration_raw_coefficients",
+               "Coefficients of the unweighted acceleration response to the road velocity",
+               MECH + geometry,
+               tuple(Output(f"A_{i}", den_a[i] + 0 * V, f"denominator coefficient of s^{i}")
+                     for i in range(len(den_a))) +
+               tuple(Output(f"B_{i}", num_a[i] + 0 * V, f"numerator coefficient of s^{i}")
+                     for i in range(len(num_a))),
+               notes="Multiply by a comfort weighting (e.g. ISO 2631-1 W_k) at run time."),
+        Kernel("velocity_spectrum_coefficients",
+               "Coefficients of the relative-velocity response to the road velocity",
+               MECH + geometry,
+               tuple(Output(f"C_{i}", den_v[i] + 0 * V, f"denominator coefficient of s^{i}")
+                     for i in range(len(den_v))) +
+               tuple(Output(f"D_{i}", num_v[i] + 0 * V, f"numerator coefficient of s^{i}")
+                     for i in range(len(num_v))),
+               thesis="eqs. 64, 66"),
+        Kernel("stochastic_response",
+               "Variances of weighted acceleration, relative velocity and displacement on an "
+               "ISO 8608 road (w = 2)",
+               MECH + road,
+               (Output("E_a2", E_a2, "E[a²], comfort-weighted (thesis filter), m²/s⁴"),
+                Output("E_a2_unweighted", E_a2_raw, "E[a²] without weighting, m²/s⁴"),
+                Output("E_zdot2", E_v2, "E[ż²], m²/s²"),
+                Output("E_z2", E_z2, "E[z²] (rattle space squared), m²")),
+               thesis="eqs. 56, 65",
+               notes="Variance = ∫_0^∞ S dω with the one-sided ISO 8608 PSD (π times the "
+                     "thesis' (1/2π)∫_{-∞}^{∞} normalisation)."),
+        Kernel("expected_power", "Expected harvested power E_P = c_h E[ż²] on an ISO 8608 road",
+               MECH + road + mc,
+               (Output("E_P", E_P, "E_P, W"),), thesis="eqs. 60, 67"),
+        Kernel("power_optimum_polynomial",
+               "Coefficients of the quartic in c with the sign of ∂E_P/∂c",
+               MECH_NO_C + geometry + mc,
+               tuple(Output(f"p_{i}", power_coeffs[i] + 0 * V,
+                            f"coefficient of c^{i}, (N·s/m)^-{i} × common unit")
+                     for i in range(5)),
+               thesis="eqs. 69-71"),
+        Kernel("comfort_optimum_polynomial",
+               "Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c",
+               MECH_NO_C + geometry,
+               tuple(Output(f"q_{i}", comfort_coeffs[i] + 0 * V,
+                            f"coefficient of c^{i}, (N·s/m)^-{i} × common unit")
+                     for i in range(len(comfort_coeffs))),
+               notes="The weighted E[a²] (thesis filter); interior minima are real positive "
+                     "roots where the polynomial changes sign from - to +."),
+    ]
+
+    eqs = [
+        Equation("stochastic:omegac", r"\omega_c", omega_c, "47"),
+        Equation("stochastic:Ha", "H_a(s)", tfs["H_a"], "48"),
+        Equation("stochastic:Hv", "H_v(s)", tfs["H_v"], "61"),
+        Equation("stochastic:Ez2dot", r"E[\dot z^2]", E_v2, "65",
+                 "One-sided ISO PSD: π times the thesis' normalisation."),
+        Equation("stochastic:Ez2", r"E[z^2]", E_z2, "", "Rattle space (not printed)."),
+        Equation("stochastic:EP", "E_P", sympy.factor(E_P), "67"),
+        Equation("stochastic:dEP", r"\mathrm{sign}\,\partial E_P/\partial c",
+                 sympy.Poly(power_poly.as_expr(), c).as_expr(), "69-71",
+                 "A quartic in c; the thesis' τ must not contain c² (see errata)."),
+    ]
+    return Module(
+        name="stochastic",
+        title="ISO 8608 random roads: comfort, power, rattle space, optimal damping (thesis Ch. 4)",
+        doc="Closed-form variances of the quarter-car responses on ISO 8608 roads with the\n"
+            "tire-footprint filter and the thesis comfort weighting, the expected power, and\n"
+            "the polynomials whose roots are the power- and comfort-optimal damping.",
+        kernels=kernels,
+        equations=eqs,
+        constants={
+            "REFERENCE_SPATIAL_FREQUENCY": (0.1, "n0 of ISO 8608, cycle/m"),
+            "ACCELERATION_COEFFICIENTS_AGREE_WITH_EQ55": (
+                bool(acceleration_coefficients_agree),
+                "Whether B/A of eq. 54-55 equals the derived weighted-acceleration response"),
+            "VELOCITY_COEFFICIENTS_AGREE_WITH_EQ66": (
+                bool(velocity_coefficients_agree),
+                "Whether eq. 64/66 equals the derived relative-velocity response up to sign"),
+            "COMFORT_POLYNOMIAL_DEGREE": (comfort_poly.degree(),
+                                          "Degree in c of the comfort-optimum polynomial"),
+            "COMFORT_FILTER_NUMERATOR": ([float(x) for x in FILTER_NUM],
+                                         "eq. 49 numerator, ascending powers of s"),
+            "COMFORT_FILTER_DENOMINATOR": ([float(x) for x in FILTER_DEN],
+                                           "eq. 49 denominator, ascending powers of s"),
+        },
+    )
