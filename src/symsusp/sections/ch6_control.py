@@ -1,0 +1,230 @@
+"""Report section for Chapter 6: control strategies and the self-powered skyhook."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from symsusp import control as C
+from symsusp import control_charts as charts
+from symsusp.control_laws import STRATEGIES
+from symsusp.excitations import Chirp, SpeedHump
+from symsusp.output import progress
+from symsusp.sections import Check, Erratum, Figure, Section, Table
+
+#: Thesis 6.1.5 (text below Fig. 6.4): decrease of |ẍ| vs passive at Points 1-3, %.
+#: None: the thesis gives no number for that point.
+THESIS_BUMP_DECREASE = {
+    "skyhook-onoff": (10.3, 11.2, 28.4),
+    "rakheja-sankar-onoff": (10.3, 11.2, 16.2),
+    "modified-skyhook": (11.3, 56.8, 43.0),
+}
+
+FIG_6_10 = ("passive", "skyhook-onoff", "modified-skyhook", "self-powered")
+
+
+def _engine_check(rig, params, bump):
+    """Worst relative difference engine vs per-period solve_ivp (bump, every strategy)."""
+    from symsusp.reference import control_ivp as R
+    res = C.simulate_strategies(rig, STRATEGIES, [bump], params)
+    worst = 0.0
+    for r in res:
+        ref = R.simulate(rig, r.strategy, params, bump, r.times[1] - r.times[0],
+                         n_periods=r.times.size - 1)
+
+        class _M:
+            pass
+        m = _M()
+        m.excitation, m.times = bump, ref["times"]
+        m.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
+        m.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
+        pk = np.array(C.bump_peaks(m))
+        worst = max(worst, float(np.max(np.abs(np.array(C.bump_peaks(r)) / pk - 1))),
+                    abs(r.mean_square_acceleration / ref["mean_square_acceleration"] - 1))
+        if r.strategy == "passive":
+            ch2 = abs(r.ledger["harvested"] / ref["passive_harvested_ch2"] - 1)
+    return worst, ch2, len(res)
+
+
+def build(outdir, rig, quiet=False) -> Section:
+    """Figs. 6.3-6.6, 6.9-6.11, the bump percentages, the energy ledger and checks."""
+    from symsusp.generated import control as gen
+    progress("ch6: control strategies (bump, frequency response, chirp)", quiet)
+    params = C.control_parameters(rig)
+    bump = SpeedHump()
+    figures, tables, checks = [], [], []
+
+    # -- bump (Figs. 6.3, 6.4) -------------------------------------------------------------
+    bump_res = C.simulate_strategies(rig, STRATEGIES, [bump], params)
+    by = {r.strategy: r for r in bump_res}
+    f63 = Figure("fig_6_3.svg", "Speed-hump profile: 350 mm wide, 50 mm high at 12.6 km/h "
+                 "(eq. 185).", "Fig. 6.3")
+    charts.excitation_profile(bump, outdir / f63.filename, duration=0.2)
+    f64 = Figure("fig_6_4.svg", "Absolute acceleration over the speed hump for every "
+                 "strategy (1 kHz controller).", "Fig. 6.4")
+    charts.acceleration_series(bump_res, outdir / f64.filename, t_max=0.4,
+                               title="speed hump: absolute acceleration")
+    figures += [f63, f64]
+    passive = np.array(C.bump_peaks(by["passive"]))
+    rows = []
+    for s in STRATEGIES[1:]:
+        change = C.percent_change(C.bump_peaks(by[s]), passive)
+        thesis = THESIS_BUMP_DECREASE.get(s)
+        for i in range(3):
+            t_val = f"-{thesis[i]:.1f}" if thesis else "—"
+            diff = f"{change[i] + thesis[i]:+.1f}" if thesis else "—"
+            rows.append([s, f"Point {i + 1}", f"{C.bump_peaks(by[s])[i]:.2f}",
+                         f"{passive[i]:.2f}", t_val, f"{change[i]:+.1f}", diff])
+    tables.append(Table(
+        "Peak absolute acceleration over the speed hump: change vs passive (%)",
+        thesis="Fig. 6.4 / 6.1.5",
+        columns=["strategy", "point", "|ẍ| (m/s²)", "passive |ẍ| (m/s²)", "thesis (%)",
+                 "symsusp (%)", "difference (pp)"], rows=rows,
+        note="Points: 1 = first positive maximum (rising half of the hump), 2 = trough on "
+             "the hump, 3 = just before the wheel leaves the hump (ÿ jumps there, Point 4). "
+             "The thesis quotes one pair (10.3 %, 11.2 %) for 'both semi-active methods' "
+             "and one value at Point 3 per method; here both on-off laws have identical "
+             "Points 1-2 because they switch identically while the hump rises. Differences "
+             "come from (i) the controller model: symsusp decides at 1 kHz and holds the "
+             "choice for the period, the thesis' Matlab model is continuous (solver and "
+             "step not given); (ii) the modified skyhook switches between +c_sky and "
+             "-c_sky every period on the trough (a sampled sliding mode, visible in Fig. "
+             "6.4), so its Point 2 depends on the controller rate; (iii) the thesis reads "
+             "the values off its own curves."))
+
+    # -- frequency response (Figs. 6.5, 6.6) -----------------------------------------------
+    resp = C.frequency_response(rig, STRATEGIES, params)
+    f65 = Figure("fig_6_5.svg", "Acceleration transmissibility RMS(ẍ)/RMS(ÿ), 20 mm "
+                 "harmonic base motion, steady state.", "Fig. 6.5")
+    charts.transmissibility_chart(resp, STRATEGIES, outdir / f65.filename)
+    f66 = Figure("fig_6_6.svg", "RMS of the acceleration transmissibility over 2-9 Hz "
+                 "(lower is better).", "Fig. 6.6")
+    charts.rms_transmissibility_chart(resp, STRATEGIES, outdir / f66.filename)
+    figures += [f65, f66]
+    rms_p = resp["rms_transmissibility"][0]
+    tables.append(Table(
+        "RMS acceleration transmissibility over 2-9 Hz", thesis="Fig. 6.6",
+        columns=["strategy", "RMS transmissibility", "change vs passive (%)"],
+        rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}"]
+              for s, v in zip(STRATEGIES, resp["rms_transmissibility"])],
+        note="The thesis prints no numbers for Fig. 6.6. Qualitatively as in 6.1.5: the "
+             "semi-active laws gain above the natural frequency "
+             f"({math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi):.2f} "
+             "Hz) and not below it; the modified skyhook gains over the whole band."))
+
+    # -- chirp (Figs. 6.9-6.11) ------------------------------------------------------------
+    chirp = Chirp()
+    chirp_res = C.simulate_strategies(rig, FIG_6_10, [chirp], params)
+    f69 = Figure("fig_6_9.svg", "Chirp excitation: 20 mm, 2 → 9 Hz at 0.1 Hz/s for 70 s.",
+                 "Fig. 6.9")
+    charts.excitation_profile(chirp, outdir / f69.filename, duration=7.0)
+    f610 = Figure("fig_6_10.svg", "Absolute acceleration on the chirp: passive, semi-active "
+                  "skyhook, externally powered and self-powered modified skyhook; (b) "
+                  "zoom 1-3 s.", "Fig. 6.10")
+    charts.acceleration_series(chirp_res, outdir / f610.filename, t_max=7.0, zoom=(1.0, 3.0),
+                               title="chirp: absolute acceleration")
+    sp = chirp_res[FIG_6_10.index("self-powered")]
+    f611 = Figure("fig_6_11.svg", "Self-powered modified skyhook: battery power (positive: "
+                  "charging) and stored energy (24 kWh battery, empty at t = 0).", "Fig. 6.11")
+    charts.battery_chart(sp, outdir / f611.filename)
+    figures += [f69, f610, f611]
+
+    ledger_rows = []
+    worst_ledger = 0.0
+    for r in chirp_res + bump_res:
+        worst_ledger = max(worst_ledger, r.ledger["balance_error"], r.ledger["store_error"])
+    for r in chirp_res:
+        L = r.ledger
+        ledger_rows.append([r.strategy, f"{L['work_input']:.1f}", f"{L['harvested']:.1f}",
+                            f"{L['spent_active']:.1f}", f"{L['stored_change']:.1f}",
+                            f"{L['dissipated_internal']:.1f}",
+                            f"{L['dissipated_inherent']:.1f}", f"{L['conversion_loss']:.2g}",
+                            f"{L['mechanical_energy_change']:.3g}",
+                            f"{math.sqrt(r.mean_square_acceleration):.3f}",
+                            f"{L['balance_error']:.1e}"])
+    tables.append(Table(
+        "Energy ledger on the 70 s chirp (J)", thesis="6.3",
+        columns=["strategy", "road work in", "harvested", "spent on active force",
+                 "stored", "R_int loss", "c_f loss", "conversion", "Δ mechanical",
+                 "RMS ẍ (m/s²)", "closure error"], rows=ledger_rows,
+        note="Road work = Δ mechanical + c_f + R_int + conversion + harvested - spent. The "
+             "conversion term (1 - k_e/k_t) F_d ż is zero for Table 2.1 (k_e = k_t). "
+             "Externally powered strategies store into an unbounded store (negative "
+             "'stored': energy bought from outside); the self-powered store never goes "
+             "below zero."))
+
+    # -- checks ------------------------------------------------------------------------------
+    progress("ch6: engine vs solve_ivp (bump, every strategy)", quiet)
+    worst_engine, ch2_err, n = _engine_check(rig, C.control_parameters(rig, initial_energy=0.5),
+                                             SpeedHump(duration=0.4))
+    checks += [
+        Check("control engine: bump peaks and RMS ẍ (exact per-period propagation)",
+              "per-period solve_ivp DOP853, rtol 1e-12, independent scalar laws", n,
+              worst_engine, 1e-8),
+        Check("energy ledger closure (road work vs all sinks)",
+              "Gauss-Legendre energies vs road work, chirp and bump runs",
+              len(chirp_res) + len(bump_res), worst_ledger, 1e-6),
+        Check("passive harvested energy vs Ch. 2 harvested power",
+              "solve_ivp integral of generated.damper.electrical_response power", 1,
+              ch2_err, 1e-9),
+        Check("self-powered stored energy ≥ 0", "minimum over the 70 s chirp (J below 0)",
+              sp.stored_energy.size, max(0.0, -float(sp.stored_energy.min())), 0.0),
+    ]
+
+    # -- errata ------------------------------------------------------------------------------
+    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
+             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
+    neg = sp.modes == 1
+    zd0 = sp.stroke_velocity[:-1][neg]
+    cs = params.skyhook_damping
+    el = gen.electrical_power(-cs * zd0, zd0, *chain)
+    draw = float(np.sum(-el.terminal_power))
+    p_d = float(np.sum(cs * zd0**2))
+    t_b = bump.crossing_time
+    y_print = 0.05 * np.sin(10 * np.pi * np.linspace(0, t_b, 11))**2
+    y_ours = bump.evaluate(np.linspace(0, t_b, 11))[0]
+    errata = [
+        Erratum("185", "agrees", r"y = 0.05\,[\sin(10\pi t)]^2",
+                r"y = h\sin^2(\pi V t/w),\ 0 \le t \le w/V (0 elsewhere)",
+                f"350 mm, 50 mm, 12.6 km/h give πV/w = {math.pi * bump.speed / bump.width:.6f}"
+                f" rad/s = 10π; max difference on the hump {np.abs(y_print - y_ours).max():.1e}"
+                " m. The printed form omits that y = 0 after t = w/V = 0.1 s."),
+        Erratum("183", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c_{sky} d^2\eta_b^2) - R_{int}",
+                r"E_m/I - R_{int} for F_d = c_{sky}\dot z", "checked symbolically in "
+                "derivations/control.py"),
+        Erratum("184", "agrees", r"I_{ref} = \pm k_e k_g\eta_g\dot z/((R_{int}+R_{load})d\eta_b)",
+                r"I_{ref} = F_d/K_F,\ K_F = k_t k_g\eta_g/(d\eta_b)", "equal with R_load of "
+                "eq. 183 (symbolic); the force constant uses k_t, the printed form k_e: equal "
+                "only through eq. 183."),
+        Erratum("186", "agrees", r"P_{gen} = (E_m/(R_{int}+R_{load}))^2 R_{load}",
+                r"I^2 R_{load} (Ch. 2 eq. 28)", f"passive harvested energy vs solve_ivp "
+                f"integral of the Ch. 2 power: {ch2_err:.1e}"),
+        Erratum("189", "differs", r"P_d = -c_{sky}(\dot x - \dot y)^2",
+                r"battery draw = c_{sky}\dot z^2 k_e/k_t + I^2 R_{int} (I = c_{sky}\dot z/K_F)",
+                f"P_d is the mechanical power only; on the 70 s chirp the battery pays "
+                f"{draw / p_d:.3f}× |P_d| at the negative-force decisions (the R_int loss). "
+                "symsusp decides with the exact energy of the coming period."),
+        Erratum("180", "agrees", r"F_d = -k(x-y)\ \text{if}\ (x-y)(\dot x-\dot y) \le 0",
+                r"F_d = -kz cancels the spring force (F_d enters as m_{eq}\ddot z + c_f\dot z + kz + F_d = -m\ddot y)",
+                "the force has the sign of ż, so it is dissipative, but it needs R_load < 0 "
+                "when |kz| > c_max|ż|: the ledger shows that energy as 'spent'."),
+    ]
+    n_neg = float(np.mean(sp.modes == 1))
+    text = (
+        "Every law is piecewise linear in the state, F_d = αz + βż + γẏ, so a controller "
+        "that decides at 1 kHz and holds its choice for one period makes the rig a linear "
+        "system per period. symsusp integrates each period exactly (closed-form 2×2 matrix "
+        "exponential, 4-node Gauss-Legendre input convolution) and advances all strategies, "
+        "parameter sets and excitations together in speculative chunks (accepted up to the "
+        "first change of mode). A fixed-step RK4 with the switching law in the stage "
+        "evaluations was rejected: its error is first order at each switch (about 1e-4 "
+        "relative at 1e-5 s steps) and a Python step loop cannot reach the speed targets. "
+        "The inertance m' is always in m_eq; the controller sets only the electrical force. "
+        f"Self-powered run on the chirp: negative force in {100 * n_neg:.1f} % of the "
+        f"periods, harvested {sp.ledger['harvested']:.1f} J, spent "
+        f"{sp.ledger['spent_active']:.1f} J, minimum store {sp.stored_energy.min():.3g} J. "
+        "The modified skyhook chatters between +c_sky and -c_sky (a sampled sliding mode "
+        "on ẋ = 0); its result depends on the controller rate.")
+    return Section("ch6", "Control strategies and the self-powered skyhook", "Chapter 6",
+                   text=text, figures=figures, tables=tables, errata=errata, checks=checks)
