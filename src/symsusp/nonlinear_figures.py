@@ -106,7 +106,7 @@ def duffing_time(path, p=None):
     _save(fig, path)
 
 
-def duffing_error(path, sigma=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2)):
+def duffing_error(path, sigma=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
     """MMS vs harmonic balance: worst amplitude error vs ε (μ=0.5, f=2, k*=1)."""
     plt = _plt()
     errs = epsilon_error(sigma, epsilons)
@@ -121,7 +121,7 @@ def duffing_error(path, sigma=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1
     return errs
 
 
-def epsilon_error(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2)):
+def epsilon_error(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
     """Worst relative first-harmonic amplitude error of multiple scales vs HB."""
     out = []
     for e in epsilons:
@@ -132,10 +132,8 @@ def epsilon_error(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1, 0.2
             amp, _, _ = D.mms_steady_states(p, [s])
             num = D.hb_states_at(p, s, hb, br)
             mms = amp[0][~np.isnan(amp[0])]
-            if len(num) != len(mms):
-                worst = max(worst, np.nan)
-                continue
-            for a_m, n in zip(mms, num):
+            for n in num:           # each exact state against the nearest MMS state
+                a_m = mms[np.argmin(np.abs(mms - n["a"]))]
                 worst = max(worst, abs(a_m - n["a"]) / n["a"])
         out.append(worst)
     return np.array(out)

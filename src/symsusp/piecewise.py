@@ -179,8 +179,9 @@ def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
         wr = np.sqrt(np.where(ok, W, 1.0))
         fr = wr * w1 / (2 * np.pi)
         ok &= (fr >= f.min()) & (fr <= f.max())
-        det = _gen.stability(a, wr, dl, z1, w21).determinant
-        ph = _gen.steady_phase(a, wr, dl, z1, rho, w21)
+        with np.errstate(divide="ignore", invalid="ignore"):     # a → δ: cos φ0 → 0
+            det = _gen.stability(a, wr, dl, z1, w21).determinant
+            ph = _gen.steady_phase(a, wr, dl, z1, rho, w21)
         out["f"].append(np.where(ok, fr, np.nan))
         out["a"].append(np.where(ok, a, np.nan))
         out["phase"].append(np.where(ok, ph, np.nan))
@@ -420,23 +421,17 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
 
 # ------------------------------------------------------------------------- road
 def city_road(duration=20.0, speed_kmh=50.0, dt=1e-3, seed=1, components=400):
-    """ISO 8608 City road (class-B-like G_d(n0) = 256e-6 m³, w = 2) in time.
+    """ISO 8608 City road in time: G_d(n) = 256e-6 (n/0.1)^-2 m³ (thesis Table 4.1).
 
     A random-phase superposition of ``components`` spatial frequencies on
-    n ∈ [0.011, 2.83] cycles/m at the given speed. Used when ``symsusp.road`` is absent.
+    n ∈ [0.011, 2.83] cycles/m at the given speed (written here because the road module
+    of the stochastic issue was not available when this was built).
 
     Returns
     -------
     t, y, ydd : ndarray
         Time (s), road displacement (m) and its second derivative (m/s²).
     """
-    try:
-        from symsusp import road as _road     # the stochastic issue's module, if present
-        if hasattr(_road, "city_profile_time"):
-            return _road.city_profile_time(duration=duration, speed_kmh=speed_kmh, dt=dt,
-                                           seed=seed)
-    except ImportError:
-        pass
     v = speed_kmh / 3.6
     n = np.linspace(0.011, 2.83, components)
     dn = n[1] - n[0]
