@@ -23,6 +23,7 @@ from sympy import I, Rational, atan, integrate, pi, sqrt
 
 from derivations.common import ARG, c, c_f, c_h, k, m, m_i, omega
 from derivations.common import c_eq as c_total
+from derivations.common import m_eq as m_total
 from derivations.damper import s, transfer_functions
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
@@ -142,6 +143,26 @@ def antiderivative_F(root):
     return merged.subs(r, rr).subs(rr**2, -root)
 
 
+DELTA = sympy.Symbol(r"\Delta")
+
+
+def delta_display():
+    """Δ(ω) = (k − m_eq ω²)² + c_eq² ω² in display symbols (the squared |denominator|)."""
+    return (k - m_total * omega**2)**2 + c_total**2 * omega**2
+
+
+def display(expr):
+    """An expression rewritten for typesetting in m_eq, c_eq and Δ (value unchanged)."""
+    e = sympy.sympify(expr).subs(c, c_total - c_f)
+    cands = [sympy.factor(e.subs(m_i, m_total - m)), sympy.factor(e.subs(m, m_total - m_i))]
+    e = min(cands, key=sympy.count_ops)
+    e = e.subs(sympy.expand(delta_display()), DELTA)
+    back = {m_total: m + m_i, c_total: c_f + c, DELTA: sympy.expand((k - m_eq * omega**2)**2
+                                                                      + c_eq**2 * omega**2)}
+    assert sympy.simplify(e.subs(back) - sympy.sympify(expr).subs(c_total, c_f + c)) == 0
+    return e
+
+
 def conjugate_divided_differences():
     """Divided differences over a conjugate root pair in real arithmetic.
 
@@ -248,13 +269,19 @@ def derive() -> Module:
         # ∫ (r1 σ + r0)/D dω = (r1 J1 + r0 J0),  J0 = dd_F/m_eq², J1 = dd_H/m_eq²
         total = poly_part + (r1 * dd_H + r0 * dd_F) / D_M.LC()
         result = (total / (omega_high - omega_low)).xreplace({M: m + m_i})
+        parts[0] = tuple(sympy.factor(x.xreplace({M: m_total}))
+                         for x in (quotient.as_expr(), r1, r0))
         assert sympy.cancel(quotient.as_expr() * D_M.as_expr() + remainder.as_expr()
                             - num.as_expr()) == 0
         return result
 
+    parts = [None]
     mean_a2 = band_mean(a2)
+    parts_a2 = parts[0]
     mean_p = band_mean(p)
+    parts_p = parts[0]
     mean_lam2 = band_mean(lam2)
+    parts_lam2 = parts[0]
 
     # -- bounce maximum (eq. 37): d(λ²)/dω = 0 ---------------------------------------------
     stationary = sympy.solve(sympy.numer(sympy.together(sympy.diff(lam2, omega))), omega)
@@ -374,44 +401,57 @@ def derive() -> Module:
                thesis="eq. 19"),
     ]
 
-    lam_sym, a_sym, v_sym, p_sym = sympy.symbols(r"\lambda a \nu p")
-    printed_a2 = omega**4 * (m / m_eq)**2 * (k**2 + c_eq**2 * omega**2) / den
+    J0, J1 = sympy.symbols("J_0 J_1")
+    to_J = {dd_F: J0 * D_lead, dd_H: J1 * D_lead}
     eqs = [
-        Equation("harmonic:Xa", r"a = \left|\ddot X/Y\right|", sqrt(a2), "24",
+        Equation("harmonic:Delta", DELTA, delta_display(), "",
+                 "Squared modulus of the characteristic polynomial $m_{eq}s^2+c_{eq}s+k$ at "
+                 "$s=i\\omega$; $m_{eq}=m+m'$, $c_{eq}=c_f+c$."),
+        Equation("harmonic:Xa", r"a = \left|\ddot X/Y\right|", display(sqrt(a2)), "24",
                  "Derived from $X/Y$ (eq. 42): numerator $\\omega^2\\sqrt{(k-m'\\omega^2)^2"
                  "+c_{eq}^2\\omega^2}$, not the printed $(m/m_{eq})\\omega^2\\sqrt{k^2+"
                  "c_{eq}^2\\omega^2}$."),
         Equation("harmonic:RMSa", r"RMS_a^2", r"\frac{1}{\omega_{high}-\omega_{low}}"
                  r"\int_{\omega_{low}}^{\omega_{high}} a^2\,d\omega", "25"),
-        Equation("harmonic:v", r"\nu = \left|\dot Z/Y\right|", sqrt(v2), "32"),
-        Equation("harmonic:p", r"p = \left|P_{avg}/Y^2\right|", p, "33",
+        Equation("harmonic:v", r"\nu = \left|\dot Z/Y\right|", display(sqrt(v2)), "32"),
+        Equation("harmonic:p", r"p = \left|P_{avg}/Y^2\right|", display(p), "33",
                  "$c_h = P_{inst}/\\dot z^2$ from the damper derivation (eq. 30)."),
-        Equation("harmonic:lambda", r"\lambda = \left|Z/Y\right|", sqrt(lam2), "37"),
-        Equation("harmonic:D", sympy.Symbol("D(\\sigma)"), D.as_expr(), "",
-                 "Common denominator of $a^2$, $\\nu^2$, $\\lambda^2$, $p$ with $\\sigma=\\omega^2$."),
-        Equation("harmonic:roots", r"s_{1,2}", mean_root + sympy.Symbol(r"\pm") * half_diff, ""),
+        Equation("harmonic:lambda", r"\lambda = \left|Z/Y\right|", display(sqrt(lam2)), "37"),
+        Equation("harmonic:D", sympy.Symbol("D(\\sigma)"), display(D.as_expr()), "",
+                 "Common denominator of $a^2$, $\\nu^2$, $\\lambda^2$, $p$ with "
+                 "$\\sigma=\\omega^2$: $\\Delta = D(\\omega^2)$."),
+        Equation("harmonic:roots", r"s_{1,2}", display(mean_root) + sympy.Symbol(r"\pm")
+                 * display(half_diff), ""),
         Equation("harmonic:F", r"F(\sigma)", r"\int_{\omega_{low}}^{\omega_{high}}"
                  r"\frac{d\omega}{\omega^2-\sigma} = " + sympy.latex(F(sigma)), ""),
-        Equation("harmonic:meana2", r"RMS_a^2", mean_a2.subs({dd_F: sympy.Symbol("J_0") * D_lead,
-                                                             dd_H: sympy.Symbol("J_1") * D_lead}),
-                 "25", "$J_0 = [F(s_1)-F(s_2)]/(m_{eq}^2(s_1-s_2))$, "
+        Equation("harmonic:bandmean", r"\overline{g}",
+                 r"\frac{1}{\omega_{high}-\omega_{low}}\left[\int_{\omega_{low}}^{\omega_{high}}"
+                 r"Q_g(\omega^2)\,d\omega + R_{g,1}J_1 + R_{g,0}J_0\right]", "25, 34",
+                 "For $g = N_g(\\omega^2)/D(\\omega^2)$: $N_g = Q_g D + R_{g,1}\\sigma + R_{g,0}$; "
+                 "$J_0 = [F(s_1)-F(s_2)]/(m_{eq}^2(s_1-s_2))$, "
                  "$J_1 = [s_1F(s_1)-s_2F(s_2)]/(m_{eq}^2(s_1-s_2))$."),
-        Equation("harmonic:AVGp", r"AVG_p", mean_p.subs({dd_F: sympy.Symbol("J_0") * D_lead,
-                                                        dd_H: sympy.Symbol("J_1") * D_lead}),
-                 "34"),
-        Equation("harmonic:wstar", r"\omega^{*2}", w_star_sq, "37",
+    ]
+    for tag, name, (quot, rem1, rem0) in (("a", "a^2", parts_a2), ("p", "p", parts_p),
+                                          ("lambda", "\\lambda^2", parts_lam2)):
+        eqs += [
+            Equation(f"harmonic:Q{tag}", f"Q_{{{name}}}(\\sigma)", quot, "25, 34" if tag != "lambda" else ""),
+            Equation(f"harmonic:R1{tag}", f"R_{{{name},1}}", rem1, ""),
+            Equation(f"harmonic:R0{tag}", f"R_{{{name},0}}", rem0, ""),
+        ]
+    eqs += [
+        Equation("harmonic:wstar", r"\omega^{*2}", display(w_star_sq), "37",
                  "Interior maximum of $\\lambda$ where positive; otherwise $\\lambda$ rises "
                  "monotonically and the band maximum is at $\\omega_{high}$."),
-        Equation("harmonic:lampeak", r"\lambda(\omega^*)^2", lam_peak_sq, "37"),
-        Equation("harmonic:Ec", r"E_c", energies["E_c"], "19"),
-        Equation("harmonic:Ef", r"E_f", energies["E_f"], "19"),
-        Equation("harmonic:Ek", r"E_k", energies["E_k"], "19",
+        Equation("harmonic:lampeak", r"\lambda(\omega^*)^2", display(lam_peak_sq), "37"),
+        Equation("harmonic:Ec", r"E_c", display(energies["E_c"]), "19"),
+        Equation("harmonic:Ef", r"E_f", display(energies["E_f"]), "19"),
+        Equation("harmonic:Ek", r"E_k", display(energies["E_k"]), "19",
                  "Counted as the peak kinetic plus peak potential energy of the stroke "
                  "oscillation (the thesis does not define it)."),
-        Equation("harmonic:Win", r"\oint m\omega^2 Y\sin\omega t\,\dot z\,dt", W_in, "",
+        Equation("harmonic:Win", r"\oint m\omega^2 Y\sin\omega t\,\dot z\,dt",
+                 display(W_in), "",
                  "Energy balance: equals $E_c + E_f$ (checked symbolically)."),
     ]
-    del printed_a2, lam_sym, a_sym, v_sym, p_sym
     return Module(
         name="harmonic",
         title="Harmonic excitation: transmissibilities and band indices (thesis Ch. 2.3, 3)",
