@@ -83,6 +83,8 @@ def variance(H, cache):
     """π G0 V ∫|H(iω)|² dω: the variance of the response to ẏ (H from ẏ), in SI units."""
     num_c, den_c = coefficients(H)
     n = len(den_c) - 1
+    # Not strictly proper (e.g. the unweighted acceleration with m' > 0): infinite variance.
+    assert len(num_c) <= n, "response is not strictly proper: its variance is infinite"
     if n not in cache:
         cache[n] = spectral.integral_by_partial_fractions(n)[0]
     a, b = spectral.coefficient_symbols(n)
@@ -136,7 +138,6 @@ def derive() -> Module:
     tfs, per_velocity = responses()
     cache = {}
     E_a2, num_aw, den_aw = variance(per_velocity["acceleration_weighted"], cache)
-    E_a2_raw, _, _ = variance(per_velocity["acceleration"], cache)
     E_v2, num_v, den_v = variance(per_velocity["relative_velocity"], cache)
     E_z2, _, _ = variance(per_velocity["relative_displacement"], cache)
     num_a, den_a = coefficients(per_velocity["acceleration"])
@@ -196,7 +197,9 @@ def derive() -> Module:
                      for i in range(len(den_a))) +
                tuple(Output(f"B_{i}", num_a[i] + 0 * V, f"numerator coefficient of s^{i}")
                      for i in range(len(num_a))),
-               notes="Multiply by a comfort weighting (e.g. ISO 2631-1 W_k) at run time."),
+               notes="Not strictly proper when m' > 0 (the unweighted E[a²] is infinite on a "
+                     "white road velocity); multiply by a comfort weighting (e.g. ISO 2631-1 "
+                     "W_k) at run time."),
         Kernel("velocity_spectrum_coefficients",
                "Coefficients of the relative-velocity response to the road velocity",
                MECH + geometry,
@@ -210,7 +213,6 @@ def derive() -> Module:
                "ISO 8608 road (w = 2)",
                MECH + road,
                (Output("E_a2", E_a2, "E[a²], comfort-weighted (thesis filter), m²/s⁴"),
-                Output("E_a2_unweighted", E_a2_raw, "E[a²] without weighting, m²/s⁴"),
                 Output("E_zdot2", E_v2, "E[ż²], m²/s²"),
                 Output("E_z2", E_z2, "E[z²] (rattle space squared), m²")),
                thesis="eqs. 56, 65",

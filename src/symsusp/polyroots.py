@@ -1,0 +1,148 @@
+"""Vectorised closed-form roots of real quartics (Ferrari + Cardano, complex arithmetic).
+
+Used for the power-optimal damping: millions of quartics at once, no Python loop over
+points. Work is done in blocks that fit in cache.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_BLOCK = 1 << 15
+
+
+def _monic_quartic_block(e0, e1, e2, e3):
+    p = e2 - 0.375 * e3 * e3
+    q = e1 - 0.5 * e2 * e3 + 0.125 * e3**3
+    r = e0 - 0.25 * e1 * e3 + 0.0625 * e2 * e3 * e3 - (3.0 / 256.0) * e3**4
+    # resolvent 8μ³ + 8pμ² + (2p² - 8r)μ - q² = 0, depressed with μ = t - p/3
+    P = -p * p / 12.0 - r
+    Q = -p**3 / 108.0 + p * r / 3.0 - q * q / 8.0
+    D = (Q * Q / 4.0 + P**3 / 27.0).astype(complex)
+    sign = np.where(Q >= 0, 1.0, -1.0)                 # avoid cancellation in -Q/2 ∓ √D
+    u = -Q / 2.0 - sign * np.sqrt(D)
+    C = u ** (1.0 / 3.0)
+    C = np.where(C == 0, 1e-300, C)
+    mu = C - P / (3.0 * C) - p / 3.0
+    w = np.sqrt(2.0 * mu)
+    w = np.where(w == 0, 1e-300, w)
+    shift = e3 / 4.0
+    d_plus = np.sqrt(-2.0 * p - 2.0 * mu - 2.0 * q / w)
+    d_minus = np.sqrt(-2.0 * p - 2.0 * mu + 2.0 * q / w)
+    return np.stack([(w + d_plus) / 2 - shift, (w - d_plus) / 2 - shift,
+                     (-w + d_minus) / 2 - shift, (-w - d_minus) / 2 - shift], axis=-1)
+
+
+def monic_quartic_roots(e0, e1, e2, e3):
+    """The four roots of x⁴ + e3 x³ + e2 x² + e1 x + e0 (real coefficient arrays).
+
+    Returns
+    -------
+    numpy.ndarray, complex, shape (..., 4)
+        Unordered roots; accuracy is that of Ferrari's formulas (polish the root you keep
+        with :func:`newton_polish`).
+    """
+    arrays = np.broadcast_arrays(*[np.asarray(x, dtype=float) for x in (e0, e1, e2, e3)])
+    shape = arrays[0].shape
+    flat = [a.ravel() for a in arrays]
+    out = np.empty((flat[0].size, 4), dtype=complex)
+    with np.errstate(all="ignore"):
+        for start in range(0, flat[0].size, _BLOCK):
+            sl = slice(start, start + _BLOCK)
+            out[sl] = _monic_quartic_block(*(f[sl] for f in flat))
+    return out.reshape(shape + (4,))
+
+
+def _largest_real_cubic_root(P, Q):
+    """Largest real root of t³ + P t + Q = 0 (real arrays; Cardano / trigonometric)."""
+    D = Q * Q / 4.0 + P * P * P / 27.0
+    sign = np.where(Q >= 0, 1.0, -1.0)
+    u = np.cbrt(-Q / 2.0 - sign * np.sqrt(np.maximum(D, 0.0)))
+    u = np.where(u == 0, 1e-300, u)
+    one_root = u - P / (3.0 * u)
+    m = np.sqrt(np.maximum(-P / 3.0, 0.0))
+    m_safe = np.where(m == 0, 1e-300, m)
+    cos_arg = np.clip(-Q / (2.0 * m_safe * m_safe * m_safe), -1.0, 1.0)
+    three_roots = 2.0 * m * np.cos(np.arccos(cos_arg) / 3.0)
+    return np.where(D > 0, one_root, three_roots)
+
+
+def _real_quartic_block(e0, e1, e2, e3):
+    e3_2 = e3 * e3
+    p = e2 - 0.375 * e3_2
+    q = e1 - 0.5 * e2 * e3 + 0.125 * e3_2 * e3
+    r = e0 - 0.25 * e1 * e3 + 0.0625 * e2 * e3_2 - (3.0 / 256.0) * e3_2 * e3_2
+    # The resolvent 8μ³ + 8pμ² + (2p² - 8r)μ - q² is -q² ≤ 0 at μ = 0: its largest real
+    # root is ≥ 0, so both Ferrari quadratics have real coefficients.
+    p2 = p * p
+    mu = _largest_real_cubic_root(-p2 / 12.0 - r, p * (r / 3.0 - p2 / 108.0) - q * q / 8.0)
+    mu = mu - p / 3.0
+    w = np.sqrt(np.maximum(2.0 * mu, 0.0))
+    w_safe = np.where(w == 0, 1e-300, w)
+    shift = e3 / 4.0
+    disc_plus = -2.0 * p - 2.0 * mu - 2.0 * q / w_safe
+    disc_minus = -2.0 * p - 2.0 * mu + 2.0 * q / w_safe
+    root_plus = np.sqrt(np.where(disc_plus >= 0, disc_plus, np.nan))
+    root_minus = np.sqrt(np.where(disc_minus >= 0, disc_minus, np.nan))
+    return np.stack([(w + root_plus) / 2 - shift, (w - root_plus) / 2 - shift,
+                     (-w + root_minus) / 2 - shift, (-w - root_minus) / 2 - shift], axis=-1)
+
+
+def monic_quartic_real_roots(e0, e1, e2, e3):
+    """The real roots of x⁴ + e3 x³ + e2 x² + e1 x + e0, NaN where a root is complex.
+
+    Ferrari's method in real arithmetic (the resolvent cubic always has a real root
+    μ ≥ 0). A double root may come out as NaN or with reduced accuracy; polish with
+    :func:`newton_polish`.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 4)
+        Real roots (unordered) and NaN for each complex root.
+    """
+    arrays = np.broadcast_arrays(*[np.asarray(x, dtype=float) for x in (e0, e1, e2, e3)])
+    shape = arrays[0].shape
+    flat = [a.ravel() for a in arrays]
+    out = np.empty((flat[0].size, 4))
+    with np.errstate(all="ignore"):
+        for start in range(0, flat[0].size, _BLOCK):
+            sl = slice(start, start + _BLOCK)
+            out[sl] = _real_quartic_block(*(f[sl] for f in flat))
+    return out.reshape(shape + (4,))
+
+
+def polyval_ascending(coeffs, x):
+    """Σ coeffs[..., i] x^i by Horner's rule (coefficients on the last axis)."""
+    coeffs = np.asarray(coeffs)
+    result = coeffs[..., -1] * np.ones_like(x)
+    for i in range(coeffs.shape[-1] - 2, -1, -1):
+        result = result * x + coeffs[..., i]
+    return result
+
+
+def newton_polish(coeffs, x, steps: int = 2):
+    """Newton steps on the real polynomial Σ coeffs[..., i] x^i from real starts ``x``."""
+    coeffs = np.asarray(coeffs, dtype=float)
+    deriv = coeffs[..., 1:] * np.arange(1, coeffs.shape[-1])
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            f = polyval_ascending(coeffs, x)
+            fp = polyval_ascending(deriv, x)
+            step = np.where(fp != 0, f / fp, 0.0)
+            x = x - step
+    return x
+
+
+def companion_roots(coeffs):
+    """All roots of Σ coeffs[..., i] x^i (any degree) by batched companion eigenvalues."""
+    c = np.asarray(coeffs, dtype=float)
+    n = c.shape[-1] - 1
+    lead = c[..., -1:]
+    monic = c[..., :-1] / lead
+    M = np.zeros(c.shape[:-1] + (n, n))
+    M[..., 1:, :-1] = np.eye(n - 1)
+    M[..., :, -1] = -monic
+    return np.linalg.eigvals(M)
+
+
+__all__ = ["companion_roots", "monic_quartic_real_roots", "monic_quartic_roots", "newton_polish", "polyval_ascending"]
