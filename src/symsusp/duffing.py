@@ -77,11 +77,16 @@ def mms_steady_states(p: DuffingParameters, sigma):
     """
     sigma = np.atleast_1d(np.asarray(sigma, dtype=float))
     c = _gen.amplitude_cubic(sigma, p.mu, p.forcing, p.cubic_stiffness)
-    comp = np.zeros((len(sigma), 3, 3))
-    comp[:, 0, :] = -np.stack([c.c2, c.c1, c.c0], axis=1) / c.c3[:, None]
-    comp[:, 1, 0] = comp[:, 2, 1] = 1.0
-    roots = np.linalg.eigvals(comp)
-    real = np.abs(roots.imag) < 1e-9 * (1 + np.abs(roots.real))
+    if p.cubic_stiffness == 0:              # linear: (σ² + μ²) a² = f²/4, one root
+        roots = np.full((len(sigma), 3), np.nan, dtype=complex)
+        roots[:, 0] = -c.c0 / c.c1
+    else:
+        comp = np.zeros((len(sigma), 3, 3))
+        comp[:, 0, :] = -np.stack([c.c2, c.c1, c.c0], axis=1) / c.c3[:, None]
+        comp[:, 1, 0] = comp[:, 2, 1] = 1.0
+        roots = np.linalg.eigvals(comp)
+    with np.errstate(invalid="ignore"):
+        real = np.abs(roots.imag) < 1e-9 * (1 + np.abs(roots.real))
     a2 = np.where(real & (roots.real > 0), roots.real, np.nan)
     amp = np.sort(np.sqrt(a2), axis=1)
     sig = sigma[:, None] * np.ones((1, 3))

@@ -28,12 +28,12 @@ def _save(fig, path):
 
 
 # ---------------------------------------------------------------------- Duffing
-def duffing_response(path, p=None, hb_result=None):
+def duffing_response(path, p=None, hb_result=None, sigma_range=(-5.0, 25.0)):
     """Fig. 5.4/5.6: MMS curve (stable/unstable), MMS sweeps, HB branch with Floquet."""
     plt = _plt()
     p = p or D.DuffingParameters()
     cur = D.mms_curve(p)
-    s = np.linspace(-5, 25, 301)
+    s = np.linspace(*sigma_range, 301)
     up, gu = D.mms_sweep(p, s)
     dn, gd = D.mms_sweep(p, s[::-1])
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
@@ -48,7 +48,7 @@ def duffing_response(path, p=None, hb_result=None):
     ax[1].plot(s, gu, "b--", lw=1)
     ax[1].plot(s[::-1], gd, "m-.", lw=1)
     if hb_result is None:
-        hb, br = D.hb_branch(p, -5, 25)
+        hb, br = D.hb_branch(p, *sigma_range)
     else:
         hb, br = hb_result
     a = hb.first_harmonic(br.coefficients)
@@ -56,8 +56,9 @@ def duffing_response(path, p=None, hb_result=None):
                "g-", alpha=0.6, label="harmonic balance (exact eq. 94), stable")
     ax[0].plot(np.where(~br.stable, br.parameter, np.nan), np.where(~br.stable, a, np.nan),
                "g:", label="harmonic balance, Floquet-unstable")
-    ax[0].set_xlim(-5, 25)
-    ax[0].set_ylim(0, max(8, p.peak_amplitude * 1.3))
+    ax[0].set_xlim(*sigma_range)
+    ax[1].set_xlim(*sigma_range)
+    ax[0].set_ylim(0, 1.3 * p.peak_amplitude)
     ax[0].set_xlabel("detuning σ")
     ax[0].set_ylabel("amplitude a")
     ax[1].set_xlabel("detuning σ")

@@ -373,7 +373,8 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     -------
     dict
         ``linear`` {bandwidth_hz, E_p (W), FoM (W·Hz), f_peak (Hz)} and ``nonlinear``
-        {bandwidth_hz, E_p, FoM, up {f_peak, f_low, f_high, f_jump}, down {...}}, plus
+        {bandwidth_hz, E_p, FoM, up {f_peak, f_low, f_high, f_jump}, down {...}} (f_jump
+        is None when the sweeps show no hysteresis, i.e. no jump), plus
         the curves (``f``, ``P_up``, ``P_down``, ``P_linear`` in W).
     """
     check_frequency_range(f_low, f_high)
@@ -404,9 +405,11 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     bw_non = band_up["f_high"] - band_dn["f_low"]                            # eq. 170
     bw_lin = band_li["f_high"] - band_li["f_low"]
     up_d = {k: band_up[k] for k in ("f_peak", "f_low", "f_high")}
-    up_d["f_jump"] = jump_frequency(f, up)
+    # a jump needs hysteresis: the two sweeps differ (by > 1 %) somewhere
+    hyst = np.abs(up - down) > 0.01 * np.maximum(np.abs(up), np.abs(down))
+    up_d["f_jump"] = jump_frequency(f, up) if hyst.any() else None
     dn_d = {k: band_dn[k] for k in ("f_peak", "f_low", "f_high")}
-    dn_d["f_jump"] = jump_frequency(f[::-1], down[::-1])
+    dn_d["f_jump"] = jump_frequency(f[::-1], down[::-1]) if hyst.any() else None
     return {
         "method": method,
         "linear": {"bandwidth_hz": bw_lin, "E_p": E_lin, "FoM": E_lin * bw_lin,

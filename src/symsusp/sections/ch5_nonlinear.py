@@ -201,6 +201,12 @@ def build(outdir, rig, quiet=False) -> Section:
                         "exact branch does not bend back inside the range — the perturbation "
                         "result is an O(ε) approximation only for |εσ| ≪ 1.",
                         "Figs. 5.4, 5.6", lambda path: NF.duffing_response(path, p, hb_fig)))
+    q = D.DuffingParameters(0.01, 0.5, 2.0, 1.0)
+    figures.append(_fig(outdir, "fig_5_4_small_eps.svg",
+                        "The same comparison in the small-parameter regime (ε = 0.01, μ = 0.5, "
+                        "f = 2, k* = 1, |εσ| ≤ 0.05): multiple scales and harmonic balance "
+                        "overlap to O(ε), turning points included.", "Fig. 5.4",
+                        lambda path: NF.duffing_response(path, q, None, (-5.0, 5.0))))
     figures.append(_fig(outdir, "fig_5_5.svg", "Slow-flow trajectories at σ = 10 from "
                         "(0.5, 1.1) and (4, 0.1) and the three steady states (dots: stable foci, "
                         "cross: saddle).", "Fig. 5.5", NF.duffing_phase_plane, p))
