@@ -164,20 +164,28 @@ def select_modes(laws, z, zdot, ydot, funded):
     xdot = zdot + ydot
     product = laws["skyhook_weight"] * (xdot * zdot) + laws["rs_weight"] * (z * zdot)
     on = product >= 0
-    demand = laws["c_sky"] * xdot * zdot            # c_sky ẋ ż against c ż²
-    zz = zdot * zdot
-    clip_hi = laws["continuous"] & ((demand > laws["c_max"] * zz)
-                                    | ((zdot == 0) & (xdot != 0)))
-    clip_lo = laws["continuous"] & (demand < laws["c_min"] * zz)
-    on_mode = np.where(clip_hi, CLIP, np.where(clip_lo, OFF, ON))
-    off_mode = np.where(laws["self_powered"] & ~funded, UNFUNDED, OFF)
+    if laws.get("any_continuous", True):
+        demand = laws["c_sky"] * xdot * zdot            # c_sky ẋ ż against c ż²
+        zz = zdot * zdot
+        clip_hi = laws["continuous"] & ((demand > laws["c_max"] * zz)
+                                        | ((zdot == 0) & (xdot != 0)))
+        clip_lo = laws["continuous"] & (demand < laws["c_min"] * zz)
+        on_mode = np.where(clip_hi, CLIP, np.where(clip_lo, OFF, ON))
+    else:
+        on_mode = ON
+    if laws.get("any_self_powered", True):
+        off_mode = np.where(laws["self_powered"] & ~funded, UNFUNDED, OFF)
+    else:
+        off_mode = OFF
     return np.where(on, on_mode, off_mode)
 
 
 def law_columns(tables):
     """Stack the selection flags of several :class:`LawTable` into (B, 1) columns."""
-    col = lambda v, dt=float: np.array(v, dtype=dt)[:, None]
+    col = lambda v, dt=float: np.array(v, dtype=dt)[:, None]  # noqa: E731
     return {
+        "any_continuous": any(t.continuous for t in tables),
+        "any_self_powered": any(t.self_powered for t in tables),
         "skyhook_weight": col([t.skyhook_weight for t in tables]),
         "rs_weight": col([t.rs_weight for t in tables]),
         "continuous": col([t.continuous for t in tables], bool),

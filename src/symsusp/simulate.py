@@ -255,25 +255,35 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         change = sel != j_col
         first = np.where(change.any(axis=1), np.argmax(change, axis=1) + 1, K)
         L = np.minimum(first, N - n0)
-        keep = ks[None, :] < L[:, None]
-        rows = np.broadcast_to(a_col, keep.shape)[keep]
-        cols_t = (n0[:, None] + 1 + ks)[keep]
-        states[rows, cols_t] = s_next[keep]
-        stored[rows, cols_t] = e_seq[keep]
-        modes[rows, cols_t - 1] = np.broadcast_to(j_col, keep.shape)[keep]
         last = L - 1
         ar = np.arange(active.size)
-        spilled[active] += raw[ar, last] - e_seq[ar, last]
+        if active.size == 1:       # one member: plain slices are cheaper than masks
+            b, a, L0 = active[0], n0[0], L[0]
+            states[b, a + 1:a + 1 + L0] = s_next[0, :L0]
+            modes[b, a:a + L0] = j[0]
+            if energy_forms is not None:
+                stored[b, a + 1:a + 1 + L0] = e_seq[0, :L0]
+        else:
+            keep = ks[None, :] < L[:, None]
+            rows = np.broadcast_to(a_col, keep.shape)[keep]
+            cols_t = (n0[:, None] + 1 + ks)[keep]
+            states[rows, cols_t] = s_next[keep]
+            modes[rows, cols_t - 1] = np.broadcast_to(j_col, keep.shape)[keep]
+            if energy_forms is not None:
+                stored[rows, cols_t] = e_seq[keep]
+        if energy_forms is not None:
+            spilled[active] += raw[ar, last] - e_seq[ar, last]
+            e_cur[active] = e_seq[ar, last]
         pos[active] = n0 + L
         s_cur[active] = s_next[ar, last]
-        e_cur[active] = e_seq[ar, last]
         m_cur[active] = sel[ar, last]
         # next chunk length: long when whole chunks were accepted, short when chattering
         longest = int(first.max())
-        K = min(K_max, 2 * K) if longest >= K else max(16, min(K_max, 2 * longest))
+        K = min(K_max, 2 * K) if longest >= K else max(64, min(K_max, 4 * longest))
         if (pos >= N).any():
             active = np.nonzero(pos < N)[0]
-            lc = {key: v[active] for key, v in cols.items()}
+            lc = {key: (v[active] if isinstance(v, np.ndarray) else v)
+                  for key, v in cols.items()}
     if energy_forms is None:
         stored[:] = stored[:, :1]      # filled in by the ledger (unbounded store)
     return Trajectory(h, times, states, modes, stored, spilled, iterations, pl, gains,

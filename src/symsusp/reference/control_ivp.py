@@ -65,11 +65,13 @@ def _force_rule(strategy, p, z, zd, yd, stored, draw_if_negative):
 
 
 def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=1e-12,
-             atol=1e-14):
+             atol=1e-14, start_period=0, initial_state=(0.0, 0.0), initial_energy=None):
     """Reference run. Returns dict of grid arrays (a⁺, a⁻, z, ż, stored) and integrals.
 
     ``time_step`` (s) and ``n_periods`` must be the engine's grid for a like-for-like
     comparison (default: ``round(duration / time_step)`` periods of ``time_step``).
+    ``start_period``, ``initial_state`` (z m, ż m/s) and ``initial_energy`` (J) start the
+    run inside the excitation (periods ``start_period`` … ``start_period + n_periods``).
     """
     m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
     meq = m + mi
@@ -106,9 +108,10 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         return sol.y[:, -1]
 
     w = np.zeros(5)
-    stored = params.initial_energy
-    a_plus, a_minus, zs, zds, store = [], [], [0.0], [0.0], [stored]
-    for n in range(N):
+    w[:2] = initial_state
+    stored = params.initial_energy if initial_energy is None else initial_energy
+    a_plus, a_minus, zs, zds, store = [], [], [w[0]], [w[1]], [stored]
+    for n in range(start_period, start_period + N):
         t0 = n * h
         _, yd0, ydd0 = (float(v) for v in excitation.evaluate(t0))
         draw = lambda rule: run_period(rule, t0, np.r_[w[:2], 0, 0, 0])[3]
@@ -125,7 +128,7 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         zs.append(w[0])
         zds.append(w[1])
         store.append(stored)
-    return {"times": h * np.arange(N + 1), "acceleration": np.array(a_plus),
+    return {"times": h * np.arange(start_period, start_period + N + 1), "acceleration": np.array(a_plus),
             "acceleration_left": np.array(a_minus), "stroke": np.array(zs),
             "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
             "mean_square_acceleration": w[2] / (N * h),
