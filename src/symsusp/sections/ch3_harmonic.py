@@ -14,7 +14,8 @@ import numpy as np
 from symsusp import harmonic as H
 from symsusp import harmonic_charts as charts
 from symsusp.generated import damper as _damper
-from symsusp.optimize import harmonic_local_optimum, harmonic_ranges
+from symsusp.optimize import (harmonic_global_optimum, harmonic_local_optimum,
+                              harmonic_ranges)
 from symsusp.output import progress
 from symsusp.reference import harmonic as ref
 from symsusp.sections import Check, Erratum, Figure, Section, Table
@@ -102,6 +103,35 @@ def _optima_table(rig):
     return Table("Optimum damping at the rig's spring (Sec. 3.4)",
                  ["goal", "c thesis (N·s/m)", "R_load thesis (Ω)", "c symsusp (N·s/m)",
                   "R_load symsusp (Ω)", "where"], rows, thesis="Sec. 3.4", note=note)
+
+
+def _global_table(rig):
+    ranges = harmonic_ranges(rig)
+    thesis = {"comfort": "k₁ (softest), c₁ (softest)", "power": "k₈ (hardest), c₅ (moderate)"}
+    rows = []
+    found = {}
+    for goal in ("comfort", "power"):
+        b = harmonic_global_optimum(rig, goal, ranges, 2.0)
+        found[goal] = b
+        rows.append([goal, thesis[goal], b["k"], b["c"], b["R_load"], b["rms_a"], b["avg_p"],
+                     b["max_lambda"]])
+    soft = band_indices_at(rig, ranges.k_range[0], ranges.c_range[0], ranges)
+    note = (f"Bounce limit 2, k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
+            f"c from R_load 490-10 Ω, 2-9 Hz. The power optimum agrees with the thesis "
+            f"(hardest spring, moderate damping; max λ = {found['power']['max_lambda']:.2f}, "
+            f"so the bounce limit is {'active' if found['power']['max_lambda'] > 1.999 else 'not active'}). For "
+            f"comfort the softest damping is optimal as in the thesis, but the model's best "
+            f"spring is k = {found['comfort']['k']:.0f} N/m, slightly above k_low: at k_low "
+            f"RMS_a is {soft:.1f} 1/s², {100 * (soft / found['comfort']['rms_a'] - 1):.2f} % "
+            "higher (the thesis reads its optimum off a coarse 8-value grid of k).")
+    return Table("Global optima of eq. 36 (Sec. 3.3.3)",
+                 ["goal", "thesis", "k (N/m)", "c (N·s/m)", "R_load (Ω)", "RMS_a (1/s²)",
+                  "AVG_p (W/m²)", "max λ"], rows, thesis="Fig. 3.2", note=note)
+
+
+def band_indices_at(rig, k, c, ranges):
+    """RMS_a (1/s²) at one (k, c) over the ranges' band."""
+    return float(H.band_indices(rig, k, c, ranges.f_low, ranges.f_high).rms_a)
 
 
 def _efficiency_table(rig):
@@ -283,7 +313,7 @@ def build(outdir, rig, quiet=False) -> Section:
     progress("ch3: harmonic excitation, design chart", quiet)
     rng = np.random.default_rng(3)
     figures = _figures(outdir, rig)
-    tables = [_table_3_1(rig), _optima_table(rig), _efficiency_table(rig)]
+    tables = [_table_3_1(rig), _global_table(rig), _optima_table(rig), _efficiency_table(rig)]
     errata = _errata(rig)
     checks = _checks(rig, rng)
     ranges = harmonic_ranges(rig)
