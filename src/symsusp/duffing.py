@@ -370,12 +370,12 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
     m_eq = rig.equivalent_mass
     c_eq = rig.inherent_damping + c
     k = rig.spring_constant
-    w0 = math.sqrt(k / m_eq)
     z0 = base_amplitude
-    # nondimensional: u'' + 2ζ u' + u + (k_N z0²/k) u³ = (m Y/(m_eq z0)) ω*² cos ω* t*
-    zeta = c_eq / (2 * math.sqrt(m_eq * k))
-    cub = kN * z0**2 / k
-    F = rig.sprung_mass * base_amplitude / (m_eq * z0)
+    # nondimensional (eqs. 84-89 with ε = 1): u'' + 2ζu' + u + k*u³ = F ω*² cos ω*t*
+    nd = _gen.nondimensional_parameters(m_eq, c_eq, k, kN, rig.sprung_mass, base_amplitude,
+                                        z0, 1.0)
+    w0 = float(nd.natural_frequency)
+    zeta, cub, F = float(nd.damping_ratio), float(nd.cubic_stiffness), float(nd.forcing)
     osc = Oscillator(2 * zeta, lambda x: x + cub * x**3, lambda x: 1 + 3 * cub * x**2,
                      F, 0.0, 0.0, 1.0)
     hb = HarmonicBalance(osc, harmonics, 128)
