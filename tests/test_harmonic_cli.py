@@ -105,3 +105,14 @@ def test_chart_errors_leave_no_file(cli, tmp_path, args):
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1
     assert list(tmp_path.iterdir()) == []
+
+
+def test_runtime_modules_import_neither_sympy_nor_matplotlib():
+    import subprocess
+    import sys
+    code = ("import sys, symsusp.harmonic, symsusp.optimize, symsusp.harmonic_charts, "
+            "symsusp.commands.harmonic, symsusp.sections.ch3_harmonic; "
+            "print('sympy' in sys.modules, 'matplotlib' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split() == ["False", "False"]
