@@ -279,7 +279,7 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         m_cur[active] = sel[ar, last]
         # next chunk length: long when whole chunks were accepted, short when chattering
         longest = int(first.max())
-        K = min(K_max, 2 * K) if longest >= K else max(64, min(K_max, 4 * longest))
+        K = min(K_max, 2 * K) if longest >= K else min(K_max, max(64, 4 * longest))
         if (pos >= N).any():
             active = np.nonzero(pos < N)[0]
             lc = {key: (v[active] if isinstance(v, np.ndarray) else v)

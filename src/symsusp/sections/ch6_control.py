@@ -172,6 +172,42 @@ def build(outdir, rig, quiet=False) -> Section:
               sp.stored_energy.size, max(0.0, -float(sp.stored_energy.min())), 0.0),
     ]
 
+    # -- method choice (measured) -----------------------------------------------------------
+    progress("ch6: RK4 alternative (measured, for the method choice)", quiet)
+    import time as _time
+    from symsusp.control_laws import law_table
+    from symsusp.reference.control_rk4 import rk4
+    rk_strats = ("skyhook-onoff", "rakheja-sankar-onoff", "passive")
+    rk_laws = [law_table(s, params) for s in rk_strats]
+    short = SpeedHump(duration=0.3)
+    rk = {}
+    for h_rk in (4e-5, 2e-5):
+        t0 = _time.perf_counter()
+        _, st = rk4(rig, rk_laws, short, h_rk)
+        rk[h_rk] = (st[:, ::int(round(4e-5 / h_rk)), 0], _time.perf_counter() - t0,
+                    st.shape[1] - 1)
+    rk_err = np.abs(rk[4e-5][0] - rk[2e-5][0]).max(axis=1) / np.abs(rk[2e-5][0]).max(axis=1)
+    us_step = 1e6 * rk[2e-5][1] / rk[2e-5][2]
+    t0 = _time.perf_counter()
+    C.simulate_strategies(rig, rk_strats, [short], params)
+    t_engine = _time.perf_counter() - t0
+    tables.append(Table(
+        "Integration method (measured at build time)", thesis="",
+        columns=["method", "step (s)", "error", "cost", "70 s chirp, 3 strategies"],
+        rows=[["RK4, law re-selected in every stage (continuous-time law)", "4e-5",
+               f"{rk_err.max():.1e} (vs h/2, max |z| relative)",
+               f"{us_step:.0f} µs per step (batch of 3)",
+               f"≈ {us_step * 1e-6 * 70 / 2e-5:.0f} s at 2e-5 s"],
+              ["symsusp: exact per-period propagation, 1 kHz sampled law", "1e-3",
+               f"{worst_engine:.1e} (vs per-period solve_ivp)",
+               f"{1e3 * t_engine:.0f} ms for the 0.3 s bump", "see bench/control.py"]],
+        note="A switch (or the hump's ÿ jump) inside an RK4 step makes its local error "
+             "O(h²), so RK4 converges only to first order here (the error falls about "
+             "linearly with h); reaching 1e-4 needs h ≈ 1e-5 s and a Python step loop costs "
+             "about as much per step as the engine's whole chunk. The engine is exact for "
+             "the sampled-data controller, so its step is the controller period, not an "
+             "accuracy choice."))
+
     # -- errata ------------------------------------------------------------------------------
     chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
              rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
@@ -218,8 +254,7 @@ def build(outdir, rig, quiet=False) -> Section:
         "exponential, 4-node Gauss-Legendre input convolution) and advances all strategies, "
         "parameter sets and excitations together in speculative chunks (accepted up to the "
         "first change of mode). A fixed-step RK4 with the switching law in the stage "
-        "evaluations was rejected: its error is first order at each switch (about 1e-4 "
-        "relative at 1e-5 s steps) and a Python step loop cannot reach the speed targets. "
+        "evaluations was measured and rejected (table 'Integration method'). "
         "The inertance m' is always in m_eq; the controller sets only the electrical force. "
         f"Self-powered run on the chirp: negative force in {100 * n_neg:.1f} % of the "
         f"periods, harvested {sp.ledger['harvested']:.1f} J, spent "

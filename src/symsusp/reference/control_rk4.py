@@ -1,0 +1,49 @@
+"""The rejected alternative: fixed-step RK4 with the switching law in every stage.
+
+Integrates the continuous-time laws (the mode is re-selected at every RK stage, vectorised
+over members with ``numpy.where`` through :func:`symsusp.control_laws.select_modes`).
+Used only to measure why symsusp does not integrate this way: a switch inside a step
+makes the local error O(h²) instead of O(h⁵), so the global error is first order.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from symsusp.control_laws import law_columns, select_modes
+from symsusp.generated import control as _ctl
+
+
+def rk4(rig, laws, excitation, step):
+    """RK4 over (B, 2) states; returns times (N+1,), states (B, N+1, 2), accelerations."""
+    gains = np.stack([t.gains for t in laws])                  # (B, J, 3)
+    cols = law_columns(laws)
+    B = len(laws)
+    N = int(round(excitation.duration / step))
+    h = excitation.duration / N
+    m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
+    rows = np.arange(B)
+    funded = np.ones((B, 1), dtype=bool)
+
+    def force(s, yd):
+        mode = select_modes(cols, s[:, 0:1], s[:, 1:2], np.full((B, 1), yd), funded)[:, 0]
+        g = gains[rows, mode]
+        return g[:, 0] * s[:, 0] + g[:, 1] * s[:, 1] + g[:, 2] * yd
+
+    def rhs(t, s):
+        _, yd, ydd = (float(v) for v in excitation.evaluate(t))
+        F = force(s, yd)
+        zdd = _ctl.accelerations(m, k, cf, mi, s[:, 0], s[:, 1], ydd, F).stroke_acceleration
+        return np.stack([s[:, 1], zdd], axis=1)
+
+    s = np.zeros((B, 2))
+    out = np.zeros((B, N + 1, 2))
+    for n in range(N):
+        t = n * h
+        k1 = rhs(t, s)
+        k2 = rhs(t + h / 2, s + h / 2 * k1)
+        k3 = rhs(t + h / 2, s + h / 2 * k2)
+        k4 = rhs(t + h, s + h * k3)
+        s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out[:, n + 1] = s
+    return h * np.arange(N + 1), out
