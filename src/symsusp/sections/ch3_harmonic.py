@@ -269,6 +269,29 @@ def _errata(rig):
     err_default = abs(c_h_default / (c - c**2 * rig.internal_resistance * (rig.screw_lead / (
         2 * math.pi))**2 * rig.screw_efficiency**2 / (rig.back_emf_constant * rig.torque_constant
         * rig.gear_ratio**2 * rig.gearhead_efficiency**2)) - 1)
+    c_h = float(rig.harvesting_coefficient(c))
+    q = ref.band_indices_quad(m, mi, k, c_eq, c_h, 4 * math.pi, 18 * math.pi)
+    ind = H.band_indices(rig, None, c)
+    err_rms = abs(float(ind.rms_a)**2 / q["mean_a2"] - 1)
+    err_avg = abs(float(ind.avg_p) / q["avg_p"] - 1)
+    ranges = harmonic_ranges(rig)
+    grid = H.band_indices(rig, np.linspace(*ranges.k_range, 120)[:, None],
+                          np.linspace(*ranges.c_range, 120)[None, :])
+    norm = H.normalise(grid.rms_a)
+    norm_lo, norm_hi = float(norm.min()), float(norm.max())
+    w5 = 2 * math.pi * 5.0
+    cyc = ref.cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, w5, AMPLITUDE)
+    p_avg_ivp = c_h / c * cyc["electrical"] / (2 * math.pi / w5)
+    v5 = abs(ref.frequency_response(m, mi, k, c_eq, w5)["stroke_velocity"][0]) * AMPLITUDE
+    err_pavg = abs(0.5 * c_h * v5**2 / p_avg_ivp - 1)
+    # printed eq. 33 vs ½ (I² R_load/ż²) |Ż/Y|² (I from the component laws, state-space Ż)
+    d_def = rig.screw_lead / (2 * math.pi)
+    K_def = (rig.back_emf_constant * rig.torque_constant * rig.gear_ratio**2
+             * rig.gearhead_efficiency**2 / (d_def**2 * rig.screw_efficiency**2))
+    p_printed = (c - c**2 * rig.internal_resistance / K_def) * m**2 * w**6 / (2 * den**2)
+    er40 = rig.call(_damper.electrical_response, load_resistance=40.0, zdot=1.0)
+    p_true = 0.5 * float(er40.power) * np.abs(ss["stroke_velocity"])**2
+    err_p33 = float(np.max(np.abs(p_printed / p_true - 1)))
     return [
         Erratum("24", "differs",
                 r"a = \frac{(m/m_{eq})\,\omega^2\sqrt{k^2 + c_{eq}^2\omega^2}}"
@@ -279,10 +302,12 @@ def _errata(rig):
                 f"{err_derived:.1e}, printed {err_printed:.2f}; the printed form gives "
                 f"RMS_a = {rms_printed:.0f} 1/s² instead of {rms_true:.0f} 1/s². (The two "
                 f"coincide only for m' = 0.)"),
-        Erratum("25, 34", "agrees", r"RMS_a = \sqrt{\frac{1}{\omega_h-\omega_l}\int a^2 d\omega},"
-                r"\ AVG_p = \frac{1}{\omega_h-\omega_l}\int p\,d\omega",
-                "evaluated exactly (polynomial part + divided differences of "
-                "atan(ω/√−σ)/√−σ over the roots of D)", "see the quadrature check below"),
+        Erratum("25", "agrees", r"RMS_a = \sqrt{\frac{1}{\omega_h-\omega_l}\int a^2 d\omega}",
+                "the same, integrated exactly (polynomial part + divided differences of F over "
+                "the roots of D)", f"exact vs quad at 40 Ω: {err_rms:.1e}"),
+        Erratum("26, 35", "agrees", r"\overline{X}(i) = (X(i) - \min X)/(\max X - \min X)",
+                "the same (symsusp.harmonic.normalise)",
+                f"on the 120×120 design grid: min {norm_lo:g}, max {norm_hi:g}"),
         Erratum("27", "agrees", r"I = k_e k_g\eta_g\dot z/((R_{int}+R_{load}) d\eta_b)",
                 "the same (damper derivation)",
                 f"vs the derived current on a rig with k_e = 1.3 k_t: {err_I:.1e}"),
@@ -292,15 +317,26 @@ def _errata(rig):
                 f"{err_P2:.3f} (relative) from I² R_load"),
         Erratum("29", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c d^2\eta_b^2) - R_{int}",
                 "the same", f"round trip R_load → c → R_load: {err_R29:.1e}"),
-        Erratum("30, 31, 33", "differs",
+        Erratum("32", "agrees", r"\nu = m\omega^3/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
+                "the same", f"vs the state-space |Ż/Y|: {err_v:.1e}"),
+        Erratum("30", "differs",
                 r"P_{inst} = (c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))\dot z^2",
                 r"P_{inst} = \frac{k_e}{k_t}(c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))"
                 r"\dot z^2 = c_h \dot z^2",
                 f"inherits eq. 28's k_e = k_t: off by {err_P30:.3f} on the k_e = 1.3 k_t rig; "
-                f"on Table 2.1 (k_e = k_t) the printed c_h agrees to {err_default:.1e}. "
-                "Eq. 31 (P_avg = ½ c_h |Ż|²) and eq. 33 otherwise agree."),
-        Erratum("32", "agrees", r"\nu = m\omega^3/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
-                "the same", f"vs the state-space |Ż/Y|: {err_v:.1e}"),
+                f"on Table 2.1 (k_e = k_t) the printed c_h agrees to {err_default:.1e}"),
+        Erratum("31", "agrees", r"P_{avg} = \frac{1}{T}\int_0^T P_{inst}dt = \frac12 c_h|\dot Z|^2",
+                "the same (with c_h of eq. 30 as derived)",
+                f"vs the time average of c_h ż² over a steady cycle (solve_ivp, 5 Hz, 40 Ω): "
+                f"{err_pavg:.1e}"),
+        Erratum("33", "differs", r"p = \frac{(c - c^2 d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))"
+                r"m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
+                r"p = \frac{c_h m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
+                f"printed form vs ½(I²R_load/ż²)|Ż/Y|² (state space), 40 Ω, 2-9 Hz: "
+                f"{err_p33:.1e} on Table 2.1 (k_e = k_t); otherwise off by the factor k_e/k_t "
+                f"of eq. 30"),
+        Erratum("34", "agrees", r"AVG_p = \frac{1}{\omega_h-\omega_l}\int p\,d\omega",
+                "the same, integrated exactly", f"exact vs quad at 40 Ω: {err_avg:.1e}"),
         Erratum("37", "agrees", r"\lambda = m\omega^2/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
                 r"the same; its band maximum is at \omega^{*2} = 2k^2/(2km_{eq}-c_{eq}^2) "
                 r"(clipped to the band) or at \omega_{high} when c_{eq}^2 \ge 2km_{eq}",
