@@ -317,8 +317,6 @@ def _errata(rig):
                 f"{err_P2:.3f} (relative) from I² R_load"),
         Erratum("29", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c d^2\eta_b^2) - R_{int}",
                 "the same", f"round trip R_load → c → R_load: {err_R29:.1e}"),
-        Erratum("32", "agrees", r"\nu = m\omega^3/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
-                "the same", f"vs the state-space |Ż/Y|: {err_v:.1e}"),
         Erratum("30", "differs",
                 r"P_{inst} = (c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))\dot z^2",
                 r"P_{inst} = \frac{k_e}{k_t}(c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))"
@@ -329,6 +327,8 @@ def _errata(rig):
                 "the same (with c_h of eq. 30 as derived)",
                 f"vs the time average of c_h ż² over a steady cycle (solve_ivp, 5 Hz, 40 Ω): "
                 f"{err_pavg:.1e}"),
+        Erratum("32", "agrees", r"\nu = m\omega^3/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
+                "the same", f"vs the state-space |Ż/Y|: {err_v:.1e}"),
         Erratum("33", "differs", r"p = \frac{(c - c^2 d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))"
                 r"m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
                 r"p = \frac{c_h m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
