@@ -170,3 +170,25 @@ def test_chunk_length_does_not_change_the_result():
     b = integrate(rig, laws, exc, chunk=512)
     np.testing.assert_array_equal(a.modes, b.modes)
     np.testing.assert_allclose(a.states, b.states, rtol=0, atol=1e-12)
+
+
+def test_random_road_variance_matches_iso_psd():
+    """Displacement variance of the cosine sum vs ∫ G_d(n) dn over the band (quadrature)."""
+    from scipy.integrate import quad
+    from symsusp import road
+    for cls, speed in (("A", 5.0), ("C", 10.0), ("D", 25.0)):
+        r = RandomRoad(road_class=cls, speed=speed, components=4000, duration=1.0)
+        _, amp, _ = r._table
+        var = 0.5 * np.sum(amp**2)
+        g0 = road.class_roughness(cls)
+        ref = quad(lambda n: float(road.spatial_psd(n, g0)), r.low_frequency / speed,
+                   r.high_frequency / speed, limit=200)[0]
+        assert var == pytest.approx(ref, rel=1e-5)
+        # ẏ and ÿ are the exact derivatives of y
+        t = np.linspace(0.1, 0.9, 7)
+        e = 1e-6
+        y0, yd0, ydd0 = r.evaluate(t)
+        yp, ydp, _ = r.evaluate(t + e)
+        ym, ydm, _ = r.evaluate(t - e)
+        np.testing.assert_allclose((yp - ym) / (2 * e), yd0, rtol=1e-5, atol=1e-9)
+        np.testing.assert_allclose((ydp - ydm) / (2 * e), ydd0, rtol=1e-5, atol=1e-7)

@@ -17,9 +17,11 @@ from symsusp.errors import InputError, require_positive, require_range
 
 KMH = 1 / 3.6  # m/s per km/h
 
-ISO_8608_CLASSES = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6,
-                    "F": 16384e-6, "G": 65536e-6, "H": 262144e-6}
-"""Geometric-mean displacement PSD G_d(n0) of each ISO 8608 class at n0 = 0.1 cycle/m, m³."""
+from symsusp import road as _road
+
+ISO_8608_CLASSES = dict(_road.ROAD_CLASSES)
+"""Geometric-mean displacement PSD G_d(n0) of each ISO 8608 class at n0 = 0.1 cycle/m, m³
+(from :mod:`symsusp.road`)."""
 
 
 class Excitation:
@@ -196,10 +198,11 @@ class Chirp(Excitation):
 class RandomRoad(Excitation):
     """ISO 8608 random road as a seeded sum of cosines with random phases.
 
-    The displacement PSD is G_d(n) = G_d(n0) (n/n0)^-w with n0 = 0.1 cycle/m and waviness
-    w = 2; the band is set in temporal frequency (f = n V). Component i has amplitude
-    √(2 G_d(n_i) Δn) and a uniform random phase. (A small generator of this module: the
-    project's road module was not available when this was written.)
+    The displacement PSD is :func:`symsusp.road.spatial_psd`, G_d(n) = G_d(n0) (n/n0)^-w
+    with n0 = 0.1 cycle/m (one-sided); the band is set in temporal frequency (f = n V).
+    Component i has amplitude √(2 G_d(n_i) Δn) and a uniform random phase. The road
+    module's own profiles are sampled records; the integrator needs y, ẏ, ÿ in closed
+    form at its quadrature nodes, hence this cosine sum.
 
     Parameters
     ----------
@@ -237,11 +240,11 @@ class RandomRoad(Excitation):
         require_positive("low_frequency", self.low_frequency, "Hz")
         require_range("high_frequency", self.high_frequency, self.low_frequency, math.inf,
                       high_open=True, unit="Hz")
-        n0, g0 = 0.1, ISO_8608_CLASSES[self.road_class]
+        g0 = _road.class_roughness(self.road_class)
         n_lo, n_hi = self.low_frequency / self.speed, self.high_frequency / self.speed
         dn = (n_hi - n_lo) / self.components
         n = n_lo + dn * (np.arange(self.components) + 0.5)
-        amp = np.sqrt(2 * g0 * (n / n0) ** (-self.waviness) * dn)
+        amp = np.sqrt(2 * _road.spatial_psd(n, g0, self.waviness) * dn)
         phase = np.random.default_rng(self.seed).uniform(0, 2 * math.pi, self.components)
         object.__setattr__(self, "_table", (2 * math.pi * n * self.speed, amp, phase))
 
