@@ -120,6 +120,19 @@ def test_turning_points_vs_time_sweep_and_stability():
     assert np.max(np.abs(r["up"][ok] - first[ok]) / first[ok]) < 1e-3
 
 
+def test_averaging_sweep_matches_slow_flow_integration():
+    pr = _low_damping()
+    f = np.linspace(8.0, 10.5, 126)
+    up, down = P.averaging_sweeps(pr, f)
+    assert np.any(np.abs(up - down) > 0.05 * up)          # hysteresis at c_f = 50
+    for sweep, order in ((up, np.arange(len(f))), (down, np.arange(len(f))[::-1])):
+        for i in order[5::20]:
+            prev = order[list(order).index(i) - 1]
+            b0 = float(P.sweep_phases(pr, f[prev], sweep[prev]))
+            a_end, _ = P.averaged_slow_flow(pr, f[i], sweep[prev], b0, 4000.0)
+            assert abs(a_end - sweep[i]) < 1e-6 * sweep[i]
+
+
 def test_power_kernel_vs_instantaneous_power():
     rig = Rig()
     pr = P.PiecewiseRig(rig)

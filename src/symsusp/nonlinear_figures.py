@@ -142,21 +142,15 @@ def epsilon_error(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
 
 # ---------------------------------------------------------------------- piecewise
 def piecewise_response(path, pr, f=None, hb_result=None):
-    """Fig. 5.13/5.14: averaging curve (unstable marked), sweeps, HB branch (Floquet)."""
+    """Fig. 5.13/5.14: averaging curve (unstable marked), sweeps, HB branch (Floquet);
+    amplitude (a) and phase (b)."""
     plt = _plt()
     f = np.linspace(2, 11, 901) if f is None else f
     cur = P.averaging_curve(pr, f)
     up, dn = P.averaging_sweeps(pr, f)
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    ph_up, ph_dn = P.sweep_phases(pr, f, up), P.sweep_phases(pr, f, dn)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
     Y = pr.amplitude * 1e3
-    ax.plot(cur["free"]["f"], cur["free"]["a"] * Y, "k-", lw=1, label="averaging, free")
-    e = cur["engaged"]
-    ax.plot(np.where(e["stable"], e["f"], np.nan), e["a"] * Y, "k-", lw=1,
-            label="averaging, engaged")
-    ax.plot(np.where(~e["stable"], e["f"], np.nan), e["a"] * Y, "g.", ms=2,
-            label="averaging, unstable (eq. 167)")
-    ax.plot(f, up * Y, "b--", lw=1, label="sweep up (averaging)")
-    ax.plot(f, dn * Y, "r:", lw=1.5, label="sweep down (averaging)")
     nd = pr.nondimensional()
     w1 = float(nd.natural_frequency)
     if hb_result is None:
@@ -164,20 +158,33 @@ def piecewise_response(path, pr, f=None, hb_result=None):
     else:
         hb, br = hb_result
     fh = br.parameter * w1 / (2 * np.pi)
-    a = hb.first_harmonic(br.coefficients)
-    ax.plot(np.where(br.stable, fh, np.nan), a * Y, "c-", alpha=0.5, lw=3,
-            label="harmonic balance, stable")
-    ax.plot(np.where(~br.stable, fh, np.nan), a * Y, "m-", alpha=0.7, lw=2,
-            label="harmonic balance, Floquet-unstable")
+    a_hb = hb.first_harmonic(br.coefficients)
+    ph_hb = np.arctan2(br.coefficients[:, 0], br.coefficients[:, 1])   # u ≈ a sin(θ + β)
     lin = P._gen.linear_amplitude(pr.frequency_ratio(f), float(nd.damping_ratio),
-                                  float(nd.mass_ratio)).amplitude
-    ax.plot(f, lin * Y, color="0.6", lw=0.8, label="linear (k1 only)")
-    ax.axhline(pr.gap * 1e3, color="0.8", lw=0.5)
-    ax.set_xlabel("frequency (Hz)")
-    ax.set_ylabel("stroke amplitude |z| (mm)")
-    ax.set_title(f"Y={pr.amplitude*1e3:g} mm, Δ={pr.gap*1e3:g} mm, R_load={pr.load_resistance:g} Ω,"
-                 f" c_f={pr.rig.inherent_damping:g} N·s/m", fontsize=8)
-    ax.legend(fontsize=6)
+                                  float(nd.mass_ratio))
+    e = cur["engaged"]
+    for ax, key, scale, sw_up, sw_dn, hbv, linv in (
+            (axes[0], "a", Y, up * Y, dn * Y, a_hb * Y, lin.amplitude * Y),
+            (axes[1], "phase", 1.0, ph_up, ph_dn, ph_hb, lin.phase)):
+        ax.plot(cur["free"]["f"], cur["free"][key] * scale, "k-", lw=1, label="averaging, free")
+        ax.plot(np.where(e["stable"], e["f"], np.nan), e[key] * scale, "k-", lw=1,
+                label="averaging, engaged")
+        ax.plot(np.where(~e["stable"], e["f"], np.nan), e[key] * scale, "g.", ms=3,
+                label="averaging, unstable (eq. 167)")
+        ax.plot(f, sw_up, "b--", lw=1, label="sweep up (averaging)")
+        ax.plot(f, sw_dn, "r:", lw=1.5, label="sweep down (averaging)")
+        ax.plot(np.where(br.stable, fh, np.nan), hbv, "c-", alpha=0.5, lw=3,
+                label="harmonic balance, stable")
+        ax.plot(np.where(~br.stable, fh, np.nan), hbv, "m-", alpha=0.7, lw=2,
+                label="harmonic balance, Floquet-unstable")
+        ax.plot(f, linv, color="0.6", lw=0.8, label="linear (k1 only)")
+        ax.set_xlabel("frequency (Hz)")
+    axes[0].axhline(pr.gap * 1e3, color="0.8", lw=0.5)
+    axes[0].set_ylabel("stroke amplitude |z| (mm)")
+    axes[1].set_ylabel("phase β of z = |z| sin(ωt + β) (rad)")
+    axes[0].legend(fontsize=6)
+    fig.suptitle(f"Y={pr.amplitude*1e3:g} mm, Δ={pr.gap*1e3:g} mm, R_load="
+                 f"{pr.load_resistance:g} Ω, c_f={pr.rig.inherent_damping:g} N·s/m", fontsize=8)
     fig.tight_layout()
     _save(fig, path)
 

@@ -215,6 +215,52 @@ def averaging_sweeps(pr: PiecewiseRig, frequency_hz):
     return up, down
 
 
+def sweep_phases(pr: PiecewiseRig, frequency_hz, amplitude):
+    """Phase β (rad) of averaging steady states a(f) (free: linear phase; engaged: eq. 163)."""
+    nd = pr.nondimensional()
+    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
+                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    w = pr.frequency_ratio(frequency_hz)
+    a = np.asarray(amplitude, dtype=float)
+    free = _gen.linear_amplitude(w, z1, rho).phase
+    eng = _gen.steady_phase(np.maximum(a, dl * (1 + 1e-12)), w, dl, z1, rho, w21)
+    return np.where(a > dl, eng, free)
+
+
+def averaged_slow_flow(pr: PiecewiseRig, frequency_hz, a0, beta0, duration):
+    """Integrate the averaged equations (151-152) at one frequency from (a0, β0).
+
+    Parameters
+    ----------
+    frequency_hz : float
+        Excitation frequency, Hz.
+    a0, beta0 : float
+        Initial amplitude ratio a = |z|/Y (> 0) and phase β (rad).
+    duration : float
+        Nondimensional time span τ = ω1 t.
+
+    Returns
+    -------
+    a, beta : float
+        State at the end.
+    """
+    from scipy.integrate import solve_ivp
+    require_positive("amplitude ratio a0", a0)
+    nd = pr.nondimensional()
+    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
+                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    w = float(pr.frequency_ratio(frequency_hz))
+
+    def rhs(_, y):
+        if y[0] > dl:
+            r = _gen.averaged_flow(y[0], y[1], w, dl, z1, rho, w21)
+        else:
+            r = _gen.linear_flow(y[0], y[1], w, z1, rho, w21)
+        return [float(r.a_rate), float(r.beta_rate)]
+    sol = solve_ivp(rhs, (0, duration), [a0, beta0], rtol=1e-10, atol=1e-12)
+    return float(sol.y[0, -1]), float(sol.y[1, -1])
+
+
 # ------------------------------------------------------------------- exact numerics
 def oscillator(pr: PiecewiseRig) -> Oscillator:
     """Eq. 136 as an :class:`Oscillator` with λ = ω01 (forcing ρω01² sin ω01τ)."""
