@@ -141,6 +141,8 @@ def test_bad_input():
             D.DuffingParameters(eps, 1.0, 1.0, 1.0)
     with pytest.raises(InputError, match="reversed"):
         D.check_sigma_range(5.0, -5.0)
+    with pytest.raises(InputError, match="sigma"):
+        D.check_sigma(D.DuffingParameters(0.1, 1.0, 1.0, 1.0), -50.0)
     with pytest.raises(InputError, match="mu"):
         D.DuffingParameters(0.1, -1.0, 1.0, 1.0)
 

@@ -56,6 +56,12 @@ class DuffingParameters:
         return self.forcing / (2 * self.mu)
 
 
+def check_sigma(p: DuffingParameters, sigma: float, name: str = "sigma") -> None:
+    """Raise :class:`InputError` unless ω* = 1 + εσ > 0 (a positive frequency)."""
+    require_range(name, sigma, -1.0 / p.epsilon, math.inf, high_open=True,
+                  unit=f"(ω* = 1 + εσ must be > 0 at ε = {p.epsilon:g})")
+
+
 def check_sigma_range(low: float, high: float) -> None:
     """Raise :class:`InputError` unless low < high (a σ range, 1)."""
     require_range("sigma-range low", low)

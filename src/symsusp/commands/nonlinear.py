@@ -67,6 +67,7 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
     """The ``symsusp duffing`` contract (see the issue)."""
     from symsusp import duffing as D
     if sigma is not None:
+        D.check_sigma(p, sigma)
         amp, gam, st = D.mms_steady_states(p, [sigma])
         ok = ~np.isnan(amp[0])
         branches = [{"a": float(a), "gamma": float(g), "stable": bool(s)}
@@ -74,6 +75,7 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
         return {"sigma": sigma, "branches": branches, "numerical": D.hb_states_at(p, sigma)}
     lo, hi = sigma_range
     D.check_sigma_range(lo, hi)
+    D.check_sigma(p, lo, "sigma-range low")
     if points < 3:
         raise InputError(f"points = {points} is outside the allowed range [3, inf)")
     s = np.linspace(lo, hi, points)
