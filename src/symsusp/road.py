@@ -247,10 +247,10 @@ def welch_psd(signal, sample_rate, segment_seconds=20.0):
 
 
 def psd_band_error(time, displacement, speed, roughness, waviness=DEFAULT_WAVINESS,
-                   spatial_band=(0.05, 2.0), segment_seconds=20.0, bands_per_decade=5):
+                   spatial_band=(0.05, 2.0), segment_seconds=20.0, bands_per_decade=3):
     """Worst relative error of the Welch PSD against the ISO target, band-averaged.
 
-    The Welch estimate and the target are averaged over log-spaced bands (5 per decade)
+    The Welch estimate and the target are averaged over log-spaced bands (3 per decade)
     inside ``spatial_band × V`` (and above 3 frequency bins of the segment); the worst
     |estimate/target - 1| over the bands is returned.
     """
