@@ -161,3 +161,21 @@ def test_cli_duffing(tmp_path, capsys):
     assert main(["duffing", "--epsilon", "0.1", "--mu", "1", "--f", "1", "--kN", "1",
                  "--sigma-range", "5", "-5"]) == 2
     assert "error" in capsys.readouterr().err
+
+
+def test_floquet_multipliers_satisfy_liouville_and_fold_sign():
+    # det Φ(T) = exp(−c T) for x'' + c x' + g(x) = F(t) (Liouville), on every branch point;
+    # between the turning points one multiplier is real and > 1 (saddle)
+    p = D.DuffingParameters(0.05, 1.0, 4.0, 1.0)
+    hb, br = D.hb_branch(p)
+    omega = 1 + p.epsilon * br.parameter
+    liouville = np.exp(-2 * p.epsilon * p.mu * 2 * np.pi / omega)
+    prod = np.prod(br.multipliers, axis=1)
+    assert np.max(np.abs(prod.real - liouville) / liouville) < 1e-8
+    assert np.max(np.abs(prod.imag)) < 1e-10
+    inside = ~br.stable
+    assert inside.any()
+    lam = br.parameter[inside]
+    assert np.all((lam > br.folds.min() - 0.01) & (lam < br.folds.max() + 0.01))
+    big = np.max(np.abs(br.multipliers[inside]), axis=1)
+    assert np.all(big > 1)
