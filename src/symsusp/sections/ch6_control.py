@@ -67,20 +67,27 @@ def build(outdir, rig, quiet=False) -> Section:
                                title="speed hump: absolute acceleration")
     figures += [f63, f64]
     passive = np.array(C.bump_peaks(by["passive"]))
+    # the same at a 10 kHz controller: how much of the difference is controller latency
+    fine_s = ("passive",) + tuple(THESIS_BUMP_DECREASE)
+    fine = {r.strategy: r for r in C.simulate_strategies(rig, fine_s, [bump], params,
+                                                         time_step=1e-4)}
+    passive_fine = np.array(C.bump_peaks(fine["passive"]))
     rows = []
     for s in STRATEGIES[1:]:
         change = C.percent_change(C.bump_peaks(by[s]), passive)
         thesis = THESIS_BUMP_DECREASE.get(s)
+        ch_fine = C.percent_change(C.bump_peaks(fine[s]), passive_fine) if thesis else None
         for i in range(3):
             t_val = f"-{thesis[i]:.1f}" if thesis else "—"
             diff = f"{change[i] + thesis[i]:+.1f}" if thesis else "—"
+            f_val = f"{ch_fine[i]:+.1f}" if thesis else "—"
             rows.append([s, f"Point {i + 1}", f"{C.bump_peaks(by[s])[i]:.2f}",
-                         f"{passive[i]:.2f}", t_val, f"{change[i]:+.1f}", diff])
+                         f"{passive[i]:.2f}", t_val, f"{change[i]:+.1f}", diff, f_val])
     tables.append(Table(
         "Peak absolute acceleration over the speed hump: change vs passive (%)",
         thesis="Fig. 6.4 / 6.1.5",
         columns=["strategy", "point", "|ẍ| (m/s²)", "passive |ẍ| (m/s²)", "thesis (%)",
-                 "symsusp (%)", "difference (pp)"], rows=rows,
+                 "symsusp 1 kHz (%)", "difference (pp)", "symsusp 10 kHz (%)"], rows=rows,
         note="Points: 1 = first positive maximum (rising half of the hump), 2 = trough on "
              "the hump, 3 = just before the wheel leaves the hump (ÿ jumps there, Point 4). "
              "The thesis quotes one pair (10.3 %, 11.2 %) for 'both semi-active methods' "
@@ -88,9 +95,13 @@ def build(outdir, rig, quiet=False) -> Section:
              "Points 1-2 because they switch identically while the hump rises. Differences "
              "come from (i) the controller model: symsusp decides at 1 kHz and holds the "
              "choice for the period, the thesis' Matlab model is continuous (solver and "
-             "step not given); (ii) the modified skyhook switches between +c_sky and "
+             "step not given) - the last column repeats the run at 10 kHz, where Point 1 "
+             "moves to within about 1 pp of the thesis: the 1 kHz gap at Point 1 is "
+             "controller latency; (ii) the modified skyhook switches between +c_sky and "
              "-c_sky every period on the trough (a sampled sliding mode, visible in Fig. "
-             "6.4), so its Point 2 depends on the controller rate; (iii) the thesis reads "
+             "6.4); its Point 2 stays near -30 % at 10 kHz, so the thesis' -56.8 % is not "
+             "reproduced (the thesis does not say how it picked the point on a chattering "
+             "curve; a continuous Filippov sliding solution would hold ẍ near 0 there); (iii) the thesis reads "
              "the values off its own curves."))
 
     # -- frequency response (Figs. 6.5, 6.6) -----------------------------------------------
