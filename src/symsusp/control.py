@@ -260,6 +260,10 @@ def summarise(result) -> dict:
         "energy_stored_min": float(result.stored_energy.min()),
         "energy_balance_error": L["balance_error"],
         "ledger": {k: v for k, v in L.items() if k not in ("balance_error",)},
+        # SMR outputs (full series in MemberResult): eq. 184 current, eq. 183 resistance
+        "reference_current_max": float(np.abs(result.reference_current).max()),
+        "load_resistance_min": float(np.min(result.load_resistance)),
+        "motoring_fraction": float(np.mean(result.load_resistance < 0)),
     }
 
 
