@@ -261,7 +261,12 @@ def comfort_optimal_damping(rig, road: Road, spring_constant, upper=None):
         c, N·s/m; NaN where the minimum over (0, upper) is on the boundary.
     """
     road.require_closed_form()
-    k = np.atleast_1d(np.asarray(spring_constant, dtype=float))
+    shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(road.speed),
+                                np.shape(road.footprint))
+    k = np.atleast_1d(np.broadcast_to(np.asarray(spring_constant, dtype=float), shape)).ravel()
+    road = Road(road.roughness, np.broadcast_to(road.speed, shape).ravel() if shape else
+                road.speed, np.broadcast_to(road.footprint, shape).ravel() if shape else
+                road.footprint, road.waviness)
     upper = rig.maximum_damping if upper is None else float(upper)
     co = _gen.comfort_optimum_polynomial(
         spring_constant=k, sprung_mass=rig.sprung_mass, inherent_damping=rig.inherent_damping,
@@ -276,13 +281,14 @@ def comfort_optimal_damping(rig, road: Road, spring_constant, upper=None):
     candidate = real & (x > 0) & (x < 1) & (slope > 0)
     x = newton_polish(q[..., None, :], np.where(candidate, x, 0.5), steps=2)
     c = np.where(candidate, x * upper, np.nan)
+    col = lambda x: np.asarray(x)[..., None] if np.ndim(x) else x  # noqa: E731
     e_a2 = np.where(candidate, _gen.stochastic_response(
-        **_mech(rig, k[:, None], np.nan_to_num(c, nan=1.0)), speed=road.speed,
-        road_roughness=road.roughness, footprint=road.footprint).E_a2, np.inf)
+        **_mech(rig, k[:, None], np.nan_to_num(c, nan=1.0)), speed=col(road.speed),
+        road_roughness=road.roughness, footprint=col(road.footprint)).E_a2, np.inf)
     best = np.argmin(e_a2, axis=-1)
     out = np.take_along_axis(c, best[:, None], axis=-1)[:, 0]
     out = np.where(candidate.any(axis=-1), out, np.nan)
-    return out.reshape(np.shape(spring_constant))
+    return out.reshape(shape)
 
 
 def load_resistance_for(rig, electrical_damping):

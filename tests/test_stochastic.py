@@ -1,0 +1,314 @@
+"""Ch. 4 closed forms against quadrature of the spectral density and a Lyapunov solve;
+optimal damping against numerical optimisation; bad input; CLI contract."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.linalg import solve_continuous_lyapunov
+
+from symsusp import road as road_mod
+from symsusp import stochastic as st
+from symsusp.errors import InputError
+from symsusp.rig import DEFAULT_RIG
+from symsusp.stochastic_sim import state_space
+
+CLASSES = "ABCDEFGH"
+
+
+def random_points(rng, n):
+    return [dict(cls=CLASSES[rng.integers(8)], kmh=rng.uniform(10, 150),
+                 W=rng.uniform(0.05, 0.5), k=np.exp(rng.uniform(np.log(5e3), np.log(1e5))),
+                 c=np.exp(rng.uniform(np.log(10.0), np.log(3000.0)))) for _ in range(n)]
+
+
+def quadrature(rig, road, k, c, weighting="thesis"):
+    """Variances ∫_0^∞ |H(iω)|² G_d(ω) dω with H from Newton's law, evaluated pointwise."""
+    m, mi, meq = rig.sprung_mass, rig.inertance, rig.sprung_mass + rig.inertance
+    ceq = rig.inherent_damping + c
+    wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
+    wnum, wden = road_mod.weighting(weighting)
+
+    def transfer(w):
+        s = 1j * w
+        x_over_y = (mi * s**2 + ceq * s + k) / (meq * s**2 + ceq * s + k)
+        tire = wc / (s + wc)
+        weight = road_mod.frequency_response(wnum, wden, w)
+        return {"a": s**2 * x_over_y * tire * weight, "zdot": s * (x_over_y - 1) * tire,
+                "z": (x_over_y - 1) * tire}
+
+    def variance(key):
+        f = lambda w: abs(transfer(w)[key]) ** 2 * road_mod.temporal_psd_angular(  # noqa: E731
+            w, road.speed, road.roughness)
+        wn = np.sqrt(k / meq)
+        pts = sorted({wn / 3, wn, 3 * wn, wc, 2 * np.pi * 12.5, 2 * np.pi * 100})
+        total, lo = 0.0, 1e-300
+        for hi in pts + [np.inf]:
+            total += quad(f, lo, hi, epsabs=0, epsrel=1e-13, limit=400)[0]
+            lo = hi
+        return total
+
+    return {"E_a2": variance("a"), "E_zdot2": variance("zdot"), "E_z2": variance("z")}
+
+
+def lyapunov(rig, road, k, c):
+    A, B, C, _ = state_space(rig, k, c, road.speed, road.footprint)
+    g0 = road.roughness * 0.01
+    intensity = 2 * np.pi**2 * g0 * road.speed      # two-sided PSD of ẏ per Hz
+    P = solve_continuous_lyapunov(A, -intensity * B @ B.T)
+    var = np.diag(C @ P @ C.T)
+    return {"E_a2": var[0], "E_zdot2": var[1], "E_z2": var[2]}
+
+
+def test_closed_forms_match_quadrature_and_lyapunov(rng):
+    """≥ 100 random points over all classes, 10-150 km/h, footprints 0.05-0.5 m."""
+    worst = {"quad": 0.0, "lyap": 0.0}
+    seen = set()
+    for p in random_points(rng, 110):
+        road = st.Road.from_class(p["cls"], p["kmh"] / 3.6, p["W"])
+        m = st.metrics(DEFAULT_RIG, road, p["k"], p["c"])
+        q = quadrature(DEFAULT_RIG, road, p["k"], p["c"])
+        ly = lyapunov(DEFAULT_RIG, road, p["k"], p["c"])
+        closed = {"E_a2": m["E_a2"], "E_zdot2": m["E_zdot2"],
+                  "E_z2": m["rms_relative_displacement"] ** 2}
+        for key, val in closed.items():
+            worst["quad"] = max(worst["quad"], abs(val / q[key] - 1))
+            worst["lyap"] = max(worst["lyap"], abs(val / ly[key] - 1))
+        c_h = DEFAULT_RIG.harvesting_coefficient(p["c"])
+        assert m["E_P"] == pytest.approx(c_h * q["E_zdot2"], rel=1e-9)
+        assert m["rms_a"] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
+        seen.add(p["cls"])
+    assert seen == set(CLASSES)
+    assert worst["quad"] < 1e-9, worst
+    assert worst["lyap"] < 1e-9, worst
+
+
+def test_iso2631_weighting_matches_quadrature(rng):
+    for p in random_points(rng, 15):
+        road = st.Road.from_class(p["cls"], p["kmh"] / 3.6, p["W"])
+        got = st.metrics(DEFAULT_RIG, road, p["k"], p["c"], weighting="iso2631")["E_a2"]
+        ref = quadrature(DEFAULT_RIG, road, p["k"], p["c"], weighting="iso2631")["E_a2"]
+        assert got == pytest.approx(ref, rel=1e-9)
+
+
+def test_metrics_broadcast_over_k_and_c():
+    road = st.situation("city").road()
+    k = np.linspace(1e4, 7e4, 5)[:, None]
+    c = np.geomspace(50, 3000, 7)[None, :]
+    m = st.metrics(DEFAULT_RIG, road, k, c)
+    for v in m.values():
+        assert v.shape == (5, 7)
+    one = st.metrics(DEFAULT_RIG, road, float(k[2, 0]), float(c[0, 3]))
+    assert m["E_P"][2, 3] == pytest.approx(float(one["E_P"]), rel=1e-14)
+
+
+def _rigs():
+    return [DEFAULT_RIG, DEFAULT_RIG.replace(sprung_mass=45.0, internal_resistance=3.0),
+            DEFAULT_RIG.replace(inherent_damping=20.0, screw_lead=0.02, sprung_mass=8.0)]
+
+
+def _golden_max(f, lo, hi, iterations=90):
+    """Vectorised golden-section search for a maximum of f on [lo, hi] (one per row)."""
+    g = (np.sqrt(5) - 1) / 2
+    a, b = lo.copy(), hi.copy()
+    x1, x2 = b - g * (b - a), a + g * (b - a)
+    f1, f2 = f(x1), f(x2)
+    for _ in range(iterations):
+        left = f1 > f2                      # the maximum lies in [a, x2]
+        a, b = np.where(left, a, x1), np.where(left, x2, b)
+        new = np.where(left, b - g * (b - a), a + g * (b - a))
+        f_new = f(new)
+        x1, x2, f1, f2 = (np.where(left, new, x2), np.where(left, x1, new),
+                          np.where(left, f_new, f2), np.where(left, f1, f_new))
+    return 0.5 * (a + b)
+
+
+def _numerical_extremum(f, c_max, n, sign):
+    """Global grid search then golden section (vectorised over n points)."""
+    grid = np.geomspace(1e-6 * c_max, c_max * (1 - 1e-9), 1500)
+    values = sign * f(grid[None, :])
+    j = np.argmax(values, axis=1)
+    lo = grid[np.maximum(j - 1, 0)]
+    hi = grid[np.minimum(j + 1, grid.size - 1)]
+    g = lambda c: sign * f(c[:, None])[:, 0]  # noqa: E731
+    return _golden_max(g, lo, hi), j
+
+
+def test_power_optimum_matches_numerical_maximisation(rng):
+    """c_opt against a vectorised grid + golden-section maximisation, 3 × 3400 points."""
+    failures, total = 0, 0
+    for rig in _rigs():
+        n = 3400
+        k = np.exp(rng.uniform(np.log(5e3), np.log(1e5), n))
+        V = rng.uniform(10, 150, n) / 3.6
+        W = rng.uniform(0.05, 0.5, n)
+        c_max = rig.maximum_damping
+        road = st.Road(256e-6, V, W)        # the kernels broadcast over speed and footprint
+        c_opt = st.power_optimal_damping(rig, road, k)
+        road_col = st.Road(256e-6, V[:, None], W[:, None])
+        f = lambda c: st.expected_power(rig, road_col, k[:, None], c)  # noqa: E731
+        c_num, _ = _numerical_extremum(f, c_max, n, +1)
+        ep_opt = f(c_opt[:, None])[:, 0]
+        ep_num = f(c_num[:, None])[:, 0]
+        ok = (np.abs(c_opt / c_num - 1) < 1e-6) & (ep_opt >= ep_num * (1 - 1e-12))
+        ok &= (c_opt > 0) & (c_opt < c_max)
+        failures += int((~ok).sum())
+        total += n
+    assert total >= 10_000
+    assert failures == 0
+
+
+def test_comfort_optimum_matches_numerical_minimisation(rng):
+    rig = DEFAULT_RIG
+    n = 2000
+    k = np.exp(rng.uniform(np.log(5e3), np.log(1e5), n))
+    V = rng.uniform(10, 150, n) / 3.6
+    W = rng.uniform(0.05, 0.5, n)
+    interior = 0
+    for i in range(0, n, 500):
+        sl = slice(i, i + 500)
+        road = st.Road(1e-4, V[sl], W[sl])
+        c_an = st.comfort_optimal_damping(rig, road, k[sl])
+        road_col = st.Road(1e-4, V[sl, None], W[sl, None])
+        f = lambda c: st.metrics(rig, road_col, k[sl, None], c, check=False)["E_a2"]  # noqa: E731
+        c_num, j = _numerical_extremum(f, rig.maximum_damping, 500, -1)
+        at_edge = (j == 0) | (j == 1499)
+        # NaN exactly where the minimum is on the boundary of (0, c_max)
+        assert np.array_equal(np.isnan(c_an), at_edge)
+        ok = ~at_edge
+        # E[a²] depends on c through c_eq = c_f + c: compare the location on that scale
+        # (the numerical argmin of a flat minimum is good to ~1e-6 of it) and require the
+        # analytic point to be at least as good
+        c_eq = rig.inherent_damping + c_num[ok]
+        assert np.max(np.abs(c_an[ok] - c_num[ok]) / c_eq) < 1e-5
+        f_an = f(np.where(ok, c_an, 1.0)[:, None])[:, 0]
+        f_num = f(c_num[:, None])[:, 0]
+        assert np.all(f_an[ok] <= f_num[ok] * (1 + 1e-12))
+        interior += int(ok.sum())
+    assert interior > 1000
+
+
+def test_load_resistance_realises_c_opt():
+    road = st.situation("city").road()
+    s = st.summary(DEFAULT_RIG, road, 25220.0, 500.0)
+    assert float(DEFAULT_RIG.electrical_damping(s["R_load_opt"])) == pytest.approx(s["c_opt"],
+                                                                                   rel=1e-12)
+    assert s["E_P_max"] >= s["E_P"]
+    assert np.isnan(st.load_resistance_for(DEFAULT_RIG, 2 * DEFAULT_RIG.maximum_damping))
+
+
+def test_optimize_and_pareto():
+    road = st.situation("highway-1").road()
+    res = st.optimize(DEFAULT_RIG, road, n_k=21, n_c=41)
+    front = res["pareto"]
+    rms = [p["rms_a"] for p in front]
+    ep = [p["E_P"] for p in front]
+    assert rms == sorted(rms) and all(b > a for a, b in zip(ep, ep[1:]))
+    # brute force: no grid point dominates a front point
+    ks = np.linspace(*res["k_range"], 21)[:, None]
+    cs = np.geomspace(*res["c_range"], 41)[None, :]
+    m = st.metrics(DEFAULT_RIG, road, ks, cs)
+    for p in front:
+        dominated = (m["rms_a"] <= p["rms_a"]) & (m["E_P"] >= p["E_P"]) & (
+            (m["rms_a"] < p["rms_a"]) | (m["E_P"] > p["E_P"]))
+        assert not dominated.any()
+    assert res["comfort"]["rms_a"] <= m["rms_a"].min() + 1e-12
+    assert res["power"]["E_P"] >= m["E_P"].max() - 1e-12
+
+
+@pytest.mark.parametrize("make, match", [
+    (lambda: st.Road.from_class("Q", 10.0), "road class"),
+    (lambda: st.Road.from_class("C", 0.0), "speed"),
+    (lambda: st.Road.from_class("C", -5.0), "speed"),
+    (lambda: st.Road.from_class("C", 10.0, footprint=0.0), "footprint"),
+    (lambda: st.Road.from_class("C", 10.0, footprint=-0.2), "footprint"),
+    (lambda: st.Road.from_class("C", 10.0, waviness=0.0), "waviness"),
+    (lambda: st.Road.from_class("C", 10.0, waviness=-2.0), "waviness"),
+    (lambda: st.situation("autobahn"), "situation"),
+])
+def test_bad_road_input(make, match):
+    with pytest.raises(InputError, match=match):
+        make()
+
+
+def test_waviness_other_than_2_refused_by_closed_forms():
+    road = st.Road.from_class("C", 10.0, waviness=2.5)
+    with pytest.raises(InputError, match="waviness"):
+        st.metrics(DEFAULT_RIG, road, 25220.0, 500.0)
+    with pytest.raises(InputError, match="waviness"):
+        st.power_optimal_damping(DEFAULT_RIG, road, 25220.0)
+
+
+@pytest.mark.parametrize("k, c", [(-1000.0, 500.0), (25220.0, -300.0), (0.0, 100.0)])
+def test_non_hurwitz_is_refused(k, c):
+    road = st.situation("city").road()
+    with pytest.raises(InputError, match="Hurwitz"):
+        st.metrics(DEFAULT_RIG, road, k, c)
+    with pytest.raises(InputError, match="Hurwitz"):
+        st.metrics(DEFAULT_RIG, road, np.array([25220.0, k]), np.array([500.0, c]))
+
+
+def test_unknown_weighting():
+    with pytest.raises(InputError, match="weighting"):
+        st.metrics(DEFAULT_RIG, st.situation("city").road(), 25220.0, 500.0, weighting="w_d")
+
+
+# -- CLI -------------------------------------------------------------------------------
+
+def test_cli_stochastic_contract(cli):
+    r = cli("stochastic", "--class", "C", "--speed-kmh", "50", "--R-load", "100", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    for key in ("rms_a", "E_a2", "E_zdot2", "E_P", "rms_relative_displacement", "c_opt",
+                "R_load_opt", "E_P_max"):
+        assert key in out
+    road = st.Road.from_class("C", 50 / 3.6)
+    c = float(DEFAULT_RIG.electrical_damping(100.0))
+    m = st.metrics(DEFAULT_RIG, road, DEFAULT_RIG.spring_constant, c)
+    assert out["E_P"] == pytest.approx(float(m["E_P"]), rel=1e-12)
+    assert out["rms_a"] ** 2 == pytest.approx(out["E_a2"], rel=1e-12)
+    r2 = cli("stochastic", "--class", "c", "--speed-kmh", "50", "--c", str(c), "--k", "25220",
+             "--weighting", "iso2631", "--footprint", "0.2", "--json")
+    assert r2.returncode == 0, r2.stderr
+    assert json.loads(r2.stdout)["E_P"] != out["E_P"]   # footprint changes the result
+
+
+def test_cli_optimize_and_chart(cli, tmp_path):
+    r = cli("optimize", "stochastic", "--situation", "off-road", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert {"comfort", "power", "pareto"} <= set(out)
+    assert out["power"]["E_P"] >= out["comfort"]["E_P"]
+    path = tmp_path / "chart.svg"
+    r = cli("chart", "stochastic", "--situation", "city", "--out", path)
+    assert r.returncode == 0, r.stderr
+    assert path.read_text().lstrip().startswith("<?xml")
+
+
+@pytest.mark.parametrize("args, match", [
+    (["--class", "X", "--speed-kmh", "50", "--c", "100"], "--class"),
+    (["--class", "C", "--speed-kmh", "-1", "--c", "100"], "--speed-kmh"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--footprint", "0"], "--footprint"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--waviness", "0"], "--waviness"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--waviness", "2.5"], "waviness"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "-400"], "Hurwitz"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--k", "-1"], "Hurwitz"),
+    (["--class", "C", "--speed-kmh", "50", "--R-load", "-1"], "--R-load"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--weighting", "x"], "--weighting"),
+])
+def test_cli_stochastic_bad_input(cli, args, match):
+    r = cli("stochastic", *args)
+    assert r.returncode == 2
+    assert match in r.stderr and "Traceback" not in r.stderr
+
+
+def test_cli_chart_bad_input_leaves_no_file(cli, tmp_path):
+    path = tmp_path / "x.svg"
+    r = cli("chart", "stochastic", "--situation", "moon", "--out", path)
+    assert r.returncode == 2 and "situation" in r.stderr
+    r = cli("chart", "stochastic", "--situation", "city", "--footprint", "-1", "--out", path)
+    assert r.returncode == 2 and "--footprint" in r.stderr
+    assert list(tmp_path.iterdir()) == []
