@@ -114,15 +114,32 @@ def build(outdir, rig, quiet=False) -> Section:
     charts.rms_transmissibility_chart(resp, STRATEGIES, outdir / f66.filename)
     figures += [f65, f66]
     rms_p = resp["rms_transmissibility"][0]
+    f_n = math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi)
+    low = resp["frequencies"] < f_n
+    tr = resp["transmissibility"]
+    ratio_low = np.mean(tr[:, low] / tr[0, low], axis=1)
+    ratio_high = np.mean(tr[:, ~low] / tr[0, ~low], axis=1)
+    better_low = [s for s, v in zip(STRATEGIES, ratio_low) if v < 0.99]
+    worse_low = [s for s, v in zip(STRATEGIES, ratio_low) if v > 1.01]
+    i_mod = STRATEGIES.index("modified-skyhook")
+    mod_worse = resp["frequencies"][tr[i_mod] > tr[0] * (1 + 1e-3)]
     tables.append(Table(
         "RMS acceleration transmissibility over 2-9 Hz", thesis="Fig. 6.6",
-        columns=["strategy", "RMS transmissibility", "change vs passive (%)"],
-        rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}"]
-              for s, v in zip(STRATEGIES, resp["rms_transmissibility"])],
-        note="The thesis prints no numbers for Fig. 6.6. Qualitatively as in 6.1.5: the "
-             "semi-active laws gain above the natural frequency "
-             f"({math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi):.2f} "
-             "Hz) and not below it; the modified skyhook gains over the whole band."))
+        columns=["strategy", "RMS transmissibility", "change vs passive (%)",
+                 f"mean ratio to passive below f_n = {f_n:.2f} Hz",
+                 "mean ratio to passive above f_n"],
+        rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}", f"{lo:.3f}", f"{hi:.3f}"]
+              for s, v, lo, hi in zip(STRATEGIES, resp["rms_transmissibility"], ratio_low,
+                                      ratio_high)],
+        note="The thesis prints no numbers for Fig. 6.6. Mean ratio to passive below f_n "
+             f"(1 % margin): better {', '.join(better_low) or 'none'}; worse "
+             f"{', '.join(worse_low) or 'none'}; the others about equal. Above f_n every "
+             "law gains. As in the thesis, the semi-active laws do not gain below f_n and "
+             "Rakheja-Sankar on-off is worse there. Unlike the thesis (a reduction over the "
+             "whole band), the modified skyhook is above passive at "
+             f"{', '.join(f'{f:g}' for f in mod_worse) or 'no'} Hz; this did not change "
+             "with a 4 kHz controller when checked while writing this section, and is not "
+             "explained (its force c_sky|ż| sgn(ẋ) is small where |ż| ≪ |ẋ|)."))
 
     # -- chirp (Figs. 6.9-6.11) ------------------------------------------------------------
     chirp = Chirp()
