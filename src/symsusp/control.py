@@ -26,7 +26,7 @@ from symsusp.control_laws import (STRATEGIES, ControlParameters, law_table)
 from symsusp.errors import InputError, require_choice, require_range
 from symsusp.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
 from symsusp.generated import control as _ctl
-from symsusp.simulate import WEIGHTS, XI, integrate, node_states
+from symsusp.simulate import WEIGHTS, integrate, node_states
 
 DEFAULT_LOAD_RESISTANCE = 40.0   # Ω, thesis 6.1.5
 DEFAULT_TIME_STEP = 1e-3         # s, controller period

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symsusp.control_laws import N_MODES, OFF, law_columns, select_modes
+from symsusp.control_laws import OFF, law_columns, select_modes
 from symsusp.generated import control as _ctl
 
 GAUSS_NODES = 4

@@ -103,8 +103,8 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         return rhs
 
     def run_period(rule, t0, w0, tol=rtol):
-        sol = solve_ivp(rhs_factory(rule, t0 + 0.5 * h), (t0, t0 + h), w0, method="DOP853", rtol=tol,
-                        atol=atol)
+        sol = solve_ivp(rhs_factory(rule, t0 + 0.5 * h), (t0, t0 + h), w0, method="DOP853",
+                        rtol=tol, atol=atol)
         return sol.y[:, -1]
 
     w = np.zeros(5)
@@ -128,7 +128,8 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         zs.append(w[0])
         zds.append(w[1])
         store.append(stored)
-    return {"times": h * np.arange(start_period, start_period + N + 1), "acceleration": np.array(a_plus),
+    return {"times": h * np.arange(start_period, start_period + N + 1),
+            "acceleration": np.array(a_plus),
             "acceleration_left": np.array(a_minus), "stroke": np.array(zs),
             "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
             "mean_square_acceleration": w[2] / (N * h),

@@ -101,7 +101,8 @@ def build(outdir, rig, quiet=False) -> Section:
              "-c_sky every period on the trough (a sampled sliding mode, visible in Fig. "
              "6.4); its Point 2 stays near -30 % at 10 kHz, so the thesis' -56.8 % is not "
              "reproduced (the thesis does not say how it picked the point on a chattering "
-             "curve; a continuous Filippov sliding solution would hold ẍ near 0 there); (iii) the thesis reads "
+             "curve; a continuous Filippov sliding solution would hold ẍ near 0 there); "
+             "(iii) the thesis reads "
              "the values off its own curves."))
 
     # -- frequency response (Figs. 6.5, 6.6) -----------------------------------------------
@@ -254,7 +255,8 @@ def build(outdir, rig, quiet=False) -> Section:
                 f"350 mm, 50 mm, 12.6 km/h give πV/w = {math.pi * bump.speed / bump.width:.6f}"
                 f" rad/s = 10π; max difference on the hump {np.abs(y_print - y_ours).max():.1e}"
                 " m. The printed form omits that y = 0 after t = w/V = 0.1 s."),
-        Erratum("183", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c_{sky} d^2\eta_b^2) - R_{int}",
+        Erratum("183", "agrees",
+                r"R_{load} = k_e k_t k_g^2\eta_g^2/(c_{sky} d^2\eta_b^2) - R_{int}",
                 r"E_m/I - R_{int} for F_d = c_{sky}\dot z", "checked symbolically in "
                 "derivations/control.py"),
         Erratum("184", "agrees", r"I_{ref} = \pm k_e k_g\eta_g\dot z/((R_{int}+R_{load})d\eta_b)",
@@ -270,7 +272,8 @@ def build(outdir, rig, quiet=False) -> Section:
                 f"{draw / p_d:.3f}× |P_d| at the negative-force decisions (the R_int loss). "
                 "symsusp decides with the exact energy of the coming period."),
         Erratum("180", "agrees", r"F_d = -k(x-y)\ \text{if}\ (x-y)(\dot x-\dot y) \le 0",
-                r"F_d = -kz cancels the spring force (F_d enters as m_{eq}\ddot z + c_f\dot z + kz + F_d = -m\ddot y)",
+                r"F_d = -kz cancels the spring force (F_d enters as "
+                r"m_{eq}\ddot z + c_f\dot z + kz + F_d = -m\ddot y)",
                 "the force has the sign of ż, so it is dissipative, but it needs R_load < 0 "
                 "when |kz| > c_max|ż|: the ledger shows that energy as 'spent'."),
     ]
