@@ -159,17 +159,24 @@ def test_expm2_matches_scipy(rng):
             np.testing.assert_allclose(got, ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
 
 
-def test_chunk_length_does_not_change_the_result():
+def test_chunking_and_bursts_do_not_change_the_result():
     rig = DEFAULT_RIG
     params = C.control_parameters(rig)
     from symsusp.control_laws import law_table
     from symsusp.simulate import integrate
     laws = [law_table(s, params) for s in STRATEGIES]
     exc = [Chirp(duration=4.0, sweep_rate=1.5)] * len(laws)
+    params_sp = C.control_parameters(rig, battery_capacity=2.0, initial_energy=0.5)
+    laws[-1] = law_table("self-powered", params_sp)          # small battery: spills too
     a = integrate(rig, laws, exc, chunk=16)
     b = integrate(rig, laws, exc, chunk=512)
-    np.testing.assert_array_equal(a.modes, b.modes)
-    np.testing.assert_allclose(a.states, b.states, rtol=0, atol=1e-12)
+    c = integrate(rig, laws, exc, scalar=False)                # no plain-Python bursts
+    for other in (b, c):
+        np.testing.assert_array_equal(a.modes, other.modes)
+        np.testing.assert_allclose(a.states, other.states, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.stored_energy, other.stored_energy, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.spilled_energy, other.spilled_energy, rtol=0, atol=1e-12)
+    assert a.spilled_energy[-1] > 0
 
 
 def test_random_road_variance_matches_iso_psd():

@@ -21,7 +21,10 @@ mode stays: s_{n+k} = Φ^k (s_n + Σ_{i<k} Φ^{-(i+1)} g_{n+i}) (a cumsum), the 
 evaluated on the whole chunk at once, and the chunk is accepted up to the first period
 whose selected mode differs. All members (strategies, parameter sets, excitations) advance
 together in one vectorised loop; each iteration costs the same few NumPy calls whatever
-the batch size.
+the batch size. A member whose chunk was cut after a few periods (the law chatters: a
+sampled sliding mode, or the battery alternating between funded and not) is stepped
+period by period in plain Python floats for a burst instead (same arithmetic), which is
+cheaper than one-period NumPy chunks.
 
 Battery
 -------
@@ -38,7 +41,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symsusp.control_laws import CLIP as CLIP_
 from symsusp.control_laws import OFF, law_columns, select_modes
+from symsusp.control_laws import ON as ON_
+from symsusp.control_laws import UNFUNDED as UNFUNDED_
 from symsusp.generated import control as _ctl
 
 GAUSS_NODES = 4
@@ -46,6 +52,9 @@ _xi, _w = np.polynomial.legendre.leggauss(GAUSS_NODES)
 XI = 0.5 * (_xi + 1.0)          # nodes on [0, 1]
 WEIGHTS = 0.5 * _w              # weights, sum 1
 CHUNK = 256
+BURST = 64      # periods per plain-Python burst for a chattering member
+SETTLE = 12     # a burst ends once the mode has held this many periods
+SHORT_RUN = 8   # a chunk accepted for fewer periods than this starts a burst
 
 
 def expm2(a21, a22, tau):
@@ -141,7 +150,8 @@ class Trajectory:
     laws: list
 
 
-def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state=None):
+def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state=None,
+              scalar=True):
     """Integrate all members in one vectorised run.
 
     Parameters
@@ -157,6 +167,8 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         Periods per speculative chunk.
     initial_state : array_like, optional
         (B, 2) initial z (m), ż (m/s); default at rest.
+    scalar : bool
+        Step chattering members in plain Python (faster than one-period chunks).
 
     Returns
     -------
@@ -227,6 +239,83 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     fund0 = funded_at(np.arange(B), zero, s_cur[:, None, :], e_cur[:, None]) \
         if energy_forms is not None else np.ones((B, 1), dtype=bool)
     m_cur = select_modes(cols, s_cur[:, 0:1], s_cur[:, 1:2], yd_grid[:, 0:1], fund0)[:, 0]
+    phi1 = pow_p[:, :, 1]                                          # one-period maps
+    flags = [(t.skyhook_weight, t.rs_weight, t.continuous, t.self_powered,
+              t.skyhook_damping, t.minimum_damping, t.maximum_damping) for t in laws]
+
+    def scalar_burst(b):
+        """Step member ``b`` period by period in plain Python floats while it chatters.
+
+        The same arithmetic as the chunked path and as :func:`select_modes`; used where
+        the mode changes every period or two, so a NumPy chunk would advance by one.
+        Returns after ``BURST`` periods or once the mode has held for ``SETTLE`` periods.
+        """
+        n = int(pos[b])
+        stop = min(N, n + BURST)
+        P = phi1[b].tolist()
+        G = g[b, :, n:stop].tolist()
+        YD = yd_grid[b, n + 1:stop + 1].tolist()
+        wsky, wrs, cont, sp, csky, cmin, cmax = flags[b]
+        battery = sp and energy_forms is not None
+        if battery:
+            Qb = energy_forms[0][b].tolist()
+            qb = energy_forms[1][b, :, n:min(N, stop + 1)].tolist()
+            rb = energy_forms[2][b, :, n:min(N, stop + 1)].tolist()
+
+            def energy(mode, i, z, zd):
+                Q, q = Qb[mode], qb[mode][i]
+                return ((Q[0][0] * z + Q[0][1] * zd + q[0]) * z
+                        + (Q[1][0] * z + Q[1][1] * zd + q[1]) * zd + rb[mode][i])
+        z, zd = float(s_cur[b, 0]), float(s_cur[b, 1])
+        E, cap, spill = float(e_cur[b]), float(capacity[b]), 0.0
+        m = int(m_cur[b])
+        out_s, out_m, out_e = [], [], []
+        run, i = 0, 0
+        while n + i < stop:
+            p, gg = P[m], G[m][i]
+            if battery:
+                dE = energy(m, i, z, zd)
+            z, zd = p[0][0] * z + p[0][1] * zd + gg[0], p[1][0] * z + p[1][1] * zd + gg[1]
+            if battery:
+                raw = E + dE
+                E = min(raw, cap)
+                spill += raw - E
+            out_s.append((z, zd))
+            out_m.append(m)
+            out_e.append(E)
+            i += 1
+            if n + i >= N:
+                break
+            yd = YD[i - 1]
+            xd = zd + yd
+            if wsky * (xd * zd) + wrs * (z * zd) >= 0:
+                new = ON_
+                if cont:
+                    demand, zz = csky * xd * zd, zd * zd
+                    if demand > cmax * zz or (zd == 0 and xd != 0):
+                        new = CLIP_
+                    elif demand < cmin * zz:
+                        new = OFF
+            else:
+                new = OFF
+                if battery:
+                    d_off = energy(OFF, i, z, zd)
+                    if not E + d_off >= 1e-12 * (abs(E) + abs(d_off)):
+                        new = UNFUNDED_
+            run = run + 1 if new == m else 0
+            m = new
+            if run >= SETTLE:
+                break
+        states[b, n + 1:n + 1 + i] = out_s
+        modes[b, n:n + i] = out_m
+        if energy_forms is not None:
+            stored[b, n + 1:n + 1 + i] = out_e
+            spilled[b] += spill
+        pos[b] = n + i
+        s_cur[b] = (z, zd)
+        e_cur[b] = E
+        m_cur[b] = m
+
     iterations = 0
     K = min(64, K_max)
     active = np.arange(B)
@@ -280,6 +369,9 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         # next chunk length: long when whole chunks were accepted, short when chattering
         longest = int(first.max())
         K = min(K_max, 2 * K) if longest >= K else min(K_max, max(64, 4 * longest))
+        if scalar:
+            for b in active[(L < SHORT_RUN) & (pos[active] < N)]:
+                scalar_burst(int(b))
         if (pos >= N).any():
             active = np.nonzero(pos < N)[0]
             lc = {key: (v[active] if isinstance(v, np.ndarray) else v)
