@@ -52,8 +52,10 @@ A_DD_H = Arg(dd_H, "divided difference of σF(σ) over the roots, rad/s", (1e-3,
 # complex roots are covered by the quadrature tests of tests/test_harmonic.py.
 A_MEAN = Arg(root_mean, "midpoint s̄ = (s₁ + s₂)/2 of the roots of D(σ), rad²/s²",
              (-2000.0, -50.0), "root_mean")
-A_HALF = Arg(root_half, "half-difference δ = (s₁ − s₂)/2 of the roots of D(σ), rad²/s²",
-             (10.0, 40.0), "root_half_difference")
+A_ROOT1 = Arg(sympy.Symbol("s_1", negative=True), "real root s₁ < 0 of D(σ), rad²/s²",
+              (-2000.0, -1.0), "root_one")
+A_ROOT2 = Arg(sympy.Symbol("s_2", negative=True), "real root s₂ < 0 of D(σ) (≠ s₁), rad²/s²",
+              (-1e5, -3000.0), "root_two")
 A_HALF_SMALL = Arg(root_half, "half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)",
                    (0.0, 0.05), "root_half_difference")
 
@@ -228,8 +230,12 @@ def derive() -> Module:
     dd_conj = conjugate_divided_differences()
     Hfun = lambda root: root * F(root)                    # ∫ σ'... : σ F(σ)
     # divided differences [g(s̄+δ) − g(s̄−δ)]/(2δ)
-    dd_exact = {name: (g(root_mean + root_half) - g(root_mean - root_half)) / (2 * root_half)
+    # over two distinct real (negative) roots, passed as computed stably by the caller
+    s_one, s_two = A_ROOT1.symbol, A_ROOT2.symbol
+    dd_exact = {name: (g(s_one) - g(s_two)) / (s_one - s_two)
                 for name, g in (("F", F), ("H", Hfun))}
+    product = sympy.factor(sympy.simplify(s1 * s2))
+    assert sympy.simplify(product - (k / m_eq)**2) == 0
     # Taylor form about the midpoint for coalescing roots: g' + δ² g'''/6 + δ⁴ g⁽⁵⁾/120
     x = sympy.Symbol("x")
     dd_taylor = {}
@@ -343,18 +349,19 @@ def derive() -> Module:
                plant,
                (Output("root_mean", mean_root, "s̄ = (s₁ + s₂)/2, rad²/s²"),
                 Output("root_half_difference_squared", half_sq,
-                       "δ² = ((s₁ − s₂)/2)², negative when under-damped, rad⁴/s⁴")),
+                       "δ² = ((s₁ − s₂)/2)², negative when under-damped, rad⁴/s⁴"),
+                Output("root_product", product, "s₁ s₂ = k²/m_eq², rad⁴/s⁴")),
                notes="D(σ) = m_eq² σ² + (c_eq² − 2 k m_eq) σ + k², σ = ω²; the roots "
                      "coalesce at critical damping c_eq² = 4 k m_eq."),
         Kernel("band_divided_differences",
-               "Divided differences of F(σ) and σF(σ) over the two roots (distinct roots)",
-               (A_LOW, A_HIGH, A_MEAN, A_HALF),
+               "Divided differences of F(σ) and σF(σ) over two distinct real roots",
+               (A_LOW, A_HIGH, A_ROOT1, A_ROOT2),
                (Output("dd_F", dd_exact["F"], "[F(s₁) − F(s₂)]/(s₁ − s₂), s³/rad³"),
                 Output("dd_H", dd_exact["H"], "[s₁F(s₁) − s₂F(s₂)]/(s₁ − s₂), s/rad")),
-               complex=True,
-               notes="F(σ) = ∫ dω/(ω² − σ) over [ω_low, ω_high] = [atan(ω/√−σ)/√−σ]. "
-                     "Ill-conditioned where the roots coalesce: use "
-                     "band_divided_differences_coalesced for |δ| < 1e-3 |s̄|."),
+               notes="For an over-damped plant: both roots real and negative (pass the "
+                     "smaller one as root_product/larger, not as s̄ + δ, which cancels). "
+                     "F(σ) = atan((b − a)√−σ/(ab − σ))/√−σ. Ill-conditioned where the roots "
+                     "coalesce: use band_divided_differences_coalesced there."),
         Kernel("band_divided_differences_conjugate",
                "Divided differences of F(σ) and σF(σ) over a conjugate root pair (real arithmetic)",
                (A_LOW, A_HIGH, A_P, A_Q),

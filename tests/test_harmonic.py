@@ -37,7 +37,7 @@ def _random_plant(rng, near_critical=False):
 def _exact_means(m, mi, k, cf, c, ch, w_lo, w_hi):
     roots = gen.characteristic_roots(m, k, cf, c, mi)
     dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
-                                       roots.root_half_difference_squared)
+                                       roots.root_half_difference_squared, roots.root_product)
     means = gen.band_means(w_lo, w_hi, m, k, cf + c, mi, ch, dd_F, dd_H)
     lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
     return means, float(lam)
@@ -82,17 +82,42 @@ def test_band_means_match_quadrature(rng, near_critical):
     assert worst < 1e-9, worst
 
 
-def test_coalesced_form_agrees_with_distinct_form_where_both_are_accurate(rng):
-    """Around |δ| = 1e-3|s̄| (the switch) the two forms agree to 1e-12."""
+def test_coalesced_form_agrees_with_two_root_forms_where_both_are_accurate(rng):
+    """Around |δ| = 1e-3|s̄| (the switch) the Taylor and two-root forms agree to 1e-11."""
     w_lo, w_hi = 10.0, 60.0
     s_bar = -rng.uniform(200, 3000, 40)
-    delta = s_bar * rng.choice([-1, 1], 40) * rng.uniform(2e-4, 1e-3, 40)
-    delta = np.where(rng.random(40) < 0.5, delta, 1j * delta)   # real or complex pairs
-    a = gen.band_divided_differences(w_lo, w_hi, s_bar, delta)
-    b = gen.band_divided_differences_coalesced(w_lo, w_hi, s_bar, delta)
-    for x, y in ((a.dd_F, b.dd_F), (a.dd_H, b.dd_H)):
+    delta = np.abs(s_bar) * rng.uniform(2e-4, 1e-3, 40)
+    # real pair s̄ ± δ
+    real = gen.band_divided_differences(w_lo, w_hi, s_bar + delta, s_bar - delta)
+    tay = gen.band_divided_differences_coalesced(w_lo, w_hi, s_bar, delta)
+    for x, y in ((real.dd_F, tay.dd_F), (real.dd_H, tay.dd_H)):
         assert np.max(np.abs(x - y) / np.abs(y)) < 1e-11
+    # conjugate pair s̄ ± iδ: r = √(−(s̄ − iδ))
+    r = np.sqrt(-s_bar + 1j * delta)
+    conj = gen.band_divided_differences_conjugate(w_lo, w_hi, r.real, r.imag)
+    tay = gen.band_divided_differences_coalesced(w_lo, w_hi, s_bar, 1j * delta)
+    for x, y in ((conj.dd_F, tay.dd_F), (conj.dd_H, tay.dd_H)):
+        assert np.max(np.abs(x - y) / np.abs(y)) < 1e-12
         assert np.max(np.abs(y.imag) / np.abs(y)) < 1e-14   # real in exact arithmetic
+
+
+def test_band_means_over_a_wide_domain(rng):
+    """Light to extreme damping, bands far below / across / above resonance: 1e-9."""
+    import warnings
+    worst = 0.0
+    for _ in range(60):
+        m, mi = rng.uniform(1, 500), rng.uniform(0.01, 100)
+        k = 10 ** rng.uniform(2, 7)
+        cf, c = 10 ** rng.uniform(-1, 3), 10 ** rng.uniform(0, 4.5)
+        w_lo = 10 ** rng.uniform(-1.5, 2.5)
+        w_hi = w_lo * 10 ** rng.uniform(0.01, 2.5)
+        got = H.band_means(w_lo, w_hi, m, k, cf, c, mi, 0.5 * c)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # quad's own round-off notes on tiny integrands
+            q = ref.band_indices_quad(m, mi, k, cf + c, 0.5 * c, w_lo, w_hi)
+        for g, want in zip(got, (q["mean_a2"], q["avg_p"], q["mean_lambda2"])):
+            worst = max(worst, abs(float(g) / want - 1))
+    assert worst < 1e-9, worst
 
 
 def test_exactly_critical_damping_is_finite():

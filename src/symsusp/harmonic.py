@@ -20,9 +20,10 @@ from symsusp.errors import InputError, require_positive, require_range
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
 
-#: Relative root separation |δ|/|s̄| below which the Taylor form of the divided
-#: differences is used (its truncation error is then below 1e-18, while the distinct-root
-#: form loses at most ~1e3 ulp).
+#: Root separation |δ|, relative to the distance from the root midpoint s̄ to the cut
+#: [ω_low², ω_high²] of F, below which the Taylor form of the divided differences is used
+#: (its truncation error is then below 1e-18, while the two-root forms lose at most
+#: ~1e3 ulp above it).
 COALESCED_ROOTS = 1e-3
 
 DEFAULT_BAND_HZ = (2.0, 9.0)
@@ -120,28 +121,38 @@ class HarmonicIndices:
     electrical_damping: np.ndarray
 
 
-def divided_differences(omega_low, omega_high, root_mean, root_half_difference_squared):
+def divided_differences(omega_low, omega_high, root_mean, root_half_difference_squared,
+                        root_product):
     """Divided differences of F(σ) and σF(σ) over the characteristic roots s̄ ± δ.
 
     Per element: for an under-damped plant (δ² < 0, conjugate roots) the real-arithmetic
-    kernel (Im g(s₁)/Im s₁, one evaluation); for distinct real roots the two-root kernel; where the
-    roots coalesce (|δ| < ``COALESCED_ROOTS``·|s̄|, near critical damping) its Taylor form.
+    kernel (Im g(s₁)/Im s₁, one evaluation); for distinct real roots the two-root kernel,
+    with the smaller root taken as s₁s₂/s_far (s̄ + δ would cancel when the roots are far
+    apart); where the roots coalesce (|δ| < ``COALESCED_ROOTS`` × the distance from s̄ to
+    [ω_low², ω_high²], i.e. near critical damping) the Taylor form.
 
     Parameters
     ----------
     omega_low, omega_high : float
         Band, rad/s.
-    root_mean, root_half_difference_squared : array_like
-        s̄ (rad²/s²) and δ² (rad⁴/s⁴) from :func:`symsusp.generated.harmonic.characteristic_roots`.
+    root_mean, root_half_difference_squared, root_product : array_like
+        s̄ (rad²/s²), δ² and s₁s₂ (rad⁴/s⁴) from
+        :func:`symsusp.generated.harmonic.characteristic_roots`.
 
     Returns
     -------
     dd_F, dd_H : numpy.ndarray
         Real arrays, s³/rad³ and s/rad.
     """
-    s_bar, d2 = np.broadcast_arrays(np.asarray(root_mean, dtype=float),
-                                    np.asarray(root_half_difference_squared, dtype=float))
-    near = np.abs(d2) < COALESCED_ROOTS**2 * s_bar**2
+    s_bar, d2, prod = np.broadcast_arrays(
+        np.asarray(root_mean, dtype=float), np.asarray(root_half_difference_squared, dtype=float),
+        np.asarray(root_product, dtype=float))
+    # The Taylor form about s̄ converges within the distance from s̄ to the cut
+    # [ω_low², ω_high²] of F; it is needed only where the roots nearly coalesce off the
+    # cut (critical damping). Light damping (small δ with s̄ inside the band) is not
+    # "coalesced": the conjugate-pair kernel is accurate there.
+    gap = np.maximum(np.maximum(omega_low**2 - s_bar, s_bar - omega_high**2), 0.0)
+    near = np.abs(d2) < COALESCED_ROOTS**2 * gap**2
     pair = ~near & (d2 < 0)
     real = ~near & ~pair
     dd_F = np.empty(s_bar.shape)
@@ -152,13 +163,76 @@ def divided_differences(omega_low, omega_high, root_mean, root_half_difference_s
         dd = _h.band_divided_differences_conjugate(omega_low, omega_high, r.real, r.imag)
         dd_F[pair], dd_H[pair] = dd.dd_F, dd.dd_H
     if np.any(real):
-        dd = _h.band_divided_differences(omega_low, omega_high, s_bar[real], np.sqrt(d2[real]))
-        dd_F[real], dd_H[real] = dd.dd_F.real, dd.dd_H.real
+        far = s_bar[real] - np.sqrt(d2[real])          # both roots < 0: the larger |s|
+        dd = _h.band_divided_differences(omega_low, omega_high, prod[real] / far, far)
+        dd_F[real], dd_H[real] = dd.dd_F, dd.dd_H
     if np.any(near):
         delta = np.sqrt(d2[near].astype(complex))
         tay = _h.band_divided_differences_coalesced(omega_low, omega_high, s_bar[near], delta)
         dd_F[near], dd_H[near] = tay.dd_F.real, tay.dd_H.real
     return dd_F, dd_H
+
+
+#: Bands with ω_high² below this fraction of the larger root modulus |s| of D (k/m_eq
+#: when under-damped) lie far below resonance or below the fast pole of an over-damped
+#: plant. There the integrands are small powers of ω that the exact form (polynomial +
+#: partial fractions) recovers only by cancelling terms larger by up to ~(|s|/ω_high²)²,
+#: so a quadrature rule is used instead.
+LOW_BAND = 0.1
+#: Gauss-Legendre nodes per panel of the low-band rule; panels double in length from
+#: ω_low (every pole of the integrand is at least a panel half-length away from its
+#: panel, so each panel converges like (2 + √3)^(-2n) ≈ 1e-18).
+LOW_BAND_NODES = 16
+
+
+def _low_band_rule(omega_low, omega_high):
+    """Nodes (rad/s) and weights of a composite Gauss-Legendre rule on geometric panels."""
+    x, wts = np.polynomial.legendre.leggauss(LOW_BAND_NODES)
+    panels = max(1, int(np.ceil(np.log2(omega_high / omega_low))))
+    edges = np.geomspace(omega_low, omega_high, panels + 1)
+    lo, hi = edges[:-1, None], edges[1:, None]
+    nodes = (0.5 * (lo + hi) + 0.5 * (hi - lo) * x).ravel()
+    weights = (0.5 * (hi - lo) * wts).ravel()
+    return nodes, weights
+
+
+def band_means(omega_low, omega_high, sprung_mass, spring_constant, inherent_damping,
+               electrical_damping, inertance, harvesting_coefficient):
+    """Band means of a² (1/s⁴), p (W/m²) and λ² (1) over [ω_low, ω_high] (rad/s).
+
+    Exact closed forms (kernels ``characteristic_roots``, the divided differences and
+    ``band_means``) everywhere except where the band lies far below resonance
+    (ω_high² < ``LOW_BAND``·|s_far|, |s_far| the larger root modulus of D): the
+    integrands are then small powers of ω that the partial-fraction form recovers only by
+    cancellation, and a composite Gauss-Legendre rule on geometric panels (machine
+    accuracy there: every pole is far from the band or on the imaginary ω axis) is used
+    instead.
+    All plant arguments broadcast (SI units).
+
+    Returns
+    -------
+    mean_a2, mean_p, mean_lambda2 : numpy.ndarray
+    """
+    # Scalars stay scalars inside the kernels (broadcasting them first costs ~2x).
+    m, k, c_f, c, m_i, c_h = (np.asarray(v, dtype=float) for v in (
+        sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,
+        harvesting_coefficient))
+    roots = _h.characteristic_roots(m, k, c_f, c, m_i)
+    s_bar, d2 = roots.root_mean, roots.root_half_difference_squared
+    dd_F, dd_H = divided_differences(omega_low, omega_high, s_bar, d2, roots.root_product)
+    means = _h.band_means(omega_low, omega_high, m, k, c_f + c, m_i, c_h, dd_F, dd_H)
+    out = [means.mean_acceleration_squared, means.mean_power, means.mean_stroke_squared]
+    # |s| of the root farther from 0 is at most |s̄| + |δ| (k/m_eq when complex)
+    if np.any(omega_high**2 < LOW_BAND * (np.abs(s_bar) + np.sqrt(np.abs(d2)))):
+        far = np.where(d2 < 0, k / (m + m_i), np.abs(s_bar) + np.sqrt(np.maximum(d2, 0.0)))
+        low = omega_high**2 < LOW_BAND * far
+        nodes, weights = _low_band_rule(omega_low, omega_high)
+        shape = low.shape
+        sub = [np.broadcast_to(v, shape)[low][:, None] for v in (m, k, c_f, c, m_i, c_h)]
+        tr = _h.transmissibilities(nodes, *sub)
+        for i, g in enumerate((tr.acceleration**2, tr.power, tr.stroke**2)):
+            out[i][low] = (g @ weights) / (omega_high - omega_low)
+    return tuple(out)
 
 
 def max_stroke_transmissibility(omega_low, omega_high, sprung_mass, spring_constant,
@@ -210,16 +284,12 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
     k_b, c_b = np.broadcast_arrays(plant[1], plant[3])
     plant = (plant[0], k_b, plant[2], c_b, plant[4])
     c_h = rig.harvesting_coefficient(c_b)
-    roots = _h.characteristic_roots(*plant)
-    dd_F, dd_H = divided_differences(w_lo, w_hi, roots.root_mean,
-                                     roots.root_half_difference_squared)
-    means = _h.band_means(w_lo, w_hi, plant[0], k_b, plant[2] + c_b, plant[4], c_h, dd_F,
-                          dd_H)
+    mean_a2, mean_p, mean_l2 = band_means(w_lo, w_hi, *plant, c_h)
     max_lam, _ = max_stroke_transmissibility(w_lo, w_hi, *plant)
     return HarmonicIndices(
-        rms_a=np.sqrt(means.mean_acceleration_squared),
-        avg_p=means.mean_power,
-        rms_lambda=np.sqrt(means.mean_stroke_squared),
+        rms_a=np.sqrt(mean_a2),
+        avg_p=mean_p,
+        rms_lambda=np.sqrt(mean_l2),
         max_lambda=max_lam,
         spring_constant=k_b,
         electrical_damping=c_b,
@@ -479,7 +549,7 @@ def energy_balance(rig, frequency_hz, load_resistance=30.0, amplitude=0.01,
 
 
 __all__ = ["DEFAULT_BAND_HZ", "EnergyBalance", "FrequencySweep", "HarmonicIndices",
-           "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_rad",
+           "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_means", "band_rad",
            "divided_differences", "energy_balance", "frequency_response", "frequency_sweep",
            "harmonic_summary", "max_stroke_transmissibility", "normalise", "stroke_ode",
            "time_response", "transmissibilities"]

@@ -180,7 +180,7 @@ def _checks(rig, rng):
     for m, mi, k, cf, c, ch, w_lo, w_hi in pts:
         roots = gen.characteristic_roots(m, k, cf, c, mi)
         dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
-                                           roots.root_half_difference_squared)
+                                           roots.root_half_difference_squared, roots.root_product)
         means = gen.band_means(w_lo, w_hi, m, k, cf + c, mi, ch, dd_F, dd_H)
         lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
         q = ref.band_indices_quad(m, mi, k, cf + c, ch, w_lo, w_hi)
