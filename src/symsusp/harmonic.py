@@ -1,8 +1,9 @@
 """Harmonic base excitation y = Y sin ωt: transmissibilities, band indices, responses.
 
 Numeric layer over the kernels of :mod:`symsusp.generated.harmonic` (thesis Ch. 2.3.2-
-2.3.4 and Ch. 3). Every band index is exact (closed-form integrals over ω, no
-quadrature) and vectorised: ``spring_constant`` and ``electrical_damping`` broadcast, so
+2.3.4 and Ch. 3). The band indices are closed-form integrals over ω (no quadrature),
+except far below resonance where the closed form cancels and a fixed Gauss-Legendre rule
+of machine accuracy takes over (:func:`band_means`); everything is vectorised: ``spring_constant`` and ``electrical_damping`` broadcast, so
 a 200×200 (k, c) grid is one call.
 
 Units: SI throughout (N/m, N·s/m, rad/s, m, W); frequencies given in Hz are converted
