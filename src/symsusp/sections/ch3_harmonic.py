@@ -141,6 +141,9 @@ def _efficiency_table(rig):
              f"{100 * e.mechanical_efficiency.min():.1f}-{100 * e.mechanical_efficiency.max():.1f}"],
             ["E_f/E_all (%)", "6-8",
              f"{100 * e.viscous_loss_ratio.min():.1f}-{100 * e.viscous_loss_ratio.max():.1f}"],
+            ["E_k/E_all (%)", "51-63",
+             f"{100 * (e.oscillation / e.total).min():.1f}-"
+             f"{100 * (e.oscillation / e.total).max():.1f}"],
             ["η_gen = R_load/(R_int+R_load) (%)", "—", f"{100 * e.generator_efficiency:.1f}"]]
     ratio = float(rig.electrical_damping(30.0)) / rig.inherent_damping
     note = ("E_k is counted as the peak kinetic ½ m_eq ż² plus peak potential ½ k z² energy "
