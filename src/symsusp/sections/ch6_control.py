@@ -72,6 +72,8 @@ def build(outdir, rig, quiet=False) -> Section:
     fine = {r.strategy: r for r in C.simulate_strategies(rig, fine_s, [bump], params,
                                                          time_step=1e-4)}
     passive_fine = np.array(C.bump_peaks(fine["passive"]))
+    p1_gap = max(abs(C.percent_change(C.bump_peaks(fine[s]), passive_fine)[0] + v[0])
+                 for s, v in THESIS_BUMP_DECREASE.items())
     rows = []
     for s in STRATEGIES[1:]:
         change = C.percent_change(C.bump_peaks(by[s]), passive)
@@ -96,7 +98,7 @@ def build(outdir, rig, quiet=False) -> Section:
              "come from (i) the controller model: symsusp decides at 1 kHz and holds the "
              "choice for the period, the thesis' Matlab model is continuous (solver and "
              "step not given) - the last column repeats the run at 10 kHz, where Point 1 "
-             "moves to within about 1 pp of the thesis: the 1 kHz gap at Point 1 is "
+             f"moves to within {p1_gap:.1f} pp of the thesis: the 1 kHz gap at Point 1 is "
              "controller latency; (ii) the modified skyhook switches between +c_sky and "
              "-c_sky every period on the trough (a sampled sliding mode, visible in Fig. "
              "6.4); its Point 2 stays near -30 % at 10 kHz, so the thesis' -56.8 % is not "
@@ -134,8 +136,9 @@ def build(outdir, rig, quiet=False) -> Section:
                                       ratio_high)],
         note="The thesis prints no numbers for Fig. 6.6. Mean ratio to passive below f_n "
              f"(1 % margin): better {', '.join(better_low) or 'none'}; worse "
-             f"{', '.join(worse_low) or 'none'}; the others about equal. Above f_n every "
-             "law gains. As in the thesis, the semi-active laws do not gain below f_n and "
+             f"{', '.join(worse_low) or 'none'}; the others about equal. Above f_n: better "
+             f"{', '.join(s for s, v in zip(STRATEGIES, ratio_high) if v < 0.99) or 'none'}"
+             ". As in the thesis, the semi-active laws do not gain below f_n and "
              "Rakheja-Sankar on-off is worse there. Unlike the thesis (a reduction over the "
              "whole band), the modified skyhook is above passive at "
              f"{', '.join(f'{f:g}' for f in mod_worse) or 'no'} Hz; this did not change "
