@@ -362,7 +362,9 @@ def build(outdir, rig, quiet=False) -> Section:
         "exactly: every squared transmissibility is a polynomial in σ = ω² over "
         "D(σ) = m_eq²σ² + (c_eq² − 2k m_eq)σ + k²; polynomial division leaves a remainder "
         "whose integral is a divided difference of F(σ) = atan((b−a)√−σ/(ab−σ))/√−σ over "
-        "the roots of D (a Taylor form where they coalesce at critical damping). "
+        "the roots of D (a Taylor form where they coalesce at critical damping; far below "
+        "resonance, where the closed form cancels, a Gauss-Legendre rule of machine "
+        "accuracy). "
         f"Default design box: k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
         f"c ∈ [{ranges.c_range[0]:.1f}, {ranges.c_range[1]:.1f}] N·s/m (R_load 490-10 Ω), "
         "2-9 Hz, bounce limit 2.")
