@@ -119,6 +119,17 @@ def optimum_polynomial(objective, variable):
     return _strip_positive_factors(num, variable)
 
 
+def rational_in(expr, variable):
+    """Numerator and denominator coefficient lists (ascending) of expr as a rational
+    function of ``variable``, the denominator's leading coefficient scaled to be free of
+    numeric factors."""
+    num, den = sympy.fraction(sympy.together(expr))
+    N = sympy.Poly(sympy.expand(num), variable)
+    D = sympy.Poly(sympy.expand(den), variable)
+    return ([N.coeff_monomial(variable**i) for i in range(N.degree() + 1)],
+            [D.coeff_monomial(variable**i) for i in range(D.degree() + 1)])
+
+
 def printed_coefficients():
     """Thesis eq. 55 (A_i, B_i) and eq. 66 (C_i, D_2), transcribed for comparison only."""
     wc, ceq, meq = omega_c, c_f + c, m + m_i
@@ -164,6 +175,8 @@ def derive() -> Module:
 
     c_h = damper.derive().kernel("harvesting_coefficient").outputs[0].expr
     E_P = c_h * E_v2
+    a_num, a_den = rational_in(E_a2, c)
+    p_num, p_den = rational_in(E_P, c)
     power_poly = optimum_polynomial(E_P, c)
     assert power_poly.degree() == 4
     comfort_poly = optimum_polynomial(E_a2, c)
@@ -221,6 +234,20 @@ def derive() -> Module:
         Kernel("expected_power", "Expected harvested power E_P = c_h E[ż²] on an ISO 8608 road",
                MECH + road + mc,
                (Output("E_P", E_P, "E_P, W"),), thesis="eqs. 60, 67"),
+        Kernel("comfort_power_rational_coefficients",
+               "E[a²] and E_P as rational functions of the electrical damping c",
+               MECH_NO_C + road + mc,
+               tuple(Output(f"a_num_{i}", a_num[i] + 0 * V, f"E[a²] numerator, c^{i} coefficient")
+                     for i in range(len(a_num))) +
+               tuple(Output(f"a_den_{i}", a_den[i] + 0 * V, f"E[a²] denominator, c^{i} coefficient")
+                     for i in range(len(a_den))) +
+               tuple(Output(f"p_num_{i}", p_num[i] + 0 * V, f"E_P numerator, c^{i} coefficient")
+                     for i in range(len(p_num))) +
+               tuple(Output(f"p_den_{i}", p_den[i] + 0 * V, f"E_P denominator, c^{i} coefficient")
+                     for i in range(len(p_den))),
+               notes="E[a²] = Σ a_num_i c^i / Σ a_den_i c^i (m²/s⁴), E_P = Σ p_num_i c^i / "
+                     "Σ p_den_i c^i (W): a design grid over (k, c) is then a matrix product "
+                     "with the powers of c."),
         Kernel("power_optimum_polynomial",
                "Coefficients of the quartic in c with the sign of ∂E_P/∂c",
                MECH_NO_C + geometry + mc,
@@ -266,6 +293,9 @@ def derive() -> Module:
             "VELOCITY_COEFFICIENTS_AGREE_WITH_EQ66": (
                 bool(velocity_coefficients_agree),
                 "Whether eq. 64/66 equals the derived relative-velocity response up to sign"),
+            "RATIONAL_DEGREES": ({"a_num": len(a_num) - 1, "a_den": len(a_den) - 1,
+                                  "p_num": len(p_num) - 1, "p_den": len(p_den) - 1},
+                                 "Degrees in c of the rational forms of E[a²] and E_P"),
             "COMFORT_POLYNOMIAL_DEGREE": (comfort_poly.degree(),
                                           "Degree in c of the comfort-optimum polynomial"),
             "COMFORT_FILTER_NUMERATOR": ([float(x) for x in FILTER_NUM],

@@ -312,3 +312,19 @@ def test_cli_chart_bad_input_leaves_no_file(cli, tmp_path):
     r = cli("chart", "stochastic", "--situation", "city", "--footprint", "-1", "--out", path)
     assert r.returncode == 2 and "--footprint" in r.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_grid_metrics_matches_kernels_and_quadrature(rng):
+    """The rational-in-c grid path equals the general kernels, and quadrature at a few points."""
+    road = st.Road.from_class("B", 90 / 3.6, 0.3)
+    ks = np.linspace(8e3, 9e4, 40)
+    cs = np.geomspace(20.0, 3000.0, 50)
+    rms_a, e_p = st.grid_metrics(DEFAULT_RIG, road, ks, cs)
+    m = st.metrics(DEFAULT_RIG, road, ks[:, None], cs[None, :])
+    np.testing.assert_allclose(rms_a, m["rms_a"], rtol=1e-12)
+    np.testing.assert_allclose(e_p, m["E_P"], rtol=1e-12)
+    for i, j in zip(rng.integers(0, 40, 5), rng.integers(0, 50, 5)):
+        q = quadrature(DEFAULT_RIG, road, ks[i], cs[j])
+        assert rms_a[i, j] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
+    with pytest.raises(InputError, match="Hurwitz"):
+        st.grid_metrics(DEFAULT_RIG, road, ks, np.array([-500.0, 100.0]))

@@ -84,8 +84,18 @@ def _real_quartic_block(e0, e1, e2, e3):
     disc_minus = -2.0 * p - 2.0 * mu + 2.0 * q / w_safe
     root_plus = np.sqrt(np.where(disc_plus >= 0, disc_plus, np.nan))
     root_minus = np.sqrt(np.where(disc_minus >= 0, disc_minus, np.nan))
-    return np.stack([(w + root_plus) / 2 - shift, (w - root_plus) / 2 - shift,
-                     (-w + root_minus) / 2 - shift, (-w - root_minus) / 2 - shift], axis=-1)
+    half_w = 0.5 * w
+    return (half_w + 0.5 * root_plus - shift, half_w - 0.5 * root_plus - shift,
+            -half_w + 0.5 * root_minus - shift, -half_w - 0.5 * root_minus - shift)
+
+
+def real_quartic_roots_block(e0, e1, e2, e3):
+    """Tuple of the four real roots (NaN where complex) of one block of monic quartics.
+
+    The in-cache building block of :func:`monic_quartic_real_roots` (1-D arrays of equal
+    length, caller handles blocking and floating-point warnings).
+    """
+    return _real_quartic_block(e0, e1, e2, e3)
 
 
 def monic_quartic_real_roots(e0, e1, e2, e3):
@@ -107,7 +117,7 @@ def monic_quartic_real_roots(e0, e1, e2, e3):
     with np.errstate(all="ignore"):
         for start in range(0, flat[0].size, _BLOCK):
             sl = slice(start, start + _BLOCK)
-            out[sl] = _real_quartic_block(*(f[sl] for f in flat))
+            out[sl] = np.stack(_real_quartic_block(*(f[sl] for f in flat)), axis=-1)
     return out.reshape(shape + (4,))
 
 
@@ -145,4 +155,5 @@ def companion_roots(coeffs):
     return np.linalg.eigvals(M)
 
 
-__all__ = ["companion_roots", "monic_quartic_real_roots", "monic_quartic_roots", "newton_polish", "polyval_ascending"]
+__all__ = ["companion_roots", "monic_quartic_real_roots", "monic_quartic_roots",
+           "real_quartic_roots_block", "newton_polish", "polyval_ascending"]

@@ -22,8 +22,8 @@ from symsusp import spectral as _spectral
 from symsusp.errors import InputError, require_choice, require_finite
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
-from symsusp.polyroots import (companion_roots, monic_quartic_real_roots, newton_polish,
-                               polyval_ascending)
+from symsusp.polyroots import (_real_quartic_block, companion_roots, monic_quartic_real_roots,
+                               newton_polish, polyval_ascending)
 
 THESIS_NORMALISATION = 1.0 / math.pi
 """Factor from the ISO one-sided variance to the thesis' (1/2π)∫_{-∞}^{∞} convention."""
@@ -191,6 +191,51 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
             "rms_relative_displacement": np.sqrt(resp.E_z2)}
 
 
+def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True):
+    """RMS_a (weighted, thesis filter) and E_P on the grid spring_constants × dampings.
+
+    E[a²] and E_P are rational in c (generated coefficients per k), so the whole grid is
+    four matrix products with the powers of c and three element-wise passes.
+
+    Parameters
+    ----------
+    spring_constants : array_like, shape (n_k,)
+        k, N/m.
+    dampings : array_like, shape (n_c,)
+        Electrical damping c, N·s/m.
+
+    Returns
+    -------
+    rms_a, E_P : numpy.ndarray, shape (n_k, n_c)
+        m/s² and W.
+    """
+    road.require_closed_form()
+    k = np.asarray(spring_constants, dtype=float).ravel()
+    c = np.asarray(dampings, dtype=float).ravel()
+    if check:
+        check_hurwitz(rig, road, k[:, None], c[None, [0, -1]])
+    co = _gen.comfort_power_rational_coefficients(
+        k, rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed, road.roughness,
+        road.footprint, *_chain(rig).values())
+    deg = _gen.RATIONAL_DEGREES
+    scale = float(np.max(np.abs(c))) or 1.0       # x = c/scale keeps the powers near 1
+    x = c / scale
+    powers = np.vstack([x**i for i in range(max(deg.values()) + 1)])
+
+    def matrix(prefix):
+        n = deg[prefix] + 1
+        return np.column_stack([getattr(co, f"{prefix}_{i}") * scale**i for i in range(n)])
+
+    def rational(num, den):
+        top = matrix(num) @ powers[:deg[num] + 1]
+        bottom = matrix(den) @ powers[:deg[den] + 1]
+        return np.divide(top, bottom, out=top)
+
+    rms_a = np.sqrt(rational("a_num", "a_den"))
+    e_p = rational("p_num", "p_den")
+    return rms_a, e_p
+
+
 def expected_power(rig, road: Road, spring_constant, electrical_damping):
     """E_P in W (closed form, no checks: for inner loops)."""
     return _gen.expected_power(**_mech(rig, spring_constant, electrical_damping),
@@ -198,8 +243,75 @@ def expected_power(rig, road: Road, spring_constant, electrical_damping):
                                footprint=road.footprint, **_chain(rig))
 
 
+_BLOCK = 1 << 14
+
+
+def _c_opt_block(rig, chain, c_max, k, speed, footprint):
+    """Power-optimal x = c/c_max for one block; also the rows with several maxima."""
+    co = _gen.power_optimum_polynomial(k, rig.sprung_mass, rig.inherent_damping,
+                                       rig.inertance, speed, footprint, *chain)
+    inv = 1.0 / (co.p_4 * c_max**4)
+    e0, e1 = co.p_0 * inv, co.p_1 * (c_max * inv)
+    e2, e3 = co.p_2 * (c_max**2 * inv), co.p_3 * (c_max**3 * inv)
+    falling = np.where(co.p_4 > 0, -1.0, 1.0)     # sign of p' at a maximum, monic scale
+    best = np.full(k.shape, np.nan)
+    count = np.zeros(k.shape, dtype=np.int8)
+    for r in _real_quartic_block(e0, e1, e2, e3):
+        slope = ((4.0 * r + 3.0 * e3) * r + 2.0 * e2) * r + e1
+        cand = (r > 0) & (r < 1) & (slope * falling > 0)
+        best = np.where(cand & (count == 0), r, best)
+        count += cand
+    for _ in range(2):   # Newton polish on the monic quartic
+        f = (((best + e3) * best + e2) * best + e1) * best + e0
+        fp = ((4.0 * best + 3.0 * e3) * best + 2.0 * e2) * best + e1
+        best = best - f / fp
+    return best * c_max, count > 1
+
+
 def power_optimal_damping(rig, road: Road, spring_constant):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
+
+    The quartic ∂E_P/∂c ∝ p(c) (generated coefficients) is scaled to x = c/c_max and
+    solved by Ferrari's method in real arithmetic; the maximiser is the real root in
+    (0, 1) where p changes sign from + to - (the largest E_P if there are several),
+    polished by two Newton steps. Evaluated in cache-sized blocks.
+
+    Parameters
+    ----------
+    rig : symsusp.rig.Rig
+    road : Road
+        Speed and footprint may be arrays broadcasting with ``spring_constant``.
+    spring_constant : array_like
+        k, N/m.
+
+    Returns
+    -------
+    numpy.ndarray
+        c_opt, N·s/m (NaN where no interior maximum exists).
+    """
+    road.require_closed_form()
+    shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(road.speed),
+                                np.shape(road.footprint))
+    flat = [np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), shape)).ravel()
+            for x in (spring_constant, road.speed, road.footprint)]
+    n = flat[0].size
+    chain = tuple(_chain(rig).values())
+    c_max = rig.maximum_damping
+    out = np.empty(n)
+    several = np.zeros(n, dtype=bool)
+    with np.errstate(all="ignore"):
+        for start in range(0, n, _BLOCK):
+            sl = slice(start, start + _BLOCK)
+            out[sl], several[sl] = _c_opt_block(rig, chain, c_max, *(f[sl] for f in flat))
+    if several.any():    # rare: two interior maxima; resolve by comparing E_P
+        idx = np.nonzero(several)[0]
+        sub = Road(road.roughness, flat[1][idx], flat[2][idx], road.waviness)
+        out[idx] = _power_optimal_damping_general(rig, sub, flat[0][idx])
+    return out.reshape(shape)
+
+
+def _power_optimal_damping_general(rig, road: Road, spring_constant):
+    """Reference path of :func:`power_optimal_damping` (all roots kept, any shapes).
 
     The quartic ∂E_P/∂c ∝ p(c) (generated coefficients) is scaled to x = c/c_max and
     solved by Ferrari's method in real arithmetic; the maximiser is the real root in
@@ -374,5 +486,6 @@ def summary(rig, road: Road, spring_constant: float, electrical_damping: float,
 
 __all__ = ["DEFAULT_LOAD_RANGE", "Road", "SITUATIONS", "Situation", "THESIS_NORMALISATION",
            "check_hurwitz", "comfort_optimal_damping", "damping_range", "expected_power",
+           "grid_metrics",
            "load_resistance_for", "metrics", "optimize", "pareto_front",
            "power_optimal_damping", "situation", "summary"]
