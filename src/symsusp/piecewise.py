@@ -15,8 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.integrate import odeint
 
+from symsusp import road as _road
 from symsusp.errors import InputError, require_positive, require_range
-from symsusp.generated import damper as _damper
 from symsusp.generated import piecewise as _gen
 from symsusp.hbm import Branch, HarmonicBalance, Oscillator, sweep_from_branch
 
@@ -469,67 +469,95 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
 
 
 # ------------------------------------------------------------------------- road
-def city_road(duration=20.0, speed_kmh=50.0, dt=1e-3, seed=1, components=400):
-    """ISO 8608 City road in time: G_d(n) = 256e-6 (n/0.1)^-2 m³ (thesis Table 4.1).
+CITY_ROAD_CLASS = "C"
+"""ISO 8608 class of the thesis' City situation (Table 4.1)."""
 
-    A random-phase superposition of ``components`` spatial frequencies on
-    n ∈ [0.011, 2.83] cycles/m at the given speed (written here because the road module
-    of the stochastic issue was not available when this was built).
-
-    Returns
-    -------
-    t, y, ydd : ndarray
-        Time (s), road displacement (m) and its second derivative (m/s²).
-    """
-    v = speed_kmh / 3.6
-    n = np.linspace(0.011, 2.83, components)
-    dn = n[1] - n[0]
-    Gd = 256e-6 * (n / 0.1) ** -2
-    amp = np.sqrt(2 * Gd * dn)
-    rng = np.random.default_rng(seed)
-    ph = rng.uniform(0, 2 * np.pi, components)
-    t = np.arange(0, duration, dt)
-    om = 2 * np.pi * n * v
-    arg = np.outer(t, om) + ph
-    y = np.cos(arg) @ amp
-    ydd = -(np.cos(arg) @ (amp * om**2))
-    return t, y, ydd
+CITY_SPEED = 50.0 / 3.6
+"""Speed of the thesis' City situation (Table 4.1), m/s."""
 
 
-def road_response(pr: PiecewiseRig, t, ydd, piecewise=True):
-    """Stroke, absolute acceleration and harvested power on a road in time.
+def city_road(duration=10.0, sample_interval=1e-3, seed=1, road_class=CITY_ROAD_CLASS,
+              speed=CITY_SPEED):
+    """ISO 8608 road in time from :func:`symsusp.road.harmonic_profile` (Figs. 5.23-5.26).
+
+    The profile is the random-phase harmonic superposition of :mod:`symsusp.road` with the
+    geometric-mean G_d(n0) of the class and waviness 2 on the ISO band 0.011-2.83 cycle/m
+    (up to 39 Hz at 50 km/h). The record is periodic and band-limited, so the
+    acceleration is the exact spectral derivative of the velocity record.
 
     Parameters
     ----------
-    t, ydd : ndarray
-        Time, s, and road acceleration, m/s².
-    piecewise : bool
-        With the second spring (True) or the linear rig k1 only (False).
+    duration : float
+        Length of the record, s.
+    sample_interval : float
+        Spacing of the samples, s.
+    seed : int
+        Seed of the random phases.
+    road_class : str
+        ISO 8608 class "A" … "H".
+    speed : float
+        Vehicle speed, m/s.
 
     Returns
     -------
-    z, x_dd, power : ndarray
-        Stroke, m; sprung-mass absolute acceleration ẍ = ÿ + z̈, m/s²; P = c_h ż², W.
+    time, displacement, acceleration : numpy.ndarray
+        s, m and m/s² on the sample grid.
     """
-    m_eq, c_eq = pr.equivalent_mass, pr.total_damping
-    k1 = pr.first_stiffness
-    k2 = pr.second_stiffness if piecewise else 0.0
-    D = pr.gap
-    m = pr.rig.sprung_mass
+    require_positive("sample_interval", sample_interval, "s")
+    roughness = _road.class_roughness(road_class)
+    time, displacement, velocity = _road.harmonic_profile(
+        speed, roughness, duration, sample_rate=1.0 / sample_interval, seed=seed)
+    frequency = np.fft.rfftfreq(time.size, time[1] - time[0])
+    acceleration = np.fft.irfft(np.fft.rfft(velocity) * (2j * np.pi * frequency), time.size)
+    return time, displacement, acceleration
 
-    def g(z):
-        return k1 * z + k2 * np.where(np.abs(z) > D, z - D * np.sign(z), 0.0)
 
-    def rhs(y, tt):
-        z, v = y
-        acc = np.interp(tt, t, ydd)
-        return [v, (-m * acc - c_eq * v - float(g(z))) / m_eq]
-    sol = odeint(rhs, [0.0, 0.0], t, rtol=1e-8, atol=1e-10, hmax=t[1] - t[0])
-    z, zd = sol[:, 0], sol[:, 1]
-    zdd = (-m * ydd - c_eq * zd - g(z)) / m_eq
-    r = pr.rig
-    c_h = float(_damper.harvesting_coefficient(pr.electrical_damping, r.back_emf_constant,
-                                               r.torque_constant, r.internal_resistance,
-                                               r.gear_ratio, r.gearhead_efficiency,
-                                               r.screw_lead, r.screw_efficiency))
-    return z, ydd + zdd, c_h * zd**2
+def road_response(pr: PiecewiseRig, time, road_acceleration, initial=(0.0, 0.0), rtol=1e-9):
+    """Linear (k1 only) and piecewise rig on a sampled road (eq. 131 in time).
+
+    The sampled acceleration is interpolated by a C² cubic spline through the samples
+    (the same interpolant at every evaluation) and both rigs are integrated together by
+    ``solve_ivp`` (DOP853), whose step control resolves the kinks of g(z) at |z| = Δ.
+
+    Parameters
+    ----------
+    time : numpy.ndarray
+        Increasing sample times, s.
+    road_acceleration : numpy.ndarray
+        Road acceleration ÿ at ``time``, m/s².
+    initial : (float, float)
+        Initial stroke z, m, and stroke velocity ż, m/s (both rigs).
+    rtol : float
+        Relative tolerance of the integrator (absolute: ``rtol`` × 1e-3 m or m/s).
+
+    Returns
+    -------
+    dict
+        For ``linear`` and ``piecewise``: ``stroke`` z (m), ``acceleration`` ẍ = ÿ + z̈
+        (absolute, m/s²) and ``power`` P = c_h ż² (W), at ``time``.
+    """
+    from scipy.integrate import solve_ivp
+    from scipy.interpolate import CubicSpline
+    t = np.asarray(time, dtype=float)
+    ydd = np.asarray(road_acceleration, dtype=float)
+    road = CubicSpline(t, ydd)
+    m_eq, c_eq, m = pr.equivalent_mass, pr.total_damping, pr.rig.sprung_mass
+    k1, gap = pr.first_stiffness, pr.gap
+    k2 = np.array([0.0, pr.second_stiffness])
+
+    def relative_acceleration(z, zd, base):
+        spring = k1 * z + k2 * (z - np.clip(z, -gap, gap))
+        return (-m * base - c_eq * zd - spring) / m_eq
+
+    def rhs(tt, state):
+        return np.concatenate([state[2:], relative_acceleration(state[:2], state[2:],
+                                                                road(tt))])
+    z0, zd0 = initial
+    sol = solve_ivp(rhs, (t[0], t[-1]), [z0, z0, zd0, zd0], method="DOP853", t_eval=t,
+                    rtol=rtol, atol=rtol * 1e-3)
+    z, zd = sol.y[:2].T, sol.y[2:].T
+    zdd = relative_acceleration(z, zd, ydd[:, None])
+    c_h = float(pr.rig.harvesting_coefficient(pr.electrical_damping))
+    return {name: {"stroke": z[:, j], "acceleration": ydd + zdd[:, j],
+                   "power": c_h * zd[:, j] ** 2}
+            for j, name in enumerate(("linear", "piecewise"))}

@@ -185,6 +185,128 @@ def _piecewise_small_eps(eps):
     return worst
 
 
+def _city_road(outdir, pr, tables, duration=10.0, seed=1):
+    """Figs. 5.23-5.26 and the RMS table: linear and piecewise rig on the City road."""
+    from symsusp import road
+    t, y, ydd = P.city_road(duration=duration, seed=seed)
+    out = P.road_response(pr, t, ydd)
+    lin, pw = out["linear"], out["piecewise"]
+    roughness = road.class_roughness(P.CITY_ROAD_CLASS)
+    figures = [_fig(outdir, "fig_5_23.svg", f"City road (Table 4.1: ISO 8608 class "
+                    f"{P.CITY_ROAD_CLASS}, geometric-mean G_d(n0) = {roughness * 1e6:g}e-6 m³, "
+                    f"{P.CITY_SPEED * 3.6:g} km/h), random-phase profile of "
+                    f"symsusp.road.harmonic_profile (seed {seed}).", "Fig. 5.23",
+                    NF.road_figure, t, [("road y", y * 1e3)], "y (mm)")]
+    for name, th, label, key, scale, unit in (
+            ("fig_5_24.svg", "Fig. 5.24", "stroke", "stroke", 1e3, "z (mm)"),
+            ("fig_5_25.svg", "Fig. 5.25", "absolute acceleration", "acceleration", 1.0,
+             "ẍ (m/s²)"),
+            ("fig_5_26.svg", "Fig. 5.26", "harvested power", "power", 1.0, "P (W)")):
+        figures.append(_fig(outdir, name, f"City road: {label} of the linear and the "
+                            "piecewise rig (490 Ω, Δ = 4 mm).", th, NF.road_figure, t,
+                            [("linear", lin[key] * scale), ("piecewise", pw[key] * scale)],
+                            unit))
+
+    def rms(v):
+        return float(np.sqrt(np.mean(v**2)))
+    tables.append(Table(f"City road ({duration:g} s, {P.CITY_SPEED * 3.6:g} km/h)",
+                        ["quantity", "linear", "piecewise"],
+                        [["RMS stroke (mm)", rms(lin["stroke"]) * 1e3, rms(pw["stroke"]) * 1e3],
+                         ["RMS absolute acceleration (m/s²)", rms(lin["acceleration"]),
+                          rms(pw["acceleration"])],
+                         ["mean power (W)", float(np.mean(lin["power"])),
+                          float(np.mean(pw["power"]))],
+                         ["max |stroke| (mm)", float(np.max(np.abs(lin["stroke"]))) * 1e3,
+                          float(np.max(np.abs(pw["stroke"]))) * 1e3]],
+                        thesis="Figs. 5.24-5.26",
+                        note="Road from symsusp.road (harmonic_profile, 1 kHz samples; the "
+                             "acceleration is the spectral derivative of its periodic, "
+                             "band-limited velocity record). Both rigs start at rest and are "
+                             "integrated together by DOP853 (rtol 1e-9) with the sampled "
+                             "acceleration interpolated by one cubic spline (see the check "
+                             "against the exact band-limited input). The second spring acts "
+                             "only while |z| > Δ = 4 mm."))
+    return figures
+
+
+def _road_integration_error(pr, duration=2.0, seed=5):
+    """Worst stroke error (relative to max|z|) of :func:`piecewise.road_response` against
+    DOP853 driven by the exact Fourier-sum road acceleration (no interpolation)."""
+    from scipy.integrate import solve_ivp
+    t, _, ydd = P.city_road(duration=duration, seed=seed)
+    stroke = P.road_response(pr, t, ydd)["piecewise"]["stroke"]
+    coefficients = np.fft.rfft(ydd) / t.size
+    coefficients[1:] *= 2
+    omega = 2 * np.pi * np.fft.rfftfreq(t.size, t[1] - t[0])
+    m_eq, c_eq, m = pr.equivalent_mass, pr.total_damping, pr.rig.sprung_mass
+    k1, k2, gap = pr.first_stiffness, pr.second_stiffness, pr.gap
+
+    def rhs(tt, state):
+        z, zd = state
+        base = float(np.real(np.sum(coefficients * np.exp(1j * omega * tt))))
+        return [zd, (-m * base - c_eq * zd - k1 * z - k2 * (z - min(max(z, -gap), gap))) / m_eq]
+    ref = solve_ivp(rhs, (0, t[-1]), [0.0, 0.0], method="DOP853", rtol=1e-11, atol=1e-14,
+                    t_eval=t, max_step=2e-3).y[0]
+    return float(np.max(np.abs(stroke - ref)) / np.max(np.abs(ref))), t.size
+
+
+def _table_row(label, result, linear_band=None, nonlinear_band=None):
+    """One sensitivity row: linear and piecewise Δf (Hz), E_p (W), FoM (W·Hz), jump (Hz)."""
+    lin, non = result["linear"], result["nonlinear"]
+    bw_lin = lin["bandwidth_hz"] if linear_band is None else linear_band
+    bw_non = non["bandwidth_hz"] if nonlinear_band is None else nonlinear_band
+    jump = non["up"]["f_jump"]
+    return [label, bw_lin, lin["E_p"], lin["E_p"] * bw_lin, bw_non, non["E_p"],
+            non["E_p"] * bw_non, "none" if jump is None else f"{jump:.2f}"]
+
+
+def _watts_bands(result):
+    """Δf of the linear and piecewise rig from the half-power points of P in W (not P̂)."""
+    c = result["curves"]
+    lin = P.half_power_band(c["f"], c["P_linear"])
+    up, down = P.half_power_band(c["f"], c["P_up"]), P.half_power_band(c["f"], c["P_down"])
+    return lin["f_high"] - lin["f_low"], up["f_high"] - down["f_low"]
+
+
+def _hysteresis_threshold(rig, low=20.0, high=234.42, tol=0.1):
+    """Largest c_f (N·s/m) at which the averaging sweeps of 2-10 Hz (490 Ω) still jump."""
+    def jumps(c_f):
+        pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f))
+        return P.summary(pr, 2, 10)["nonlinear"]["up"]["f_jump"] is not None
+    while high - low > tol:
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if jumps(mid) else (low, mid)
+    return 0.5 * (low + high)
+
+
+def _table_5_2_sensitivity(rig, base):
+    """Sensitivity study of Table 5.2 (not a fit): rows, and numbers for the note."""
+    from scipy.optimize import brentq
+
+    def at(c_f=rig.inherent_damping, R=490.0, f_high=10.0):
+        pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f), load_resistance=R)
+        return P.summary(pr, 2.0, f_high)
+    thesis_linear_band = THESIS_TABLE_5_2["linear"][0]
+    c_f_band = brentq(lambda c: at(c)["linear"]["bandwidth_hz"] - thesis_linear_band,
+                      50.0, rig.inherent_damping, xtol=0.01)
+    rows = [_table_row(f"model, c_f = {rig.inherent_damping:g} N·s/m, 490 Ω (as above)", base),
+            _table_row("same, Δf from half-power points of P in W instead of P̂ (eq. 169)",
+                       base, *_watts_bands(base)),
+            _table_row("same, frequency band 2-14 Hz", at(f_high=14.0)),
+            _table_row("R_load = 200 Ω (as in 5.4.3, Fig. 5.13)", at(R=200.0)),
+            _table_row(f"c_f = {c_f_band:.1f} N·s/m (the c_f giving linear Δf = "
+                       f"{thesis_linear_band} Hz)", at(c_f_band)),
+            _table_row("c_f = 50 N·s/m", at(50.0)),
+            _table_row("c_f = 500 N·s/m", at(500.0))]
+    grid = (20.0, 50.0, 100.0, 150.0, 200.0, rig.inherent_damping, 300.0, 500.0)
+    results = [at(c) for c in grid]
+    ratio = max(r["nonlinear"]["bandwidth_hz"] / r["linear"]["bandwidth_hz"] for r in results)
+    jumps = [r["nonlinear"]["up"]["f_jump"] for r in results]
+    lowest_jump = min(j for j in jumps if j is not None)
+    return rows, {"c_f_band": c_f_band, "threshold": _hysteresis_threshold(rig),
+                  "band_ratio": ratio, "grid": grid, "lowest_jump": lowest_jump}
+
+
 def build(outdir, rig, quiet=False) -> Section:
     """Figures 5.4-5.7, 5.13-5.15, 5.21-5.26, Table 5.2, errata and checks (Ch. 5)."""
     t_start = time.perf_counter()
@@ -267,7 +389,6 @@ def build(outdir, rig, quiet=False) -> Section:
                         "turning points.", "Figs. 5.13, 5.14", NF.piecewise_response, pr_low, f))
     s_avg = P.summary(pr, 2, 10, "averaging")
     s_num = P.summary(pr, 2, 10, "numerical")
-    s200 = P.summary(pr200, 2, 10, "averaging")
     figures.append(_fig(outdir, "fig_5_15.svg", "Normalised power P̂ = P/(ωY)² (eq. 169) "
                         "for sweep up, sweep down and the linear rig with the half-power points "
                         "(R_load = 490 Ω).", "Fig. 5.15", NF.piecewise_power, s_avg))
@@ -277,20 +398,49 @@ def build(outdir, rig, quiet=False) -> Section:
         for j, (q, unit) in enumerate((("bandwidth_hz", "Δf (Hz)"), ("E_p", "E_p (W)"),
                                        ("FoM", "FoM (W·Hz)"))):
             t_rows.append([f"{label} {unit}", th[j], s_avg[key][q], s_num[key][q]])
-    tables.append(Table("Bandwidth, E_p and FoM, linear vs piecewise (490 Ω, Y = 7 mm, "
-                        "Δ = 4 mm, 2-10 Hz, p_U = p_D = 1/2)",
-                        ["quantity", "thesis (experiment)", "symsusp averaging",
-                         "symsusp harmonic balance"], t_rows, thesis="Table 5.2",
-                        note="The thesis values are measured on the prototype; symsusp "
-                             "evaluates the model (Table 2.1 rig: c_f = 234.42 N·s/m, m' ≈ 16 "
-                             "kg). With that much damping the model's curve bends smoothly "
-                             "towards the k1 + k2 resonance (≈ 10 Hz) with no hysteresis inside "
-                             "2-10 Hz, so sweep up and down coincide and the 3 dB band sits "
-                             "near 9 Hz; the prototype jumped near 6-7 Hz (Fig. 5.18), which "
-                             "points to less effective damping or a softer engaged stiffness "
-                             "in the test. Both methods agree with each other; neither matches "
-                             "the experiment. E_p uses P in W (eq. 171), the bandwidth P̂ "
-                             "(eq. 169)."))
+    sens_rows, sens = _table_5_2_sensitivity(rig, s_avg)
+    f12 = math.sqrt((pr.first_stiffness + pr.second_stiffness) / pr.equivalent_mass) / (
+        2 * math.pi)
+    th_lin, th_non = THESIS_TABLE_5_2["linear"], THESIS_TABLE_5_2["nonlinear"]
+    lin_ep, non_ep = s_avg["linear"]["E_p"], s_avg["nonlinear"]["E_p"]
+    tables.append(Table(
+        "Bandwidth, E_p and FoM, linear vs piecewise (490 Ω, Y = 7 mm, Δ = 4 mm, 2-10 Hz, "
+        "p_U = p_D = 1/2)", ["quantity", "thesis (experiment)", "symsusp averaging",
+                             "symsusp harmonic balance"], t_rows, thesis="Table 5.2",
+        note=(f"The thesis values are measured on the prototype; symsusp evaluates the model "
+              f"(Table 2.1 rig, c_f = {rig.inherent_damping:g} N·s/m, m_eq = "
+              f"{pr.equivalent_mass:.2f} kg) with Δf = f_HU − f_LD of the half-power points "
+              f"of P̂ = P/(ωY)² (eqs. 169-170) and E_p the 2-10 Hz mean of P in W (eq. 171). "
+              f"The engaged resonance √((k1 + k2)/m_eq)/2π = {f12:.2f} Hz lies at the top of "
+              f"the band, so the model's sweep-up peak sits near "
+              f"{s_avg['nonlinear']['up']['f_peak']:.2f} Hz and, at this damping, sweep up "
+              f"and down coincide (no jump). The averaging sweeps jump only for c_f < "
+              f"{sens['threshold']:.1f} N·s/m, and then at or above {sens['lowest_jump']:.2f} Hz "
+              f"(lowest sweep-up jump on the c_f grid below); for every c_f in "
+              f"{', '.join(f'{c:g}' for c in sens['grid'])} N·s/m the model's piecewise Δf "
+              f"stays below {sens['band_ratio']:.2f}× the linear one, whereas the "
+              f"experiment reports {th_non[0] / th_lin[0]:.2f}×, so no choice of c_f "
+              f"reproduces the measured widening (see the sensitivity table). An inherent "
+              f"damping identified at 10 mm is not obviously smaller at 7 mm: a friction "
+              f"(Coulomb) share would make the equivalent viscous c_f larger at the smaller "
+              f"stroke. The model's linear E_p is {lin_ep / th_lin[1]:.2f}× the measured one; "
+              f"half of it ({lin_ep / 2:.2f} W) is close to {th_lin[1]} W but half of the "
+              f"piecewise E_p ({non_ep / 2:.2f} W) is not {th_non[1]} W, so no single "
+              f"factor (such as peak instead of RMS voltage, or p_U applied twice) explains "
+              f"both. The prototype's nonlinear behaviour between 4 and 8 Hz (text of Figs. "
+              f"5.18-5.20) points to a softer effective engaged stiffness (coupler "
+              f"compliance) or a different mass than Table 2.1; symsusp tunes neither.")))
+    tables.append(Table(
+        "Table 5.2 sensitivity study (averaging, 2-10 Hz unless stated; NOT a fit)",
+        ["case", "linear Δf (Hz)", "linear E_p (W)", "linear FoM (W·Hz)", "piecewise Δf (Hz)",
+         "piecewise E_p (W)", "piecewise FoM (W·Hz)", "sweep-up jump (Hz)"], sens_rows,
+        thesis="Table 5.2",
+        note=(f"One parameter or definition changed at a time from the model row. With P in W "
+              f"the linear power P = P̂ (ωY)² keeps rising with ω and never falls to half "
+              f"inside the band, so its Δf runs to the band edge. c_f = "
+              f"{sens['c_f_band']:.1f} N·s/m is the value at which the model's linear Δf "
+              f"equals the thesis' {th_lin[0]} Hz; it is shown to see whether a damping "
+              f"mismatch alone explains the piecewise row (it does not).")))
     Rs = np.array([50, 100, 200, 300, 490, 700, 1000.0])
     fom_R = np.array([[P.summary(P.PiecewiseRig(rig, load_resistance=R), 2, 10, points=801)[k][
         "FoM"] for k in ("nonlinear", "linear")] for R in Rs])
@@ -308,31 +458,13 @@ def build(outdir, rig, quiet=False) -> Section:
                         thesis="Figs. 5.21-5.22"))
 
     progress("ch5: City road", quiet)
-    t, y, ydd = P.city_road(duration=10.0, dt=2e-3)
-    zl, al, pl = P.road_response(pr, t, ydd, piecewise=False)
-    zn, an, pn = P.road_response(pr, t, ydd, piecewise=True)
-    figures.append(_fig(outdir, "fig_5_23.svg", "City road profile at 50 km/h (random-phase "
-                        "superposition of G_d(n) = 256e-6 (n/0.1)^-2 m³; generated here because "
-                        "the road module was not available).", "Fig. 5.23", NF.road_figure, t,
-                        [("road y", y * 1e3)], "y (mm)"))
-    for name, th, lab, a_, b_, unit in (
-            ("fig_5_24.svg", "Fig. 5.24", "stroke", zl * 1e3, zn * 1e3, "z (mm)"),
-            ("fig_5_25.svg", "Fig. 5.25", "absolute acceleration", al, an, "ẍ (m/s²)"),
-            ("fig_5_26.svg", "Fig. 5.26", "harvested power", pl, pn, "P (W)")):
-        figures.append(_fig(outdir, name, f"City road: {lab} of the linear and the piecewise "
-                            "rig (490 Ω, Δ = 4 mm).", th, NF.road_figure, t,
-                            [("linear", a_), ("piecewise", b_)], unit))
-    rms = lambda v: float(np.sqrt(np.mean(v**2)))  # noqa: E731
-    tables.append(Table("City road (10 s, 50 km/h)", ["quantity", "linear", "piecewise"],
-                        [["RMS stroke (mm)", rms(zl) * 1e3, rms(zn) * 1e3],
-                         ["RMS absolute acceleration (m/s²)", rms(al), rms(an)],
-                         ["mean power (W)", float(np.mean(pl)), float(np.mean(pn))],
-                         ["max |stroke| (mm)", float(np.max(np.abs(zl))) * 1e3,
-                          float(np.max(np.abs(zn))) * 1e3]], thesis="Figs. 5.24-5.26",
-                        note="Same random-phase road for both rigs; the second spring acts "
-                             "only while |z| > Δ = 4 mm."))
+    figures += _city_road(outdir, pr, tables)
 
     progress("ch5: piecewise checks", quiet)
+    road_err, road_points = _road_integration_error(pr)
+    checks.append(Check("City-road stroke, piecewise rig (cubic-spline input, DOP853 rtol 1e-9, "
+                        "1 kHz samples)", "DOP853 (rtol 1e-11) with the exact Fourier-sum road "
+                        "acceleration, 2 s", road_points, road_err, 1e-4))
     worst_fit, fit = _fit_error()
     checks.append(Check("least-squares fit (k1, k2, x_d) of eq. 130", "Nelder-Mead on the "
                         "quadrature MSE", 3, worst_fit, 1e-5))
