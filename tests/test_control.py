@@ -168,10 +168,15 @@ def test_chunking_and_bursts_do_not_change_the_result():
     exc = [Chirp(duration=4.0, sweep_rate=1.5)] * len(laws)
     params_sp = C.control_parameters(rig, battery_capacity=2.0, initial_energy=0.5)
     laws[-1] = law_table("self-powered", params_sp)          # small battery: spills too
-    a = integrate(rig, laws, exc, chunk=16)
-    b = integrate(rig, laws, exc, chunk=512)
-    c = integrate(rig, laws, exc, scalar=False)                # no plain-Python bursts
-    for other in (b, c):
+    a = integrate(rig, laws, exc, method="sequential")        # plain Python per member
+    b = integrate(rig, laws, exc, method="chunks", chunk=16)
+    c = integrate(rig, laws, exc, method="chunks", chunk=512)
+    d = integrate(rig, laws, exc, method="chunks", scalar=False)   # no plain-Python bursts
+    e = integrate(rig, laws[-1:], exc[-1:], method="chunks")       # battery member alone
+    np.testing.assert_array_equal(a.modes[-1:], e.modes)
+    np.testing.assert_allclose(a.stored_energy[-1:], e.stored_energy, rtol=0, atol=1e-12)
+    assert a.iterations < b.iterations and d.iterations > c.iterations
+    for other in (b, c, d):
         np.testing.assert_array_equal(a.modes, other.modes)
         np.testing.assert_allclose(a.states, other.states, rtol=0, atol=1e-12)
         np.testing.assert_allclose(a.stored_energy, other.stored_energy, rtol=0, atol=1e-12)

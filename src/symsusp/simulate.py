@@ -117,20 +117,98 @@ def time_grid(excitations, time_step):
     return h, n
 
 
-def _inputs(excitations, times):
+def _inputs(excitations, times, side=1):
     """ẏ, ÿ of each member's excitation at ``times``; returns two (B, ...) arrays.
 
-    Members sharing one excitation object are evaluated once.
+    Members sharing one excitation object are evaluated once. ``side`` -1: left limits.
     """
     cache = {}
     yd, ydd = [], []
     for e in excitations:
         if id(e) not in cache:
-            cache[id(e)] = e.evaluate(times)[1:]
+            cache[id(e)] = e.evaluate(times, side=side)[1:]
         a, b = cache[id(e)]
         yd.append(a)
         ydd.append(b)
     return np.stack(yd), np.stack(ydd)
+
+
+# Within a period the excitation is smooth (ÿ jumps only on period boundaries), so the
+# particular response at the Gauss nodes is taken from the degree-5 interpolant of the
+# input through six points: the period start (right limit), the four Gauss nodes and the
+# period end (left limit). Interpolation error ~1.4e-6 (hω)^6 relative (hω = 0.06 for a
+# 9 Hz input at 1 ms): below 1e-13, and no excitation evaluations besides the nodes.
+INTERP_POINTS = np.concatenate([[0.0], XI, [1.0]])
+_vr, _wr = np.polynomial.legendre.leggauss(16)
+_VR, _WR = 0.5 * (_vr + 1.0), 0.5 * _wr
+
+
+def _lagrange(u):
+    """Lagrange basis of :data:`INTERP_POINTS` at ``u`` (dimensionless), shape u.shape + (6,)."""
+    u = np.asarray(u, dtype=float)[..., None]
+    out = np.ones(u.shape[:-1] + (INTERP_POINTS.size,))
+    for k, uk in enumerate(INTERP_POINTS):
+        for m_, um in enumerate(INTERP_POINTS):
+            if m_ != k:
+                out[..., k] *= (u[..., 0] - um) / (uk - um)
+    return out
+
+
+def node_response_weights(a21, a22, h):
+    """Particular response at the Gauss nodes to the six interpolation basis inputs.
+
+    W[..., q, k, :] = ∫_0^{hξ_q} exp(A(hξ_q - σ)) e₂ L_k(σ/h) dσ (16-node Gauss-Legendre,
+    exact to rounding for these smooth integrands), for A = [[0, 1], [a21, a22]];
+    ``a21`` (1/s²), ``a22`` (1/s) of shape S, ``h`` s. Returns shape S + (Q, 6, 2), s.
+    """
+    tau = h * XI                                                  # (Q,)
+    lag = tau[:, None] * (1 - _VR[None, :])                       # (Q, R)
+    col = expm2(np.asarray(a21)[..., None, None], np.asarray(a22)[..., None, None],
+                lag)[..., :, 1]                                   # S + (Q, R, 2)
+    basis = _lagrange(XI[:, None] * _VR[None, :])                 # (Q, R, 6)
+    return tau[:, None, None] * np.einsum("r,...qrc,qrk->...qkc", _WR, col, basis)
+
+
+def six_point_inputs(excitations, times, node_yd, node_ydd):
+    """ẏ, ÿ at the six interpolation points of every period, two (B, N, 6) arrays."""
+    yd_r, ydd_r = _inputs(excitations, times[:-1], side=1)
+    yd_l, ydd_l = _inputs(excitations, times[1:], side=-1)
+    return (np.concatenate([yd_r[..., None], node_yd, yd_l[..., None]], axis=-1),
+            np.concatenate([ydd_r[..., None], node_ydd, ydd_l[..., None]], axis=-1))
+
+
+def particular_at_nodes(weights, b1, b2, yd6, ydd6):
+    """Particular state at the Gauss nodes, all modes: (B, J, N, Q, 2) (m, m/s).
+
+    ``weights`` (B, J, Q, 6, 2) from :func:`node_response_weights`; ``b1``, ``b2`` (B, J);
+    ``yd6``, ``ydd6`` (B, N, 6).
+    """
+    B, J, Q = weights.shape[:3]
+    N = yd6.shape[1]
+    w = np.swapaxes(weights, -2, -3).reshape(B, J, 6, Q * 2)      # (B, J, 6, Q·2)
+    # one (N, 12) @ (12, J·Q·2) product per member (BLAS), inputs stacked [ẏ, ÿ]
+    m = np.concatenate([b1[:, :, None, None] * w, b2[:, :, None, None] * w], axis=2)
+    m = np.moveaxis(m, 1, 2).reshape(B, 12, J * Q * 2)
+    out = np.empty((B, N, J * Q * 2))
+    for i in range(B):
+        np.matmul(np.concatenate([yd6[i], ydd6[i]], axis=-1), m[i], out=out[i])
+    return np.moveaxis(out.reshape(B, N, J, Q, 2), 2, 1)
+
+
+def _convolution(pl, weighted_col, yd_q, ydd_q):
+    """g[b, j, n] = Σ_q (b1 ẏ + b2 ÿ)(t_n + hξ_q) weighted_col[b, j, q]: (B, J, N, 2).
+
+    One (N, 2Q) @ (2Q, 2J) product per member (the input is linear in ẏ, ÿ).
+    """
+    B, J, Q = weighted_col.shape[:3]
+    N = yd_q.shape[1]
+    m = np.concatenate([pl.b1[:, :, None, None] * weighted_col,
+                        pl.b2[:, :, None, None] * weighted_col], axis=2)   # (B, J, 2Q, 2)
+    m = np.moveaxis(m, 1, 2).reshape(B, 2 * Q, J * 2)
+    out = np.empty((B, N, J * 2))
+    for i in range(B):
+        np.matmul(np.concatenate([yd_q[i], ydd_q[i]], axis=-1), m[i], out=out[i])
+    return np.ascontiguousarray(np.moveaxis(out.reshape(B, N, J, 2), 2, 1))
 
 
 @dataclass
@@ -151,7 +229,7 @@ class Trajectory:
 
 
 def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state=None,
-              scalar=True):
+              scalar=True, method="auto"):
     """Integrate all members in one vectorised run.
 
     Parameters
@@ -168,7 +246,12 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     initial_state : array_like, optional
         (B, 2) initial z (m), ż (m/s); default at rest.
     scalar : bool
-        Step chattering members in plain Python (faster than one-period chunks).
+        In the chunked path, step chattering members in plain Python for bursts.
+    method : {"auto", "chunks", "sequential"}
+        How members whose law switches advance: "chunks" (speculative NumPy chunks, all
+        such members together), "sequential" (each member period by period in plain
+        Python floats over the whole run) or "auto" (sequential: measured faster on every
+        switching law, see ``bench/control.py``). Members with one mode always use chunks.
 
     Returns
     -------
@@ -186,10 +269,7 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     node_t = times[:-1, None] + h * XI[None, :]                    # (N, Q)
     yd_q, ydd_q = _inputs(excitations, node_t)                     # (B, N, Q)
     col = expm2(pl.a21[..., None], pl.a22[..., None], h * (1 - XI))[..., :, 1]  # (B,J,Q,2)
-    force = (pl.b1[:, :, None, None] * yd_q[:, None] + pl.b2[:, :, None, None]
-             * ydd_q[:, None])                                     # (B, J, N, Q)
-    g = h * (force @ (WEIGHTS[:, None] * col))                    # (B, J, N, 2)
-    del force
+    g = _convolution(pl, h * WEIGHTS[:, None] * col, yd_q, ydd_q)  # (B, J, N, 2)
     K_max = max(int(chunk), 16)
     k_steps = h * np.arange(K_max + 1)
     pow_p = expm2(pl.a21[..., None], pl.a22[..., None], k_steps)  # (B, J, K+1, 2, 2)
@@ -243,83 +323,172 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     flags = [(t.skyhook_weight, t.rs_weight, t.continuous, t.self_powered,
               t.skyhook_damping, t.minimum_damping, t.maximum_damping) for t in laws]
 
-    def scalar_burst(b):
-        """Step member ``b`` period by period in plain Python floats while it chatters.
+    plain_cache = {}
 
-        The same arithmetic as the chunked path and as :func:`select_modes`; used where
-        the mode changes every period or two, so a NumPy chunk would advance by one.
-        Returns after ``BURST`` periods or once the mode has held for ``SETTLE`` periods.
+    plain_cache = {}
+
+    def used_modes(t):
+        return [ON_, OFF] + ([CLIP_] if t.continuous else []) \
+            + ([UNFUNDED_] if t.self_powered else [])
+
+    def plain_lists(b):
+        """Member ``b``'s one-period maps, input terms and energy forms as Python floats.
+
+        Only the modes its law can select are converted (the others stay None).
         """
-        n = int(pos[b])
-        stop = min(N, n + BURST)
-        P = phi1[b].tolist()
-        G = g[b, :, n:stop].tolist()
-        YD = yd_grid[b, n + 1:stop + 1].tolist()
+        if b not in plain_cache:
+            J = g.shape[1]
+            used = used_modes(laws[b])
+            pick = lambda arr: [arr[j].tolist() if j in used else None  # noqa: E731
+                                for j in range(J)]
+            entry = {"P": [tuple(p) for p in phi1[b].reshape(-1, 4).tolist()],
+                     "G0": pick(g[b, ..., 0]), "G1": pick(g[b, ..., 1]),
+                     "YD": yd_grid[b].tolist()}
+            if energy_forms is not None and laws[b].self_powered:
+                Qm, qv, r = energy_forms
+                entry["Q"] = [tuple(q) for q in Qm[b].reshape(-1, 4).tolist()]
+                # modes without force have no terminal energy: no lists (None)
+                used = [j for j in used if laws[b].gains[j].any()]
+                entry["q0"] = pick(qv[b, ..., 0])
+                entry["q1"] = pick(qv[b, ..., 1])
+                entry["r"] = pick(r[b])
+            plain_cache[b] = entry
+        return plain_cache[b]
+
+    def plain_steps(b, stop, settle):
+        """Step member ``b`` period by period in plain Python floats up to period ``stop``.
+
+        The same arithmetic as the chunked path and as :func:`select_modes` (a tested
+        identity). Used for a whole member whose law switches (``settle`` None), or for a
+        burst of a chattering member in the chunked path, which then returns once the mode
+        has held for ``settle`` periods. Battery members have their own loop (the energy
+        test on every decision); the selection code is the same in both loops.
+        """
+        L = plain_lists(b)
+        PP, GG0, GG1, YD = L["P"], L["G0"], L["G1"], L["YD"]
         wsky, wrs, cont, sp, csky, cmin, cmax = flags[b]
         battery = sp and energy_forms is not None
-        if battery:
-            Qb = energy_forms[0][b].tolist()
-            qb = energy_forms[1][b, :, n:min(N, stop + 1)].tolist()
-            rb = energy_forms[2][b, :, n:min(N, stop + 1)].tolist()
-
-            def energy(mode, i, z, zd):
-                Q, q = Qb[mode], qb[mode][i]
-                return ((Q[0][0] * z + Q[0][1] * zd + q[0]) * z
-                        + (Q[1][0] * z + Q[1][1] * zd + q[1]) * zd + rb[mode][i])
+        n0 = n = int(pos[b])
         z, zd = float(s_cur[b, 0]), float(s_cur[b, 1])
         E, cap, spill = float(e_cur[b]), float(capacity[b]), 0.0
         m = int(m_cur[b])
-        out_s, out_m, out_e = [], [], []
-        run, i = 0, 0
-        while n + i < stop:
-            p, gg = P[m], G[m][i]
-            if battery:
-                dE = energy(m, i, z, zd)
-            z, zd = p[0][0] * z + p[0][1] * zd + gg[0], p[1][0] * z + p[1][1] * zd + gg[1]
-            if battery:
+        p00, p01, p10, p11 = PP[m]
+        G0, G1 = GG0[m], GG1[m]
+        out_z, out_zd, out_e = [], [], []
+        changes = [(n0, m)]          # (first period, mode) of every run
+        run = 0
+        hold = N + 1 if settle is None else settle
+        if not battery:
+            while n < stop:
+                z, zd = p00 * z + p01 * zd + G0[n], p10 * z + p11 * zd + G1[n]
+                out_z.append(z)
+                out_zd.append(zd)
+                n += 1
+                if n >= N:
+                    break
+                xd = zd + YD[n]
+                if wsky * (xd * zd) + wrs * (z * zd) >= 0:
+                    new = ON_
+                    if cont:
+                        demand, zz = csky * xd * zd, zd * zd
+                        if demand > cmax * zz or (zd == 0 and xd != 0):
+                            new = CLIP_
+                        elif demand < cmin * zz:
+                            new = OFF
+                else:
+                    new = OFF
+                if new == m:
+                    run += 1
+                    if run >= hold:
+                        break
+                else:
+                    run = 0
+                    m = new
+                    changes.append((n, m))
+                    p00, p01, p10, p11 = PP[m]
+                    G0, G1 = GG0[m], GG1[m]
+        else:
+            QQ, q0, q1, rr = L["Q"], L["q0"], L["q1"], L["r"]
+            O00, O01, O10, O11 = QQ[OFF]
+            oq0, oq1, orr = q0[OFF], q1[OFF], rr[OFF]
+            Q00, Q01, Q10, Q11 = QQ[m]
+            mq0, mq1, mr = q0[m], q1[m], rr[m]
+            pending = None   # energy of the coming period, if the funding test computed it
+            while n < stop:
+                if pending is None:
+                    if mq0 is None:          # a mode without force: no terminal energy
+                        dE = 0.0
+                    else:
+                        dE = ((Q00 * z + Q01 * zd + mq0[n]) * z
+                              + (Q10 * z + Q11 * zd + mq1[n]) * zd + mr[n])
+                else:
+                    dE = pending
+                    pending = None
                 raw = E + dE
-                E = min(raw, cap)
-                spill += raw - E
-            out_s.append((z, zd))
-            out_m.append(m)
-            out_e.append(E)
-            i += 1
-            if n + i >= N:
-                break
-            yd = YD[i - 1]
-            xd = zd + yd
-            if wsky * (xd * zd) + wrs * (z * zd) >= 0:
-                new = ON_
-                if cont:
-                    demand, zz = csky * xd * zd, zd * zd
-                    if demand > cmax * zz or (zd == 0 and xd != 0):
-                        new = CLIP_
-                    elif demand < cmin * zz:
+                if raw > cap:
+                    spill += raw - cap
+                    E = cap
+                else:
+                    E = raw
+                out_e.append(E)
+                z, zd = p00 * z + p01 * zd + G0[n], p10 * z + p11 * zd + G1[n]
+                out_z.append(z)
+                out_zd.append(zd)
+                n += 1
+                if n >= N:
+                    break
+                xd = zd + YD[n]
+                if wsky * (xd * zd) + wrs * (z * zd) >= 0:
+                    new = ON_
+                    if cont:
+                        demand, zz = csky * xd * zd, zd * zd
+                        if demand > cmax * zz or (zd == 0 and xd != 0):
+                            new = CLIP_
+                        elif demand < cmin * zz:
+                            new = OFF
+                else:
+                    d_off = ((O00 * z + O01 * zd + oq0[n]) * z
+                             + (O10 * z + O11 * zd + oq1[n]) * zd + orr[n])
+                    if E + d_off >= 1e-12 * (abs(E) + abs(d_off)):
                         new = OFF
-            else:
-                new = OFF
-                if battery:
-                    d_off = energy(OFF, i, z, zd)
-                    if not E + d_off >= 1e-12 * (abs(E) + abs(d_off)):
+                        pending = d_off
+                    else:
                         new = UNFUNDED_
-            run = run + 1 if new == m else 0
-            m = new
-            if run >= SETTLE:
-                break
-        states[b, n + 1:n + 1 + i] = out_s
-        modes[b, n:n + i] = out_m
-        if energy_forms is not None:
-            stored[b, n + 1:n + 1 + i] = out_e
+                if new == m:
+                    run += 1
+                    if run >= hold:
+                        break
+                else:
+                    run = 0
+                    m = new
+                    changes.append((n, m))
+                    p00, p01, p10, p11 = PP[m]
+                    G0, G1 = GG0[m], GG1[m]
+                    Q00, Q01, Q10, Q11 = QQ[m]
+                    mq0, mq1, mr = q0[m], q1[m], rr[m]
+            stored[b, n0 + 1:n + 1] = out_e
             spilled[b] += spill
-        pos[b] = n + i
+        states[b, n0 + 1:n + 1, 0] = out_z
+        states[b, n0 + 1:n + 1, 1] = out_zd
+        starts = [c[0] for c in changes] + [n]
+        modes[b, n0:n] = np.repeat([c[1] for c in changes], np.diff(starts))
+        pos[b] = n
         s_cur[b] = (z, zd)
         e_cur[b] = E
         m_cur[b] = m
 
+    if method not in ("auto", "chunks", "sequential"):
+        raise ValueError(f"method = {method!r}; allowed auto, chunks, sequential")
+    if method != "chunks":
+        for b, t in enumerate(laws):
+            if np.ptp(t.gains, axis=0).any() and pos[b] < N:   # the law has >1 mode
+                plain_steps(b, N, None)
+    plain_cache.clear()
+
     iterations = 0
     K = min(64, K_max)
-    active = np.arange(B)
-    lc = cols
+    active = np.nonzero(pos < N)[0]
+    lc = {key: (v[active] if isinstance(v, np.ndarray) else v) for key, v in cols.items()}
     while active.size:
         iterations += 1
         ks = np.arange(K)
@@ -371,13 +540,15 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         K = min(K_max, 2 * K) if longest >= K else min(K_max, max(64, 4 * longest))
         if scalar:
             for b in active[(L < SHORT_RUN) & (pos[active] < N)]:
-                scalar_burst(int(b))
+                plain_steps(int(b), min(N, int(pos[b]) + BURST), SETTLE)
         if (pos >= N).any():
             active = np.nonzero(pos < N)[0]
             lc = {key: (v[active] if isinstance(v, np.ndarray) else v)
                   for key, v in cols.items()}
     if energy_forms is None:
         stored[:] = stored[:, :1]      # filled in by the ledger (unbounded store)
+    else:
+        stored[~self_powered] = stored[~self_powered, :1]
     return Trajectory(h, times, states, modes, stored, spilled, iterations, pl, gains,
                       list(excitations), list(laws))
 
@@ -409,24 +580,18 @@ def node_states(pl, mode_idx, members, excitations, h, t0, s0):
     -------
     z, zdot : (M, P, Q) arrays (m, m/s); ydot, yddot at the nodes (M, P, Q)
     """
-    mm = members[:, None]
     rows = np.arange(members.size)[:, None]
-    b1, b2 = pl.b1[mm, mode_idx], pl.b2[mm, mode_idx]
     tau = h * XI
     a21m, a22m = pl.a21[members], pl.a22[members]                       # (M, J)
     phi = expm2(a21m[..., None], a22m[..., None], tau)[rows, mode_idx]  # (M, P, Q, 2, 2)
     hom = (phi @ s0[:, :, None, :, None])[..., 0]
-    # particular part: ∫_0^τq Φ(τq - σ) e₂ f(t0 + σ) dσ by Gauss on [0, τq]
-    inner_t = t0[:, None, None] + tau[None, :, None] * XI[None, None, :]  # (P, Q, Q')
-    yd_i, ydd_i = _inputs(excitations, inner_t)                          # (M, P, Q, Q')
-    f = b1[..., None, None] * yd_i + b2[..., None, None] * ydd_i
-    lag = tau[:, None] * (1 - XI[None, :])                               # (Q, Q')
-    colq = expm2(a21m[..., None, None], a22m[..., None, None], lag)[..., :, 1]
-    colq = colq[rows, mode_idx]                                          # (M,P,Q,Q',2)
-    part = tau[None, None, :, None] * ((f * WEIGHTS)[..., None, :] @ colq)[..., 0, :]
-    st = hom + part
     node_t = t0[:, None] + tau[None, :]
-    yd_q, ydd_q = _inputs(excitations, node_t)
+    yd_q, ydd_q = _inputs(excitations, node_t)                          # (M, P, Q)
+    yd6, ydd6 = six_point_inputs(excitations, np.append(t0, t0[-1] + h), yd_q, ydd_q)
+    weights = node_response_weights(a21m, a22m, h)                      # (M, J, Q, 6, 2)
+    part = particular_at_nodes(weights, pl.b1[members], pl.b2[members], yd6, ydd6)
+    part = np.take_along_axis(part, mode_idx[:, None, :, None, None], axis=1)[:, 0]
+    st = hom + part
     return st[..., 0], st[..., 1], yd_q, ydd_q
 
 
@@ -442,28 +607,28 @@ def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q):
     N = times.size - 1
     tau = h * XI
     phi = expm2(pl.a21[..., None], pl.a22[..., None], tau)               # (B, J, Q, 2, 2)
-    inner_t = times[:-1, None, None] + tau[None, :, None] * XI[None, None, :]
-    yd_i, ydd_i = _inputs(excitations, inner_t)                         # (B, N, Q, Q')
-    lag = tau[:, None] * (1 - XI[None, :])
-    colq = expm2(pl.a21[..., None, None], pl.a22[..., None, None], lag)[..., :, 1]
+    yd6, ydd6 = six_point_inputs(excitations, times, yd_q, ydd_q)
+    parts = particular_at_nodes(node_response_weights(pl.a21, pl.a22, h), pl.b1, pl.b2,
+                                yd6, ydd6)                              # (B, J, N, Q, 2)
     Qm = np.zeros((B, J, 2, 2))
     qv = np.zeros((B, J, N, 2))
     r = np.zeros((B, J, N))
     for jj in range(J):    # four modes; everything inside is vectorised over B, N, Q
         al, be, ga = gains[:, jj, 0], gains[:, jj, 1], gains[:, jj, 2]
-        f = (pl.b1[:, jj, None, None, None] * yd_i + pl.b2[:, jj, None, None, None] * ydd_i)
-        part = tau[None, None, :, None] * ((f * WEIGHTS)[..., None, :]
-                                           @ colq[:, jj][:, None])[..., 0, :]  # (B,N,Q,2)
+        if jj == CLIP_ or not gains[:, jj].any():
+            continue       # never selected by a self-powered law / no force: no energy
+        part = np.ascontiguousarray(parts[:, jj])                       # (B,N,Q,2)
+        p0, p1 = part[..., 0], part[..., 1]
         G = np.stack([al, be], axis=-1)                                 # (B, 2)
         f1 = np.einsum("bu,bquv->bqv", G, phi[:, jj])                   # (B, Q, 2)
         d1 = phi[:, jj, :, 1, :]                                        # (B, Q, 2)
-        f0 = np.einsum("bu,bnqu->bnq", G, part) + ga[:, None, None] * yd_q
-        d0 = part[..., 1]
+        # force and stroke velocity at the nodes: f1·s + f0, d1·s + d0 (d0 = p1)
+        f0 = al[:, None, None] * p0 + be[:, None, None] * p1 + ga[:, None, None] * yd_q
         wq = h * WEIGHTS
+        wf0, wd0 = f0 * wq, p1 * wq
         Qm[:, jj] = np.einsum("q,bqu,bqv->buv", wq, kappa * f1, d1) \
             - np.einsum("q,bqu,bqv->buv", wq, rho * f1, f1)
         Qm[:, jj] = 0.5 * (Qm[:, jj] + np.swapaxes(Qm[:, jj], -1, -2))
-        qv[:, jj] = ((wq * kappa * f0) @ d1 + (wq * kappa * d0) @ f1
-                     - (wq * 2 * rho * f0) @ f1)
-        r[:, jj] = (kappa * f0 * d0 - rho * f0 * f0) @ wq
+        qv[:, jj] = wf0 @ (kappa * d1 - 2 * rho * f1) + wd0 @ (kappa * f1)
+        r[:, jj] = ((kappa * p1 - rho * f0) * wf0).sum(axis=-1)
     return Qm, qv, r
