@@ -146,7 +146,7 @@ def kernels_and_equations():
         ))
         equations.append(Equation(
             f"spectral:I{n}", sympy.Symbol(f"I_{n}"), value, "53" if n in (3, 5) else "",
-            "Derived from B(s)B(-s) = Q(s)A(-s) + Q(-s)A(s), I = 2\\pi q_{n-1}/a_n."))
+            "Derived from $B(s)B(-s) = Q(s)A(-s) + Q(-s)A(s)$, $I = 2\\pi q_{n-1}/a_n$."))
     return kernels, equations
 
 
