@@ -57,6 +57,7 @@ def _baseline_block(pr, freqs, y0, rtol=1e-5, atol=1e-8):
 
 
 def run(quiet: bool = False) -> dict:
+    """Time both sweeps (s) and check their amplitude error; the entry for bench/results.json."""
     pr = P.PiecewiseRig(Rig())
     f = np.linspace(2.0, 10.0, 200)
     t_hb = np.inf

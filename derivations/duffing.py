@@ -17,7 +17,7 @@ from __future__ import annotations
 import sympy
 from sympy import Function, I, Rational, cos, exp, sin, sqrt
 
-from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args, c_f,
+from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args,
                                 eta_b, eta_g, k, k_e, k_g, k_t, lead, m)
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 

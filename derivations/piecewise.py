@@ -12,9 +12,9 @@ frequency-response quadratic in ω01² (155-160) with its admissibility (161-162
 from __future__ import annotations
 
 import sympy
-from sympy import Rational, asin, cos, pi, sin, sqrt
+from sympy import asin, cos, pi, sin, sqrt
 
-from derivations.common import (ARG, MOTOR_CHAIN, R_int, R_load, args, c, eta_b, eta_g,
+from derivations.common import (ARG, R_int, R_load, args, c, eta_b, eta_g,
                                 k_e, k_g, k_t, lead, m, omega)
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 

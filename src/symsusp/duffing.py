@@ -203,6 +203,8 @@ def oscillator(p: DuffingParameters) -> Oscillator:
 
 
 def harmonic_balance(p: DuffingParameters, harmonics=5, samples=64) -> HarmonicBalance:
+    """:class:`HarmonicBalance` of eq. 94 with ``harmonics`` odd harmonics and ``samples``
+    AFT time samples per period (nondimensional, λ = σ)."""
     return HarmonicBalance(oscillator(p), harmonics, samples)
 
 

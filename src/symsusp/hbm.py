@@ -47,6 +47,7 @@ class Oscillator:
     omega_scale: float = 1.0
 
     def omega(self, lam):
+        """Excitation frequency ω = offset + scale·λ (nondimensional) for the parameter λ."""
         return self.omega_offset + self.omega_scale * np.asarray(lam, dtype=float)
 
 

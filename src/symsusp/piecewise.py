@@ -64,10 +64,12 @@ class PiecewiseRig:
 
     @property
     def equivalent_mass(self) -> float:
+        """m_eq = m + m', kg."""
         return self.rig.equivalent_mass
 
     @property
     def total_damping(self) -> float:
+        """c_eq = c_f + c(R_load), N·s/m."""
         return self.rig.inherent_damping + self.electrical_damping
 
     def nondimensional(self):
@@ -76,6 +78,12 @@ class PiecewiseRig:
         return _gen.nondimensional_parameters(
             self.rig.sprung_mass, self.equivalent_mass, self.total_damping,
             self.first_stiffness, self.second_stiffness, self.amplitude, self.gap)
+
+    def ratios(self):
+        """(ζ1, ρ, ω21, δ) of eqs. 134-137 as floats, all dimensionless."""
+        nd = self.nondimensional()
+        return (float(nd.damping_ratio), float(nd.mass_ratio),
+                float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
 
     def frequency_ratio(self, frequency_hz):
         """ω01 = 2πf/ω1 for frequencies in Hz."""
@@ -112,9 +120,7 @@ def averaging_states(pr: PiecewiseRig, frequency_hz, grid: int = 600):
         a = |z|/Y of every steady state (NaN-padded, ascending) and its stability
         (free: always stable; engaged: det J > 0, eq. 167).
     """
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    z1, rho, w21, dl = pr.ratios()
     w = np.atleast_1d(pr.frequency_ratio(frequency_hz))
     lin = _gen.linear_amplitude(w, z1, rho).amplitude
     free_ok = lin <= dl
@@ -159,10 +165,8 @@ def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
     dict with ``free`` {f, a, phase} (a ≤ δ) and ``engaged`` {f, a, phase, stable} (both
     roots of the quadratic in ω01², admissible ones only, eqs. 161-162), f in Hz.
     """
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
-    w1 = float(nd.natural_frequency)
+    z1, rho, w21, dl = pr.ratios()
+    w1 = float(pr.nondimensional().natural_frequency)
     f = np.asarray(frequency_hz, dtype=float)
     w = pr.frequency_ratio(f)
     lin = _gen.linear_amplitude(w, z1, rho)
@@ -217,9 +221,7 @@ def averaging_sweeps(pr: PiecewiseRig, frequency_hz):
 
 def sweep_phases(pr: PiecewiseRig, frequency_hz, amplitude):
     """Phase β (rad) of averaging steady states a(f) (free: linear phase; engaged: eq. 163)."""
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    z1, rho, w21, dl = pr.ratios()
     w = pr.frequency_ratio(frequency_hz)
     a = np.asarray(amplitude, dtype=float)
     free = _gen.linear_amplitude(w, z1, rho).phase
@@ -246,9 +248,7 @@ def averaged_slow_flow(pr: PiecewiseRig, frequency_hz, a0, beta0, duration):
     """
     from scipy.integrate import solve_ivp
     require_positive("amplitude ratio a0", a0)
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    z1, rho, w21, dl = pr.ratios()
     w = float(pr.frequency_ratio(frequency_hz))
 
     def rhs(_, y):
@@ -264,9 +264,7 @@ def averaged_slow_flow(pr: PiecewiseRig, frequency_hz, a0, beta0, duration):
 # ------------------------------------------------------------------- exact numerics
 def oscillator(pr: PiecewiseRig) -> Oscillator:
     """Eq. 136 as an :class:`Oscillator` with λ = ω01 (forcing ρω01² sin ω01τ)."""
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    z1, rho, w21, dl = pr.ratios()
     k2 = w21**2
 
     def g(x):
@@ -278,11 +276,20 @@ def oscillator(pr: PiecewiseRig) -> Oscillator:
 
 
 def harmonic_balance(pr: PiecewiseRig, harmonics: int = 15, samples: int = 512):
+    """:class:`HarmonicBalance` of eq. 136 with ``harmonics`` odd harmonics and ``samples``
+    AFT time samples per period (nondimensional, λ = ω01)."""
     return HarmonicBalance(oscillator(pr), harmonics, samples)
 
 
 def hb_branch(pr: PiecewiseRig, f_low, f_high, harmonics=15, samples=512, step=0.01):
-    """Continued harmonic-balance branch over [f_low, f_high] Hz."""
+    """Continued harmonic-balance branch over [f_low, f_high] Hz.
+
+    Returns
+    -------
+    hb, branch : HarmonicBalance, Branch
+        The solver and the branch in λ = ω01 (``step``: initial arc-length step, 1),
+        started in the free (linear) range and trimmed to λ ≥ ω01(f_low).
+    """
     hb = harmonic_balance(pr, harmonics, samples)
     w_lo, w_hi = (float(v) for v in pr.frequency_ratio([f_low, f_high]))
     # start where the response is surely free (linear), then keep λ ≥ w_lo
@@ -319,11 +326,9 @@ def hb_sweeps(pr: PiecewiseRig, frequency_hz, harmonics=15, samples=512):
 
 
 def _rhs(pr: PiecewiseRig, w):
-    nd = pr.nondimensional()
-    c = 2 * float(nd.damping_ratio)
-    rho = float(nd.mass_ratio)
-    k2 = float(nd.stiffness_frequency_ratio) ** 2
-    dl = float(nd.clearance_ratio)
+    """Right-hand side (u, u') → (u', u'') of eq. 136 at ω01 = w, for ``odeint``."""
+    z1, rho, w21, dl = pr.ratios()
+    c, k2 = 2 * z1, w21**2
     F = rho * w * w
 
     def rhs(y, t):
@@ -410,8 +415,14 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
 
     Parameters
     ----------
+    pr : PiecewiseRig
+        The rig.
+    f_low, f_high : float
+        Excitation band, Hz (0 < f_low < f_high).
     method : {"averaging", "numerical"}
         Averaging (eqs. 155, 169) or harmonic balance (continuation + Newton sweeps).
+    points : int, optional
+        Frequencies on the uniform grid (default 1601 averaging, 401 harmonic balance).
     p_up : float
         Probability p_U of the sweep-up response (p_D = 1 − p_U), eq. 171-172.
 
@@ -429,16 +440,9 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
         raise InputError(f"method = {method!r} is not one of averaging, numerical")
     points = points or (1601 if method == "averaging" else 401)
     f = np.linspace(f_low, f_high, points)
-    nd = pr.nondimensional()
-    w = pr.frequency_ratio(f)
-    a_lin = _gen.linear_amplitude(w, float(nd.damping_ratio), float(nd.mass_ratio)).amplitude
-    if method == "averaging":
-        up, down = averaging_sweeps(pr, f)
-    else:
-        r = hb_sweeps(pr, f)
-        # effective amplitude with the same mean-square velocity (all harmonics)
-        up = np.sqrt(2 * r["rate_up"]) / w
-        down = np.sqrt(2 * r["rate_down"]) / w
+    z1, rho, _, _ = pr.ratios()
+    a_lin = _gen.linear_amplitude(pr.frequency_ratio(f), z1, rho).amplitude
+    up, down = _sweep_amplitudes(pr, f, method)
     P_up, Ph_up = pr.power(f, up)
     P_dn, Ph_dn = pr.power(f, down)
     P_li, Ph_li = pr.power(f, a_lin)
@@ -446,26 +450,45 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     band_dn = half_power_band(f, Ph_dn)
     band_li = half_power_band(f, Ph_li)
     span = f_high - f_low
-    E_non = float(np.trapezoid(p_up * P_up + (1 - p_up) * P_dn, f) / span)
+    E_non = float(np.trapezoid(p_up * P_up + (1 - p_up) * P_dn, f) / span)     # eq. 171
     E_lin = float(np.trapezoid(P_li, f) / span)
     bw_non = band_up["f_high"] - band_dn["f_low"]                            # eq. 170
     bw_lin = band_li["f_high"] - band_li["f_low"]
-    up_d = {k: band_up[k] for k in ("f_peak", "f_low", "f_high")}
     # a jump needs hysteresis: the two sweeps differ (by > 1 %) somewhere
-    hyst = np.abs(up - down) > 0.01 * np.maximum(np.abs(up), np.abs(down))
-    up_d["f_jump"] = jump_frequency(f, up) if hyst.any() else None
-    dn_d = {k: band_dn[k] for k in ("f_peak", "f_low", "f_high")}
-    dn_d["f_jump"] = jump_frequency(f[::-1], down[::-1]) if hyst.any() else None
+    hysteresis = bool(np.any(np.abs(up - down) > 0.01 * np.maximum(np.abs(up), np.abs(down))))
     return {
         "method": method,
         "linear": {"bandwidth_hz": bw_lin, "E_p": E_lin, "FoM": E_lin * bw_lin,
                    "f_peak": band_li["f_peak"]},
         "nonlinear": {"bandwidth_hz": bw_non, "E_p": E_non, "FoM": E_non * bw_non,
-                      "up": up_d, "down": dn_d},
+                      "up": _sweep_description(band_up, f, up, hysteresis),
+                      "down": _sweep_description(band_dn, f[::-1], down[::-1], hysteresis)},
         "curves": {"f": f, "a_up": up, "a_down": down, "a_linear": a_lin, "P_up": P_up,
                    "P_down": P_dn, "P_linear": P_li, "P_hat_up": Ph_up,
                    "P_hat_down": Ph_dn, "P_hat_linear": Ph_li},
     }
+
+
+def _sweep_amplitudes(pr: PiecewiseRig, f, method):
+    """Sweep-up and sweep-down amplitude ratios a = |z|/Y at f (Hz) by ``method``.
+
+    For harmonic balance the amplitude is the effective one with the same mean-square
+    stroke velocity as the full periodic response (all harmonics), which is what the
+    power (∝ mean ż²) needs.
+    """
+    if method == "averaging":
+        return averaging_sweeps(pr, f)
+    r = hb_sweeps(pr, f)
+    w = pr.frequency_ratio(f)
+    return np.sqrt(2 * r["rate_up"]) / w, np.sqrt(2 * r["rate_down"]) / w
+
+
+def _sweep_description(band, f_in_sweep_order, a_in_sweep_order, hysteresis):
+    """{f_peak, f_low, f_high, f_jump} (Hz) of one sweep; f_jump is None without hysteresis."""
+    out = {k: band[k] for k in ("f_peak", "f_low", "f_high")}
+    out["f_jump"] = (jump_frequency(f_in_sweep_order, a_in_sweep_order) if hysteresis
+                     else None)
+    return out
 
 
 # ------------------------------------------------------------------------- road

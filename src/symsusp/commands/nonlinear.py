@@ -10,6 +10,8 @@ from symsusp.output import emit, progress
 
 
 def register(commands, optimize, chart):
+    """Add ``duffing``, ``piecewise`` and ``chart duffing|piecewise`` to the argparse
+    subparsers ``commands`` and ``chart`` (``optimize`` is unused: no optimiser here)."""
     d = commands.add_parser("duffing", help="Duffing suspension: multiple scales vs harmonic "
                             "balance (thesis Ch. 5.2)")
     d.add_argument("--epsilon", type=number, required=True, help="small parameter ε in (0, 1)")
@@ -64,7 +66,19 @@ def _duffing_params(args):
 
 
 def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
-    """The ``symsusp duffing`` contract (see the issue)."""
+    """The ``symsusp duffing`` contract (see the issue); all quantities nondimensional.
+
+    Parameters
+    ----------
+    p : DuffingParameters
+        ε, μ, f, k* of eq. 94.
+    sigma : float, optional
+        Detuning σ: return the multiple-scales ``branches`` and the harmonic-balance
+        ``numerical`` states at σ.
+    sigma_range : (float, float), optional
+        Sweep σ up and down over [A, B] with ``points`` values: curves, jump σ and
+        turning points.
+    """
     from symsusp import duffing as D
     if sigma is not None:
         D.check_sigma(p, sigma)
@@ -91,6 +105,7 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
 
 
 def run_duffing(args):
+    """``symsusp duffing``: multiple scales and harmonic balance at σ or over a σ range."""
     p = _duffing_params(args)
     if args.sigma is not None:
         res = duffing_result(p, sigma=args.sigma)
@@ -118,6 +133,7 @@ def _piecewise_rig(args):
 
 
 def run_piecewise(args):
+    """``symsusp piecewise``: bandwidth (Hz), E_p (W) and FoM (W·Hz), linear vs piecewise."""
     from symsusp.piecewise import summary
     pr = _piecewise_rig(args)
     progress(f"piecewise: {args.method} over {args.f_low:g}-{args.f_high:g} Hz", args.quiet)
@@ -134,6 +150,7 @@ def run_piecewise(args):
 
 
 def run_chart_duffing(args):
+    """``symsusp chart duffing``: Fig. 5.4/5.6-style frequency response to ``--out``."""
     from symsusp.nonlinear_figures import duffing_response
     p = _duffing_params(args)
     progress(f"chart duffing -> {args.out}", args.quiet)
@@ -141,6 +158,7 @@ def run_chart_duffing(args):
 
 
 def run_chart_piecewise(args):
+    """``symsusp chart piecewise``: Fig. 5.13/5.14-style stroke response to ``--out``."""
     from symsusp.nonlinear_figures import piecewise_response
     pr = _piecewise_rig(args)
     progress(f"chart piecewise -> {args.out}", args.quiet)

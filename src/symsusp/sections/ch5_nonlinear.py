@@ -111,12 +111,11 @@ def _averaging_quadrature_error(n=20):
 
 def _jacobian_fd_error(pr):
     """Derived Jacobian (eqs. 164-166) vs central differences of the averaged flow."""
-    nd = pr.nondimensional()
-    z1, rho, w21, dl = (float(nd.damping_ratio), float(nd.mass_ratio),
-                        float(nd.stiffness_frequency_ratio), float(nd.clearance_ratio))
+    z1, rho, w21, dl = pr.ratios()
+    w1 = float(pr.nondimensional().natural_frequency)
     worst = 0.0
     for w in (1.2, 1.6, 2.0):
-        amp, st = P.averaging_states(pr, w * float(nd.natural_frequency) / (2 * np.pi))
+        amp, st = P.averaging_states(pr, w * w1 / (2 * np.pi))
         for a in amp[0][~np.isnan(amp[0])]:
             if a <= dl * 1.01:
                 continue
@@ -268,8 +267,10 @@ def _watts_bands(result):
     return lin["f_high"] - lin["f_low"], up["f_high"] - down["f_low"]
 
 
-def _hysteresis_threshold(rig, low=20.0, high=234.42, tol=0.1):
-    """Largest c_f (N·s/m) at which the averaging sweeps of 2-10 Hz (490 Ω) still jump."""
+def _hysteresis_threshold(rig, low=20.0, tol=0.1):
+    """Largest c_f (N·s/m) in [low, Table 2.1 c_f] at which the averaging sweeps of
+    2-10 Hz (490 Ω) still jump (bisection to ``tol``, N·s/m)."""
+    high = rig.inherent_damping
     def jumps(c_f):
         pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f))
         return P.summary(pr, 2, 10)["nonlinear"]["up"]["f_jump"] is not None
@@ -305,6 +306,108 @@ def _table_5_2_sensitivity(rig, base):
     lowest_jump = min(j for j in jumps if j is not None)
     return rows, {"c_f_band": c_f_band, "threshold": _hysteresis_threshold(rig),
                   "band_ratio": ratio, "grid": grid, "lowest_jump": lowest_jump}
+
+
+def _phase_163_evidence(pr):
+    """Evidence for the eq. 163 erratum: printed vs derived vs harmonic-balance phase (rad)
+    at the first engaged averaging state (4-10 Hz) where the printed form loses the quadrant."""
+    # a steady state above resonance (cos β < 0) where the printed arctangent
+    # and the quadrant-correct phase differ; the HB phase is the independent reference
+    f_e = np.linspace(4.0, 10.0, 121)
+    sw = P.hb_sweeps(pr, f_e)
+    z1, rho, w21, dl = pr.ratios()
+    amp_e, _ = P.averaging_sweeps(pr, f_e)
+    w_e = pr.frequency_ratio(f_e)
+    pick = None
+    for j in range(len(f_e)):
+        a_j, w_j = amp_e[j], w_e[j]
+        if not a_j > dl * 1.01:
+            continue
+        phi0 = math.asin(dl / a_j)
+        H1 = math.pi * w21**2 + math.pi - 2 * w21**2 * phi0
+        H2 = -2 * dl * w21**2 * math.cos(phi0)
+        printed = math.atan(2 * z1 * a_j * math.pi * w_j
+                            / (a_j * math.pi * w_j**2 - a_j * H1 - H2))
+        derived = float(gp.steady_phase(a_j, w_j, dl, z1, rho, w21))
+        if abs(printed - derived) > 1.0:
+            pick = (f_e[j], w_j, a_j, printed, derived, j)
+            break
+    if pick is not None:
+        hbq = sw["hb"]
+        guess = sw["branch"].coefficients[int(np.argmin(np.abs(sw["branch"].parameter
+                                                                - pick[1])))]
+        Xq, _ = hbq.solve(pick[1], guess)
+        beta_hb = math.atan2(Xq[0], Xq[1])     # u ≈ a sin(θ + β): a1 = a sinβ, b1 = a cosβ
+        ev163 = (f"at f = {pick[0]:.2f} Hz (ω01 = {pick[1]:.3f}, a = {pick[2]:.3f}): printed "
+                 f"{pick[3]:.4f} rad, derived {pick[4]:.4f} rad, harmonic balance "
+                 f"{beta_hb:.4f} rad — the printed arctangent loses the quadrant where "
+                 "cos β < 0 (sin β < 0 by eq. 153).")
+    else:
+        ev163 = "no engaged steady state with cos β < 0 in 4-10 Hz on this rig"
+    return ev163
+
+
+def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
+    """Errata of eqs. 77-168 with numerical evidence computed now (``pr``: default rig,
+    ``pr_low``: c_f = 50 N·s/m; the other arguments are results of the checks)."""
+    z_half = pr.gap / 2
+    k1, k2, m_eq = pr.first_stiffness, pr.second_stiffness, pr.equivalent_mass
+    g_printed_134 = (k1 + k2) / m_eq * z_half
+    g_derived = k1 / m_eq * z_half
+    jump_134 = (k1 + k2) / m_eq * pr.gap - ((k1 + k2) / m_eq * pr.gap - k2 / m_eq * pr.gap)
+    xd = 0.004
+    F_printed_130 = (k1 + k2) * (-xd / 2) + k2 * xd
+    ev163 = _phase_163_evidence(pr)
+    return [
+        Erratum("130", "differs", r"F_{est} = (k_1+k_2)x + k_2x_d \text{ for } x \le x_d",
+                r"\ldots \text{ for } x \le -x_d",
+                f"as printed the third branch overlaps the middle one: at x = −x_d/2 it gives "
+                f"{F_printed_130:.1f} N instead of k1·x = {k1 * -xd / 2:.1f} N (k1, k2 of "
+                "Table 5.2 test, x_d = 4 mm)."),
+        Erratum("130", "agrees", "least-squares fit on [0, x_max], no closed form printed",
+                f"x_d/x_max = (√17 − 3)/2 = {gp.OPTIMAL_CLEARANCE_RATIO:.6f}; "
+                f"k1 = {float(fit.first_stiffness) / 1e6:.6g}·k_N x_max², "
+                f"k2 = {float(fit.second_stiffness) / 1e6:.6g}·k_N x_max²",
+                f"Nelder-Mead on the quadrature MSE agrees to {worst_fit:.1e} (relative)."),
+        Erratum("134", "differs", r"g_1(z) = \omega_{12}^2 z \text{ for } |z| < \Delta",
+                r"g_1(z) = \omega_1^2 z", f"g/m_eq at z = Δ/2: derived {g_derived:.1f} m/s², "
+                f"printed {g_printed_134:.1f} m/s²; the printed g1 would also jump by "
+                f"{jump_134:.1f} m/s² at z = Δ (g of eq. 132 is continuous)."),
+        Erratum("151-154", "agrees", "a' = −(ζ1a + ½ρω01 sinβ), aβ' as printed, 153-154",
+                "the same (SymPy averaging with g3 integrated on five split ranges)",
+                f"vs adaptive quadrature of eqs. 147-148 at 20 random points: worst "
+                f"{_averaging_quadrature_error(5):.1e}"),
+        Erratum("155-162", "agrees", "ω01² = (−H4 ± √(H4² − 4H3H5))/(2H3), H1..H5",
+                "the same quadratic (coefficients equal up to a common factor, checked "
+                "symbolically)", "averaging curve vs harmonic balance in the small-parameter "
+                f"regime: worst amplitude difference {e1:.1e} at ε = 0.01 (first order)."),
+        Erratum("163", "differs", r"\beta = \tan^{-1}(2\zeta_1 a\pi\omega_{01}/(a\pi\omega_{01}^2 - aH_1 - H_2))",
+                r"\beta = \operatorname{atan2}(-2\zeta_1 a \pi \omega_{01},\ -a\pi\omega_{01}^2 + aH_1 + H_2) \in (-\pi, 0)",
+                ev163),
+        Erratum("164-167", "agrees", "J = [[−ζ1, a p], [−(p+q)/a, −ζ1]], det = ζ1² + p(p+q)",
+                "the same (differentiated with φ0 = asin(δ/a), checked symbolically)",
+                f"det J vs central differences: worst relative {_jacobian_fd_error(pr_low):.1e}"),
+        Erratum("168", "agrees", r"P_{avg} = \frac12(c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))\omega^2Y^2a^2",
+                r"P_{avg} = \frac{k_e}{k_t}\cdot(\text{printed})",
+                "identical for k_e = k_t (Table 2.1); symsusp uses I²R_load."),
+        Erratum("110-122", "agrees", "modulation equations, eqs. 114-115, Jacobian, eq. 122",
+                "the same (multiple scales in SymPy: secular terms of e^{iT0}, polar form)",
+                f"foci at σ = 10 vs fsolve: worst {worst_fs:.1e}; vs harmonic balance at "
+                f"ε = 0.01: worst amplitude {worst_small:.1e} (O(ε))."),
+        Erratum("100", "agrees", "forcing f cos ω*T0 at O(ε)",
+                "eq. 94 forces with εf(1+εσ)²; the (1+εσ)² factor is O(ε²) and drops out",
+                "harmonic balance keeps it; its effect is part of the O(ε) error above."),
+        Erratum("126", "differs", r"z = A\cos(\omega t-\gamma) + \frac{1}{32}\epsilon\beta\alpha_N A^3\cos(3\omega t - 3\gamma)",
+                r"z = A\cos(\omega t-\gamma) + \frac{k_N A^3}{32 k}\cos(3\omega t - 3\gamma)",
+                "eq. 118 in SI units (u = z/z0, ε k* = k_N z0²/k); the printed 'constant β' "
+                "is not defined. The average powers of 5.3 use the first harmonic only."),
+        Erratum("77", "agrees", r"I = \frac{k_ek_g\eta_g}{R_{int}+R_{load}}\dot\theta + \frac{R_{load}\alpha_N k_e^3k_g^3\eta_g^3}{R_{int}+R_{load}}\theta^3",
+                "the same from Kirchhoff (V = E − I R_int, I = V/R_load + α_N φ³) with the flux "
+                "of the back-EMF φ = k_e k_g η_g θ",
+                "holds when the controller integrates E; with φ = ∫V dt the flux is "
+                f"R_load/(R_int + R_load) = {490 / (490 + rig.internal_resistance):.4f} of "
+                "that at 490 Ω (to first order), i.e. k_N smaller by the cube."),
+    ]
 
 
 def build(outdir, rig, quiet=False) -> Section:
@@ -497,107 +600,16 @@ def build(outdir, rig, quiet=False) -> Section:
                         f"time-integration sweeps up/down, step {step} Hz (tolerance = step)",
                         2, jerr, step))
 
-    # ---- errata
-    nd = pr.nondimensional()
-    z_half = pr.gap / 2
-    k1, k2, m_eq = pr.first_stiffness, pr.second_stiffness, pr.equivalent_mass
-    g_printed_134 = (k1 + k2) / m_eq * z_half
-    g_derived = k1 / m_eq * z_half
-    jump_134 = (k1 + k2) / m_eq * pr.gap - ((k1 + k2) / m_eq * pr.gap - k2 / m_eq * pr.gap)
-    xd = 0.004
-    F_printed_130 = (k1 + k2) * (-xd / 2) + k2 * xd
-    # eq. 163: a steady state above resonance (cos β < 0) where the printed arctangent
-    # and the quadrant-correct phase differ; the HB phase is the independent reference
-    f_e = np.linspace(4.0, 10.0, 121)
-    sw = P.hb_sweeps(pr, f_e)
-    dl, z1, rho, w21 = (float(nd.clearance_ratio), float(nd.damping_ratio),
-                        float(nd.mass_ratio), float(nd.stiffness_frequency_ratio))
-    amp_e, _ = P.averaging_sweeps(pr, f_e)
-    w_e = pr.frequency_ratio(f_e)
-    pick = None
-    for j in range(len(f_e)):
-        a_j, w_j = amp_e[j], w_e[j]
-        if not a_j > dl * 1.01:
-            continue
-        phi0 = math.asin(dl / a_j)
-        H1 = math.pi * w21**2 + math.pi - 2 * w21**2 * phi0
-        H2 = -2 * dl * w21**2 * math.cos(phi0)
-        printed = math.atan(2 * z1 * a_j * math.pi * w_j
-                            / (a_j * math.pi * w_j**2 - a_j * H1 - H2))
-        derived = float(gp.steady_phase(a_j, w_j, dl, z1, rho, w21))
-        if abs(printed - derived) > 1.0:
-            pick = (f_e[j], w_j, a_j, printed, derived, j)
-            break
-    if pick is not None:
-        hbq = sw["hb"]
-        guess = sw["branch"].coefficients[int(np.argmin(np.abs(sw["branch"].parameter
-                                                                - pick[1])))]
-        Xq, _ = hbq.solve(pick[1], guess)
-        beta_hb = math.atan2(Xq[0], Xq[1])     # u ≈ a sin(θ + β): a1 = a sinβ, b1 = a cosβ
-        ev163 = (f"at f = {pick[0]:.2f} Hz (ω01 = {pick[1]:.3f}, a = {pick[2]:.3f}): printed "
-                 f"{pick[3]:.4f} rad, derived {pick[4]:.4f} rad, harmonic balance "
-                 f"{beta_hb:.4f} rad — the printed arctangent loses the quadrant where "
-                 "cos β < 0 (sin β < 0 by eq. 153).")
-    else:
-        ev163 = "no engaged steady state with cos β < 0 in 4-10 Hz on this rig"
-    errata += [
-        Erratum("130", "differs", r"F_{est} = (k_1+k_2)x + k_2x_d \text{ for } x \le x_d",
-                r"\ldots \text{ for } x \le -x_d",
-                f"as printed the third branch overlaps the middle one: at x = −x_d/2 it gives "
-                f"{F_printed_130:.1f} N instead of k1·x = {k1 * -xd / 2:.1f} N (k1, k2 of "
-                "Table 5.2 test, x_d = 4 mm)."),
-        Erratum("130", "agrees", "least-squares fit on [0, x_max], no closed form printed",
-                f"x_d/x_max = (√17 − 3)/2 = {gp.OPTIMAL_CLEARANCE_RATIO:.6f}; "
-                f"k1 = {float(fit.first_stiffness) / 1e6:.6g}·k_N x_max², "
-                f"k2 = {float(fit.second_stiffness) / 1e6:.6g}·k_N x_max²",
-                f"Nelder-Mead on the quadrature MSE agrees to {worst_fit:.1e} (relative)."),
-        Erratum("134", "differs", r"g_1(z) = \omega_{12}^2 z \text{ for } |z| < \Delta",
-                r"g_1(z) = \omega_1^2 z", f"g/m_eq at z = Δ/2: derived {g_derived:.1f} m/s², "
-                f"printed {g_printed_134:.1f} m/s²; the printed g1 would also jump by "
-                f"{jump_134:.1f} m/s² at z = Δ (g of eq. 132 is continuous)."),
-        Erratum("151-154", "agrees", "a' = −(ζ1a + ½ρω01 sinβ), aβ' as printed, 153-154",
-                "the same (SymPy averaging with g3 integrated on five split ranges)",
-                f"vs adaptive quadrature of eqs. 147-148 at 20 random points: worst "
-                f"{_averaging_quadrature_error(5):.1e}"),
-        Erratum("155-162", "agrees", "ω01² = (−H4 ± √(H4² − 4H3H5))/(2H3), H1..H5",
-                "the same quadratic (coefficients equal up to a common factor, checked "
-                "symbolically)", "averaging curve vs harmonic balance in the small-parameter "
-                f"regime: worst amplitude difference {e1:.1e} at ε = 0.01 (first order)."),
-        Erratum("163", "differs", r"\beta = \tan^{-1}(2\zeta_1 a\pi\omega_{01}/(a\pi\omega_{01}^2 - aH_1 - H_2))",
-                r"\beta = \operatorname{atan2}(-2\zeta_1 a \pi \omega_{01},\ -a\pi\omega_{01}^2 + aH_1 + H_2) \in (-\pi, 0)",
-                ev163),
-        Erratum("164-167", "agrees", "J = [[−ζ1, a p], [−(p+q)/a, −ζ1]], det = ζ1² + p(p+q)",
-                "the same (differentiated with φ0 = asin(δ/a), checked symbolically)",
-                f"det J vs central differences: worst relative {_jacobian_fd_error(pr_low):.1e}"),
-        Erratum("168", "agrees", r"P_{avg} = \frac12(c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))\omega^2Y^2a^2",
-                r"P_{avg} = \frac{k_e}{k_t}\cdot(\text{printed})",
-                "identical for k_e = k_t (Table 2.1); symsusp uses I²R_load."),
-        Erratum("110-122", "agrees", "modulation equations, eqs. 114-115, Jacobian, eq. 122",
-                "the same (multiple scales in SymPy: secular terms of e^{iT0}, polar form)",
-                f"foci at σ = 10 vs fsolve: worst {worst_fs:.1e}; vs harmonic balance at "
-                f"ε = 0.01: worst amplitude {worst_small:.1e} (O(ε))."),
-        Erratum("100", "agrees", "forcing f cos ω*T0 at O(ε)",
-                "eq. 94 forces with εf(1+εσ)²; the (1+εσ)² factor is O(ε²) and drops out",
-                "harmonic balance keeps it; its effect is part of the O(ε) error above."),
-        Erratum("126", "differs", r"z = A\cos(\omega t-\gamma) + \frac{1}{32}\epsilon\beta\alpha_N A^3\cos(3\omega t - 3\gamma)",
-                r"z = A\cos(\omega t-\gamma) + \frac{k_N A^3}{32 k}\cos(3\omega t - 3\gamma)",
-                "eq. 118 in SI units (u = z/z0, ε k* = k_N z0²/k); the printed 'constant β' "
-                "is not defined. The average powers of 5.3 use the first harmonic only."),
-        Erratum("77", "agrees", r"I = \frac{k_ek_g\eta_g}{R_{int}+R_{load}}\dot\theta + \frac{R_{load}\alpha_N k_e^3k_g^3\eta_g^3}{R_{int}+R_{load}}\theta^3",
-                "the same from Kirchhoff (V = E − I R_int, I = V/R_load + α_N φ³) with the flux "
-                "of the back-EMF φ = k_e k_g η_g θ",
-                "holds when the controller integrates E; with φ = ∫V dt the flux is "
-                f"R_load/(R_int + R_load) = {490 / (490 + rig.internal_resistance):.4f} of "
-                "that at 490 Ω (to first order), i.e. k_N smaller by the cube."),
-    ]
+    errata += _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small)
+    z1, _, w21, dl = pr.ratios()
+    f1 = float(pr.nondimensional().natural_frequency) / (2 * np.pi)
     elapsed = time.perf_counter() - t_start
     text = (f"Multiple scales (Duffing, eqs. 83-122) and averaging (piecewise, eqs. 133-167) "
             f"are derived in SymPy; the exact reference is harmonic balance with FFT-based "
             f"alternating frequency-time evaluation, pseudo-arclength continuation and Floquet "
             f"multipliers, plus stepped-sine time integration. Piecewise rig at 490 Ω: "
             f"m_eq = {pr.equivalent_mass:.2f} kg, c_eq = {pr.total_damping:.1f} N·s/m, "
-            f"ζ1 = {float(nd.damping_ratio):.4f}, f1 = "
-            f"{float(nd.natural_frequency) / (2 * np.pi):.3f} Hz, ω21 = {w21:.4f}, "
+            f"ζ1 = {z1:.4f}, f1 = {f1:.3f} Hz, ω21 = {w21:.4f}, "
             f"δ = {dl:.4f}. Section built in {elapsed:.1f} s.")
     return Section("ch5", "Bandwidth enhancement with nonlinear stiffness", "Chapter 5",
                    text=text, figures=figures, tables=tables, errata=errata, checks=checks)
