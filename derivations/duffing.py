@@ -32,6 +32,9 @@ kstar = sympy.Symbol("k_N^*", positive=True)
 sigma = sympy.Symbol("sigma", real=True)
 a = sympy.Symbol("a", positive=True)
 gamma = sympy.Symbol("gamma", real=True)
+m_eq, c_eq, kN, Yb, om, z0 = sympy.symbols("m_eq c_eq k_N Y omega z_0", positive=True)
+Amp = sympy.Symbol("A", positive=True)                     # first-harmonic stroke amplitude, m
+tt = sympy.Symbol("t^*", real=True)                        # nondimensional time ω0 t
 
 ARGS = {
     "alpha_N": Arg(alpha_N, "inductor nonlinearity α_N in i_L = α_N φ³, A/Wb³", (0.1, 10.0),
@@ -151,9 +154,9 @@ def multiple_scales():
             "T0": T0, "beta": beta}
 
 
-def derive() -> Module:
-    circ = inductor_circuit()
-    F_b, tau_b, zdd = damper_force_with_inductor()
+def cubic_stiffness(circ, F_b, zdd):
+    """k_N of Table 5.1 as the z³ coefficient of F_b (eq. 80), N/m³; checks the printed
+    k_N and the motor current of eq. 77."""
     k_N = sympy.factor(F_b.coeff(zs, 3))                                      # Table 5.1
     c_el = sympy.factor(F_b.coeff(zds))
     m_in = sympy.factor(F_b.coeff(zdd))
@@ -166,8 +169,11 @@ def derive() -> Module:
                  + R_load * alpha_N * k_e**3 * k_g**3 * eta_g**3 * theta**3 / (R_int + R_load))
     assert sympy.simplify(circ["current"] - printed_I) == 0                   # eq. 77
 
-    # ---- equation of motion (eq. 81-82) and nondimensional form (eqs. 83-92)
-    m_eq, c_eq, kN, Yb, om, z0 = sympy.symbols("m_eq c_eq k_N Y omega z_0", positive=True)
+    return k_N
+
+
+def nondimensional_motion():
+    """ω0 (rad/s), ζ, μ, k_N*, f of eqs. 84, 89-91 from the SI equation of motion (81-82)."""
     tstar = sympy.Symbol("t^*", positive=True)
     omega0 = sqrt(k / m_eq)
     uf = Function("u")(tstar)
@@ -186,8 +192,13 @@ def derive() -> Module:
     assert sympy.simplify(zeta - c_eq / (2 * sqrt(m_eq * k))) == 0
     assert sympy.simplify(kstar_expr - kN / k * z0**2 / eps) == 0
     assert sympy.simplify(forcing_amp - m * Yb / (m_eq * z0)) == 0
+    return {"omega0": omega0, "zeta": zeta, "mu": mu_expr, "kstar": kstar_expr,
+            "f": f_expr}
 
-    ms = multiple_scales()
+
+def steady_state(ms):
+    """Steady states of the modulation equations (110-113): σ(a) (114), the cubic in a²,
+    the phase relation (115) and γ(a, σ); checked against the printed forms."""
     a_prime, gamma_prime = ms["a_prime"], ms["gamma_prime"]
     printed_ap = -mu * a + f / 2 * sin(gamma)
     printed_gp = (sigma * a - Rational(3, 8) * kstar * a**3 + f / 2 * cos(gamma)) / a
@@ -218,7 +229,17 @@ def derive() -> Module:
     printed_115 = 3 * kstar * f**2 / (32 * mu**2) * sin(gamma)**2 - mu * sympy.cot(gamma)
     assert sympy.simplify(sympy.expand_trig(sigma_of_gamma - printed_115)) == 0
     gamma_ss = sympy.atan2(ss[sg], ss[cg])
-    # Jacobian (119) at a steady state, eigenvalue equation (121), discriminant (122)
+    return {"a_prime": a_prime, "gamma_prime": gamma_prime, "ss": ss, "sg": sg, "cg": cg,
+            "sigma_plus": sigma_plus, "sigma_minus": sigma_minus,
+            "cubic_coeffs": cubic_coeffs, "a_of_gamma": a_of_gamma,
+            "sigma_of_gamma": sigma_of_gamma, "gamma": gamma_ss}
+
+
+def stability(st):
+    """det J at a steady state (119-122), checked against the printed Jacobian and eq. 122."""
+    a_prime, gamma_prime = st["a_prime"], st["gamma_prime"]
+    ss, sg, cg = st["ss"], st["sg"], st["cg"]
+    # Jacobian (119), eigenvalue equation (121), discriminant (122)
     Jac = sympy.Matrix([[a_prime.diff(a), a_prime.diff(gamma)],
                         [gamma_prime.diff(a), gamma_prime.diff(gamma)]])
     Jss = Jac.subs({sin(gamma): ss[sg], cos(gamma): ss[cg]}).applyfunc(sympy.simplify)
@@ -231,18 +252,25 @@ def derive() -> Module:
     printed_122 = mu**2 + (sigma - Rational(3, 8) * kstar * a**2) * (
         sigma - Rational(9, 8) * kstar * a**2)
     assert sympy.simplify(discriminant - printed_122) == 0
-    # First-order solution (118): β = σT1 − γ, so T0 + β = ω* t* − γ
+    return discriminant
+
+
+def first_order_solution(ms):
+    """u(t*) to first order (118), with β = σT1 − γ so T0 + β = ω* t* − γ."""
     u1 = ms["u1"]
     w = 1 + eps * sigma
-    tt = sympy.Symbol("t^*", real=True)
     u1_t = u1.subs(ms["beta"], sigma * eps * tt - gamma).subs(ms["T0"], tt)
     u1_t = sympy.simplify(u1_t)
     assert sympy.simplify(u1_t - kstar * a**3 / 32 * cos(3 * w * tt - 3 * gamma)) == 0
     u_first = a * cos(w * tt - gamma) + eps * u1_t
 
-    # ---- Section 5.3: physical spring vs synthesised inductor
+    return u_first
+
+
+def spring_vs_inductor(circ):
+    """Current, voltage, instantaneous and average power (z = A cos(ωt − γ)) of the
+    physical cubic spring and the synthesised inductor (Section 5.3, eqs. 123-128)."""
     E_z = k_e * k_g * eta_g * zds / (d * eta_b)                # back-EMF in terms of ż
-    phi_z = k_e * k_g * eta_g * zs / (d * eta_b)
     to_z = {circ["theta"].diff(t): zds / (d * eta_b), circ["theta"]: zs / (d * eta_b)}
     I_ind = sympy.expand(circ["current"].subs(to_z))
     V_ind = sympy.expand(circ["voltage"].subs(to_z))
@@ -252,7 +280,6 @@ def derive() -> Module:
     P_spr = sympy.expand(V_spr * I_spr)                                       # eq. 125
     P_ind = sympy.expand(V_ind * I_ind)
     # Average over one period of z = A cos(ωt − γ) (eqs. 126-127)
-    Amp = sympy.Symbol("A", positive=True)
     tp = sympy.Symbol("t", real=True)
     z_t = Amp * cos(om * tp - gamma)
     per = {zs: z_t, zds: z_t.diff(tp)}
@@ -279,8 +306,22 @@ def derive() -> Module:
     # The power the inductor costs: P_spr − P_ind = R_int R_load² α² φ⁶/(…)² − α R_load
     # (R_load − R_int) E φ³/(…)²; the second term is d(φ⁴)/dt: zero mean on any periodic z.
     deficit = sympy.factor(sympy.expand(P_spr - P_ind))
+    return {"E": E_z, "I_spr": I_spr, "V_spr": V_spr, "P_spr": P_spr, "I_ind": I_ind,
+            "V_ind": V_ind, "P_ind": P_ind, "Pavg_spr": Pavg_spr, "Pavg_ind": Pavg_ind,
+            "deficit": deficit}
 
-    # ---- kernels
+
+def _kernels(k_N, nd, st, discriminant, u_first, pw):
+    """The generated kernels of the module (Table 5.1, eqs. 84-128)."""
+    omega0, zeta, mu_expr, kstar_expr, f_expr = (nd[key] for key in
+                                                 ("omega0", "zeta", "mu", "kstar", "f"))
+    a_prime, gamma_prime, gamma_ss = st["a_prime"], st["gamma_prime"], st["gamma"]
+    sigma_plus, sigma_minus, cubic_coeffs = (st["sigma_plus"], st["sigma_minus"],
+                                             st["cubic_coeffs"])
+    a_of_gamma, sigma_of_gamma = st["a_of_gamma"], st["sigma_of_gamma"]
+    E_z, I_spr, V_spr, P_spr, I_ind, V_ind, P_ind, Pavg_spr, Pavg_ind = (
+        pw[key] for key in ("E", "I_spr", "V_spr", "P_spr", "I_ind", "V_ind", "P_ind",
+                            "Pavg_spr", "Pavg_ind"))
     mc = args(*MOTOR_CHAIN)
     amp_arg = Arg(Amp, "amplitude A of the first harmonic of the stroke, m", (0.001, 0.02),
                   "stroke_amplitude")
@@ -291,7 +332,7 @@ def derive() -> Module:
     z0_a = Arg(z0, "displacement scale z0, m", (0.001, 0.05), "displacement_scale")
     A_ = ARGS
     common_ms = (A_["mu"], A_["f"], A_["kstar"])
-    kernels = [
+    return [
         Kernel("cubic_stiffness", "Cubic stiffness k_N realised by the inductor (Table 5.1)",
                (A_["alpha_N"], ARG["load_resistance"]) + mc,
                (Output("cubic_stiffness", k_N, "k_N, N/m³"),), thesis="Table 5.1, eq. 123"),
@@ -354,9 +395,17 @@ def derive() -> Module:
                 Output("inductor", Pavg_ind, "P_avg (synthesised inductor), W")),
                thesis="eqs. 126-128"),
     ]
+
+
+def _equations(circ, F_b, k_N, nd, ms, st, discriminant, u_first, pw):
+    """The equations printed in the LaTeX appendix, with thesis numbers."""
+    zeta, kstar_expr = nd["zeta"], nd["kstar"]
+    a_prime, gamma_prime = st["a_prime"], st["gamma_prime"]
+    sigma_plus, sigma_of_gamma = st["sigma_plus"], st["sigma_of_gamma"]
+    P_ind, Pavg_ind, deficit = pw["P_ind"], pw["Pavg_ind"], pw["deficit"]
     Dm = sympy.Symbol("d", positive=True)
     to_d = {lead: 2 * sympy.pi * Dm}
-    eqs = [
+    return [
         Equation("duffing:LN", "L_N(\\varphi)", circ["L_N"].subs(circ["flux_symbol"],
                  sympy.Symbol("varphi")), "76"),
         Equation("duffing:I", "I", circ["current"], "77",
@@ -378,6 +427,21 @@ def derive() -> Module:
         Equation("duffing:deficit", "P_{spring} - P_{inductor}", deficit.subs(to_d), "128",
                  "The $z^3\\dot z$ term has zero mean over any periodic motion."),
     ]
+
+
+def derive() -> Module:
+    """The ``duffing`` module: inductor stiffness, multiple scales, Section 5.3 powers."""
+    circ = inductor_circuit()
+    F_b, _, zdd = damper_force_with_inductor()
+    k_N = cubic_stiffness(circ, F_b, zdd)
+    nd = nondimensional_motion()
+    ms = multiple_scales()
+    st = steady_state(ms)
+    discriminant = stability(st)
+    u_first = first_order_solution(ms)
+    pw = spring_vs_inductor(circ)
+    kernels = _kernels(k_N, nd, st, discriminant, u_first, pw)
+    eqs = _equations(circ, F_b, k_N, nd, ms, st, discriminant, u_first, pw)
     return Module(
         name="duffing",
         title="Synthesised nonlinear inductor and Duffing suspension (thesis Ch. 5.2-5.3)",

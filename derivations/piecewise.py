@@ -123,11 +123,13 @@ def averaging():
             "g2": g2}
 
 
-def derive() -> Module:
-    fit = least_squares_fit()
-    av = averaging()
-    a_rate = av["a_rate"]
-    ab_rate = av["ab_rate"]
+def response(av):
+    """Steady state (153-154), response quadratic in ω01² (155-161) and phase (163).
+
+    Checks the averaged flow against the printed eqs. 151-152 and the quadratic's
+    coefficients against the printed H1..H5 (up to a common factor).
+    """
+    a_rate, ab_rate = av["a_rate"], av["ab_rate"]
     printed_151 = -(zeta1 * a + rho * w * sin(beta) / 2)
     printed_152 = (-(a / w * (w**2 - 1) + rho * w * cos(beta)) / 2
                    + w21**2 * a / (2 * pi * w) * (pi - 2 * phi0 - sin(2 * phi0)))
@@ -170,7 +172,16 @@ def derive() -> Module:
     assert sympy.simplify(sympy.expand_trig((ss[sb] / ss[cb]).subs(sin(phi0), delta / a)
                                             - printed_tan).subs(
         cos(phi0), sqrt(1 - delta**2 / a**2))) == 0
-    # Jacobian (164-166): differentiate the averaged flow with φ0(a) = asin(δ/a)
+    return {"on_a": on_a, "a_rate": a_rate_d, "beta_rate": beta_rate_d, "ss": ss, "sb": sb,
+            "cb": cb, "W": W, "quad": quad, "scale": scale, "H": H, "H3": H3, "H4": H4,
+            "H1": H1, "H2": H2, "disc": disc, "beta": beta_ss}
+
+
+def stability(r):
+    """Jacobian of the averaged flow at an engaged steady state (164-166), det J (167)."""
+    a_rate_d, beta_rate_d, ss, sb, cb, on_a = (r["a_rate"], r["beta_rate"], r["ss"], r["sb"],
+                                               r["cb"], r["on_a"])
+    # differentiate the averaged flow with φ0(a) = asin(δ/a)
     Jac = sympy.Matrix([[a_rate_d.diff(a), a_rate_d.diff(beta)],
                         [beta_rate_d.diff(a), beta_rate_d.diff(beta)]])
     at_ss = {sin(beta): ss[sb].subs(on_a), cos(beta): ss[cb].subs(on_a)}
@@ -186,17 +197,23 @@ def derive() -> Module:
     det_J = sympy.simplify(Jss.det())
     assert sympy.simplify(det_J - (zeta1**2 + p_pr * (p_pr + q_pr))) == 0     # eq. 167
     trace_J = sympy.simplify(Jss.trace())
-    # Linear (free) response a < δ: g3 ≡ 0 (φ0 = π/2)
+    return {"p": p_pr, "q": q_pr, "det": det_J, "trace": trace_J}
+
+
+def free_response(r):
+    """Amplitude and phase of the free (linear) response a < δ: g3 ≡ 0 (φ0 = π/2)."""
+    ss, sb, cb = r["ss"], r["sb"], r["cb"]
     lin_sin = ss[sb]
-    lin_quad = sympy.expand(sympy.expand_trig(quad.subs(phi0, pi / 2)))
     a_lin = rho * w**2 / sqrt((1 - w**2)**2 + (2 * zeta1 * w)**2)
     assert sympy.simplify(sympy.expand_trig(
         (ss[sb]**2 + ss[cb]**2 - 1).subs(phi0, pi / 2).subs(a, a_lin))) == 0
     beta_lin = sympy.atan2(lin_sin, ss[cb].subs(phi0, pi / 2))
 
-    # ---- equation of motion, nondimensional (131-137)
-    zf = sympy.Function("z")
-    tt = sympy.Symbol("t", real=True)
+    return {"amplitude": a_lin, "phase": beta_lin.subs(a, a_lin)}
+
+
+def nondimensional_motion():
+    """ω1, ζ1, ρ of eqs. 131-137 from the equation of motion, and the middle branch of g1."""
     om = sympy.Symbol("omega", positive=True)
     tau = sympy.Symbol("tau", positive=True)
     uf = sympy.Function("u")(tau)
@@ -214,8 +231,12 @@ def derive() -> Module:
     assert sympy.simplify(g2_nd - (k2 / k1) * (uf - Dl / Yb)) == 0
     # middle branch of g1 (eq. 134): g(z)/m_eq for |z| < Δ is k1 z/m_eq = ω1² z
     g1_mid = sympy.simplify(piecewise_force(sympy.Symbol("z"), k1, k2, Dl).args[1][0] / m_eq)
+    return {"w1": w1, "zeta1": zeta1_expr, "rho": rho_expr, "g1_mid": g1_mid}
 
-    # ---- power (168-169): P = I² R_load averaged over z = Y a sin(ωt + β)
+
+def harvested_power():
+    """P = I² R_load averaged over z = Y a sin(ωt + β) (168) and P̂ = P/(ωY)² (169), W and
+    N·s/m; checked against the printed eq. 168 (equal times k_e/k_t)."""
     d = lead / (2 * pi)
     zdot = sympy.Symbol("zdot", real=True)
     current = k_e * k_g * eta_g * zdot / ((R_int + R_load) * d * eta_b)
@@ -231,10 +252,16 @@ def derive() -> Module:
     ratio_168 = sympy.simplify(p_avg / printed_168)
     assert sympy.simplify(ratio_168 - k_e / k_t) == 0      # agrees when k_e = k_t
     p_hat = sympy.simplify(p_avg / (omega * Yb)**2)         # eq. 169
+    return {"power": p_avg, "normalised": p_hat}
 
+
+def _kernels(fit, av, r, st, free, motion, pw):
+    """The generated kernels of the module (eqs. 130-169)."""
+    a_rate, ab_rate = av["a_rate"], av["ab_rate"]
+    quad, W, scale, H, disc = r["quad"], r["W"], r["scale"], r["H"], r["disc"]
     A_ = ARGS
     nd_args = (A_["zeta1"], A_["rho"], A_["w21"])
-    kernels = [
+    return [
         Kernel("least_squares_fit", "Piecewise fit (k1, k2, x_d) of k_N x³ on [0, x_max]",
                (A_["kN"], A_["xm"]),
                (Output("first_stiffness", fit["kappa1"] * kN * xm**2, "k1, N/m"),
@@ -252,16 +279,16 @@ def derive() -> Module:
         Kernel("nondimensional_parameters", "ζ1, ρ, ω1, ω21, δ of eqs. 134-137",
                (ARG["sprung_mass"], A_["m_eq"], A_["c_eq"], A_["k1"], A_["k2"], A_["Y"],
                 A_["Delta"]),
-               (Output("natural_frequency", w1, "ω1 = √(k1/m_eq), rad/s"),
-                Output("damping_ratio", zeta1_expr, "ζ1, 1"),
-                Output("mass_ratio", rho_expr, "ρ = m/m_eq, 1"),
+               (Output("natural_frequency", motion["w1"], "ω1 = √(k1/m_eq), rad/s"),
+                Output("damping_ratio", motion["zeta1"], "ζ1, 1"),
+                Output("mass_ratio", motion["rho"], "ρ = m/m_eq, 1"),
                 Output("stiffness_frequency_ratio", sqrt(k2 / k1), "ω21 = √(k2/k1), 1"),
                 Output("clearance_ratio", Dl / Yb, "δ = Δ/Y, 1")),
                thesis="eqs. 134-137"),
         Kernel("averaged_flow", "Averaged slow flow a', β' with the spring engaged (a > δ)",
                (A_["a"], A_["beta"], A_["w"], A_["delta"]) + nd_args,
-               (Output("a_rate", a_rate_d, "da/dτ, 1"),
-                Output("beta_rate", beta_rate_d, "dβ/dτ, rad")),
+               (Output("a_rate", r["a_rate"], "da/dτ, 1"),
+                Output("beta_rate", r["beta_rate"], "dβ/dτ, rad")),
                thesis="eqs. 151-152"),
         Kernel("linear_flow", "Averaged slow flow a', β' in the free range (a ≤ δ)",
                (A_["a"], A_["beta"], A_["w"]) + nd_args,
@@ -284,17 +311,17 @@ def derive() -> Module:
                thesis="eq. 155"),
         Kernel("linear_amplitude", "Amplitude and phase of the free (linear) response",
                (A_["w"], A_["zeta1"], A_["rho"]),
-               (Output("amplitude", a_lin, "a = ρω01²/√((1−ω01²)² + (2ζ1ω01)²), 1"),
-                Output("phase", beta_lin.subs(a, a_lin), "β, rad")),
+               (Output("amplitude", free["amplitude"], "a = ρω01²/√((1−ω01²)² + (2ζ1ω01)²), 1"),
+                Output("phase", free["phase"], "β, rad")),
                thesis="eq. 155 with φ0 = π/2"),
         Kernel("steady_phase", "Phase β of an engaged steady state (quadrant-correct)",
                (A_["a"], A_["w"], A_["delta"]) + nd_args,
-               (Output("phase", beta_ss, "β in (−π, 0), rad"),), thesis="eq. 163"),
+               (Output("phase", r["beta"], "β in (−π, 0), rad"),), thesis="eq. 163"),
         Kernel("stability", "Jacobian p, q, determinant and trace at an engaged steady state",
                (A_["a"], A_["w"], A_["delta"], A_["zeta1"], A_["w21"]),
-               (Output("p", p_pr, "p (eq. 165), 1"), Output("q", q_pr, "q (eq. 166), 1"),
-                Output("determinant", det_J, "det J = ζ1² + p(p + q); < 0 unstable, 1"),
-                Output("trace", trace_J + 0 * a, "tr J = −2ζ1, 1")),
+               (Output("p", st["p"], "p (eq. 165), 1"), Output("q", st["q"], "q (eq. 166), 1"),
+                Output("determinant", st["det"], "det J = ζ1² + p(p + q); < 0 unstable, 1"),
+                Output("trace", st["trace"] + 0 * a, "tr J = −2ζ1, 1")),
                thesis="eqs. 164-167"),
         Kernel("average_power", "Average harvested power and its normalisation by (ωY)²",
                (ARG["electrical_damping"],) + args("internal_resistance", "back_emf_constant",
@@ -302,29 +329,47 @@ def derive() -> Module:
                                                     "gearhead_efficiency", "screw_lead",
                                                     "screw_efficiency", "omega")
                + (A_["Y"], Arg(a, "amplitude a = |z|/Y, 1", (0.1, 3.0), "amplitude")),
-               (Output("power", p_avg, "P_avg, W"),
-                Output("normalised_power", p_hat, "P̂_avg = P_avg/(ωY)², N·s/m")),
+               (Output("power", pw["power"], "P_avg, W"),
+                Output("normalised_power", pw["normalised"], "P̂_avg = P_avg/(ωY)², N·s/m")),
                thesis="eqs. 168-169"),
     ]
-    eqs = [
+
+
+def _equations(fit, av, r, st, motion, pw):
+    """The equations printed in the LaTeX appendix, with thesis numbers."""
+    ss, sb, cb = r["ss"], r["sb"], r["cb"]
+    return [
         Equation("piecewise:fit_k1", "k_1", fit["k1"], "130", "Least squares at clearance x_d."),
         Equation("piecewise:fit_k2", "k_2", fit["k2"], "130"),
         Equation("piecewise:fit_ratio", "x_d/x_{max}", fit["ratio"], "130",
                  "Optimal clearance ratio (root of dMSE/dx_d = 0)."),
-        Equation("piecewise:g1mid", "g_1(z),\\ |z|<\\Delta", g1_mid * 1, "134",
+        Equation("piecewise:g1mid", "g_1(z),\\ |z|<\\Delta", motion["g1_mid"] * 1, "134",
                  "Printed as $\\omega_{12}^2 z$; the middle branch is $\\omega_1^2 z$."),
-        Equation("piecewise:zeta1", "\\zeta_1", zeta1_expr, "134"),
+        Equation("piecewise:zeta1", "\\zeta_1", motion["zeta1"], "134"),
         Equation("piecewise:aprime_raw", "a'", av["raw_a"], "145"),
-        Equation("piecewise:aprime", "a'", a_rate, "151"),
-        Equation("piecewise:abetaprime", "a\\beta'", ab_rate, "152"),
-        Equation("piecewise:H3", "H_3", H3, "158"),
-        Equation("piecewise:H4", "H_4", H4, "159"),
+        Equation("piecewise:aprime", "a'", av["a_rate"], "151"),
+        Equation("piecewise:abetaprime", "a\\beta'", av["ab_rate"], "152"),
+        Equation("piecewise:H3", "H_3", r["H3"], "158"),
+        Equation("piecewise:H4", "H_4", r["H4"], "159"),
         Equation("piecewise:phase", "\\beta", sympy.atan2(ss[sb], ss[cb]), "163",
                  "atan2 keeps the quadrant; sin β < 0."),
-        Equation("piecewise:det", "\\det J", det_J, "167"),
-        Equation("piecewise:power", "P_{avg}", p_avg, "168",
+        Equation("piecewise:det", "\\det J", st["det"], "167"),
+        Equation("piecewise:power", "P_{avg}", pw["power"], "168",
                  "Equals the printed form times $k_e/k_t$ (identical when $k_e = k_t$)."),
     ]
+
+
+def derive() -> Module:
+    """The ``piecewise`` module: fit, averaging, response, stability and power kernels."""
+    fit = least_squares_fit()
+    av = averaging()
+    r = response(av)
+    st = stability(r)
+    free = free_response(r)
+    motion = nondimensional_motion()
+    pw = harvested_power()
+    kernels = _kernels(fit, av, r, st, free, motion, pw)
+    eqs = _equations(fit, av, r, st, motion, pw)
     return Module(
         name="piecewise",
         title="Piecewise-linear spring: fit, averaging, response, stability, power (Ch. 5.4)",
