@@ -28,7 +28,7 @@ import sympy
 from sympy import Rational
 
 from derivations import damper, spectral
-from derivations.common import ARG, MOTOR_CHAIN, args, c, c_f, k, m, m_i
+from derivations.common import MOTOR_CHAIN, args, c, c_f, k, m, m_i
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 s = sympy.Symbol("s")
@@ -186,7 +186,6 @@ def derive() -> Module:
     geometry = (ARGS_SPEED, ARGS_FOOT)
     power_coeffs = [sympy.factor(power_poly.coeff_monomial(c**i)) for i in range(5)]
     comfort_coeffs = [comfort_poly.coeff_monomial(c**i) for i in range(comfort_poly.degree() + 1)]
-    # scale the comfort polynomial by its leading coefficient's positive factors
     kernels = [
         Kernel("tire_cutoff", "Cut-off angular frequency of the tire-footprint low-pass",
                geometry, (Output("omega_c", omega_c + 0 * V, "ω_c = 0.8πV/W, rad/s"),),

@@ -195,7 +195,8 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
     """RMS_a (weighted, thesis filter) and E_P on the grid spring_constants × dampings.
 
     E[a²] and E_P are rational in c (generated coefficients per k), so the whole grid is
-    four matrix products with the powers of c and three element-wise passes.
+    four matrix products with the powers of c and three element-wise passes, done in
+    cache-sized column blocks.
 
     Parameters
     ----------
@@ -226,13 +227,24 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
         n = deg[prefix] + 1
         return np.column_stack([getattr(co, f"{prefix}_{i}") * scale**i for i in range(n)])
 
-    def rational(num, den):
-        top = matrix(num) @ powers[:deg[num] + 1]
-        bottom = matrix(den) @ powers[:deg[den] + 1]
-        return np.divide(top, bottom, out=top)
-
-    rms_a = np.sqrt(rational("a_num", "a_den"))
-    e_p = rational("p_num", "p_den")
+    mats = {name: matrix(name) for name in ("a_num", "a_den", "p_num", "p_den")}
+    rms_a = np.empty((k.size, c.size))
+    e_p = np.empty((k.size, c.size))
+    # Column blocks small enough for the cache: only the two results go to main memory.
+    width = max(1, min(c.size, (1 << 16) // max(1, k.size)))
+    top = np.empty((k.size, width))
+    bottom = np.empty((k.size, width))
+    for start in range(0, c.size, width):
+        sl = slice(start, min(start + width, c.size))
+        n = sl.stop - sl.start
+        t, b = top[:, :n], bottom[:, :n]
+        np.matmul(mats["a_num"], powers[:deg["a_num"] + 1, sl], out=t)
+        np.matmul(mats["a_den"], powers[:deg["a_den"] + 1, sl], out=b)
+        np.divide(t, b, out=t)
+        np.sqrt(t, out=rms_a[:, sl])
+        np.matmul(mats["p_num"], powers[:deg["p_num"] + 1, sl], out=t)
+        np.matmul(mats["p_den"], powers[:deg["p_den"] + 1, sl], out=b)
+        np.divide(t, b, out=e_p[:, sl])
     return rms_a, e_p
 
 
