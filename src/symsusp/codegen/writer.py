@@ -72,11 +72,22 @@ def _latex(obj) -> str:
     return sympy.latex(obj)
 
 
+_TEXT_ESCAPES = {"_": r"\_", "%": r"\%", "&": r"\&", "#": r"\#"}
+
+
+def latex_text(text: str) -> str:
+    """Escape LaTeX specials in prose, leaving ``$...$`` math untouched."""
+    parts = text.split("$")
+    for i in range(0, len(parts), 2):  # even parts are outside math
+        parts[i] = "".join(_TEXT_ESCAPES.get(ch, ch) for ch in parts[i])
+    return "$".join(parts)
+
+
 def render_latex(module: Module) -> str:
     """Return the source of ``generated/<module.name>.tex`` (a fragment, not a document)."""
     template = _env.get_template("equations.tex.j2")
     eqs = [
-        {"eq": eq, "lhs": _latex(eq.lhs), "rhs": _latex(eq.rhs)}
+        {"eq": eq, "lhs": _latex(eq.lhs), "rhs": _latex(eq.rhs), "note": latex_text(eq.note)}
         for eq in module.equations
     ]
     return template.render(
@@ -85,6 +96,7 @@ def render_latex(module: Module) -> str:
         sympy_version=sympy.__version__,
         source_hash=source_hash(module),
         equations=eqs,
+        title=latex_text(module.title),
     )
 
 
