@@ -143,6 +143,21 @@ _vr, _wr = np.polynomial.legendre.leggauss(16)
 _VR, _WR = 0.5 * (_vr + 1.0), 0.5 * _wr
 
 
+def _tall_matmul(a, b, out=None):
+    """a @ b for a tall (N, k) and a small (k, n) matrix, in row blocks.
+
+    The blocks stay below OpenBLAS' threading threshold (m·n·k < 2.6e5): one tall
+    product is threaded, and on a loaded machine its threads wait for each other
+    (measured: median 0.3 ms, outliers 12-40 ms; blocked: 0.4 ms, at most 0.6 ms).
+    """
+    if out is None:
+        out = np.empty((a.shape[0], b.shape[1]))
+    rows = max(64, int(2e5 // max(1, a.shape[1] * b.shape[1])))
+    for i in range(0, a.shape[0], rows):
+        np.matmul(a[i:i + rows], b, out=out[i:i + rows])
+    return out
+
+
 def _lagrange(u):
     """Lagrange basis of :data:`INTERP_POINTS` at ``u`` (dimensionless), shape u.shape + (6,)."""
     u = np.asarray(u, dtype=float)[..., None]
@@ -169,12 +184,19 @@ def node_response_weights(a21, a22, h):
     return tau[:, None, None] * np.einsum("r,...qrc,qrk->...qkc", _WR, col, basis)
 
 
-def six_point_inputs(excitations, times, node_yd, node_ydd):
-    """ẏ, ÿ at the six interpolation points of every period, two (B, N, 6) arrays."""
-    yd_r, ydd_r = _inputs(excitations, times[:-1], side=1)
-    yd_l, ydd_l = _inputs(excitations, times[1:], side=-1)
-    return (np.concatenate([yd_r[..., None], node_yd, yd_l[..., None]], axis=-1),
-            np.concatenate([ydd_r[..., None], node_ydd, ydd_l[..., None]], axis=-1))
+def six_point_inputs(excitations, times, node_yd, node_ydd, grid=None):
+    """ẏ, ÿ at the six interpolation points of every period, two (B, N, 6) arrays.
+
+    ``grid``: the right limits (ẏ, ÿ) at ``times`` if already evaluated, (B, N+1) each.
+    Left limits are evaluated only for excitations with breakpoints (elsewhere equal).
+    """
+    yd_r, ydd_r = _inputs(excitations, times, side=1) if grid is None else grid
+    if any(e.breakpoints for e in excitations):
+        yd_l, ydd_l = _inputs(excitations, times[1:], side=-1)
+    else:
+        yd_l, ydd_l = yd_r[:, 1:], ydd_r[:, 1:]
+    return (np.concatenate([yd_r[:, :-1, None], node_yd, yd_l[..., None]], axis=-1),
+            np.concatenate([ydd_r[:, :-1, None], node_ydd, ydd_l[..., None]], axis=-1))
 
 
 def particular_at_nodes(weights, b1, b2, yd6, ydd6):
@@ -191,7 +213,7 @@ def particular_at_nodes(weights, b1, b2, yd6, ydd6):
     m = np.moveaxis(m, 1, 2).reshape(B, 12, J * Q * 2)
     out = np.empty((B, N, J * Q * 2))
     for i in range(B):
-        np.matmul(np.concatenate([yd6[i], ydd6[i]], axis=-1), m[i], out=out[i])
+        _tall_matmul(np.concatenate([yd6[i], ydd6[i]], axis=-1), m[i], out=out[i])
     return np.moveaxis(out.reshape(B, N, J, Q, 2), 2, 1)
 
 
@@ -207,7 +229,7 @@ def _convolution(pl, weighted_col, yd_q, ydd_q):
     m = np.moveaxis(m, 1, 2).reshape(B, 2 * Q, J * 2)
     out = np.empty((B, N, J * 2))
     for i in range(B):
-        np.matmul(np.concatenate([yd_q[i], ydd_q[i]], axis=-1), m[i], out=out[i])
+        _tall_matmul(np.concatenate([yd_q[i], ydd_q[i]], axis=-1), m[i], out=out[i])
     return np.ascontiguousarray(np.moveaxis(out.reshape(B, N, J, 2), 2, 1))
 
 
@@ -274,7 +296,8 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     k_steps = h * np.arange(K_max + 1)
     pow_p = expm2(pl.a21[..., None], pl.a22[..., None], k_steps)  # (B, J, K+1, 2, 2)
     pow_m = expm2(pl.a21[..., None], pl.a22[..., None], -k_steps)
-    yd_grid = _inputs(excitations, times)[0]                       # (B, N+1) right limits
+    grid = _inputs(excitations, times)                              # (B, N+1) right limits
+    yd_grid = grid[0]
 
     self_powered = np.array([t.self_powered for t in laws])
     capacity = np.array([t.battery_capacity for t in laws])
@@ -284,7 +307,7 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         sp = np.nonzero(self_powered)[0]
         sub = Plant(pl.a21[sp], pl.a22[sp], pl.b1[sp], pl.b2[sp])
         Qs, qs, rs = _energy_forms(rig, sub, gains[sp], [excitations[i] for i in sp], h,
-                                   times, yd_q[sp], ydd_q[sp])
+                                   times, yd_q[sp], ydd_q[sp], (grid[0][sp], grid[1][sp]))
         Qm = np.zeros((B,) + Qs.shape[1:])
         qv = np.zeros((B,) + qs.shape[1:])
         r = np.zeros((B,) + rs.shape[1:])
@@ -595,9 +618,12 @@ def node_states(pl, mode_idx, members, excitations, h, t0, s0):
     return st[..., 0], st[..., 1], yd_q, ydd_q
 
 
-def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q):
+def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q, grid=None):
     """Quadratic forms ΔE = sᵀQ s + qᵀs + r of the terminal energy of one period.
 
+    The force and the stroke velocity at the Gauss nodes are affine in the period-start
+    state s and linear in the twelve input values u = (ẏ, ÿ at the six interpolation
+    points), so q = uᵀ M and r = uᵀ R u with small per-mode matrices: no per-node arrays.
     Returns Q (B, J, 2, 2), q (B, J, N, 2), r (B, J, N) in J (per member and mode).
     """
     ke, kf = _motor(rig)
@@ -605,30 +631,34 @@ def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q):
     rho = rig.internal_resistance / kf**2
     B, J = pl.a21.shape
     N = times.size - 1
+    Q = XI.size
     tau = h * XI
     phi = expm2(pl.a21[..., None], pl.a22[..., None], tau)               # (B, J, Q, 2, 2)
-    yd6, ydd6 = six_point_inputs(excitations, times, yd_q, ydd_q)
-    parts = particular_at_nodes(node_response_weights(pl.a21, pl.a22, h), pl.b1, pl.b2,
-                                yd6, ydd6)                              # (B, J, N, Q, 2)
+    yd6, ydd6 = six_point_inputs(excitations, times, yd_q, ydd_q, grid)
+    # modes a self-powered law selects and that carry a force (the others: no energy)
+    needed = [j for j in range(J) if j != CLIP_ and gains[:, j].any()]
+    weights = node_response_weights(pl.a21, pl.a22, h)                   # (B, J, Q, 6, 2)
+    select = np.zeros((12, Q))
+    select[1 + np.arange(Q), np.arange(Q)] = 1.0          # ẏ at node q is u[1 + q]
+    wq = h * WEIGHTS
     Qm = np.zeros((B, J, 2, 2))
     qv = np.zeros((B, J, N, 2))
     r = np.zeros((B, J, N))
-    for jj in range(J):    # four modes; everything inside is vectorised over B, N, Q
-        al, be, ga = gains[:, jj, 0], gains[:, jj, 1], gains[:, jj, 2]
-        if jj == CLIP_ or not gains[:, jj].any():
-            continue       # never selected by a self-powered law / no force: no energy
-        part = np.ascontiguousarray(parts[:, jj])                       # (B,N,Q,2)
-        p0, p1 = part[..., 0], part[..., 1]
-        G = np.stack([al, be], axis=-1)                                 # (B, 2)
-        f1 = np.einsum("bu,bquv->bqv", G, phi[:, jj])                   # (B, Q, 2)
-        d1 = phi[:, jj, :, 1, :]                                        # (B, Q, 2)
-        # force and stroke velocity at the nodes: f1·s + f0, d1·s + d0 (d0 = p1)
-        f0 = al[:, None, None] * p0 + be[:, None, None] * p1 + ga[:, None, None] * yd_q
-        wq = h * WEIGHTS
-        wf0, wd0 = f0 * wq, p1 * wq
-        Qm[:, jj] = np.einsum("q,bqu,bqv->buv", wq, kappa * f1, d1) \
-            - np.einsum("q,bqu,bqv->buv", wq, rho * f1, f1)
-        Qm[:, jj] = 0.5 * (Qm[:, jj] + np.swapaxes(Qm[:, jj], -1, -2))
-        qv[:, jj] = wf0 @ (kappa * d1 - 2 * rho * f1) + wd0 @ (kappa * f1)
-        r[:, jj] = ((kappa * p1 - rho * f0) * wf0).sum(axis=-1)
+    for b in range(B):
+        u = np.concatenate([yd6[b], ydd6[b]], axis=-1)                   # (N, 12)
+        for jj in needed:
+            al, be, ga = gains[b, jj]
+            w = np.swapaxes(weights[b, jj], 0, 1)                        # (6, Q, 2)
+            part = np.concatenate([pl.b1[b, jj] * w, pl.b2[b, jj] * w])  # (12, Q, 2)
+            F0 = al * part[..., 0] + be * part[..., 1] + ga * select     # (12, Q)
+            D0 = part[..., 1]
+            f1 = al * phi[b, jj, :, 0, :] + be * phi[b, jj, :, 1, :]     # (Q, 2)
+            d1 = phi[b, jj, :, 1, :]
+            Qb = np.einsum("q,qu,qv->uv", wq, kappa * f1, d1) \
+                - np.einsum("q,qu,qv->uv", wq, rho * f1, f1)
+            Qm[b, jj] = 0.5 * (Qb + Qb.T)
+            M = (F0 * wq) @ (kappa * d1 - 2 * rho * f1) + (D0 * wq) @ (kappa * f1)
+            R = (F0 * wq) @ (kappa * D0 - rho * F0).T                    # (12, 12)
+            qv[b, jj] = _tall_matmul(u, M)
+            r[b, jj] = np.einsum("ni,ni->n", _tall_matmul(u, 0.5 * (R + R.T)), u)
     return Qm, qv, r
