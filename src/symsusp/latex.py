@@ -53,12 +53,18 @@ def _unicode_declarations() -> str:
 PREAMBLE = _PREAMBLE % {"unicode": _unicode_declarations()}
 
 
+#: Thesis chapter order of the derivation modules; any other module follows by name.
+CHAPTER_ORDER = ("damper", "harmonic", "spectral", "stochastic", "duffing", "piecewise",
+                 "control")
+
+
 def fragments() -> list[tuple[str, str]]:
-    """``(module name, LaTeX fragment)`` of every generated derivation, sorted by name."""
+    """``(module name, LaTeX fragment)`` of every generated derivation, in chapter order."""
     root = resources.files("symsusp.generated")
     items = [(p.name[:-4], p.read_text(encoding="utf-8")) for p in root.iterdir()
              if p.name.endswith(".tex")]
-    return sorted(items)
+    rank = {name: i for i, name in enumerate(CHAPTER_ORDER)}
+    return sorted(items, key=lambda item: (rank.get(item[0], len(rank)), item[0]))
 
 
 _EQ = re.compile(r"\\label\{eq:([^}]*)\}.*?\\text\{\[thesis \(([^)]*)\)\]\}", re.S)
