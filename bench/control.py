@@ -7,8 +7,12 @@
   of the sweep, started from the engine's state there) and scaled by 70/3; its cost per
   period is flat along the sweep. The windows also give the accuracy comparison.
 * ``control_chirp_realtime``: one strategy (semi-active skyhook on-off, eq. 179) on the
-  full chirp: simulated time / wall time. The entry also lists the factor of every strategy
-  (the chattering laws, modified skyhook and self-powered, need one chunk per switch).
+  full chirp: simulated time / wall time (best of 5 runs). The entry also lists the factor
+  of every strategy and the slowest one. Laws with one mode (passive, active skyhook)
+  advance in NumPy chunks; switching laws period by period in plain Python floats from
+  precomputed per-mode maps (``symsusp.simulate``); the self-powered law also precomputes
+  the per-period battery energy forms. ``realtime_factor_chunks_by_strategy`` is the same
+  with every member in the speculative-chunk path (the alternative, measured).
 """
 
 from __future__ import annotations
@@ -72,11 +76,13 @@ def run(quiet: bool = False) -> dict:
             "iterations": traj.iterations,
         }
     }
-    factors = {}
+    factors, chunked = {}, {}
     for s in STRATEGIES:
         law = [law_table(s, params)]
-        t, _ = _best(lambda: integrate(rig, law, [chirp]))
+        t, _ = _best(lambda: integrate(rig, law, [chirp]), repeat=5)
         factors[s] = chirp.duration / t
+        t, _ = _best(lambda: integrate(rig, law, [chirp], method="chunks"), repeat=2)
+        chunked[s] = chirp.duration / t
     headline = "skyhook-onoff"
     loop_singles = sum(chirp.duration / f for f in factors.values())
     entries["control_chirp_all_strategies"]["seconds_engine_strategy_loop"] = loop_singles
@@ -87,6 +93,9 @@ def run(quiet: bool = False) -> dict:
         "seconds_symsusp": chirp.duration / factors[headline],
         "ns_per_point": 1e9 * chirp.duration / factors[headline] / N,
         "realtime_factor_by_strategy": factors,
+        "slowest_strategy": min(factors, key=factors.get),
+        "ratio_slowest_strategy": min(factors.values()),
+        "realtime_factor_chunks_by_strategy": chunked,
     }
     return entries
 

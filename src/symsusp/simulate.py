@@ -220,17 +220,18 @@ def particular_at_nodes(weights, b1, b2, yd6, ydd6):
 def _convolution(pl, weighted_col, yd_q, ydd_q):
     """g[b, j, n] = Σ_q (b1 ẏ + b2 ÿ)(t_n + hξ_q) weighted_col[b, j, q]: (B, J, N, 2).
 
-    One (N, 2Q) @ (2Q, 2J) product per member (the input is linear in ẏ, ÿ).
+    One (N, 2Q) @ (2Q, 2) product per member and mode (the input is linear in ẏ, ÿ).
     """
     B, J, Q = weighted_col.shape[:3]
     N = yd_q.shape[1]
     m = np.concatenate([pl.b1[:, :, None, None] * weighted_col,
                         pl.b2[:, :, None, None] * weighted_col], axis=2)   # (B, J, 2Q, 2)
-    m = np.moveaxis(m, 1, 2).reshape(B, 2 * Q, J * 2)
-    out = np.empty((B, N, J * 2))
+    out = np.empty((B, J, N, 2))
     for i in range(B):
-        _tall_matmul(np.concatenate([yd_q[i], ydd_q[i]], axis=-1), m[i], out=out[i])
-    return np.ascontiguousarray(np.moveaxis(out.reshape(B, N, J, 2), 2, 1))
+        u = np.concatenate([yd_q[i], ydd_q[i]], axis=-1)                 # (N, 2Q)
+        for j in range(J):
+            _tall_matmul(u, m[i, j], out=out[i, j])
+    return out
 
 
 @dataclass
