@@ -115,7 +115,7 @@ def _jacobian_fd_error(pr):
     w1 = float(pr.nondimensional().natural_frequency)
     worst = 0.0
     for w in (1.2, 1.6, 2.0):
-        amp, st = P.averaging_states(pr, w * w1 / (2 * np.pi))
+        amp, _ = P.averaging_states(pr, w * w1 / (2 * np.pi))
         for a in amp[0][~np.isnan(amp[0])]:
             if a <= dl * 1.01:
                 continue
@@ -410,11 +410,8 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
     ]
 
 
-def build(outdir, rig, quiet=False) -> Section:
-    """Figures 5.4-5.7, 5.13-5.15, 5.21-5.26, Table 5.2, errata and checks (Ch. 5)."""
-    t_start = time.perf_counter()
-    progress("ch5: Duffing / multiple scales", quiet)
-    figures, tables, errata, checks = [], [], [], []
+def _duffing_part(outdir, figures, tables, checks):
+    """Figs. 5.4-5.7, the foci table, the ε-error table and checks; (worst_fs, worst_small)."""
     p, foci, worst_fs, worst_small, pts = _duffing_checks()
     hb_fig = D.hb_branch(p, -5, 25)
     figures.append(_fig(outdir, "fig_5_4_5_6.svg",
@@ -458,8 +455,11 @@ def build(outdir, rig, quiet=False) -> Section:
     checks.append(Check("multiple-scales amplitudes (eq. 114), ε = 0.01, |εσ| ≤ 0.05",
                         "harmonic balance (5 odd harmonics) of eq. 94, continuation", pts,
                         worst_small, 15 * 0.01))
+    return worst_fs, worst_small
 
-    progress("ch5: physical spring vs synthesised inductor", quiet)
+
+def _power_part(rig, tables, checks):
+    """Section 5.3: physical spring vs synthesised inductor (table and checks)."""
     rows, worst_formula, worst_order = _power_cases(rig)
     tables.append(Table("Physical cubic spring vs synthesised inductor (R_load = 490 Ω)",
                         ["α_N (A/Wb³)", "Y (mm)", "f (Hz)", "k_N (N/m³)", "A (mm)",
@@ -476,10 +476,9 @@ def build(outdir, rig, quiet=False) -> Section:
                         "harmonic balance + period average (worst (P_ind − P_spr)/P_spr, "
                         "clipped at 0)", len(rows), worst_order, 1e-12))
 
-    progress("ch5: piecewise spring", quiet)
-    pr200 = P.PiecewiseRig(rig, load_resistance=200.0)
-    pr = P.PiecewiseRig(rig)
-    pr_low = P.PiecewiseRig(rig.replace(inherent_damping=50.0))
+
+def _response_figures(outdir, pr200, pr_low, figures):
+    """Figs. 5.13-5.14 at 200 Ω and with c_f = 50 N·s/m."""
     f = np.linspace(2, 11, 451)
     figures.append(_fig(outdir, "fig_5_13.svg", "Frequency response of the stroke, Y = 7 mm, "
                         "Δ = 4 mm, R_load = 200 Ω, k1 = 25288 N/m, k2 = 116109 N/m, Table 2.1 "
@@ -490,6 +489,10 @@ def build(outdir, rig, quiet=False) -> Section:
                         "damping lowered to c_f = 50 N·s/m (R_load = 490 Ω): the curve folds, "
                         "the unstable middle branch appears and sweeps up and down jump at the "
                         "turning points.", "Figs. 5.13, 5.14", NF.piecewise_response, pr_low, f))
+
+
+def _table_5_2(outdir, rig, pr, figures, tables):
+    """Fig. 5.15, Table 5.2 (averaging and harmonic balance) and its sensitivity study."""
     s_avg = P.summary(pr, 2, 10, "averaging")
     s_num = P.summary(pr, 2, 10, "numerical")
     figures.append(_fig(outdir, "fig_5_15.svg", "Normalised power P̂ = P/(ωY)² (eq. 169) "
@@ -544,6 +547,10 @@ def build(outdir, rig, quiet=False) -> Section:
               f"{sens['c_f_band']:.1f} N·s/m is the value at which the model's linear Δf "
               f"equals the thesis' {th_lin[0]} Hz; it is shown to see whether a damping "
               f"mismatch alone explains the piecewise row (it does not).")))
+
+
+def _fom_figures(outdir, rig, figures, tables):
+    """Figs. 5.21-5.22: FoM vs load resistance and clearance (averaging)."""
     Rs = np.array([50, 100, 200, 300, 490, 700, 1000.0])
     fom_R = np.array([[P.summary(P.PiecewiseRig(rig, load_resistance=R), 2, 10, points=801)[k][
         "FoM"] for k in ("nonlinear", "linear")] for R in Rs])
@@ -560,10 +567,9 @@ def build(outdir, rig, quiet=False) -> Section:
                         + [["Δ (mm)", float(g), *map(float, v)] for g, v in zip(gaps, fom_g)],
                         thesis="Figs. 5.21-5.22"))
 
-    progress("ch5: City road", quiet)
-    figures += _city_road(outdir, pr, tables)
 
-    progress("ch5: piecewise checks", quiet)
+def _piecewise_checks(pr, pr_low, checks):
+    """Checks of the piecewise closed forms and numerics; returns (worst_fit, fit, e1)."""
     road_err, road_points = _road_integration_error(pr)
     checks.append(Check("City-road stroke, piecewise rig (cubic-spline input, DOP853 rtol 1e-9, "
                         "1 kHz samples)", "DOP853 (rtol 1e-11) with the exact Fourier-sum road "
@@ -584,10 +590,19 @@ def build(outdir, rig, quiet=False) -> Section:
     checks.append(Check("harmonic balance sweep (first harmonic), default rig",
                         "stepped-sine time integration (odeint, rtol 1e-10)", len(fr),
                         _hb_vs_time(pr, fr), 1e-3))
-    hb, br = P.hb_branch(pr_low, 8.0, 10.5)
+    step = 0.01
+    checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| in Hz",
+                        f"time-integration sweeps up/down, step {step} Hz (tolerance = step)",
+                        2, _turning_point_error(pr_low, step), step))
+    return worst_fit, fit, e1
+
+
+def _turning_point_error(pr_low, step=0.01):
+    """|f_jump − f_fold| (Hz) of time-integration sweeps (step ``step``, Hz) against the
+    continuation turning points, worst of sweep up and down."""
+    _, br = P.hb_branch(pr_low, 8.0, 10.5)
     w1 = float(pr_low.nondimensional().natural_frequency)
     folds = np.sort(br.folds * w1 / (2 * np.pi))
-    step = 0.01
     f_up = np.r_[np.arange(8.0, folds[-1] - 0.1, 0.2),
                  np.arange(folds[-1] - 0.1037, folds[-1] + 0.05, step)]
     a_up, _ = P.time_sweep(pr_low, f_up)
@@ -596,10 +611,29 @@ def build(outdir, rig, quiet=False) -> Section:
     a_dn, _ = P.time_sweep(pr_low, f_dn)
     jerr = max(abs(P.jump_frequency(f_up, a_up) - folds[-1]),
                abs(P.jump_frequency(f_dn, a_dn) - folds[0]))
-    checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| in Hz",
-                        f"time-integration sweeps up/down, step {step} Hz (tolerance = step)",
-                        2, jerr, step))
+    return jerr
 
+
+
+def build(outdir, rig, quiet=False) -> Section:
+    """Figures 5.4-5.7, 5.13-5.15, 5.21-5.26, Table 5.2, errata and checks (Ch. 5)."""
+    t_start = time.perf_counter()
+    figures, tables, errata, checks = [], [], [], []
+    progress("ch5: Duffing / multiple scales", quiet)
+    worst_fs, worst_small = _duffing_part(outdir, figures, tables, checks)
+    progress("ch5: physical spring vs synthesised inductor", quiet)
+    _power_part(rig, tables, checks)
+    progress("ch5: piecewise spring", quiet)
+    pr200 = P.PiecewiseRig(rig, load_resistance=200.0)
+    pr = P.PiecewiseRig(rig)
+    pr_low = P.PiecewiseRig(rig.replace(inherent_damping=50.0))
+    _response_figures(outdir, pr200, pr_low, figures)
+    _table_5_2(outdir, rig, pr, figures, tables)
+    _fom_figures(outdir, rig, figures, tables)
+    progress("ch5: City road", quiet)
+    figures += _city_road(outdir, pr, tables)
+    progress("ch5: piecewise checks", quiet)
+    worst_fit, fit, e1 = _piecewise_checks(pr, pr_low, checks)
     errata += _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small)
     z1, _, w21, dl = pr.ratios()
     f1 = float(pr.nondimensional().natural_frequency) / (2 * np.pi)
