@@ -52,6 +52,7 @@ ARGS_FOOT = Arg(W, "tire footprint length W, m", (0.05, 0.5), "footprint")
 MECH = args("spring_constant", "electrical_damping", "sprung_mass", "inherent_damping",
             "inertance")
 MECH_NO_C = args("spring_constant", "sprung_mass", "inherent_damping", "inertance")
+ARG_K, ARG_CF = args("spring_constant", "inherent_damping")
 
 
 def responses():
@@ -130,6 +131,28 @@ def rational_in(expr, variable):
             [D.coeff_monomial(variable**i) for i in range(D.degree() + 1)])
 
 
+def power_optimum_monic(c_h, E_v2):
+    """The power-optimum quartic in x = c/c_max, monic, in terms of k, m_eq, c_f, ω_c, c_max.
+
+    R_int is eliminated through c_max (the damping at R_load = 0) and V through ω_c, so
+    the coefficients need only five inputs; the positive factor k_e/k_t of c_h drops out.
+    """
+    wc, cmax, meq_s = sympy.symbols("omega_c c_max m_eq", positive=True)
+    x = sympy.Symbol("x", positive=True)
+    from derivations.common import R_int, R_load
+    c_expr = damper.derive().kernel("electrical_damping").outputs[0].expr
+    r_int_of_cmax = sympy.solve(sympy.Eq(c_expr.subs(R_load, 0), cmax), R_int)[0]
+    ep = (c_h * E_v2).subs(R_int, r_int_of_cmax).subs(V, 5 * wc * W / (4 * sympy.pi))
+    ep = ep.subs(m, meq_s - m_i)      # E[ż²] carries m² as a positive factor only
+    poly = optimum_polynomial(ep.subs(c, x * cmax), x)
+    assert poly.degree() == 4
+    lead = poly.coeff_monomial(x**4)
+    assert (-lead).is_positive, lead          # the maximiser is where the monic form rises
+    coeffs = [sympy.factor(sympy.cancel(poly.coeff_monomial(x**i) / lead)) for i in range(4)]
+    assert not any(co.has(m_i) or co.has(W) for co in coeffs), coeffs
+    return coeffs, (wc, cmax, meq_s)
+
+
 def printed_coefficients():
     """Thesis eq. 55 (A_i, B_i) and eq. 66 (C_i, D_2), transcribed for comparison only."""
     wc, ceq, meq = omega_c, c_f + c, m + m_i
@@ -179,6 +202,7 @@ def derive() -> Module:
     p_num, p_den = rational_in(E_P, c)
     power_poly = optimum_polynomial(E_P, c)
     assert power_poly.degree() == 4
+    monic, monic_syms = power_optimum_monic(c_h, E_v2)
     comfort_poly = optimum_polynomial(E_a2, c)
 
     mc = args(*MOTOR_CHAIN)
@@ -254,6 +278,19 @@ def derive() -> Module:
                             f"coefficient of c^{i}, (N·s/m)^-{i} × common unit")
                      for i in range(5)),
                thesis="eqs. 69-71"),
+        Kernel("power_optimum_monic",
+               "Monic quartic in x = c/c_max whose root where it rises is the power optimum",
+               (ARG_K, Arg(monic_syms[2], "equivalent mass m_eq = m + m', kg", (10.0, 100.0),
+                           "equivalent_mass"),
+                ARG_CF, Arg(monic_syms[0], "tire cut-off ω_c, rad/s", (10.0, 3000.0),
+                            "omega_c"),
+                Arg(monic_syms[1], "largest electrical damping c_max, N·s/m", (500.0, 2e4),
+                    "maximum_damping")),
+               tuple(Output(f"e_{i}", monic[i] + 0 * monic_syms[0], f"coefficient of x^{i}, 1")
+                     for i in range(4)),
+               thesis="eqs. 69-71",
+               notes="x⁴ + e_3 x³ + e_2 x² + e_1 x + e_0 has the sign of -∂E_P/∂c; the power "
+                     "optimum is its real root in (0, 1) where it changes sign from - to +."),
         Kernel("comfort_optimum_polynomial",
                "Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c",
                MECH_NO_C + geometry,

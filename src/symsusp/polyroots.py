@@ -59,12 +59,20 @@ def _largest_real_cubic_root(P, Q):
     sign = np.where(Q >= 0, 1.0, -1.0)
     u = np.cbrt(-Q / 2.0 - sign * np.sqrt(np.maximum(D, 0.0)))
     u = np.where(u == 0, 1e-300, u)
-    one_root = u - P / (3.0 * u)
-    m = np.sqrt(np.maximum(-P / 3.0, 0.0))
+    root = u - P / (3.0 * u)
+    three = np.nonzero(D <= 0)[0] if root.ndim == 1 else None
+    if three is None:                       # not a 1-D block: evaluate both branches
+        three, P_s, Q_s = slice(None), P, Q
+    else:                                   # three real roots: usually a small subset
+        P_s, Q_s = P[three], Q[three]
+    m = np.sqrt(np.maximum(-P_s / 3.0, 0.0))
     m_safe = np.where(m == 0, 1e-300, m)
-    cos_arg = np.clip(-Q / (2.0 * m_safe * m_safe * m_safe), -1.0, 1.0)
-    three_roots = 2.0 * m * np.cos(np.arccos(cos_arg) / 3.0)
-    return np.where(D > 0, one_root, three_roots)
+    cos_arg = np.clip(-Q_s / (2.0 * m_safe * m_safe * m_safe), -1.0, 1.0)
+    trig = 2.0 * m * np.cos(np.arccos(cos_arg) / 3.0)
+    if isinstance(three, slice):
+        return np.where(D > 0, root, trig)
+    root[three] = trig
+    return root
 
 
 def _real_quartic_block(e0, e1, e2, e3):

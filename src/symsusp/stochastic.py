@@ -255,17 +255,15 @@ def expected_power(rig, road: Road, spring_constant, electrical_damping):
                                footprint=road.footprint, **_chain(rig))
 
 
-_BLOCK = 1 << 14
+_BLOCK = 1 << 15
 
 
 def _c_opt_block(rig, chain, c_max, k, speed, footprint):
     """Power-optimal x = c/c_max for one block; also the rows with several maxima."""
-    co = _gen.power_optimum_polynomial(k, rig.sprung_mass, rig.inherent_damping,
-                                       rig.inertance, speed, footprint, *chain)
-    inv = 1.0 / (co.p_4 * c_max**4)
-    e0, e1 = co.p_0 * inv, co.p_1 * (c_max * inv)
-    e2, e3 = co.p_2 * (c_max**2 * inv), co.p_3 * (c_max**3 * inv)
-    falling = np.where(co.p_4 > 0, -1.0, 1.0)     # sign of p' at a maximum, monic scale
+    omega_c = (0.8 * np.pi) * speed / footprint
+    e0, e1, e2, e3 = _gen.power_optimum_monic(k, rig.sprung_mass + rig.inertance,
+                                              rig.inherent_damping, omega_c, c_max)
+    falling = 1.0      # the monic form has the sign of -∂E_P/∂c (asserted in the derivation)
     best = np.full(k.shape, np.nan)
     count = np.zeros(k.shape, dtype=np.int8)
     for r in _real_quartic_block(e0, e1, e2, e3):
@@ -283,10 +281,11 @@ def _c_opt_block(rig, chain, c_max, k, speed, footprint):
 def power_optimal_damping(rig, road: Road, spring_constant):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
 
-    The quartic ∂E_P/∂c ∝ p(c) (generated coefficients) is scaled to x = c/c_max and
-    solved by Ferrari's method in real arithmetic; the maximiser is the real root in
-    (0, 1) where p changes sign from + to - (the largest E_P if there are several),
-    polished by two Newton steps. Evaluated in cache-sized blocks.
+    The quartic ∂E_P/∂c = 0 in x = c/c_max (generated monic coefficients,
+    ``power_optimum_monic``) is solved by Ferrari's method in real arithmetic; the
+    maximiser is the real root in (0, 1) where ∂E_P/∂c changes sign from + to - (the
+    largest E_P if there are several), polished by two Newton steps. Evaluated in
+    cache-sized blocks.
 
     Parameters
     ----------
