@@ -154,10 +154,12 @@ def road_psds(path, keys=("highway-1", "city"), duration=600.0, seed=1):
     _save(fig, path)
 
 
-def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0):
+def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0,
+                   plot_seconds=2.0):
     """Figs. 4.7-4.8: weighted acceleration and power at the comfort and power optima.
 
-    Returns the RMS of a_w and the mean power of each record (W), over ``duration``.
+    The statistics cover ``duration`` s; the panels show the first ``plot_seconds`` s.
+    Returns the RMS of a_w (m/s²) and the mean power (W) of each record.
     """
     from symsusp.stochastic_sim import simulate
     plt = _plt()
@@ -170,16 +172,17 @@ def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0):
     stats = {}
     skip = int(2.0 * sample_rate)
     t = np.arange(v.size - skip) / sample_rate
+    shown = t <= plot_seconds
     for col, which in enumerate(("comfort", "power")):
         p = opt[which]
         out = simulate(rig, p["k"], p["c"], road.speed, road.footprint, v, 1 / sample_rate)
         a, pw = out["a_w"][skip:], out["power"][skip:]
         stats[which] = {"k": p["k"], "c": p["c"], "rms_a": float(np.sqrt(np.mean(a**2))),
                         "mean_power": float(np.mean(pw))}
-        axes[0, col].plot(t, a, lw=0.5)
+        axes[0, col].plot(t[shown], a[shown], lw=0.6)
         axes[0, col].set_title(f"{which} optimum: k={p['k']:.0f} N/m, c={p['c']:.0f} N·s/m")
         axes[0, col].set_ylabel("a_w, m/s²")
-        axes[1, col].plot(t, pw, lw=0.5, color="green")
+        axes[1, col].plot(t[shown], pw[shown], lw=0.6, color="green")
         axes[1, col].set_ylabel("P, W")
         axes[1, col].set_xlabel("time, s")
         for ax in axes[:, col]:

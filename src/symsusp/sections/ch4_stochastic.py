@@ -126,7 +126,8 @@ def _figures(outdir, rig, quiet):
         name = f"fig_{fig.replace('.', '_')}.svg"
         responses[key] = charts.time_responses(rig, key, outdir / name)
         figs.append(Figure(name, f"Weighted acceleration and power at the comfort and power "
-                           f"optima, {st.SITUATIONS[key].title} (10 s, seed 1).", f"Fig. {fig}"))
+                           f"optima, {st.SITUATIONS[key].title} (first 2 s shown; statistics over 10 s, "
+                           f"seed 1).", f"Fig. {fig}"))
     return figs, optima, local, responses
 
 
