@@ -145,6 +145,7 @@ def slow_flow(p: DuffingParameters, sigma, a0, gamma0, duration, points=400):
     Returns
     -------
     T1, a, gamma : ndarray
+        Slow time, amplitude (both 1) and phase (rad).
     """
     require_positive("amplitude", a0)
 
@@ -167,6 +168,7 @@ def mms_sweep(p: DuffingParameters, sigmas):
     Returns
     -------
     a, gamma : ndarray (len(sigmas),)
+        Amplitude (1) and phase (rad) along the sweep.
     """
     sigmas = np.asarray(sigmas, dtype=float)
     amp, gam, st = mms_steady_states(p, sigmas)
@@ -270,6 +272,7 @@ def hb_sweeps(p: DuffingParameters, sigmas):
 
 
 def _rhs_factory(p: DuffingParameters, sigma):
+    """Right-hand side (u, u') → (u', u'') of eq. 94 at σ for ``odeint``, and ω* = 1 + εσ."""
     e, k = p.epsilon, p.cubic_stiffness
     w = 1 + e * sigma
     c = 2 * e * p.mu
@@ -295,7 +298,6 @@ def time_sweep(p: DuffingParameters, sigmas, periods=None, tol=1e-6):
     sigmas = np.asarray(sigmas, dtype=float)
     periods = periods or max(10, int(3.0 / (2 * np.pi * p.epsilon * p.mu)) + 5)
     y = np.zeros(2)
-    phase_t = 0.0
     out = np.zeros(len(sigmas))
     for i, s in enumerate(sigmas):
         rhs, w = _rhs_factory(p, s)
@@ -325,12 +327,12 @@ def time_response(p: DuffingParameters, sigma, a0, gamma0, duration, points=2000
     Returns
     -------
     t, u_mms, u_numerical : ndarray
+        Time t* and u = z/z0 by multiple scales and by odeint, all nondimensional.
     """
     e = p.epsilon
     T1, a, g = slow_flow(p, sigma, a0, gamma0, duration * e, points)
     t = T1 / e
     u_mms = first_order_response(p, sigma, t, a, g)
-    w = 1 + e * sigma
     dt = 1e-6
     u_dt = first_order_response(p, sigma, dt, a0, gamma0)
     u0 = first_order_response(p, sigma, 0.0, a0, gamma0)
@@ -352,6 +354,7 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
     Parameters
     ----------
     rig : symsusp.rig.Rig
+        Mass, spring, damping and damper chain (Table 2.1).
     inductor_nonlinearity : float
         α_N, A/Wb³ (> 0).
     load_resistance : float
@@ -374,33 +377,10 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
     require_positive("frequency", frequency, "Hz")
     kN = float(rig.call(_gen.cubic_stiffness, inductor_nonlinearity=inductor_nonlinearity,
                         load_resistance=load_resistance))
-    c = float(rig.electrical_damping(load_resistance))
-    m_eq = rig.equivalent_mass
-    c_eq = rig.inherent_damping + c
-    k = rig.spring_constant
-    z0 = base_amplitude
-    # nondimensional (eqs. 84-89 with ε = 1): u'' + 2ζu' + u + k*u³ = F ω*² cos ω*t*
-    nd = _gen.nondimensional_parameters(m_eq, c_eq, k, kN, rig.sprung_mass, base_amplitude,
-                                        z0, 1.0)
-    w0 = float(nd.natural_frequency)
-    zeta, cub, F = float(nd.damping_ratio), float(nd.cubic_stiffness), float(nd.forcing)
-    osc = Oscillator(2 * zeta, lambda x: x + cub * x**3, lambda x: 1 + 3 * cub * x**2,
-                     F, 0.0, 0.0, 1.0)
-    hb = HarmonicBalance(osc, harmonics, 128)
-    w_target = 2 * math.pi * frequency / w0
-    # continue from a low frequency on the lower (small) branch to the target
-    br = hb.continuation(0.2, w_target, step=0.01)
-    lam = br.parameter
-    cross = np.nonzero((lam[:-1] - w_target) * (lam[1:] - w_target) <= 0)[0]
-    i = cross[0] if len(cross) else len(lam) - 1
-    X, ok = hb.solve(w_target, br.coefficients[i])
-    theta = np.linspace(0, 2 * np.pi, 4096, endpoint=False)
-    x, dx = hb.signal(X, theta)
-    z = z0 * x
-    zdot = z0 * w0 * w_target * dx                 # dz/dt = z0 ω0 ω* du/dθ
+    c_eq = rig.inherent_damping + float(rig.electrical_damping(load_resistance))
+    z, zdot, amp, ok = _periodic_stroke(rig, c_eq, kN, base_amplitude, frequency, harmonics)
     er = rig.call(_gen.electrical_response, stroke=z, stroke_velocity=zdot,
                   inductor_nonlinearity=inductor_nonlinearity, load_resistance=load_resistance)
-    amp = z0 * float(hb.first_harmonic(X)[0])
     formula = rig.call(_gen.average_power, stroke_amplitude=amp, omega=2 * math.pi * frequency,
                        inductor_nonlinearity=inductor_nonlinearity,
                        load_resistance=load_resistance)
@@ -408,7 +388,38 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
             "inductor": float(np.mean(er.power_inductor)),
             "spring_formula": float(formula.spring),
             "inductor_formula": float(formula.inductor),
-            "amplitude": amp, "k_N": kN, "converged": bool(ok)}
+            "amplitude": amp, "k_N": kN, "converged": ok}
+
+
+def _periodic_stroke(rig, total_damping, cubic_stiffness, base_amplitude, frequency,
+                     harmonics, samples=4096):
+    """Periodic response of m_eq z̈ + c_eq ż + k z + k_N z³ = m Y ω² cos ωt by harmonic
+    balance, continued from 0.2 ω0 on the lower branch to the target frequency.
+
+    Parameters: c_eq (N·s/m), k_N (N/m³), Y (m), f (Hz). Returns z (m) and ż (m/s) on
+    ``samples`` points of one period, the first-harmonic amplitude (m) and whether Newton
+    converged.
+    """
+    z0 = base_amplitude
+    # nondimensional (eqs. 84-89 with ε = 1): u'' + 2ζu' + u + k*u³ = F ω*² cos ω*t*
+    nd = _gen.nondimensional_parameters(rig.equivalent_mass, total_damping,
+                                        rig.spring_constant, cubic_stiffness,
+                                        rig.sprung_mass, base_amplitude, z0, 1.0)
+    w0 = float(nd.natural_frequency)
+    zeta, cub, F = float(nd.damping_ratio), float(nd.cubic_stiffness), float(nd.forcing)
+    osc = Oscillator(2 * zeta, lambda x: x + cub * x**3, lambda x: 1 + 3 * cub * x**2,
+                     F, 0.0, 0.0, 1.0)
+    hb = HarmonicBalance(osc, harmonics, 128)
+    w_target = 2 * math.pi * frequency / w0
+    br = hb.continuation(0.2, w_target, step=0.01)
+    lam = br.parameter
+    cross = np.nonzero((lam[:-1] - w_target) * (lam[1:] - w_target) <= 0)[0]
+    i = cross[0] if len(cross) else len(lam) - 1
+    X, ok = hb.solve(w_target, br.coefficients[i])
+    theta = np.linspace(0, 2 * np.pi, samples, endpoint=False)
+    x, dx = hb.signal(X, theta)
+    zdot = z0 * w0 * w_target * dx                 # dz/dt = z0 ω0 ω* du/dθ
+    return z0 * x, zdot, z0 * float(hb.first_harmonic(X)[0]), bool(ok)
 
 
 def average_power_quadrature(rig, amplitude, omega, phase, inductor_nonlinearity,
