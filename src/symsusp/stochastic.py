@@ -442,8 +442,11 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
              weighting="thesis") -> dict:
     """Global comfort and power optima over the box k_range × c_range, and the Pareto set.
 
-    The box is scanned on a grid (including the analytic local optima of each k that
-    fall inside it); the best grid point is reported with its (k, c).
+    The box is scanned on a grid of k × c plus, for every k, the analytic local optima
+    (power: the root of the quartic; comfort: the root of the degree-6 polynomial, thesis
+    weighting), clipped to the box. With the thesis weighting the best k is then refined
+    by a bounded scalar search between its grid neighbours, the damping always being the
+    analytic local optimum (or a bound) for that k.
 
     Returns
     -------
@@ -465,17 +468,58 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
     i_pow = np.unravel_index(np.argmax(m["E_P"]), K.shape)
 
     def point(i):
-        return {"k": float(K[i]), "c": float(C[i]),
-                "R_load": _nan_none(float(load_resistance_for(rig, C[i]))),
-                "rms_a": float(m["rms_a"][i]), "E_P": float(m["E_P"][i])}
+        return _point(rig, road, float(K[i]), float(C[i]), weighting)
+
+    comfort, power = point(i_com), point(i_pow)
+    if weighting == "thesis":
+        comfort = _refine(rig, road, ks, i_com[0], (c_lo, c_hi), "comfort", comfort)
+        power = _refine(rig, road, ks, i_pow[0], (c_lo, c_hi), "power", power)
 
     grid_k, grid_c = K[:, :n_c], C[:, :n_c]
     front = pareto_front(m["rms_a"][:, :n_c], m["E_P"][:, :n_c])
     pareto = [{"k": float(grid_k.flat[j]), "c": float(grid_c.flat[j]),
                "rms_a": float(m["rms_a"][:, :n_c].flat[j]),
                "E_P": float(m["E_P"][:, :n_c].flat[j])} for j in front]
-    return {"comfort": point(i_com), "power": point(i_pow), "pareto": pareto,
+    return {"comfort": comfort, "power": power, "pareto": pareto,
             "k_range": [k_lo, k_hi], "c_range": [c_lo, c_hi]}
+
+
+def _point(rig, road, k, c, weighting="thesis"):
+    m = metrics(rig, road, k, c, weighting=weighting)
+    return {"k": k, "c": c, "R_load": _nan_none(float(load_resistance_for(rig, c))),
+            "rms_a": float(m["rms_a"]), "E_P": float(m["E_P"])}
+
+
+def _best_damping(rig, road, k, c_range, goal):
+    """The best c in c_range for one k: the analytic local optimum or a bound."""
+    c_lo, c_hi = c_range
+    if goal == "power":
+        c_opt = float(power_optimal_damping(rig, road, k))
+        cands = [c_lo, c_hi] + ([min(max(c_opt, c_lo), c_hi)] if np.isfinite(c_opt) else [])
+        vals = [float(expected_power(rig, road, k, c)) for c in cands]
+        j = int(np.argmax(vals))
+        return cands[j], -vals[j]
+    c_opt = float(comfort_optimal_damping(rig, road, k, upper=c_hi))
+    cands = [c_lo, c_hi] + ([min(max(c_opt, c_lo), c_hi)] if np.isfinite(c_opt) else [])
+    vals = [float(metrics(rig, road, k, c, check=False)["rms_a"]) for c in cands]
+    j = int(np.argmin(vals))
+    return cands[j], vals[j]
+
+
+def _refine(rig, road, ks, i, c_range, goal, grid_point):
+    from scipy.optimize import minimize_scalar
+    lo, hi = ks[max(i - 1, 0)], ks[min(i + 1, ks.size - 1)]
+    res = minimize_scalar(lambda k: _best_damping(rig, road, k, c_range, goal)[1],
+                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-6 * hi})
+    candidates = [(float(res.x), _best_damping(rig, road, float(res.x), c_range, goal)),
+                  (float(lo), _best_damping(rig, road, float(lo), c_range, goal)),
+                  (float(hi), _best_damping(rig, road, float(hi), c_range, goal))]
+    k_best, (c_best, value) = min(candidates, key=lambda t: t[1][1])
+    key = "E_P" if goal == "power" else "rms_a"
+    sign = -1.0 if goal == "power" else 1.0
+    if sign * grid_point[key] <= value:
+        return grid_point
+    return _point(rig, road, k_best, c_best)
 
 
 def _nan_none(x):
