@@ -204,3 +204,28 @@ def test_random_road_variance_matches_iso_psd():
         ym, ydm, _ = r.evaluate(t - e)
         np.testing.assert_allclose((yp - ym) / (2 * e), yd0, rtol=1e-5, atol=1e-9)
         np.testing.assert_allclose((ydp - ydm) / (2 * e), ydd0, rtol=1e-5, atol=1e-7)
+
+
+def test_window_averaged_acceleration_matches_steady_state_phasor():
+    """1 ms-averaged ẍ of the passive rig vs the frequency-domain steady state, averaged.
+
+    Steady state: Z = m ω² Y / (k - m_eq ω² + iω(c_f + c)), X = Y + Z, ẍ = Re(-ω² X e^{iωt});
+    its mean over [t, t+T] is Re(-ω² X e^{iωt} (e^{iωT} - 1)/(iωT)).
+    """
+    rig = DEFAULT_RIG
+    params = C.control_parameters(rig)
+    f, amp, T = 3.7, 0.02, 1e-3
+    res = C.simulate_strategies(rig, ["passive"], [Harmonic(frequency=f, amplitude=amp,
+                                                            duration=6.0)], params,
+                                time_step=1e-4)[0]
+    tm, acc = C.window_averaged_acceleration(res, T)
+    w = 2 * np.pi * f
+    Z = rig.sprung_mass * w**2 * amp / (rig.spring_constant - rig.equivalent_mass * w**2
+                                        + 1j * w * (rig.inherent_damping
+                                                    + params.passive_damping))
+    X = (amp + Z) / 1j            # y = Y sin(ωt) = Re(-i Y e^{iωt})
+    start = tm - T / 2
+    ref = np.real(-w**2 * X * np.exp(1j * w * start) * (np.exp(1j * w * T) - 1) / (1j * w * T))
+    tail = tm > 5.0
+    scale = np.abs(ref[tail]).max()
+    assert np.abs(acc[tail] - ref[tail]).max() <= 1e-8 * scale

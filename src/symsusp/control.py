@@ -225,6 +225,30 @@ def bump_peaks(result):
     return [float(abs(p1)), float(abs(p2)), float(abs(a_l[i3]))]
 
 
+def window_averaged_acceleration(result, window=1e-3):
+    """ẍ averaged over consecutive windows: (ẋ(t + T) - ẋ(t)) / T, m/s².
+
+    ``window`` T (s, a whole number of controller periods). This is what an accelerometer
+    averaging over T reports; for a law that chatters on a sliding surface (modified
+    skyhook on ẋ = 0) it tends, as the controller period shrinks, to the acceleration of
+    the continuous-time (Filippov) sliding solution. Returns the window mid-times (s) and
+    the averaged accelerations.
+    """
+    t = result.times
+    h = t[1] - t[0]
+    k = max(1, int(round(window / h)))
+    xdot = result.stroke_velocity + result.excitation.evaluate(t)[1]
+    idx = np.arange(0, t.size, k)
+    return t[idx[:-1]] + 0.5 * k * h, np.diff(xdot[idx]) / (k * h)
+
+
+def averaged_bump_peaks(result, window=1e-3):
+    """Points 1 and 2 of :func:`bump_peaks` on the window-averaged ẍ, m/s² (magnitudes)."""
+    tm, acc = window_averaged_acceleration(result, window)
+    tc = result.excitation.crossing_time
+    return [float(abs(acc[tm < tc / 2].max())), float(abs(acc[tm < tc].min()))]
+
+
 def transmissibility(result, cycles=None):
     """RMS acceleration transmissibility RMS(ẍ)/RMS(ÿ) over the last whole cycles.
 

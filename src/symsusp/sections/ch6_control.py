@@ -47,6 +47,64 @@ def _engine_check(rig, params, bump):
     return worst, ch2, len(res)
 
 
+def _run_laws(rig, laws, excitations, time_step=1e-3):
+    """Post-processed members of one batched run of explicit law tables."""
+    from symsusp.simulate import integrate
+    traj = integrate(rig, laws, excitations, time_step=time_step)
+    return C.post_process(rig, traj)
+
+
+def _active_off_law(params):
+    """Eq. 182 read with the full skyhook force c_sky ẋ where ẋ(ẋ-ẏ) < 0 (not the default)."""
+    import dataclasses
+    from symsusp.control_laws import OFF, UNFUNDED, law_table
+    base = law_table("modified-skyhook", params)
+    gains = base.gains.copy()
+    gains[OFF] = gains[UNFUNDED] = (0.0, params.skyhook_damping, params.skyhook_damping)
+    return dataclasses.replace(base, gains=gains, strategy="modified-skyhook (c_sky ẋ)")
+
+
+def _averaged_transmissibility(result, tail=2.0, window=1e-3):
+    """RMS of the window-averaged ẍ over the last ``tail`` s / RMS(ÿ) (harmonic input)."""
+    tm, acc = C.window_averaged_acceleration(result, window)
+    e = result.excitation
+    sel = tm >= result.times[-1] - tail
+    return float(np.sqrt(np.mean(acc[sel] ** 2))
+                 / (e.amplitude * (2 * math.pi * e.frequency) ** 2 / math.sqrt(2)))
+
+
+def _modified_skyhook_readings(rig, params, bump, fine, by, f_n):
+    """Computed evidence on the modified skyhook's bump Point 2 and its low band."""
+    from symsusp.control_laws import law_table
+    from symsusp.excitations import Harmonic
+    out = {}
+    msk = "modified-skyhook"
+    avg = lambda r: np.array(C.averaged_bump_peaks(r))  # noqa: E731
+    out["p_avg"] = C.percent_change(avg(fine[msk]), avg(fine["passive"]))
+    passive = np.array(C.bump_peaks(by["passive"]))
+    variant = _run_laws(rig, [_active_off_law(params)], [bump])[0]
+    out["p_variant"] = C.percent_change(C.bump_peaks(variant), passive)
+    out["p_active"] = C.percent_change(C.bump_peaks(by["skyhook-active"]), passive)
+    tiny = 1e-15     # kg·m²: the rig needs positive inertias; m' ≈ 1e-9 kg
+    rig0 = rig.replace(motor_inertia=tiny, gearhead_inertia=tiny, screw_inertia=tiny)
+    p0 = C.control_parameters(rig0)
+    r0 = {r.strategy: r for r in C.simulate_strategies(rig0, ("passive", msk), [bump], p0)}
+    out["p_no_inertance"] = C.percent_change(C.bump_peaks(r0[msk]),
+                                             C.bump_peaks(r0["passive"]))
+    out["passive_no_inertance"] = C.bump_peaks(r0["passive"])
+    # low band at a 10 kHz controller, chatter averaged over 1 ms (continuous-time limit)
+    freqs = [float(f) for f in C.THESIS_FREQUENCIES if f < f_n]
+    excs = [Harmonic(frequency=f, amplitude=0.02, duration=6.0) for f in freqs]
+    laws = [law_table("passive", params), law_table(msk, params), _active_off_law(params)]
+    members = [(law, e) for law in laws for e in excs]
+    res = _run_laws(rig, [m[0] for m in members], [m[1] for m in members], time_step=1e-4)
+    tr = np.array([_averaged_transmissibility(r) for r in res]).reshape(3, len(freqs))
+    out["low_freqs"] = freqs
+    out["low_ratio"] = tr[1] / tr[0]
+    out["low_ratio_variant"] = tr[2] / tr[0]
+    return out
+
+
 def build(outdir, rig, quiet=False) -> Section:
     """Figs. 6.3-6.6, 6.9-6.11, the bump percentages, the energy ledger and checks."""
     from symsusp.generated import control as gen
@@ -74,6 +132,10 @@ def build(outdir, rig, quiet=False) -> Section:
     passive_fine = np.array(C.bump_peaks(fine["passive"]))
     p1_gap = max(abs(C.percent_change(C.bump_peaks(fine[s]), passive_fine)[0] + v[0])
                  for s, v in THESIS_BUMP_DECREASE.items())
+    f_n = math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi)
+    progress("ch6: readings of eq. 182 (variants, 10 kHz, averaged acceleration)", quiet)
+    ev = _modified_skyhook_readings(rig, params, bump, fine, by, f_n)
+    msk_fine = C.percent_change(C.bump_peaks(fine["modified-skyhook"]), passive_fine)
     rows = []
     for s in STRATEGIES[1:]:
         change = C.percent_change(C.bump_peaks(by[s]), passive)
@@ -99,13 +161,22 @@ def build(outdir, rig, quiet=False) -> Section:
              "choice for the period, the thesis' Matlab model is continuous (solver and "
              "step not given) - the last column repeats the run at 10 kHz, where Point 1 "
              f"moves to within {p1_gap:.1f} pp of the thesis: the 1 kHz gap at Point 1 is "
-             "controller latency; (ii) the modified skyhook switches between +c_sky and "
-             "-c_sky every period on the trough (a sampled sliding mode, visible in Fig. "
-             "6.4); its Point 2 stays near -30 % at 10 kHz, so the thesis' -56.8 % is not "
-             "reproduced (the thesis does not say how it picked the point on a chattering "
-             "curve; a continuous Filippov sliding solution would hold ẍ near 0 there); "
-             "(iii) the thesis reads "
-             "the values off its own curves."))
+             "controller latency; (ii) the modified skyhook switches between +c_sky ż and "
+             "-c_sky ż every period on the trough (a sampled sliding mode on ẋ = 0, "
+             f"visible in Fig. 6.4): its Point 2 is {msk_fine[1]:+.1f} % at 10 kHz, and "
+             f"{ev['p_avg'][1]:+.1f} % (Point 1 {ev['p_avg'][0]:+.1f} %) with ẍ averaged "
+             "over 1 ms, which removes the chatter and approximates a continuous-time "
+             "(sliding) controller - closer to, but not, the thesis' -56.8 %. The other "
+             "readings do not reproduce it either: c_min = 0 and c_max = c_sky = c(40 Ω) as "
+             "the thesis states (6.1.5); with the full skyhook force c_sky ẋ where "
+             "ẋ(ẋ-ẏ) < 0 (the text's 'active Skyhook control') Point 2 is "
+             f"{ev['p_variant'][1]:+.1f} %; without the inertance (m' → 0) the passive "
+             f"peaks become {', '.join(f'{v:.1f}' for v in ev['passive_no_inertance'])} "
+             f"m/s² and Point 2 {ev['p_no_inertance'][1]:+.1f} %; even the fully active "
+             f"skyhook (eq. 174, same c_sky) reaches only {ev['p_active'][1]:+.1f} %. "
+             "Thesis ambiguous: it gives neither its solver nor its controller rate, nor how "
+             "it read a point on a chattering curve; (iii) the thesis reads the values off "
+             "its own curves."))
 
     # -- frequency response (Figs. 6.5, 6.6) -----------------------------------------------
     resp = C.frequency_response(rig, STRATEGIES, params)
@@ -117,7 +188,6 @@ def build(outdir, rig, quiet=False) -> Section:
     charts.rms_transmissibility_chart(resp, STRATEGIES, outdir / f66.filename)
     figures += [f65, f66]
     rms_p = resp["rms_transmissibility"][0]
-    f_n = math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi)
     low = resp["frequencies"] < f_n
     tr = resp["transmissibility"]
     ratio_low = np.mean(tr[:, low] / tr[0, low], axis=1)
@@ -141,9 +211,17 @@ def build(outdir, rig, quiet=False) -> Section:
              ". As in the thesis, the semi-active laws do not gain below f_n and "
              "Rakheja-Sankar on-off is worse there. Unlike the thesis (a reduction over the "
              "whole band), the modified skyhook is above passive at "
-             f"{', '.join(f'{f:g}' for f in mod_worse) or 'no'} Hz; this did not change "
-             "with a 4 kHz controller when checked while writing this section, and is not "
-             "explained (its force c_sky|ż| sgn(ẋ) is small where |ż| ≪ |ẋ|)."))
+             f"{', '.join(f'{f:g}' for f in mod_worse) or 'no'} Hz. Not reproduced, and not "
+             "a controller artefact: with a 10 kHz controller and ẍ averaged over 1 ms "
+             "(continuous-time limit) its ratio to passive at "
+             f"{', '.join(f'{f:g}' for f in ev['low_freqs'])} Hz is "
+             f"{', '.join(f'{v:.3f}' for v in ev['low_ratio'])}; reading eq. 182's "
+             "negative branch as the full skyhook force c_sky ẋ gives "
+             f"{', '.join(f'{v:.3f}' for v in ev['low_ratio_variant'])}. Below f_n the "
+             "stroke velocity is small (the mass follows the base), so the law's force "
+             "c_sky|ż| sgn(ẋ) cannot supply the skyhook force c_sky ẋ; only the fully active "
+             "skyhook (eq. 174) is below passive over the whole band, as the thesis "
+             "describes for the modified skyhook."))
 
     # -- chirp (Figs. 6.9-6.11) ------------------------------------------------------------
     chirp = Chirp()
@@ -235,8 +313,8 @@ def build(outdir, rig, quiet=False) -> Section:
                f"{1e3 * t_engine:.0f} ms for the 0.3 s bump", "see bench/control.py"]],
         note="A switch (or the hump's ÿ jump) inside an RK4 step makes its local error "
              "O(h²), so RK4 converges only to first order here (the error falls about "
-             "linearly with h); reaching 1e-4 needs h ≈ 1e-5 s and a Python step loop costs "
-             "about as much per step as the engine's whole chunk. The engine is exact for "
+             "linearly with h); reaching 1e-4 needs h ≈ 1e-5 s, i.e. 100 RK4 steps (400 "
+             "law evaluations) per engine period. The engine is exact for "
              "the sampled-data controller, so its step is the controller period, not an "
              "accuracy choice."))
 
@@ -285,9 +363,12 @@ def build(outdir, rig, quiet=False) -> Section:
         "Every law is piecewise linear in the state, F_d = αz + βż + γẏ, so a controller "
         "that decides at 1 kHz and holds its choice for one period makes the rig a linear "
         "system per period. symsusp integrates each period exactly (closed-form 2×2 matrix "
-        "exponential, 4-node Gauss-Legendre input convolution) and advances all strategies, "
-        "parameter sets and excitations together in speculative chunks (accepted up to the "
-        "first change of mode). A fixed-step RK4 with the switching law in the stage "
+        "exponential, 4-node Gauss-Legendre input convolution). All members (strategies, "
+        "parameter sets, excitations) share one vectorised precomputation of the per-mode "
+        "one-period maps and input terms; laws with one mode then advance in NumPy chunks, "
+        "switching laws period by period in plain Python floats (the mode sequence is "
+        "sequential; measured faster than speculative chunks, bench/control.py). "
+        "A fixed-step RK4 with the switching law in the stage "
         "evaluations was measured and rejected (table 'Integration method'). "
         "The inertance m' is always in m_eq; the controller sets only the electrical force. "
         f"Self-powered run on the chirp: negative force in {100 * n_neg:.1f} % of the "
