@@ -290,6 +290,9 @@ def _table_5_2_sensitivity(rig, base):
     thesis_linear_band = THESIS_TABLE_5_2["linear"][0]
     c_f_band = brentq(lambda c: at(c)["linear"]["bandwidth_hz"] - thesis_linear_band,
                       50.0, rig.inherent_damping, xtol=0.01)
+    # Coulomb friction F_c has the equivalent viscous coefficient 4F_c/(πωZ); for the
+    # linear rig the stroke Z ∝ Y, so a c_f identified at Y = 10 mm becomes ×10/7 at 7 mm
+    c_f_coulomb = rig.inherent_damping * 10.0 / 7.0
     rows = [_table_row(f"model, c_f = {rig.inherent_damping:g} N·s/m, 490 Ω (as above)", base),
             _table_row("same, Δf from half-power points of P in W instead of P̂ (eq. 169)",
                        base, *_watts_bands(base)),
@@ -297,6 +300,9 @@ def _table_5_2_sensitivity(rig, base):
             _table_row("R_load = 200 Ω (as in 5.4.3, Fig. 5.13)", at(R=200.0)),
             _table_row(f"c_f = {c_f_band:.1f} N·s/m (the c_f giving linear Δf = "
                        f"{thesis_linear_band} Hz)", at(c_f_band)),
+            _table_row(f"c_f = {c_f_coulomb:.1f} N·s/m (all of c_f Coulomb friction: its "
+                       "equivalent viscous value ∝ 1/stroke, rescaled from Y = 10 to 7 mm)",
+                       at(c_f_coulomb)),
             _table_row("c_f = 50 N·s/m", at(50.0)),
             _table_row("c_f = 500 N·s/m", at(500.0))]
     grid = (20.0, 50.0, 100.0, 150.0, 200.0, rig.inherent_damping, 300.0, 500.0)
@@ -304,8 +310,10 @@ def _table_5_2_sensitivity(rig, base):
     ratio = max(r["nonlinear"]["bandwidth_hz"] / r["linear"]["bandwidth_hz"] for r in results)
     jumps = [r["nonlinear"]["up"]["f_jump"] for r in results]
     lowest_jump = min(j for j in jumps if j is not None)
-    return rows, {"c_f_band": c_f_band, "threshold": _hysteresis_threshold(rig),
-                  "band_ratio": ratio, "grid": grid, "lowest_jump": lowest_jump}
+    jump_c_f = [c for c, j in zip(grid, jumps) if j is not None]
+    return rows, {"c_f_band": c_f_band, "c_f_coulomb": c_f_coulomb, "threshold": _hysteresis_threshold(rig),
+                  "band_ratio": ratio, "grid": grid, "lowest_jump": lowest_jump,
+                  "jump_c_f": (min(jump_c_f), max(jump_c_f))}
 
 
 def _phase_163_evidence(pr):
@@ -522,18 +530,20 @@ def _table_5_2(outdir, rig, pr, figures, tables):
               f"{s_avg['nonlinear']['up']['f_peak']:.2f} Hz and, at this damping, sweep up "
               f"and down coincide (no jump). The averaging sweeps jump only for c_f < "
               f"{sens['threshold']:.1f} N·s/m, and then at or above {sens['lowest_jump']:.2f} Hz "
-              f"(lowest sweep-up jump on the c_f grid below); for every c_f in "
+              f"(the lowest sweep-up jump for c_f = {sens['jump_c_f'][0]:g}-"
+              f"{sens['jump_c_f'][1]:g} N·s/m); for every c_f in "
               f"{', '.join(f'{c:g}' for c in sens['grid'])} N·s/m the model's piecewise Δf "
               f"stays below {sens['band_ratio']:.2f}× the linear one, whereas the "
               f"experiment reports {th_non[0] / th_lin[0]:.2f}×, so no choice of c_f "
               f"reproduces the measured widening (see the sensitivity table). An inherent "
               f"damping identified at 10 mm is not obviously smaller at 7 mm: a friction "
               f"(Coulomb) share would make the equivalent viscous c_f larger at the smaller "
-              f"stroke. The model's linear E_p is {lin_ep / th_lin[1]:.2f}× the measured one; "
+              f"stroke (up to {sens['c_f_coulomb']:.1f} N·s/m if it were all friction), "
+              f"which moves the model further from a jump. The model's linear E_p is {lin_ep / th_lin[1]:.2f}× the measured one; "
               f"half of it ({lin_ep / 2:.2f} W) is close to {th_lin[1]} W but half of the "
               f"piecewise E_p ({non_ep / 2:.2f} W) is not {th_non[1]} W, so no single "
-              f"factor (such as peak instead of RMS voltage, or p_U applied twice) explains "
-              f"both. The prototype's nonlinear behaviour between 4 and 8 Hz (text of Figs. "
+              f"factor (such as an extra ½ from mixing amplitude and RMS, or p_U = ½ applied "
+              f"to the linear curve) explains both. The prototype's nonlinear behaviour between 4 and 8 Hz (text of Figs. "
               f"5.18-5.20) points to a softer effective engaged stiffness (coupler "
               f"compliance) or a different mass than Table 2.1; symsusp tunes neither.")))
     tables.append(Table(
