@@ -38,7 +38,7 @@ def test_mms_sweep_matches_slow_flow_integration():
     up, _ = D.mms_sweep(FIG55, s)
     # slow-flow integration from the previous sweep state lands on the same state
     for i in (10, 30, 40, 45):
-        amp, gam, st = D.mms_steady_states(FIG55, [s[i - 1]])
+        amp, gam, _ = D.mms_steady_states(FIG55, [s[i - 1]])
         j = int(np.nanargmin(np.abs(amp[0] - up[i - 1])))
         _, a, _ = D.slow_flow(FIG55, s[i], amp[0, j], gam[0, j], 40.0)
         assert abs(a[-1] - up[i]) < 1e-6 * up[i]
@@ -80,7 +80,7 @@ def test_multiple_scales_vs_harmonic_balance_first_order():
 
 def test_turning_points_vs_time_sweep_jumps():
     p = D.DuffingParameters(0.05, 1.0, 4.0, 1.0)
-    hb, br = D.hb_branch(p)
+    _, br = D.hb_branch(p)
     assert len(br.folds) == 2
     hi, lo = br.folds.max(), br.folds.min()
     step = 0.02
@@ -167,7 +167,7 @@ def test_floquet_multipliers_satisfy_liouville_and_fold_sign():
     # det Φ(T) = exp(−c T) for x'' + c x' + g(x) = F(t) (Liouville), on every branch point;
     # between the turning points one multiplier is real and > 1 (saddle)
     p = D.DuffingParameters(0.05, 1.0, 4.0, 1.0)
-    hb, br = D.hb_branch(p)
+    _, br = D.hb_branch(p)
     omega = 1 + p.epsilon * br.parameter
     liouville = np.exp(-2 * p.epsilon * p.mu * 2 * np.pi / omega)
     prod = np.prod(br.multipliers, axis=1)

@@ -103,7 +103,7 @@ def _low_damping():
 
 def test_turning_points_vs_time_sweep_and_stability():
     pr = _low_damping()
-    hb, br = P.hb_branch(pr, 8.0, 10.5)
+    _, br = P.hb_branch(pr, 8.0, 10.5)
     w1 = float(pr.nondimensional().natural_frequency)
     folds = np.sort(br.folds * w1 / (2 * np.pi))
     assert len(folds) == 2
