@@ -3,7 +3,8 @@
 The rig: m_eq z̈ + c_eq ż + g(z) = −m ÿ, y = Y sin ωt, with g(z) = k1 z below the
 clearance Δ and a second spring k2 engaged beyond it (eq. 132). The averaging results come
 from :mod:`symsusp.generated.piecewise`; the exact reference is harmonic balance (AFT,
-continuation, Floquet) and stepped-sine time integration. SI units at the interface
+continuation, Floquet) and stepped-sine time integration. The City-road simulation of
+Figs. 5.23-5.26 takes its road from :mod:`symsusp.road`. SI units at the interface
 (frequencies in Hz), nondimensional u = z/Y and τ = ω1 t inside.
 """
 
