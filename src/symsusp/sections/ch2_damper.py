@@ -132,6 +132,13 @@ def build(outdir, rig, quiet=False) -> Section:
         Erratum("40-44", "differs", "J_a in eqs. 40, 41, 44", "J_b (ball-screw inertia)",
                 "typo: the inertance of eq. 16 contains J_b; J_a is not defined anywhere"),
     ]
+    c_640, c_5 = (float(rig.electrical_damping(r)) for r in (640.0, 5.0))
+    errata.append(Erratum(
+        "Sec. 4.3.2", "differs", "c from 70.2 N·s/m (640 Ω) to 3042.5 N·s/m (5 Ω)",
+        f"eq. 14 with Table 2.1: {c_640:.1f} N·s/m (640 Ω) to {c_5:.1f} N·s/m (5 Ω)",
+        f"the printed range is {70.2 / c_640:.3f}× and {3042.5 / c_5:.3f}× the derived one "
+        "at its two ends: one constant factor, as from a different machine constant "
+        "k_e k_t in the Ch. 4 experiment; Table 2.2 (Ch. 2) agrees with eq. 14."))
     checks = [Check("damper force F_b (eq. 10)", "numerical linear solve of eqs. 1-9",
                     len(rigs), worst_law, 1e-10)]
     fig = Figure("fig_2_6.svg", "Damping ratio vs load resistance: symsusp curve and the "
