@@ -473,7 +473,9 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
                 else:
                     d_off = ((O00 * z + O01 * zd + oq0[n]) * z
                              + (O10 * z + O11 * zd + oq1[n]) * zd + orr[n])
-                    if E + d_off >= 1e-12 * (abs(E) + abs(d_off)):
+                    total = E + d_off
+                    # the test of funded_at; total < 0 fails it (its right side is ≥ 0)
+                    if total >= 0 and total >= 1e-12 * (abs(E) + abs(d_off)):
                         new = OFF
                         pending = d_off
                     else:
