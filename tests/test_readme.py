@@ -20,3 +20,19 @@ def test_readme_has_example_and_walkthrough():
 @pytest.mark.parametrize("index", range(len(BLOCKS)))
 def test_readme_block_runs(index, capsys):
     exec(compile(BLOCKS[index], f"README block {index}", "exec"), {})
+
+
+def _cli_lines():
+    text = README.read_text(encoding="utf-8")
+    for block in re.findall(r"```sh\n(.*?)```", text, re.S):
+        for line in block.splitlines():
+            line = line.split("#")[0].strip()
+            if line.startswith("symsusp ") and " reproduce" not in line:
+                yield line  # `symsusp reproduce` is exercised by tests/test_report.py
+
+
+@pytest.mark.parametrize("line", list(_cli_lines()))
+def test_readme_cli_line_runs(cli, tmp_path, line):
+    import shlex
+    proc = cli(*shlex.split(line)[1:], cwd=tmp_path)
+    assert proc.returncode == 0, proc.stderr
