@@ -13,23 +13,28 @@ and one period is integrated exactly: s_{n+1} = Φ_j(h) s_n + g_{j,n} with the 2
 exponential in closed form and the input convolution by 4-node Gauss-Legendre quadrature
 (the excitations are closed forms, evaluated at the nodes; error ~ (hω)^8).
 
-Speculative chunks
-------------------
-The mode sequence is sequential (the next mode depends on the state). Rather than a
-Python loop per period, each member advances in chunks of K periods assuming its current
-mode stays: s_{n+k} = Φ^k (s_n + Σ_{i<k} Φ^{-(i+1)} g_{n+i}) (a cumsum), the law is
-evaluated on the whole chunk at once, and the chunk is accepted up to the first period
-whose selected mode differs. All members (strategies, parameter sets, excitations) advance
-together in one vectorised loop; each iteration costs the same few NumPy calls whatever
-the batch size. A member whose chunk was cut after a few periods (the law chatters: a
-sampled sliding mode, or the battery alternating between funded and not) is stepped
-period by period in plain Python floats for a burst instead (same arithmetic), which is
-cheaper than one-period NumPy chunks.
+Advancing the members
+---------------------
+The rig is time-invariant, so Φ_j(h) is computed once per mode, and the input terms
+g_{j,n} of all periods in one vectorised pass (all members together). The mode sequence
+is sequential (the next mode depends on the state), so:
+
+* a switching law (``method="auto"``, default) is stepped period by period in plain
+  Python floats over precomputed lists, a few multiply-adds and one comparison per
+  period (~0.5-1 µs: the 70 s chirp at 1 kHz in 40-110 ms);
+* a law with one mode, and every member with ``method="chunks"``, advances in speculative
+  chunks of K periods assuming its current mode stays: s_{n+k} = Φ^k (s_n +
+  Σ_{i<k} Φ^{-(i+1)} g_{n+i}) (a cumsum), the law evaluated on the whole chunk and the
+  chunk accepted up to the first period whose mode differs; all such members advance
+  together, and a chattering one is stepped in plain-Python bursts. Chunks cost ~60 µs
+  per switch, so for switching laws (1 500-20 000 switches on the chirp) the plain loop is
+  faster (measured in ``bench/control.py``); both give the same modes (tested).
 
 Battery
 -------
 For self-powered members the energy delivered at the terminals over one period is an
-exact quadratic form in s_n (Gauss-Legendre over the period); the negative force is
+exact quadratic form in s_n (Gauss-Legendre over the period, the node states from the
+six-point input interpolant below); the negative force is
 selected only if the stored energy covers that period's draw, so the stored energy never
 goes below zero. Externally powered strategies have an unbounded store.
 """
