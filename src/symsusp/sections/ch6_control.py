@@ -84,6 +84,8 @@ def _modified_skyhook_readings(rig, params, bump, fine, by, f_n):
     finest = {r.strategy: r for r in C.simulate_strategies(rig, ("passive", msk), [bump],
                                                            params, time_step=1e-5)}
     out["p_avg_100k"] = C.percent_change(avg(finest[msk]), avg(finest["passive"]))
+    short = lambda r: np.array(C.averaged_bump_peaks(r, 2e-4))  # noqa: E731
+    out["p_avg_short"] = C.percent_change(short(finest[msk]), short(finest["passive"]))
     passive = np.array(C.bump_peaks(by["passive"]))
     variant = _run_laws(rig, [_active_off_law(params)], [bump])[0]
     out["p_variant"] = C.percent_change(C.bump_peaks(variant), passive)
@@ -168,7 +170,8 @@ def build(outdir, rig, quiet=False) -> Section:
              "-c_sky ż every period on the trough (a sampled sliding mode on ẋ = 0, "
              f"visible in Fig. 6.4): its Point 2 is {msk_fine[1]:+.1f} % at 10 kHz, and "
              f"{ev['p_avg'][1]:+.1f} % (Point 1 {ev['p_avg'][0]:+.1f} %) with ẍ averaged "
-             f"over 1 ms ({ev['p_avg_100k'][1]:+.1f} % at 100 kHz: converged), which "
+             f"over 1 ms ({ev['p_avg_100k'][1]:+.1f} % at 100 kHz: converged; "
+             f"{ev['p_avg_short'][1]:+.1f} % averaged over 0.2 ms), which "
              "removes the chatter and approximates a continuous-time (sliding, Filippov) "
              "controller - closer to, but not, the thesis' -56.8 %. The other "
              "readings do not reproduce it either: c_min = 0 and c_max = c_sky = c(40 Ω) as "
