@@ -11,15 +11,16 @@ from __future__ import annotations
 
 import argparse
 import difflib
-import importlib
+import multiprocessing
+import os
 import pkgutil
 import sys
 import tempfile
-import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import derivations
-from symsusp.codegen import write_module
+from derivations._runner import derive_one
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -39,15 +40,22 @@ def module_names() -> list[str]:
 
 
 def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]:
+    """Derive ``names`` and write their files into ``outdir``.
+
+    Every module is derived in a fresh interpreter: SymPy's caches make the printed form
+    of a result depend on what else the process derived before, so a module must give
+    the same bytes whether it is derived alone or with all the others.
+    """
     written = []
-    for name in names:
-        t0 = time.perf_counter()
-        module = importlib.import_module(f"derivations.{name}").derive()
-        if module.name != name:
-            raise SystemExit(f"derivations/{name}.py: derive() returned module {module.name!r}")
-        written += write_module(module, outdir)
-        if not quiet:
-            print(f"derive {name:<12} {time.perf_counter() - t0:6.1f} s", file=sys.stderr)
+    context = multiprocessing.get_context("spawn")
+    workers = max(1, min(len(names), os.cpu_count() or 1))
+    with ProcessPoolExecutor(workers, mp_context=context, max_tasks_per_child=1) as pool:
+        futures = [pool.submit(derive_one, name, outdir) for name in names]
+        for future in as_completed(futures):
+            name, seconds, paths = future.result()
+            written += paths
+            if not quiet:
+                print(f"derive {name:<12} {seconds:6.1f} s", file=sys.stderr)
     init = outdir / "__init__.py"
     init.write_text(INIT_TEXT.format(names=", ".join(module_names())), encoding="utf-8")
     written.append(init)
