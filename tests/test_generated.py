@@ -82,11 +82,14 @@ def test_outputs_broadcast(module):
 
 
 def test_generation_is_deterministic_under_another_hash_seed(tmp_path):
-    """A derivation under a different PYTHONHASHSEED writes byte-identical files."""
-    pytest.importorskip("sympy")
+    """Every module derived under a fixed PYTHONHASHSEED writes byte-identical files.
+
+    (``make check-generated`` in CI runs under a random seed: two seeds per run.)
+    """
     env = dict(os.environ, PYTHONHASHSEED="12345")
-    subprocess.run([sys.executable, "-m", "derivations", "--quiet", "--out", str(tmp_path),
-                    "damper"], cwd=ROOT, env=env, check=True)
-    for suffix in (".py", ".tex", ".json"):
-        assert (tmp_path / f"damper{suffix}").read_bytes() == \
-            (GENERATED / f"damper{suffix}").read_bytes()
+    subprocess.run([sys.executable, "-m", "derivations", "--quiet", "--out", str(tmp_path)],
+                   cwd=ROOT, env=env, check=True)
+    for name in MODULES:
+        for suffix in (".py", ".tex", ".json"):
+            assert (tmp_path / f"{name}{suffix}").read_bytes() == \
+                (GENERATED / f"{name}{suffix}").read_bytes(), f"{name}{suffix}"
