@@ -2,15 +2,26 @@
 
 from __future__ import annotations
 
+import re
 from html.parser import HTMLParser
 
 import pytest
 
 from symsusp.sections import section_modules
 
-# Thesis figures and tables the report must regenerate / compare (by section).
-REQUIRED_FIGURES = {"Fig. 2.6"}
-REQUIRED_TABLES = {"Table 2.2"}
+# Thesis figures the report must regenerate and tables it must compare.
+REQUIRED_FIGURES = set("""2.6 2.7 2.8 2.9 3.2 3.3 3.4 3.5 3.6 4.1 4.2 4.3 4.4 4.7 4.8 5.4 5.5
+    5.6 5.7 5.13 5.14 5.15 5.21 5.22 5.23 5.24 5.25 5.26 6.3 6.4 6.5 6.6 6.9 6.10
+    6.11""".split())
+REQUIRED_TABLES = {"2.2", "3.1", "4.2", "5.2", "6.4"}  # 6.4: the Ch. 6 bump percentages
+
+
+def _numbers(label: str) -> set[str]:
+    """Figure/table numbers named in a label: 'Figs. 5.21-5.22' -> {'5.21', '5.22'}."""
+    found = set(re.findall(r"\d+\.\d+", label))
+    for chap, lo, hi in re.findall(r"(\d+)\.(\d+)\s*-\s*\d+\.(\d+)", label):
+        found |= {f"{chap}.{n}" for n in range(int(lo), int(hi) + 1)}
+    return found
 
 
 class _Report(HTMLParser):
@@ -68,8 +79,10 @@ def test_figures_and_tables_present_and_non_empty(report):
     _, _, parsed = report
     assert parsed.figures and all(f["size"] > 0 for f in parsed.figures)
     assert all(t["rows"] > 1 for t in parsed.tables)
-    assert REQUIRED_FIGURES <= {f["thesis"] for f in parsed.figures}
-    assert REQUIRED_TABLES <= {t["thesis"] for t in parsed.tables}
+    figures = set().union(*(_numbers(f["thesis"]) for f in parsed.figures))
+    tables = set().union(*(_numbers(t["thesis"]) for t in parsed.tables))
+    assert REQUIRED_FIGURES - figures == set()
+    assert REQUIRED_TABLES - tables == set()
 
 
 def test_report_has_errata_validation_and_bench(report):
