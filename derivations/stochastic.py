@@ -153,6 +153,43 @@ def power_optimum_monic(c_h, E_v2):
     return coeffs, (wc, cmax, meq_s)
 
 
+def power_optimum_reduced(monic, syms):
+    """The monic power-optimum quartic in the dimensionless a = (c_f + k/ω_c)/c_max,
+    b = m_eq ω_c/c_max and φ = c_f/c_max: a polynomial in (a, b, φ).
+
+    The five inputs of :func:`power_optimum_monic` enter only through these three
+    numbers, so a point costs a handful of multiplications before the root solve.
+    """
+    wc, cmax, meq_s = syms
+    a, b, phi = sympy.symbols("a b phi", positive=True)
+    subs = {k: (a * cmax - c_f) * wc, meq_s: b * cmax / wc}
+    reduced = []
+    for co in monic:
+        e = sympy.expand(sympy.cancel(co.subs(subs).subs(c_f, phi * cmax)))
+        assert not e.has(wc) and not e.has(cmax), e
+        sympy.Poly(e, a, b, phi)   # raises PolynomialError unless polynomial in a, b, φ
+        reduced.append(sympy.factor(e))
+    return reduced, (a, b, phi)
+
+
+def monomial_table(polys, variables):
+    """Monomials (exponent tuples, descending) shared by ``polys`` and the table of
+    coefficients [poly][monomial] (expressions in the remaining symbols)."""
+    ps = [sympy.Poly(sympy.expand(e), *variables) for e in polys]
+    monomials = sorted({mono for p in ps for mono in p.monoms()}, reverse=True)
+    return monomials, [[p.coeff_monomial(mono) for mono in monomials] for p in ps]
+
+
+def bivariate_coefficients(coeffs_in_c):
+    """Coefficient table [i][j] of c^i k^j for a list of coefficients of c^i (polynomial
+    in k)."""
+    table = []
+    for co in coeffs_in_c:
+        poly = sympy.Poly(sympy.expand(co), k)     # raises PolynomialError unless polynomial
+        table.append([poly.coeff_monomial(k**j) for j in range(max(poly.degree(), 0) + 1)])
+    return table
+
+
 def printed_coefficients():
     """Thesis eq. 55 (A_i, B_i) and eq. 66 (C_i, D_2), transcribed for comparison only."""
     wc, ceq, meq = omega_c, c_f + c, m + m_i
@@ -203,6 +240,10 @@ def derive() -> Module:
     power_poly = optimum_polynomial(E_P, c)
     assert power_poly.degree() == 4
     monic, monic_syms = power_optimum_monic(c_h, E_v2)
+    reduced, reduced_syms = power_optimum_reduced(monic, monic_syms)
+    reduced_monomials, reduced_table = monomial_table(reduced, reduced_syms[:2])
+    bivariate = {name: bivariate_coefficients(co) for name, co in
+                 (("a_num", a_num), ("a_den", a_den), ("p_num", p_num), ("p_den", p_den))}
     comfort_poly = optimum_polynomial(E_a2, c)
 
     mc = args(*MOTOR_CHAIN)
@@ -271,6 +312,16 @@ def derive() -> Module:
                notes="E[a²] = Σ a_num_i c^i / Σ a_den_i c^i (m²/s⁴), E_P = Σ p_num_i c^i / "
                      "Σ p_den_i c^i (W): a design grid over (k, c) is then a matrix product "
                      "with the powers of c."),
+        Kernel("comfort_power_bivariate_coefficients",
+               "E[a²] and E_P as rational functions of c with coefficients polynomial in k",
+               args("sprung_mass", "inherent_damping", "inertance") + road + mc,
+               tuple(Output(f"{name}_{i}_{j}", table[i][j] + 0 * V,
+                            f"{name.replace('_', ' ')}: coefficient of c^{i} k^{j}")
+                     for name, table in bivariate.items()
+                     for i in range(len(table)) for j in range(len(table[i]))),
+               notes="The coefficients of comfort_power_rational_coefficients expanded in "
+                     "powers of k (BIVARIATE_DEGREES gives the k-degree of each c^i "
+                     "coefficient): a (k, c) grid is then powers(k) · table · powers(c)."),
         Kernel("power_optimum_polynomial",
                "Coefficients of the quartic in c with the sign of ∂E_P/∂c",
                MECH_NO_C + geometry + mc,
@@ -291,6 +342,28 @@ def derive() -> Module:
                thesis="eqs. 69-71",
                notes="x⁴ + e_3 x³ + e_2 x² + e_1 x + e_0 has the sign of -∂E_P/∂c; the power "
                      "optimum is its real root in (0, 1) where it changes sign from - to +."),
+        Kernel("power_optimum_reduced",
+               "The power-optimum monic quartic in x = c/c_max from three dimensionless numbers",
+               (Arg(reduced_syms[0], "a = (c_f + k/ω_c)/c_max, 1", (0.01, 20.0),
+                    "stiffness_number"),
+                Arg(reduced_syms[1], "b = m_eq ω_c/c_max, 1", (0.01, 500.0), "mass_number"),
+                Arg(reduced_syms[2], "φ = c_f/c_max, 1", (1e-4, 0.5), "damping_ratio")),
+               tuple(Output(f"e_{i}", reduced[i] + 0 * reduced_syms[0],
+                            f"coefficient of x^{i}, 1") for i in range(4)),
+               thesis="eqs. 69-71",
+               notes="Same quartic as power_optimum_monic with k = (a c_max - c_f) ω_c, "
+                     "m_eq = b c_max/ω_c, c_f = φ c_max."),
+        Kernel("power_optimum_reduced_table",
+               "Coefficients of e_i of power_optimum_reduced on the monomials a^m b^n",
+               (ARG_CF, Arg(monic_syms[1], "largest electrical damping c_max, N·s/m",
+                            (500.0, 2e4), "maximum_damping")),
+               tuple(Output(f"t_{i}_{j}", reduced_table[i][j].subs(
+                   reduced_syms[2], c_f / monic_syms[1]) + 0 * c_f,
+                   f"coefficient of a^{mono[0]} b^{mono[1]} in e_{i}, 1")
+                     for i in range(4) for j, mono in enumerate(reduced_monomials)),
+               notes="e_i = Σ_j t_i_j a^m_j b^n_j with (m_j, n_j) = REDUCED_MONOMIALS[j] "
+                     "and φ = c_f/c_max: the coefficients for a whole array of (a, b) are "
+                     "one small matrix product."),
         Kernel("comfort_optimum_polynomial",
                "Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c",
                MECH_NO_C + geometry,
@@ -332,6 +405,12 @@ def derive() -> Module:
             "RATIONAL_DEGREES": ({"a_num": len(a_num) - 1, "a_den": len(a_den) - 1,
                                   "p_num": len(p_num) - 1, "p_den": len(p_den) - 1},
                                  "Degrees in c of the rational forms of E[a²] and E_P"),
+            "BIVARIATE_DEGREES": ({name: [len(row) - 1 for row in table]
+                                   for name, table in bivariate.items()},
+                                  "k-degree of each c^i coefficient of the rational forms"),
+            "REDUCED_MONOMIALS": ([list(mono) for mono in reduced_monomials],
+                                  "Exponents (m, n) of the monomials a^m b^n of "
+                                  "power_optimum_reduced_table"),
             "COMFORT_POLYNOMIAL_DEGREE": (comfort_poly.degree(),
                                           "Degree in c of the comfort-optimum polynomial"),
             "COMFORT_FILTER_NUMERATOR": ([float(x) for x in FILTER_NUM],

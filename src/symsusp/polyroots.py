@@ -163,5 +163,103 @@ def companion_roots(coeffs):
     return np.linalg.eigvals(M)
 
 
-__all__ = ["companion_roots", "monic_quartic_real_roots", "monic_quartic_roots",
+__all__ = ["QuarticWorkspace", "companion_roots", "monic_quartic_real_roots", "monic_quartic_roots", "upper_root_two_real",
            "real_quartic_roots_block", "newton_polish", "polyval_ascending"]
+
+
+class QuarticWorkspace:
+    """Preallocated work arrays for :func:`upper_root_two_real` on blocks of ``size``."""
+
+    def __init__(self, size: int):
+        self.size = size
+        self._buffers = np.empty((9, size))
+
+    def views(self, n: int):
+        return tuple(self._buffers[i, :n] for i in range(self._buffers.shape[0]))
+
+
+def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out, two_real):
+    """Largest real root of x⁴ + e3 x³ + e2 x² + e1 x + e0 where it has exactly two real
+    roots (Ferrari + Cardano, real arithmetic, in place, no Newton step).
+
+    Two real roots ⟺ the discriminant of the resolvent cubic is positive: then the
+    resolvent has one real root μ > 0 (Cardano, no trigonometric branch) and the real
+    pair belongs to the Ferrari quadratic with the larger discriminant, whose larger root
+    is ``(√(t + |s|) - sign(q) w)/2 - e3/4`` (t = -2(p + μ), s = 2q/w, w = √(2μ)).
+
+    Parameters
+    ----------
+    e0, e1, e2, e3 : numpy.ndarray
+        1-D coefficient arrays of one block (not modified).
+    workspace : QuarticWorkspace
+        Work arrays at least as long as the block.
+    out : numpy.ndarray
+        Receives the root; NaN or garbage where the quartic does not have exactly two
+        real roots.
+    two_real : numpy.ndarray of bool
+        Receives True where the quartic has exactly two real roots (``out`` is valid).
+    """
+    n = e0.shape[0]
+    e3_2, p, q, r, P, Q, u, t, s = workspace.views(n)
+    np.multiply(e3, e3, out=e3_2)
+    # p = e2 - 3/8 e3²
+    np.multiply(e3_2, -0.375, out=p)
+    p += e2
+    # q = e1 + e3 (e3²/8 - e2/2)
+    np.multiply(e3_2, 0.125, out=q)
+    np.multiply(e2, 0.5, out=t)
+    q -= t
+    q *= e3
+    q += e1
+    # r = e0 + e3 (-e1/4 + e3 (e2/16 - 3 e3²/256))
+    np.multiply(e3_2, -3.0 / 256.0, out=r)
+    np.multiply(e2, 0.0625, out=t)
+    r += t
+    r *= e3
+    np.multiply(e1, 0.25, out=t)
+    r -= t
+    r *= e3
+    r += e0
+    # resolvent 8μ³ + 8pμ² + (2p² - 8r)μ - q², depressed by μ = τ - p/3: τ³ + Pτ + Q
+    np.multiply(p, p, out=t)                  # t = p²
+    np.multiply(t, -1.0 / 12.0, out=P)
+    P -= r
+    np.multiply(t, -1.0 / 108.0, out=Q)       # Q = p (r/3 - p²/108) - q²/8
+    np.multiply(r, 1.0 / 3.0, out=u)
+    Q += u
+    Q *= p
+    np.multiply(q, q, out=u)
+    u *= 0.125
+    Q -= u
+    # D = Q²/4 + P³/27 > 0: one real τ = u - P/(3u), u = cbrt(-Q/2 - sign(Q)√D)
+    np.multiply(P, P, out=t)
+    t *= P
+    t *= 1.0 / 27.0
+    np.multiply(Q, Q, out=u)
+    u *= 0.25
+    t += u
+    np.greater(t, 0.0, out=two_real)
+    np.sqrt(t, out=t)
+    np.copysign(t, Q, out=t)
+    np.multiply(Q, -0.5, out=u)
+    u -= t
+    np.cbrt(u, out=u)
+    np.divide(P, u, out=t)                    # τ = u - P/(3u); μ = τ - p/3
+    t *= -1.0 / 3.0
+    u += t
+    np.multiply(p, -1.0 / 3.0, out=t)
+    u += t                                    # u = μ
+    p += u                                    # t = -2(p + μ)
+    p *= -2.0
+    np.multiply(u, 2.0, out=u)
+    np.sqrt(u, out=u)                         # u = w
+    np.divide(q, u, out=s)                    # |s| = 2|q|/w
+    np.abs(s, out=s)
+    s *= 2.0
+    s += p
+    np.sqrt(s, out=s)
+    np.copysign(u, q, out=u)
+    s -= u
+    s *= 0.5
+    np.multiply(e3, 0.25, out=t)
+    np.subtract(s, t, out=out)

@@ -22,8 +22,8 @@ from symsusp import spectral as _spectral
 from symsusp.errors import InputError, require_choice, require_finite
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
-from symsusp.polyroots import (_real_quartic_block, companion_roots, monic_quartic_real_roots,
-                               newton_polish, polyval_ascending)
+from symsusp.polyroots import (QuarticWorkspace, companion_roots, monic_quartic_real_roots,
+                               newton_polish, polyval_ascending, upper_root_two_real)
 
 THESIS_NORMALISATION = 1.0 / math.pi
 """Factor from the ISO one-sided variance to the thesis' (1/2π)∫_{-∞}^{∞} convention."""
@@ -191,12 +191,27 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
             "rms_relative_displacement": np.sqrt(resp.E_z2)}
 
 
+_GRID_BLOCK = 1 << 15
+
+
+def _bivariate_tables(rig, road: Road):
+    """{name: table[i][j]} of the c^i k^j coefficients of E[a²] and E_P (generated)."""
+    co = _gen.comfort_power_bivariate_coefficients(
+        rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed, road.roughness,
+        road.footprint, *_chain(rig).values())
+    return {name: [[float(getattr(co, f"{name}_{i}_{j}")) for j in range(dk + 1)]
+                   for i, dk in enumerate(degrees)]
+            for name, degrees in _gen.BIVARIATE_DEGREES.items()}
+
+
 def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True):
     """RMS_a (weighted, thesis filter) and E_P on the grid spring_constants × dampings.
 
-    E[a²] and E_P are rational in c (generated coefficients per k), so the whole grid is
-    four matrix products with the powers of c and three element-wise passes, done in
-    cache-sized column blocks.
+    E[a²] and E_P are rational in c with coefficients polynomial in k (generated
+    ``comfort_power_bivariate_coefficients``, evaluated once per call): the per-k
+    coefficients are one small matrix product, and each block of rows of the grid is a
+    matrix product with the powers of c written straight into the result, a division
+    in place and (for RMS_a) a square root in place.
 
     Parameters
     ----------
@@ -211,40 +226,49 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
         m/s² and W.
     """
     road.require_closed_form()
+    if np.ndim(road.speed) or np.ndim(road.footprint):
+        raise InputError("grid_metrics needs a scalar speed and footprint (one road); "
+                         "use metrics() for arrays of roads")
     k = np.asarray(spring_constants, dtype=float).ravel()
     c = np.asarray(dampings, dtype=float).ravel()
     if check:
         check_hurwitz(rig, road, k[:, None], c[None, [0, -1]])
-    co = _gen.comfort_power_rational_coefficients(
-        k, rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed, road.roughness,
-        road.footprint, *_chain(rig).values())
-    deg = _gen.RATIONAL_DEGREES
-    scale = float(np.max(np.abs(c))) or 1.0       # x = c/scale keeps the powers near 1
-    x = c / scale
-    powers = np.vstack([x**i for i in range(max(deg.values()) + 1)])
+    tables = _bivariate_tables(rig, road)
+    # Scaled variables x = c/c_scale, y = k/k_scale keep the powers near 1.
+    c_scale = float(np.max(np.abs(c))) or 1.0
+    k_scale = float(np.max(np.abs(k))) or 1.0
+    deg_c = max(len(t) for t in tables.values()) - 1
+    deg_k = max(len(row) for t in tables.values() for row in t) - 1
+    powers_c = np.vstack([(c / c_scale) ** i for i in range(deg_c + 1)])
+    powers_k = np.column_stack([(k / k_scale) ** j for j in range(deg_k + 1)])
 
-    def matrix(prefix):
-        n = deg[prefix] + 1
-        return np.column_stack([getattr(co, f"{prefix}_{i}") * scale**i for i in range(n)])
+    def per_k(name):
+        """(n_k, deg + 1) coefficients of the powers of x for every k."""
+        t = np.zeros((deg_k + 1, len(tables[name])))
+        for i, row in enumerate(tables[name]):
+            for j, value in enumerate(row):
+                t[j, i] = value * k_scale**j * c_scale**i
+        return powers_k @ t
 
-    mats = {name: matrix(name) for name in ("a_num", "a_den", "p_num", "p_den")}
-    rms_a = np.empty((k.size, c.size))
-    e_p = np.empty((k.size, c.size))
-    # Column blocks small enough for the cache: only the two results go to main memory.
-    width = max(1, min(c.size, (1 << 16) // max(1, k.size)))
-    top = np.empty((k.size, width))
-    bottom = np.empty((k.size, width))
-    for start in range(0, c.size, width):
-        sl = slice(start, min(start + width, c.size))
-        n = sl.stop - sl.start
-        t, b = top[:, :n], bottom[:, :n]
-        np.matmul(mats["a_num"], powers[:deg["a_num"] + 1, sl], out=t)
-        np.matmul(mats["a_den"], powers[:deg["a_den"] + 1, sl], out=b)
-        np.divide(t, b, out=t)
-        np.sqrt(t, out=rms_a[:, sl])
-        np.matmul(mats["p_num"], powers[:deg["p_num"] + 1, sl], out=t)
-        np.matmul(mats["p_den"], powers[:deg["p_den"] + 1, sl], out=b)
-        np.divide(t, b, out=e_p[:, sl])
+    names = ("a_num", "a_den", "p_num", "p_den")
+    # (4, n_k, deg_c + 1): the four polynomials in x for every k, zero-padded to one degree
+    stacked = np.zeros((len(names), k.size, deg_c + 1))
+    for n, name in enumerate(names):
+        block = per_k(name)
+        stacked[n, :, :block.shape[1]] = block
+    # One allocation for both results (views): a freed 16 MB block stays in the heap for
+    # the next call instead of being unmapped and re-zeroed page by page.
+    rms_a, e_p = np.empty((2, k.size, c.size))
+    rows = max(1, _GRID_BLOCK // max(1, c.size))    # a block of rows stays in cache
+    work = np.empty(len(names) * rows * c.size)
+    for start in range(0, k.size, rows):
+        sl = slice(start, min(start + rows, k.size))
+        v = work[:len(names) * (sl.stop - sl.start) * c.size].reshape(len(names), -1, c.size)
+        np.matmul(stacked[:, sl].reshape(-1, deg_c + 1), powers_c,
+                  out=v.reshape(-1, c.size))      # all four polynomials, one product
+        np.divide(v[0], v[1], out=rms_a[sl])
+        np.sqrt(rms_a[sl], out=rms_a[sl])
+        np.divide(v[2], v[3], out=e_p[sl])
     return rms_a, e_p
 
 
@@ -257,35 +281,87 @@ def expected_power(rig, road: Road, spring_constant, electrical_damping):
 
 _BLOCK = 1 << 15
 
+_OMEGA_C_PER_V_OVER_W = float(_gen.tire_cutoff(1.0, 1.0))   # ω_c = 0.8π V/W, eq. 47
 
-def _c_opt_block(rig, chain, c_max, k, speed, footprint):
-    """Power-optimal x = c/c_max for one block; also the rows with several maxima."""
-    omega_c = (0.8 * np.pi) * speed / footprint
-    e0, e1, e2, e3 = _gen.power_optimum_monic(k, rig.sprung_mass + rig.inertance,
-                                              rig.inherent_damping, omega_c, c_max)
-    falling = 1.0      # the monic form has the sign of -∂E_P/∂c (asserted in the derivation)
-    best = np.full(k.shape, np.nan)
-    count = np.zeros(k.shape, dtype=np.int8)
-    for r in _real_quartic_block(e0, e1, e2, e3):
-        slope = ((4.0 * r + 3.0 * e3) * r + 2.0 * e2) * r + e1
-        cand = (r > 0) & (r < 1) & (slope * falling > 0)
-        best = np.where(cand & (count == 0), r, best)
-        count += cand
-    for _ in range(2):   # Newton polish on the monic quartic
-        f = (((best + e3) * best + e2) * best + e1) * best + e0
-        fp = ((4.0 * best + 3.0 * e3) * best + 2.0 * e2) * best + e1
-        best = best - f / fp
-    return best * c_max, count > 1
+
+class _PowerOptimumWorkspace:
+    """Work arrays for one block of :func:`power_optimal_damping` (no allocation per block).
+
+    ``basis`` holds the monomials a^m b^n of ``REDUCED_MONOMIALS`` (degree ≤ 2); a and b
+    are computed straight into their rows.
+    """
+
+    def __init__(self, size: int):
+        monomials = [tuple(m) for m in _gen.REDUCED_MONOMIALS]
+        assert set(monomials) <= {(2, 0), (1, 1), (0, 2), (1, 0), (0, 1), (0, 0)}, monomials
+        self.row = {m: j for j, m in enumerate(monomials)}
+        self.basis = np.empty((len(monomials), size))
+        spare = np.empty((2, size))
+        self.a = self.basis[self.row[(1, 0)]] if (1, 0) in self.row else spare[0]
+        self.b = self.basis[self.row[(0, 1)]] if (0, 1) in self.row else spare[1]
+        if (0, 0) in self.row:
+            self.basis[self.row[(0, 0)]] = 1.0
+        self.coefficients = np.empty((4, size))
+        self.f, self.d = np.empty((2, size))
+        self.quartic = QuarticWorkspace(size)
+        self.two_real, self.inside = np.empty((2, size), dtype=bool)
+
+
+def _c_opt_block(table, constants, k, speed, footprint, ws, out):
+    """Power-optimal x = c/c_max for one block, written to ``out``; returns the mask of the
+    points the fast path covers (exactly two real roots and the root in (0, 1))."""
+    inherent_over_max, one_over_max, mass_over_max = constants
+    n = k.shape[0]
+    a, b, f, d = ws.a[:n], ws.b[:n], ws.f[:n], ws.d[:n]
+    np.divide(speed, footprint, out=b)
+    b *= _OMEGA_C_PER_V_OVER_W                  # b = ω_c for now
+    np.divide(k, b, out=a)                      # a = (c_f + k/ω_c)/c_max
+    a *= one_over_max
+    a += inherent_over_max
+    b *= mass_over_max                          # b = m_eq ω_c/c_max
+    basis = ws.basis[:, :n]
+    for pair, (x, y) in (((2, 0), (a, a)), ((1, 1), (a, b)), ((0, 2), (b, b))):
+        if pair in ws.row:
+            np.multiply(x, y, out=basis[ws.row[pair]])
+    e = ws.coefficients[:, :n]
+    np.matmul(table, basis, out=e)
+    e0, e1, e2, e3 = e
+    two_real, inside = ws.two_real[:n], ws.inside[:n]
+    upper_root_two_real(e0, e1, e2, e3, ws.quartic, out, two_real)
+    # One Newton step (Horner with synthetic division): Ferrari alone is good to ~1e-11.
+    np.add(out, e3, out=f)
+    np.add(out, f, out=d)
+    f *= out
+    f += e2
+    d *= out
+    d += f
+    f *= out
+    f += e1
+    d *= out
+    d += f
+    f *= out
+    f += e0
+    f /= d
+    out -= f
+    np.greater(out, 0.0, out=inside)
+    two_real &= inside
+    np.less(out, 1.0, out=inside)
+    two_real &= inside
+    return two_real
 
 
 def power_optimal_damping(rig, road: Road, spring_constant):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
 
-    The quartic ∂E_P/∂c = 0 in x = c/c_max (generated monic coefficients,
-    ``power_optimum_monic``) is solved by Ferrari's method in real arithmetic; the
-    maximiser is the real root in (0, 1) where ∂E_P/∂c changes sign from + to - (the
-    largest E_P if there are several), polished by two Newton steps. Evaluated in
-    cache-sized blocks.
+    ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients depend only on
+    a = (c_f + k/ω_c)/c_max, b = m_eq ω_c/c_max and φ = c_f/c_max (generated
+    ``power_optimum_reduced_table``: one small matrix product per block). Where the quartic
+    has exactly two real roots (a positive resolvent-cubic discriminant; all but a few
+    points in 10⁴ of the design space) its value at 0 is negative, so the maximiser is its
+    largest root; it comes from Ferrari's method in real arithmetic without branches and
+    one Newton step. Elsewhere (four real roots, or no interior maximum) the general
+    path keeps every root in (0, 1) where ∂E_P/∂c changes sign from + to - and the
+    largest E_P among them. Evaluated in cache-sized blocks with preallocated work arrays.
 
     Parameters
     ----------
@@ -306,16 +382,23 @@ def power_optimal_damping(rig, road: Road, spring_constant):
     flat = [np.ascontiguousarray(np.broadcast_to(np.asarray(x, dtype=float), shape)).ravel()
             for x in (spring_constant, road.speed, road.footprint)]
     n = flat[0].size
-    chain = tuple(_chain(rig).values())
     c_max = rig.maximum_damping
+    phi = rig.inherent_damping / c_max
+    table = np.array(_gen.power_optimum_reduced_table(rig.inherent_damping, c_max),
+                     dtype=float).reshape(4, -1)
+    constants = (phi, 1.0 / c_max, (rig.sprung_mass + rig.inertance) / c_max)
+    ws = _PowerOptimumWorkspace(min(n, _BLOCK))
     out = np.empty(n)
-    several = np.zeros(n, dtype=bool)
+    fallback = []
     with np.errstate(all="ignore"):
         for start in range(0, n, _BLOCK):
             sl = slice(start, start + _BLOCK)
-            out[sl], several[sl] = _c_opt_block(rig, chain, c_max, *(f[sl] for f in flat))
-    if several.any():    # rare: two interior maxima; resolve by comparing E_P
-        idx = np.nonzero(several)[0]
+            ok = _c_opt_block(table, constants, *(f[sl] for f in flat), ws, out[sl])
+            if not ok.all():
+                fallback.append(start + np.flatnonzero(~ok))
+    out *= c_max
+    if fallback:
+        idx = np.concatenate(fallback)
         sub = Road(road.roughness, flat[1][idx], flat[2][idx], road.waviness)
         out[idx] = _power_optimal_damping_general(rig, sub, flat[0][idx])
     return out.reshape(shape)
