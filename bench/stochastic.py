@@ -10,7 +10,7 @@ high-precision reference (mpmath, 30-40 digits):
   spectral densities (plain Python complex arithmetic, split at the resonance). The
   reference is ``mpmath.quad`` of the same densities at 30 digits on random grid points.
   The closed form's worst relative error there is ε_cf; quad's ``epsrel`` is the loosest
-  of a ladder (1e-8 … 1.2e-14, quad's floor) whose worst error on the same points is
+  of a ladder (1e-4 … 1.2e-14, quad's floor) whose worst error on the same points is
   ≤ ε_cf, or the tightest if none reaches it. Also measured in the same run: the
   general kernels at 10⁶ scattered points (``scattered_ns_per_point``) and a plain
   streaming pass ``out[:] = k + c`` over 10⁶-point input and output arrays
@@ -31,10 +31,11 @@ from __future__ import annotations
 
 import math
 import time
+import warnings
 
 import mpmath
 import numpy as np
-from scipy.integrate import quad
+from scipy.integrate import IntegrationWarning, quad
 from scipy.optimize import minimize_scalar
 
 from symsusp import stochastic as st
@@ -43,8 +44,8 @@ from symsusp.rig import DEFAULT_RIG
 
 N = 1_000_000
 SUBSAMPLE = 20
-REPEATS = 15
-QUAD_LADDER = (1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1.2e-14)
+REPEATS = 25
+QUAD_LADDER = (1e-4, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12, 1e-13, 1.2e-14)
 XATOL_LADDER = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-12)    # × c_max
 
 
@@ -141,19 +142,21 @@ def closed_form_entry(rig):
              road.footprint) for i, j in idx]
     reference = [_reference_point(*a) for a in args]
     closed_error = _relative_error([(rms_a[i, j], e_p[i, j]) for i, j in idx], reference)
-    ladder = {eps: _relative_error([_quad_point(*a, epsrel=eps) for a in args], reference)
-              for eps in QUAD_LADDER}
+    with warnings.catch_warnings():       # the loosest rungs may warn; their error is measured
+        warnings.simplefilter("ignore", IntegrationWarning)
+        ladder = {eps: _relative_error([_quad_point(*a, epsrel=eps) for a in args], reference)
+                  for eps in QUAD_LADDER}
     matching = [eps for eps in QUAD_LADDER if ladder[eps] <= closed_error]
     epsrel = matching[0] if matching else QUAD_LADDER[-1]
     slow, results = _best(lambda: [_quad_point(*a, epsrel=epsrel) for a in args], 3)
     slow /= SUBSAMPLE
+    choice = "the loosest" if matching else "none reaches the closed form; the tightest"
     worst = max(max(abs(rms_a[i, j] / q[0] - 1), abs(e_p[i, j] / q[1] - 1))
                 for (i, j), q in zip(idx, results))
     return {
         "ratio": slow / (fast / N),
         "baseline": f"per-point Python loop of scipy.integrate.quad (epsrel {epsrel:g}, "
-                    f"{'the loosest' if matching else 'none reaches the closed form; the tightest'}"
-                    f" of {list(QUAD_LADDER)} at the closed form's accuracy) of the "
+                    f"{choice} of {list(QUAD_LADDER)} at the closed form's accuracy) of the "
                     f"weighted-acceleration and relative-velocity spectral densities (plain "
                     f"Python complex arithmetic), {SUBSAMPLE} random grid points",
         "ns_per_point": fast / N * 1e9,

@@ -241,7 +241,16 @@ def derive() -> Module:
     assert power_poly.degree() == 4
     monic, monic_syms = power_optimum_monic(c_h, E_v2)
     reduced, reduced_syms = power_optimum_reduced(monic, monic_syms)
-    reduced_monomials, reduced_table = monomial_table(reduced, reduced_syms[:2])
+    lam, sig = sympy.symbols("lambda sigma", positive=True)
+    wc_s, cmax_s, meq_s = monic_syms
+    # k = λσ and ω_c = 0.8π V/W with V = σW
+    to_lambda_sigma = {reduced_syms[0]: (c_f + lam * sig / omega_c) / cmax_s,
+                       reduced_syms[1]: meq_s * omega_c / cmax_s,
+                       reduced_syms[2]: c_f / cmax_s}
+    in_lambda_sigma = [sympy.expand(e.xreplace(to_lambda_sigma).subs(V, sig * W))
+                       for e in reduced]
+    assert not any(e.has(V) or e.has(W) for e in in_lambda_sigma)
+    monomials_lambda_sigma, table_lambda_sigma = monomial_table(in_lambda_sigma, (lam, sig))
     bivariate = {name: bivariate_coefficients(co) for name, co in
                  (("a_num", a_num), ("a_den", a_den), ("p_num", p_num), ("p_den", p_den))}
     comfort_poly = optimum_polynomial(E_a2, c)
@@ -353,17 +362,22 @@ def derive() -> Module:
                thesis="eqs. 69-71",
                notes="Same quartic as power_optimum_monic with k = (a c_max - c_f) ω_c, "
                      "m_eq = b c_max/ω_c, c_f = φ c_max."),
-        Kernel("power_optimum_reduced_table",
-               "Coefficients of e_i of power_optimum_reduced on the monomials a^m b^n",
-               (ARG_CF, Arg(monic_syms[1], "largest electrical damping c_max, N·s/m",
+        Kernel("power_optimum_table",
+               "Coefficients of the power-optimum monic quartic on monomials of σ = V/W and "
+               "λ = k W/V",
+               (Arg(monic_syms[2], "equivalent mass m_eq = m + m', kg", (10.0, 100.0),
+                    "equivalent_mass"),
+                ARG_CF, Arg(monic_syms[1], "largest electrical damping c_max, N·s/m",
                             (500.0, 2e4), "maximum_damping")),
-               tuple(Output(f"t_{i}_{j}", reduced_table[i][j].subs(
-                   reduced_syms[2], c_f / monic_syms[1]) + 0 * c_f,
-                   f"coefficient of a^{mono[0]} b^{mono[1]} in e_{i}, 1")
-                     for i in range(4) for j, mono in enumerate(reduced_monomials)),
-               notes="e_i = Σ_j t_i_j a^m_j b^n_j with (m_j, n_j) = REDUCED_MONOMIALS[j] "
-                     "and φ = c_f/c_max: the coefficients for a whole array of (a, b) are "
-                     "one small matrix product."),
+               tuple(Output(f"t_{i}_{j}", table_lambda_sigma[i][j] + 0 * c_f,
+                            f"coefficient of λ^{mono[0]} σ^{mono[1]} in e_{i}, "
+                            f"(N·s/m)^-{mono[0]} s^{mono[1]}")
+                     for i in range(4) for j, mono in enumerate(monomials_lambda_sigma)),
+               thesis="eqs. 69-71",
+               notes="e_i of power_optimum_reduced = Σ_j t_i_j λ^m_j σ^n_j with (m_j, n_j) = "
+                     "POWER_OPTIMUM_MONOMIALS[j], σ = V/W (1/s), λ = k W/V (N·s/m; λσ = k): "
+                     "a = (c_f + λ/(0.8π))/c_max, b = 0.8π m_eq σ/c_max. The coefficients for "
+                     "a whole array of (k, V, W) are then one small matrix product."),
         Kernel("comfort_optimum_polynomial",
                "Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c",
                MECH_NO_C + geometry,
@@ -408,9 +422,9 @@ def derive() -> Module:
             "BIVARIATE_DEGREES": ({name: [len(row) - 1 for row in table]
                                    for name, table in bivariate.items()},
                                   "k-degree of each c^i coefficient of the rational forms"),
-            "REDUCED_MONOMIALS": ([list(mono) for mono in reduced_monomials],
-                                  "Exponents (m, n) of the monomials a^m b^n of "
-                                  "power_optimum_reduced_table"),
+            "POWER_OPTIMUM_MONOMIALS": ([list(mono) for mono in monomials_lambda_sigma],
+                                        "Exponents (m, n) of the monomials λ^m σ^n of "
+                                        "power_optimum_table"),
             "COMFORT_POLYNOMIAL_DEGREE": (comfort_poly.degree(),
                                           "Degree in c of the comfort-optimum polynomial"),
             "COMFORT_FILTER_NUMERATOR": ([float(x) for x in FILTER_NUM],

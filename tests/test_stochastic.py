@@ -328,3 +328,25 @@ def test_grid_metrics_matches_kernels_and_quadrature(rng):
         assert rms_a[i, j] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
     with pytest.raises(InputError, match="Hurwitz"):
         st.grid_metrics(DEFAULT_RIG, road, ks, np.array([-500.0, 100.0]))
+
+
+def test_power_optimum_fast_path_matches_general_path(rng):
+    """The branch-free two-real-root path equals the all-roots path (2 × 10⁵ points per
+    rig, including points with four real roots that go to the general path)."""
+    n = 200_000
+    for rig in _rigs():
+        k = np.exp(rng.uniform(np.log(5e3), np.log(1e5), n))
+        V = rng.uniform(10, 150, n) / 3.6
+        W = rng.uniform(0.05, 0.5, n)
+        road = st.Road(256e-6, V, W)
+        fast = st.power_optimal_damping(rig, road, k)
+        general = st._power_optimal_damping_general(rig, road, k)
+        np.testing.assert_array_equal(np.isnan(fast), np.isnan(general))
+        finite = np.isfinite(general)
+        np.testing.assert_allclose(fast[finite], general[finite], rtol=1e-12)
+
+
+def test_grid_metrics_needs_one_road():
+    road = st.Road(256e-6, np.array([10.0, 20.0]), 0.1)
+    with pytest.raises(InputError, match="scalar speed"):
+        st.grid_metrics(DEFAULT_RIG, road, [2e4, 3e4], [100.0, 200.0])

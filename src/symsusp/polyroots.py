@@ -1,7 +1,9 @@
-"""Vectorised closed-form roots of real quartics (Ferrari + Cardano, complex arithmetic).
+"""Vectorised closed-form roots of real quartics (Ferrari + Cardano).
 
 Used for the power-optimal damping: millions of quartics at once, no Python loop over
-points. Work is done in blocks that fit in cache.
+points. Work is done in blocks that fit in cache; :func:`upper_root_two_real` (the fast
+path of ``symsusp.stochastic.power_optimal_damping``) works in place in preallocated
+arrays, without branches or temporaries.
 """
 
 from __future__ import annotations
@@ -163,29 +165,30 @@ def companion_roots(coeffs):
     return np.linalg.eigvals(M)
 
 
-__all__ = ["QuarticWorkspace", "companion_roots", "monic_quartic_real_roots", "monic_quartic_roots", "upper_root_two_real",
-           "real_quartic_roots_block", "newton_polish", "polyval_ascending"]
-
 
 class QuarticWorkspace:
     """Preallocated work arrays for :func:`upper_root_two_real` on blocks of ``size``."""
 
     def __init__(self, size: int):
         self.size = size
-        self._buffers = np.empty((9, size))
+        self._buffers = np.empty((10, size))
 
     def views(self, n: int):
         return tuple(self._buffers[i, :n] for i in range(self._buffers.shape[0]))
 
 
-def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out, two_real):
+def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
     """Largest real root of x⁴ + e3 x³ + e2 x² + e1 x + e0 where it has exactly two real
-    roots (Ferrari + Cardano, real arithmetic, in place, no Newton step).
+    roots (Ferrari + Cardano in real arithmetic, in place, one Newton step).
 
-    Two real roots ⟺ the discriminant of the resolvent cubic is positive: then the
-    resolvent has one real root μ > 0 (Cardano, no trigonometric branch) and the real
-    pair belongs to the Ferrari quadratic with the larger discriminant, whose larger root
-    is ``(√(t + |s|) - sign(q) w)/2 - e3/4`` (t = -2(p + μ), s = 2q/w, w = √(2μ)).
+    With h = e3/4 and x = y - h the quartic is y⁴ + p y² + q y + r. Two real roots ⟺
+    the resolvent cubic (8μ³ + 8pμ² + (2p² - 8r)μ - q² = 0, depressed by μ = τ - p/3 to
+    τ³ - 3Pτ - 2Q with P = (p/6)² + r/3, Q = (q/4)² + (p/6)((p/6)² - r)) has a positive
+    discriminant D = Q² - P³: then its one real root is τ = v + P/v with
+    v = cbrt(Q + sign(Q)√D), μ > 0 (no trigonometric branch), and the real pair belongs to
+    the Ferrari quadratic with the larger discriminant, whose larger root is
+    y = √(-(p + μ)/2 + |q|/(4ω)) - sign(q) ω with ω = √(μ/2). One Newton step on the
+    original quartic takes x from ≈ 1e-11 (relative) to rounding level.
 
     Parameters
     ----------
@@ -194,72 +197,76 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out, two_re
     workspace : QuarticWorkspace
         Work arrays at least as long as the block.
     out : numpy.ndarray
-        Receives the root; NaN or garbage where the quartic does not have exactly two
-        real roots.
-    two_real : numpy.ndarray of bool
-        Receives True where the quartic has exactly two real roots (``out`` is valid).
+        Receives the root; NaN where D < 0 (four real roots: the caller's general path).
     """
     n = e0.shape[0]
-    e3_2, p, q, r, P, Q, u, t, s = workspace.views(n)
-    np.multiply(e3, e3, out=e3_2)
-    # p = e2 - 3/8 e3²
-    np.multiply(e3_2, -0.375, out=p)
+    h, h2, p, q, r, a, P, Q, t, y = workspace.views(n)
+    np.multiply(e3, 0.25, out=h)
+    np.multiply(h, h, out=h2)
+    np.multiply(h2, -6.0, out=p)              # p = e2 - 6h²
     p += e2
-    # q = e1 + e3 (e3²/8 - e2/2)
-    np.multiply(e3_2, 0.125, out=q)
-    np.multiply(e2, 0.5, out=t)
+    np.multiply(h2, 8.0, out=q)               # q = e1 + h (8h² - 2e2)
+    np.multiply(e2, 2.0, out=t)
     q -= t
-    q *= e3
+    q *= h
     q += e1
-    # r = e0 + e3 (-e1/4 + e3 (e2/16 - 3 e3²/256))
-    np.multiply(e3_2, -3.0 / 256.0, out=r)
-    np.multiply(e2, 0.0625, out=t)
-    r += t
-    r *= e3
-    np.multiply(e1, 0.25, out=t)
-    r -= t
-    r *= e3
+    np.multiply(h2, -3.0, out=r)              # r = e0 + h (-e1 + h (e2 - 3h²))
+    r += e2
+    r *= h
+    r -= e1
+    r *= h
     r += e0
-    # resolvent 8μ³ + 8pμ² + (2p² - 8r)μ - q², depressed by μ = τ - p/3: τ³ + Pτ + Q
-    np.multiply(p, p, out=t)                  # t = p²
-    np.multiply(t, -1.0 / 12.0, out=P)
-    P -= r
-    np.multiply(t, -1.0 / 108.0, out=Q)       # Q = p (r/3 - p²/108) - q²/8
-    np.multiply(r, 1.0 / 3.0, out=u)
-    Q += u
-    Q *= p
-    np.multiply(q, q, out=u)
-    u *= 0.125
-    Q -= u
-    # D = Q²/4 + P³/27 > 0: one real τ = u - P/(3u), u = cbrt(-Q/2 - sign(Q)√D)
-    np.multiply(P, P, out=t)
+    np.multiply(p, 1.0 / 6.0, out=a)          # a = p/6
+    np.multiply(a, a, out=t)                  # t = (p/6)²
+    np.multiply(r, 1.0 / 3.0, out=P)
+    P += t
+    np.subtract(t, r, out=Q)
+    Q *= a
+    np.multiply(q, 0.25, out=t)
+    t *= t
+    Q += t
+    np.multiply(P, P, out=t)                  # D = Q² - P³
     t *= P
-    t *= 1.0 / 27.0
-    np.multiply(Q, Q, out=u)
-    u *= 0.25
-    t += u
-    np.greater(t, 0.0, out=two_real)
-    np.sqrt(t, out=t)
+    np.multiply(Q, Q, out=y)
+    np.subtract(y, t, out=t)
+    np.sqrt(t, out=t)                         # NaN where D < 0
     np.copysign(t, Q, out=t)
-    np.multiply(Q, -0.5, out=u)
-    u -= t
-    np.cbrt(u, out=u)
-    np.divide(P, u, out=t)                    # τ = u - P/(3u); μ = τ - p/3
-    t *= -1.0 / 3.0
-    u += t
-    np.multiply(p, -1.0 / 3.0, out=t)
-    u += t                                    # u = μ
-    p += u                                    # t = -2(p + μ)
-    p *= -2.0
-    np.multiply(u, 2.0, out=u)
-    np.sqrt(u, out=u)                         # u = w
-    np.divide(q, u, out=s)                    # |s| = 2|q|/w
-    np.abs(s, out=s)
-    s *= 2.0
-    s += p
-    np.sqrt(s, out=s)
-    np.copysign(u, q, out=u)
-    s -= u
-    s *= 0.5
-    np.multiply(e3, 0.25, out=t)
-    np.subtract(s, t, out=out)
+    t += Q
+    np.cbrt(t, out=t)                         # v
+    np.divide(P, t, out=y)
+    t += y                                    # τ = v + P/v
+    a *= 2.0
+    t -= a                                    # μ = τ - p/3
+    p += t                                    # p + μ (p is rebuilt below)
+    p *= -0.5
+    t *= 0.5
+    np.sqrt(t, out=t)                         # ω = √(μ/2)
+    np.abs(q, out=y)
+    y /= t
+    y *= 0.25
+    y += p
+    np.sqrt(y, out=y)
+    np.copysign(t, q, out=t)
+    y -= t                                    # y = √(-(p + μ)/2 + |q|/(4ω)) - sign(q) ω
+    np.subtract(y, h, out=out)
+    # One Newton step on the original quartic (the shift to y costs accuracy when h ≫ x):
+    # Horner with synthetic division, f = (((x + e3) x + e2) x + e1) x + e0.
+    np.add(out, e3, out=P)
+    np.add(out, P, out=Q)
+    P *= out
+    P += e2
+    Q *= out
+    Q += P
+    P *= out
+    P += e1
+    Q *= out
+    Q += P                                    # f'
+    P *= out
+    P += e0                                   # f
+    P /= Q
+    out -= P
+
+
+__all__ = ["QuarticWorkspace", "companion_roots", "monic_quartic_real_roots",
+           "monic_quartic_roots", "newton_polish", "polyval_ascending",
+           "real_quartic_roots_block", "upper_root_two_real"]

@@ -281,81 +281,60 @@ def expected_power(rig, road: Road, spring_constant, electrical_damping):
 
 _BLOCK = 1 << 15
 
-_OMEGA_C_PER_V_OVER_W = float(_gen.tire_cutoff(1.0, 1.0))   # ω_c = 0.8π V/W, eq. 47
-
-
 class _PowerOptimumWorkspace:
     """Work arrays for one block of :func:`power_optimal_damping` (no allocation per block).
 
-    ``basis`` holds the monomials a^m b^n of ``REDUCED_MONOMIALS`` (degree ≤ 2); a and b
-    are computed straight into their rows.
+    ``basis`` holds the monomials λ^m σ^n of ``POWER_OPTIMUM_MONOMIALS`` (σ = V/W,
+    λ = kW/V, degree ≤ 2); σ and λ are computed straight into their rows and λσ is k.
     """
 
     def __init__(self, size: int):
-        monomials = [tuple(m) for m in _gen.REDUCED_MONOMIALS]
+        monomials = [tuple(m) for m in _gen.POWER_OPTIMUM_MONOMIALS]
         assert set(monomials) <= {(2, 0), (1, 1), (0, 2), (1, 0), (0, 1), (0, 0)}, monomials
         self.row = {m: j for j, m in enumerate(monomials)}
         self.basis = np.empty((len(monomials), size))
         spare = np.empty((2, size))
-        self.a = self.basis[self.row[(1, 0)]] if (1, 0) in self.row else spare[0]
-        self.b = self.basis[self.row[(0, 1)]] if (0, 1) in self.row else spare[1]
+        self.lam = self.basis[self.row[(1, 0)]] if (1, 0) in self.row else spare[0]
+        self.sig = self.basis[self.row[(0, 1)]] if (0, 1) in self.row else spare[1]
         if (0, 0) in self.row:
             self.basis[self.row[(0, 0)]] = 1.0
         self.coefficients = np.empty((4, size))
-        self.f, self.d = np.empty((2, size))
         self.quartic = QuarticWorkspace(size)
-        self.two_real, self.inside = np.empty((2, size), dtype=bool)
+        self.inside, self.below = np.empty((2, size), dtype=bool)
 
 
-def _c_opt_block(table, constants, k, speed, footprint, ws, out):
-    """Power-optimal x = c/c_max for one block, written to ``out``; returns the mask of the
-    points the fast path covers (exactly two real roots and the root in (0, 1))."""
-    inherent_over_max, one_over_max, mass_over_max = constants
+def _c_opt_block(table, c_max, k, speed, footprint, ws, out):
+    """Power-optimal c for one block, written to ``out`` (N·s/m); returns the mask of the
+    points the fast path covers (exactly two real roots and the root x = c/c_max in
+    (0, 1))."""
     n = k.shape[0]
-    a, b, f, d = ws.a[:n], ws.b[:n], ws.f[:n], ws.d[:n]
-    np.divide(speed, footprint, out=b)
-    b *= _OMEGA_C_PER_V_OVER_W                  # b = ω_c for now
-    np.divide(k, b, out=a)                      # a = (c_f + k/ω_c)/c_max
-    a *= one_over_max
-    a += inherent_over_max
-    b *= mass_over_max                          # b = m_eq ω_c/c_max
+    lam, sig = ws.lam[:n], ws.sig[:n]
+    np.divide(speed, footprint, out=sig)
+    np.divide(k, sig, out=lam)
     basis = ws.basis[:, :n]
-    for pair, (x, y) in (((2, 0), (a, a)), ((1, 1), (a, b)), ((0, 2), (b, b))):
+    if (1, 1) in ws.row:
+        basis[ws.row[(1, 1)]] = k                 # λσ = k
+    for pair, (x, y) in (((2, 0), (lam, lam)), ((0, 2), (sig, sig))):
         if pair in ws.row:
             np.multiply(x, y, out=basis[ws.row[pair]])
     e = ws.coefficients[:, :n]
     np.matmul(table, basis, out=e)
-    e0, e1, e2, e3 = e
-    two_real, inside = ws.two_real[:n], ws.inside[:n]
-    upper_root_two_real(e0, e1, e2, e3, ws.quartic, out, two_real)
-    # One Newton step (Horner with synthetic division): Ferrari alone is good to ~1e-11.
-    np.add(out, e3, out=f)
-    np.add(out, f, out=d)
-    f *= out
-    f += e2
-    d *= out
-    d += f
-    f *= out
-    f += e1
-    d *= out
-    d += f
-    f *= out
-    f += e0
-    f /= d
-    out -= f
-    np.greater(out, 0.0, out=inside)
-    two_real &= inside
-    np.less(out, 1.0, out=inside)
-    two_real &= inside
-    return two_real
+    upper_root_two_real(*e, ws.quartic, out)
+    inside, below = ws.inside[:n], ws.below[:n]
+    np.greater(out, 0.0, out=inside)          # False at NaN (four real roots)
+    np.less(out, 1.0, out=below)
+    inside &= below
+    out *= c_max
+    return inside
 
 
 def power_optimal_damping(rig, road: Road, spring_constant):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
 
-    ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients depend only on
-    a = (c_f + k/ω_c)/c_max, b = m_eq ω_c/c_max and φ = c_f/c_max (generated
-    ``power_optimum_reduced_table``: one small matrix product per block). Where the quartic
+    ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients are quadratic in
+    σ = V/W and λ = kW/V (generated ``power_optimum_table``, from the reduced form in
+    a = (c_f + k/ω_c)/c_max, b = m_eq ω_c/c_max): one small matrix product per block,
+    the table evaluated once per call. Where the quartic
     has exactly two real roots (a positive resolvent-cubic discriminant; all but a few
     points in 10⁴ of the design space) its value at 0 is negative, so the maximiser is its
     largest root; it comes from Ferrari's method in real arithmetic without branches and
@@ -383,20 +362,18 @@ def power_optimal_damping(rig, road: Road, spring_constant):
             for x in (spring_constant, road.speed, road.footprint)]
     n = flat[0].size
     c_max = rig.maximum_damping
-    phi = rig.inherent_damping / c_max
-    table = np.array(_gen.power_optimum_reduced_table(rig.inherent_damping, c_max),
+    table = np.array(_gen.power_optimum_table(rig.sprung_mass + rig.inertance,
+                                              rig.inherent_damping, c_max),
                      dtype=float).reshape(4, -1)
-    constants = (phi, 1.0 / c_max, (rig.sprung_mass + rig.inertance) / c_max)
     ws = _PowerOptimumWorkspace(min(n, _BLOCK))
     out = np.empty(n)
     fallback = []
     with np.errstate(all="ignore"):
         for start in range(0, n, _BLOCK):
             sl = slice(start, start + _BLOCK)
-            ok = _c_opt_block(table, constants, *(f[sl] for f in flat), ws, out[sl])
+            ok = _c_opt_block(table, c_max, *(f[sl] for f in flat), ws, out[sl])
             if not ok.all():
                 fallback.append(start + np.flatnonzero(~ok))
-    out *= c_max
     if fallback:
         idx = np.concatenate(fallback)
         sub = Road(road.roughness, flat[1][idx], flat[2][idx], road.waviness)
