@@ -222,8 +222,8 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
     P += t
     np.subtract(t, r, out=Q)
     Q *= a
-    np.multiply(q, 0.25, out=t)
-    t *= t
+    q *= 0.25                                 # q ← q/4 from here on
+    np.multiply(q, q, out=t)
     Q += t
     np.multiply(P, P, out=t)                  # D = Q² - P³
     t *= P
@@ -235,15 +235,13 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
     np.cbrt(t, out=t)                         # v
     np.divide(P, t, out=y)
     t += y                                    # τ = v + P/v
-    a *= 2.0
-    t -= a                                    # μ = τ - p/3
-    p += t                                    # p + μ (p is rebuilt below)
-    p *= -0.5
     t *= 0.5
+    t -= a                                    # μ/2 = τ/2 - p/6
+    np.multiply(a, -3.0, out=p)
+    p -= t                                    # -(p + μ)/2
     np.sqrt(t, out=t)                         # ω = √(μ/2)
     np.abs(q, out=y)
     y /= t
-    y *= 0.25
     y += p
     np.sqrt(y, out=y)
     np.copysign(t, q, out=t)

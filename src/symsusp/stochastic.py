@@ -264,11 +264,12 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
     for start in range(0, k.size, rows):
         sl = slice(start, min(start + rows, k.size))
         v = work[:len(names) * (sl.stop - sl.start) * c.size].reshape(len(names), -1, c.size)
-        np.matmul(stacked[:, sl].reshape(-1, deg_c + 1), powers_c,
-                  out=v.reshape(-1, c.size))      # all four polynomials, one product
-        np.divide(v[0], v[1], out=rms_a[sl])
-        np.sqrt(rms_a[sl], out=rms_a[sl])
-        np.divide(v[2], v[3], out=e_p[sl])
+        coefficients = stacked[:, sl].reshape(-1, deg_c + 1)
+        np.matmul(coefficients, powers_c, v.reshape(-1, c.size))   # all four polynomials
+        top = rms_a[sl]
+        np.divide(v[0], v[1], top)
+        np.sqrt(top, top)
+        np.divide(v[2], v[3], e_p[sl])
     return rms_a, e_p
 
 
