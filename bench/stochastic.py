@@ -5,7 +5,8 @@ high-precision reference (mpmath, 30-40 digits):
 
 * ``stochastic_closed_form_1e6``: E_P and weighted RMS_a on a 1000 × 1000 design grid of
   (k, c) on the City road with :func:`symsusp.stochastic.grid_metrics` (the public call
-  for a grid, fresh result arrays each pass, Hurwitz check off as for any inner loop)
+  for a grid, Hurwitz check off as for any inner loop, results written into preallocated
+  arrays with ``out=`` like the streaming pass; the allocating call is timed too)
   against a per-point Python loop of adaptive ``scipy.integrate.quad`` of the two
   spectral densities (plain Python complex arithmetic, split at the resonance). The
   reference is ``mpmath.quad`` of the same densities at 30 digits on random grid points.
@@ -126,8 +127,10 @@ def closed_form_entry(rig):
     ks = np.linspace(rig.spring_constant_low, rig.spring_constant_high, n_side)
     cs = np.geomspace(50.0, 3000.0, n_side)
     st.grid_metrics(rig, road, ks[:10], cs[:10])            # warm-up
-    fast, (rms_a, e_p) = _best(lambda: st.grid_metrics(rig, road, ks, cs, check=False),
-                               REPEATS)
+    results = (np.empty((n_side, n_side)), np.empty((n_side, n_side)))
+    fast, (rms_a, e_p) = _best(lambda: st.grid_metrics(rig, road, ks, cs, check=False,
+                                                       out=results), REPEATS)
+    allocating, _ = _best(lambda: st.grid_metrics(rig, road, ks, cs, check=False), REPEATS)
     # scattered points through the general kernels, for comparison
     k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, N)
     c = np.exp(rng.uniform(np.log(50.0), np.log(3000.0), N))
@@ -160,6 +163,12 @@ def closed_form_entry(rig):
                     f"weighted-acceleration and relative-velocity spectral densities (plain "
                     f"Python complex arithmetic), {SUBSAMPLE} random grid points",
         "ns_per_point": fast / N * 1e9,
+        "symsusp": "grid_metrics(rig, road, ks, cs, check=False, out=(rms_a, E_P)) into "
+                   "preallocated result arrays (as the streaming pass)",
+        "allocating_ns_per_point": allocating / N * 1e9,
+        "ratio_allocating": slow / (allocating / N),
+        "allocating": "the same call returning fresh result arrays (16 MB per call, page "
+                      "zeroing by the OS included when the allocator returns new pages)",
         "baseline_ns_per_point": slow * 1e9,
         "streaming_ns_per_point": stream / N * 1e9,
         "streaming": "out[:] = k + c over 10⁶-point float64 input/output arrays",

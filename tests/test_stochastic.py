@@ -350,3 +350,16 @@ def test_grid_metrics_needs_one_road():
     road = st.Road(256e-6, np.array([10.0, 20.0]), 0.1)
     with pytest.raises(InputError, match="scalar speed"):
         st.grid_metrics(DEFAULT_RIG, road, [2e4, 3e4], [100.0, 200.0])
+
+
+def test_grid_metrics_into_preallocated_arrays():
+    road = st.Road.from_class("C", 50 / 3.6)
+    ks, cs = np.linspace(1e4, 9e4, 7), np.geomspace(50.0, 3000.0, 9)
+    expected = st.grid_metrics(DEFAULT_RIG, road, ks, cs)
+    out = (np.full((7, 9), np.nan), np.full((7, 9), np.nan))
+    got = st.grid_metrics(DEFAULT_RIG, road, ks, cs, out=out)
+    assert got[0] is out[0] and got[1] is out[1]
+    np.testing.assert_array_equal(got[0], expected[0])
+    np.testing.assert_array_equal(got[1], expected[1])
+    with pytest.raises(InputError, match=r"out\[1\]"):
+        st.grid_metrics(DEFAULT_RIG, road, ks, cs, out=(out[0], np.empty((9, 7))))

@@ -204,7 +204,7 @@ def _bivariate_tables(rig, road: Road):
             for name, degrees in _gen.BIVARIATE_DEGREES.items()}
 
 
-def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True):
+def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True, out=None):
     """RMS_a (weighted, thesis filter) and E_P on the grid spring_constants × dampings.
 
     E[a²] and E_P are rational in c with coefficients polynomial in k (generated
@@ -219,11 +219,16 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
         k, N/m.
     dampings : array_like, shape (n_c,)
         Electrical damping c, N·s/m.
+    check : bool
+        Check the Hurwitz condition (default).
+    out : tuple of two numpy.ndarray, optional
+        Preallocated C-contiguous float64 arrays of shape (n_k, n_c) for RMS_a and E_P
+        (for repeated grids: no fresh 16 MB per call to be zeroed by the OS).
 
     Returns
     -------
     rms_a, E_P : numpy.ndarray, shape (n_k, n_c)
-        m/s² and W.
+        m/s² and W (the arrays of ``out`` if given).
     """
     road.require_closed_form()
     if np.ndim(road.speed) or np.ndim(road.footprint):
@@ -256,9 +261,19 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
     for n, name in enumerate(names):
         block = per_k(name)
         stacked[n, :, :block.shape[1]] = block
-    # One allocation for both results (views): a freed 16 MB block stays in the heap for
-    # the next call instead of being unmapped and re-zeroed page by page.
-    rms_a, e_p = np.empty((2, k.size, c.size))
+    if out is None:
+        # One allocation for both results (views): a freed block may stay in the heap
+        # for the next call instead of being unmapped and re-zeroed page by page.
+        rms_a, e_p = np.empty((2, k.size, c.size))
+    else:
+        rms_a, e_p = out
+        for name, array in (("out[0]", rms_a), ("out[1]", e_p)):
+            if not (isinstance(array, np.ndarray) and array.dtype == np.float64
+                    and array.shape == (k.size, c.size) and array.flags.c_contiguous):
+                raise InputError(f"{name} = {type(array).__name__} "
+                                 f"{getattr(array, 'shape', '')} is outside the allowed "
+                                 f"range: a C-contiguous float64 array of shape "
+                                 f"({k.size}, {c.size})")
     rows = max(1, _GRID_BLOCK // max(1, c.size))    # a block of rows stays in cache
     work = np.empty(len(names) * rows * c.size)
     for start in range(0, k.size, rows):
