@@ -172,6 +172,25 @@ def power_optimum_reduced(monic, syms):
     return reduced, (a, b, phi)
 
 
+def resolvent_root_polynomial(reduced):
+    """g with g² = (p/6)² + r/3 (p, r of the quartic depressed by x = y - e3/4).
+
+    The depressed resolvent cubic of Ferrari's method, τ³ - 3g²τ - 2Q, has its linear
+    coefficient an exact negative square: g is a polynomial in (a, b, φ), so the run time
+    gets it from the same small matrix product as the e_i, free of the cancellation of
+    p²/36 + r/3.
+    """
+    e0, e1, e2, e3 = reduced
+    p = e2 - Rational(3, 8) * e3**2
+    r = e0 - e1 * e3 / 4 + e2 * e3**2 / 16 - Rational(3, 256) * e3**4
+    g_squared = sympy.factor(sympy.expand(p**2 / 36 + r / 3))
+    coeff, factors = sympy.factor_list(g_squared)
+    assert coeff > 0 and len(factors) == 1 and factors[0][1] == 2, (coeff, factors)
+    g = sympy.sqrt(coeff) * factors[0][0]
+    assert sympy.expand(g**2 - g_squared) == 0
+    return g
+
+
 def monomial_table(polys, variables):
     """Monomials (exponent tuples, descending) shared by ``polys`` and the table of
     coefficients [poly][monomial] (expressions in the remaining symbols)."""
@@ -248,7 +267,7 @@ def derive() -> Module:
                        reduced_syms[1]: meq_s * omega_c / cmax_s,
                        reduced_syms[2]: c_f / cmax_s}
     in_lambda_sigma = [sympy.expand(e.xreplace(to_lambda_sigma).subs(V, sig * W))
-                       for e in reduced]
+                       for e in reduced + [resolvent_root_polynomial(reduced)]]
     assert not any(e.has(V) or e.has(W) for e in in_lambda_sigma)
     monomials_lambda_sigma, table_lambda_sigma = monomial_table(in_lambda_sigma, (lam, sig))
     bivariate = {name: bivariate_coefficients(co) for name, co in
@@ -370,12 +389,14 @@ def derive() -> Module:
                 ARG_CF, Arg(monic_syms[1], "largest electrical damping c_max, N·s/m",
                             (500.0, 2e4), "maximum_damping")),
                tuple(Output(f"t_{i}_{j}", table_lambda_sigma[i][j] + 0 * c_f,
-                            f"coefficient of λ^{mono[0]} σ^{mono[1]} in e_{i}, "
-                            f"(N·s/m)^-{mono[0]} s^{mono[1]}")
-                     for i in range(4) for j, mono in enumerate(monomials_lambda_sigma)),
+                            f"coefficient of λ^{mono[0]} σ^{mono[1]} in "
+                            f"{f'e_{i}' if i < 4 else 'g'}, (N·s/m)^-{mono[0]} s^{mono[1]}")
+                     for i in range(5) for j, mono in enumerate(monomials_lambda_sigma)),
                thesis="eqs. 69-71",
-               notes="e_i of power_optimum_reduced = Σ_j t_i_j λ^m_j σ^n_j with (m_j, n_j) = "
-                     "POWER_OPTIMUM_MONOMIALS[j], σ = V/W (1/s), λ = k W/V (N·s/m; λσ = k): "
+               notes="e_i of power_optimum_reduced = Σ_j t_i_j λ^m_j σ^n_j (i = 0…3) with "
+                     "(m_j, n_j) = POWER_OPTIMUM_MONOMIALS[j], σ = V/W (1/s), λ = k W/V "
+                     "(N·s/m; λσ = k); row i = 4 is g, g² = (p/6)² + r/3 of the quartic "
+                     "depressed by x = y - e_3/4 (an exact square, see the derivation): "
                      "a = (c_f + λ/(0.8π))/c_max, b = 0.8π m_eq σ/c_max. The coefficients for "
                      "a whole array of (k, V, W) are then one small matrix product."),
         Kernel("comfort_optimum_polynomial",

@@ -177,7 +177,7 @@ class QuarticWorkspace:
         return tuple(self._buffers[i, :n] for i in range(self._buffers.shape[0]))
 
 
-def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
+def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out, g=None):
     """Largest real root of x⁴ + e3 x³ + e2 x² + e1 x + e0 where it has exactly two real
     roots (Ferrari + Cardano in real arithmetic, in place, one Newton step).
 
@@ -198,6 +198,9 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
         Work arrays at least as long as the block.
     out : numpy.ndarray
         Receives the root; NaN where D < 0 (four real roots: the caller's general path).
+    g : numpy.ndarray, optional
+        ±√P when the caller has it in closed form (then P = g² exactly and r is not
+        needed: Q = (p/6)(4(p/6)² - 3P) + (q/4)²).
     """
     n = e0.shape[0]
     h, h2, p, q, r, a, P, Q, t, y = workspace.views(n)
@@ -210,17 +213,23 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out):
     q -= t
     q *= h
     q += e1
-    np.multiply(h2, -3.0, out=r)              # r = e0 + h (-e1 + h (e2 - 3h²))
-    r += e2
-    r *= h
-    r -= e1
-    r *= h
-    r += e0
     np.multiply(p, 1.0 / 6.0, out=a)          # a = p/6
     np.multiply(a, a, out=t)                  # t = (p/6)²
-    np.multiply(r, 1.0 / 3.0, out=P)
-    P += t
-    np.subtract(t, r, out=Q)
+    if g is None:
+        np.multiply(h2, -3.0, out=r)          # r = e0 + h (-e1 + h (e2 - 3h²))
+        r += e2
+        r *= h
+        r -= e1
+        r *= h
+        r += e0
+        np.multiply(r, 1.0 / 3.0, out=P)
+        P += t
+        np.subtract(t, r, out=Q)              # Q = (p/6)((p/6)² - r) + (q/4)²
+    else:
+        np.multiply(g, g, out=P)
+        np.multiply(t, 4.0, out=Q)            # Q = (p/6)(4(p/6)² - 3P) + (q/4)²
+        np.multiply(P, 3.0, out=r)
+        Q -= r
     Q *= a
     q *= 0.25                                 # q ← q/4 from here on
     np.multiply(q, q, out=t)

@@ -314,7 +314,7 @@ class _PowerOptimumWorkspace:
         self.sig = self.basis[self.row[(0, 1)]] if (0, 1) in self.row else spare[1]
         if (0, 0) in self.row:
             self.basis[self.row[(0, 0)]] = 1.0
-        self.coefficients = np.empty((4, size))
+        self.coefficients = np.empty((5, size))
         self.quartic = QuarticWorkspace(size)
         self.inside, self.below = np.empty((2, size), dtype=bool)
 
@@ -335,7 +335,8 @@ def _c_opt_block(table, c_max, k, speed, footprint, ws, out):
             np.multiply(x, y, out=basis[ws.row[pair]])
     e = ws.coefficients[:, :n]
     np.matmul(table, basis, out=e)
-    upper_root_two_real(*e, ws.quartic, out)
+    e0, e1, e2, e3, g = e
+    upper_root_two_real(e0, e1, e2, e3, ws.quartic, out, g)
     inside, below = ws.inside[:n], ws.below[:n]
     np.greater(out, 0.0, out=inside)          # False at NaN (four real roots)
     np.less(out, 1.0, out=below)
@@ -347,7 +348,8 @@ def _c_opt_block(table, c_max, k, speed, footprint, ws, out):
 def power_optimal_damping(rig, road: Road, spring_constant):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
 
-    ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients are quadratic in
+    ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients, and the square
+    root g of the linear coefficient of its depressed resolvent cubic, are quadratic in
     σ = V/W and λ = kW/V (generated ``power_optimum_table``, from the reduced form in
     a = (c_f + k/ω_c)/c_max, b = m_eq ω_c/c_max): one small matrix product per block,
     the table evaluated once per call. Where the quartic
@@ -380,7 +382,7 @@ def power_optimal_damping(rig, road: Road, spring_constant):
     c_max = rig.maximum_damping
     table = np.array(_gen.power_optimum_table(rig.sprung_mass + rig.inertance,
                                               rig.inherent_damping, c_max),
-                     dtype=float).reshape(4, -1)
+                     dtype=float).reshape(5, -1)
     ws = _PowerOptimumWorkspace(min(n, _BLOCK))
     out = np.empty(n)
     fallback = []
