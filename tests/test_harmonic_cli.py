@@ -40,9 +40,9 @@ def test_harmonic_table_output(cli):
 
 
 @pytest.mark.parametrize("args, word", [
-    (["--R-load", "40", "--f-low", "9", "--f-high", "2"], "f_high"),
-    (["--R-load", "40", "--f-low", "3", "--f-high", "3"], "f_high"),
-    (["--R-load", "40", "--f-low", "0"], "f_low"),
+    (["--R-load", "40", "--f-low", "9", "--f-high", "2"], "--f-high"),
+    (["--R-load", "40", "--f-low", "3", "--f-high", "3"], "--f-high"),
+    (["--R-load", "40", "--f-low", "0"], "--f-low"),
     (["--R-load", "-5"], "R-load"),
     (["--R-load", "nan"], "nan"),
     (["--c", "5000"], "--c"),
@@ -74,7 +74,7 @@ def test_optimize_harmonic_json(cli):
     (["--c-range", "100", "99999"], "c-range"),
     (["--R-range", "490", "10"], "R-range"),
     (["--k-range", "0", "5e4"], "k-range"),
-    (["--f-low", "9", "--f-high", "2"], "f_high"),
+    (["--f-low", "9", "--f-high", "2"], "--f-high"),
 ])
 def test_optimize_bad_input(cli, args, word):
     r = cli("optimize", "harmonic", *args, "--json")

@@ -103,3 +103,9 @@ def test_import_does_not_import_sympy():
             "print('sympy' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_cli_errors_name_the_flag_not_the_api_parameter(cli):
+    proc = cli("harmonic", "--R-load", "40", "--f-low", "9", "--f-high", "2")
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("symsusp: error: --f-high = 2 ")

@@ -66,13 +66,37 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _subcommand_parser(parser, args):
+    """The (innermost) subparser that parsed ``args``."""
+    for action in parser._subparsers._group_actions if parser._subparsers else ():
+        chosen = getattr(args, action.dest, None)
+        if chosen in getattr(action, "choices", {}):
+            return _subcommand_parser(action.choices[chosen], args)
+    return parser
+
+
+def _as_flag(message: str, parser, args) -> str:
+    """Name the command-line flag where an error names the API parameter behind it.
+
+    The numeric layers say ``f_high = 2 is outside ...``; at the CLI the user typed
+    ``--f-high``.
+    """
+    name = message.split(" = ", 1)[0]
+    if " " in name or name.startswith("-"):
+        return message
+    for action in _subcommand_parser(parser, args)._actions:
+        if action.dest == name and action.option_strings:
+            return action.option_strings[-1] + message[len(name):]
+    return message
+
+
 def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
         code = args.func(args)
     except InputError as exc:
-        print(f"symsusp: error: {exc}", file=sys.stderr)
+        print(f"symsusp: error: {_as_flag(str(exc), parser, args)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("symsusp: interrupted", file=sys.stderr)
