@@ -6,6 +6,8 @@ import importlib
 import time
 from pathlib import Path
 
+from sympy.core import random as sympy_random
+
 from symsusp.codegen import write_module
 
 
@@ -22,6 +24,10 @@ def derive_one(name: str, outdir: Path) -> tuple[str, float, list[Path]]:
         Files written.
     """
     t0 = time.perf_counter()
+    # SymPy's multivariate factorisation (Wang's algorithm) draws random evaluation
+    # points; the result is unique, but an unlucky draw can cost minutes. A fixed seed
+    # makes the run time as reproducible as the output.
+    sympy_random.seed(20261214)
     module = importlib.import_module(f"derivations.{name}").derive()
     if module.name != name:
         raise SystemExit(f"derivations/{name}.py: derive() returned module {module.name!r}")
