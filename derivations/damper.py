@@ -71,11 +71,9 @@ def derive() -> Module:
     c_h_of_r = sympy.factor(p_inst / zd**2)
     eta_gen = sympy.factor(sympy.simplify(p_inst / (emf * current)))  # eq. 20
 
-    # Equations of motion (eqs. 11-12, 40-43): Newton for the sprung mass.
-    F_b_t = c_expr * z.diff(t) + inertance * z.diff(t, 2)
-    newton = Eq(m * x.diff(t, 2), -k * (x - y) - c_f * (x - y).diff(t) - F_b_t.subs(z, x - y))
-    eom_z = sympy.expand((newton.lhs - newton.rhs).subs(x, z + y).doit())
-    eom_x = sympy.expand((newton.lhs - newton.rhs).doit())
+    # Equations of motion (eqs. 11-12, 40-43), with the derived c and m'.
+    eom_z, eom_x = (sympy.expand(e.subs({c: c_expr, m_i: inertance}))
+                    for e in equations_of_motion())
     # Collect: z form  m_eq z̈ + c_eq ż + k z = -m ÿ
     zdd_coef = sympy.factor(eom_z.coeff(z.diff(t, 2)))
     assert sympy.simplify(zdd_coef - (m + inertance)) == 0

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 
 import numpy as np
 import pytest
 
 from symsusp.generated import damper as gen
+from symsusp.reference.damper import solve_component_laws
 from symsusp.rig import DEFAULT_RIG, Rig
 
 # Thesis Table 2.2 (load resistance Ω, c_eq N·s/m, ζ_eq): the comparison target.
@@ -29,35 +29,6 @@ def test_table_2_2_via_cli(cli, R_load, c_eq, zeta):
     assert set(out) >= {"c", "c_eq", "zeta_eq", "m_eq", "inertance", "c_max"}
 
 
-def _solve_component_laws(rig: Rig, R_load, zdot, zddot):
-    """Solve eqs. 1, 2, 4, 5, 7, 9 numerically as a linear system in (E_m, I, τ_i, τ_b, F_b).
-
-    Independent of the SymPy elimination: the same laws, assembled as a matrix and solved
-    with LAPACK at each point.
-    """
-    d = rig.screw_lead / (2 * math.pi)
-    thd = zdot / (d * rig.screw_efficiency)
-    thdd = zddot / (d * rig.screw_efficiency)
-    kg, eg = rig.gear_ratio, rig.gearhead_efficiency
-    # unknowns: E_m, I, tau_i, tau_b, F_b
-    A = np.array([
-        [1, 0, 0, 0, 0],
-        [-1, rig.internal_resistance + R_load, 0, 0, 0],
-        [0, -rig.torque_constant, 1, 0, 0],
-        [0, 0, -1, 1 / (kg * eg), 0],
-        [0, 0, 0, 1, -d * rig.screw_efficiency],
-    ], dtype=float)
-    b = np.array([
-        rig.back_emf_constant * kg * eg * thd,
-        0.0,
-        0.0,
-        rig.motor_inertia * kg * eg * thdd
-        + (rig.gearhead_inertia + rig.screw_inertia) * thdd / (kg * eg),
-        0.0,
-    ])
-    return np.linalg.solve(A, b)
-
-
 def _random_rig(rng):
     return Rig(
         sprung_mass=rng.uniform(5, 60), spring_constant=rng.uniform(5e3, 1e5),
@@ -73,7 +44,7 @@ def test_force_current_power_match_numerical_solve(rng):
     for _ in range(60):
         rig = _random_rig(rng)
         R, zd, zdd = rng.uniform(0, 1000), rng.uniform(-1, 1), rng.uniform(-50, 50)
-        E_m, current, _, _, force = _solve_component_laws(rig, R, zd, zdd)
+        E_m, current, _, _, force = solve_component_laws(rig, R, zd, zdd)
         c = rig.electrical_damping(R)
         assert c * zd + rig.inertance * zdd == pytest.approx(force, rel=1e-10, abs=1e-12)
         resp = rig.call(gen.electrical_response, load_resistance=R, zdot=zd)

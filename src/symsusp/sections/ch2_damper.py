@@ -8,6 +8,7 @@ import numpy as np
 
 from symsusp.generated import damper as gen
 from symsusp.output import progress
+from symsusp.reference.damper import solve_component_laws
 from symsusp.sections import Check, Erratum, Figure, Section, Table
 
 #: Thesis Table 2.2: load resistance (Ω), c_eq (N·s/m), ζ_eq (1) — shown for comparison.
@@ -38,20 +39,6 @@ def _random_rigs(rig, n, rng):
         "back_emf_constant", "internal_resistance", "gear_ratio", "screw_lead")},
         gearhead_efficiency=rng.uniform(0.5, 1.0), screw_efficiency=rng.uniform(0.5, 1.0))
         for _ in range(n)]
-
-
-def _component_law_solve(rig, R_load, zdot, zddot):
-    """Independent check: solve eqs. 1, 2, 4, 7, 9 as a linear system for F_b."""
-    d = rig.screw_lead / (2 * math.pi)
-    thd, thdd = zdot / (d * rig.screw_efficiency), zddot / (d * rig.screw_efficiency)
-    kg, eg = rig.gear_ratio, rig.gearhead_efficiency
-    A = np.array([[1, 0, 0, 0, 0], [-1, rig.internal_resistance + R_load, 0, 0, 0],
-                  [0, -rig.torque_constant, 1, 0, 0], [0, 0, -1, 1 / (kg * eg), 0],
-                  [0, 0, 0, 1, -d * rig.screw_efficiency]])
-    b = np.array([rig.back_emf_constant * kg * eg * thd, 0, 0,
-                  rig.motor_inertia * kg * eg * thdd
-                  + (rig.gearhead_inertia + rig.screw_inertia) * thdd / (kg * eg), 0])
-    return np.linalg.solve(A, b)[4]
 
 
 def _figure_2_6(rig, path):
@@ -105,7 +92,7 @@ def build(outdir, rig, quiet=False) -> Section:
         worst["16"] = max(worst["16"], abs(r.inertance / m_p - 1))
         worst["18"] = max(worst["18"], abs(eq.damping_ratio / z_p - 1))
         zd, zdd = rng.uniform(-1, 1), rng.uniform(-50, 50)
-        f_solve = _component_law_solve(r, R, zd, zdd)
+        f_solve = solve_component_laws(r, R, zd, zdd)[4]
         f_kernel = c * zd + r.inertance * zdd
         worst_law = max(worst_law, abs(f_kernel - f_solve) / max(abs(f_solve), 1e-300))
     worst["10"] = worst_law
