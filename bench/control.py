@@ -10,7 +10,7 @@
   full chirp: simulated time / wall time (best of 5 runs). The entry also lists the factor
   of every strategy and the slowest one. Laws with one mode (passive, active skyhook)
   advance in NumPy chunks; switching laws period by period in plain Python floats from
-  precomputed per-mode maps (``symsusp.simulate``); the self-powered law also precomputes
+  precomputed per-mode maps (``symsusp.control.engine``); the self-powered law also precomputes
   the per-period battery energy forms. ``realtime_factor_chunks_by_strategy`` is the same
   with every member in the speculative-chunk path (the alternative, measured).
 """
@@ -21,12 +21,12 @@ import time
 
 import numpy as np
 
-from symsusp import control as C
-from symsusp.control_laws import STRATEGIES, law_table
-from symsusp.excitations import Chirp
+from symsusp.control import runs as C
+from symsusp.control.laws import STRATEGIES, law_table
+from symsusp.control.excitations import Chirp
 from symsusp.reference import control_ivp as R
-from symsusp.rig import DEFAULT_RIG
-from symsusp.simulate import integrate
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.control.engine import integrate
 
 
 def _best(fn, repeat=2):

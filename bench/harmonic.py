@@ -1,6 +1,6 @@
 """Harmonic indices over a 200×200 (k, c) grid: exact closed forms vs per-point quadrature.
 
-symsusp: one vectorised call of :func:`symsusp.harmonic.band_indices` (RMS_a, AVG_p,
+symsusp: one vectorised call of :func:`symsusp.harmonic.analysis.band_indices` (RMS_a, AVG_p,
 RMS λ and max λ at every point). Baseline: for a subsample of grid points, a Python loop
 of ``scipy.integrate.quad`` (epsrel 1e-8) for the band means of a², p, λ² and a bounded
 scalar maximisation of λ, with the cheapest honest integrand: the transfer functions
@@ -17,10 +17,10 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from symsusp.harmonic import band_indices
-from symsusp.optimize import harmonic_ranges
+from symsusp.harmonic.analysis import band_indices
+from symsusp.harmonic.optimize import harmonic_ranges
 from symsusp.reference import harmonic as ref
-from symsusp.rig import DEFAULT_RIG
+from symsusp.core.rig import DEFAULT_RIG
 
 N = 200
 SUBSAMPLE = 50

@@ -20,8 +20,8 @@ import time
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from symsusp import piecewise as P
-from symsusp.rig import Rig
+from symsusp.nonlinear import piecewise as P
+from symsusp.core.rig import Rig
 
 
 def _baseline_block(pr, freqs, y0, rtol=1e-5, atol=1e-8):

@@ -4,7 +4,7 @@ Both baselines are run at equal accuracy, measured in the same run against a
 high-precision reference (mpmath, 30-40 digits):
 
 * ``stochastic_closed_form_1e6``: E_P and weighted RMS_a on a 1000 × 1000 design grid of
-  (k, c) on the City road with :func:`symsusp.stochastic.grid_metrics` (the public call
+  (k, c) on the City road with :func:`symsusp.stochastic.analysis.grid_metrics` (the public call
   for a grid, Hurwitz check off as for any inner loop, results written into preallocated
   arrays with ``out=`` like the streaming pass; the allocating call is timed too)
   against a per-point Python loop of adaptive ``scipy.integrate.quad`` of the two
@@ -16,7 +16,7 @@ high-precision reference (mpmath, 30-40 digits):
   general kernels at 10⁶ scattered points (``scattered_ns_per_point``) and a plain
   streaming pass ``out[:] = k + c`` over 10⁶-point input and output arrays
   (memory-bound limit).
-* ``stochastic_c_opt_1e6``: :func:`symsusp.stochastic.power_optimal_damping` at 10⁶
+* ``stochastic_c_opt_1e6``: :func:`symsusp.stochastic.analysis.power_optimal_damping` at 10⁶
   random (k, V, W) points against a per-point ``scipy.optimize.minimize_scalar``
   (bounded on (0, c_max)) of E_P. The reference maximiser is ``mpmath.findroot`` of
   ∂E_P/∂c at 40 digits. ``xatol`` is the loosest of a ladder whose worst c error is
@@ -39,9 +39,9 @@ import numpy as np
 from scipy.integrate import IntegrationWarning, quad
 from scipy.optimize import minimize_scalar
 
-from symsusp import stochastic as st
+from symsusp.stochastic import analysis as st
 from symsusp.generated import stochastic as gen
-from symsusp.rig import DEFAULT_RIG
+from symsusp.core.rig import DEFAULT_RIG
 
 N = 1_000_000
 SUBSAMPLE = 20

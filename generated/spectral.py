@@ -42,8 +42,8 @@ def spectral_integral_1(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 1 (thesis eqs. 52-53).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------
@@ -79,8 +79,8 @@ def spectral_integral_2(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 2 (thesis eqs. 52-53).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------
@@ -124,8 +124,8 @@ def spectral_integral_3(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 3 (thesis eqs. 52-53, 56, 65).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------
@@ -178,8 +178,8 @@ def spectral_integral_4(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 4 (thesis eqs. 52-53).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------
@@ -245,8 +245,8 @@ def spectral_integral_5(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 5 (thesis eqs. 52-53, 56, 65).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------
@@ -347,8 +347,8 @@ def spectral_integral_6(
 ):
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 6 (thesis eqs. 52-53).
 
-    The denominator must be Hurwitz (check with symsusp.spectral.hurwitz_margin);
-    otherwise the value is meaningless.
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
 
     Parameters
     ----------

@@ -20,9 +20,9 @@ def rng():
 
 
 def run_cli(*args, cwd=None):
-    """Run ``python -m symsusp.cli ARGS`` in a subprocess; return CompletedProcess."""
+    """Run ``python -m symsusp ARGS`` in a subprocess; return CompletedProcess."""
     env = dict(os.environ, MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, "-m", "symsusp.cli", *map(str, args)],
+    return subprocess.run([sys.executable, "-m", "symsusp", *map(str, args)],
                           capture_output=True, text=True, cwd=cwd, env=env, timeout=600)
 
 

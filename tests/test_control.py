@@ -14,13 +14,13 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from symsusp import control as C
-from symsusp.control_laws import STRATEGIES
-from symsusp.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
+from symsusp.control import runs as C
+from symsusp.control.laws import STRATEGIES
+from symsusp.control.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
 from symsusp.generated import damper as _damper
 from symsusp.reference import control_ivp as R
-from symsusp.rig import DEFAULT_RIG
-from symsusp.simulate import expm2
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.control.engine import expm2
 
 H = 1e-3
 RTOL_ENGINE = 1e-8     # issue asks 1e-4; the engine is exact per period, so ask much more
@@ -162,8 +162,8 @@ def test_expm2_matches_scipy(rng):
 def test_chunking_and_bursts_do_not_change_the_result():
     rig = DEFAULT_RIG
     params = C.control_parameters(rig)
-    from symsusp.control_laws import law_table
-    from symsusp.simulate import integrate
+    from symsusp.control.laws import law_table
+    from symsusp.control.engine import integrate
     laws = [law_table(s, params) for s in STRATEGIES]
     exc = [Chirp(duration=4.0, sweep_rate=1.5)] * len(laws)
     params_sp = C.control_parameters(rig, battery_capacity=2.0, initial_energy=0.5)
@@ -187,7 +187,7 @@ def test_chunking_and_bursts_do_not_change_the_result():
 def test_random_road_variance_matches_iso_psd():
     """Displacement variance of the cosine sum vs ∫ G_d(n) dn over the band (quadrature)."""
     from scipy.integrate import quad
-    from symsusp import road
+    from symsusp.roads import iso8608 as road
     for cls, speed in (("A", 5.0), ("C", 10.0), ("D", 25.0)):
         r = RandomRoad(road_class=cls, speed=speed, components=4000, duration=1.0)
         _, amp, _ = r._table

@@ -6,11 +6,11 @@ import json
 
 import pytest
 
-from symsusp import control as C
-from symsusp.control_laws import STRATEGIES, ControlParameters
-from symsusp.errors import InputError
-from symsusp.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
-from symsusp.rig import DEFAULT_RIG
+from symsusp.control import runs as C
+from symsusp.control.laws import STRATEGIES, ControlParameters
+from symsusp.core.errors import InputError
+from symsusp.control.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
+from symsusp.core.rig import DEFAULT_RIG
 
 CONTRACT = ("peak_acceleration", "rms_acceleration", "energy_generated", "energy_consumed",
             "energy_stored_min", "energy_balance_error")

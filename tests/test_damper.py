@@ -9,7 +9,7 @@ import pytest
 
 from symsusp.generated import damper as gen
 from symsusp.reference.damper import solve_component_laws
-from symsusp.rig import DEFAULT_RIG, Rig
+from symsusp.core.rig import DEFAULT_RIG, Rig
 
 # Thesis Table 2.2 (load resistance Ω, c_eq N·s/m, ζ_eq): the comparison target.
 TABLE_2_2 = [
@@ -77,6 +77,6 @@ def test_harvesting_coefficient_is_power_over_velocity_squared(rng):
 
 
 def test_unrealisable_damping_is_refused():
-    from symsusp.errors import InputError
+    from symsusp.core.errors import InputError
     with pytest.raises(InputError, match="electrical_damping"):
         DEFAULT_RIG.load_resistance(DEFAULT_RIG.maximum_damping * 1.01)

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-from symsusp import duffing as D
-from symsusp.errors import InputError
+from symsusp.nonlinear import duffing as D
+from symsusp.core.errors import InputError
 from symsusp.generated import duffing as gen
-from symsusp.rig import Rig
+from symsusp.core.rig import Rig
 
 FIG55 = D.DuffingParameters(0.1, 1.51, 19.10, 1.1)
 

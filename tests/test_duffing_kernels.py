@@ -7,7 +7,7 @@ import numpy as np
 from scipy.integrate import quad
 
 from symsusp.generated import duffing as gen
-from symsusp.rig import Rig
+from symsusp.core.rig import Rig
 
 
 def test_modulation_equals_numerical_first_order_averaging(rng):

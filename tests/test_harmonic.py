@@ -9,10 +9,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symsusp import harmonic as H
+from symsusp.harmonic import analysis as H
 from symsusp.generated import harmonic as gen
 from symsusp.reference import harmonic as ref
-from symsusp.rig import DEFAULT_RIG
+from symsusp.core.rig import DEFAULT_RIG
 
 
 def _random_plant(rng, near_critical=False):
@@ -201,7 +201,7 @@ def test_printed_eq_24_differs_and_derived_agrees():
     ({"f_low": 2.0, "f_high": float("inf")}, "f_high"),
 ])
 def test_bad_band_is_input_error(kwargs, word):
-    from symsusp.errors import InputError
+    from symsusp.core.errors import InputError
     with pytest.raises(InputError, match=word):
         H.band_indices(DEFAULT_RIG, None, 500.0, **kwargs)
 
@@ -212,6 +212,6 @@ def test_bad_band_is_input_error(kwargs, word):
     (25220.0, 1e5, "electrical_damping"),
 ])
 def test_bad_plant_is_input_error(k, c, word):
-    from symsusp.errors import InputError
+    from symsusp.core.errors import InputError
     with pytest.raises(InputError, match=word):
         H.band_indices(DEFAULT_RIG, k, c)

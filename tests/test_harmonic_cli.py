@@ -6,8 +6,8 @@ import json
 
 import pytest
 
-from symsusp import harmonic as H
-from symsusp.rig import DEFAULT_RIG
+from symsusp.harmonic import analysis as H
+from symsusp.core.rig import DEFAULT_RIG
 
 KEYS = {"rms_a", "avg_p", "rms_acceleration", "avg_power", "rms_relative_displacement",
         "max_lambda"}
@@ -110,8 +110,8 @@ def test_chart_errors_leave_no_file(cli, tmp_path, args):
 def test_runtime_modules_import_neither_sympy_nor_matplotlib():
     import subprocess
     import sys
-    code = ("import sys, symsusp.harmonic, symsusp.optimize, symsusp.harmonic_charts, "
-            "symsusp.commands.harmonic, symsusp.sections.ch3_harmonic; "
+    code = ("import sys, symsusp.harmonic.analysis, symsusp.harmonic.optimize, symsusp.plotting.harmonic, "
+            "symsusp.cli.harmonic, symsusp.report.sections.ch3_harmonic; "
             "print('sympy' in sys.modules, 'matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr

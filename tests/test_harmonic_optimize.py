@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import NonlinearConstraint, differential_evolution, minimize_scalar
 
-from symsusp.errors import InputError
-from symsusp.harmonic import band_indices
-from symsusp.optimize import (harmonic_global_optimum, harmonic_local_optimum,
+from symsusp.core.errors import InputError
+from symsusp.harmonic.analysis import band_indices
+from symsusp.harmonic.optimize import (harmonic_global_optimum, harmonic_local_optimum,
                               harmonic_optimize, harmonic_ranges)
-from symsusp.rig import DEFAULT_RIG
+from symsusp.core.rig import DEFAULT_RIG
 
 
 def _scalar(rig, ranges, goal):

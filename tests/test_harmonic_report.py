@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from symsusp.rig import DEFAULT_RIG
-from symsusp.sections import ch3_harmonic
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.report.sections import ch3_harmonic
 
 
 def test_section_builds(tmp_path):

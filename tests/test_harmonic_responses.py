@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from symsusp import harmonic as H
+from symsusp.harmonic import analysis as H
 from symsusp.reference import harmonic as ref
-from symsusp.rig import DEFAULT_RIG
+from symsusp.core.rig import DEFAULT_RIG
 
 
 def _random_rig(rng):
@@ -93,6 +93,6 @@ def test_frequency_sweep_shapes_and_values():
     (lambda: H.frequency_sweep(DEFAULT_RIG, amplitude=float("nan")), "amplitude"),
 ])
 def test_bad_response_input(call, word):
-    from symsusp.errors import InputError
+    from symsusp.core.errors import InputError
     with pytest.raises(InputError, match=word):
         call()

@@ -7,12 +7,12 @@ import pytest
 from scipy.integrate import quad
 from scipy.optimize import brentq, minimize
 
-from symsusp import piecewise as P
-from symsusp.errors import InputError
+from symsusp.nonlinear import piecewise as P
+from symsusp.core.errors import InputError
 from symsusp.generated import damper as gd
 from symsusp.generated import piecewise as gen
-from symsusp.hbm import HarmonicBalance, Oscillator
-from symsusp.rig import Rig
+from symsusp.nonlinear.hbm import HarmonicBalance, Oscillator
+from symsusp.core.rig import Rig
 
 
 def _mse(k1, k2, xd, kN, xm):

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from symsusp import piecewise as P
-from symsusp import road
-from symsusp.errors import InputError
-from symsusp.rig import Rig
+from symsusp.nonlinear import piecewise as P
+from symsusp.roads import iso8608 as road
+from symsusp.core.errors import InputError
+from symsusp.core.rig import Rig
 
 
 @pytest.fixture(scope="module")

@@ -7,7 +7,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from symsusp.sections import section_modules
+from symsusp.report.sections import section_modules
 
 # Thesis figures the report must regenerate and tables it must compare.
 REQUIRED_FIGURES = set("""2.6 2.7 2.8 2.9 3.2 3.3 3.4 3.5 3.6 4.1 4.2 4.3 4.4 4.7 4.8 5.4 5.5
@@ -61,7 +61,7 @@ class _Report(HTMLParser):
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     from symsusp.report import reproduce
-    from symsusp.rig import DEFAULT_RIG
+    from symsusp.core.rig import DEFAULT_RIG
     out = tmp_path_factory.mktemp("report")
     path, failures = reproduce(out, DEFAULT_RIG, quiet=True)
     parser = _Report()

@@ -8,8 +8,8 @@ import sys
 
 import pytest
 
-from symsusp.errors import InputError
-from symsusp.rig import DEFAULT_RIG, Rig
+from symsusp.core.errors import InputError
+from symsusp.core.rig import DEFAULT_RIG, Rig
 
 
 def test_default_is_table_2_1():
@@ -95,7 +95,7 @@ def test_cli_bad_rig_key(cli, tmp_path):
 
 
 def test_import_does_not_import_sympy():
-    code = ("import sys, importlib, pkgutil, symsusp, symsusp.rig, symsusp.cli;"
+    code = ("import sys, importlib, pkgutil, symsusp, symsusp.core.rig, symsusp.cli;"
             "import symsusp.generated as g;"
             "[importlib.import_module('symsusp.generated.' + m.name) "
             " for m in pkgutil.iter_modules(g.__path__)];"

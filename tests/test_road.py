@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from symsusp import road
-from symsusp.errors import InputError
+from symsusp.roads import iso8608 as road
+from symsusp.core.errors import InputError
 
 
 def test_class_values_and_levels():

@@ -8,8 +8,8 @@ import pytest
 from scipy.integrate import quad
 from scipy.linalg import solve_continuous_lyapunov
 
-from symsusp import spectral
-from symsusp.errors import InputError
+from symsusp.stochastic import spectral
+from symsusp.core.errors import InputError
 
 
 def random_hurwitz(rng, n):

@@ -10,11 +10,11 @@ import pytest
 from scipy.integrate import quad
 from scipy.linalg import solve_continuous_lyapunov
 
-from symsusp import road as road_mod
-from symsusp import stochastic as st
-from symsusp.errors import InputError
-from symsusp.rig import DEFAULT_RIG
-from symsusp.stochastic_sim import state_space
+from symsusp.roads import iso8608 as road_mod
+from symsusp.stochastic import analysis as st
+from symsusp.core.errors import InputError
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.stochastic.simulate import state_space
 
 CLASSES = "ABCDEFGH"
 

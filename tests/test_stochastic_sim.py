@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from symsusp import stochastic as st
-from symsusp.rig import DEFAULT_RIG
-from symsusp.stochastic_sim import monte_carlo, simulate
+from symsusp.stochastic import analysis as st
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.stochastic.simulate import monte_carlo, simulate
 
 
 @pytest.mark.parametrize("key, k, c", [("highway-1", 73320.0, 1500.0), ("city", 25220.0, 300.0),
@@ -24,7 +24,7 @@ def test_monte_carlo_reproduces_closed_forms(key, k, c):
 
 def test_simulation_on_harmonic_road_matches():
     """The spectral-method road (smooth velocity, fine sampling) gives the same E_P."""
-    from symsusp.road import harmonic_profile
+    from symsusp.roads.iso8608 import harmonic_profile
     road = st.situation("city").road()
     k, c = 25220.0, 600.0
     m = st.metrics(DEFAULT_RIG, road, k, c)

@@ -1,6 +1,6 @@
 """Independent reference for the control engine: ``scipy.integrate.solve_ivp`` per period.
 
-The same sampled-data controller as :mod:`symsusp.simulate` (the law decides at each
+The same sampled-data controller as :mod:`symsusp.control.engine` (the law decides at each
 period start and holds its choice for one period), but written from the thesis' equations
 directly (scalar code, no mode tables) and integrated with DOP853 at tight tolerance. The
 ODE carries, besides (z, ż), the integrals of ẍ², of the terminal power, and of the Ch. 2

@@ -1,7 +1,7 @@
 """The rejected alternative: fixed-step RK4 with the switching law in every stage.
 
 Integrates the continuous-time laws (the mode is re-selected at every RK stage, vectorised
-over members with ``numpy.where`` through :func:`symsusp.control_laws.select_modes`).
+over members with ``numpy.where`` through :func:`symsusp.control.laws.select_modes`).
 Used only to measure why symsusp does not integrate this way: a switch inside a step
 makes the local error O(h²) instead of O(h⁵), so the global error is first order.
 """
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from symsusp.control_laws import law_columns, select_modes
+from symsusp.control.laws import law_columns, select_modes
 from symsusp.generated import control as _ctl
 
 

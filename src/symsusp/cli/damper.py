@@ -1,0 +1,45 @@
+"""``symsusp damper``: electrical damping and equivalent parameters for a load resistance."""
+
+from __future__ import annotations
+
+import math
+
+from symsusp.cli import common_options, number
+from symsusp.core.errors import require_range
+from symsusp.core.output import emit
+from symsusp.core.rig import load_rig
+
+
+def register(commands, optimize, chart):
+    p = commands.add_parser("damper", help="damping, inertance and damping ratio for a load "
+                            "resistance (thesis Ch. 2, Table 2.2)")
+    p.add_argument("--R-load", dest="R_load", type=number, required=True, metavar="OHM",
+                   help="load resistance R_load, Ω (≥ 0)")
+    common_options(p)
+    p.set_defaults(func=run)
+
+
+def damper_summary(rig, load_resistance: float) -> dict:
+    """The damper contract: c, c_eq, zeta_eq, m_eq, inertance, c_max (SI units)."""
+    c = float(rig.electrical_damping(load_resistance))
+    eq = rig.equivalent(c)
+    return {
+        "R_load": float(load_resistance),
+        "c": c,
+        "c_eq": float(eq.total_damping),
+        "zeta_eq": float(eq.damping_ratio),
+        "m_eq": float(eq.equivalent_mass),
+        "inertance": rig.inertance,
+        "c_max": rig.maximum_damping,
+        "f_n": float(eq.natural_frequency) / (2 * 3.141592653589793),
+    }
+
+
+def run(args):
+    require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
+                  unit="Ω")
+    rig = load_rig(args.rig)
+    result = damper_summary(rig, args.R_load)
+    units = {"R_load": "Ω", "c": "N·s/m", "c_eq": "N·s/m", "zeta_eq": "", "m_eq": "kg",
+             "inertance": "kg", "c_max": "N·s/m", "f_n": "Hz"}
+    emit(result, args.json, [(k, v, units[k]) for k, v in result.items()])

@@ -1,0 +1,130 @@
+"""``symsusp harmonic``, ``symsusp optimize harmonic``, ``symsusp chart harmonic``."""
+
+from __future__ import annotations
+
+import math
+
+from symsusp.cli import common_options, number
+from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.output import emit, progress
+from symsusp.core.rig import load_rig
+
+
+def _band_options(p):
+    p.add_argument("--f-low", dest="f_low", type=number, default=2.0, metavar="HZ",
+                   help="lower band edge, Hz (default 2)")
+    p.add_argument("--f-high", dest="f_high", type=number, default=9.0, metavar="HZ",
+                   help="upper band edge, Hz (default 9)")
+
+
+def _range_options(p):
+    p.add_argument("--bounce-limit", dest="bounce_limit", type=number, default=2.0,
+                   help="largest allowed max λ = |Z/Y| over the band (default 2)")
+    p.add_argument("--k-range", dest="k_range", type=number, nargs=2, metavar=("A", "B"),
+                   help="spring constants, N/m (default: the rig's k_low, k_high)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--c-range", dest="c_range", type=number, nargs=2, metavar=("A", "B"),
+                   help="electrical damping, N·s/m (default: what R_load 10-490 Ω realise)")
+    g.add_argument("--R-range", dest="R_range", type=number, nargs=2, metavar=("A", "B"),
+                   help="load resistances, Ω (alternative to --c-range)")
+    _band_options(p)
+
+
+def register(commands, optimize, chart):
+    p = commands.add_parser("harmonic", help="harmonic band indices RMS_a, AVG_p and bounce "
+                            "for one (k, c) (thesis eqs. 25, 34, 37)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
+                   help="load resistance R_load, Ω (≥ 0)")
+    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
+                   help="electrical damping c, N·s/m (0 < c ≤ c_max)")
+    p.add_argument("--k", dest="k", type=number, metavar="N_PER_M",
+                   help="spring constant, N/m (default: the rig's)")
+    _band_options(p)
+    p.add_argument("--amplitude", type=number, default=0.01, metavar="M",
+                   help="base excitation amplitude Y, m (default 0.01)")
+    common_options(p)
+    p.set_defaults(func=run_harmonic)
+
+    o = optimize.add_parser("harmonic", help="global (k, c) optima for comfort and power "
+                            "under a bounce limit, and the local optimum c per k (eq. 36-39)")
+    _range_options(o)
+    o.add_argument("--k-count", dest="k_count", type=int, default=8,
+                   help="number of spring constants for the local optima (default 8)")
+    common_options(o)
+    o.set_defaults(func=run_optimize)
+
+    c = chart.add_parser("harmonic", help="design chart (Fig. 3.2) or another harmonic "
+                         "figure; format from the extension (png, svg, pdf)")
+    c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
+    c.add_argument("--figure", default="3.2",
+                   help="thesis figure: 3.2 (default), 3.3, 3.4, 3.5, 3.6, 2.7, 2.8, 2.9")
+    _range_options(c)
+    common_options(c)
+    c.set_defaults(func=run_chart)
+
+
+def run_harmonic(args):
+    from symsusp.harmonic.analysis import band_rad, harmonic_summary
+    rig = load_rig(args.rig)
+    band_rad(args.f_low, args.f_high)
+    require_positive("--amplitude", args.amplitude, "m")
+    if args.k is not None:
+        require_positive("--k", args.k, "N/m")
+    if args.R_load is not None:
+        require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
+                      unit="Ω")
+        c = float(rig.electrical_damping(args.R_load))
+    else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        c = args.c
+    result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
+    units = {"k": "N/m", "c": "N·s/m", "R_load": "Ω", "f_low": "Hz", "f_high": "Hz",
+             "amplitude": "m", "rms_a": "1/s²", "avg_p": "W/m²", "rms_acceleration": "m/s²",
+             "avg_power": "W", "rms_relative_displacement": "m", "max_lambda": ""}
+    emit(result, args.json, [(k, v, units[k]) for k, v in result.items()])
+
+
+def _ranges(args, rig):
+    from symsusp.harmonic.optimize import harmonic_ranges
+    require_positive("--bounce-limit", args.bounce_limit)
+    return harmonic_ranges(rig, args.k_range, args.c_range, args.R_range, args.f_low,
+                           args.f_high)
+
+
+def run_optimize(args):
+    from symsusp.harmonic.optimize import harmonic_optimize
+    rig = load_rig(args.rig)
+    ranges = _ranges(args, rig)
+    if args.k_count < 2:
+        raise InputError(f"--k-count = {args.k_count} must be ≥ 2")
+    result = harmonic_optimize(rig, ranges, args.bounce_limit, args.k_count)
+    rows = []
+    for goal in ("comfort", "power"):
+        b = result[goal]
+        rows += [(f"{goal}: k", b["k"], "N/m"), (f"{goal}: c", b["c"], "N·s/m"),
+                 (f"{goal}: R_load", b["R_load"], "Ω"), (f"{goal}: rms_a", b["rms_a"], "1/s²"),
+                 (f"{goal}: avg_p", b["avg_p"], "W/m²"),
+                 (f"{goal}: max_lambda", b["max_lambda"], "")]
+    for e in result["comfort"]["local"]:
+        rows.append((f"local k = {e['k']:.0f} N/m", f"comfort c = {e['comfort_c']:.1f}, "
+                     f"power c = {e['power_c']:.1f}", "N·s/m"))
+    emit(result, args.json, rows)
+
+
+def run_chart(args):
+    from symsusp.plotting.harmonic import FIGURES, chart_format, draw
+    chart_format(args.out)
+    if args.figure not in FIGURES:
+        raise InputError(f"--figure {args.figure!r} is not one of {', '.join(FIGURES)}")
+    rig = load_rig(args.rig)
+    ranges = _ranges(args, rig)
+    progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
+    kwargs = {}
+    if args.figure.startswith("3."):
+        kwargs["ranges"] = ranges
+    if args.figure == "3.2":
+        kwargs["bounce_limit"] = args.bounce_limit
+    path = draw(args.figure, rig, args.out, **kwargs)
+    emit({"out": str(path), "figure": args.figure}, args.json)

@@ -1,0 +1,165 @@
+"""``symsusp duffing``, ``symsusp piecewise``, ``symsusp chart duffing|piecewise`` (Ch. 5)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from symsusp.cli import common_options, number
+from symsusp.core.errors import InputError
+from symsusp.core.output import emit, progress
+
+
+def register(commands, optimize, chart):
+    """Add ``duffing``, ``piecewise`` and ``chart duffing|piecewise`` to the argparse
+    subparsers ``commands`` and ``chart`` (``optimize`` is unused: no optimiser here)."""
+    d = commands.add_parser("duffing", help="Duffing suspension: multiple scales vs harmonic "
+                            "balance (thesis Ch. 5.2)")
+    d.add_argument("--epsilon", type=number, required=True, help="small parameter ε in (0, 1)")
+    d.add_argument("--mu", type=number, required=True, help="scaled damping μ > 0")
+    d.add_argument("--f", type=number, required=True, help="scaled forcing f > 0")
+    d.add_argument("--kN", type=number, required=True, help="scaled cubic stiffness k_N*")
+    g = d.add_mutually_exclusive_group(required=True)
+    g.add_argument("--sigma", type=number, help="detuning σ")
+    g.add_argument("--sigma-range", type=number, nargs=2, metavar=("A", "B"),
+                   help="sweep σ from A up to B and back")
+    d.add_argument("--points", type=int, default=301, help="σ points for --sigma-range")
+    common_options(d, rig=False)
+    d.set_defaults(func=run_duffing)
+
+    p = commands.add_parser("piecewise", help="piecewise-linear spring rig: bandwidth, E_p, "
+                            "FoM vs the linear rig (thesis Ch. 5.4, Table 5.2)")
+    _piecewise_options(p)
+    p.add_argument("--method", choices=("averaging", "numerical"), default="averaging",
+                   help="averaging (eq. 155) or harmonic balance")
+    common_options(p)
+    p.set_defaults(func=run_piecewise)
+
+    c = chart.add_parser("duffing", help="Fig. 5.4/5.6: frequency response, sweeps, HB")
+    c.add_argument("--epsilon", type=number, default=0.1)
+    c.add_argument("--mu", type=number, default=1.51)
+    c.add_argument("--f", type=number, default=19.10)
+    c.add_argument("--kN", type=number, default=1.1)
+    c.add_argument("--out", required=True, metavar="FILE")
+    common_options(c, rig=False)
+    c.set_defaults(func=run_chart_duffing)
+    c = chart.add_parser("piecewise", help="Fig. 5.13/5.14: piecewise frequency response")
+    _piecewise_options(c)
+    c.add_argument("--out", required=True, metavar="FILE")
+    common_options(c)
+    c.set_defaults(func=run_chart_piecewise)
+
+
+def _piecewise_options(p):
+    p.add_argument("--amplitude", type=number, default=0.007, help="base amplitude Y, m")
+    p.add_argument("--gap", type=number, default=0.004, help="clearance Δ, m")
+    p.add_argument("--R-load", dest="R_load", type=number, default=490.0, help="R_load, Ω")
+    p.add_argument("--k1", type=number, default=25288.0, help="first spring k1, N/m")
+    p.add_argument("--k2", type=number, default=116109.0, help="second spring k2, N/m")
+    p.add_argument("--f-low", dest="f_low", type=number, default=2.0, help="lowest frequency, Hz")
+    p.add_argument("--f-high", dest="f_high", type=number, default=10.0,
+                   help="highest frequency, Hz")
+
+
+def _duffing_params(args):
+    from symsusp.nonlinear.duffing import DuffingParameters
+    return DuffingParameters(args.epsilon, args.mu, args.f, args.kN)
+
+
+def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
+    """The ``symsusp duffing`` contract (see the issue); all quantities nondimensional.
+
+    Parameters
+    ----------
+    p : DuffingParameters
+        ε, μ, f, k* of eq. 94.
+    sigma : float, optional
+        Detuning σ: return the multiple-scales ``branches`` and the harmonic-balance
+        ``numerical`` states at σ.
+    sigma_range : (float, float), optional
+        Sweep σ up and down over [A, B] with ``points`` values: curves, jump σ and
+        turning points.
+    """
+    from symsusp.nonlinear import duffing as D
+    if sigma is not None:
+        D.check_sigma(p, sigma)
+        amp, gam, st = D.mms_steady_states(p, [sigma])
+        ok = ~np.isnan(amp[0])
+        branches = [{"a": float(a), "gamma": float(g), "stable": bool(s)}
+                    for a, g, s in zip(amp[0][ok], gam[0][ok], st[0][ok])]
+        return {"sigma": sigma, "branches": branches, "numerical": D.hb_states_at(p, sigma)}
+    lo, hi = sigma_range
+    D.check_sigma_range(lo, hi)
+    D.check_sigma(p, lo, "sigma-range low")
+    if points < 3:
+        raise InputError(f"points = {points} is outside the allowed range [3, inf)")
+    s = np.linspace(lo, hi, points)
+    up, g_up = D.mms_sweep(p, s)
+    dn, g_dn = D.mms_sweep(p, s[::-1])
+    num = D.hb_sweeps(p, s)
+    return {"sigma": s, "up": {"a": up, "gamma": g_up},
+            "down": {"a": dn[::-1], "gamma": g_dn[::-1]},
+            "jump_up": D.jump_sigmas(s, up), "jump_down": D.jump_sigmas(s[::-1], dn),
+            "turning_points": D.mms_folds(p),
+            "numerical": {"up": num["up"], "down": num["down"],
+                          "turning_points": np.sort(num["folds"])}}
+
+
+def run_duffing(args):
+    """``symsusp duffing``: multiple scales and harmonic balance at σ or over a σ range."""
+    p = _duffing_params(args)
+    if args.sigma is not None:
+        res = duffing_result(p, sigma=args.sigma)
+        rows = [(f"MMS a (γ, {'stable' if b['stable'] else 'unstable'})",
+                 f"{b['a']:.6g} ({b['gamma']:.4g} rad)", "") for b in res["branches"]]
+        rows += [(f"HB a (γ, {'stable' if b['stable'] else 'unstable'})",
+                  f"{b['a']:.6g} ({b['gamma']:.4g} rad)", "") for b in res["numerical"]]
+    else:
+        res = duffing_result(p, sigma_range=args.sigma_range, points=args.points)
+        rows = [("jump σ sweeping up", res["jump_up"], ""),
+                ("jump σ sweeping down", res["jump_down"], ""),
+                ("turning points (MMS)", str(np.round(res["turning_points"], 4)), ""),
+                ("turning points (HB)", str(np.round(res["numerical"]["turning_points"], 4)),
+                 "")]
+    emit(res, args.json, rows)
+
+
+def _piecewise_rig(args):
+    from symsusp.nonlinear.piecewise import PiecewiseRig, check_frequency_range
+    from symsusp.core.rig import load_rig
+    pr = PiecewiseRig(load_rig(args.rig), args.k1, args.k2, args.amplitude, args.gap,
+                      args.R_load)
+    check_frequency_range(args.f_low, args.f_high)
+    return pr
+
+
+def run_piecewise(args):
+    """``symsusp piecewise``: bandwidth (Hz), E_p (W) and FoM (W·Hz), linear vs piecewise."""
+    from symsusp.nonlinear.piecewise import summary
+    pr = _piecewise_rig(args)
+    progress(f"piecewise: {args.method} over {args.f_low:g}-{args.f_high:g} Hz", args.quiet)
+    res = summary(pr, args.f_low, args.f_high, args.method)
+    res.pop("curves")
+    lin, non = res["linear"], res["nonlinear"]
+    rows = [("linear bandwidth", lin["bandwidth_hz"], "Hz"), ("linear E_p", lin["E_p"], "W"),
+            ("linear FoM", lin["FoM"], "W·Hz"), ("linear f_peak", lin["f_peak"], "Hz"),
+            ("nonlinear bandwidth", non["bandwidth_hz"], "Hz"),
+            ("nonlinear E_p", non["E_p"], "W"), ("nonlinear FoM", non["FoM"], "W·Hz")]
+    for d in ("up", "down"):
+        rows += [(f"sweep {d} {k}", v, "Hz") for k, v in non[d].items()]
+    emit(res, args.json, rows)
+
+
+def run_chart_duffing(args):
+    """``symsusp chart duffing``: Fig. 5.4/5.6-style frequency response to ``--out``."""
+    from symsusp.plotting.nonlinear import duffing_response
+    p = _duffing_params(args)
+    progress(f"chart duffing -> {args.out}", args.quiet)
+    duffing_response(args.out, p)
+
+
+def run_chart_piecewise(args):
+    """``symsusp chart piecewise``: Fig. 5.13/5.14-style stroke response to ``--out``."""
+    from symsusp.plotting.nonlinear import piecewise_response
+    pr = _piecewise_rig(args)
+    progress(f"chart piecewise -> {args.out}", args.quiet)
+    piecewise_response(args.out, pr, np.linspace(args.f_low, args.f_high, 801))

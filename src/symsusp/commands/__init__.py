@@ -1,1 +1,0 @@
-"""CLI subcommands, one module per topic; each defines ``register(commands, optimize, chart)``."""

@@ -1,0 +1,1 @@
+"""Parameters, errors, units and output shared by every layer."""

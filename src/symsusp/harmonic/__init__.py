@@ -1,0 +1,1 @@
+"""Harmonic base excitation (thesis Ch. 3): frequency responses, band indices, optima."""

@@ -1,0 +1,230 @@
+"""Design optimisation over (k, c) (thesis eq. 36, Figs. 3.2-3.6).
+
+Harmonic part (functions ``harmonic_*``): global optimum for ride comfort (min RMS_a)
+and for power (max AVG_p) subject to the bounce limit max λ ≤ limit, and the local
+optimum damping per spring constant (eqs. 38-39). Indices come from the exact,
+vectorised :func:`symsusp.harmonic.analysis.band_indices`.
+
+Units: k in N/m, c in N·s/m, R_load in Ω, frequencies in Hz.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.harmonic.analysis import band_indices, band_rad
+
+DEFAULT_LOAD_RANGE = (10.0, 490.0)
+"""Load resistances of the rig that set the default damping range, Ω."""
+
+
+@dataclass(frozen=True)
+class DesignRanges:
+    """The design box: spring constants (N/m), electrical damping (N·s/m), band (Hz)."""
+
+    k_range: tuple[float, float]
+    c_range: tuple[float, float]
+    f_low: float
+    f_high: float
+
+
+def _pair(name, pair, unit, low=0.0, high=math.inf):
+    lo, hi = (float(v) for v in pair)
+    require_range(f"{name} low", lo, low, high, unit=unit)
+    require_range(f"{name} high", hi, lo, high, unit=f"{unit} (above the low end)")
+    return lo, hi
+
+
+def harmonic_ranges(rig, k_range=None, c_range=None, R_range=None, f_low=2.0, f_high=9.0):
+    """Validated design box; defaults: k ∈ [k_low, k_high] (Table 2.1), c from R_load 10-490 Ω.
+
+    Parameters
+    ----------
+    rig : symsusp.core.rig.Rig
+    k_range : (float, float), optional
+        Spring constants, N/m.
+    c_range : (float, float), optional
+        Electrical damping, N·s/m, within (0, c_max].
+    R_range : (float, float), optional
+        Load resistances, Ω (alternative to ``c_range``).
+    f_low, f_high : float
+        Band, Hz.
+
+    Returns
+    -------
+    DesignRanges
+    """
+    band_rad(f_low, f_high)
+    if c_range is not None and R_range is not None:
+        raise InputError("give either a damping range or a load-resistance range, not both")
+    k_range = _pair("k-range", k_range or (rig.spring_constant_low, rig.spring_constant_high),
+                    "N/m")
+    if c_range is None:
+        r_lo, r_hi = _pair("R-range", R_range or DEFAULT_LOAD_RANGE, "Ω")
+        c_range = (float(rig.electrical_damping(r_hi)), float(rig.electrical_damping(r_lo)))
+    c_range = _pair("c-range", c_range, "N·s/m (what a load resistance R_load ≥ 0 realises)",
+                    high=rig.maximum_damping)
+    return DesignRanges(k_range, c_range, float(f_low), float(f_high))
+
+
+def _objective(ind, goal):
+    return ind.rms_a if goal == "comfort" else -ind.avg_p
+
+
+def _best_on_grid(rig, ranges, k, c, goal, bounce_limit):
+    ind = band_indices(rig, k[:, None], c[None, :], ranges.f_low, ranges.f_high)
+    score = np.where(ind.max_lambda <= bounce_limit, _objective(ind, goal), np.inf)
+    if not np.isfinite(score).any():
+        return None
+    i, j = np.unravel_index(np.argmin(score), score.shape)
+    return i, j, float(score[i, j])
+
+
+def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
+                            refinements=8):
+    """Global optimum of eq. 36 for ``goal`` "comfort" (min RMS_a) or "power" (max AVG_p).
+
+    A dense (k, c) grid locates the best feasible point (max λ ≤ ``bounce_limit``);
+    zooming grids around it (shrinking 10× per step) then pin it down to about
+    1e-8 of the box, also where the optimum lies on the bounce constraint.
+
+    Returns
+    -------
+    dict
+        ``k`` (N/m), ``c`` (N·s/m), ``R_load`` (Ω), ``rms_a`` (1/s²), ``avg_p`` (W/m²),
+        ``max_lambda`` (1).
+
+    Raises
+    ------
+    InputError
+        If no point of the box meets the bounce limit.
+    """
+    if goal not in ("comfort", "power"):
+        raise InputError(f"goal = {goal!r} is not one of comfort, power")
+    require_positive("bounce-limit", bounce_limit)
+    ranges = ranges or harmonic_ranges(rig)
+    (k_lo, k_hi), (c_lo, c_hi) = ranges.k_range, ranges.c_range
+    k = np.linspace(k_lo, k_hi, grid)
+    c = np.linspace(c_lo, c_hi, grid)
+    best = _best_on_grid(rig, ranges, k, c, goal, bounce_limit)
+    if best is None:
+        raise InputError(f"bounce-limit = {bounce_limit:g}: no (k, c) in k ∈ [{k_lo:g}, "
+                         f"{k_hi:g}] N/m, c ∈ [{c_lo:g}, {c_hi:g}] N·s/m meets it")
+    i, j, _ = best
+    dk, dc = k[1] - k[0], c[1] - c[0]
+    k0, c0 = k[i], c[j]
+    for _ in range(refinements):
+        k = np.clip(np.linspace(k0 - 2 * dk, k0 + 2 * dk, 41), k_lo, k_hi)
+        c = np.clip(np.linspace(c0 - 2 * dc, c0 + 2 * dc, 41), c_lo, c_hi)
+        found = _best_on_grid(rig, ranges, k, c, goal, bounce_limit)
+        if found is None:
+            break
+        i, j, _ = found
+        k0, c0 = k[i], c[j]
+        dk, dc = dk / 10, dc / 10
+    ind = band_indices(rig, k0, c0, ranges.f_low, ranges.f_high)
+    return {"k": float(k0), "c": float(c0), "R_load": float(rig.load_resistance(c0)),
+            "rms_a": float(ind.rms_a), "avg_p": float(ind.avg_p),
+            "max_lambda": float(ind.max_lambda)}
+
+
+def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
+    """Local optimum damping for one spring constant (eqs. 38-39).
+
+    The comfort optimum minimises RMS_a(k, c) and the power optimum maximises
+    AVG_p(k, c) over c in the damping range: a dense grid brackets each, a bounded
+    Brent search (``scipy.optimize.minimize_scalar``) refines it. On a boundary the
+    optimum is the boundary (∂/∂c ≠ 0 there; ``*_on_boundary`` says so).
+
+    Returns
+    -------
+    dict
+        ``k``; ``comfort_c``, ``comfort_rms_a``, ``comfort_max_lambda``,
+        ``comfort_on_boundary``; ``power_c``, ``power_avg_p``, ``power_max_lambda``,
+        ``power_on_boundary`` (SI units).
+    """
+    from scipy.optimize import minimize_scalar
+
+    ranges = ranges or harmonic_ranges(rig)
+    require_positive("spring_constant", spring_constant, "N/m")
+    k = float(spring_constant)
+    c_lo, c_hi = ranges.c_range
+    c = np.linspace(c_lo, c_hi, grid)
+    ind = band_indices(rig, k, c, ranges.f_low, ranges.f_high)
+    out = {"k": k}
+    for goal in ("comfort", "power"):
+        values = _objective(ind, goal)
+        j = int(np.argmin(values))
+
+        def f(cc, goal=goal):
+            return float(_objective(band_indices(rig, k, cc, ranges.f_low, ranges.f_high),
+                                    goal))
+
+        if j in (0, grid - 1):
+            # Monotone near the edge: is the boundary itself the optimum?
+            c_best = c[j]
+            lo, hi = (c[0], c[1]) if j == 0 else (c[-2], c[-1])
+            res = minimize_scalar(f, bounds=(lo, hi), method="bounded",
+                                  options={"xatol": 1e-10 * (c_hi - c_lo)})
+            if res.fun < f(c_best):
+                c_best = float(res.x)
+        else:
+            res = minimize_scalar(f, bounds=(c[j - 1], c[j + 1]), method="bounded",
+                                  options={"xatol": 1e-10 * (c_hi - c_lo)})
+            c_best = float(res.x)
+        best = band_indices(rig, k, c_best, ranges.f_low, ranges.f_high)
+        on_edge = bool(min(c_best - c_lo, c_hi - c_best) < 1e-6 * (c_hi - c_lo))
+        if goal == "comfort":
+            out.update(comfort_c=float(c_best), comfort_rms_a=float(best.rms_a),
+                       comfort_max_lambda=float(best.max_lambda), comfort_on_boundary=on_edge)
+        else:
+            out.update(power_c=float(c_best), power_avg_p=float(best.avg_p),
+                       power_max_lambda=float(best.max_lambda), power_on_boundary=on_edge)
+    return out
+
+
+def harmonic_spring_constants(ranges, count=8):
+    """``count`` spring constants evenly spread over the k range (thesis k₁..k₈), N/m."""
+    if not isinstance(count, int) or count < 2:
+        raise InputError(f"k-count = {count!r} must be an integer ≥ 2")
+    return np.linspace(*ranges.k_range, count)
+
+
+def harmonic_optimize(rig, ranges=None, bounce_limit=2.0, k_count=8):
+    """The ``symsusp optimize harmonic`` contract.
+
+    Returns
+    -------
+    dict
+        ``comfort`` and ``power``: the global optima (see
+        :func:`harmonic_global_optimum`), each with ``local``: the comfort- and
+        power-optimal c per spring constant (:func:`harmonic_local_optimum`); plus the
+        ranges used.
+    """
+    ranges = ranges or harmonic_ranges(rig)
+    local = [harmonic_local_optimum(rig, k, ranges)
+             for k in harmonic_spring_constants(ranges, k_count)]
+    result = {}
+    for goal in ("comfort", "power"):
+        best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
+        best["local"] = [{"k": e["k"], "c": e[f"{goal}_c"],
+                          "comfort_c": e["comfort_c"], "power_c": e["power_c"],
+                          "rms_a": e["comfort_rms_a"] if goal == "comfort" else None,
+                          "avg_p": e["power_avg_p"] if goal == "power" else None,
+                          "max_lambda": e[f"{goal}_max_lambda"],
+                          "on_boundary": e[f"{goal}_on_boundary"]} for e in local]
+        result[goal] = best
+    result["bounce_limit"] = float(bounce_limit)
+    result["k_range"] = list(ranges.k_range)
+    result["c_range"] = list(ranges.c_range)
+    result["f_low"], result["f_high"] = ranges.f_low, ranges.f_high
+    return result
+
+
+__all__ = ["DEFAULT_LOAD_RANGE", "DesignRanges", "harmonic_global_optimum",
+           "harmonic_local_optimum", "harmonic_optimize", "harmonic_ranges",
+           "harmonic_spring_constants"]

@@ -1,0 +1,1 @@
+"""Figures: each module draws the results of the analysis of the same name."""

@@ -1,0 +1,139 @@
+"""Report section for Chapter 2: the electromechanical damper (Table 2.2, Fig. 2.6)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from symsusp.generated import damper as gen
+from symsusp.core.output import progress
+from symsusp.reference.damper import solve_component_laws
+from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+
+#: Thesis Table 2.2: load resistance (Ω), c_eq (N·s/m), ζ_eq (1) — shown for comparison.
+THESIS_TABLE_2_2 = [
+    (490, 304.1, 0.16), (250, 368.3, 0.19), (120, 502.0, 0.26), (100, 550.5, 0.29),
+    (80, 620.6, 0.33), (60, 730.7, 0.38), (50, 813.1, 0.43), (40, 928.4, 0.49),
+    (30, 1101.0, 0.58), (20, 1387.9, 0.73), (10, 1959.0, 1.03),
+]
+
+
+def _printed(rig, R_load):
+    """The thesis' printed eqs. 14, 16 and 18 evaluated as printed (for the errata check)."""
+    d = rig.screw_lead / (2 * math.pi)
+    num = rig.back_emf_constant * rig.torque_constant * rig.gear_ratio**2 \
+        * rig.gearhead_efficiency**2
+    c = num / ((rig.internal_resistance + R_load) * d**2 * rig.screw_efficiency**2)
+    m_prime = (rig.motor_inertia * rig.gear_ratio**2 * rig.gearhead_efficiency**2
+               + rig.gearhead_inertia + rig.screw_inertia) / (d**2 * rig.screw_efficiency**2)
+    zeta = (rig.inherent_damping + c) / (2 * np.sqrt(rig.spring_constant
+                                                     * (rig.sprung_mass + m_prime)))
+    return c, m_prime, zeta
+
+
+def _random_rigs(rig, n, rng):
+    scale = lambda: rng.uniform(0.5, 2.0)  # noqa: E731
+    return [rig.replace(**{f: getattr(rig, f) * scale() for f in (
+        "sprung_mass", "spring_constant", "motor_inertia", "torque_constant",
+        "back_emf_constant", "internal_resistance", "gear_ratio", "screw_lead")},
+        gearhead_efficiency=rng.uniform(0.5, 1.0), screw_efficiency=rng.uniform(0.5, 1.0))
+        for _ in range(n)]
+
+
+def _figure_2_6(rig, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    R = np.linspace(5, 500, 400)
+    zeta = rig.equivalent(rig.electrical_damping(R)).damping_ratio
+    R_t = np.array([r for r, _, _ in THESIS_TABLE_2_2])
+    z_t = np.array([z for _, _, z in THESIS_TABLE_2_2])
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ax.plot(R, zeta, label="symsusp (eqs. 14, 16, 18)")
+    ax.plot(R_t, z_t, "o", mfc="none", label="thesis Table 2.2")
+    ax.set_xlabel("load resistance $R_{load}$ (Ω)")
+    ax.set_ylabel("damping ratio $\\zeta_{eq}$")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def build(outdir, rig, quiet=False) -> Section:
+    """Table 2.2, Fig. 2.6, errata for eqs. 10-18 and the component-law check."""
+    progress("ch2: damper model, Table 2.2", quiet)
+    rng = np.random.default_rng(2)
+    rows = []
+    for R, c_eq_t, zeta_t in THESIS_TABLE_2_2:
+        eq = rig.equivalent(rig.electrical_damping(R))
+        rows.append([R, c_eq_t, float(eq.total_damping), float(eq.total_damping) - c_eq_t,
+                     zeta_t, float(eq.damping_ratio), float(eq.damping_ratio) - zeta_t])
+    table = Table(
+        "Load resistance and equivalent damping (2-2)", thesis="Table 2.2",
+        columns=["R_load (Ω)", "c_eq thesis", "c_eq symsusp", "Δ", "ζ_eq thesis",
+                 "ζ_eq symsusp", "Δ"],
+        rows=rows,
+        note="Agreement to the printed rounding (c_eq 0.1 N·s/m, ζ 0.005). The thesis text "
+             "says ζ ranges 0.059-1.46 and that 490 Ω gives ζ = 0.18; its own table (and "
+             "eq. 18) give 0.16-1.03 — the text is in error.")
+
+    # Errata: printed eqs. 14, 16, 18 vs the derived kernels at random rigs.
+    rigs = _random_rigs(rig, 200, rng)
+    worst = {"14": 0.0, "16": 0.0, "18": 0.0, "10": 0.0}
+    worst_law = 0.0
+    for r in rigs:
+        R = rng.uniform(0, 1000)
+        c_p, m_p, z_p = _printed(r, R)
+        c = float(r.electrical_damping(R))
+        eq = r.equivalent(c)
+        worst["14"] = max(worst["14"], abs(c / c_p - 1))
+        worst["16"] = max(worst["16"], abs(r.inertance / m_p - 1))
+        worst["18"] = max(worst["18"], abs(eq.damping_ratio / z_p - 1))
+        zd, zdd = rng.uniform(-1, 1), rng.uniform(-50, 50)
+        f_solve = solve_component_laws(r, R, zd, zdd)[4]
+        f_kernel = c * zd + r.inertance * zdd
+        worst_law = max(worst_law, abs(f_kernel - f_solve) / max(abs(f_solve), 1e-300))
+    worst["10"] = worst_law
+    errata = [
+        Erratum("10", "agrees", r"F_b = c\,\dot z + m'\ddot z with c, m' as eqs. 14, 16",
+                "the same (SymPy elimination of θ, I, τ_i, τ_b from eqs. 1, 2, 4, 5, 7, 9)",
+                f"derived force vs a numerical linear solve of the component laws at 200 "
+                f"random rigs: worst relative difference {worst['10']:.1e}"),
+        Erratum("12", "agrees", r"m_{eq}\ddot z + (c_f + c)\dot z + kz = m\omega^2 Y\sin\omega t",
+                r"m_{eq}\ddot z + (c_f+c)\dot z + kz = -m\ddot y (the same for y = Y sin ωt)",
+                "coefficients checked symbolically in the derivation"),
+        Erratum("14", "agrees", r"c = k_e k_t k_g^2\eta_g^2 / ((R_{int}+R_{load}) d^2\eta_b^2)",
+                "the same", f"worst relative difference at 200 random rigs {worst['14']:.1e}"),
+        Erratum("16", "agrees", r"m_{eq} = m + (J_m k_g^2\eta_g^2 + J_g + J_b)/(d^2\eta_b^2)",
+                "the same", f"worst relative difference at 200 random rigs {worst['16']:.1e}"),
+        Erratum("18", "agrees", r"\zeta_{eq} = c_{eq}/(2\sqrt{k m_{eq}})", "the same",
+                f"worst relative difference at 200 random rigs {worst['18']:.1e}"),
+        Erratum("28", "differs",
+                r"P_{inst} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/(\ldots) = R_{load} c\,\dot z^2/(R_{int}+R_{load})",
+                r"P_{inst} = I^2 R_{load} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/((R_{int}+R_{load})^2 d^2\eta_b^2)",
+                "the second printed form contains k_e k_t, the first k_e²: they agree only "
+                "when k_e = k_t (true for Table 2.1 and for an ideal machine in SI units); "
+                "symsusp uses I² R_load."),
+        Erratum("40-44", "differs", "J_a in eqs. 40, 41, 44", "J_b (ball-screw inertia)",
+                "typo: the inertance of eq. 16 contains J_b; J_a is not defined anywhere"),
+    ]
+    c_640, c_5 = (float(rig.electrical_damping(r)) for r in (640.0, 5.0))
+    errata.append(Erratum(
+        "Sec. 4.3.2", "differs", "c from 70.2 N·s/m (640 Ω) to 3042.5 N·s/m (5 Ω)",
+        f"eq. 14 with Table 2.1: {c_640:.1f} N·s/m (640 Ω) to {c_5:.1f} N·s/m (5 Ω)",
+        f"the printed range is {70.2 / c_640:.3f}× and {3042.5 / c_5:.3f}× the derived one "
+        "at its two ends: nearly one factor, as from different machine constants in the "
+        "Ch. 4 set-up (the thesis does not give them); Table 2.2 (Ch. 2) agrees with eq. 14."))
+    checks = [Check("damper force F_b (eq. 10)", "numerical linear solve of eqs. 1-9",
+                    len(rigs), worst_law, 1e-10)]
+    fig = Figure("fig_2_6.svg", "Damping ratio vs load resistance: symsusp curve and the "
+                 "points of Table 2.2.", "Fig. 2.6")
+    _figure_2_6(rig, outdir / fig.filename)
+    c_max = rig.maximum_damping
+    text = (f"Inertance m' = {rig.inertance:.4f} kg, m_eq = {rig.equivalent_mass:.4f} kg, "
+            f"largest electrical damping c_max = {c_max:.1f} N·s/m at R_load = 0; the "
+            f"feasible electrical damping range is (0, c_max].")
+    return Section("ch2", "The electromechanical damper", "Chapter 2", text=text,
+                   figures=[fig], tables=[table], errata=errata, checks=checks)

@@ -1,0 +1,1 @@
+"""Road profiles: ISO 8608 spectra and road generation in time and distance."""
