@@ -34,9 +34,10 @@ Modules: {names}.
 
 
 def module_names() -> list[str]:
-    """All derivation modules, sorted by name (every module but ``common`` and ``_*``)."""
+    """All derivation modules, sorted by name (every module but ``common``, ``_*`` and the
+    ``models`` package, whose models the engine derives through :mod:`derivations.linear`)."""
     return sorted(info.name for info in pkgutil.iter_modules(derivations.__path__)
-                  if not info.name.startswith("_") and info.name != "common")
+                  if not info.name.startswith("_") and info.name not in ("common", "models"))
 
 
 def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]:
