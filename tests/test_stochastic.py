@@ -363,3 +363,27 @@ def test_grid_metrics_into_preallocated_arrays():
     np.testing.assert_array_equal(got[1], expected[1])
     with pytest.raises(InputError, match=r"out\[1\]"):
         st.grid_metrics(DEFAULT_RIG, road, ks, cs, out=(out[0], np.empty((9, 7))))
+
+
+def test_power_optimum_several_interior_maxima_with_road_arrays(rng):
+    """c_f = 0 gives points with two interior maxima; with speed and footprint arrays the
+    general path picks the larger E_P per point (it once broadcast the whole road against
+    the few such points). Each point alone must give the same c_opt, and no interior
+    candidate of the quartic may give a larger E_P."""
+    rig = DEFAULT_RIG.replace(inherent_damping=0.0)
+    n = 2000
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, n)
+    V, W = rng.uniform(10, 150, n) / 3.6, rng.uniform(0.05, 0.5, n)
+    together = st.power_optimal_damping(rig, st.Road(1e-4, V, W), k)
+    alone = np.array([st.power_optimal_damping(rig, st.Road(1e-4, v, w), np.array([kk]))[0]
+                      for kk, v, w in zip(k[:300], V[:300], W[:300])])
+    np.testing.assert_array_equal(np.isnan(together[:300]), np.isnan(alone))
+    ok = np.isfinite(alone)
+    np.testing.assert_allclose(together[:300][ok], alone[ok], rtol=1e-12)
+    grid = np.geomspace(1e-4, 1 - 1e-9, 4000) * rig.maximum_damping
+    road = st.Road(1e-4, V[:, None], W[:, None])
+    best = st.expected_power(rig, road, k[:, None], grid[None, :]).max(axis=1)
+    finite = np.isfinite(together)
+    got = st.expected_power(rig, st.Road(1e-4, V[finite], W[finite]), k[finite],
+                            together[finite])
+    assert np.all(got >= best[finite] * (1 - 1e-9))

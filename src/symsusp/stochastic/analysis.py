@@ -433,9 +433,14 @@ def _power_optimal_damping_general(rig, road: Road, spring_constant):
     if np.any(several):   # rare: two interior maxima; keep the larger E_P
         idx = np.nonzero(several)
         kk = np.broadcast_to(k, count.shape)[idx]
+        # the road's speed and footprint may be arrays of the points' shape: take the
+        # same points, as columns broadcasting against the candidate roots
+        sub = Road(road.roughness, np.broadcast_to(road.speed, count.shape)[idx][:, None],
+                   np.broadcast_to(road.footprint, count.shape)[idx][:, None], road.waviness)
         cand = np.where(candidate[idx], roots[idx], np.nan) * c_max
-        ep = np.where(np.isnan(cand), -np.inf,
-                      expected_power(rig, road, kk[:, None], np.nan_to_num(cand)))
+        with np.errstate(divide="ignore", invalid="ignore"):   # c = 0 placeholders, c_f = 0
+            ep = np.where(np.isnan(cand), -np.inf,
+                          expected_power(rig, sub, kk[:, None], np.nan_to_num(cand, nan=0.5)))
         x = x.copy()
         x[idx] = cand[np.arange(cand.shape[0]), np.argmax(ep, axis=1)] / c_max
     x = np.where(count > 0, x, np.nan)
