@@ -40,7 +40,8 @@ latex: install  ## write the derivations as one LaTeX document into $(OUT)/latex
 	  cd $(OUT)/latex && for pass in 1 2; do \
 	    pdflatex -interaction=nonstopmode -halt-on-error symsusp-derivations.tex >/dev/null \
 	      || { tail -n 30 symsusp-derivations.log; exit 1; }; done; \
-	  echo "wrote $(OUT)/latex/symsusp-derivations.pdf"; \
+	  cd $(CURDIR) && $(PY) -c "from symsusp.report.latex import check_log; check_log('$(OUT)/latex/symsusp-derivations.log')" \
+	  && echo "wrote $(OUT)/latex/symsusp-derivations.pdf (no overfull box wider than 5 pt)"; \
 	else echo "pdflatex not found: wrote the .tex only"; fi
 
 clean:  ## remove the virtual environment and outputs
