@@ -1,0 +1,193 @@
+"""Running a campaign's missing tasks on ``dask.distributed``.
+
+One Dask task computes one batch of runs and writes its Parquet file itself
+(:func:`batch_task`), so results stream to storage as they finish and the client only
+counts them. By default the tasks run on a :class:`distributed.LocalCluster` of worker
+processes with one thread each (the engine is NumPy-bound and holds the GIL in its
+Python loops); ``scheduler`` connects to an existing cluster instead, whose workers must
+see ``DIR`` (shared storage).
+
+A worker process that dies mid-task is restarted by its nanny, and the scheduler gives
+the task to another worker (up to ``distributed.scheduler.allowed-failures`` times); a
+task's file name is its batch number, so a task that runs twice writes the same file.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+from symsusp.campaign import dataset
+from symsusp.campaign.grid import batch_count
+from symsusp.campaign.spec import run_count, spec_hash
+from symsusp.campaign.tasks import compute_batch
+from symsusp.core.errors import InputError
+
+
+def batch_task(spec: dict, batch: int, out: str) -> tuple[int, int]:
+    """Compute task ``batch`` and write its file into ``out``; return (batch, rows)."""
+    table = compute_batch(spec, batch)
+    dataset.write_batch(out, batch, table)
+    return batch, table.num_rows
+
+
+class ProgressBar:
+    """Tasks done / total, runs per second and ETA on one self-overwriting stderr line.
+
+    On a stream that is not a terminal, a plain line at most every ``interval`` seconds.
+    """
+
+    def __init__(self, total_runs: int, done_runs: int, quiet: bool = False, stream=None,
+                 interval: float = 2.0, width: int = 24):
+        self.total, self.done, self.start_done = total_runs, done_runs, done_runs
+        self.quiet, self.stream = quiet, stream or sys.stderr
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.interval, self.width = interval, width
+        self.started = time.perf_counter()
+        self.shown = -1.0
+
+    def line(self) -> str:
+        elapsed = time.perf_counter() - self.started
+        computed = self.done - self.start_done
+        rate = computed / elapsed if elapsed > 0 else 0.0
+        left = self.total - self.done
+        eta = _clock(left / rate) if rate > 0 else "--:--:--"
+        filled = int(self.width * self.done / self.total) if self.total else self.width
+        bar = "#" * filled + "." * (self.width - filled)
+        return (f"campaign [{bar}] {self.done}/{self.total} runs  {rate:.3g} runs/s  "
+                f"ETA {eta}")
+
+    def update(self, runs: int = 0, final: bool = False) -> None:
+        self.done += runs
+        if self.quiet:
+            return
+        now = time.perf_counter()
+        if self.tty:
+            self.stream.write("\r" + self.line() + ("\n" if final else ""))
+        elif final or now - self.shown >= self.interval:
+            self.stream.write(self.line() + "\n")
+            self.shown = now
+        self.stream.flush()
+
+
+def _clock(seconds: float) -> str:
+    seconds = int(round(seconds))
+    return f"{seconds // 3600:d}:{seconds // 60 % 60:02d}:{seconds % 60:02d}"
+
+
+def _runs_in(spec, batch):
+    start = batch * spec["batch"]
+    return min(run_count(spec), start + spec["batch"]) - start
+
+
+def _client(workers, scheduler):
+    """A (client, cluster) pair: a LocalCluster of ``workers`` processes, or ``scheduler``."""
+    import logging
+
+    from distributed import Client, LocalCluster
+    if scheduler is not None:
+        try:
+            return Client(scheduler, timeout="10s"), None
+        except (OSError, TimeoutError, ValueError) as exc:
+            raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({exc})") from None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | None = None,
+                 force: bool = False, quiet: bool = False, stream=None,
+                 task=batch_task, client=None) -> dict:
+    """Compute the runs of ``spec`` that ``out`` does not hold yet.
+
+    Parameters
+    ----------
+    spec : dict
+        Canonical spec (:func:`symsusp.campaign.spec.load_spec`).
+    out : str or pathlib.Path
+        Campaign folder ``DIR`` (results in ``DIR/results.parquet``).
+    workers : int, optional
+        Worker processes of the local cluster (default: the machine's cores).
+    scheduler : str, optional
+        Address of an existing Dask scheduler (``tcp://host:8786``) instead.
+    force : bool
+        Discard the results of a different spec in ``out`` instead of refusing.
+    quiet : bool
+        No progress bar.
+    stream : file, optional
+        Where the progress bar goes (stderr).
+    task : callable
+        ``task(spec, batch, out) -> (batch, rows)`` (default :func:`batch_task`).
+    client : distributed.Client, optional
+        A connected client to use (and leave open) instead of ``workers``/``scheduler``.
+
+    Returns
+    -------
+    dict
+        ``runs`` (total), ``computed`` and ``skipped`` (runs), ``seconds`` (wall clock),
+        ``batches``, ``workers``, ``spec_hash``, ``out``.
+
+    Raises
+    ------
+    InputError
+        ``out`` holds another campaign (without ``force``), bad ``workers``, or the
+        scheduler cannot be reached.
+    """
+    started = time.perf_counter()
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or not 1 <= workers <= 1024):
+        raise InputError(f"--workers = {workers!r} is outside the allowed range [1, 1024]")
+    out = os.fspath(out)
+    done = dataset.prepare(out, spec, force=force)
+    total = batch_count(spec)
+    missing = [b for b in range(total) if b not in done]
+    skipped = sum(_runs_in(spec, b) for b in done if b < total)
+    result = {"runs": run_count(spec), "computed": 0, "skipped": skipped,
+              "batches": total, "workers": 0, "spec_hash": spec_hash(spec), "out": out}
+    if missing:
+        own = client is None
+        cluster = None
+        if own:
+            client, cluster = _client(workers or os.cpu_count() or 1, scheduler)
+        try:
+            result["workers"] = _worker_count(client)
+            bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream)
+            result["computed"] = _compute(client, spec, out, missing, task, bar)
+        finally:
+            if own:
+                client.close()
+                if cluster is not None:
+                    cluster.close()
+        bar.update(final=True)
+    result["seconds"] = time.perf_counter() - started
+    return result
+
+
+def _worker_count(client) -> int:
+    import inspect
+    if "n_workers" in inspect.signature(client.scheduler_info).parameters:
+        return len(client.scheduler_info(n_workers=-1)["workers"])
+    return len(client.scheduler_info()["workers"])
+
+
+def _compute(client, spec, out, missing, task, bar) -> int:
+    from distributed import as_completed
+    prefix = f"symsusp-campaign-{spec_hash(spec)[:12]}"
+    spec_future = client.scatter(spec, broadcast=True, hash=False)
+    futures = client.map(task, [spec_future] * len(missing), missing, [out] * len(missing),
+                         key=[f"{prefix}-{b}" for b in missing], pure=False)
+    computed = 0
+    try:
+        for future in as_completed(futures):
+            _, rows = future.result()
+            computed += rows
+            bar.update(rows)
+            future.release()
+    except BaseException:
+        client.cancel(futures)
+        raise
+    return computed
+
+
+__all__ = ["ProgressBar", "batch_task", "run_campaign"]

@@ -1,0 +1,326 @@
+"""The campaign spec: a TOML file parsed, validated and reduced to a canonical form.
+
+The spec names an analysis, a Cartesian grid of its parameters and a number of
+replicates::
+
+    [campaign]
+    name = "city-fleet"
+    seed = 1
+    analysis = "control"            # control | stochastic | harmonic
+    duration = 20.0                 # s per time-domain run
+    rig = "rig.toml"                # optional, relative to the spec file
+    batch = 4                       # optional: runs per Dask task
+    [grid]
+    strategy = ["passive", "skyhook-onoff"]
+    road_class = ["B", "C"]
+    speed_kmh = [30, 50]
+    R_load = [20, 40]
+    [sample]
+    replicates = 4
+
+Every grid parameter an analysis takes has a default (see :data:`ANALYSES`); a grid key
+may be a list or one value. The canonical form fills in the defaults, sorts grid keys and
+values (the order of a list does not change the campaign), converts numbers to float and
+holds the rig as its field values, so its SHA-256 (:func:`spec_hash`) changes exactly when
+the campaign's results would.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+
+from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.rig import Rig, load_rig
+
+SCHEMA_VERSION = 1
+"""Version of the canonical form (part of the hash)."""
+
+MAX_RUNS = 10_000_000
+"""Largest number of runs (grid points × replicates) one campaign may hold."""
+
+MAX_PERIODS_PER_RUN = 2_000_000
+"""Largest duration × rate of one time-domain run (controller periods or samples)."""
+
+MAX_PERIODS_PER_TASK = 5_000_000
+"""Largest batch × duration × rate of one task (≈ 1 GB of post-processing arrays)."""
+
+ROAD_CLASSES = tuple("ABCDEFGH")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A grid parameter: its default, kind ("float" or "choice") and allowed range."""
+
+    default: object
+    kind: str = "float"
+    low: float = 0.0
+    high: float = math.inf
+    low_open: bool = True
+    high_open: bool = True
+    unit: str = ""
+    choices: tuple = ()
+
+
+def _strategies():
+    from symsusp.control.laws import STRATEGIES
+    return tuple(STRATEGIES)
+
+
+def _control_parameters():
+    return {
+        "strategy": Parameter("passive", "choice", choices=_strategies()),
+        "road_class": Parameter("C", "choice", choices=ROAD_CLASSES),
+        "speed_kmh": Parameter(36.0, low=0.0, high=400.0, high_open=False, unit="km/h"),
+        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
+    }
+
+
+def _stochastic_parameters():
+    return {
+        "road_class": Parameter("C", "choice", choices=ROAD_CLASSES),
+        "speed_kmh": Parameter(36.0, low=0.0, high=400.0, high_open=False, unit="km/h"),
+        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
+        "spring_constant": Parameter(None, unit="N/m"),   # None: the rig's
+    }
+
+
+def _harmonic_parameters():
+    return {
+        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
+        "spring_constant": Parameter(None, unit="N/m"),
+        "f_low": Parameter(2.0, unit="Hz"),
+        "f_high": Parameter(9.0, unit="Hz"),
+        "amplitude": Parameter(0.01, unit="m"),
+    }
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """What an analysis accepts: grid parameters and [campaign] settings with defaults."""
+
+    parameters: object          # callable → {name: Parameter}
+    settings: dict              # {name: (default, low, high, unit)} (floats)
+    random: bool                # replicates draw independent roads
+    batch: int                  # default runs per task
+
+
+ANALYSES = {
+    "control": Analysis(_control_parameters,
+                        {"duration": (20.0, 0.0, math.inf, "s"),
+                         "time_step": (1e-3, 0.0, 0.01, "s")}, True, 4),
+    "stochastic": Analysis(_stochastic_parameters,
+                           {"duration": (20.0, 0.0, math.inf, "s"),
+                            "sample_rate": (1000.0, 0.0, 1e6, "Hz"),
+                            "settle": (2.0, 0.0, math.inf, "s")}, True, 16),
+    "harmonic": Analysis(_harmonic_parameters, {}, False, 256),
+}
+"""The analyses a campaign can run (:mod:`symsusp.campaign.tasks` computes them)."""
+
+CAMPAIGN_KEYS = ("name", "seed", "analysis", "rig", "batch")
+TABLES = ("campaign", "grid", "sample")
+
+
+def _number(name, value, low, high, unit, low_open=True, high_open=True):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{name} = {value!r} is not a number ({unit})".replace(" ()", ""))
+    require_range(name, value, low, high, low_open=low_open, high_open=high_open, unit=unit)
+    return float(value)
+
+
+def _grid_values(key, raw, param: Parameter):
+    values = raw if isinstance(raw, list) else [raw]
+    if not values:
+        raise InputError(f"grid.{key} = [] is empty; give at least one value")
+    out = []
+    for v in values:
+        if param.kind == "choice":
+            if not isinstance(v, str):
+                raise InputError(f"grid.{key} = {v!r} is not one of {', '.join(param.choices)}")
+            require_choice(f"grid.{key}", v, param.choices)
+            out.append(v)
+        else:
+            out.append(_number(f"grid.{key}", v, param.low, param.high, param.unit,
+                               param.low_open, param.high_open))
+    if len(set(out)) != len(out):
+        dup = next(v for v in out if out.count(v) > 1)
+        raise InputError(f"grid.{key} lists {dup!r} twice; each value once")
+    return sorted(out)
+
+
+def _table(data, name):
+    table = data.get(name, {})
+    if not isinstance(table, dict):
+        raise InputError(f"[{name}] must be a table, not {type(table).__name__}")
+    return table
+
+
+def _unknown(table_name, table, allowed):
+    for key in table:
+        if key not in allowed:
+            raise InputError(f"{table_name}.{key} is not a key of [{table_name}]"
+                             f" for this analysis; allowed: {', '.join(sorted(allowed))}")
+
+
+def parse_spec(data: dict, base: Path | None = None, rig_path=None) -> dict:
+    """Validate a spec mapping and return its canonical form.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed TOML (tables ``campaign``, ``grid``, ``sample``).
+    base : pathlib.Path, optional
+        Folder a relative ``campaign.rig`` is resolved against (the spec's).
+    rig_path : str or pathlib.Path, optional
+        A rig file that overrides ``campaign.rig`` (the CLI's ``--rig``).
+
+    Returns
+    -------
+    dict
+        ``version``, ``name``, ``seed``, ``analysis``, ``settings`` (floats, SI),
+        ``grid`` ({parameter: sorted list}, every parameter of the analysis),
+        ``replicates``, ``batch`` and ``rig`` (field values).
+
+    Raises
+    ------
+    InputError
+        One line naming the first bad key or value.
+    """
+    for key in data:
+        if key not in TABLES:
+            raise InputError(f"[{key}] is not a table of a campaign spec; allowed: "
+                             f"{', '.join(TABLES)}")
+    camp, grid, sample = (_table(data, t) for t in TABLES)
+    if "analysis" not in camp:
+        raise InputError("campaign.analysis is missing; one of " + ", ".join(ANALYSES))
+    analysis_name = camp["analysis"]
+    require_choice("campaign.analysis", analysis_name, tuple(ANALYSES))
+    analysis = ANALYSES[analysis_name]
+    _unknown("campaign", camp, CAMPAIGN_KEYS + tuple(analysis.settings))
+    name = camp.get("name", "campaign")
+    if not isinstance(name, str) or not name.strip():
+        raise InputError(f"campaign.name = {name!r} is not a non-empty string")
+    seed = camp.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise InputError(f"campaign.seed = {seed!r} is outside the allowed range: an "
+                         "integer ≥ 0")
+    settings = {}
+    for key, (default, low, high, unit) in analysis.settings.items():
+        settings[key] = _number(f"campaign.{key}", camp.get(key, default), low, high, unit,
+                                high_open=math.isinf(high))
+    rig = _rig(camp.get("rig"), base, rig_path)
+    params = analysis.parameters()
+    _unknown("grid", grid, params)
+    canonical_grid = {}
+    for key in sorted(params):
+        p = params[key]
+        if key in grid:
+            canonical_grid[key] = _grid_values(key, grid[key], p)
+        else:   # a default of None is the rig's own value (spring_constant)
+            canonical_grid[key] = [float(getattr(rig, key)) if p.default is None
+                                   else p.default]
+    _unknown("sample", sample, ("replicates",))
+    replicates = sample.get("replicates", 1)
+    if isinstance(replicates, bool) or not isinstance(replicates, int) or replicates < 1:
+        raise InputError(f"sample.replicates = {replicates!r} is outside the allowed range: "
+                         "an integer ≥ 1")
+    if not analysis.random and replicates != 1:
+        raise InputError(f"sample.replicates = {replicates} is outside the allowed range "
+                         f"[1, 1] for analysis = {analysis_name!r} (closed form: no "
+                         "random input to replicate)")
+    batch = camp.get("batch", analysis.batch)
+    if isinstance(batch, bool) or not isinstance(batch, int) or batch < 1:
+        raise InputError(f"campaign.batch = {batch!r} is outside the allowed range: an "
+                         "integer ≥ 1 (runs per task)")
+    spec = {"version": SCHEMA_VERSION, "name": name, "seed": seed,
+            "analysis": analysis_name, "settings": settings, "grid": canonical_grid,
+            "replicates": replicates, "batch": batch, "rig": rig.as_dict()}
+    _check_limits(spec)
+    from symsusp.campaign import tasks
+    tasks.check(spec)      # values the analysis itself refuses (R_load above c_max, ...)
+    return spec
+
+
+def _rig(value, base, rig_path):
+    if rig_path is not None:
+        return load_rig(rig_path)
+    if value is None:
+        return load_rig(None)
+    if not isinstance(value, str):
+        raise InputError(f"campaign.rig = {value!r} is not a file name")
+    path = Path(value)
+    if not path.is_absolute() and base is not None:
+        path = Path(base) / path
+    return load_rig(path)
+
+
+def periods_per_run(spec) -> int:
+    """duration × rate of one run (controller periods or samples; 1 for closed forms)."""
+    s = spec["settings"]
+    if "time_step" in s:
+        return int(math.ceil(s["duration"] / s["time_step"] - 1e-9))
+    if "sample_rate" in s:
+        return int(math.ceil((s["duration"] + s["settle"]) * s["sample_rate"] - 1e-9))
+    return 1
+
+
+def run_count(spec) -> int:
+    """Number of runs: the product of the grid sizes times the replicates."""
+    n = spec["replicates"]
+    for values in spec["grid"].values():
+        n *= len(values)
+    return n
+
+
+def _check_limits(spec):
+    runs = run_count(spec)
+    if runs > MAX_RUNS:
+        raise InputError(f"runs = {runs} (grid × sample.replicates) is outside the allowed "
+                         f"range [1, {MAX_RUNS}]")
+    periods = periods_per_run(spec)
+    rate = "campaign.duration / campaign.time_step" if "time_step" in spec["settings"] \
+        else "(campaign.duration + campaign.settle) × campaign.sample_rate"
+    if periods > MAX_PERIODS_PER_RUN:
+        raise InputError(f"{rate} = {periods} steps per run is outside the allowed range "
+                         f"[1, {MAX_PERIODS_PER_RUN}]")
+    if periods * spec["batch"] > MAX_PERIODS_PER_TASK:
+        raise InputError(f"campaign.batch = {spec['batch']} runs × {periods} steps is "
+                         f"outside the allowed range [1, {MAX_PERIODS_PER_TASK}] steps per "
+                         f"task; allowed batch ≤ {max(1, MAX_PERIODS_PER_TASK // periods)}")
+
+
+def load_spec(path, rig_path=None) -> dict:
+    """Read, validate and canonicalise the spec file ``path`` (see :func:`parse_spec`)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise InputError(f"spec file {str(path)!r} does not exist") from None
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
+        raise InputError(f"spec file {str(path)!r} is not valid TOML: {exc}") from None
+    return parse_spec(data, base=path.parent, rig_path=rig_path)
+
+
+def canonical_json(obj) -> str:
+    """JSON with sorted keys, no whitespace and repr-exact floats (stable across runs)."""
+    return json.dumps(obj, sort_keys=True, separators=(",", ":"), ensure_ascii=True,
+                      allow_nan=False)
+
+
+def spec_hash(spec: dict) -> str:
+    """SHA-256 (hex) of the canonical spec: equal exactly when the campaigns are."""
+    return hashlib.sha256(canonical_json(spec).encode("ascii")).hexdigest()
+
+
+def rig_of(spec: dict) -> Rig:
+    """The rig of a canonical spec."""
+    return Rig.from_mapping(spec["rig"], source="campaign.rig")
+
+
+__all__ = ["ANALYSES", "MAX_PERIODS_PER_RUN", "MAX_PERIODS_PER_TASK", "MAX_RUNS",
+           "canonical_json", "load_spec", "parse_spec", "periods_per_run", "rig_of",
+           "run_count", "spec_hash"]
