@@ -88,7 +88,7 @@ def _client(workers, scheduler):
     from distributed import Client, LocalCluster
     if scheduler is not None:
         try:
-            return Client(scheduler, timeout="10s"), None
+            return Client(scheduler), None   # timeout: distributed.comm.timeouts.connect
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({exc})") from None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,

@@ -255,7 +255,10 @@ def _rig(value, base, rig_path):
     path = Path(value)
     if not path.is_absolute() and base is not None:
         path = Path(base) / path
-    return load_rig(path)
+    try:
+        return load_rig(path)
+    except InputError as exc:
+        raise InputError(f"campaign.rig = {value!r}: {exc}") from None
 
 
 def periods_per_run(spec) -> int:

@@ -1,0 +1,239 @@
+"""symsusp.campaign.spec, .grid and .tasks: validation, canonical hash, seeds, rows.
+
+No Dask cluster here (see test_campaign.py for the execution tests).
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from symsusp.campaign import grid, spec as S, tasks
+from symsusp.core.errors import InputError
+from symsusp.core.rig import DEFAULT_RIG
+
+ISSUE_SPEC = """
+[campaign]
+name = "city-fleet"
+seed = 1
+analysis = "control"            # or "stochastic", "harmonic", any analysis with a batch form
+duration = 20.0                 # s per time-domain run
+[grid]
+strategy = ["passive", "skyhook-onoff"]
+road_class = ["B", "C"]
+speed_kmh = [30, 50]
+R_load = [20, 40]
+[sample]
+replicates = 4                  # independent road realisations per grid point
+"""
+
+
+def _spec(**changes):
+    data = {"campaign": {"name": "t", "seed": 1, "analysis": "control", "duration": 1.0},
+            "grid": {"strategy": ["passive", "skyhook-onoff"], "R_load": [20, 40]},
+            "sample": {"replicates": 2}}
+    for dotted, value in changes.items():
+        table, key = dotted.split("__")
+        data.setdefault(table, {})[key] = value
+    return data
+
+
+def test_issue_example_parses(tmp_path):
+    path = tmp_path / "fleet.toml"
+    path.write_text(ISSUE_SPEC)
+    spec = S.load_spec(path)
+    assert S.run_count(spec) == 2 * 2 * 2 * 2 * 4
+    assert spec["grid"]["speed_kmh"] == [30.0, 50.0]
+    assert spec["settings"] == {"duration": 20.0, "time_step": 1e-3}
+    assert spec["rig"] == DEFAULT_RIG.as_dict()
+
+
+def test_hash_ignores_order_and_follows_content():
+    a = S.parse_spec(_spec(grid__R_load=[20, 40], grid__strategy=["passive", "skyhook-onoff"]))
+    data = _spec(grid__R_load=[40, 20], grid__strategy=["skyhook-onoff", "passive"])
+    data["grid"] = dict(reversed(list(data["grid"].items())))
+    b = S.parse_spec(data)
+    assert S.spec_hash(a) == S.spec_hash(b)
+    assert grid.batch_runs(a, 0) == grid.batch_runs(b, 0)
+    for change in ({"campaign__seed": 2}, {"campaign__duration": 1.5},
+                   {"grid__R_load": [20, 41]}, {"sample__replicates": 3},
+                   {"campaign__batch": 5}):
+        assert S.spec_hash(S.parse_spec(_spec(**change))) != S.spec_hash(a), change
+
+
+def test_rig_file_enters_the_hash(tmp_path):
+    (tmp_path / "soft.toml").write_text("sprung_mass = 25.0\n")
+    (tmp_path / "c.toml").write_text('[campaign]\nanalysis = "control"\nrig = "soft.toml"\n')
+    spec = S.load_spec(tmp_path / "c.toml")
+    assert spec["rig"]["sprung_mass"] == 25.0
+    assert S.spec_hash(spec) != S.spec_hash(S.parse_spec({"campaign": {"analysis": "control"}}))
+
+
+@pytest.mark.parametrize("change, key", [
+    ({"campaign__analysis": "fem"}, "campaign.analysis"),
+    ({"campaign__durration": 1.0}, "campaign.durration"),
+    ({"campaign__duration": -1.0}, "campaign.duration"),
+    ({"campaign__time_step": 0.5}, "campaign.time_step"),
+    ({"campaign__seed": -3}, "campaign.seed"),
+    ({"campaign__seed": 1.5}, "campaign.seed"),
+    ({"campaign__batch": 0}, "campaign.batch"),
+    ({"campaign__rig": "missing.toml"}, "campaign.rig"),
+    ({"grid__strategy": ["passive", "sky"]}, "grid.strategy"),
+    ({"grid__road_class": ["Z"]}, "grid.road_class"),
+    ({"grid__speed_kmh": [30, -5]}, "grid.speed_kmh"),
+    ({"grid__speed_kmh": ["fast"]}, "grid.speed_kmh"),
+    ({"grid__R_load": []}, "grid.R_load"),
+    ({"grid__R_load": [20, 20]}, "grid.R_load"),
+    ({"grid__R_load": [-1.0]}, "grid.R_load"),
+    ({"grid__f_low": [1.0]}, "grid.f_low"),           # not a control parameter
+    ({"sample__replicates": 0}, "sample.replicates"),
+    ({"sample__draws": 3}, "sample.draws"),
+    ({"extra__x": 1}, "[extra]"),
+])
+def test_bad_spec_names_the_key(change, key):
+    with pytest.raises(InputError) as err:
+        S.parse_spec(_spec(**change))
+    message = str(err.value)
+    assert key in message and "\n" not in message
+
+
+def test_analysis_specific_checks():
+    with pytest.raises(InputError, match="sample.replicates"):
+        S.parse_spec({"campaign": {"analysis": "harmonic"}, "sample": {"replicates": 2}})
+    with pytest.raises(InputError, match="campaign.duration"):
+        S.parse_spec({"campaign": {"analysis": "harmonic", "duration": 2.0}})
+    with pytest.raises(InputError, match="grid.f_high"):   # f_high below f_low
+        S.parse_spec({"campaign": {"analysis": "harmonic"},
+                      "grid": {"f_low": [2.0], "f_high": [1.0]}})
+    with pytest.raises(InputError, match="campaign.sample_rate"):
+        S.parse_spec({"campaign": {"analysis": "stochastic", "sample_rate": 0}})
+
+
+def test_resource_limits():
+    big = _spec(grid__R_load=list(range(1, 2001)), grid__speed_kmh=list(range(1, 401)),
+                sample__replicates=20)
+    with pytest.raises(InputError, match=r"runs = 32000000 .*\[1, 10000000\]"):
+        S.parse_spec(big)
+    with pytest.raises(InputError, match="campaign.duration / campaign.time_step"):
+        S.parse_spec(_spec(campaign__duration=3000.0))
+    with pytest.raises(InputError, match="campaign.batch = 100 runs"):
+        S.parse_spec(_spec(campaign__duration=100.0, campaign__batch=100))
+    with pytest.raises(InputError, match="campaign.sample_rate"):
+        S.parse_spec({"campaign": {"analysis": "stochastic", "duration": 1e4}})
+
+
+def test_bad_spec_at_the_cli(tmp_path, cli):
+    path = tmp_path / "bad.toml"
+    path.write_text('[campaign]\nanalysis = "control"\n[grid]\nspeed_kmh = [30, -5]\n')
+    out = cli("campaign", "run", path, "--out", tmp_path / "out")
+    assert out.returncode == 2
+    assert out.stderr.startswith("symsusp: error: grid.speed_kmh = -5")
+    assert out.stderr.count("\n") == 1 and "Traceback" not in out.stderr
+    path.write_text("[campaign\n")
+    out = cli("campaign", "run", path, "--out", tmp_path / "out")
+    assert out.returncode == 2 and "is not valid TOML" in out.stderr
+    assert not (tmp_path / "out").exists()
+
+
+# -- runs and seeds -----------------------------------------------------------------------
+def test_run_order_is_the_canonical_product():
+    spec = S.parse_spec(_spec(grid__speed_kmh=[30, 50, 70], sample__replicates=3,
+                              campaign__batch=5))
+    keys = list(spec["grid"])
+    expected = [(dict(zip(keys, values)), r)
+                for values in itertools.product(*spec["grid"].values())
+                for r in range(spec["replicates"])]
+    runs = [run for b in range(grid.batch_count(spec)) for run in grid.batch_runs(spec, b)]
+    assert [r.index for r in runs] == list(range(S.run_count(spec)))
+    assert [(r.coordinates, r.replicate) for r in runs] == expected
+    assert grid.batch_count(spec) == 8 and len(grid.batch_runs(spec, 7)) == 36 - 35
+
+
+def test_seeds_depend_only_on_seed_coordinates_and_replicate():
+    spec = S.parse_spec(_spec(sample__replicates=3))
+    seeds = {r.seed for b in range(grid.batch_count(spec)) for r in grid.batch_runs(spec, b)}
+    assert len(seeds) == S.run_count(spec)                         # all distinct
+    assert all(0 <= s < 2**63 for s in seeds)
+    # a grid with one more value keeps the seeds of the runs it shares
+    wider = S.parse_spec(_spec(sample__replicates=3, grid__R_load=[10, 20, 40]))
+    wider_seeds = {(json.dumps(r.coordinates, sort_keys=True), r.replicate): r.seed
+                   for b in range(grid.batch_count(wider)) for r in grid.batch_runs(wider, b)}
+    for b in range(grid.batch_count(spec)):
+        for r in grid.batch_runs(spec, b):
+            assert wider_seeds[(json.dumps(r.coordinates, sort_keys=True), r.replicate)] \
+                == r.seed
+    other = S.parse_spec(_spec(sample__replicates=3, campaign__seed=2))
+    assert not seeds & {r.seed for r in grid.batch_runs(other, 0)}
+    x = {"b": 1.0, "a": "C"}
+    assert grid.run_seed(1, x, 0) == grid.run_seed(1, dict(reversed(list(x.items()))), 0)
+
+
+def test_seed_is_independent_of_the_python_hash_seed():
+    code = ("from symsusp.campaign.grid import run_seed; "
+            "print(run_seed(7, {'strategy': 'passive', 'R_load': 20.0}, 3))")
+    values = set()
+    for hash_seed in ("0", "12345"):
+        env = dict(os.environ, PYTHONHASHSEED=hash_seed)
+        values.add(subprocess.run([sys.executable, "-c", code], capture_output=True,
+                                  text=True, env=env, check=True).stdout)
+    assert len(values) == 1
+    assert int(values.pop()) == grid.run_seed(7, {"strategy": "passive", "R_load": 20.0}, 3)
+
+
+# -- rows ---------------------------------------------------------------------------------
+def test_control_rows_match_a_direct_run():
+    from symsusp.control import runs as control
+    from symsusp.control.excitations import RandomRoad
+    spec = S.parse_spec(_spec(campaign__batch=3))
+    table = tasks.compute_batch(spec, 1)          # runs 3, 4, 5: mixed strategies
+    assert table.column("run").to_pylist() == [3, 4, 5]
+    assert table.schema == tasks.schema(spec)
+    for row, run in zip(table.to_pylist(), grid.batch_runs(spec, 1)):
+        x = run.coordinates
+        assert row["seed"] == run.seed and row["replicate"] == run.replicate
+        params = control.control_parameters(DEFAULT_RIG, load_resistance=x["R_load"])
+        road = RandomRoad(road_class=x["road_class"], speed=x["speed_kmh"] / 3.6,
+                          duration=1.0, seed=run.seed)
+        (member,) = control.simulate_strategies(DEFAULT_RIG, [x["strategy"]], [road], params)
+        assert row["rms_acceleration"] == pytest.approx(
+            math.sqrt(np.mean(member.period_energy["square_acceleration"]) / 1e-3), rel=1e-9)
+        assert row["peak_acceleration"] == pytest.approx(
+            max(np.abs(member.acceleration).max(), np.abs(member.acceleration_left).max()),
+            rel=1e-12)
+        assert row["harvested_energy"] == pytest.approx(
+            member.period_energy["harvested"].sum(), rel=1e-12)
+        assert row["peak_stroke"] == pytest.approx(np.abs(member.stroke).max(), rel=1e-12)
+        assert row["energy_balance_error"] < 1e-9
+
+
+def test_harmonic_rows_match_the_summary():
+    from symsusp.harmonic.analysis import harmonic_summary
+    spec = S.parse_spec({"campaign": {"analysis": "harmonic", "batch": 4},
+                         "grid": {"R_load": [10, 40], "f_high": [9, 12]}})
+    table = tasks.compute_batch(spec, 0)
+    assert table.num_rows == 4
+    for row in table.to_pylist():
+        c = DEFAULT_RIG.electrical_damping(row["R_load"])
+        ref = harmonic_summary(DEFAULT_RIG, c, f_high=row["f_high"])
+        assert row["electrical_damping"] == pytest.approx(c, rel=1e-15)
+        for name in ("rms_acceleration", "avg_power", "max_lambda"):
+            assert row[name] == pytest.approx(tasks.field(ref, name), rel=1e-12)
+
+
+def test_stochastic_rows_sample_the_closed_form():
+    """20 s of road: sample RMS and mean power within 15 % of the expectations."""
+    spec = S.parse_spec({"campaign": {"analysis": "stochastic", "duration": 20.0, "batch": 2},
+                         "grid": {"road_class": ["C"], "R_load": [20]},
+                         "sample": {"replicates": 2}})
+    for row in tasks.compute_batch(spec, 0).to_pylist():
+        assert row["rms_weighted_acceleration"] == pytest.approx(
+            row["expected_rms_weighted_acceleration"], rel=0.15)
+        assert row["mean_power"] == pytest.approx(row["expected_power"], rel=0.15)
+        assert row["harvested_energy"] == pytest.approx(20.0 * row["mean_power"], rel=1e-12)
