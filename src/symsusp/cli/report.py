@@ -40,8 +40,8 @@ def run_reproduce(args):
     path, failures = reproduce(args.out, rig, quiet=args.quiet, only=args.only)
     progress(f"wrote {path}", args.quiet)
     if failures:
-        print(f"symsusp: error: section(s) failed: {', '.join(failures)} (see the report)",
-              file=sys.stderr)
+        for line in failures:   # one line per failed section: "name: error (where)"
+            print(f"symsusp: error: section {line}", file=sys.stderr)
         return 1
     return 0
 

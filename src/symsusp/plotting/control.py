@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from symsusp.plotting import save_figure
+
 LABELS = {"passive": "passive", "skyhook-active": "active skyhook (174)",
           "skyhook-continuous": "semi-active skyhook, continuous (178)",
           "skyhook-onoff": "semi-active skyhook, on-off (179)",
@@ -26,9 +28,7 @@ def _plt():
 
 
 def _save(fig, path):
-    fig.tight_layout()
-    fig.savefig(path, format=str(path).rsplit(".", 1)[-1] if "." in str(path) else "svg")
-    _plt().close(fig)
+    save_figure(fig, path, tight=True)
 
 
 def excitation_profile(excitation, path, duration=None, title=""):

@@ -160,8 +160,9 @@ def piecewise_response(path, pr, f=None, hb_result=None):
     fh = br.parameter * w1 / (2 * np.pi)
     a_hb = hb.first_harmonic(br.coefficients)
     ph_hb = np.arctan2(br.coefficients[:, 0], br.coefficients[:, 1])   # u ≈ a sin(θ + β)
-    lin = P._gen.linear_amplitude(pr.frequency_ratio(f), float(nd.damping_ratio),
-                                  float(nd.mass_ratio))
+    lin = P._gen.linear_amplitude(frequency_ratio=pr.frequency_ratio(f),
+                                  damping_ratio=float(nd.damping_ratio),
+                                  mass_ratio=float(nd.mass_ratio))
     e = cur["engaged"]
     for ax, key, scale, sw_up, sw_dn, hbv, linv in (
             (axes[0], "a", Y, up * Y, dn * Y, a_hb * Y, lin.amplitude * Y),

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from symsusp.plotting import save_figure
+
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import analysis as _st
 
@@ -20,10 +22,7 @@ def _plt():
 
 
 def _save(fig, path):
-    fig.tight_layout()
-    suffix = str(path).rsplit(".", 1)[-1].lower() if "." in str(path) else "svg"
-    fig.savefig(path, format=suffix)
-    _plt().close(fig)
+    save_figure(fig, path, tight=True)
 
 
 def design_chart(rig, sit, road, path, k_range=None, c_range=None, n_lines=8, ax=None):
@@ -109,8 +108,7 @@ def pareto_fronts(rig, path, footprint=_road.DEFAULT_FOOTPRINT):
         ax.grid(alpha=0.3)
     axes[0].set_ylabel("E_P, W")
     fig.colorbar(sc, ax=axes, label="k, N/m", shrink=0.8)
-    fig.savefig(path, format=str(path).rsplit(".", 1)[-1])
-    _plt().close(fig)
+    save_figure(fig, path)
 
 
 def road_profiles(path, keys=("highway-1", "city"), duration=10.0, seed=1):

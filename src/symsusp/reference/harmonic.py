@@ -123,3 +123,92 @@ def cycle_energies_ivp(m, inertance, k, c, c_f, omega, amplitude, samples=20001)
     return {"electrical": sol.y[2, -1], "viscous": sol.y[3, -1], "input_work": sol.y[4, -1],
             "oscillation": 0.5 * m_eq * np.max(zd**2) + 0.5 * k * np.max(z**2),
             "closure": max(abs(z[-1] - z0), abs(zd[-1] - zd0) / omega)}
+
+
+# -- comparisons used by the tests and the report's validation table ------------------
+
+def random_plants(rng, n, near_critical=0):
+    """``n`` random plants (m, m', k, c_f, c, c_h = 0.6 c, ω_low, ω_high) in SI units; the
+    first ``near_critical`` within 1e-14-1e-6 of critical damping."""
+    out = []
+    for i in range(n):
+        m, mi = rng.uniform(5, 60), rng.uniform(1, 40)
+        k = float(np.exp(rng.uniform(np.log(5e3), np.log(1e5))))
+        cf = rng.uniform(10, 300)
+        if i < near_critical:
+            c = math.sqrt(4 * k * (m + mi)) * (1 + rng.choice([-1, 1]) * 10**rng.uniform(-14, -6)) - cf
+            if c <= 0:
+                c = 100.0
+        else:
+            c = float(np.exp(rng.uniform(np.log(10), np.log(4000))))
+        w_lo = rng.uniform(2, 30)
+        out.append((m, mi, k, cf, c, 0.6 * c, w_lo, w_lo + rng.uniform(5, 90)))
+    return out
+
+
+def band_mean_errors(points):
+    """Worst relative error of the exact band means of a², p, λ² (eqs. 25, 34) against
+    quadrature, and of the band maximum of λ (eq. 37) against bounded maximisation, at
+    ``points`` (of :func:`random_plants`); returns (worst_means, worst_max)."""
+    from symsusp.generated import harmonic as gen
+    from symsusp.harmonic import analysis as H
+    worst_band, worst_max = 0.0, 0.0
+    for m, mi, k, cf, c, ch, w_lo, w_hi in points:
+        roots = gen.characteristic_roots(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                         electrical_damping=c, inertance=mi)
+        dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
+                                           roots.root_half_difference_squared, roots.root_product)
+        means = gen.band_means(omega_low=w_lo, omega_high=w_hi, sprung_mass=m, spring_constant=k,
+                               total_damping=cf + c, inertance=mi, harvesting_coefficient=ch,
+                               dd_F=dd_F, dd_H=dd_H)
+        lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
+        q = band_indices_quad(m, mi, k, cf + c, ch, w_lo, w_hi)
+        for got, want in ((means.mean_acceleration_squared, q["mean_a2"]),
+                          (means.mean_power, q["avg_p"]),
+                          (means.mean_stroke_squared, q["mean_lambda2"])):
+            worst_band = max(worst_band, abs(float(got) / want - 1))
+        worst_max = max(worst_max, abs(float(lam) / q["max_lambda"] - 1))
+    return worst_band, worst_max
+
+
+def transmissibility_errors(points):
+    """Worst relative error of the generated frequency responses and transmissibilities
+    (eqs. 24, 32, 37) against the state-space model at 9 frequencies per point."""
+    from symsusp.generated import harmonic as gen
+    worst_tr = 0.0
+    for m, mi, k, cf, c, ch, w_lo, w_hi in points:
+        w = np.linspace(w_lo, w_hi, 9)
+        fr = gen.frequency_response(omega=w, sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                    electrical_damping=c, inertance=mi)
+        tr = gen.transmissibilities(omega=w, sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                    electrical_damping=c, inertance=mi, harvesting_coefficient=ch)
+        ss = frequency_response(m, mi, k, cf + c, w)
+        for name in ("displacement", "stroke", "acceleration", "stroke_velocity"):
+            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(fr, name) - ss[name])
+                                                  / np.abs(ss[name]))))
+        for name in ("acceleration", "stroke_velocity", "stroke"):
+            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(tr, name)
+                                                         / np.abs(ss[name]) - 1))))
+    return worst_tr
+
+
+def cycle_energy_errors(rig, cases=((5.0, 30.0), (8.0, 30.0), (3.0, 490.0), (7.0, 10.0)),
+                        amplitude=0.01):
+    """Worst relative error of E_c, E_f and E_c + E_f per cycle (eq. 19,
+    ``energy_balance``) against solve_ivp over one steady cycle, at (f in Hz, R_load in
+    Ω) ``cases`` and base amplitude ``amplitude`` (m)."""
+    from symsusp.harmonic import analysis as H
+    worst_e = 0.0
+    for f, R in cases:
+        e = H.energy_balance(rig, f, R, amplitude)
+        c = float(rig.electrical_damping(R))
+        m, mi, k, _ = plant(rig, rig.spring_constant, c)
+        r = cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, 2 * math.pi * f,
+                                   amplitude)
+        for got, want in ((e.electrical, r["electrical"]), (e.viscous, r["viscous"]),
+                          (e.electrical + e.viscous, r["input_work"])):
+            if want == 0.0:   # E_f with c_f = 0: compare with the input work instead
+                worst_e = max(worst_e, abs(float(got)) / abs(r["input_work"]))
+            else:
+                worst_e = max(worst_e, abs(float(got) / want - 1))
+    return worst_e

@@ -8,6 +8,7 @@ validation checks (closed form vs an independent numerical method, worst error s
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 import pkgutil
 from dataclasses import dataclass, field
@@ -32,6 +33,19 @@ class Table:
     rows: list[list]
     thesis: str = ""       # e.g. "Table 2.2"
     note: str = ""
+    #: columns holding thesis values (and their differences): shown for the thesis rig only
+    thesis_columns: tuple[int, ...] = ()
+    #: the note for a rig other than the thesis' (None: ``note`` does not compare with the
+    #: thesis and is kept)
+    user_note: str | None = None
+
+    def for_user_rig(self) -> "Table":
+        """This table without its thesis columns and thesis comparison note."""
+        keep = [i for i in range(len(self.columns)) if i not in self.thesis_columns]
+        return dataclasses.replace(
+            self, columns=[self.columns[i] for i in keep],
+            rows=[[row[i] for i in keep] for row in self.rows], thesis_columns=(),
+            note=self.note if self.user_note is None else self.user_note, user_note=None)
 
 
 @dataclass
@@ -70,6 +84,26 @@ class Section:
     tables: list[Table] = field(default_factory=list)
     errata: list[Erratum] = field(default_factory=list)
     checks: list[Check] = field(default_factory=list)
+    #: one-line notes: a thesis construction that does not apply to this rig, and why
+    notices: list[str] = field(default_factory=list)
+
+    def for_rig(self, thesis_rig: bool) -> "Section":
+        """The section as shown for the thesis rig (unchanged) or for a user's rig (thesis
+        columns and thesis comparison notes removed)."""
+        if thesis_rig:
+            return self
+        return dataclasses.replace(self, tables=[t.for_user_rig() for t in self.tables])
+
+
+def is_thesis_rig(rig) -> bool:
+    """True for the rig of thesis Table 2.1, the only rig thesis values describe."""
+    from symsusp.core.rig import DEFAULT_RIG
+    return rig == DEFAULT_RIG
+
+
+def not_applicable(what: str, why: str) -> str:
+    """The one-line notice of a thesis construction skipped for this rig."""
+    return f"{what}: not shown for this rig — {why}."
 
 
 def section_modules() -> list[str]:

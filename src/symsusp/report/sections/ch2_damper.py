@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from symsusp.generated import damper as gen
 from symsusp.core.output import progress
 from symsusp.reference.damper import solve_component_laws
-from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+from symsusp.plotting.damper import damping_ratio_chart
+from symsusp.report.sections import Check, Erratum, Figure, Section, Table, is_thesis_rig
 
 #: Thesis Table 2.2: load resistance (Ω), c_eq (N·s/m), ζ_eq (1) — shown for comparison.
 THESIS_TABLE_2_2 = [
@@ -41,26 +41,6 @@ def _random_rigs(rig, n, rng):
         for _ in range(n)]
 
 
-def _figure_2_6(rig, path):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    R = np.linspace(5, 500, 400)
-    zeta = rig.equivalent(rig.electrical_damping(R)).damping_ratio
-    R_t = np.array([r for r, _, _ in THESIS_TABLE_2_2])
-    z_t = np.array([z for _, _, z in THESIS_TABLE_2_2])
-    fig, ax = plt.subplots(figsize=(6, 3.6))
-    ax.plot(R, zeta, label="symsusp (eqs. 14, 16, 18)")
-    ax.plot(R_t, z_t, "o", mfc="none", label="thesis Table 2.2")
-    ax.set_xlabel("load resistance $R_{load}$ (Ω)")
-    ax.set_ylabel("damping ratio $\\zeta_{eq}$")
-    ax.grid(alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
-
-
 def build(outdir, rig, quiet=False) -> Section:
     """Table 2.2, Fig. 2.6, errata for eqs. 10-18 and the component-law check."""
     progress("ch2: damper model, Table 2.2", quiet)
@@ -74,7 +54,7 @@ def build(outdir, rig, quiet=False) -> Section:
         "Load resistance and equivalent damping (2-2)", thesis="Table 2.2",
         columns=["R_load (Ω)", "c_eq thesis", "c_eq symsusp", "Δ", "ζ_eq thesis",
                  "ζ_eq symsusp", "Δ"],
-        rows=rows,
+        rows=rows, thesis_columns=(1, 3, 4, 6), user_note="",
         note="Agreement to the printed rounding (c_eq 0.1 N·s/m, ζ 0.005). The thesis text "
              "says ζ ranges 0.059-1.46 and that 490 Ω gives ζ = 0.18; its own table (and "
              "eq. 18) give 0.16-1.03 — the text is in error.")
@@ -128,9 +108,12 @@ def build(outdir, rig, quiet=False) -> Section:
         "Ch. 4 set-up (the thesis does not give them); Table 2.2 (Ch. 2) agrees with eq. 14."))
     checks = [Check("damper force F_b (eq. 10)", "numerical linear solve of eqs. 1-9",
                     len(rigs), worst_law, 1e-10)]
-    fig = Figure("fig_2_6.svg", "Damping ratio vs load resistance: symsusp curve and the "
-                 "points of Table 2.2.", "Fig. 2.6")
-    _figure_2_6(rig, outdir / fig.filename)
+    thesis_rig = is_thesis_rig(rig)
+    fig = Figure("fig_2_6.svg", "Damping ratio vs load resistance: symsusp curve" + (
+        " and the points of Table 2.2." if thesis_rig else "."), "Fig. 2.6")
+    points = (np.array([r for r, _, _ in THESIS_TABLE_2_2]),
+              np.array([z for _, _, z in THESIS_TABLE_2_2])) if thesis_rig else None
+    damping_ratio_chart(rig, outdir / fig.filename, thesis_points=points)
     c_max = rig.maximum_damping
     text = (f"Inertance m' = {rig.inertance:.4f} kg, m_eq = {rig.equivalent_mass:.4f} kg, "
             f"largest electrical damping c_max = {c_max:.1f} N·s/m at R_load = 0; the "

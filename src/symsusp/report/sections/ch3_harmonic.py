@@ -81,10 +81,15 @@ def _table_3_1(rig):
         "thesis does not say how its 'RMS of relative displacement' is formed; a time-RMS "
         "(amplitude/√2) would give model values "
         f"{', '.join(f'{r[2] / math.sqrt(2):.2f}' for r in rows)} mm.")
+    user_note = ("The linear model of this rig with the exact band averages over 2-9 Hz "
+                 "(eqs. 25, 34 times Y, Y²; RMS of λY over the band); a time-RMS "
+                 "(amplitude/√2) of the relative displacement would give "
+                 f"{', '.join(f'{r[2] / math.sqrt(2):.2f}' for r in rows)} mm.")
     return Table("Performance indices for four loads, 2-9 Hz, Y = 10 mm (3-1)",
-                 ["R_load (Ω)", "RMS rel. displ. thesis (mm)", "symsusp (mm)",
-                  "RMS abs. accel. thesis (m/s²)", "symsusp (m/s²)", "avg power thesis (W)",
-                  "symsusp (W)"], rows, thesis="Table 3.1", note=note)
+                 ["R_load (Ω)", "RMS rel. displ. thesis (mm)", "RMS rel. displ. symsusp (mm)",
+                  "RMS abs. accel. thesis (m/s²)", "RMS abs. accel. symsusp (m/s²)",
+                  "avg power thesis (W)", "avg power symsusp (W)"], rows, thesis="Table 3.1",
+                 note=note, thesis_columns=(1, 3, 5), user_note=user_note)
 
 
 def _optima_table(rig):
@@ -100,9 +105,12 @@ def _optima_table(rig):
             "realise. The thesis reads the optima off the measured loads (a discrete set), so "
             "its power optimum is the best of the tested loads; symsusp's is the continuous "
             "optimum of eq. 39.").format(rig.spring_constant)
+    user_note = ("Optimum electrical damping at k = {:.0f} N/m over the range that 10-490 Ω "
+                 "realise (eqs. 38-39, continuous).").format(rig.spring_constant)
     return Table("Optimum damping at the rig's spring (Sec. 3.4)",
                  ["goal", "c thesis (N·s/m)", "R_load thesis (Ω)", "c symsusp (N·s/m)",
-                  "R_load symsusp (Ω)", "where"], rows, thesis="Sec. 3.4", note=note)
+                  "R_load symsusp (Ω)", "where"], rows, thesis="Sec. 3.4", note=note,
+                 thesis_columns=(1, 2), user_note=user_note)
 
 
 def _global_table(rig):
@@ -124,9 +132,14 @@ def _global_table(rig):
             f"spring is k = {found['comfort']['k']:.0f} N/m, slightly above k_low: at k_low "
             f"RMS_a is {soft:.1f} 1/s², {100 * (soft / found['comfort']['rms_a'] - 1):.2f} % "
             "higher (the thesis reads its optimum off a coarse 8-value grid of k).")
+    user_note = (f"Bounce limit 2, k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
+                 f"c from R_load 490-10 Ω, 2-9 Hz; at the power optimum max λ = "
+                 f"{found['power']['max_lambda']:.2f}; at (k_low, c(490 Ω)) RMS_a is "
+                 f"{soft:.1f} 1/s².")
     return Table("Global optima of eq. 36 (Sec. 3.3.3)",
                  ["goal", "thesis", "k (N/m)", "c (N·s/m)", "R_load (Ω)", "RMS_a (1/s²)",
-                  "AVG_p (W/m²)", "max λ"], rows, thesis="Fig. 3.2", note=note)
+                  "AVG_p (W/m²)", "max λ"], rows, thesis="Fig. 3.2", note=note,
+                 thesis_columns=(1,), user_note=user_note)
 
 
 def band_indices_at(rig, k, c, ranges):
@@ -145,90 +158,38 @@ def _efficiency_table(rig):
              f"{100 * (e.oscillation / e.total).min():.1f}-"
              f"{100 * (e.oscillation / e.total).max():.1f}"],
             ["η_gen = R_load/(R_int+R_load) (%)", "—", f"{100 * e.generator_efficiency:.1f}"]]
-    ratio = float(rig.electrical_damping(30.0)) / rig.inherent_damping
-    note = ("E_k is counted as the peak kinetic ½ m_eq ż² plus peak potential ½ k z² energy "
-            "of the stroke oscillation (the thesis does not define it; in steady state no net "
-            "energy enters the oscillation per cycle, so any E_k is a convention). Whatever "
-            f"E_k is, the model fixes E_c/E_f = c/c_f = {ratio:.2f}, while the thesis' ranges "
-            f"imply E_c/E_f ≈ 5: its measured viscous loss is smaller than the c_f of "
-            "Table 2.1 predicts.")
+    convention = ("E_k is counted as the peak kinetic ½ m_eq ż² plus peak potential ½ k z² "
+                  "energy of the stroke oscillation (the thesis does not define it; in steady "
+                  "state no net energy enters the oscillation per cycle, so any E_k is a "
+                  "convention).")
+    if rig.inherent_damping > 0:
+        ratio = float(rig.electrical_damping(30.0)) / rig.inherent_damping
+        fixed = f" Whatever E_k is, the model fixes E_c/E_f = c/c_f = {ratio:.2f}"
+    else:
+        fixed = " With c_f = 0 the rig has no viscous loss (E_f = 0)"
+    note = (convention + fixed + ", while the thesis' ranges imply E_c/E_f ≈ 5: its "
+            "measured viscous loss is smaller than the c_f of Table 2.1 predicts.")
     return Table("Energy bookkeeping at 30 Ω, 5-9 Hz, Y = 10 mm (eqs. 19-23)",
                  ["quantity", "thesis (experiment)", "symsusp"], rows, thesis="Fig. 2.9",
-                 note=note)
-
-
-def _random_points(rng, n, near_critical=0):
-    out = []
-    for i in range(n):
-        m, mi = rng.uniform(5, 60), rng.uniform(1, 40)
-        k = float(np.exp(rng.uniform(np.log(5e3), np.log(1e5))))
-        cf = rng.uniform(10, 300)
-        if i < near_critical:
-            c = math.sqrt(4 * k * (m + mi)) * (1 + rng.choice([-1, 1]) * 10**rng.uniform(-14, -6)) - cf
-            if c <= 0:
-                c = 100.0
-        else:
-            c = float(np.exp(rng.uniform(np.log(10), np.log(4000))))
-        w_lo = rng.uniform(2, 30)
-        out.append((m, mi, k, cf, c, 0.6 * c, w_lo, w_lo + rng.uniform(5, 90)))
-    return out
+                 note=note, thesis_columns=(1,), user_note=convention + fixed + ".")
 
 
 def _checks(rig, rng):
-    from symsusp.generated import harmonic as gen
-    checks = []
-    # band means vs quadrature
-    pts = _random_points(rng, 24, near_critical=8)
-    worst_band, worst_max = 0.0, 0.0
-    for m, mi, k, cf, c, ch, w_lo, w_hi in pts:
-        roots = gen.characteristic_roots(m, k, cf, c, mi)
-        dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
-                                           roots.root_half_difference_squared, roots.root_product)
-        means = gen.band_means(w_lo, w_hi, m, k, cf + c, mi, ch, dd_F, dd_H)
-        lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
-        q = ref.band_indices_quad(m, mi, k, cf + c, ch, w_lo, w_hi)
-        for got, want in ((means.mean_acceleration_squared, q["mean_a2"]),
-                          (means.mean_power, q["avg_p"]),
-                          (means.mean_stroke_squared, q["mean_lambda2"])):
-            worst_band = max(worst_band, abs(float(got) / want - 1))
-        worst_max = max(worst_max, abs(float(lam) / q["max_lambda"] - 1))
-    checks.append(Check("band means of a², p, λ² (eqs. 25, 34; exact antiderivatives)",
-                        "scipy.integrate.quad (epsrel 1e-12); 8 of the points within 1e-6 "
-                        "of critical damping", len(pts), worst_band, 1e-9))
-    checks.append(Check("max λ over the band (eq. 37, ω*² = 2k²/(2k m_eq − c_eq²))",
-                        "bounded scalar maximisation of the state-space |Z/Y|", len(pts),
-                        worst_max, 1e-9))
-    # transmissibilities vs state space
-    worst_tr = 0.0
-    for m, mi, k, cf, c, ch, w_lo, w_hi in pts[8:]:
-        w = np.linspace(w_lo, w_hi, 9)
-        fr = gen.frequency_response(w, m, k, cf, c, mi)
-        tr = gen.transmissibilities(w, m, k, cf, c, mi, ch)
-        ss = ref.frequency_response(m, mi, k, cf + c, w)
-        for name in ("displacement", "stroke", "acceleration", "stroke_velocity"):
-            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(fr, name) - ss[name])
-                                                  / np.abs(ss[name]))))
-        for name in ("acceleration", "stroke_velocity", "stroke"):
-            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(tr, name)
-                                                         / np.abs(ss[name]) - 1))))
-    checks.append(Check("frequency responses X/Y, Z/Y, Ẍ/Y, Ż/Y and a, v, λ (eqs. 24, 32, 37)",
-                        "complex response of a separately built state-space model "
-                        "(numpy.linalg.solve)", (len(pts) - 8) * 9, worst_tr, 1e-10))
-    # energies vs time integration
-    worst_e = 0.0
-    for f, R in ((5.0, 30.0), (8.0, 30.0), (3.0, 490.0), (7.0, 10.0)):
-        e = H.energy_balance(rig, f, R, AMPLITUDE)
-        c = float(rig.electrical_damping(R))
-        m, mi, k, _ = ref.plant(rig, rig.spring_constant, c)
-        r = ref.cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, 2 * math.pi * f,
-                                   AMPLITUDE)
-        for got, want in ((e.electrical, r["electrical"]), (e.viscous, r["viscous"]),
-                          (e.electrical + e.viscous, r["input_work"])):
-            worst_e = max(worst_e, abs(float(got) / want - 1))
-    checks.append(Check("energies per cycle E_c, E_f and the balance E_c + E_f = input work "
-                        "(eq. 19)", "solve_ivp (DOP853, rtol 1e-12) over one steady cycle",
-                        4, worst_e, 1e-9))
-    return checks
+    pts = ref.random_plants(rng, 24, near_critical=8)
+    worst_band, worst_max = ref.band_mean_errors(pts)
+    return [Check("band means of a², p, λ² (eqs. 25, 34; exact antiderivatives)",
+                  "scipy.integrate.quad (epsrel 1e-12); 8 of the points within 1e-6 "
+                  "of critical damping", len(pts), worst_band, 1e-9),
+            Check("max λ over the band (eq. 37, ω*² = 2k²/(2k m_eq − c_eq²))",
+                  "bounded scalar maximisation of the state-space |Z/Y|", len(pts),
+                  worst_max, 1e-9),
+            Check("frequency responses X/Y, Z/Y, Ẍ/Y, Ż/Y and a, v, λ (eqs. 24, 32, 37)",
+                  "complex response of a separately built state-space model "
+                  "(numpy.linalg.solve)", (len(pts) - 8) * 9,
+                  ref.transmissibility_errors(pts[8:]), 1e-10),
+            Check("energies per cycle E_c, E_f and the balance E_c + E_f = input work "
+                  "(eq. 19)", "solve_ivp (DOP853, rtol 1e-12) over one steady cycle",
+                  4, ref.cycle_energy_errors(rig, amplitude=AMPLITUDE), 1e-9)]
 
 
 def _errata(rig):

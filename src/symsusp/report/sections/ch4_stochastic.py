@@ -13,13 +13,13 @@ import math
 import numpy as np
 
 from symsusp.roads import iso8608 as road_mod
-from symsusp.stochastic import spectral
 from symsusp.stochastic import analysis as st
 from symsusp.plotting import stochastic as charts
 from symsusp.generated import stochastic as gen
 from symsusp.core.output import progress
+from symsusp.reference import stochastic as ref
 from symsusp.report.sections import Check, Erratum, Figure, Section, Table
-from symsusp.stochastic.simulate import monte_carlo, state_space
+from symsusp.stochastic.simulate import state_space
 
 #: Thesis Table 4.2 (experimental): RMS of absolute acceleration (m/s²) and average
 #: generated power (W) at the comfort and power optima, Highway I and City.
@@ -222,8 +222,11 @@ def _errata(rig, rng):
                           f"state-space model, 10 frequencies: max rel. diff. {err61:.1e}"))
 
     # eq. 55 coefficients and eq. 56
-    co = gen.acceleration_spectrum_coefficients(k, c, rig.sprung_mass, rig.inherent_damping,
-                                                rig.inertance, road.speed, road.footprint)
+    co = gen.acceleration_spectrum_coefficients(spring_constant=k, electrical_damping=c,
+                                                sprung_mass=rig.sprung_mass,
+                                                inherent_damping=rig.inherent_damping,
+                                                inertance=rig.inertance, speed=road.speed,
+                                                footprint=road.footprint)
     wc, Ap, Bp, Cp, D2 = _printed_coefficients(rig, road, k, c)
     worst55 = 0.0
     for i in range(6):
@@ -300,94 +303,25 @@ def _errata(rig, rng):
 # -- checks --------------------------------------------------------------------------
 
 def _checks(rig, rng):
-    from scipy.integrate import quad
-    from scipy.linalg import solve_continuous_lyapunov
-    checks = []
-    classes = "ABCDEFGH"
-    worst_q = worst_l = 0.0
-    n_pts = 12
-    for i in range(n_pts):
-        road = st.Road.from_class(classes[i % 8], rng.uniform(10, 150) / 3.6,
-                                  rng.uniform(0.05, 0.5))
-        k = float(np.exp(rng.uniform(np.log(5e3), np.log(1e5))))
-        c = float(np.exp(rng.uniform(np.log(10), np.log(3000))))
-        m = st.metrics(rig, road, k, c)
-        A, B, C, _ = state_space(rig, k, c, road.speed, road.footprint)
-        g0 = road.roughness * 0.01
-        P = solve_continuous_lyapunov(A, -2 * math.pi**2 * g0 * road.speed * B @ B.T)
-        var = np.diag(C @ P @ C.T)
-        worst_l = max(worst_l, abs(m["E_a2"] / var[0] - 1), abs(m["E_zdot2"] / var[1] - 1),
-                      abs(m["rms_relative_displacement"]**2 / var[2] - 1))
-        cz = C[1]
-
-        def sv(w, row=cz):
-            s = 1j * w
-            g = row @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B[:, 0])
-            return abs(g)**2 * 2 * math.pi * g0 * road.speed
-        wn = math.sqrt(k / (rig.sprung_mass + rig.inertance))
-        q = sum(quad(sv, lo, hi, epsabs=0, epsrel=1e-12, limit=400)[0]
-                for lo, hi in ((0, wn), (wn, 10 * wn), (10 * wn, np.inf)))
-        worst_q = max(worst_q, abs(m["E_zdot2"] / q - 1))
-    checks.append(Check("E[a²], E[ż²], E[z²] closed forms (eqs. 56, 65, rattle space)",
-                        "Lyapunov solve of the rig's state-space model on an ISO white road "
-                        f"velocity, {n_pts} random points (all classes, 10-150 km/h, W 0.05-0.5 m)",
-                        n_pts, worst_l, 1e-9))
-    checks.append(Check("E[ż²] closed form (eq. 65)", "adaptive quadrature (epsrel 1e-12) of "
-                        "the state-space frequency response", n_pts, worst_q, 1e-9))
-    # spectral integrals
-    worst_s = 0.0
-    for n in range(1, 7):
-        roots = -rng.uniform(0.2, 5, (20, n))
-        a = np.array([np.real(np.poly(r))[::-1] for r in roots])
-        b = rng.normal(size=(20, n))
-        worst_s = max(worst_s, np.max(np.abs(spectral.spectral_integral_closed_form(b, a) /
-                                             spectral.spectral_integral(b, a) - 1)))
-    checks.append(Check("spectral integrals I_1…I_6 (generated closed forms)",
-                        "Åström's recursion (independent algorithm), 20 random Hurwitz "
-                        "polynomials per degree", 120, worst_s, 1e-11))
-    # c_opt vs numerical maximisation (vectorised grid + golden section)
-    n = 1000
-    kk = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, n)
-    V = rng.uniform(10, 150, n) / 3.6
-    W = rng.uniform(0.05, 0.5, n)
-    road = st.Road(1e-4, V, W)
-    c_opt = st.power_optimal_damping(rig, road, kk)
-    road_col = st.Road(1e-4, V[:, None], W[:, None])
-    grid = np.geomspace(1e-6 * rig.maximum_damping, rig.maximum_damping * (1 - 1e-9), 1200)
-    vals = st.expected_power(rig, road_col, kk[:, None], grid[None, :])
-    j = np.argmax(vals, axis=1)
-    lo, hi = grid[np.maximum(j - 1, 0)], grid[np.minimum(j + 1, grid.size - 1)]
-    f = lambda x: st.expected_power(rig, road_col, kk[:, None], x[:, None])[:, 0]  # noqa: E731
-    gr = (math.sqrt(5) - 1) / 2
-    a_, b_ = lo.copy(), hi.copy()
-    for _ in range(90):
-        x1, x2 = b_ - gr * (b_ - a_), a_ + gr * (b_ - a_)
-        left = f(x1) > f(x2)
-        a_, b_ = np.where(left, a_, x1), np.where(left, x2, b_)
-    c_num = 0.5 * (a_ + b_)
-    checks.append(Check("power-optimal damping c_opt (quartic ∂E_P/∂c = 0, Ferrari)",
-                        "grid (1200 points) + golden-section maximisation of E_P, random k, "
-                        "V, W", n, float(np.max(np.abs(c_opt / c_num - 1))), 1e-6))
-    # time domain
-    worst_t = 0.0
-    for key, k, c in (("highway-1", 73320.0, 1500.0), ("city", 25220.0, 300.0)):
-        road = st.situation(key).road()
-        m = st.metrics(rig, road, k, c)
-        mc = monte_carlo(rig, road, k, c, duration=150.0, seeds=4)
-        worst_t = max(worst_t, abs(mc["E_P"] / float(m["E_P"]) - 1),
-                      abs(math.sqrt(mc["E_a2"]) / float(m["rms_a"]) - 1))
-    checks.append(Check("E_P and RMS_a closed forms", "time-domain simulation of the rig "
-                        "(exact ZOH discretisation) on white-noise ISO roads, 4 seeds × 150 s "
-                        "at 4 kHz, Highway I and City", 2, worst_t, 0.03))
-    # road PSD
-    worst_r = 0.0
-    for key in ("highway-1", "city"):
-        road = st.situation(key).road()
-        t, y, _ = road_mod.harmonic_profile(road.speed, road.roughness, 600.0, 200.0, seed=1)
-        worst_r = max(worst_r, road_mod.psd_band_error(t, y, road.speed, road.roughness))
-    checks.append(Check("generated road profile (random-phase harmonics)",
-                        "Welch PSD vs ISO 8608 target, 3 bands/decade over 0.05-2 cycle/m, "
-                        "600 s", 2, worst_r, 0.05))
+    worst_l, worst_q = ref.variance_errors(rig, rng, 12)
+    checks = [Check("E[a²], E[ż²], E[z²] closed forms (eqs. 56, 65, rattle space)",
+                    "Lyapunov solve of the rig's state-space model on an ISO white road "
+                    "velocity, 12 random points (all classes, 10-150 km/h, W 0.05-0.5 m)",
+                    12, worst_l, 1e-9),
+              Check("E[ż²] closed form (eq. 65)", "adaptive quadrature (epsrel 1e-12) of "
+                    "the state-space frequency response", 12, worst_q, 1e-9),
+              Check("spectral integrals I_1…I_6 (generated closed forms)",
+                    "Åström's recursion (independent algorithm), 20 random Hurwitz "
+                    "polynomials per degree", 120, ref.spectral_integral_error(rng), 1e-11),
+              Check("power-optimal damping c_opt (quartic ∂E_P/∂c = 0, Ferrari)",
+                    "grid (1200 points) + golden-section maximisation of E_P, random k, "
+                    "V, W", 1000, ref.power_optimum_search_error(rig, rng, 1000), 1e-6),
+              Check("E_P and RMS_a closed forms", "time-domain simulation of the rig "
+                    "(exact ZOH discretisation) on white-noise ISO roads, 4 seeds × 150 s "
+                    "at 4 kHz, Highway I and City", 2, ref.time_domain_error(rig), 0.03),
+              Check("generated road profile (random-phase harmonics)",
+                    "Welch PSD vs ISO 8608 target, 3 bands/decade over 0.05-2 cycle/m, "
+                    "600 s", 2, ref.road_psd_error(), 0.05)]
     return checks
 
 

@@ -12,17 +12,18 @@ import math
 import time
 
 import numpy as np
-from scipy.integrate import quad
-from scipy.optimize import fsolve, minimize
 
 from symsusp.nonlinear import duffing as D
 from symsusp.plotting import nonlinear as NF
 from symsusp.nonlinear import piecewise as P
 from symsusp.generated import duffing as gd
 from symsusp.generated import piecewise as gp
-from symsusp.nonlinear.hbm import HarmonicBalance, Oscillator
+from symsusp.nonlinear import sensitivity
 from symsusp.core.output import progress
-from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+from symsusp.reference import duffing as RD
+from symsusp.reference import piecewise as RP
+from symsusp.report.sections import (Check, Erratum, Figure, Section, Table, is_thesis_rig,
+                                     not_applicable)
 
 #: Thesis Table 5.2 (EXPERIMENTAL, R_load = 490 Ω, Y = 7 mm, Δ = 4 mm, 2-10 Hz).
 THESIS_TABLE_5_2 = {"linear": (1.39, 1.03, 1.432), "nonlinear": (4.40, 5.91, 26.004)}
@@ -35,153 +36,16 @@ def _fig(outdir, name, caption, thesis, draw, *args):
     return Figure(name, caption, thesis)
 
 
-def _duffing_checks():
-    """Foci, MMS vs HB at ε = 0.01, and the O(ε) error growth."""
-    p = D.DuffingParameters()
-    amp, gam, st = D.mms_steady_states(p, [10.0])
-    foci = sorted((a, g) for a, g, s in zip(amp[0], gam[0], st[0]) if s)
-    worst_fs = 0.0
-    for a0, g0 in foci:
-        sol = fsolve(lambda y: [float(v) for v in gd.modulation(y[0], y[1], 10.0, p.mu,
-                                                                 p.forcing,
-                                                                 p.cubic_stiffness)],
-                     [a0 * 1.05, g0 + 0.05], xtol=1e-13)
-        worst_fs = max(worst_fs, float(np.max(np.abs(sol - [a0, g0]) / [a0, g0])))
-    # MMS vs HB, ε = 0.01, |εσ| ≤ 0.05
-    worst_small = 0.0
-    pts = 0
-    for eps in (0.01,):
-        q = D.DuffingParameters(eps, 0.5, 2.0, 1.0)
-        hb, br = D.hb_branch(q, -5.0, 5.0)
-        for s in np.linspace(-5, 5, 11):
-            a_m, _, _ = D.mms_steady_states(q, [s])
-            num = D.hb_states_at(q, s, hb, br)
-            mm = a_m[0][~np.isnan(a_m[0])]
-            for x, n in zip(mm, num):
-                worst_small = max(worst_small, abs(x - n["a"]) / n["a"])
-                pts += 1
-    return p, foci, worst_fs, worst_small, pts
-
-
 def _power_cases(rig):
     rows = []
-    worst_formula = 0.0
     worst_order = -np.inf
-    rng = np.random.default_rng(5)
     for alpha, Y, f in ((0.05, 0.004, 4.0), (0.3, 0.004, 4.5), (1.0, 0.006, 5.0),
                         (0.3, 0.002, 3.0)):
         r = D.power_comparison(rig, alpha, 490.0, Y, f)
         rows.append([alpha, Y * 1e3, f, r["k_N"], r["amplitude"] * 1e3, r["spring"],
                      r["inductor"], r["spring_formula"], r["inductor_formula"]])
         worst_order = max(worst_order, (r["inductor"] - r["spring"]) / r["spring"])
-    for _ in range(20):
-        A, w, ph = rng.uniform(0.001, 0.02), rng.uniform(5, 80), rng.uniform(0, 3)
-        alpha, R = rng.uniform(0.01, 2), rng.uniform(20, 1000)
-        ps, pi = D.average_power_quadrature(rig, A, w, ph, alpha, R)
-        fo = rig.call(gd.average_power, stroke_amplitude=A, omega=w,
-                      inductor_nonlinearity=alpha, load_resistance=R)
-        worst_formula = max(worst_formula, abs(ps - fo.spring) / fo.spring,
-                            abs(pi - fo.inductor) / max(abs(fo.spring), abs(fo.inductor)))
-    return rows, worst_formula, max(worst_order, 0.0)
-
-
-def _averaging_quadrature_error(n=20):
-    rng = np.random.default_rng(7)
-    worst = 0.0
-    for _ in range(n):
-        a, dl = rng.uniform(1.0, 3.0), rng.uniform(0.1, 0.9)
-        beta, w = rng.uniform(-3, 0), rng.uniform(0.3, 3)
-        z, rho, w21 = rng.uniform(0.02, 0.5), rng.uniform(0.3, 1), rng.uniform(0.5, 3)
-
-        def rhs(ph):
-            u = a * np.sin(ph)
-            g2 = w21**2 * (u - dl * np.sign(u)) if abs(u) >= dl else 0.0
-            return (a * (w**2 - 1) * np.sin(ph) - 2 * z * a * w * np.cos(ph)
-                    + rho * w**2 * np.sin(ph - beta) - g2) / w
-        p0 = np.arcsin(dl / a)
-        pts = [p0, np.pi - p0, np.pi + p0, 2 * np.pi - p0]
-        ap = quad(lambda t: rhs(t) * np.cos(t), 0, 2 * np.pi, points=pts, limit=200,
-                  epsabs=1e-14)[0] / (2 * np.pi)
-        abp = quad(lambda t: -rhs(t) * np.sin(t), 0, 2 * np.pi, points=pts, limit=200,
-                   epsabs=1e-14)[0] / (2 * np.pi)
-        r = gp.averaged_flow(a, beta, w, dl, z, rho, w21)
-        worst = max(worst, abs(r.a_rate - ap), abs(r.beta_rate * a - abp))
-    return worst
-
-
-def _jacobian_fd_error(pr):
-    """Derived Jacobian (eqs. 164-166) vs central differences of the averaged flow."""
-    z1, rho, w21, dl = pr.ratios()
-    w1 = float(pr.nondimensional().natural_frequency)
-    worst = 0.0
-    for w in (1.2, 1.6, 2.0):
-        amp, _ = P.averaging_states(pr, w * w1 / (2 * np.pi))
-        for a in amp[0][~np.isnan(amp[0])]:
-            if a <= dl * 1.01:
-                continue
-            b = float(gp.steady_phase(a, w, dl, z1, rho, w21))
-            h = 1e-6
-
-            def flow(x, y):
-                r = gp.averaged_flow(x, y, w, dl, z1, rho, w21)
-                return np.array([float(r.a_rate), float(r.beta_rate)])
-            J = np.column_stack([(flow(a + h, b) - flow(a - h, b)) / (2 * h),
-                                 (flow(a, b + h) - flow(a, b - h)) / (2 * h)])
-            det = float(gp.stability(a, w, dl, z1, w21).determinant)
-            worst = max(worst, abs(np.linalg.det(J) - det) / max(abs(det), 1e-3))
-    return worst
-
-
-def _fit_error():
-    kN, xm = 1e8, 0.01
-    fit = gp.least_squares_fit(kN, xm)
-    s = kN * xm**2
-
-    def mse(v):
-        k1, k2, xd = v[0] * s, v[1] * s, v[2] * xm
-        f = lambda x: ((k1 * x if x < xd else (k1 + k2) * x - k2 * xd) - kN * x**3) ** 2  # noqa
-        return (quad(f, 0, xd)[0] + quad(f, xd, xm)[0]) / xm / (kN**2 * xm**6)
-    res = minimize(mse, [0.3, 2.0, 0.5], method="Nelder-Mead",
-                   options={"xatol": 1e-11, "fatol": 1e-16, "maxiter": 8000})
-    ref = np.array([fit.first_stiffness / s, fit.second_stiffness / s, fit.clearance / xm])
-    return float(np.max(np.abs(res.x - ref) / ref)), fit
-
-
-def _hb_vs_time(pr, freqs):
-    r = P.hb_sweeps(pr, freqs)
-    first, _ = P.time_sweep(pr, freqs)
-    return float(np.max(np.abs(r["up"] - first) / first))
-
-
-def _piecewise_small_eps(eps):
-    z1, rho, k2, dl = eps * 0.5, eps * 1.0, eps * 2.0, 0.4
-    w21 = math.sqrt(k2)
-    osc = Oscillator(2 * z1, lambda x: x + k2 * np.where(np.abs(x) > dl, x - dl * np.sign(x), 0),
-                     lambda x: 1.0 + k2 * (np.abs(x) > dl), 0.0, rho, 0.0, 1.0)
-    hb = HarmonicBalance(osc, 7, 1024)
-    X = hb.linear_guess(1 - 3 * eps)
-    worst = 0.0
-    aa = np.linspace(dl * (1 + 1e-9), 3.0, 4001)
-    for w in np.linspace(1 - 3 * eps, 1 + 3 * eps, 25):
-        X, _ = hb.solve(w, X)
-        a_hb = float(hb.first_harmonic(X)[0])
-        res = gp.amplitude_residual(aa, w, dl, z1, rho, w21)
-        roots = []
-        for i in np.nonzero(np.sign(res[:-1]) != np.sign(res[1:]))[0]:
-            lo, hi = aa[i], aa[i + 1]
-            for _ in range(50):
-                mid = 0.5 * (lo + hi)
-                if np.sign(gp.amplitude_residual(mid, w, dl, z1, rho, w21)) == np.sign(
-                        gp.amplitude_residual(lo, w, dl, z1, rho, w21)):
-                    lo = mid
-                else:
-                    hi = mid
-            roots.append(0.5 * (lo + hi))
-        lin = float(gp.linear_amplitude(w, z1, rho).amplitude)
-        if lin <= dl:
-            roots.append(lin)
-        worst = max(worst, min(abs(r - a_hb) for r in roots) / a_hb)
-    return worst
+    return rows, RD.average_power_formula_error(rig), max(worst_order, 0.0)
 
 
 def _city_road(outdir, pr, tables, duration=10.0, seed=1):
@@ -228,27 +92,6 @@ def _city_road(outdir, pr, tables, duration=10.0, seed=1):
     return figures
 
 
-def _road_integration_error(pr, duration=2.0, seed=5):
-    """Worst stroke error (relative to max|z|) of :func:`piecewise.road_response` against
-    DOP853 driven by the exact Fourier-sum road acceleration (no interpolation)."""
-    from scipy.integrate import solve_ivp
-    t, _, ydd = P.city_road(duration=duration, seed=seed)
-    stroke = P.road_response(pr, t, ydd)["piecewise"]["stroke"]
-    coefficients = np.fft.rfft(ydd) / t.size
-    coefficients[1:] *= 2
-    omega = 2 * np.pi * np.fft.rfftfreq(t.size, t[1] - t[0])
-    m_eq, c_eq, m = pr.equivalent_mass, pr.total_damping, pr.rig.sprung_mass
-    k1, k2, gap = pr.first_stiffness, pr.second_stiffness, pr.gap
-
-    def rhs(tt, state):
-        z, zd = state
-        base = float(np.real(np.sum(coefficients * np.exp(1j * omega * tt))))
-        return [zd, (-m * base - c_eq * zd - k1 * z - k2 * (z - min(max(z, -gap), gap))) / m_eq]
-    ref = solve_ivp(rhs, (0, t[-1]), [0.0, 0.0], method="DOP853", rtol=1e-11, atol=1e-14,
-                    t_eval=t, max_step=2e-3).y[0]
-    return float(np.max(np.abs(stroke - ref)) / np.max(np.abs(ref))), t.size
-
-
 def _table_row(label, result, linear_band=None, nonlinear_band=None):
     """One sensitivity row: linear and piecewise Δf (Hz), E_p (W), FoM (W·Hz), jump (Hz)."""
     lin, non = result["linear"], result["nonlinear"]
@@ -267,29 +110,13 @@ def _watts_bands(result):
     return lin["f_high"] - lin["f_low"], up["f_high"] - down["f_low"]
 
 
-def _hysteresis_threshold(rig, low=20.0, tol=0.1):
-    """Largest c_f (N·s/m) in [low, Table 2.1 c_f] at which the averaging sweeps of
-    2-10 Hz (490 Ω) still jump (bisection to ``tol``, N·s/m)."""
-    high = rig.inherent_damping
-    def jumps(c_f):
-        pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f))
-        return P.summary(pr, 2, 10)["nonlinear"]["up"]["f_jump"] is not None
-    while high - low > tol:
-        mid = 0.5 * (low + high)
-        low, high = (mid, high) if jumps(mid) else (low, mid)
-    return 0.5 * (low + high)
-
-
 def _table_5_2_sensitivity(rig, base):
     """Sensitivity study of Table 5.2 (not a fit): rows, and numbers for the note."""
-    from scipy.optimize import brentq
-
     def at(c_f=rig.inherent_damping, R=490.0, f_high=10.0):
-        pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f), load_resistance=R)
-        return P.summary(pr, 2.0, f_high)
+        return sensitivity.summary_at(rig, c_f, R, 2.0, f_high)
     thesis_linear_band = THESIS_TABLE_5_2["linear"][0]
-    c_f_band = brentq(lambda c: at(c)["linear"]["bandwidth_hz"] - thesis_linear_band,
-                      50.0, rig.inherent_damping, xtol=0.01)
+    c_f_band = sensitivity.damping_for_linear_bandwidth(rig, thesis_linear_band, 50.0,
+                                                        xtol=0.01)
     # Coulomb friction F_c has the equivalent viscous coefficient 4F_c/(πωZ); for the
     # linear rig the stroke Z ∝ Y, so a c_f identified at Y = 10 mm becomes ×10/7 at 7 mm
     c_f_coulomb = rig.inherent_damping * 10.0 / 7.0
@@ -311,7 +138,8 @@ def _table_5_2_sensitivity(rig, base):
     jumps = [r["nonlinear"]["up"]["f_jump"] for r in results]
     lowest_jump = min(j for j in jumps if j is not None)
     jump_c_f = [c for c, j in zip(grid, jumps) if j is not None]
-    return rows, {"c_f_band": c_f_band, "c_f_coulomb": c_f_coulomb, "threshold": _hysteresis_threshold(rig),
+    return rows, {"c_f_band": c_f_band, "c_f_coulomb": c_f_coulomb,
+                  "threshold": sensitivity.hysteresis_threshold(rig),
                   "band_ratio": ratio, "grid": grid, "lowest_jump": lowest_jump,
                   "jump_c_f": (min(jump_c_f), max(jump_c_f))}
 
@@ -336,7 +164,9 @@ def _phase_163_evidence(pr):
         H2 = -2 * dl * w21**2 * math.cos(phi0)
         printed = math.atan(2 * z1 * a_j * math.pi * w_j
                             / (a_j * math.pi * w_j**2 - a_j * H1 - H2))
-        derived = float(gp.steady_phase(a_j, w_j, dl, z1, rho, w21))
+        derived = float(gp.steady_phase(amplitude=a_j, frequency_ratio=w_j, clearance_ratio=dl,
+                                        damping_ratio=z1, mass_ratio=rho,
+                                        stiffness_frequency_ratio=w21))
         if abs(printed - derived) > 1.0:
             pick = (f_e[j], w_j, a_j, printed, derived, j)
             break
@@ -384,7 +214,7 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
         Erratum("151-154", "agrees", "a' = −(ζ1a + ½ρω01 sinβ), aβ' as printed, 153-154",
                 "the same (SymPy averaging with g3 integrated on five split ranges)",
                 f"vs adaptive quadrature of eqs. 147-148 at 20 random points: worst "
-                f"{_averaging_quadrature_error(5):.1e}"),
+                f"{RP.averaged_flow_quadrature_error(5):.1e}"),
         Erratum("155-162", "agrees", "ω01² = (−H4 ± √(H4² − 4H3H5))/(2H3), H1..H5",
                 "the same quadratic (coefficients equal up to a common factor, checked "
                 "symbolically)", "averaging curve vs harmonic balance in the small-parameter "
@@ -394,7 +224,7 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
                 ev163),
         Erratum("164-167", "agrees", "J = [[−ζ1, a p], [−(p+q)/a, −ζ1]], det = ζ1² + p(p+q)",
                 "the same (differentiated with φ0 = asin(δ/a), checked symbolically)",
-                f"det J vs central differences: worst relative {_jacobian_fd_error(pr_low):.1e}"),
+                f"det J vs central differences: worst relative {RP.jacobian_fd_error(pr_low):.1e}"),
         Erratum("168", "agrees", r"P_{avg} = \frac12(c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))\omega^2Y^2a^2",
                 r"P_{avg} = \frac{k_e}{k_t}\cdot(\text{printed})",
                 "identical for k_e = k_t (Table 2.1); symsusp uses I²R_load."),
@@ -420,7 +250,7 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
 
 def _duffing_part(outdir, figures, tables, checks):
     """Figs. 5.4-5.7, the foci table, the ε-error table and checks; (worst_fs, worst_small)."""
-    p, foci, worst_fs, worst_small, pts = _duffing_checks()
+    p, foci, worst_fs, worst_small, pts = RD.duffing_checks()
     hb_fig = D.hb_branch(p, -5, 25)
     figures.append(_fig(outdir, "fig_5_4_5_6.svg",
                         "Frequency response at primary resonance (ε = 0.1, μ = 1.51, f = 19.10, "
@@ -452,7 +282,9 @@ def _duffing_part(outdir, figures, tables, checks):
                         [[f"P{i + 1}", f"({t[0]}, {t[1]})", f"({s[0]:.4f}, {s[1]:.4f})"]
                          for i, (t, s) in enumerate(zip(THESIS_FOCI, foci))],
                         thesis="Fig. 5.5", note="Steady states of eqs. 110-111 (roots of the "
-                        "cubic in a²); the thesis values are read to two decimals."))
+                        "cubic in a²); the thesis values are read to two decimals.",
+                        thesis_columns=(1,), user_note="Steady states of eqs. 110-111 (roots "
+                        "of the cubic in a²) at the thesis' nondimensional parameters."))
     tables.append(Table("Multiple scales vs harmonic balance as ε grows",
                         ["ε", "worst relative amplitude error", "error / ε"],
                         [[e, float(x), float(x / e)] for e, x in zip(eps_list, errs)],
@@ -499,7 +331,7 @@ def _response_figures(outdir, pr200, pr_low, figures):
                         "turning points.", "Figs. 5.13, 5.14", NF.piecewise_response, pr_low, f))
 
 
-def _table_5_2(outdir, rig, pr, figures, tables):
+def _table_5_2(outdir, rig, pr, figures, tables, notices):
     """Fig. 5.15, Table 5.2 (averaging and harmonic balance) and its sensitivity study."""
     s_avg = P.summary(pr, 2, 10, "averaging")
     s_num = P.summary(pr, 2, 10, "numerical")
@@ -512,15 +344,28 @@ def _table_5_2(outdir, rig, pr, figures, tables):
         for j, (q, unit) in enumerate((("bandwidth_hz", "Δf (Hz)"), ("E_p", "E_p (W)"),
                                        ("FoM", "FoM (W·Hz)"))):
             t_rows.append([f"{label} {unit}", th[j], s_avg[key][q], s_num[key][q]])
+    title = ("Bandwidth, E_p and FoM, linear vs piecewise (490 Ω, Y = 7 mm, Δ = 4 mm, "
+             "2-10 Hz, p_U = p_D = 1/2)")
+    columns = ["quantity", "thesis (experiment)", "symsusp averaging",
+               "symsusp harmonic balance"]
+    user_note = ("Δf = f_HU − f_LD of the half-power points of P̂ = P/(ωY)² (eqs. 169-170), "
+                 "E_p the 2-10 Hz mean of P in W (eq. 171); the piecewise spring of Table 5.2 "
+                 f"(k1 = {pr.first_stiffness:.0f} N/m, k2 = {pr.second_stiffness:.0f} N/m, "
+                 f"Δ = {pr.gap * 1e3:g} mm) on this rig (m_eq = {pr.equivalent_mass:.2f} kg).")
+    if not is_thesis_rig(rig):
+        notices.append(not_applicable(
+            "Table 5.2 sensitivity study", "it searches the c_f that would reproduce the "
+            "bandwidths measured on the thesis prototype"))
+        tables.append(Table(title, columns, t_rows, thesis="Table 5.2", thesis_columns=(1,),
+                            note=user_note))
+        return
     sens_rows, sens = _table_5_2_sensitivity(rig, s_avg)
     f12 = math.sqrt((pr.first_stiffness + pr.second_stiffness) / pr.equivalent_mass) / (
         2 * math.pi)
     th_lin, th_non = THESIS_TABLE_5_2["linear"], THESIS_TABLE_5_2["nonlinear"]
     lin_ep, non_ep = s_avg["linear"]["E_p"], s_avg["nonlinear"]["E_p"]
     tables.append(Table(
-        "Bandwidth, E_p and FoM, linear vs piecewise (490 Ω, Y = 7 mm, Δ = 4 mm, 2-10 Hz, "
-        "p_U = p_D = 1/2)", ["quantity", "thesis (experiment)", "symsusp averaging",
-                             "symsusp harmonic balance"], t_rows, thesis="Table 5.2",
+        title, columns, t_rows, thesis="Table 5.2", thesis_columns=(1,), user_note=user_note,
         note=(f"The thesis values are measured on the prototype; symsusp evaluates the model "
               f"(Table 2.1 rig, c_f = {rig.inherent_damping:g} N·s/m, m_eq = "
               f"{pr.equivalent_mass:.2f} kg) with Δf = f_HU − f_LD of the half-power points "
@@ -580,55 +425,38 @@ def _fom_figures(outdir, rig, figures, tables):
 
 def _piecewise_checks(pr, pr_low, checks):
     """Checks of the piecewise closed forms and numerics; returns (worst_fit, fit, e1)."""
-    road_err, road_points = _road_integration_error(pr)
+    road_err, road_points = RP.road_integration_error(pr)
     checks.append(Check("City-road stroke, piecewise rig (cubic-spline input, DOP853 rtol 1e-9, "
                         "1 kHz samples)", "DOP853 (rtol 1e-11) with the exact Fourier-sum road "
                         "acceleration, 2 s", road_points, road_err, 1e-4))
-    worst_fit, fit = _fit_error()
+    worst_fit, fit = RP.least_squares_fit_error()
     checks.append(Check("least-squares fit (k1, k2, x_d) of eq. 130", "Nelder-Mead on the "
                         "quadrature MSE", 3, worst_fit, 1e-5))
     checks.append(Check("averaged flow eqs. 151-152 (split-range integrals of g3)",
                         "adaptive quadrature of eqs. 147-148 with the true g2(a sin φ)", 20,
-                        _averaging_quadrature_error(), 1e-10))
+                        RP.averaged_flow_quadrature_error(), 1e-10))
     checks.append(Check("det J of eqs. 164-167", "central differences of the averaged flow",
-                        6, _jacobian_fd_error(pr_low), 1e-5))
-    e1, e2 = _piecewise_small_eps(0.01), _piecewise_small_eps(0.005)
+                        6, RP.jacobian_fd_error(pr_low), 1e-5))
+    e1, e2 = RP.small_parameter_error(0.01), RP.small_parameter_error(0.005)
     checks.append(Check("averaging amplitude, small-parameter regime ε = 0.01 (ζ1 = ε/2, "
                         "ρ = ε, ω21² = 2ε, δ = 0.4)", "harmonic balance (7 odd harmonics, AFT "
                         f"1024); error ratio ε=0.01/0.005 = {e1 / e2:.2f}", 25, e1, 0.05 * 0.01))
     fr = np.array([3.0, 4.2, 6.0, 8.0, 9.3])
     checks.append(Check("harmonic balance sweep (first harmonic), default rig",
                         "stepped-sine time integration (odeint, rtol 1e-10)", len(fr),
-                        _hb_vs_time(pr, fr), 1e-3))
+                        RP.hb_vs_time_error(pr, fr), 1e-3))
     step = 0.01
     checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| in Hz",
                         f"time-integration sweeps up/down, step {step} Hz (tolerance = step)",
-                        2, _turning_point_error(pr_low, step), step))
+                        2, RP.turning_point_error(pr_low, step), step))
     return worst_fit, fit, e1
-
-
-def _turning_point_error(pr_low, step=0.01):
-    """|f_jump − f_fold| (Hz) of time-integration sweeps (step ``step``, Hz) against the
-    continuation turning points, worst of sweep up and down."""
-    _, br = P.hb_branch(pr_low, 8.0, 10.5)
-    w1 = float(pr_low.nondimensional().natural_frequency)
-    folds = np.sort(br.folds * w1 / (2 * np.pi))
-    f_up = np.r_[np.arange(8.0, folds[-1] - 0.1, 0.2),
-                 np.arange(folds[-1] - 0.1037, folds[-1] + 0.05, step)]
-    a_up, _ = P.time_sweep(pr_low, f_up)
-    f_dn = np.r_[np.arange(10.5, folds[0] + 0.1, -0.2),
-                 np.arange(folds[0] + 0.1037, folds[0] - 0.05, -step)]
-    a_dn, _ = P.time_sweep(pr_low, f_dn)
-    jerr = max(abs(P.jump_frequency(f_up, a_up) - folds[-1]),
-               abs(P.jump_frequency(f_dn, a_dn) - folds[0]))
-    return jerr
 
 
 
 def build(outdir, rig, quiet=False) -> Section:
     """Figures 5.4-5.7, 5.13-5.15, 5.21-5.26, Table 5.2, errata and checks (Ch. 5)."""
     t_start = time.perf_counter()
-    figures, tables, errata, checks = [], [], [], []
+    figures, tables, errata, checks, notices = [], [], [], [], []
     progress("ch5: Duffing / multiple scales", quiet)
     worst_fs, worst_small = _duffing_part(outdir, figures, tables, checks)
     progress("ch5: physical spring vs synthesised inductor", quiet)
@@ -638,7 +466,7 @@ def build(outdir, rig, quiet=False) -> Section:
     pr = P.PiecewiseRig(rig)
     pr_low = P.PiecewiseRig(rig.replace(inherent_damping=50.0))
     _response_figures(outdir, pr200, pr_low, figures)
-    _table_5_2(outdir, rig, pr, figures, tables)
+    _table_5_2(outdir, rig, pr, figures, tables, notices)
     _fom_figures(outdir, rig, figures, tables)
     progress("ch5: City road", quiet)
     figures += _city_road(outdir, pr, tables)
@@ -656,4 +484,5 @@ def build(outdir, rig, quiet=False) -> Section:
             f"ζ1 = {z1:.4f}, f1 = {f1:.3f} Hz, ω21 = {w21:.4f}, "
             f"δ = {dl:.4f}. Section built in {elapsed:.1f} s.")
     return Section("ch5", "Bandwidth enhancement with nonlinear stiffness", "Chapter 5",
-                   text=text, figures=figures, tables=tables, errata=errata, checks=checks)
+                   text=text, figures=figures, tables=tables, errata=errata, checks=checks,
+                   notices=notices)

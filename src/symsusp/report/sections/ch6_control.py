@@ -11,7 +11,8 @@ from symsusp.plotting import control as charts
 from symsusp.control.laws import STRATEGIES
 from symsusp.control.excitations import Chirp, SpeedHump
 from symsusp.core.output import progress
-from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+from symsusp.report.sections import (Check, Erratum, Figure, Section, Table, is_thesis_rig,
+                                     not_applicable)
 
 #: Thesis 6.1.5 (text below Fig. 6.4): decrease of |ẍ| vs passive at Points 1-3, %.
 #: None: the thesis gives no number for that point.
@@ -22,6 +23,14 @@ THESIS_BUMP_DECREASE = {
 }
 
 FIG_6_10 = ("passive", "skyhook-onoff", "modified-skyhook", "self-powered")
+
+BUMP_POINTS = ("Points: 1 = first positive maximum (rising half of the hump), 2 = trough on "
+               "the hump, 3 = just before the wheel leaves the hump (ÿ jumps there, Point 4); "
+               "the last column repeats the run with a 10 kHz controller.")
+
+
+def _ratio_text(value) -> str:
+    return "—" if not np.isfinite(value) else f"{value:.3f}"
 
 
 def _engine_check(rig, params, bump):
@@ -116,7 +125,7 @@ def build(outdir, rig, quiet=False) -> Section:
     progress("ch6: control strategies (bump, frequency response, chirp)", quiet)
     params = C.control_parameters(rig)
     bump = SpeedHump()
-    figures, tables, checks = [], [], []
+    figures, tables, checks, notices = [], [], [], []
 
     # -- bump (Figs. 6.3, 6.4) -------------------------------------------------------------
     bump_res = C.simulate_strategies(rig, STRATEGIES, [bump], params)
@@ -138,8 +147,16 @@ def build(outdir, rig, quiet=False) -> Section:
     p1_gap = max(abs(C.percent_change(C.bump_peaks(fine[s]), passive_fine)[0] + v[0])
                  for s, v in THESIS_BUMP_DECREASE.items())
     f_n = math.sqrt(rig.spring_constant / rig.equivalent_mass) / (2 * math.pi)
-    progress("ch6: readings of eq. 182 (variants, 10 kHz, averaged acceleration)", quiet)
-    ev = _modified_skyhook_readings(rig, params, bump, fine, by, f_n)
+    thesis_rig = is_thesis_rig(rig)
+    if thesis_rig:
+        progress("ch6: readings of eq. 182 (variants, 10 kHz, averaged acceleration)", quiet)
+        ev = _modified_skyhook_readings(rig, params, bump, fine, by, f_n)
+    else:
+        ev = None
+        notices.append(not_applicable(
+            "Readings of eq. 182 (why the thesis' modified-skyhook percentages are not "
+            "reproduced)", "they test the thesis' printed bump and low-band numbers, which "
+            "describe the thesis rig"))
     msk_fine = C.percent_change(C.bump_peaks(fine["modified-skyhook"]), passive_fine)
     rows = []
     for s in STRATEGIES[1:]:
@@ -157,7 +174,9 @@ def build(outdir, rig, quiet=False) -> Section:
         thesis="Fig. 6.4 / 6.1.5",
         columns=["strategy", "point", "|ẍ| (m/s²)", "passive |ẍ| (m/s²)", "thesis (%)",
                  "symsusp 1 kHz (%)", "difference (pp)", "symsusp 10 kHz (%)"], rows=rows,
-        note="Points: 1 = first positive maximum (rising half of the hump), 2 = trough on "
+        thesis_columns=(4, 6), user_note=BUMP_POINTS,
+        note="" if ev is None else
+        "Points: 1 = first positive maximum (rising half of the hump), 2 = trough on "
              "the hump, 3 = just before the wheel leaves the hump (ÿ jumps there, Point 4). "
              "The thesis quotes one pair (10.3 %, 11.2 %) for 'both semi-active methods' "
              "and one value at Point 3 per method; here both on-off laws have identical "
@@ -197,8 +216,11 @@ def build(outdir, rig, quiet=False) -> Section:
     rms_p = resp["rms_transmissibility"][0]
     low = resp["frequencies"] < f_n
     tr = resp["transmissibility"]
-    ratio_low = np.mean(tr[:, low] / tr[0, low], axis=1)
-    ratio_high = np.mean(tr[:, ~low] / tr[0, ~low], axis=1)
+    def mean_ratio(band):   # mean ratio to passive over the band (NaN: band empty)
+        if not band.any():
+            return np.full(len(STRATEGIES), np.nan)
+        return np.mean(tr[:, band] / tr[0, band], axis=1)
+    ratio_low, ratio_high = mean_ratio(low), mean_ratio(~low)
     better_low = [s for s, v in zip(STRATEGIES, ratio_low) if v < 0.99]
     worse_low = [s for s, v in zip(STRATEGIES, ratio_low) if v > 1.01]
     i_mod = STRATEGIES.index("modified-skyhook")
@@ -208,10 +230,17 @@ def build(outdir, rig, quiet=False) -> Section:
         columns=["strategy", "RMS transmissibility", "change vs passive (%)",
                  f"mean ratio to passive below f_n = {f_n:.2f} Hz",
                  "mean ratio to passive above f_n"],
-        rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}", f"{lo:.3f}", f"{hi:.3f}"]
+        rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}", _ratio_text(lo),
+               _ratio_text(hi)]
               for s, v, lo, hi in zip(STRATEGIES, resp["rms_transmissibility"], ratio_low,
                                       ratio_high)],
-        note="The thesis prints no numbers for Fig. 6.6. Mean ratio to passive below f_n "
+        user_note=(f"Mean ratio to passive below f_n (1 % margin): better "
+                   f"{', '.join(better_low) or 'none'}; worse {', '.join(worse_low) or 'none'}"
+                   f"; above f_n: better "
+                   f"{', '.join(s for s, v in zip(STRATEGIES, ratio_high) if v < 0.99) or 'none'}"
+                   "; '—': no test frequency (2-9 Hz) on that side of f_n."),
+        note="" if ev is None else
+        "The thesis prints no numbers for Fig. 6.6. Mean ratio to passive below f_n "
              f"(1 % margin): better {', '.join(better_low) or 'none'}; worse "
              f"{', '.join(worse_low) or 'none'}; the others about equal. Above f_n: better "
              f"{', '.join(s for s, v in zip(STRATEGIES, ratio_high) if v < 0.99) or 'none'}"
@@ -326,12 +355,10 @@ def build(outdir, rig, quiet=False) -> Section:
              "accuracy choice."))
 
     # -- errata ------------------------------------------------------------------------------
-    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
-             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
     neg = sp.modes == 1
     zd0 = sp.stroke_velocity[:-1][neg]
     cs = params.skyhook_damping
-    el = gen.electrical_power(-cs * zd0, zd0, *chain)
+    el = rig.call(gen.electrical_power, damper_force=-cs * zd0, stroke_velocity=zd0)
     draw = float(np.sum(-el.terminal_power))
     p_d = float(np.sum(cs * zd0**2))
     t_b = bump.crossing_time
@@ -384,4 +411,5 @@ def build(outdir, rig, quiet=False) -> Section:
         "The modified skyhook chatters between +c_sky and -c_sky (a sampled sliding mode "
         "on ẋ = 0); its result depends on the controller rate.")
     return Section("ch6", "Control strategies and the self-powered skyhook", "Chapter 6",
-                   text=text, figures=figures, tables=tables, errata=errata, checks=checks)
+                   text=text, figures=figures, tables=tables, errata=errata, checks=checks,
+                   notices=notices)

@@ -1,0 +1,141 @@
+"""Report sections present numbers computed elsewhere: they import no integrator or
+optimiser, and their thesis tables and validation checks give the numbers they gave
+before the validators moved to symsusp.reference (pinned below, computed on Table 2.1
+with the code as it was before the move; not thesis values)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import symsusp.report
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.nonlinear import piecewise as P
+from symsusp.nonlinear import sensitivity
+from symsusp.reference import duffing as RD
+from symsusp.reference import piecewise as RP
+from symsusp.report.sections import load
+
+FORBIDDEN = ("scipy.integrate", "scipy.optimize")
+
+
+def _imports(path: Path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            yield from (alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            yield node.module
+            yield from (f"{node.module}.{alias.name}" for alias in node.names)
+
+
+def test_no_report_module_imports_an_integrator_or_optimiser():
+    root = Path(symsusp.report.__file__).parent
+    modules = sorted(root.rglob("*.py"))
+    assert len(modules) >= 7
+    bad = [(p.name, name) for p in modules for name in _imports(p)
+           if any(name == f or name.startswith(f + ".") for f in FORBIDDEN)]
+    assert bad == []
+
+
+def test_the_import_check_sees_every_form():
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "m.py"
+        path.write_text("from scipy import optimize\nimport scipy.integrate as si\n"
+                        "def f():\n    from scipy.optimize import brentq\n")
+        names = set(_imports(path))
+    assert {"scipy.optimize", "scipy.integrate", "scipy.optimize.brentq"} <= names
+
+
+def _close(got, want, rtol=1e-10):
+    assert got == pytest.approx(want, rel=rtol, abs=0.0)
+
+
+def _roundoff(got, want):
+    """A check whose worst error is at round-off level stays there."""
+    assert abs(got - want) <= 1e-12
+
+
+@pytest.fixture(scope="module")
+def built(tmp_path_factory):
+    out = tmp_path_factory.mktemp("figures")
+    return {name: load(name).build(out, DEFAULT_RIG, True)
+            for name in ("ch2_damper", "ch3_harmonic", "ch4_stochastic")}
+
+
+def _table(section, thesis):
+    return next(t for t in section.tables if t.thesis == thesis)
+
+
+def _check(section, start):
+    return next(c for c in section.checks if c.closed_form.startswith(start))
+
+
+def test_table_2_2_numbers(built):
+    row = _table(built["ch2_damper"], "Table 2.2").rows[0]
+    assert row[0] == 490
+    _close(row[2], 304.0638638109608)
+    _close(row[5], 0.1595495919830559)
+    _roundoff(_check(built["ch2_damper"], "damper force").worst_error, 7.53594677764083e-14)
+
+
+def test_chapter_3_numbers(built):
+    s = built["ch3_harmonic"]
+    t31 = _table(s, "Table 3.1").rows
+    _close(t31[0][2], 10.158962491657311)
+    _close(t31[1][4], 10.136082386869916)
+    _close(t31[2][6], 14.232872162550276)
+    optima = _table(s, "Sec. 3.4").rows
+    _close(optima[0][3], 81.28944676758135, 1e-8)
+    _close(optima[1][3], 690.1058370501935, 1e-8)
+    glob = _table(s, "Fig. 3.2").rows
+    _close(glob[0][2], 12712.52646327875, 1e-8)
+    _close(glob[1][3], 359.162704549403, 1e-8)
+    _roundoff(_check(s, "energies per cycle").worst_error, 2.1005419625907962e-13)
+    _roundoff(_check(s, "band means").worst_error, 9.170442183403793e-14)
+
+
+def test_chapter_4_numbers(built):
+    s = built["ch4_stochastic"]
+    t42 = _table(s, "Table 4.2").rows
+    _close(t42[1][6], 11.401661508987623)
+    _close(t42[2][2], 12.358508172859214)
+    _close(_table(s, "Fig. 4.2").rows[0][1], 1583.1538971078244)
+    _close(_check(s, "power-optimal damping").worst_error, 3.8786101774768156e-08, 1e-5)
+    _close(_check(s, "E_P and RMS_a").worst_error, 0.007401164802801619, 1e-8)
+    _close(_check(s, "generated road profile").worst_error, 0.011815647739673807, 1e-8)
+    _roundoff(_check(s, "E[a²], E[ż²], E[z²]").worst_error, 2.2304380564719395e-13)
+
+
+def test_chapter_5_validators():
+    _close(RP.least_squares_fit_error()[0], 7.748756961408323e-09, 1e-5)
+    _close(RP.jacobian_fd_error(P.PiecewiseRig(DEFAULT_RIG.replace(inherent_damping=50.0))),
+           4.837398678480948e-10, 1e-5)
+    _close(RP.small_parameter_error(0.01), 0.00010851704153057075, 1e-8)
+    pr = P.PiecewiseRig(DEFAULT_RIG)
+    _close(RP.hb_vs_time_error(pr, np.array([3.0, 4.2, 6.0, 8.0, 9.3])),
+           2.8240500904327277e-05, 1e-6)
+    err, points = RP.road_integration_error(pr)
+    assert points == 2000
+    _close(err, 1.3446477822244838e-05, 1e-6)
+    _roundoff(RP.averaged_flow_quadrature_error(), 1.7763568394002505e-15)
+    _, _, worst_fsolve, worst_small, n = RD.duffing_checks()
+    _roundoff(worst_fsolve, 8.449950316671159e-15)
+    assert n == 11
+    _close(worst_small, 0.07968468183661759, 1e-9)
+    _roundoff(RD.average_power_formula_error(DEFAULT_RIG), 1.1693478968922654e-15)
+
+
+def test_table_5_2_numbers():
+    s = P.summary(P.PiecewiseRig(DEFAULT_RIG), 2, 10, "averaging")
+    _close(s["linear"]["bandwidth_hz"], 1.54279276935257)
+    _close(s["nonlinear"]["E_p"], 14.021869006862332)
+    _close(sensitivity.damping_for_linear_bandwidth(DEFAULT_RIG, 1.39, 50.0, xtol=0.01),
+           210.50178633471805)
+    low = sensitivity.summary_at(DEFAULT_RIG, 50.0)
+    _close(low["nonlinear"]["E_p"], 51.61864941366332)
+    assert low["nonlinear"]["up"]["f_jump"] == pytest.approx(9.86, abs=5e-3)
