@@ -1,0 +1,89 @@
+"""Install as users do: build the wheel, install it into a fresh venv outside the clone.
+
+Slow (a venv and a wheel build, ~1 min) and needs the package index for the build
+backend and the dependencies, so it runs only where ``CI`` or ``SYMSUSP_WHEEL_TEST`` is
+set (``.ci/run`` does). Run it locally with ``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import venv
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+pytestmark = pytest.mark.skipif(
+    not (os.environ.get("CI") or os.environ.get("SYMSUSP_WHEEL_TEST")),
+    reason="wheel install test: set SYMSUSP_WHEEL_TEST=1 (CI sets CI=true)")
+
+
+def _run(args, cwd, **kw):
+    proc = subprocess.run([str(a) for a in args], cwd=cwd, capture_output=True, text=True,
+                          timeout=900, **kw)
+    assert proc.returncode == 0, f"{args}\n{proc.stdout[-3000:]}\n{proc.stderr[-3000:]}"
+    return proc
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """(venv bin folder, a working folder that holds a folder named ``symsusp``, wheel)."""
+    base = tmp_path_factory.mktemp("wheel")
+    _run([sys.executable, "-m", "pip", "wheel", ROOT, "-w", base / "dist", "--no-deps", "-q"],
+         cwd=base)
+    wheel = next((base / "dist").glob("symsusp-*.whl"))
+    venv.create(base / "venv", with_pip=True)
+    bindir = base / "venv" / "bin"
+    _run([bindir / "python", "-m", "pip", "install", "-q", wheel], cwd=base)
+    # the folder that holds a clone named "symsusp": it must not shadow the installed package
+    work = base / "parent"
+    (work / "symsusp" / "src" / "symsusp").mkdir(parents=True)
+    return bindir, work, wheel
+
+
+def _clean_env():
+    env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "VIRTUAL_ENV")}
+    env["MPLBACKEND"] = "Agg"
+    return env
+
+
+def test_wheel_holds_templates_kernels_and_licence(installed):
+    _, _, wheel = installed
+    names = zipfile.ZipFile(wheel).namelist()
+    for needed in ("symsusp/codegen/templates/kernels.py.j2",
+                   "symsusp/report/templates/report.html.j2",
+                   "symsusp/generated/damper.py", "symsusp/generated/damper.tex",
+                   "symsusp/report/mathml.py"):
+        assert needed in names, needed
+    assert not any(n.startswith(("src/", "tests/", "derivations/")) for n in names)
+    meta = next(n for n in names if n.endswith(".dist-info/METADATA"))
+    text = zipfile.ZipFile(wheel).read(meta).decode()
+    assert "License-Expression: MIT" in text
+    assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
+
+
+def test_cli_runs_from_the_venv(installed):
+    bindir, work, _ = installed
+    version = _run([bindir / "symsusp", "--version"], cwd=work, env=_clean_env())
+    assert "0." in version.stdout + version.stderr
+    proc = _run([bindir / "symsusp", "damper", "--R-load", "40", "--json"], cwd=work,
+                env=_clean_env())
+    data = json.loads(proc.stdout)
+    assert data  # the numbers themselves are tested in test_cli / test_damper
+
+
+def test_kernels_import_from_the_parent_folder_of_a_clone(installed):
+    bindir, work, _ = installed
+    code = ("import symsusp, symsusp.generated.damper as d; from symsusp import __version__; "
+            "import symsusp.report.latex as L; "
+            "print(symsusp.__file__); print(len(L.document()) > 1000)")
+    proc = _run([bindir / "python", "-c", code], cwd=work, env=_clean_env())
+    path, ok = proc.stdout.split()
+    assert "site-packages" in path and ok == "True"
+    # and a script run from there (sys.path[0] is the script's folder)
+    (work / "use.py").write_text("import symsusp.generated.damper\nprint('ok')\n")
+    assert _run([bindir / "python", "use.py"], cwd=work, env=_clean_env()).stdout == "ok\n"
