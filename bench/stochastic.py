@@ -51,8 +51,11 @@ XATOL_LADDER = (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-12)    # × c_max
 
 
 def _closed(rig, road, k, c, c_h):
-    resp = gen.stochastic_response(k, c, rig.sprung_mass, rig.inherent_damping, rig.inertance,
-                                   road.speed, road.roughness, road.footprint)
+    resp = gen.stochastic_response(spring_constant=k, electrical_damping=c,
+                                   sprung_mass=rig.sprung_mass,
+                                   inherent_damping=rig.inherent_damping, inertance=rig.inertance,
+                                   speed=road.speed, road_roughness=road.roughness,
+                                   footprint=road.footprint)
     return np.sqrt(resp.E_a2), c_h * resp.E_zdot2
 
 
@@ -229,10 +232,13 @@ def c_opt_entry(rig):
               for x in XATOL_LADDER}
     floor = min(ladder.values())
     xatol = next(x for x in XATOL_LADDER if ladder[x] <= 1.5 * floor)
-    chain = tuple(st._chain(rig).values())
+
+    fixed = dict(sprung_mass=m, inherent_damping=cf, inertance=mi, road_roughness=road.roughness,
+                 **st._chain(rig))
 
     def kernel_objective(cc, kk, vv, ww):
-        return -float(gen.expected_power(kk, cc, m, cf, mi, vv, road.roughness, ww, *chain))
+        return -float(gen.expected_power(spring_constant=kk, electrical_damping=cc, speed=vv,
+                                         footprint=ww, **fixed))
 
     pts_kernel = [(float(k[i]), float(V[i]), float(W[i])) for i in picks[:50]]
     slow_plain, xs = _best(lambda: minimise(objective, pts, xatol), 2)

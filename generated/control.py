@@ -37,6 +37,7 @@ MotorConstantsResult = namedtuple("MotorConstantsResult", ["emf_constant", "forc
 
 
 def motor_constants(
+    *,
     back_emf_constant,
     torque_constant,
     gear_ratio,
@@ -90,6 +91,7 @@ ModeStateSpaceResult = namedtuple("ModeStateSpaceResult", ["stiffness_coefficien
 
 
 def mode_state_space(
+    *,
     sprung_mass,
     spring_constant,
     inherent_damping,
@@ -151,6 +153,7 @@ AccelerationsResult = namedtuple("AccelerationsResult", ["absolute_acceleration"
 
 
 def accelerations(
+    *,
     sprung_mass,
     spring_constant,
     inherent_damping,
@@ -213,6 +216,7 @@ ElectricalPowerResult = namedtuple("ElectricalPowerResult", ["current", "back_em
 
 
 def electrical_power(
+    *,
     damper_force,
     stroke_velocity,
     back_emf_constant,
@@ -291,6 +295,7 @@ electrical_power.output_names = ("current", "back_emf", "terminal_power", "inter
 
 
 def synthesised_load_resistance(
+    *,
     damper_force,
     stroke_velocity,
     back_emf_constant,
@@ -347,6 +352,7 @@ synthesised_load_resistance.output_names = ("load_resistance", )
 
 
 def generated_power(
+    *,
     load_resistance,
     stroke_velocity,
     back_emf_constant,
@@ -403,6 +409,7 @@ generated_power.output_names = ("generated_power", )
 
 
 def mechanical_energy(
+    *,
     sprung_mass,
     spring_constant,
     inertance,
@@ -447,6 +454,7 @@ mechanical_energy.output_names = ("mechanical_energy", )
 
 
 def base_power(
+    *,
     sprung_mass,
     absolute_acceleration,
     base_velocity,

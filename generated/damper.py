@@ -33,6 +33,7 @@ def _out(value, shape, dtype):
 
 
 def electrical_damping(
+    *,
     load_resistance,
     back_emf_constant,
     torque_constant,
@@ -85,6 +86,7 @@ electrical_damping.output_names = ("electrical_damping", )
 
 
 def load_resistance(
+    *,
     electrical_damping,
     back_emf_constant,
     torque_constant,
@@ -137,6 +139,7 @@ load_resistance.output_names = ("load_resistance", )
 
 
 def maximum_damping(
+    *,
     back_emf_constant,
     torque_constant,
     internal_resistance,
@@ -185,6 +188,7 @@ maximum_damping.output_names = ("c_max", )
 
 
 def inertance(
+    *,
     motor_inertia,
     gearhead_inertia,
     screw_inertia,
@@ -236,6 +240,7 @@ EquivalentParametersResult = namedtuple("EquivalentParametersResult", ["equivale
 
 
 def equivalent_parameters(
+    *,
     sprung_mass,
     spring_constant,
     inherent_damping,
@@ -289,6 +294,7 @@ equivalent_parameters.output_names = ("equivalent_mass", "total_damping", "dampi
 
 
 def harvesting_coefficient(
+    *,
     electrical_damping,
     back_emf_constant,
     torque_constant,
@@ -347,6 +353,7 @@ ElectricalResponseResult = namedtuple("ElectricalResponseResult", ["current", "b
 
 
 def electrical_response(
+    *,
     load_resistance,
     back_emf_constant,
     torque_constant,

@@ -38,6 +38,7 @@ def _out(value, shape, dtype):
 
 
 def cubic_stiffness(
+    *,
     inductor_nonlinearity,
     load_resistance,
     back_emf_constant,
@@ -97,6 +98,7 @@ NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["
 
 
 def nondimensional_parameters(
+    *,
     equivalent_mass,
     total_damping,
     spring_constant,
@@ -167,6 +169,7 @@ ModulationResult = namedtuple("ModulationResult", ["a_rate", "gamma_rate"])
 
 
 def modulation(
+    *,
     amplitude,
     gamma,
     sigma,
@@ -219,6 +222,7 @@ FrequencyResponseResult = namedtuple("FrequencyResponseResult", ["sigma_plus", "
 
 
 def frequency_response(
+    *,
     amplitude,
     mu,
     forcing,
@@ -268,6 +272,7 @@ AmplitudeCubicResult = namedtuple("AmplitudeCubicResult", ["c3", "c2", "c1", "c0
 
 
 def amplitude_cubic(
+    *,
     sigma,
     mu,
     forcing,
@@ -316,6 +321,7 @@ PhaseResponseResult = namedtuple("PhaseResponseResult", ["sigma", "amplitude"])
 
 
 def phase_response(
+    *,
     gamma,
     mu,
     forcing,
@@ -358,6 +364,7 @@ phase_response.output_names = ("sigma", "amplitude", )
 
 
 def steady_phase(
+    *,
     amplitude,
     sigma,
     mu,
@@ -402,6 +409,7 @@ StabilityResult = namedtuple("StabilityResult", ["determinant", "trace"])
 
 
 def stability(
+    *,
     amplitude,
     sigma,
     mu,
@@ -443,6 +451,7 @@ stability.output_names = ("determinant", "trace", )
 
 
 def first_order_solution(
+    *,
     time,
     amplitude,
     gamma,
@@ -492,6 +501,7 @@ ElectricalResponseResult = namedtuple("ElectricalResponseResult", ["back_emf", "
 
 
 def electrical_response(
+    *,
     stroke,
     stroke_velocity,
     inductor_nonlinearity,
@@ -600,6 +610,7 @@ AveragePowerResult = namedtuple("AveragePowerResult", ["spring", "inductor"])
 
 
 def average_power(
+    *,
     stroke_amplitude,
     omega,
     inductor_nonlinearity,

@@ -40,6 +40,7 @@ FrequencyResponseResult = namedtuple("FrequencyResponseResult", ["displacement",
 
 
 def frequency_response(
+    *,
     omega,
     sprung_mass,
     spring_constant,
@@ -105,6 +106,7 @@ TransmissibilitiesResult = namedtuple("TransmissibilitiesResult", ["acceleration
 
 
 def transmissibilities(
+    *,
     omega,
     sprung_mass,
     spring_constant,
@@ -173,6 +175,7 @@ CharacteristicRootsResult = namedtuple("CharacteristicRootsResult", ["root_mean"
 
 
 def characteristic_roots(
+    *,
     sprung_mass,
     spring_constant,
     inherent_damping,
@@ -231,6 +234,7 @@ BandDividedDifferencesResult = namedtuple("BandDividedDifferencesResult", ["dd_F
 
 
 def band_divided_differences(
+    *,
     omega_low,
     omega_high,
     root_one,
@@ -290,6 +294,7 @@ BandDividedDifferencesConjugateResult = namedtuple("BandDividedDifferencesConjug
 
 
 def band_divided_differences_conjugate(
+    *,
     omega_low,
     omega_high,
     root_p,
@@ -351,6 +356,7 @@ BandDividedDifferencesCoalescedResult = namedtuple("BandDividedDifferencesCoales
 
 
 def band_divided_differences_coalesced(
+    *,
     omega_low,
     omega_high,
     root_mean,
@@ -477,6 +483,7 @@ BandMeansResult = namedtuple("BandMeansResult", ["mean_acceleration_squared", "m
 
 
 def band_means(
+    *,
     omega_low,
     omega_high,
     sprung_mass,
@@ -570,6 +577,7 @@ band_means.output_names = ("mean_acceleration_squared", "mean_power", "mean_stro
 
 
 def stroke_transmissibility(
+    *,
     omega,
     sprung_mass,
     spring_constant,
@@ -621,6 +629,7 @@ BouncePeakFrequencyResult = namedtuple("BouncePeakFrequencyResult", ["omega_squa
 
 
 def bounce_peak_frequency(
+    *,
     sprung_mass,
     spring_constant,
     inherent_damping,
@@ -673,6 +682,7 @@ CycleEnergiesResult = namedtuple("CycleEnergiesResult", ["electrical", "viscous"
 
 
 def cycle_energies(
+    *,
     omega,
     amplitude,
     sprung_mass,

@@ -43,6 +43,7 @@ LeastSquaresFitResult = namedtuple("LeastSquaresFitResult", ["first_stiffness", 
 
 
 def least_squares_fit(
+    *,
     cubic_stiffness,
     maximum_displacement,
 ):
@@ -85,6 +86,7 @@ FitAtClearanceResult = namedtuple("FitAtClearanceResult", ["first_stiffness", "s
 
 
 def fit_at_clearance(
+    *,
     cubic_stiffness,
     maximum_displacement,
     fit_clearance,
@@ -164,6 +166,7 @@ NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["
 
 
 def nondimensional_parameters(
+    *,
     sprung_mass,
     equivalent_mass,
     total_damping,
@@ -229,6 +232,7 @@ AveragedFlowResult = namedtuple("AveragedFlowResult", ["a_rate", "beta_rate"])
 
 
 def averaged_flow(
+    *,
     amplitude,
     phase,
     frequency_ratio,
@@ -292,6 +296,7 @@ LinearFlowResult = namedtuple("LinearFlowResult", ["a_rate", "beta_rate"])
 
 
 def linear_flow(
+    *,
     amplitude,
     phase,
     frequency_ratio,
@@ -346,6 +351,7 @@ ResponseCoefficientsResult = namedtuple("ResponseCoefficientsResult", ["H1", "H2
 
 
 def response_coefficients(
+    *,
     amplitude,
     clearance_ratio,
     damping_ratio,
@@ -415,6 +421,7 @@ response_coefficients.output_names = ("H1", "H2", "H3", "H4", "H5", "discriminan
 
 
 def amplitude_residual(
+    *,
     amplitude,
     frequency_ratio,
     clearance_ratio,
@@ -482,6 +489,7 @@ LinearAmplitudeResult = namedtuple("LinearAmplitudeResult", ["amplitude", "phase
 
 
 def linear_amplitude(
+    *,
     frequency_ratio,
     damping_ratio,
     mass_ratio,
@@ -522,6 +530,7 @@ linear_amplitude.output_names = ("amplitude", "phase", )
 
 
 def steady_phase(
+    *,
     amplitude,
     frequency_ratio,
     clearance_ratio,
@@ -574,6 +583,7 @@ StabilityResult = namedtuple("StabilityResult", ["p", "q", "determinant", "trace
 
 
 def stability(
+    *,
     amplitude,
     frequency_ratio,
     clearance_ratio,
@@ -645,6 +655,7 @@ AveragePowerResult = namedtuple("AveragePowerResult", ["power", "normalised_powe
 
 
 def average_power(
+    *,
     electrical_damping,
     internal_resistance,
     back_emf_constant,

@@ -36,6 +36,7 @@ def _out(value, shape, dtype):
 
 
 def spectral_integral_1(
+    *,
     a0,
     a1,
     b0,
@@ -71,6 +72,7 @@ spectral_integral_1.output_names = ("integral", )
 
 
 def spectral_integral_2(
+    *,
     a0,
     a1,
     a2,
@@ -114,6 +116,7 @@ spectral_integral_2.output_names = ("integral", )
 
 
 def spectral_integral_3(
+    *,
     a0,
     a1,
     a2,
@@ -166,6 +169,7 @@ spectral_integral_3.output_names = ("integral", )
 
 
 def spectral_integral_4(
+    *,
     a0,
     a1,
     a2,
@@ -231,6 +235,7 @@ spectral_integral_4.output_names = ("integral", )
 
 
 def spectral_integral_5(
+    *,
     a0,
     a1,
     a2,
@@ -331,6 +336,7 @@ spectral_integral_5.output_names = ("integral", )
 
 
 def spectral_integral_6(
+    *,
     a0,
     a1,
     a2,

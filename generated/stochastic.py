@@ -70,6 +70,7 @@ def _out(value, shape, dtype):
 
 
 def tire_cutoff(
+    *,
     speed,
     footprint,
 ):
@@ -101,6 +102,7 @@ AccelerationSpectrumCoefficientsResult = namedtuple("AccelerationSpectrumCoeffic
 
 
 def acceleration_spectrum_coefficients(
+    *,
     spring_constant,
     electrical_damping,
     sprung_mass,
@@ -195,6 +197,7 @@ AccelerationRawCoefficientsResult = namedtuple("AccelerationRawCoefficientsResul
 
 
 def acceleration_raw_coefficients(
+    *,
     spring_constant,
     electrical_damping,
     sprung_mass,
@@ -273,6 +276,7 @@ VelocitySpectrumCoefficientsResult = namedtuple("VelocitySpectrumCoefficientsRes
 
 
 def velocity_spectrum_coefficients(
+    *,
     spring_constant,
     electrical_damping,
     sprung_mass,
@@ -345,6 +349,7 @@ StochasticResponseResult = namedtuple("StochasticResponseResult", ["E_a2", "E_zd
 
 
 def stochastic_response(
+    *,
     spring_constant,
     electrical_damping,
     sprung_mass,
@@ -463,6 +468,7 @@ stochastic_response.output_names = ("E_a2", "E_zdot2", "E_z2", )
 
 
 def expected_power(
+    *,
     spring_constant,
     electrical_damping,
     sprung_mass,
@@ -553,6 +559,7 @@ ComfortPowerRationalCoefficientsResult = namedtuple("ComfortPowerRationalCoeffic
 
 
 def comfort_power_rational_coefficients(
+    *,
     spring_constant,
     sprung_mass,
     inherent_damping,
@@ -1085,6 +1092,7 @@ ComfortPowerBivariateCoefficientsResult = namedtuple("ComfortPowerBivariateCoeff
 
 
 def comfort_power_bivariate_coefficients(
+    *,
     sprung_mass,
     inherent_damping,
     inertance,
@@ -1651,6 +1659,7 @@ PowerOptimumPolynomialResult = namedtuple("PowerOptimumPolynomialResult", ["p_0"
 
 
 def power_optimum_polynomial(
+    *,
     spring_constant,
     sprung_mass,
     inherent_damping,
@@ -1763,6 +1772,7 @@ PowerOptimumMonicResult = namedtuple("PowerOptimumMonicResult", ["e_0", "e_1", "
 
 
 def power_optimum_monic(
+    *,
     spring_constant,
     equivalent_mass,
     inherent_damping,
@@ -1825,6 +1835,7 @@ PowerOptimumReducedResult = namedtuple("PowerOptimumReducedResult", ["e_0", "e_1
 
 
 def power_optimum_reduced(
+    *,
     stiffness_number,
     mass_number,
     damping_ratio,
@@ -1875,6 +1886,7 @@ PowerOptimumTableResult = namedtuple("PowerOptimumTableResult", ["t_0_0", "t_0_1
 
 
 def power_optimum_table(
+    *,
     equivalent_mass,
     inherent_damping,
     maximum_damping,
@@ -1986,6 +1998,7 @@ ComfortOptimumPolynomialResult = namedtuple("ComfortOptimumPolynomialResult", ["
 
 
 def comfort_optimum_polynomial(
+    *,
     spring_constant,
     sprung_mass,
     inherent_damping,

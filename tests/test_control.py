@@ -140,11 +140,10 @@ def test_passive_harvest_equals_ch2_integral(seed):
                      n_periods=res.times.size - 1)
     assert res.ledger["harvested"] == pytest.approx(ref["passive_harvested_ch2"], rel=1e-9)
     # outputs of every run: I_ref (eq. 184) and the synthesised load resistance (eq. 183)
-    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
-             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
     moving = np.abs(res.stroke_velocity) > 1e-9
     np.testing.assert_allclose(res.load_resistance[moving], r_load, rtol=1e-9)
-    current = _damper.electrical_response(r_load, *chain, res.stroke_velocity).current
+    current = rig.call(_damper.electrical_response, load_resistance=r_load,
+                       zdot=res.stroke_velocity).current
     np.testing.assert_allclose(res.reference_current, current, rtol=1e-9, atol=1e-15)
 
 

@@ -27,7 +27,8 @@ def test_foci_of_fig_5_5():
     # independent: fsolve on the modulation right-hand sides
     for a0, g0 in stable:
         def f(y):
-            r = gen.modulation(y[0], y[1], 10.0, 1.51, 19.10, 1.1)
+            r = gen.modulation(amplitude=y[0], gamma=y[1], sigma=10.0, mu=1.51, forcing=19.10,
+                               cubic_stiffness=1.1)
             return [float(r.a_rate), float(r.gamma_rate)]
         sol = fsolve(f, [a0 * 1.05, g0 + 0.05], xtol=1e-13)
         assert np.allclose(sol, [a0, g0], rtol=1e-9)
@@ -53,7 +54,8 @@ def _sigma_error(eps):
     hb, br = D.hb_branch(p, -5.0, 5.0)
     a = hb.first_harmonic(br.coefficients)
     with np.errstate(invalid="ignore"):       # NaN above the peak amplitude f/(2μ)
-        sp, sm = gen.frequency_response(a, p.mu, p.forcing, p.cubic_stiffness)
+        sp, sm = gen.frequency_response(amplitude=a, mu=p.mu, forcing=p.forcing,
+                                        cubic_stiffness=p.cubic_stiffness)
     err = np.minimum(np.abs(sp - br.parameter), np.abs(sm - br.parameter))
     inside = np.abs(eps * br.parameter) <= 0.05 + 1e-12
     return np.nanmax(err[inside]), hb, br, p

@@ -22,7 +22,7 @@ def test_modulation_equals_numerical_first_order_averaging(rng):
                     - k * a**3 * np.cos(psi) ** 3 + f * np.cos(psi + g))
         ap = -quad(lambda x: h(x) * np.sin(x), 0, 2 * np.pi, epsabs=1e-13)[0] / (2 * np.pi)
         agp = quad(lambda x: h(x) * np.cos(x), 0, 2 * np.pi, epsabs=1e-13)[0] / (2 * np.pi)
-        r = gen.modulation(a, g, s, mu, f, k)
+        r = gen.modulation(amplitude=a, gamma=g, sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
         assert abs(r.a_rate - ap) < 1e-10 * (1 + abs(ap))
         assert abs(r.gamma_rate * a - agp) < 1e-10 * (1 + abs(agp))
 
@@ -31,15 +31,18 @@ def test_frequency_response_and_phase_are_fixed_points(rng):
     for _ in range(50):
         mu, f, k = rng.uniform(0.1, 2), rng.uniform(1, 20), rng.uniform(0.1, 2)
         a = rng.uniform(0.01, 0.999) * f / (2 * mu)
-        for s in gen.frequency_response(a, mu, f, k):
-            g = gen.steady_phase(a, s, mu, f, k)
-            r = gen.modulation(a, g, s, mu, f, k)
+        for s in gen.frequency_response(amplitude=a, mu=mu, forcing=f, cubic_stiffness=k):
+            g = gen.steady_phase(amplitude=a, sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
+            r = gen.modulation(amplitude=a, gamma=g, sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
             assert abs(r.a_rate) < 1e-10 * f and abs(r.gamma_rate * a) < 1e-10 * f * (1 + abs(s))
         # eq. 115 gives back σ from the phase
-        g = gen.steady_phase(a, gen.frequency_response(a, mu, f, k).sigma_plus, mu, f, k)
-        back = gen.phase_response(g, mu, f, k)
+        s_plus = gen.frequency_response(amplitude=a, mu=mu, forcing=f,
+                                        cubic_stiffness=k).sigma_plus
+        g = gen.steady_phase(amplitude=a, sigma=s_plus, mu=mu, forcing=f, cubic_stiffness=k)
+        back = gen.phase_response(gamma=g, mu=mu, forcing=f, cubic_stiffness=k)
         assert abs(back.amplitude - a) < 1e-9 * a
-        assert abs(back.sigma - gen.frequency_response(a, mu, f, k).sigma_plus) < 1e-8 * (
+        assert abs(back.sigma - gen.frequency_response(amplitude=a, mu=mu, forcing=f,
+                                                       cubic_stiffness=k).sigma_plus) < 1e-8 * (
             1 + abs(back.sigma))
 
 
@@ -47,16 +50,17 @@ def test_stability_determinant_vs_finite_differences(rng):
     for _ in range(30):
         mu, f, k = rng.uniform(0.1, 2), rng.uniform(1, 20), rng.uniform(0.1, 2)
         a = rng.uniform(0.05, 0.95) * f / (2 * mu)
-        s = gen.frequency_response(a, mu, f, k)[rng.integers(2)]
-        g = gen.steady_phase(a, s, mu, f, k)
+        s = gen.frequency_response(amplitude=a, mu=mu, forcing=f,
+                                   cubic_stiffness=k)[rng.integers(2)]
+        g = gen.steady_phase(amplitude=a, sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
         h = 1e-6
 
         def F(x, y):
-            r = gen.modulation(x, y, s, mu, f, k)
+            r = gen.modulation(amplitude=x, gamma=y, sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
             return np.array([float(r.a_rate), float(r.gamma_rate)])
         J = np.column_stack([(F(a + h, g) - F(a - h, g)) / (2 * h),
                              (F(a, g + h) - F(a, g - h)) / (2 * h)])
-        det = float(gen.stability(a, s, mu, k).determinant)
+        det = float(gen.stability(amplitude=a, sigma=s, mu=mu, cubic_stiffness=k).determinant)
         assert abs(np.linalg.det(J) - det) < 1e-6 * (1 + abs(det))
         assert abs(np.trace(J) + 2 * mu) < 1e-6
 
@@ -64,7 +68,7 @@ def test_stability_determinant_vs_finite_differences(rng):
 def test_amplitude_cubic_roots_solve_eq_114(rng):
     for _ in range(30):
         s, mu, f, k = rng.uniform(-5, 25), rng.uniform(0.1, 2), rng.uniform(1, 20), rng.uniform(0.1, 2)
-        c = gen.amplitude_cubic(s, mu, f, k)
+        c = gen.amplitude_cubic(sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
         for A2 in np.roots([float(c.c3), float(c.c2), float(c.c1), float(c.c0)]):
             if abs(A2.imag) > 1e-9 or A2.real <= 0:
                 continue

@@ -46,7 +46,7 @@ def test_kernel_matches_source(module, kernel, spec):
     func = getattr(importlib.import_module(f"symsusp.generated.{module}"), kernel)
     symbols = [sympy.sympify(a[1]) for a in spec["args"]]
     samples = [_sample(a[2], a[3], N_POINTS, rng) for a in spec["args"]]
-    result = func(*samples)
+    result = func(**{a[0]: s for a, s in zip(spec["args"], samples)})
     outputs = result if len(spec["outputs"]) > 1 else (result,)
     mpmath.mp.dps = 40
     for (oname, srepr), got in zip(spec["outputs"], outputs):
@@ -75,7 +75,7 @@ def test_outputs_broadcast(module):
         args = list(mids)
         args[0] = np.full((3, 1), mids[0])
         args[-1] = np.full((4,), mids[-1])
-        result = func(*args)
+        result = func(**{a[0]: v for a, v in zip(spec["args"], args)})
         outputs = result if len(spec["outputs"]) > 1 else (result,)
         for out in outputs:
             assert out.shape == (3, 4), f"{module}.{kname}: {out.shape}"

@@ -35,10 +35,13 @@ def _random_plant(rng, near_critical=False):
 
 
 def _exact_means(m, mi, k, cf, c, ch, w_lo, w_hi):
-    roots = gen.characteristic_roots(m, k, cf, c, mi)
+    roots = gen.characteristic_roots(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                     electrical_damping=c, inertance=mi)
     dd_F, dd_H = H.divided_differences(w_lo, w_hi, roots.root_mean,
                                        roots.root_half_difference_squared, roots.root_product)
-    means = gen.band_means(w_lo, w_hi, m, k, cf + c, mi, ch, dd_F, dd_H)
+    means = gen.band_means(omega_low=w_lo, omega_high=w_hi, sprung_mass=m, spring_constant=k,
+                           total_damping=cf + c, inertance=mi, harvesting_coefficient=ch, dd_F=dd_F,
+                           dd_H=dd_H)
     lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
     return means, float(lam)
 
@@ -48,9 +51,11 @@ def test_frequency_response_matches_state_space(rng):
     for _ in range(60):
         m, mi, k, cf, c, ch, w_lo, w_hi = _random_plant(rng)
         w = rng.uniform(0.5, 150, 7)
-        got = gen.frequency_response(w, m, k, cf, c, mi)
+        got = gen.frequency_response(omega=w, sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                     electrical_damping=c, inertance=mi)
         want = ref.frequency_response(m, mi, k, cf + c, w)
-        tr = gen.transmissibilities(w, m, k, cf, c, mi, ch)
+        tr = gen.transmissibilities(omega=w, sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                    electrical_damping=c, inertance=mi, harvesting_coefficient=ch)
         for name in ("displacement", "stroke", "acceleration", "stroke_velocity"):
             g, r = getattr(got, name), want[name]
             worst = max(worst, np.max(np.abs(g - r) / np.abs(r)))
@@ -88,14 +93,18 @@ def test_coalesced_form_agrees_with_two_root_forms_where_both_are_accurate(rng):
     s_bar = -rng.uniform(200, 3000, 40)
     delta = np.abs(s_bar) * rng.uniform(2e-4, 1e-3, 40)
     # real pair s̄ ± δ
-    real = gen.band_divided_differences(w_lo, w_hi, s_bar + delta, s_bar - delta)
-    tay = gen.band_divided_differences_coalesced(w_lo, w_hi, s_bar, delta)
+    real = gen.band_divided_differences(omega_low=w_lo, omega_high=w_hi, root_one=s_bar + delta,
+                                        root_two=s_bar - delta)
+    tay = gen.band_divided_differences_coalesced(omega_low=w_lo, omega_high=w_hi, root_mean=s_bar,
+                                                 root_half_difference=delta)
     for x, y in ((real.dd_F, tay.dd_F), (real.dd_H, tay.dd_H)):
         assert np.max(np.abs(x - y) / np.abs(y)) < 1e-11
     # conjugate pair s̄ ± iδ: r = √(−(s̄ − iδ))
     r = np.sqrt(-s_bar + 1j * delta)
-    conj = gen.band_divided_differences_conjugate(w_lo, w_hi, r.real, r.imag)
-    tay = gen.band_divided_differences_coalesced(w_lo, w_hi, s_bar, 1j * delta)
+    conj = gen.band_divided_differences_conjugate(omega_low=w_lo, omega_high=w_hi, root_p=r.real,
+                                                  root_q=r.imag)
+    tay = gen.band_divided_differences_coalesced(omega_low=w_lo, omega_high=w_hi, root_mean=s_bar,
+                                                 root_half_difference=1j * delta)
     for x, y in ((conj.dd_F, tay.dd_F), (conj.dd_H, tay.dd_H)):
         assert np.max(np.abs(x - y) / np.abs(y)) < 1e-12
         assert np.max(np.abs(y.imag) / np.abs(y)) < 1e-14   # real in exact arithmetic
@@ -136,14 +145,18 @@ def test_bounce_stationary_point_is_the_maximum(rng):
     from scipy.optimize import minimize_scalar
     for _ in range(30):
         m, mi, k, cf, c, ch, _, _ = _random_plant(rng)
-        w2 = float(gen.bounce_peak_frequency(m, k, cf, c, mi).omega_squared)
+        w2 = float(gen.bounce_peak_frequency(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                             electrical_damping=c, inertance=mi).omega_squared)
         if w2 <= 0:
             continue
         res = minimize_scalar(lambda w: -abs(ref.frequency_response(m, mi, k, cf + c, w)
                                              ["stroke"][0]),
                               bounds=(1e-3, 50 * np.sqrt(w2)), method="bounded",
                               options={"xatol": 1e-12})
-        lam_peak = np.sqrt(float(gen.bounce_peak_frequency(m, k, cf, c, mi).peak_stroke_squared))
+        lam_peak = np.sqrt(float(gen.bounce_peak_frequency(sprung_mass=m, spring_constant=k,
+                                                           inherent_damping=cf,
+                                                           electrical_damping=c,
+                                                           inertance=mi).peak_stroke_squared))
         assert abs(lam_peak / -res.fun - 1) < 1e-9
 
 

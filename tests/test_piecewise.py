@@ -25,7 +25,7 @@ def _mse(k1, k2, xd, kN, xm):
 
 @pytest.mark.parametrize("kN,xm", [(1e8, 0.01), (3e9, 0.004)])
 def test_least_squares_fit_vs_optimiser(kN, xm):
-    fit = gen.least_squares_fit(kN, xm)
+    fit = gen.least_squares_fit(cubic_stiffness=kN, maximum_displacement=xm)
     s = kN * xm**2
 
     def obj(v):
@@ -34,7 +34,7 @@ def test_least_squares_fit_vs_optimiser(kN, xm):
                    options={"xatol": 1e-11, "fatol": 1e-16, "maxiter": 8000})
     assert np.allclose(res.x, [fit.first_stiffness / s, fit.second_stiffness / s,
                                fit.clearance / xm], rtol=1e-5)
-    at = gen.fit_at_clearance(kN, xm, 0.3 * xm)
+    at = gen.fit_at_clearance(cubic_stiffness=kN, maximum_displacement=xm, fit_clearance=0.3 * xm)
     assert abs(at.mean_square_error - _mse(at.first_stiffness, at.second_stiffness,
                                            0.3 * xm, kN, xm)) < 1e-9 * at.mean_square_error
 
@@ -58,7 +58,8 @@ def test_averaged_flow_vs_quadrature():
                   epsabs=1e-14, limit=200)[0] / (2 * np.pi)
         abp = quad(lambda ph: -rhs(ph) * np.sin(ph), 0, 2 * np.pi, points=pts,
                    epsabs=1e-14, limit=200)[0] / (2 * np.pi)
-        r = gen.averaged_flow(a, beta, w, dl, z, rho, w21)
+        r = gen.averaged_flow(amplitude=a, phase=beta, frequency_ratio=w, clearance_ratio=dl,
+                              damping_ratio=z, mass_ratio=rho, stiffness_frequency_ratio=w21)
         assert abs(r.a_rate - ap) < 1e-10
         assert abs(r.beta_rate * a - abp) < 1e-10
 
@@ -79,10 +80,14 @@ def _amplitude_error(eps):
         a_hb = hb.first_harmonic(X)[0]
         # averaging amplitude: root of the eq. 155 residual nearest to the HB amplitude
         aa = np.linspace(dl * (1 + 1e-9), 3.0, 20001)
-        res = gen.amplitude_residual(aa, w, dl, z1, rho, w21)
-        lin = gen.linear_amplitude(w, z1, rho).amplitude
+        res = gen.amplitude_residual(amplitude=aa, frequency_ratio=w, clearance_ratio=dl,
+                                     damping_ratio=z1, mass_ratio=rho,
+                                     stiffness_frequency_ratio=w21)
+        lin = gen.linear_amplitude(frequency_ratio=w, damping_ratio=z1, mass_ratio=rho).amplitude
         idx = np.nonzero(np.sign(res[:-1]) != np.sign(res[1:]))[0]
-        roots = [brentq(lambda a: float(gen.amplitude_residual(a, w, dl, z1, rho, w21)),
+        roots = [brentq(lambda a: float(gen.amplitude_residual(
+            amplitude=a, frequency_ratio=w, clearance_ratio=dl, damping_ratio=z1, mass_ratio=rho,
+            stiffness_frequency_ratio=w21)),
                         aa[i], aa[i + 1], xtol=1e-14) for i in idx]
         if lin <= dl:
             roots.append(lin)

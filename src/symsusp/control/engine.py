@@ -101,8 +101,10 @@ class Plant:
 
 def plant(rig, gains):
     """Mode coefficients from the generated kernel; ``gains`` (B, J, 3) of (α, β, γ)."""
-    r = _ctl.mode_state_space(rig.sprung_mass, rig.spring_constant, rig.inherent_damping,
-                              rig.inertance, gains[..., 0], gains[..., 1], gains[..., 2])
+    r = _ctl.mode_state_space(sprung_mass=rig.sprung_mass, spring_constant=rig.spring_constant,
+                              inherent_damping=rig.inherent_damping, inertance=rig.inertance,
+                              displacement_gain=gains[..., 0], velocity_gain=gains[..., 1],
+                              base_velocity_gain=gains[..., 2])
     return Plant(r.stiffness_coefficient, r.damping_coefficient,
                  r.base_velocity_coefficient, r.base_acceleration_coefficient)
 
@@ -585,8 +587,10 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
 
 
 def _motor(rig):
-    kc = _ctl.motor_constants(rig.back_emf_constant, rig.torque_constant, rig.gear_ratio,
-                              rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
+    kc = _ctl.motor_constants(back_emf_constant=rig.back_emf_constant,
+                              torque_constant=rig.torque_constant, gear_ratio=rig.gear_ratio,
+                              gearhead_efficiency=rig.gearhead_efficiency,
+                              screw_lead=rig.screw_lead, screw_efficiency=rig.screw_efficiency)
     return float(kc.emf_constant), float(kc.force_constant)
 
 

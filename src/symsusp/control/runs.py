@@ -116,8 +116,6 @@ def post_process(rig, traj, members=None):
     times = traj.times
     N = times.size - 1
     m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
-    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
-             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
     names = ("base", "mechanical", "inherent", "internal", "conversion", "terminal",
              "harvested", "active", "square_acceleration")
     per = {n: np.zeros((members.size, N)) for n in names}
@@ -129,11 +127,14 @@ def post_process(rig, traj, members=None):
         z, zd, yd, ydd = node_states(traj.plant, md, members, exc, h, times[start:stop], s0)
         gm = traj.gains[members[:, None], md]                   # (M, P, 3)
         F = gm[..., 0, None] * z + gm[..., 1, None] * zd + gm[..., 2, None] * yd
-        acc = _ctl.accelerations(m, k, cf, mi, z, zd, ydd, F).absolute_acceleration
-        el = _ctl.electrical_power(F, zd, *chain)
+        acc = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                 inertance=mi, stroke=z, stroke_velocity=zd, base_acceleration=ydd,
+                                 damper_force=F).absolute_acceleration
+        el = rig.call(_ctl.electrical_power, damper_force=F, stroke_velocity=zd)
         w = h * WEIGHTS
         quad = lambda v: np.einsum("q,mpq->mp", w, v)
-        per["base"][:, start:stop] = quad(_ctl.base_power(m, acc, yd))
+        per["base"][:, start:stop] = quad(_ctl.base_power(sprung_mass=m, absolute_acceleration=acc,
+                                                          base_velocity=yd))
         per["mechanical"][:, start:stop] = quad(el.mechanical_power)
         per["inherent"][:, start:stop] = quad(cf * zd * zd)
         per["internal"][:, start:stop] = quad(el.internal_loss)
@@ -156,17 +157,23 @@ def post_process(rig, traj, members=None):
         g_r, g_l = traj.gains[b, mode_r], traj.gains[b, mode_l]
         F_r = g_r[:, 0] * z + g_r[:, 1] * zd + g_r[:, 2] * yd_r
         F_l = g_l[:, 0] * z + g_l[:, 1] * zd + g_l[:, 2] * yd_l
-        a_r = _ctl.accelerations(m, k, cf, mi, z, zd, ydd_r, F_r).absolute_acceleration
-        a_l = _ctl.accelerations(m, k, cf, mi, z, zd, ydd_l, F_l).absolute_acceleration
+        a_r = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                 inertance=mi, stroke=z, stroke_velocity=zd,
+                                 base_acceleration=ydd_r, damper_force=F_r).absolute_acceleration
+        a_l = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                 inertance=mi, stroke=z, stroke_velocity=zd,
+                                 base_acceleration=ydd_l, damper_force=F_l).absolute_acceleration
         a_r[-1] = a_l[-1]
         a_l[0] = a_r[0]
-        el = _ctl.electrical_power(F_r, zd, *chain)
+        el = rig.call(_ctl.electrical_power, damper_force=F_r, stroke_velocity=zd)
         with np.errstate(divide="ignore", invalid="ignore"):
-            r_syn = np.where(F_r != 0, _ctl.synthesised_load_resistance(F_r, zd, *chain),
-                             np.inf)
+            r_syn = rig.call(_ctl.synthesised_load_resistance, damper_force=F_r,
+                             stroke_velocity=zd)
+            r_syn = np.where(F_r != 0, r_syn, np.inf)
         pe = {n: per[n][row] for n in names}
-        e_mech = _ctl.mechanical_energy(m, k, mi, z[[0, -1]], zd[[0, -1]],
-                                        np.array([yd_r[0], yd_l[-1]]))
+        e_mech = _ctl.mechanical_energy(sprung_mass=m, spring_constant=k, inertance=mi,
+                                        stroke=z[[0, -1]], stroke_velocity=zd[[0, -1]],
+                                        base_velocity=np.array([yd_r[0], yd_l[-1]]))
         if law.self_powered:
             stored = traj.stored_energy[b]
         else:

@@ -139,21 +139,22 @@ class Rig:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
     # -- kernel arguments ---------------------------------------------------------------
-    def kernel_args(self, kernel, **overrides):
-        """The arguments of a generated kernel, taken from this rig unless overridden."""
-        values = []
+    def kernel_args(self, kernel, **overrides) -> dict:
+        """The keyword arguments of a generated kernel (``{name: value}`` in
+        ``kernel.arg_names`` order), taken from this rig unless overridden."""
+        values = {}
         for name in kernel.arg_names:
             if name in overrides:
-                values.append(overrides[name])
+                values[name] = overrides[name]
             elif hasattr(self, name):
-                values.append(getattr(self, name))
+                values[name] = getattr(self, name)
             else:
                 raise TypeError(f"{kernel.__name__} needs {name!r}, which the rig does not have")
         return values
 
     def call(self, kernel, **overrides):
         """Call a generated kernel with this rig's parameters (plus ``overrides``)."""
-        return kernel(*self.kernel_args(kernel, **overrides))
+        return kernel(**self.kernel_args(kernel, **overrides))
 
     # -- derived quantities (generated kernels) -----------------------------------------
     @property

@@ -59,6 +59,15 @@ def _plant(rig, spring_constant, electrical_damping):
             np.asarray(electrical_damping, dtype=float), rig.inertance)
 
 
+_PLANT_ARGS = ("sprung_mass", "spring_constant", "inherent_damping", "electrical_damping",
+               "inertance")
+
+
+def _plant_kwargs(plant):
+    """The plant tuple (m, k, c_f, c, m') as keyword arguments of a harmonic kernel."""
+    return dict(zip(_PLANT_ARGS, plant, strict=True))
+
+
 # -- pointwise responses ------------------------------------------------------------------
 def transmissibilities(rig, omega, electrical_damping, spring_constant=None):
     """Transmissibilities a (1/s²), v (1/s), λ (1) and p (W/m²) at ω (rad/s).
@@ -84,7 +93,8 @@ def transmissibilities(rig, omega, electrical_damping, spring_constant=None):
     k = rig.spring_constant if spring_constant is None else spring_constant
     _check_plant(rig, k, electrical_damping)
     c_h = rig.harvesting_coefficient(electrical_damping)
-    return _h.transmissibilities(omega, *_plant(rig, k, electrical_damping), c_h)
+    plant = _plant_kwargs(_plant(rig, k, electrical_damping))
+    return _h.transmissibilities(omega=omega, **plant, harvesting_coefficient=c_h)
 
 
 def frequency_response(rig, omega, electrical_damping, spring_constant=None):
@@ -92,7 +102,8 @@ def frequency_response(rig, omega, electrical_damping, spring_constant=None):
     require_positive("omega", omega, "rad/s")
     k = rig.spring_constant if spring_constant is None else spring_constant
     _check_plant(rig, k, electrical_damping)
-    return _h.frequency_response(omega, *_plant(rig, k, electrical_damping))
+    return _h.frequency_response(omega=omega,
+                                 **_plant_kwargs(_plant(rig, k, electrical_damping)))
 
 
 # -- band indices -------------------------------------------------------------------------
@@ -161,15 +172,19 @@ def divided_differences(omega_low, omega_high, root_mean, root_half_difference_s
     if np.any(pair):
         # r = √(−s₁) for the root s₁ = s̄ − i√(−δ²): principal root, p > 0, q > 0
         r = np.sqrt(-s_bar[pair] + 1j * np.sqrt(-d2[pair]))
-        dd = _h.band_divided_differences_conjugate(omega_low, omega_high, r.real, r.imag)
+        dd = _h.band_divided_differences_conjugate(omega_low=omega_low, omega_high=omega_high,
+                                                   root_p=r.real, root_q=r.imag)
         dd_F[pair], dd_H[pair] = dd.dd_F, dd.dd_H
     if np.any(real):
         far = s_bar[real] - np.sqrt(d2[real])          # both roots < 0: the larger |s|
-        dd = _h.band_divided_differences(omega_low, omega_high, prod[real] / far, far)
+        dd = _h.band_divided_differences(omega_low=omega_low, omega_high=omega_high,
+                                         root_one=prod[real] / far, root_two=far)
         dd_F[real], dd_H[real] = dd.dd_F, dd.dd_H
     if np.any(near):
         delta = np.sqrt(d2[near].astype(complex))
-        tay = _h.band_divided_differences_coalesced(omega_low, omega_high, s_bar[near], delta)
+        tay = _h.band_divided_differences_coalesced(omega_low=omega_low, omega_high=omega_high,
+                                                    root_mean=s_bar[near],
+                                                    root_half_difference=delta)
         dd_F[near], dd_H[near] = tay.dd_F.real, tay.dd_H.real
     return dd_F, dd_H
 
@@ -218,10 +233,13 @@ def band_means(omega_low, omega_high, sprung_mass, spring_constant, inherent_dam
     m, k, c_f, c, m_i, c_h = (np.asarray(v, dtype=float) for v in (
         sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,
         harvesting_coefficient))
-    roots = _h.characteristic_roots(m, k, c_f, c, m_i)
+    roots = _h.characteristic_roots(sprung_mass=m, spring_constant=k, inherent_damping=c_f,
+                                    electrical_damping=c, inertance=m_i)
     s_bar, d2 = roots.root_mean, roots.root_half_difference_squared
     dd_F, dd_H = divided_differences(omega_low, omega_high, s_bar, d2, roots.root_product)
-    means = _h.band_means(omega_low, omega_high, m, k, c_f + c, m_i, c_h, dd_F, dd_H)
+    means = _h.band_means(omega_low=omega_low, omega_high=omega_high, sprung_mass=m,
+                          spring_constant=k, total_damping=c_f + c, inertance=m_i,
+                          harvesting_coefficient=c_h, dd_F=dd_F, dd_H=dd_H)
     out = [means.mean_acceleration_squared, means.mean_power, means.mean_stroke_squared]
     # |s| of the root farther from 0 is at most |s̄| + |δ| (k/m_eq when complex)
     if np.any(omega_high**2 < LOW_BAND * (np.abs(s_bar) + np.sqrt(np.abs(d2)))):
@@ -230,7 +248,8 @@ def band_means(omega_low, omega_high, sprung_mass, spring_constant, inherent_dam
         nodes, weights = _low_band_rule(omega_low, omega_high)
         shape = low.shape
         sub = [np.broadcast_to(v, shape)[low][:, None] for v in (m, k, c_f, c, m_i, c_h)]
-        tr = _h.transmissibilities(nodes, *sub)
+        tr = _h.transmissibilities(omega=nodes, **_plant_kwargs(sub[:5]),
+                                   harvesting_coefficient=sub[5])
         for i, g in enumerate((tr.acceleration**2, tr.power, tr.stroke**2)):
             out[i][low] = (g @ weights) / (omega_high - omega_low)
     return tuple(out)
@@ -251,10 +270,10 @@ def max_stroke_transmissibility(omega_low, omega_high, sprung_mass, spring_const
     """
     plant = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance)
     with np.errstate(divide="ignore", invalid="ignore"):
-        w2 = _h.bounce_peak_frequency(*plant).omega_squared
+        w2 = _h.bounce_peak_frequency(**_plant_kwargs(plant)).omega_squared
         w_star = np.where((w2 > 0) & np.isfinite(w2), np.sqrt(np.abs(w2)), np.inf)
     w = np.clip(w_star, omega_low, omega_high)
-    lam = _h.stroke_transmissibility(w, *plant)
+    lam = _h.stroke_transmissibility(omega=w, **_plant_kwargs(plant))
     return lam, w
 
 
@@ -539,7 +558,8 @@ def energy_balance(rig, frequency_hz, load_resistance=30.0, amplitude=0.01,
     require_range("converter_efficiency", converter_efficiency, 0.0, 1.0)
     c = _load_damping(rig, load_resistance)
     f = np.asarray(frequency_hz, dtype=float)
-    e = _h.cycle_energies(2 * np.pi * f, amplitude, *_plant(rig, None, c))
+    e = _h.cycle_energies(omega=2 * np.pi * f, amplitude=amplitude,
+                          **_plant_kwargs(_plant(rig, None, c)))
     eta_gen = float(rig.call(_damper.electrical_response, load_resistance=load_resistance,
                              zdot=1.0).generator_efficiency)
     eta_elec = eta_gen * converter_efficiency

@@ -82,7 +82,8 @@ def mms_steady_states(p: DuffingParameters, sigma):
         Phase γ in rad (eqs. 112-113); ``stable`` from the sign of det J (eq. 122).
     """
     sigma = np.atleast_1d(np.asarray(sigma, dtype=float))
-    c = _gen.amplitude_cubic(sigma, p.mu, p.forcing, p.cubic_stiffness)
+    c = _gen.amplitude_cubic(sigma=sigma, mu=p.mu, forcing=p.forcing,
+                             cubic_stiffness=p.cubic_stiffness)
     if p.cubic_stiffness == 0:              # linear: (σ² + μ²) a² = f²/4, one root
         roots = np.full((len(sigma), 3), np.nan, dtype=complex)
         roots[:, 0] = -c.c0 / c.c1
@@ -96,10 +97,10 @@ def mms_steady_states(p: DuffingParameters, sigma):
     a2 = np.where(real & (roots.real > 0), roots.real, np.nan)
     amp = np.sort(np.sqrt(a2), axis=1)
     sig = sigma[:, None] * np.ones((1, 3))
-    gamma = _gen.steady_phase(np.where(np.isnan(amp), 1.0, amp), sig, p.mu, p.forcing,
-                              p.cubic_stiffness)
-    det = _gen.stability(np.where(np.isnan(amp), 1.0, amp), sig, p.mu,
-                         p.cubic_stiffness).determinant
+    gamma = _gen.steady_phase(amplitude=np.where(np.isnan(amp), 1.0, amp), sigma=sig, mu=p.mu,
+                              forcing=p.forcing, cubic_stiffness=p.cubic_stiffness)
+    det = _gen.stability(amplitude=np.where(np.isnan(amp), 1.0, amp), sigma=sig, mu=p.mu,
+                         cubic_stiffness=p.cubic_stiffness).determinant
     gamma = np.where(np.isnan(amp), np.nan, gamma)
     return amp, gamma, np.where(np.isnan(amp), False, det > 0)
 
@@ -114,11 +115,14 @@ def mms_curve(p: DuffingParameters, points: int = 801):
     """
     ap = p.peak_amplitude
     a = np.linspace(ap * 1e-3, ap, points)
-    sp, sm = _gen.frequency_response(a, p.mu, p.forcing, p.cubic_stiffness)
+    sp, sm = _gen.frequency_response(amplitude=a, mu=p.mu, forcing=p.forcing,
+                                     cubic_stiffness=p.cubic_stiffness)
     a_all = np.r_[a, a[::-1]]
     s_all = np.r_[sm, sp[::-1]]
-    gamma = _gen.steady_phase(a_all, s_all, p.mu, p.forcing, p.cubic_stiffness)
-    det = _gen.stability(a_all, s_all, p.mu, p.cubic_stiffness).determinant
+    gamma = _gen.steady_phase(amplitude=a_all, sigma=s_all, mu=p.mu, forcing=p.forcing,
+                              cubic_stiffness=p.cubic_stiffness)
+    det = _gen.stability(amplitude=a_all, sigma=s_all, mu=p.mu,
+                         cubic_stiffness=p.cubic_stiffness).determinant
     return {"a": a_all, "sigma": s_all, "gamma": gamma, "stable": det > 0}
 
 
@@ -150,7 +154,8 @@ def slow_flow(p: DuffingParameters, sigma, a0, gamma0, duration, points=400):
     require_positive("amplitude", a0)
 
     def rhs(_, y):
-        r = _gen.modulation(y[0], y[1], sigma, p.mu, p.forcing, p.cubic_stiffness)
+        r = _gen.modulation(amplitude=y[0], gamma=y[1], sigma=sigma, mu=p.mu, forcing=p.forcing,
+                            cubic_stiffness=p.cubic_stiffness)
         return [float(r.a_rate), float(r.gamma_rate)]
     T = np.linspace(0, duration, points)
     sol = solve_ivp(rhs, (0, duration), [a0, gamma0], t_eval=T, rtol=1e-10, atol=1e-12)
@@ -193,7 +198,8 @@ def jump_sigmas(sigmas, amplitude):
 
 def first_order_response(p: DuffingParameters, sigma, t, a, gamma):
     """u(t*) of eq. 118 for slowly varying a(t*), γ(t*) (arrays like t)."""
-    return _gen.first_order_solution(t, a, gamma, p.epsilon, sigma, p.cubic_stiffness)
+    return _gen.first_order_solution(time=t, amplitude=a, gamma=gamma, epsilon=p.epsilon,
+                                     sigma=sigma, cubic_stiffness=p.cubic_stiffness)
 
 
 # ------------------------------------------------------------------- exact numerics
@@ -402,9 +408,12 @@ def _periodic_stroke(rig, total_damping, cubic_stiffness, base_amplitude, freque
     """
     z0 = base_amplitude
     # nondimensional (eqs. 84-89 with ε = 1): u'' + 2ζu' + u + k*u³ = F ω*² cos ω*t*
-    nd = _gen.nondimensional_parameters(rig.equivalent_mass, total_damping,
-                                        rig.spring_constant, cubic_stiffness,
-                                        rig.sprung_mass, base_amplitude, z0, 1.0)
+    nd = _gen.nondimensional_parameters(equivalent_mass=rig.equivalent_mass,
+                                        total_damping=total_damping,
+                                        spring_constant=rig.spring_constant,
+                                        cubic_stiffness_si=cubic_stiffness,
+                                        sprung_mass=rig.sprung_mass, base_amplitude=base_amplitude,
+                                        displacement_scale=z0, epsilon=1.0)
     w0 = float(nd.natural_frequency)
     zeta, cub, F = float(nd.damping_ratio), float(nd.cubic_stiffness), float(nd.forcing)
     osc = Oscillator(2 * zeta, lambda x: x + cub * x**3, lambda x: 1 + 3 * cub * x**2,

@@ -76,9 +76,12 @@ class PiecewiseRig:
     def nondimensional(self):
         """Named tuple (natural_frequency ω1 rad/s, damping_ratio ζ1, mass_ratio ρ,
         stiffness_frequency_ratio ω21, clearance_ratio δ) of eqs. 134-137."""
-        return _gen.nondimensional_parameters(
-            self.rig.sprung_mass, self.equivalent_mass, self.total_damping,
-            self.first_stiffness, self.second_stiffness, self.amplitude, self.gap)
+        return _gen.nondimensional_parameters(sprung_mass=self.rig.sprung_mass,
+                                              equivalent_mass=self.equivalent_mass,
+                                              total_damping=self.total_damping,
+                                              first_stiffness=self.first_stiffness,
+                                              second_stiffness=self.second_stiffness,
+                                              base_amplitude=self.amplitude, clearance=self.gap)
 
     def ratios(self):
         """(ζ1, ρ, ω21, δ) of eqs. 134-137 as floats, all dimensionless."""
@@ -94,11 +97,14 @@ class PiecewiseRig:
     def power(self, frequency_hz, amplitude_ratio):
         """Average power P_avg (W) and P̂ = P/(ωY)² (N·s/m) for |z| = Y a (eqs. 168-169)."""
         r = self.rig
-        out = _gen.average_power(self.electrical_damping, r.internal_resistance,
-                                 r.back_emf_constant, r.torque_constant, r.gear_ratio,
-                                 r.gearhead_efficiency, r.screw_lead, r.screw_efficiency,
-                                 2 * np.pi * np.asarray(frequency_hz, dtype=float),
-                                 self.amplitude, amplitude_ratio)
+        out = _gen.average_power(electrical_damping=self.electrical_damping,
+                                 internal_resistance=r.internal_resistance,
+                                 back_emf_constant=r.back_emf_constant,
+                                 torque_constant=r.torque_constant, gear_ratio=r.gear_ratio,
+                                 gearhead_efficiency=r.gearhead_efficiency, screw_lead=r.screw_lead,
+                                 screw_efficiency=r.screw_efficiency,
+                                 omega=2 * np.pi * np.asarray(frequency_hz, dtype=float),
+                                 base_amplitude=self.amplitude, amplitude=amplitude_ratio)
         return out.power, out.normalised_power
 
 
@@ -123,27 +129,32 @@ def averaging_states(pr: PiecewiseRig, frequency_hz, grid: int = 600):
     """
     z1, rho, w21, dl = pr.ratios()
     w = np.atleast_1d(pr.frequency_ratio(frequency_hz))
-    lin = _gen.linear_amplitude(w, z1, rho).amplitude
+    lin = _gen.linear_amplitude(frequency_ratio=w, damping_ratio=z1, mass_ratio=rho).amplitude
     free_ok = lin <= dl
     a_max = rho * w / (2 * z1) * 1.001 + dl
     s = np.linspace(0, 1, grid)[None, :]
     a = dl * (1 + 1e-12) + (a_max[:, None] - dl) * s**2
     ww = w[:, None]
-    res = _gen.amplitude_residual(a, ww, dl, z1, rho, w21)
+    res = _gen.amplitude_residual(amplitude=a, frequency_ratio=ww, clearance_ratio=dl,
+                                  damping_ratio=z1, mass_ratio=rho, stiffness_frequency_ratio=w21)
     sign = np.sign(res)
     rows, cols = np.nonzero(sign[:, :-1] * sign[:, 1:] < 0)
     lo, hi = a[rows, cols], a[rows, cols + 1]
     wr = w[rows]
-    flo = _gen.amplitude_residual(lo, wr, dl, z1, rho, w21)
+    flo = _gen.amplitude_residual(amplitude=lo, frequency_ratio=wr, clearance_ratio=dl,
+                                  damping_ratio=z1, mass_ratio=rho, stiffness_frequency_ratio=w21)
     for _ in range(60):
         mid = 0.5 * (lo + hi)
-        fm = _gen.amplitude_residual(mid, wr, dl, z1, rho, w21)
+        fm = _gen.amplitude_residual(amplitude=mid, frequency_ratio=wr, clearance_ratio=dl,
+                                     damping_ratio=z1, mass_ratio=rho,
+                                     stiffness_frequency_ratio=w21)
         left = np.sign(fm) == np.sign(flo)
         lo = np.where(left, mid, lo)
         flo = np.where(left, fm, flo)
         hi = np.where(left, hi, mid)
     roots = 0.5 * (lo + hi)
-    det = _gen.stability(roots, wr, dl, z1, w21).determinant
+    det = _gen.stability(amplitude=roots, frequency_ratio=wr, clearance_ratio=dl, damping_ratio=z1,
+                         stiffness_frequency_ratio=w21).determinant
     K = 1 + (np.bincount(rows, minlength=len(w)).max() if len(rows) else 0)
     amp = np.full((len(w), K), np.nan)
     st = np.zeros((len(w), K), dtype=bool)
@@ -170,11 +181,12 @@ def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
     w1 = float(pr.nondimensional().natural_frequency)
     f = np.asarray(frequency_hz, dtype=float)
     w = pr.frequency_ratio(f)
-    lin = _gen.linear_amplitude(w, z1, rho)
+    lin = _gen.linear_amplitude(frequency_ratio=w, damping_ratio=z1, mass_ratio=rho)
     free = lin.amplitude <= dl
     a_top = rho * w.max() / (2 * z1) + dl
     a = dl + (a_top - dl) * np.linspace(1e-9, 1, points) ** 2
-    H = _gen.response_coefficients(a, dl, z1, rho, w21)
+    H = _gen.response_coefficients(amplitude=a, clearance_ratio=dl, damping_ratio=z1,
+                                   mass_ratio=rho, stiffness_frequency_ratio=w21)
     disc = H.discriminant
     out = {"f": [], "a": [], "phase": [], "stable": []}
     for sgn in (-1.0, 1.0):
@@ -185,8 +197,10 @@ def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
         fr = wr * w1 / (2 * np.pi)
         ok &= (fr >= f.min()) & (fr <= f.max())
         with np.errstate(divide="ignore", invalid="ignore"):     # a → δ: cos φ0 → 0
-            det = _gen.stability(a, wr, dl, z1, w21).determinant
-            ph = _gen.steady_phase(a, wr, dl, z1, rho, w21)
+            det = _gen.stability(amplitude=a, frequency_ratio=wr, clearance_ratio=dl,
+                                 damping_ratio=z1, stiffness_frequency_ratio=w21).determinant
+            ph = _gen.steady_phase(amplitude=a, frequency_ratio=wr, clearance_ratio=dl,
+                                   damping_ratio=z1, mass_ratio=rho, stiffness_frequency_ratio=w21)
         out["f"].append(np.where(ok, fr, np.nan))
         out["a"].append(np.where(ok, a, np.nan))
         out["phase"].append(np.where(ok, ph, np.nan))
@@ -225,8 +239,10 @@ def sweep_phases(pr: PiecewiseRig, frequency_hz, amplitude):
     z1, rho, w21, dl = pr.ratios()
     w = pr.frequency_ratio(frequency_hz)
     a = np.asarray(amplitude, dtype=float)
-    free = _gen.linear_amplitude(w, z1, rho).phase
-    eng = _gen.steady_phase(np.maximum(a, dl * (1 + 1e-12)), w, dl, z1, rho, w21)
+    free = _gen.linear_amplitude(frequency_ratio=w, damping_ratio=z1, mass_ratio=rho).phase
+    eng = _gen.steady_phase(amplitude=np.maximum(a, dl * (1 + 1e-12)), frequency_ratio=w,
+                            clearance_ratio=dl, damping_ratio=z1, mass_ratio=rho,
+                            stiffness_frequency_ratio=w21)
     return np.where(a > dl, eng, free)
 
 
@@ -254,9 +270,12 @@ def averaged_slow_flow(pr: PiecewiseRig, frequency_hz, a0, beta0, duration):
 
     def rhs(_, y):
         if y[0] > dl:
-            r = _gen.averaged_flow(y[0], y[1], w, dl, z1, rho, w21)
+            r = _gen.averaged_flow(amplitude=y[0], phase=y[1], frequency_ratio=w,
+                                   clearance_ratio=dl, damping_ratio=z1, mass_ratio=rho,
+                                   stiffness_frequency_ratio=w21)
         else:
-            r = _gen.linear_flow(y[0], y[1], w, z1, rho, w21)
+            r = _gen.linear_flow(amplitude=y[0], phase=y[1], frequency_ratio=w, damping_ratio=z1,
+                                 mass_ratio=rho, stiffness_frequency_ratio=w21)
         return [float(r.a_rate), float(r.beta_rate)]
     sol = solve_ivp(rhs, (0, duration), [a0, beta0], rtol=1e-10, atol=1e-12)
     return float(sol.y[0, -1]), float(sol.y[1, -1])
@@ -442,7 +461,8 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     points = points or (1601 if method == "averaging" else 401)
     f = np.linspace(f_low, f_high, points)
     z1, rho, _, _ = pr.ratios()
-    a_lin = _gen.linear_amplitude(pr.frequency_ratio(f), z1, rho).amplitude
+    a_lin = _gen.linear_amplitude(frequency_ratio=pr.frequency_ratio(f), damping_ratio=z1,
+                                  mass_ratio=rho).amplitude
     up, down = _sweep_amplitudes(pr, f, method)
     P_up, Ph_up = pr.power(f, up)
     P_dn, Ph_dn = pr.power(f, down)

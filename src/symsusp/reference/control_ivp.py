@@ -79,9 +79,7 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
     d = rig.screw_lead / (2 * math.pi)
     KE = ke * rig.gear_ratio * rig.gearhead_efficiency / (d * rig.screw_efficiency)
     KF = kt * rig.gear_ratio * rig.gearhead_efficiency / (d * rig.screw_efficiency)
-    chain = (rig.back_emf_constant, rig.torque_constant, rig.internal_resistance,
-             rig.gear_ratio, rig.gearhead_efficiency, rig.screw_lead, rig.screw_efficiency)
-    r_load = float(_damper.load_resistance(params.passive_damping, *chain))
+    r_load = float(rig.call(_damper.load_resistance, electrical_damping=params.passive_damping))
     h = float(time_step)
     N = int(round(excitation.duration / h)) if n_periods is None else int(n_periods)
     sp = strategy == "self-powered"
@@ -98,7 +96,8 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
             a = zdd + ydd
             I = F / KF
             p_term = KE * zd * I - I * I * rint
-            p_ch2 = float(_damper.electrical_response(r_load, *chain, zd).power)
+            p_ch2 = float(rig.call(_damper.electrical_response, load_resistance=r_load,
+                                  zdot=zd).power)
             return [zd, zdd, a * a, p_term, p_ch2]
         return rhs
 

@@ -33,7 +33,9 @@ def rk4(rig, laws, excitation, step):
     def rhs(t, s):
         _, yd, ydd = (float(v) for v in excitation.evaluate(t))
         F = force(s, yd)
-        zdd = _ctl.accelerations(m, k, cf, mi, s[:, 0], s[:, 1], ydd, F).stroke_acceleration
+        zdd = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                 inertance=mi, stroke=s[:, 0], stroke_velocity=s[:, 1],
+                                 base_acceleration=ydd, damper_force=F).stroke_acceleration
         return np.stack([s[:, 1], zdd], axis=1)
 
     s = np.zeros((B, 2))

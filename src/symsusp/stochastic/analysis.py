@@ -197,8 +197,9 @@ _GRID_BLOCK = 1 << 15
 def _bivariate_tables(rig, road: Road):
     """{name: table[i][j]} of the c^i k^j coefficients of E[a²] and E_P (generated)."""
     co = _gen.comfort_power_bivariate_coefficients(
-        rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed, road.roughness,
-        road.footprint, *_chain(rig).values())
+        sprung_mass=rig.sprung_mass, inherent_damping=rig.inherent_damping,
+        inertance=rig.inertance, speed=road.speed, road_roughness=road.roughness,
+        footprint=road.footprint, **_chain(rig))
     return {name: [[float(getattr(co, f"{name}_{i}_{j}")) for j in range(dk + 1)]
                    for i, dk in enumerate(degrees)]
             for name, degrees in _gen.BIVARIATE_DEGREES.items()}
@@ -380,8 +381,9 @@ def power_optimal_damping(rig, road: Road, spring_constant):
             for x in (spring_constant, road.speed, road.footprint)]
     n = flat[0].size
     c_max = rig.maximum_damping
-    table = np.array(_gen.power_optimum_table(rig.sprung_mass + rig.inertance,
-                                              rig.inherent_damping, c_max),
+    table = np.array(_gen.power_optimum_table(equivalent_mass=rig.sprung_mass + rig.inertance,
+                                              inherent_damping=rig.inherent_damping,
+                                              maximum_damping=c_max),
                      dtype=float).reshape(5, -1)
     ws = _PowerOptimumWorkspace(min(n, _BLOCK))
     out = np.empty(n)

@@ -166,7 +166,8 @@ def spectral_integral_closed_form(numerator, denominator, name: str = "denominat
     if check:
         _require_hurwitz(a, name)
     kernel = getattr(_generated, f"spectral_integral_{n}")
-    return kernel(*[a[..., i] for i in range(n + 1)], *[b[..., i] for i in range(n)])
+    return kernel(**{f"a{i}": a[..., i] for i in range(n + 1)},
+                  **{f"b{i}": b[..., i] for i in range(n)})
 
 
 __all__ = ["MAX_CLOSED_FORM_ORDER", "hurwitz_margin", "is_hurwitz", "spectral_integral",
