@@ -419,6 +419,12 @@ def generate(road_class_or_roughness, length, spacing=0.05, seed=1,
     spatial_band : (float, float), optional
         Spatial frequencies generated, cycle/m (default: ISO 8608's 0.011 to 2.83,
         clipped at the Nyquist frequency 1/(2·spacing)).
+
+    Returns
+    -------
+    Profile
+        round(length/spacing) + 1 samples; the profile is periodic (its last sample
+        repeats the first).
     """
     from symsusp.roads import iso8608
     if isinstance(road_class_or_roughness, str):
@@ -431,7 +437,9 @@ def generate(road_class_or_roughness, length, spacing=0.05, seed=1,
     # At V = 1 m/s time is distance and the temporal PSD is the spatial one.
     _, y, _ = iso8608.harmonic_profile(1.0, roughness, length, 1.0 / spacing, seed,
                                        waviness, band)
-    return Profile(y, float(spacing), 0.0, f"ISO 8608 G_d(n0) = {roughness:g} m³, seed {seed}")
+    # The record is periodic: closing it with its first sample covers the whole length.
+    return Profile(np.append(y, y[0]), float(spacing), 0.0,
+                   f"ISO 8608 G_d(n0) = {roughness:g} m³, seed {seed}")
 
 
 __all__ = ["GAP_FACTOR", "LENGTH_UNITS", "MAX_SLOPE", "Profile", "SPACING_RANGE",

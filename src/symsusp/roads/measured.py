@@ -1,0 +1,134 @@
+"""The rig on a measured road: three paths to comfort, power and stroke, side by side.
+
+1. **Fitted PSD, closed form**: the ISO 8608 fit with w = 2 (:mod:`symsusp.roads.classify`)
+   gives G_d(n0); :func:`symsusp.stochastic.analysis.metrics` evaluates the generated
+   closed forms.
+2. **Measured PSD, numerical spectral integral**: the Welch estimate G(n) of the profile
+   itself, E[r²] = Σ_j |H_r(iω_j)|² ω_j² G(n_j) Δn with ω = 2πVn, where H_r is the
+   frequency response from the road velocity to the response r of the time-domain model
+   (:func:`symsusp.stochastic.simulate.state_space`, footprint and comfort filters
+   included), over the bins of the estimate (0 < n < 1/(2Δx)).
+3. **Time domain**: the profile driven at speed V, road velocity
+   v_i = V (y[i+1] − y[i])/Δx held over Δt = Δx/V (exact for a piecewise-linear
+   profile), through :func:`symsusp.stochastic.simulate.simulate`; the first
+   ``settle`` seconds are discarded.
+
+Only the closed form assumes the spectrum is a w = 2 power law; 2 and 3 use the road as
+measured.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from symsusp.core.errors import InputError, require_positive
+from symsusp.roads import iso8608
+from symsusp.roads.classify import classify, spatial_psd_estimate
+from symsusp.roads.profile import Profile
+
+METRICS = ("rms_a", "E_P", "E_zdot2", "rms_relative_displacement")
+"""Metrics compared (m/s² weighted, W, m²/s², m)."""
+
+
+def fitted_roughness(profile: Profile) -> float:
+    """G_d(n0) of the ISO 8608 fit with w fixed at 2, m³ (for the closed forms)."""
+    return classify(profile, waviness=2.0).roughness
+
+
+def closed_form(rig, profile: Profile, speed, spring_constant, electrical_damping,
+                footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None) -> dict:
+    """Metrics from the closed forms on the fitted w = 2 spectrum (path 1)."""
+    from symsusp.stochastic.analysis import Road, metrics
+    g = fitted_roughness(profile) if roughness is None else roughness
+    m = metrics(rig, Road(g, speed, footprint), spring_constant, electrical_damping)
+    return {"rms_a": float(m["rms_a"]), "E_P": float(m["E_P"]), "E_zdot2": float(m["E_zdot2"]),
+            "rms_relative_displacement": float(m["rms_relative_displacement"]),
+            "roughness": float(g)}
+
+
+def frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega):
+    """Complex response (4, n) of a_w, ż, z, ẍ to the road velocity at ω (rad/s)."""
+    from symsusp.stochastic.simulate import state_space
+    A, B, C, D = state_space(rig, spring_constant, electrical_damping, speed, footprint)
+    omega = np.asarray(omega, dtype=float)
+    eye = np.eye(A.shape[0])
+    x = np.linalg.solve(1j * omega[:, None, None] * eye - A, np.broadcast_to(
+        B.astype(complex), (omega.size,) + B.shape))
+    return (C @ x)[..., 0].T + D
+
+
+def measured_psd(rig, profile: Profile, speed, spring_constant, electrical_damping,
+                 footprint=iso8608.DEFAULT_FOOTPRINT, segment_length=None,
+                 roughness=None) -> dict:
+    """Metrics from the profile's own Welch PSD by numerical spectral integration (path 2).
+
+    With ``roughness`` (m³) the fitted w = 2 spectrum G_d(n0)(n/n0)⁻² replaces the
+    estimate on the same bins: the closed form's spectrum restricted to the band the
+    profile resolves (it separates the band limit from the fit).
+    """
+    require_positive("speed", speed, "m/s")
+    n, g, _ = spatial_psd_estimate(profile, segment_length)
+    keep = n > 0
+    n, g = n[keep], g[keep]
+    if roughness is not None:
+        g = iso8608.spatial_psd(n, roughness)
+    dn = n[1] - n[0]
+    omega = 2 * np.pi * speed * n
+    h = frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega)
+    weight = omega**2 * g * dn
+    e_aw2, e_zd2, e_z2 = (float(np.sum(np.abs(h[i]) ** 2 * weight)) for i in (0, 1, 2))
+    c_h = float(rig.harvesting_coefficient(electrical_damping))
+    return {"rms_a": float(np.sqrt(e_aw2)), "E_P": c_h * e_zd2, "E_zdot2": e_zd2,
+            "rms_relative_displacement": float(np.sqrt(e_z2))}
+
+
+def road_velocity(profile: Profile, speed):
+    """Road velocity v_i = V (y[i+1] − y[i])/Δx (m/s) and the step Δt = Δx/V (s)."""
+    require_positive("speed", speed, "m/s")
+    return speed * np.diff(profile.elevation) / profile.spacing, profile.spacing / speed
+
+
+def time_domain(rig, profile: Profile, speed, spring_constant, electrical_damping,
+                footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0) -> dict:
+    """Metrics from driving the rig over the profile at constant speed (path 3)."""
+    from symsusp.stochastic.simulate import simulate
+    v, dt = road_velocity(profile, speed)
+    skip = int(round(settle / dt))
+    if skip >= v.size // 2:
+        raise InputError(f"profile length = {profile.length:g} m is outside the allowed "
+                         f"range [{2 * settle * speed:g}, ∞) m for {settle:g} s of settling "
+                         f"at {speed:g} m/s")
+    out = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
+    return {"rms_a": float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
+            "E_P": float(np.mean(out["power"][skip:])),
+            "E_zdot2": float(np.mean(out["zdot"][skip:] ** 2)),
+            "rms_relative_displacement": float(np.sqrt(np.mean(out["z"][skip:] ** 2)))}
+
+
+def compare(rig, profile: Profile, speed, spring_constant, electrical_damping,
+            footprint=iso8608.DEFAULT_FOOTPRINT) -> dict:
+    """The three paths side by side, and the fitted spectrum on the measured band.
+
+    Returns
+    -------
+    dict
+        ``closed_form`` (fitted w = 2 PSD over 0 < n < ∞), ``fitted_in_band`` (the same
+        PSD summed over the Welch bins, 0 < n < 1/(2Δx)), ``measured_psd`` and
+        ``time_domain``; each a dict of :data:`METRICS`. The closed form exceeds the
+        band-limited paths by what the spectrum holds above the profile's Nyquist
+        frequency: with the first-order footprint filter, ż and the weighted acceleration
+        of the rig still see road content well above 2.83 cycle/m.
+    """
+    closed = closed_form(rig, profile, speed, spring_constant, electrical_damping, footprint)
+    return {"closed_form": closed,
+            "fitted_in_band": measured_psd(rig, profile, speed, spring_constant,
+                                           electrical_damping, footprint,
+                                           roughness=closed["roughness"]),
+            "measured_psd": measured_psd(rig, profile, speed, spring_constant,
+                                         electrical_damping, footprint),
+            "time_domain": time_domain(rig, profile, speed, spring_constant,
+                                       electrical_damping, footprint)}
+
+
+__all__ = ["METRICS", "closed_form", "compare", "fitted_roughness", "frequency_response",
+           "measured_psd", "road_velocity", "time_domain"]

@@ -1,0 +1,318 @@
+"""Energy harvested and ride comfort over a trip at changing speed.
+
+A trip is a speed trace (time in s, speed in m/s; CSV ``time_s,speed_kmh`` at the edge)
+over a road given as an ISO 8608 class, an IRI value (converted with
+:func:`symsusp.roads.iri.roughness_from_iri`, w = 2) or a measured profile (fitted with
+w = 2 for the closed forms).
+
+* **Quasi-stationary** (closed forms): at each instant the rig is taken to be in the
+  stationary state of the current speed V(t): harvested energy ∫ E_P(V(t)) dt and
+  mean-square weighted acceleration (1/T)∫ E[a_w²](V(t)) dt, from
+  :func:`symsusp.stochastic.analysis.metrics`, with V(t) linear between the trace's
+  samples (trapezoid rule on a 10 Hz grid).
+* **Time domain**: the rig driven along the profile at x(t) = ∫V dt, with the road
+  velocity held over each step; the model of :mod:`symsusp.stochastic.simulate` with its
+  footprint cut-off ω_c = 0.8πV/W held over blocks of 0.1 s at the block's mean speed
+  (:func:`simulate_varying_speed`; the term V̇·ỹ' that a spatial footprint filter would add
+  at changing speed is below 10⁻³ of ÿ_f for everyday accelerations and is left out).
+  A generated road is drawn for the trip's length (seeded, spacing 0.02 m,
+  0.005-25 cycle/m); a measured profile shorter than the trip is repeated, its chord
+  (the straight line between its end points) removed so that the repeats join.
+
+The closed forms hold the road spectrum to n → ∞, the time domain only to the profile's
+highest frequency; with the first-order footprint filter the rig's stroke velocity still
+sees road content above a few cycle/m, so the time-domain energy is lower by that share
+(about 10 % at the default footprint for a generated road).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from symsusp.core.errors import InputError, require_positive
+from symsusp.roads import iso8608
+from symsusp.roads.profile import Profile
+
+QUASI_STATIONARY_RATE = 10.0
+"""Grid of the quasi-stationary integral, Hz."""
+
+GENERATED_SPACING = 0.01
+"""Spacing of a generated trip road, m."""
+
+GENERATED_BAND = (0.005, 50.0)
+"""Spatial band of a generated trip road, cycle/m."""
+
+STANDSTILL = 0.05
+"""Below this speed (m/s) the rig is taken to be at rest."""
+
+
+@dataclass(frozen=True)
+class SpeedTrace:
+    """A speed trace: time (s, increasing) and speed (m/s, ≥ 0)."""
+
+    time: np.ndarray
+    speed: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.time[-1] - self.time[0])
+
+    def distance(self) -> float:
+        """Distance driven, m (trapezoid)."""
+        return float(np.trapezoid(self.speed, self.time))
+
+    def at(self, time):
+        """Speed at ``time`` (linear between samples), m/s."""
+        return np.interp(time, self.time, self.speed)
+
+
+def read_speed_trace(path) -> SpeedTrace:
+    """Read a CSV speed trace with the header ``time_s,speed_kmh`` (km/h converted to m/s).
+
+    Raises
+    ------
+    InputError
+        Missing header, a malformed or missing value, NaN, a negative speed or a time that
+        does not increase (with the line number), fewer than 2 samples.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as exc:
+        raise InputError(f"speed trace = {str(path)!r} cannot be read ({exc.strerror})") \
+            from None
+    header = None
+    times, speeds = [], []
+    for number, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in line.split(",")]
+        if header is None:
+            header = [f.lower() for f in fields]
+            if header != ["time_s", "speed_kmh"]:
+                raise InputError(f"{path.name}: line {number}: header = {line!r} is not "
+                                 "time_s,speed_kmh")
+            continue
+        if len(fields) != 2 or not all(fields):
+            raise InputError(f"{path.name}: line {number}: 2 values (time_s,speed_kmh) are "
+                             "required")
+        try:
+            t, v = float(fields[0]), float(fields[1])
+        except ValueError:
+            raise InputError(f"{path.name}: line {number}: {line!r} is not two numbers") \
+                from None
+        if not (math.isfinite(t) and math.isfinite(v)):
+            raise InputError(f"{path.name}: line {number}: {line!r} must be finite numbers")
+        if v < 0:
+            raise InputError(f"{path.name}: line {number}: speed_kmh = {v:g} is outside the "
+                             "allowed range [0, ∞)")
+        if times and t <= times[-1]:
+            raise InputError(f"{path.name}: line {number}: time_s = {t:g} is outside the "
+                             f"allowed range ({times[-1]:g}, ∞) s (must increase)")
+        times.append(t)
+        speeds.append(v / 3.6)
+    if header is None:
+        raise InputError(f"{path.name}: header = (none) is required: time_s,speed_kmh")
+    if len(times) < 2:
+        raise InputError(f"{path.name}: samples = {len(times)} is outside the allowed range "
+                         "[2, ∞)")
+    return SpeedTrace(np.array(times), np.array(speeds))
+
+
+def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electrical_damping,
+                     footprint=iso8608.DEFAULT_FOOTPRINT) -> dict:
+    """Energy (J), mean power (W) and RMS weighted acceleration (m/s²) from the closed forms."""
+    from symsusp.stochastic.analysis import Road, metrics
+    n = max(2, int(math.ceil(trace.duration * QUASI_STATIONARY_RATE)) + 1)
+    t = np.linspace(trace.time[0], trace.time[-1], n)
+    v = trace.at(t)
+    moving = v > STANDSTILL
+    e_p = np.zeros(n)
+    e_a2 = np.zeros(n)
+    if moving.any():
+        m = metrics(rig, Road(roughness, v[moving], footprint), spring_constant,
+                    electrical_damping)
+        e_p[moving], e_a2[moving] = m["E_P"], m["E_a2"]
+    energy = float(np.trapezoid(e_p, t))
+    return {"energy": energy, "mean_power": energy / trace.duration,
+            "rms_a": float(np.sqrt(np.trapezoid(e_a2, t) / trace.duration))}
+
+
+BLOCK_SECONDS = 0.1
+"""The time-domain path holds the footprint cut-off ω_c(V) constant over blocks of this
+length (s), at the block's mean speed rounded to :data:`SPEED_STEP`."""
+
+SPEED_STEP = 0.01
+"""Speeds of the blocks are rounded to this step (m/s); each distinct speed is discretised
+once (ω_c changes by less than 0.1 % between neighbouring steps above 10 m/s)."""
+
+
+def _discretise(matrices, dt):
+    """Modal form (λ, eigenvectors, β, CV, D) of the exact zero-order-hold discretisation.
+
+    With A = V Λ V⁻¹ (distinct eigenvalues, all with Re < 0): Ad = V e^{ΛΔt} V⁻¹ and
+    Bd = V diag((e^{λΔt} − 1)/λ) V⁻¹ B, so the modes of Ad are those of A.
+    """
+    A, B, C, D = matrices
+    lam_c, vec = np.linalg.eig(A)
+    lam = np.exp(lam_c * dt)
+    beta = (lam - 1.0) / lam_c * np.linalg.solve(vec, B[:, 0].astype(complex))
+    return lam, vec, beta, C @ vec, D
+
+
+def _propagate(modal, x0, u):
+    """Outputs (4, n) and the final state of x_{j+1} = Ad x_j + Bd u_j, y_j = C x_j + D u_j."""
+    from scipy.signal import lfilter
+    lam, vec, beta, CV, D = modal
+    n = lam.size
+    xi0 = np.linalg.solve(vec, x0.astype(complex))
+    modes = np.empty((n, u.size), dtype=complex)
+    for i in range(n):
+        modes[i] = lfilter([0.0, beta[i]], [1.0, -lam[i]], u, zi=[xi0[i]])[0]
+    final = vec @ (lam * modes[:, -1] + beta * u[-1])
+    return np.real(CV @ modes) + D * u[None, :], np.real(final)
+
+
+def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, speed, dt,
+                           footprint=iso8608.DEFAULT_FOOTPRINT, block=BLOCK_SECONDS):
+    """The rig of :func:`symsusp.stochastic.simulate.simulate` at a changing speed.
+
+    The state-space model depends on the speed only through the footprint cut-off
+    ω_c = 0.8πV/W; it is discretised exactly (zero-order hold) for each block of
+    ``block`` seconds at the block's mean speed (rounded to :data:`SPEED_STEP`), and the
+    state carries over from block to block. At a constant speed on the step grid this is
+    :func:`~symsusp.stochastic.simulate.simulate`.
+
+    Parameters
+    ----------
+    velocity : numpy.ndarray
+        Road velocity, m/s, held over each step.
+    speed : numpy.ndarray
+        Vehicle speed at each step, m/s.
+    dt : float
+        Step, s.
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        ``a_w`` (m/s²), ``zdot`` (m/s), ``z`` (m), ``xddot`` (m/s²), ``power`` (W).
+    """
+    from symsusp.stochastic.simulate import state_space
+    v = np.asarray(velocity, dtype=float)
+    per = max(1, int(round(block / dt)))
+    outputs = np.empty((4, v.size))
+    state = None
+    cache = {}
+    for start in range(0, v.size, per):
+        sl = slice(start, min(start + per, v.size))
+        key = max(1, int(round(float(np.mean(speed[sl])) / SPEED_STEP)))
+        if key not in cache:
+            cache[key] = _discretise(state_space(rig, spring_constant, electrical_damping,
+                                                 key * SPEED_STEP, footprint), dt)
+        if state is None:
+            state = np.zeros(cache[key][0].size)
+        outputs[:, sl], state = _propagate(cache[key], state, v[sl])
+    c_h = float(rig.harvesting_coefficient(electrical_damping))
+    return {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2], "xddot": outputs[3],
+            "power": c_h * outputs[1] ** 2}
+
+
+def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, electrical_damping,
+                footprint=iso8608.DEFAULT_FOOTPRINT, sample_rate=None) -> dict:
+    """Energy (J), mean power (W), RMS weighted acceleration (m/s²) from a simulation.
+
+    The road velocity is v_j = (y(x_{j+1}) − y(x_j))/Δt with y linear between the
+    profile's samples and x(t) = ∫V dt (trapezoid), held over each step.
+
+    Parameters
+    ----------
+    sample_rate : float, optional
+        Hz; default: fine enough that one step covers at most half a profile sample at
+        the trace's top speed, and at least 2 kHz.
+    """
+    top = float(np.max(trace.speed))
+    if sample_rate is None:
+        sample_rate = max(2000.0, 2.0 * top / profile.spacing)
+    require_positive("sample_rate", sample_rate, "Hz")
+    n = int(math.floor(trace.duration * sample_rate)) + 1
+    if n > 50_000_000:
+        raise InputError(f"trip samples = {n} is outside the allowed range [2, 5e7]; "
+                         "a shorter trace or a lower sample_rate")
+    t = trace.time[0] + np.arange(n) / sample_rate
+    v = trace.at(t)
+    x = np.concatenate([[0.0], np.cumsum(0.5 * (v[1:] + v[:-1]) / sample_rate)])
+    y = np.asarray(profile.elevation, dtype=float)
+    length = profile.length
+    notes = []
+    if x[-1] > length:
+        y = y - (y[0] + (y[-1] - y[0]) * np.arange(y.size) / (y.size - 1))
+        notes.append(f"profile of {length:g} m repeated {x[-1] / length:.2f} times "
+                     "(chord removed so the repeats join)")
+    road = np.interp(np.mod(x, length) if x[-1] > length else x,
+                     profile.distance - profile.start, y)
+    dt = 1.0 / sample_rate
+    velocity = np.diff(road) / dt
+    out = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, v[:-1],
+                                 dt, footprint)
+    energy = float(np.sum(out["power"]) * dt)
+    duration = velocity.size * dt
+    return {"energy": energy, "mean_power": energy / duration,
+            "rms_a": float(np.sqrt(np.mean(out["a_w"] ** 2))), "notes": notes}
+
+
+def road_for_trip(road_class=None, iri_value=None, profile=None, length=None, seed=1):
+    """(roughness m³, profile) for a trip: from a class, an IRI value or a profile."""
+    from symsusp.roads import iri as _iri
+    from symsusp.roads import measured
+    from symsusp.roads.profile import generate
+    given = [x is not None for x in (road_class, iri_value, profile)]
+    if sum(given) != 1:
+        raise InputError("road = one of a class, an IRI value or a profile is required")
+    if profile is not None:
+        return measured.fitted_roughness(profile), profile
+    roughness = (iso8608.class_roughness(road_class) if road_class is not None
+                 else _iri.roughness_from_iri(iri_value))
+    require_positive("length", length, "m")
+    return roughness, generate(roughness, length + 1.0, GENERATED_SPACING, seed,
+                               spatial_band=GENERATED_BAND)
+
+
+def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class=None,
+         iri_value=None, profile=None, footprint=iso8608.DEFAULT_FOOTPRINT, seed=1,
+         time_domain_path=True) -> dict:
+    """Harvested energy and comfort over a trip (both paths).
+
+    Returns
+    -------
+    dict
+        ``energy_wh``, ``energy_wh_per_km``, ``distance_km``, ``rms_a`` (m/s², weighted)
+        and ``mean_power`` (W), quasi-stationary; ``roughness`` (m³); ``time_domain``:
+        the same from the simulation (or None).
+    """
+    distance = trace.distance()
+    if distance <= 0:
+        raise InputError("speed trace distance = 0 m is outside the allowed range (0, ∞) m")
+    roughness, road = road_for_trip(road_class, iri_value, profile, distance, seed)
+    qs = quasi_stationary(rig, roughness, trace, spring_constant, electrical_damping,
+                          footprint)
+    km = distance / 1000.0
+    result = {"energy_wh": qs["energy"] / 3600.0, "energy_wh_per_km": qs["energy"] / 3600.0 / km,
+              "distance_km": km, "rms_a": qs["rms_a"], "mean_power": qs["mean_power"],
+              "duration_s": trace.duration, "roughness": roughness, "time_domain": None}
+    if time_domain_path:
+        td = time_domain(rig, road, trace, spring_constant, electrical_damping, footprint)
+        result["time_domain"] = {"energy_wh": td["energy"] / 3600.0,
+                                 "energy_wh_per_km": td["energy"] / 3600.0 / km,
+                                 "rms_a": td["rms_a"], "mean_power": td["mean_power"],
+                                 "notes": td["notes"]}
+    return result
+
+
+__all__ = ["GENERATED_BAND", "GENERATED_SPACING", "QUASI_STATIONARY_RATE", "STANDSTILL",
+           "BLOCK_SECONDS", "SPEED_STEP", "SpeedTrace", "quasi_stationary", "read_speed_trace", "road_for_trip",
+           "simulate_varying_speed", "time_domain", "trip"]
