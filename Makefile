@@ -6,7 +6,7 @@ PIP    := $(VENV)/bin/pip
 OUT    ?= report
 
 .DEFAULT_GOAL := help
-.PHONY: help install derive check-generated test bench report latex clean
+.PHONY: help install derive check-generated test bench report latex docs doctest clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-16s %s\n", $$1, $$2}'
@@ -44,5 +44,16 @@ latex: install  ## write the derivations as one LaTeX document into $(OUT)/latex
 	  && echo "wrote $(OUT)/latex/symsusp-derivations.pdf (no overfull box wider than 5 pt)"; \
 	else echo "pdflatex not found: wrote the .tex only"; fi
 
+$(VENV)/.docs-installed: $(VENV)/.installed
+	$(PIP) install -q -e '.[test,docs]'
+	touch $@
+
+docs: $(VENV)/.docs-installed  ## build the documentation site into docs/_build/html (warnings are errors)
+	$(PY) -m sphinx -b html -W --keep-going -q docs docs/_build/html
+	@echo "wrote docs/_build/html/index.html"
+
+doctest: install  ## run the docstring examples of src/symsusp
+	$(PY) -m pytest --doctest-modules src/symsusp -q -p no:cacheprovider
+
 clean:  ## remove the virtual environment and outputs
-	rm -rf $(VENV) $(OUT) .pytest_cache
+	rm -rf $(VENV) $(OUT) .pytest_cache docs/_build

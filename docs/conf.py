@@ -31,12 +31,12 @@ math_number_all = False
 math_eqref_format = "({number})"
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip"]
+exclude_patterns = ["_build", "sg_execution_times.rst", "gallery/sg_execution_times.rst", "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip"]
 myst_heading_anchors = 3
 # docs/*.md link to files of the repository (README, sources) that are not pages here
 suppress_warnings = ["myst.xref_missing"]
 
-autodoc_default_options = {"members": True, "show-inheritance": False}
+autodoc_default_options = {"members": True, "undoc-members": True}
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
@@ -49,6 +49,8 @@ sphinx_gallery_conf = {
     "remove_config_comments": True,
     "abort_on_example_error": True,
     "only_warn_on_example_error": False,
+    # the timing page loads a table script from a CDN: the site must work offline
+    "write_computation_times": False,
 }
 
 html_theme = "alabaster"
