@@ -237,3 +237,11 @@ def test_stochastic_rows_sample_the_closed_form():
             row["expected_rms_weighted_acceleration"], rel=0.15)
         assert row["mean_power"] == pytest.approx(row["expected_power"], rel=0.15)
         assert row["harvested_energy"] == pytest.approx(20.0 * row["mean_power"], rel=1e-12)
+
+
+@pytest.mark.parametrize("name", ["city-fleet", "throughput", "stochastic", "harmonic"])
+def test_example_specs_are_valid(name):
+    from pathlib import Path
+    path = Path(__file__).resolve().parent.parent / "examples" / "campaigns" / f"{name}.toml"
+    spec = S.load_spec(path)
+    assert S.run_count(spec) >= 16 and spec["name"]

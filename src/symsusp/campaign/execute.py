@@ -25,11 +25,19 @@ from symsusp.campaign.tasks import compute_batch
 from symsusp.core.errors import InputError
 
 
-def batch_task(spec: dict, batch: int, out: str) -> tuple[int, int]:
-    """Compute task ``batch`` and write its file into ``out``; return (batch, rows)."""
+def batch_task(spec: dict, batch: int, out: str) -> tuple[int, int, float]:
+    """Compute task ``batch`` and write its file into ``out``.
+
+    Returns
+    -------
+    batch, rows, cpu_seconds : int, int, float
+        The task, its number of runs and the CPU time of the worker process spent on it
+        (s; for throughput figures: it does not depend on what else the machine runs).
+    """
+    cpu = time.process_time()
     table = compute_batch(spec, batch)
     dataset.write_batch(out, batch, table)
-    return batch, table.num_rows
+    return batch, table.num_rows, time.process_time() - cpu
 
 
 class ProgressBar:
@@ -46,6 +54,7 @@ class ProgressBar:
         self.interval, self.width = interval, width
         self.started = time.perf_counter()
         self.shown = -1.0
+        self.cpu_seconds = 0.0      # CPU time the tasks report (s)
 
     def line(self) -> str:
         elapsed = time.perf_counter() - self.started
@@ -85,15 +94,35 @@ def _client(workers, scheduler):
     """A (client, cluster) pair: a LocalCluster of ``workers`` processes, or ``scheduler``."""
     import logging
 
+    import dask
     from distributed import Client, LocalCluster
     if scheduler is not None:
         try:
             return Client(scheduler), None   # timeout: distributed.comm.timeouts.connect
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({exc})") from None
-    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR)
+    with dask.config.set({PRE_SPAWN: worker_environment()}):
+        cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR)
     return Client(cluster), cluster
+
+
+PRE_SPAWN = "distributed.nanny.pre-spawn-environ"
+
+
+def worker_environment() -> dict:
+    """Dask's environment for worker processes without ``MALLOC_TRIM_THRESHOLD_``.
+
+    Dask sets glibc's trim threshold to 64 KiB so that workers hand freed memory back to
+    the OS at once; the engine allocates and frees many arrays of a few hundred KiB per
+    run, and with that setting every one of them is page-faulted in afresh: measured
+    1.6 × the CPU time of the same runs (docs/scale.md). The single-thread BLAS settings
+    stay.
+    """
+    import dask
+    env = dict(dask.config.get(PRE_SPAWN, default={}) or {})
+    env.pop("MALLOC_TRIM_THRESHOLD_", None)
+    return env
 
 
 def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | None = None,
@@ -126,7 +155,9 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     -------
     dict
         ``runs`` (total), ``computed`` and ``skipped`` (runs), ``seconds`` (wall clock),
-        ``batches``, ``workers``, ``spec_hash``, ``out``.
+        ``compute_seconds`` (from the cluster being ready to the last task),
+        ``task_cpu_seconds`` (CPU time the tasks report, summed), ``batches``,
+        ``workers``, ``spec_hash``, ``out``.
 
     Raises
     ------
@@ -144,7 +175,9 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     missing = [b for b in range(total) if b not in done]
     skipped = sum(_runs_in(spec, b) for b in done if b < total)
     result = {"runs": run_count(spec), "computed": 0, "skipped": skipped,
-              "batches": total, "workers": 0, "spec_hash": spec_hash(spec), "out": out}
+              "batches": total, "workers": 0, "compute_seconds": 0.0,
+              "task_cpu_seconds": 0.0,
+              "spec_hash": spec_hash(spec), "out": out}
     if missing:
         own = client is None
         cluster = None
@@ -154,6 +187,8 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
             result["workers"] = _worker_count(client)
             bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream)
             result["computed"] = _compute(client, spec, out, missing, task, bar)
+            result["compute_seconds"] = time.perf_counter() - bar.started
+            result["task_cpu_seconds"] = bar.cpu_seconds
         finally:
             if own:
                 client.close()
@@ -180,7 +215,9 @@ def _compute(client, spec, out, missing, task, bar) -> int:
     computed = 0
     try:
         for future in as_completed(futures):
-            _, rows = future.result()
+            done = future.result()
+            rows = done[1]
+            bar.cpu_seconds += done[2] if len(done) > 2 else 0.0
             computed += rows
             bar.update(rows)
             future.release()
