@@ -147,6 +147,26 @@ def test_killed_worker_loses_and_duplicates_nothing(spec, reference, client, tmp
     _assert_same(tmp_path, reference)
 
 
+def _fail_batch_2(spec, batch, out):
+    """batch_task, except that batch 2 raises."""
+    if batch == 2:
+        raise FloatingPointError("injected failure\nsecond line")
+    return batch_task(spec, batch, out)
+
+
+def test_failed_task_is_reported_and_retried(spec, reference, client, tmp_path, monkeypatch):
+    from symsusp.campaign import execute
+    monkeypatch.setattr(execute, "MIN_IN_FLIGHT", 2)       # a window of 2 futures
+    monkeypatch.setattr(execute, "IN_FLIGHT_PER_WORKER", 1)
+    first = run_campaign(spec, tmp_path, client=client, quiet=True, task=_fail_batch_2)
+    assert (first["computed"], first["failed"]) == (RUNS - 1, 1)
+    assert first["errors"] == ["batch 2: FloatingPointError: injected failure"]
+    assert dataset.completed(tmp_path) == set(range(RUNS)) - {2}
+    again = run_campaign(spec, tmp_path, client=client, quiet=True)
+    assert (again["computed"], again["skipped"], again["failed"]) == (1, RUNS - 1, 0)
+    _assert_same(tmp_path, reference)
+
+
 def test_changed_spec_is_refused_unless_forced(spec_file, spec, reference, client, tmp_path):
     out = tmp_path / "c"
     run_campaign(spec, out, client=client, quiet=True)

@@ -92,7 +92,9 @@ def prepare(out, spec: dict, force: bool = False) -> set[int]:
         stale.unlink(missing_ok=True)
     if old is None:
         with atomic_path(out / SPEC_FILE) as tmp:
-            tmp.write_text(canonical_json({"hash": digest, "spec": spec}) + "\n",
+            from symsusp import __version__
+            tmp.write_text(canonical_json({"hash": digest, "spec": spec,
+                                           "symsusp_version": __version__}) + "\n",
                            encoding="utf-8")
     return completed(out)
 

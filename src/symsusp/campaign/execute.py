@@ -14,6 +14,7 @@ task's file name is its batch number, so a task that runs twice writes the same 
 
 from __future__ import annotations
 
+import itertools
 import os
 import sys
 import time
@@ -156,7 +157,8 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     dict
         ``runs`` (total), ``computed`` and ``skipped`` (runs), ``seconds`` (wall clock),
         ``compute_seconds`` (from the cluster being ready to the last task),
-        ``task_cpu_seconds`` (CPU time the tasks report, summed), ``batches``,
+        ``task_cpu_seconds`` (CPU time the tasks report, summed), ``failed`` (tasks
+        that raised; their runs stay missing) and ``errors`` (the first ten), ``batches``,
         ``workers``, ``spec_hash``, ``out``.
 
     Raises
@@ -176,7 +178,7 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     skipped = sum(_runs_in(spec, b) for b in done if b < total)
     result = {"runs": run_count(spec), "computed": 0, "skipped": skipped,
               "batches": total, "workers": 0, "compute_seconds": 0.0,
-              "task_cpu_seconds": 0.0,
+              "task_cpu_seconds": 0.0, "failed": 0, "errors": [],
               "spec_hash": spec_hash(spec), "out": out}
     if missing:
         own = client is None
@@ -186,7 +188,11 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
         try:
             result["workers"] = _worker_count(client)
             bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream)
-            result["computed"] = _compute(client, spec, out, missing, task, bar)
+            failures = []
+            result["computed"] = _compute(client, spec, out, missing, task, bar,
+                                          result["workers"], failures)
+            result["failed"] = len(failures)
+            result["errors"] = [f"batch {b}: {m}" for b, m in sorted(failures)[:10]]
             result["compute_seconds"] = time.perf_counter() - bar.started
             result["task_cpu_seconds"] = bar.cpu_seconds
         finally:
@@ -206,25 +212,57 @@ def _worker_count(client) -> int:
     return len(client.scheduler_info()["workers"])
 
 
-def _compute(client, spec, out, missing, task, bar) -> int:
+IN_FLIGHT_PER_WORKER = 4
+"""Tasks submitted ahead per worker: the scheduler holds a bounded window, not the whole
+campaign (10⁵ tasks need no 10⁵ futures at once)."""
+MIN_IN_FLIGHT = 64
+
+
+def _compute(client, spec, out, missing, task, bar, workers, failures) -> int:
+    """Run the ``missing`` batches through a sliding window of futures; return the runs.
+
+    A task that raises is recorded in ``failures`` as ``(batch, message)`` (its batch
+    stays missing, so a rerun retries it); the other tasks go on.
+    """
     from distributed import as_completed
     prefix = f"symsusp-campaign-{spec_hash(spec)[:12]}"
     spec_future = client.scatter(spec, broadcast=True, hash=False)
-    futures = client.map(task, [spec_future] * len(missing), missing, [out] * len(missing),
-                         key=[f"{prefix}-{b}" for b in missing], pure=False)
+    pending = iter(missing)
+    in_flight = {}
+
+    def submit(batch):
+        future = client.submit(task, spec_future, batch, out, key=f"{prefix}-{batch}",
+                               pure=False)
+        in_flight[future.key] = (batch, future)
+        return future
+
+    window = max(MIN_IN_FLIGHT, IN_FLIGHT_PER_WORKER * max(1, workers))
+    queue = as_completed([submit(b) for b in itertools.islice(pending, window)])
     computed = 0
     try:
-        for future in as_completed(futures):
-            done = future.result()
-            rows = done[1]
-            bar.cpu_seconds += done[2] if len(done) > 2 else 0.0
-            computed += rows
-            bar.update(rows)
+        for future in queue:
+            batch, _ = in_flight.pop(future.key)
+            if future.status == "error":
+                exc = future.exception()
+                failures.append((batch, f"{type(exc).__name__}: {exc}".splitlines()[0]))
+            else:
+                rows, cpu = _unpack(future.result())
+                bar.cpu_seconds += cpu
+                computed += rows
+                bar.update(rows)
             future.release()
+            following = next(pending, None)
+            if following is not None:
+                queue.add(submit(following))
     except BaseException:
-        client.cancel(futures)
+        client.cancel([f for _, f in in_flight.values()])
         raise
     return computed
+
+
+def _unpack(done):
+    """(rows, cpu seconds) from a task's (batch, rows[, cpu_seconds])."""
+    return done[1], (done[2] if len(done) > 2 else 0.0)
 
 
 __all__ = ["ProgressBar", "batch_task", "run_campaign"]

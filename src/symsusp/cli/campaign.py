@@ -73,11 +73,15 @@ def run(args):
         progress("campaign: interrupted; finished batches are kept in "
                  f"{args.out}/results.parquet; rerun the same command to resume", False)
         raise
+    for line in result["errors"]:
+        progress(f"campaign: task failed: {line}", False)
     emit(result, args.json, [
         ("runs", result["runs"], ""), ("computed", result["computed"], ""),
         ("skipped", result["skipped"], "(already in DIR)"),
         ("seconds", result["seconds"], "s"), ("workers", result["workers"], ""),
+        ("failed", result["failed"], "tasks (rerun to retry)"),
         ("results", str(Path(args.out) / "results.parquet"), "")])
+    return 1 if result["failed"] else 0
 
 
 def report(args):
