@@ -162,16 +162,19 @@ def road_integration_error(pr, duration=2.0, seed=5):
     return float(np.max(np.abs(stroke - ref)) / np.max(np.abs(ref))), t.size
 
 
-def turning_point_error(pr_low, step=0.01):
+def turning_point_error(pr_low, step=0.01, f_low=8.0, f_high=10.5):
     """|f_jump − f_fold| (Hz) of time-integration sweeps (step ``step``, Hz) against the
-    continuation turning points, worst of sweep up and down."""
-    _, br = P.hb_branch(pr_low, 8.0, 10.5)
+    continuation turning points in ``f_low``-``f_high`` (Hz), worst of sweep up and down;
+    None when the harmonic-balance branch has no turning point there."""
+    _, br = P.hb_branch(pr_low, f_low, f_high)
     w1 = float(pr_low.nondimensional().natural_frequency)
     folds = np.sort(br.folds * w1 / (2 * np.pi))
-    f_up = np.r_[np.arange(8.0, folds[-1] - 0.1, 0.2),
+    if folds.size == 0:
+        return None
+    f_up = np.r_[np.arange(f_low, folds[-1] - 0.1, 0.2),
                  np.arange(folds[-1] - 0.1037, folds[-1] + 0.05, step)]
     a_up, _ = P.time_sweep(pr_low, f_up)
-    f_dn = np.r_[np.arange(10.5, folds[0] + 0.1, -0.2),
+    f_dn = np.r_[np.arange(f_high, folds[0] + 0.1, -0.2),
                  np.arange(folds[0] + 0.1037, folds[0] - 0.05, -step)]
     a_dn, _ = P.time_sweep(pr_low, f_dn)
     jerr = max(abs(P.jump_frequency(f_up, a_up) - folds[-1]),

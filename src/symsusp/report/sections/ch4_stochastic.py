@@ -155,7 +155,11 @@ def _table_4_2(rig, optima, responses):
         ["point", "thesis RMS_a", "symsusp RMS_a (ISO)", "symsusp RMS_a (thesis norm.)",
          "10 s simulation RMS_a", "thesis E_P", "symsusp E_P (ISO)", "symsusp E_P (thesis norm.)",
          "10 s simulation E_P"],
-        rows, thesis="Table 4.2",
+        rows, thesis="Table 4.2", thesis_columns=(1, 5),
+        user_note="Closed forms at the global optima over k_low…k_high × c(640 Ω)…c(5 Ω) with "
+                  "the thesis comfort filter, W = 0.1 m; 'ISO' uses the one-sided ISO 8608 "
+                  "PSD, 'thesis norm.' the thesis' (1/2π)∫ convention (÷π, RMS ÷√π); the 10 s "
+                  "simulation column shows the scatter of a single 10 s realisation.",
         note="Thesis: experiments on the rig (RMS in m/s², mean power in W). symsusp: closed "
              "forms at the global optima over k_low…k_high × c(640 Ω)…c(5 Ω) with the thesis "
              "comfort filter, W = 0.1 m; 'ISO' uses the one-sided ISO 8608 PSD, 'thesis "
@@ -343,7 +347,8 @@ def build(outdir, rig, quiet=False) -> Section:
                     ["k, N/m", "c_opt, N·s/m", "R_load, Ω"],
                     [[k, c, float(st.load_resistance_for(rig, c))] for k, c in local.items()],
                     thesis="Fig. 4.2",
-                    note="c_opt barely depends on k, as the thesis observes (Sec. 4.2.1 (4)).")]
+                    note="c_opt barely depends on k, as the thesis observes (Sec. 4.2.1 (4)).",
+                    user_note="c_opt: the root of the quartic ∂E_P/∂c = 0 at each k.")]
     return Section(key="ch4_stochastic", title="Optimisation under ISO 8608 random roads",
                    chapter="4", text=TEXT, figures=figures, tables=tables,
                    errata=_errata(rig, rng), checks=_checks(rig, rng))

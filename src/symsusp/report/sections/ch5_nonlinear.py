@@ -423,7 +423,7 @@ def _fom_figures(outdir, rig, figures, tables):
                         thesis="Figs. 5.21-5.22"))
 
 
-def _piecewise_checks(pr, pr_low, checks):
+def _piecewise_checks(pr, pr_low, checks, notices):
     """Checks of the piecewise closed forms and numerics; returns (worst_fit, fit, e1)."""
     road_err, road_points = RP.road_integration_error(pr)
     checks.append(Check("City-road stroke, piecewise rig (cubic-spline input, DOP853 rtol 1e-9, "
@@ -446,9 +446,15 @@ def _piecewise_checks(pr, pr_low, checks):
                         "stepped-sine time integration (odeint, rtol 1e-10)", len(fr),
                         RP.hb_vs_time_error(pr, fr), 1e-3))
     step = 0.01
-    checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| in Hz",
-                        f"time-integration sweeps up/down, step {step} Hz (tolerance = step)",
-                        2, RP.turning_point_error(pr_low, step), step))
+    fold_error = RP.turning_point_error(pr_low, step)
+    if fold_error is None:
+        notices.append(not_applicable(
+            "Turning-point check (c_f = 50 N·s/m)", "on this rig the response has no fold "
+            "(jump) in 8-10.5 Hz, the window the thesis rig's jumps fall in"))
+    else:
+        checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| "
+                            "in Hz", f"time-integration sweeps up/down, step {step} Hz "
+                            "(tolerance = step)", 2, fold_error, step))
     return worst_fit, fit, e1
 
 
@@ -471,7 +477,7 @@ def build(outdir, rig, quiet=False) -> Section:
     progress("ch5: City road", quiet)
     figures += _city_road(outdir, pr, tables)
     progress("ch5: piecewise checks", quiet)
-    worst_fit, fit, e1 = _piecewise_checks(pr, pr_low, checks)
+    worst_fit, fit, e1 = _piecewise_checks(pr, pr_low, checks, notices)
     errata += _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small)
     z1, _, w21, dl = pr.ratios()
     f1 = float(pr.nondimensional().natural_frequency) / (2 * np.pi)
