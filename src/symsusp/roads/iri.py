@@ -24,6 +24,7 @@ diagonalised), so a profile of 10⁶ samples takes milliseconds.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -249,14 +250,38 @@ def relative_velocity_psd_factor(omega, speed=SPEED, base=BASE_LENGTH):
     return h
 
 
+@functools.lru_cache(maxsize=32)
+def _unit_variance(speed, base, waviness):
+    """∫_0^∞ ω²|H(iω)|² sinc²(ωB/2πV) S_y(ω) dω for G_d(n0) = 1 m³ (m²/s²)."""
+    from scipy.integrate import quad
+
+    from symsusp.roads.iso8608 import frequency_response, temporal_psd_angular
+    num, den = transfer_coefficients()
+
+    def integrand(w):
+        h = abs(frequency_response(num, den, w)) ** 2 * w * w
+        if base:
+            h *= float(np.sinc(w * base / (2 * np.pi * speed))) ** 2
+        return h * float(temporal_psd_angular(w, speed, 1.0, waviness))
+
+    lobe = 2 * np.pi * speed / (base if base else BASE_LENGTH)
+    lobes = 40 if base else 400
+    edges = np.union1d(np.linspace(0.0, 200.0, 41), lobe * np.arange(1, lobes + 1))
+    edges[0] = 1e-9 * edges[1]
+    return sum(quad(integrand, a, b, epsabs=0.0, epsrel=1e-11, limit=200)[0]
+               for a, b in zip(edges[:-1], edges[1:]))
+
+
 def expected_iri(roughness, speed=SPEED, base=BASE_LENGTH, waviness=2.0):
     """Expected IRI (m/km) of an ISO 8608 road with the moving average (numerical).
 
     σ² = ∫_0^∞ ω² |(Z_s − Z_u)/Y (iω)|² sinc²(ωB/2πV) S_y(ω) dω with the one-sided road
     PSD S_y(ω) = G_d(ω/2πV)/(2πV) per rad/s; the |sinc|² filter is not rational, so the
-    integral is taken by adaptive quadrature (the modes below 200 rad/s resolved in
-    5 rad/s pieces, then one piece per sinc lobe up to 400 lobes; the tail beyond decays
-    as ω⁻⁶ and is below 1e-12 of the total). IRI = 1000 √(2/π) σ / V.
+    integral is taken by adaptive quadrature: the modes below 200 rad/s in 5 rad/s
+    pieces, then one piece per sinc lobe (2πV/B wide) up to 40 lobes (the integrand
+    decays as ω⁻⁶; everything beyond 20 lobes is 2·10⁻¹² of the total at 80 km/h). With
+    ``base = 0`` (point contact, ω⁻⁴) the pieces run to 400 lobe widths.
+    IRI = 1000 √(2/π) σ / V.
 
     Parameters
     ----------
@@ -269,25 +294,10 @@ def expected_iri(roughness, speed=SPEED, base=BASE_LENGTH, waviness=2.0):
     waviness : float
         ISO 8608 w.
     """
-    from scipy.integrate import quad
-
-    from symsusp.roads.iso8608 import frequency_response, temporal_psd_angular
     check_roughness(roughness)
     require_positive("speed", speed, "m/s")
-    num, den = transfer_coefficients()
-
-    def integrand(w):
-        h = abs(frequency_response(num, den, w)) ** 2 * w * w
-        if base:
-            h *= float(np.sinc(w * base / (2 * np.pi * speed))) ** 2
-        return h * float(temporal_psd_angular(w, speed, 1.0, waviness))
-
-    lobe = 2 * np.pi * speed / (base if base else BASE_LENGTH)
-    edges = np.union1d(np.linspace(0.0, 200.0, 41), lobe * np.arange(1, 401))
-    edges[0] = 1e-9 * edges[1]
-    total = sum(quad(integrand, a, b, epsabs=0.0, epsrel=1e-11, limit=200)[0]
-                for a, b in zip(edges[:-1], edges[1:]))
-    return 1000.0 * math.sqrt(2.0 / math.pi) * math.sqrt(roughness * total) / speed
+    variance = roughness * _unit_variance(float(speed), float(base), float(waviness))
+    return 1000.0 * math.sqrt(2.0 / math.pi) * math.sqrt(variance) / speed
 
 
 def roughness_from_iri(value, speed=SPEED, base=BASE_LENGTH):

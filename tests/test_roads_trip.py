@@ -1,0 +1,129 @@
+"""Trips (symsusp.roads.trip): speed traces, quasi-stationary and time-domain paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from symsusp.core.errors import InputError
+from symsusp.core.rig import load_rig
+from symsusp.roads import iri, iso8608, trip
+from symsusp.roads import profile as pr
+from symsusp.stochastic.analysis import Road, metrics
+from symsusp.stochastic.simulate import simulate
+
+
+@pytest.fixture(scope="module")
+def setting():
+    rig = load_rig()
+    return rig, rig.spring_constant, 1000.0
+
+
+def _trace(tmp_path, rows, header="time_s,speed_kmh"):
+    path = tmp_path / "trace.csv"
+    path.write_text("\n".join([header] + [f"{t},{v}" for t, v in rows]) + "\n")
+    return path
+
+
+def test_speed_trace_reader(tmp_path):
+    tr = trip.read_speed_trace(_trace(tmp_path, [(0, 0), (10, 36), (20, 36)]))
+    np.testing.assert_allclose(tr.speed, [0.0, 10.0, 10.0])
+    assert tr.distance() == pytest.approx(50.0 + 100.0)
+    assert tr.duration == 20.0
+
+
+@pytest.mark.parametrize("rows, match", [
+    ([(0, 0), (10, -5)], "line 3: speed_kmh = -5"),
+    ([(0, 0), (0, 5)], "line 3: time_s = 0 .*must increase"),
+    ([(0, 0), (1, "nan")], "line 3: .* finite"),
+    ([(0, 0), (1, "")], "line 3: 2 values"),
+    ([(0, 0)], "samples = 1"),
+])
+def test_speed_trace_refused(tmp_path, rows, match):
+    with pytest.raises(InputError, match=match):
+        trip.read_speed_trace(_trace(tmp_path, rows))
+
+
+def test_speed_trace_header_required(tmp_path):
+    with pytest.raises(InputError, match="header"):
+        trip.read_speed_trace(_trace(tmp_path, [(0, 0), (1, 1)], header="t,v"))
+
+
+def test_varying_speed_simulation_is_simulate_at_constant_speed(setting):
+    rig, k, c = setting
+    profile = pr.generate("C", 200.0, 0.02, 3, spatial_band=(0.005, 25.0))
+    speed = 14.0                                 # on the SPEED_STEP grid
+    v = speed * np.diff(profile.elevation) / profile.spacing
+    dt = profile.spacing / speed
+    ref = simulate(rig, k, c, speed, 0.1, v, dt)
+    got = trip.simulate_varying_speed(rig, k, c, v, np.full(v.size, speed), dt)
+    for key in ("a_w", "zdot", "z", "xddot", "power"):
+        scale = np.max(np.abs(ref[key]))
+        np.testing.assert_allclose(got[key], ref[key], rtol=0, atol=1e-10 * scale)
+
+
+def test_block_speeds_carry_state(setting):
+    """Two speeds: the block-wise run equals two separate runs chained by their state
+    (checked through the continuity of the stroke at the switch)."""
+    rig, k, c = setting
+    rng = np.random.default_rng(5)
+    v = rng.normal(0, 0.1, 4000)
+    speed = np.r_[np.full(2000, 10.0), np.full(2000, 20.0)]
+    out = trip.simulate_varying_speed(rig, k, c, v, speed, 1e-3)
+    head = trip.simulate_varying_speed(rig, k, c, v[:2000], speed[:2000], 1e-3)
+    np.testing.assert_allclose(out["z"][:2000], head["z"], rtol=1e-12, atol=1e-15)
+    assert abs(out["z"][2000] - out["z"][1999]) < 5 * np.std(np.diff(out["z"]))
+
+
+def test_quasi_stationary_constant_speed_is_closed_form(setting):
+    rig, k, c = setting
+    tr = trip.SpeedTrace(np.array([0.0, 100.0]), np.array([15.0, 15.0]))
+    qs = trip.quasi_stationary(rig, 256e-6, tr, k, c)
+    m = metrics(rig, Road(256e-6, 15.0), k, c)
+    assert qs["energy"] == pytest.approx(100.0 * float(m["E_P"]), rel=1e-12)
+    assert qs["rms_a"] == pytest.approx(float(m["rms_a"]), rel=1e-12)
+
+
+def test_standstill_harvests_nothing(setting):
+    rig, k, c = setting
+    tr = trip.SpeedTrace(np.array([0.0, 10.0, 20.0]), np.array([0.0, 0.0, 0.0]))
+    with pytest.raises(InputError, match="distance = 0"):
+        trip.trip(rig, tr, k, c, road_class="C")
+    tr = trip.SpeedTrace(np.array([0.0, 10.0, 20.0, 30.0]), np.array([0.0, 0.0, 10.0, 10.0]))
+    full = trip.quasi_stationary(rig, 256e-6, tr, k, c)
+    moving = trip.quasi_stationary(rig, 256e-6, trip.SpeedTrace(tr.time[1:] - 10.0,
+                                                                 tr.speed[1:]), k, c)
+    assert full["energy"] == pytest.approx(moving["energy"], rel=1e-3)
+
+
+def test_trip_time_domain_beside_quasi_stationary(setting):
+    """A stop-and-go trace on class C: the time domain (generated road to 50 cycle/m)
+    lies below the closed forms (road to n → ∞) by the share of the spectrum above the
+    profile's band, within 15 %; the Wh/km figure is energy over distance."""
+    rig, k, c = setting
+    tr = trip.SpeedTrace(np.array([0.0, 10.0, 70.0, 80.0, 90.0]),
+                         np.array([0.0, 50.0, 50.0, 0.0, 0.0]) / 3.6)
+    result = trip.trip(rig, tr, k, c, road_class="C", seed=2)
+    td = result["time_domain"]
+    assert result["distance_km"] == pytest.approx(tr.distance() / 1000.0)
+    assert result["energy_wh_per_km"] == pytest.approx(result["energy_wh"]
+                                                       / result["distance_km"])
+    assert 0.85 < td["energy_wh"] / result["energy_wh"] < 1.0
+    assert 0.9 < td["rms_a"] / result["rms_a"] < 1.0
+
+
+def test_trip_from_iri_uses_the_inverse(setting):
+    rig, k, c = setting
+    tr = trip.SpeedTrace(np.array([0.0, 60.0]), np.array([15.0, 15.0]))
+    result = trip.trip(rig, tr, k, c, iri_value=4.0, time_domain_path=False)
+    assert result["roughness"] == pytest.approx(iri.roughness_from_iri(4.0))
+    assert result["time_domain"] is None
+
+
+def test_short_profile_repeated(setting):
+    rig, k, c = setting
+    profile = pr.generate("B", 200.0, 0.05, 1)
+    tr = trip.SpeedTrace(np.array([0.0, 60.0]), np.array([10.0, 10.0]))
+    result = trip.trip(rig, tr, k, c, profile=profile)
+    assert "repeated 3.00 times" in result["time_domain"]["notes"][0]
+    assert result["roughness"] == pytest.approx(iso8608.class_roughness("B"), rel=0.3)
