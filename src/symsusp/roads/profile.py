@@ -294,7 +294,8 @@ def read_erd(path, channel: int = 1, resample: bool = False) -> Profile:
     channel : int
         1-based channel number (e.g. 1 = left wheel path in a two-track file).
     resample : bool
-        Unused for ERD (its spacing is uniform by construction); kept for symmetry.
+        Passed to :func:`from_samples` (an ERD file is uniform by construction, so it
+        only matters for the checks).
 
     Raises
     ------
