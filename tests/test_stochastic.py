@@ -194,15 +194,17 @@ def test_comfort_optimum_matches_numerical_minimisation(rng):
 def test_load_resistance_realises_c_opt():
     road = st.situation("city").road()
     s = st.summary(DEFAULT_RIG, road, 25220.0, 500.0)
-    assert float(DEFAULT_RIG.electrical_damping(s["R_load_opt"])) == pytest.approx(s["c_opt"],
-                                                                                   rel=1e-12)
-    assert s["E_P_max"] >= s["E_P"]
+    assert float(DEFAULT_RIG.electrical_damping(s.R_load_opt)) == pytest.approx(s.c_opt,
+                                                                                rel=1e-12)
+    assert s.E_P_max >= s.E_P
+    assert list(s.to_dict()) == ["rms_a", "E_a2", "E_zdot2", "E_P", "rms_relative_displacement",
+                                 "c_opt", "R_load_opt", "E_P_max"]
     assert np.isnan(st.load_resistance_for(DEFAULT_RIG, 2 * DEFAULT_RIG.maximum_damping))
 
 
 def test_optimize_and_pareto():
     road = st.situation("highway-1").road()
-    res = st.optimize(DEFAULT_RIG, road, n_k=21, n_c=41)
+    res = st.optimize(DEFAULT_RIG, road, n_k=21, n_c=41).to_dict()
     front = res["pareto"]
     rms = [p["rms_a"] for p in front]
     ep = [p["E_P"] for p in front]
@@ -294,8 +296,8 @@ def test_cli_optimize_and_chart(cli, tmp_path):
     (["--class", "C", "--speed-kmh", "50", "--c", "100", "--footprint", "0"], "--footprint"),
     (["--class", "C", "--speed-kmh", "50", "--c", "100", "--waviness", "0"], "--waviness"),
     (["--class", "C", "--speed-kmh", "50", "--c", "100", "--waviness", "2.5"], "waviness"),
-    (["--class", "C", "--speed-kmh", "50", "--c", "-400"], "Hurwitz"),
-    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--k", "-1"], "Hurwitz"),
+    (["--class", "C", "--speed-kmh", "50", "--c", "-400"], "--c = -400"),   # below 0
+    (["--class", "C", "--speed-kmh", "50", "--c", "100", "--k", "-1"], "--k = -1"),
     (["--class", "C", "--speed-kmh", "50", "--R-load", "-1"], "--R-load"),
     (["--class", "C", "--speed-kmh", "50", "--c", "100", "--weighting", "x"], "--weighting"),
 ])

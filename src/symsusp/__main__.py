@@ -2,6 +2,10 @@
 
 import sys
 
-from symsusp.cli import main
+try:
+    from symsusp.cli import main
+except KeyboardInterrupt:          # Ctrl-C while the interpreter imports the CLI
+    sys.stderr.write("symsusp: interrupted\n")
+    sys.exit(130)
 
 sys.exit(main())

@@ -1,19 +1,31 @@
 """The ``symsusp`` command line.
 
 Each submodule of :mod:`symsusp.cli` (one per topic) adds its subcommands through
-``register(commands, optimize, chart)``; this module only wires them up and turns
-:class:`~symsusp.core.errors.InputError` into one line on stderr and exit status 2.
+``register(commands, optimize, chart)``; this module only wires them up and turns user
+errors into one line on stderr and exit status 2, never a traceback:
+
+* :class:`~symsusp.core.errors.InputError` names the parameter; the message names the
+  flag the user typed and the value as typed (``--speed-kmh = -36``, not ``speed = -10
+  m/s``), from the error's ``parameter``/``value``/``bounds`` attributes and the
+  subcommand's table of API parameters behind its flags (:func:`flag_aliases`);
+* an operating-system error on a path (``OSError``) is one line naming the path;
+* Ctrl-C (also during start-up) prints ``symsusp: interrupted`` and exits 130; a closed
+  pipe (``symsusp ... | head``) ends quietly with status 141.
+
+This module imports only the standard library at import time, so an interrupt while
+NumPy loads is still handled.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import math
+import os
 import pkgutil
 import sys
 
 from symsusp import __version__
-from symsusp.core.errors import InputError
 
 
 class _Parser(argparse.ArgumentParser):
@@ -47,6 +59,34 @@ def common_options(parser: argparse.ArgumentParser, rig: bool = True) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress output on stderr")
 
 
+def flag_aliases(parser: argparse.ArgumentParser, **aliases) -> None:
+    """Declare the API parameters behind a subcommand's flags.
+
+    ``flag_aliases(p, speed=("speed_kmh", 3.6, "km/h"))`` says that the numeric layer's
+    ``speed`` (SI, m/s) is the flag with dest ``speed_kmh`` times 1/3.6: an
+    :class:`~symsusp.core.errors.InputError` about ``speed`` is then reported as
+    ``--speed-kmh = <as typed> ...`` with the allowed range in km/h. A value is a dest
+    name (scale 1) or ``(dest, scale, unit)`` with SI value = typed value / scale.
+    """
+    table = dict(parser.get_default("_aliases") or {})
+    for name, spec in aliases.items():
+        table[name] = (spec, 1.0, None) if isinstance(spec, str) else tuple(spec)
+    parser.set_defaults(_aliases=table)
+
+
+def check(flag: str, value, interval, scale: float = 1.0, unit: str | None = None) -> None:
+    """Check a flag's value (in the flag's units) against a SI ``Interval`` of
+    :mod:`symsusp.core.limits` or :data:`symsusp.core.rig.ENVELOPE`.
+
+    ``scale`` converts SI to the flag's units (3.6 for km/h, 1000 for mm).
+    """
+    from symsusp.core.errors import require_range
+    u = interval.unit if unit is None else unit
+    require_range(flag, value, interval.low * scale, interval.high * scale,
+                  low_open=interval.low_open, high_open=interval.high_open,
+                  unit="" if u == "1" else u)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="symsusp", description="Energy-regenerative suspension analysis "
                      "(derived closed forms, design charts, validation).")
@@ -76,33 +116,158 @@ def _subcommand_parser(parser, args):
     return parser
 
 
-def _as_flag(message: str, parser, args) -> str:
-    """Name the command-line flag where an error names the API parameter behind it.
-
-    The numeric layers say ``f_high = 2 is outside ...``; at the CLI the user typed
-    ``--f-high``.
-    """
+def _as_flag(message: str, sub) -> str:
+    """Legacy errors without a ``parameter``: name the flag where the message starts
+    with the dest of one (``f_high = 2 is outside ...`` -> ``--f-high = 2 ...``)."""
     name = message.split(" = ", 1)[0]
     if " " in name or name.startswith("-"):
         return message
-    for action in _subcommand_parser(parser, args)._actions:
+    for action in sub._actions:
         if action.dest == name and action.option_strings:
             return action.option_strings[-1] + message[len(name):]
     return message
 
 
-def main(argv=None) -> int:
+def _find_action(sub, token: str):
+    """The optional action a command-line token (``--k``, ``--speed-k``) refers to."""
+    actions = sub._option_string_actions
+    if token in actions:
+        return actions[token]
+    matches = {a for opt, a in actions.items() if opt.startswith(token) and token.startswith("--")}
+    return matches.pop() if len(matches) == 1 else None
+
+
+def _typed_values(sub, tokens) -> dict:
+    """``{dest: [text, ...]}``: the values exactly as typed after each flag."""
+    typed = {}
+    i = 0
+    while i < len(tokens):
+        tok = tokens[i]
+        if tok == "--":
+            break
+        if tok.startswith("--"):
+            name, eq, rest = tok.partition("=")
+            action = _find_action(sub, name)
+            if action is not None and action.nargs != 0:
+                if eq:
+                    typed[action.dest] = [rest]
+                else:
+                    n = action.nargs if isinstance(action.nargs, int) else 1
+                    if action.nargs in ("+", "*"):
+                        n = 0
+                        while i + 1 + n < len(tokens) and not tokens[i + 1 + n].startswith("--"):
+                            n += 1
+                    typed[action.dest] = list(tokens[i + 1:i + 1 + n])
+                    i += n
+        i += 1
+    return typed
+
+
+def _same(value, parsed, scale: float) -> bool:
+    """Whether an error's (SI) ``value`` is the flag's parsed value (in flag units)."""
+    if isinstance(parsed, str) or isinstance(value, str):
+        return str(value) == str(parsed)
+    try:
+        v, p = float(value), float(parsed) / scale
+    except (TypeError, ValueError):
+        return False
+    return v == p or (math.isfinite(v) and abs(v - p) <= 1e-12 * max(1.0, abs(v)))
+
+
+def cli_message(exc, sub, args, tokens) -> str:
+    """The one-line message for an :class:`InputError`, in the user's terms."""
+    from symsusp.core.errors import format_bounds, format_number
+    parameter, detail = getattr(exc, "parameter", None), getattr(exc, "detail", None)
+    if parameter is None or detail is None:
+        return _as_flag(str(exc), sub)
+    aliases = getattr(args, "_aliases", None) or {}
+    base, _, part = parameter.partition(" ")
+    scale, unit = 1.0, None
+    by_dest = {a.dest: a for a in sub._actions if a.option_strings}
+    if base.startswith("-"):
+        action = sub._option_string_actions.get(base)
+    elif parameter in aliases:
+        dest, scale, unit = aliases[parameter]
+        action, part = by_dest.get(dest), ""
+    else:
+        action, part = by_dest.get(parameter), ""
+    if action is None:
+        return str(exc)
+    flag = next((o for o in action.option_strings if o.startswith("--")),
+                action.option_strings[-1])
+    label = f"{flag} {part}" if part else flag
+    index = 0
+    if part and isinstance(action.metavar, tuple) and part in action.metavar:
+        index = action.metavar.index(part)
+    parsed = getattr(args, action.dest, None)
+    if isinstance(parsed, (list, tuple)):
+        parsed = parsed[index] if index < len(parsed) else None
+    typed = _typed_values(sub, tokens).get(action.dest)
+    if parsed is None or not _same(exc.value, parsed, scale):
+        return str(exc)   # about a value derived from, not typed as, this flag
+    shown = typed[index] if typed and index < len(typed) else f"{format_number(parsed)} " \
+        "(the default)"
+    if scale != 1.0:
+        if exc.bounds is not None:
+            lo, hi, lo_open, hi_open = exc.bounds
+            detail = (f"is outside the allowed range "
+                      f"{format_bounds(lo * scale, hi * scale, lo_open, hi_open)} {unit}")
+        else:
+            detail = f"({parameter} = {format_number(exc.value)} {exc.unit}) {detail}"
+    return f"{label} = {shown} {detail}".rstrip()
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: point stdout at /dev/null so the exit flush is silent."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _run(argv) -> int:
+    tokens = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(tokens)
+    except SystemExit as exc:      # argparse: --help (0) or a usage error (2)
+        return exc.code if isinstance(exc.code, int) else 2
+    from symsusp.core.errors import InputError
     try:
         code = args.func(args)
     except InputError as exc:
-        print(f"symsusp: error: {_as_flag(str(exc), parser, args)}", file=sys.stderr)
+        sub = _subcommand_parser(parser, args)
+        message = " ".join(cli_message(exc, sub, args, tokens).split())
+        print(f"symsusp: error: {message}", file=sys.stderr)
         return 2
+    except MemoryError:
+        print("symsusp: error: out of memory (make the job smaller)", file=sys.stderr)
+        return 2
+    except BrokenPipeError:
+        raise
+    except OSError as exc:
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(f"symsusp: error: {where}{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    return 0 if code is None else code
+
+
+def main(argv=None) -> int:
+    """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status.
+
+    0 success, 2 bad input (one line on stderr), 130 interrupted, 141 closed pipe.
+    """
+    try:
+        code = _run(argv)
+        sys.stdout.flush()
+        return code
     except KeyboardInterrupt:
         print("symsusp: interrupted", file=sys.stderr)
         return 130
-    return 0 if code is None else code
+    except BrokenPipeError:
+        _quiet_stdout()
+        return 141
 
 
 if __name__ == "__main__":

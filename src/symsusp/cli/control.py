@@ -3,15 +3,25 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
-from symsusp.cli import common_options, number
-from symsusp.core.errors import InputError, require_choice, require_range
-from symsusp.core.output import atomic_path, emit, progress
+from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.core import limits
+from symsusp.core.errors import require_choice, require_integer, require_range
+from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
 from symsusp.core.rig import load_rig
 
 EXCITATIONS = ("bump", "harmonic", "chirp", "road")
-FORMATS = ("png", "svg", "pdf")
+DEFAULT_DURATIONS = {"bump": 0.5, "harmonic": 6.0, "chirp": 70.0, "road": 10.0}
+"""Simulated time of each excitation when ``--duration`` is not given, s."""
+KMH, WH = 3.6, 3600.0       # km/h per m/s, J per W·h
+TIME_STEP = limits.Interval(0.0, 0.01, "s", note="controller period")
+BUMP_WIDTH = limits.Interval(0.0, 10.0, "m", note="speed-hump length")
+_ALIASES = dict(load_resistance="R_load", skyhook_damping="c_sky", minimum_damping="c_min",
+                maximum_damping="c_max", battery_capacity=("battery_wh", 1 / WH, "W·h"),
+                initial_energy="initial_energy_j", duration="duration",
+                time_step="time_step", speed=("speed_kmh", KMH, "km/h"),
+                width=("bump_width_mm", 1e3, "mm"), height=("bump_height_mm", 1e3, "mm"),
+                seed="seed")
 
 
 def _options(p):
@@ -46,6 +56,7 @@ def _options(p):
                    help="ISO 8608 road class (C)")
     p.add_argument("--seed", type=int, default=8608, help="random-road seed (8608)")
     common_options(p)
+    flag_aliases(p, **_ALIASES)
 
 
 def register(commands, optimize, chart):
@@ -60,20 +71,59 @@ def register(commands, optimize, chart):
     c.set_defaults(func=run_chart)
 
 
+def _check_length(flag, value, interval, scale=1.0, unit=None):
+    """As :func:`check`, saying that 0 gives an excitation of zero length."""
+    from symsusp.core.errors import InputError, format_bounds
+    if value == 0:
+        u = interval.unit if unit is None else unit
+        rng = format_bounds(interval.low * scale, interval.high * scale, interval.low_open,
+                            interval.high_open)
+        raise InputError(parameter=flag, value=value,
+                         detail=f"gives an excitation of zero length; allowed range {rng} {u}")
+    check(flag, value, interval, scale, unit)
+
+
+def _check_flags(args):
+    """Every flag in the user's units, before any work; returns the strategies."""
+    from symsusp.control.laws import STRATEGIES
+    from symsusp.control.runs import THESIS_FREQUENCIES
+    from symsusp.cli.stochastic import road_class
+    require_choice("--excitation", args.excitation, EXCITATIONS)
+    require_choice("--strategy", args.strategy, ("all",) + STRATEGIES)
+    strategies = list(STRATEGIES) if args.strategy == "all" else [args.strategy]
+    check("--time-step", args.time_step, TIME_STEP)
+    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    for flag, value in (("--c-sky", args.c_sky), ("--c-min", args.c_min),
+                        ("--c-max", args.c_max)):
+        if value is not None:
+            check(flag, value, limits.DAMPING)
+    check("--battery-wh", args.battery_wh, limits.BATTERY, 1 / WH, "W·h")
+    require_range("--initial-energy-j", args.initial_energy_j, 0.0, args.battery_wh * WH,
+                  low_open=False, unit="J (0 to the battery capacity)")
+    if args.duration is not None:
+        _check_length("--duration", args.duration, limits.DURATION)
+    _check_length("--bump-width-mm", args.bump_width_mm, BUMP_WIDTH, 1e3, "mm")
+    check("--bump-height-mm", args.bump_height_mm, limits.AMPLITUDE, 1e3, "mm")
+    if args.speed_kmh is not None:
+        _check_length("--speed-kmh", args.speed_kmh, limits.SPEED, KMH, "km/h")
+    road_class("--road-class", args.road_class)
+    require_integer("--seed", args.seed, limits.SEED.low, limits.SEED.high)
+    duration = DEFAULT_DURATIONS[args.excitation] if args.duration is None else args.duration
+    members = len(strategies) * (THESIS_FREQUENCIES.size if args.excitation == "harmonic"
+                                 else 1)
+    limits.require_size("--duration", duration, members * duration / args.time_step,
+                        limits.CONTROL_MEMBER_STEPS,
+                        f"member-steps ({members} strategy runs × duration / --time-step "
+                        f"{args.time_step:g} s)",
+                        "run fewer strategies (--strategy NAME), a shorter --duration or "
+                        "a longer --time-step, and join the results", unit="s")
+    return strategies
+
+
 def _setup(args):
     from symsusp.control import runs as control
-    from symsusp.control.laws import STRATEGIES, WH
-    require_choice("--excitation", args.excitation, EXCITATIONS)
-    if args.strategy != "all":
-        require_choice("--strategy", args.strategy, ("all",) + STRATEGIES)
-    strategies = list(STRATEGIES) if args.strategy == "all" else [args.strategy]
-    require_range("--time-step", args.time_step, 0.0, 0.01, unit="s")
-    if args.battery_wh <= 0:
-        raise InputError(f"--battery-wh = {args.battery_wh:g} W·h is outside the allowed "
-                         "range (0, inf) W·h")
-    if args.c_sky is not None and args.c_sky < 0:
-        raise InputError(f"--c-sky = {args.c_sky:g} N·s/m is outside the allowed range "
-                         "[0, inf) N·s/m")
+    from symsusp.cli.stochastic import road_class
+    strategies = _check_flags(args)
     rig = load_rig(args.rig)
     params = control.control_parameters(
         rig, load_resistance=args.R_load, skyhook_damping=args.c_sky,
@@ -81,18 +131,15 @@ def _setup(args):
         battery_capacity=args.battery_wh * WH, initial_energy=args.initial_energy_j)
     kw = {}
     if args.duration is not None:
-        if args.duration <= 0:
-            raise InputError(f"--duration = {args.duration:g} s is an excitation of zero "
-                             "length; allowed range (0, inf) s")
         kw["duration"] = args.duration
     if args.excitation == "bump":
         kw.update(width=args.bump_width_mm * 1e-3, height=args.bump_height_mm * 1e-3)
         if args.speed_kmh is not None:
-            kw["speed"] = args.speed_kmh / 3.6
+            kw["speed"] = args.speed_kmh / KMH
     elif args.excitation == "road":
-        kw.update(road_class=args.road_class, seed=args.seed)
+        kw.update(road_class=road_class("--road-class", args.road_class), seed=args.seed)
         if args.speed_kmh is not None:
-            kw["speed"] = args.speed_kmh / 3.6
+            kw["speed"] = args.speed_kmh / KMH
     if args.excitation != "harmonic":
         control.excitation(args.excitation, **kw)      # validate before any work
     return rig, params, strategies, kw
@@ -150,10 +197,7 @@ def run(args):
 
 def run_chart(args):
     from symsusp.plotting.control import control_chart
-    ext = Path(args.out).suffix.lower().lstrip(".")
-    if ext not in FORMATS:
-        raise InputError(f"--out {args.out!r}: extension {('.' + ext) if ext else '(none)'} "
-                         "is not one of .png, .svg, .pdf")
+    check_output_path(args.out, "--out", FIGURE_FORMATS)
     rig, params, strategies, kw = _setup(args)
     progress(f"chart control: {args.excitation} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:

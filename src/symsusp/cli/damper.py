@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import common_options, number
-from symsusp.core.errors import require_range
+from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.core import limits
 from symsusp.core.output import emit
 from symsusp.core.rig import load_rig
 
@@ -14,8 +14,9 @@ def register(commands, optimize, chart):
     p = commands.add_parser("damper", help="damping, inertance and damping ratio for a load "
                             "resistance (thesis Ch. 2, Table 2.2)")
     p.add_argument("--R-load", dest="R_load", type=number, required=True, metavar="OHM",
-                   help="load resistance R_load, Ω (≥ 0)")
+                   help="load resistance R_load, Ω (0 to 1e9)")
     common_options(p)
+    flag_aliases(p, load_resistance="R_load")
     p.set_defaults(func=run)
 
 
@@ -31,13 +32,12 @@ def damper_summary(rig, load_resistance: float) -> dict:
         "m_eq": float(eq.equivalent_mass),
         "inertance": rig.inertance,
         "c_max": rig.maximum_damping,
-        "f_n": float(eq.natural_frequency) / (2 * 3.141592653589793),
+        "f_n": float(eq.natural_frequency) / (2 * math.pi),
     }
 
 
 def run(args):
-    require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
-                  unit="Ω")
+    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
     rig = load_rig(args.rig)
     result = damper_summary(rig, args.R_load)
     units = {"R_load": "Ω", "c": "N·s/m", "c_eq": "N·s/m", "zeta_eq": "", "m_eq": "kg",

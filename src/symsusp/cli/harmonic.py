@@ -4,10 +4,16 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import common_options, number
-from symsusp.core.errors import InputError, require_positive, require_range
-from symsusp.core.output import emit, progress
-from symsusp.core.rig import load_rig
+from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.core import limits
+from symsusp.core.errors import require_choice, require_integer, require_range
+from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
+from symsusp.core.rig import ENVELOPE, load_rig
+
+BOUNCE_LIMIT = limits.Interval(0.0, 1000.0, "1", note="largest max |Z/Y| over the band")
+"""Allowed bounce limits (max stroke transmissibility), 1."""
+_ALIASES = dict(spring_constant="k", electrical_damping="c", load_resistance="R_load",
+                f_low="f_low", f_high="f_high", amplitude="amplitude")
 
 
 def _band_options(p):
@@ -44,14 +50,17 @@ def register(commands, optimize, chart):
     p.add_argument("--amplitude", type=number, default=0.01, metavar="M",
                    help="base excitation amplitude Y, m (default 0.01)")
     common_options(p)
+    flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_harmonic)
 
     o = optimize.add_parser("harmonic", help="global (k, c) optima for comfort and power "
                             "under a bounce limit, and the local optimum c per k (eq. 36-39)")
     _range_options(o)
     o.add_argument("--k-count", dest="k_count", type=int, default=8,
-                   help="number of spring constants for the local optima (default 8)")
+                   help="number of spring constants for the local optima (default 8, "
+                        f"at most {limits.HARMONIC_K_COUNT})")
     common_options(o)
+    flag_aliases(o, **_ALIASES)
     o.set_defaults(func=run_optimize)
 
     c = chart.add_parser("harmonic", help="design chart (Fig. 3.2) or another harmonic "
@@ -61,19 +70,26 @@ def register(commands, optimize, chart):
                    help="thesis figure: 3.2 (default), 3.3, 3.4, 3.5, 3.6, 2.7, 2.8, 2.9")
     _range_options(c)
     common_options(c)
+    flag_aliases(c, **_ALIASES)
     c.set_defaults(func=run_chart)
 
 
+def _check_band(args):
+    check("--f-low", args.f_low, limits.FREQUENCY)
+    check("--f-high", args.f_high, limits.FREQUENCY)
+    require_range("--f-high", args.f_high, args.f_low, math.inf, high_open=True, unit="Hz")
+
+
 def run_harmonic(args):
-    from symsusp.harmonic.analysis import band_rad, harmonic_summary
-    rig = load_rig(args.rig)
-    band_rad(args.f_low, args.f_high)
-    require_positive("--amplitude", args.amplitude, "m")
+    from symsusp.harmonic.analysis import harmonic_summary
+    _check_band(args)
+    check("--amplitude", args.amplitude, limits.AMPLITUDE)
     if args.k is not None:
-        require_positive("--k", args.k, "N/m")
+        check("--k", args.k, ENVELOPE["spring_constant"])
     if args.R_load is not None:
-        require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
-                      unit="Ω")
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    rig = load_rig(args.rig)
+    if args.R_load is not None:
         c = float(rig.electrical_damping(args.R_load))
     else:
         require_range("--c", args.c, 0.0, rig.maximum_damping,
@@ -83,41 +99,62 @@ def run_harmonic(args):
     units = {"k": "N/m", "c": "N·s/m", "R_load": "Ω", "f_low": "Hz", "f_high": "Hz",
              "amplitude": "m", "rms_a": "1/s²", "avg_p": "W/m²", "rms_acceleration": "m/s²",
              "avg_power": "W", "rms_relative_displacement": "m", "max_lambda": ""}
-    emit(result, args.json, [(k, v, units[k]) for k, v in result.items()])
+    data = result.to_dict()
+    emit(data, args.json, [(k, v, units[k]) for k, v in data.items()])
+
+
+def _check_pair(flag, pair, interval, unit):
+    if pair is None:
+        return
+    lo, hi = pair
+    check(f"{flag} A", lo, interval)
+    check(f"{flag} B", hi, interval)
+    require_range(f"{flag} B", hi, lo, math.inf, high_open=True, unit=f"{unit} (above A)")
+
+
+def _check_range_flags(args):
+    check("--bounce-limit", args.bounce_limit, BOUNCE_LIMIT)
+    _check_band(args)
+    _check_pair("--k-range", args.k_range, ENVELOPE["spring_constant"], "N/m")
+    _check_pair("--R-range", args.R_range, limits.LOAD_RESISTANCE, "Ω")
+    _check_pair("--c-range", args.c_range, limits.DAMPING, "N·s/m")
 
 
 def _ranges(args, rig):
     from symsusp.harmonic.optimize import harmonic_ranges
-    require_positive("--bounce-limit", args.bounce_limit)
+    if args.c_range is not None:
+        for part, value in zip(("A", "B"), args.c_range):
+            require_range(f"--c-range {part}", value, 0.0, rig.maximum_damping,
+                          unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
     return harmonic_ranges(rig, args.k_range, args.c_range, args.R_range, args.f_low,
                            args.f_high)
 
 
 def run_optimize(args):
     from symsusp.harmonic.optimize import harmonic_optimize
+    _check_range_flags(args)
+    require_integer("--k-count", args.k_count, 2, limits.HARMONIC_K_COUNT)
     rig = load_rig(args.rig)
     ranges = _ranges(args, rig)
-    if args.k_count < 2:
-        raise InputError(f"--k-count = {args.k_count} must be ≥ 2")
     result = harmonic_optimize(rig, ranges, args.bounce_limit, args.k_count)
     rows = []
     for goal in ("comfort", "power"):
-        b = result[goal]
-        rows += [(f"{goal}: k", b["k"], "N/m"), (f"{goal}: c", b["c"], "N·s/m"),
-                 (f"{goal}: R_load", b["R_load"], "Ω"), (f"{goal}: rms_a", b["rms_a"], "1/s²"),
-                 (f"{goal}: avg_p", b["avg_p"], "W/m²"),
-                 (f"{goal}: max_lambda", b["max_lambda"], "")]
-    for e in result["comfort"]["local"]:
-        rows.append((f"local k = {e['k']:.0f} N/m", f"comfort c = {e['comfort_c']:.1f}, "
-                     f"power c = {e['power_c']:.1f}", "N·s/m"))
-    emit(result, args.json, rows)
+        b = getattr(result, goal)
+        rows += [(f"{goal}: k", b.k, "N/m"), (f"{goal}: c", b.c, "N·s/m"),
+                 (f"{goal}: R_load", b.R_load, "Ω"), (f"{goal}: rms_a", b.rms_a, "1/s²"),
+                 (f"{goal}: avg_p", b.avg_p, "W/m²"),
+                 (f"{goal}: max_lambda", b.max_lambda, "")]
+    for e in result.comfort.local:
+        rows.append((f"local k = {e.k:.0f} N/m", f"comfort c = {e.comfort_c:.1f}, "
+                     f"power c = {e.power_c:.1f}", "N·s/m"))
+    emit(result.to_dict(), args.json, rows)
 
 
 def run_chart(args):
-    from symsusp.plotting.harmonic import FIGURES, chart_format, draw
-    chart_format(args.out)
-    if args.figure not in FIGURES:
-        raise InputError(f"--figure {args.figure!r} is not one of {', '.join(FIGURES)}")
+    from symsusp.plotting.harmonic import FIGURES, draw
+    check_output_path(args.out, "--out", FIGURE_FORMATS)
+    require_choice("--figure", args.figure, FIGURES)
+    _check_range_flags(args)
     rig = load_rig(args.rig)
     ranges = _ranges(args, rig)
     progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
@@ -126,5 +163,6 @@ def run_chart(args):
         kwargs["ranges"] = ranges
     if args.figure == "3.2":
         kwargs["bounce_limit"] = args.bounce_limit
-    path = draw(args.figure, rig, args.out, **kwargs)
-    emit({"out": str(path), "figure": args.figure}, args.json)
+    with atomic_path(args.out) as tmp:
+        draw(args.figure, rig, tmp, **kwargs)
+    emit({"out": str(args.out), "figure": args.figure}, args.json)

@@ -2,11 +2,26 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from symsusp.cli import common_options, number
-from symsusp.core.errors import InputError
-from symsusp.core.output import emit, progress
+from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.core import limits
+from symsusp.core.errors import require_choice, require_integer, require_range
+from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
+from symsusp.core.rig import ENVELOPE
+
+MU = limits.Interval(0.0, 100.0, "1", note="scaled damping")
+FORCING = limits.Interval(0.0, 1000.0, "1", note="scaled forcing")
+CUBIC = limits.Interval(-100.0, 100.0, "1", low_open=False, note="scaled cubic stiffness")
+SIGMA_MAX = 1000.0
+"""Largest detuning σ, 1 (ω* = 1 + εσ up to 1000 at ε ≈ 1)."""
+GAP = limits.Interval(0.0, 0.5, "m", note="clearance before the second spring")
+_ALIASES = dict(epsilon="epsilon", mu="mu", f="f", kN="kN", sigma="sigma",
+                points="points", k1="k1", k2="k2", amplitude="amplitude", gap="gap",
+                load_resistance="R_load", f_low="f_low", f_high="f_high")
+_ALIASES.update({"R-load": "R_load", "f-low": "f_low", "f-high": "f_high"})
 
 
 def register(commands, optimize, chart):
@@ -22,8 +37,10 @@ def register(commands, optimize, chart):
     g.add_argument("--sigma", type=number, help="detuning σ")
     g.add_argument("--sigma-range", type=number, nargs=2, metavar=("A", "B"),
                    help="sweep σ from A up to B and back")
-    d.add_argument("--points", type=int, default=301, help="σ points for --sigma-range")
+    d.add_argument("--points", type=int, default=301,
+                   help=f"σ points for --sigma-range (3 to {limits.DUFFING_POINTS})")
     common_options(d, rig=False)
+    flag_aliases(d, **_ALIASES)
     d.set_defaults(func=run_duffing)
 
     p = commands.add_parser("piecewise", help="piecewise-linear spring rig: bandwidth, E_p, "
@@ -32,6 +49,7 @@ def register(commands, optimize, chart):
     p.add_argument("--method", choices=("averaging", "numerical"), default="averaging",
                    help="averaging (eq. 155) or harmonic balance")
     common_options(p)
+    flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_piecewise)
 
     c = chart.add_parser("duffing", help="Fig. 5.4/5.6: frequency response, sweeps, HB")
@@ -39,13 +57,15 @@ def register(commands, optimize, chart):
     c.add_argument("--mu", type=number, default=1.51)
     c.add_argument("--f", type=number, default=19.10)
     c.add_argument("--kN", type=number, default=1.1)
-    c.add_argument("--out", required=True, metavar="FILE")
+    c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
     common_options(c, rig=False)
+    flag_aliases(c, **_ALIASES)
     c.set_defaults(func=run_chart_duffing)
     c = chart.add_parser("piecewise", help="Fig. 5.13/5.14: piecewise frequency response")
     _piecewise_options(c)
-    c.add_argument("--out", required=True, metavar="FILE")
+    c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
     common_options(c)
+    flag_aliases(c, **_ALIASES)
     c.set_defaults(func=run_chart_piecewise)
 
 
@@ -62,7 +82,16 @@ def _piecewise_options(p):
 
 def _duffing_params(args):
     from symsusp.nonlinear.duffing import DuffingParameters
+    require_range("--epsilon", args.epsilon, 0.0, 1.0, high_open=True)
+    check("--mu", args.mu, MU)
+    check("--f", args.f, FORCING)
+    check("--kN", args.kN, CUBIC)
     return DuffingParameters(args.epsilon, args.mu, args.f, args.kN)
+
+
+def _check_sigma(flag, value, epsilon):
+    require_range(flag, value, -1.0 / epsilon, SIGMA_MAX,
+                  unit=f"(ω* = 1 + εσ must be > 0 at ε = {epsilon!r})")
 
 
 def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
@@ -90,8 +119,7 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
     lo, hi = sigma_range
     D.check_sigma_range(lo, hi)
     D.check_sigma(p, lo, "sigma-range low")
-    if points < 3:
-        raise InputError(f"points = {points} is outside the allowed range [3, inf)")
+    require_integer("points", points, 3, limits.DUFFING_POINTS)
     s = np.linspace(lo, hi, points)
     up, g_up = D.mms_sweep(p, s)
     dn, g_dn = D.mms_sweep(p, s[::-1])
@@ -107,6 +135,14 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
 def run_duffing(args):
     """``symsusp duffing``: multiple scales and harmonic balance at σ or over a σ range."""
     p = _duffing_params(args)
+    if args.sigma is not None:
+        _check_sigma("--sigma", args.sigma, args.epsilon)
+    else:
+        lo, hi = args.sigma_range
+        _check_sigma("--sigma-range A", lo, args.epsilon)
+        _check_sigma("--sigma-range B", hi, args.epsilon)
+        require_range("--sigma-range B", hi, lo, math.inf, high_open=True, unit="(above A)")
+        require_integer("--points", args.points, 3, limits.DUFFING_POINTS)
     if args.sigma is not None:
         res = duffing_result(p, sigma=args.sigma)
         rows = [(f"MMS a (γ, {'stable' if b['stable'] else 'unstable'})",
@@ -126,6 +162,15 @@ def run_duffing(args):
 def _piecewise_rig(args):
     from symsusp.nonlinear.piecewise import PiecewiseRig, check_frequency_range
     from symsusp.core.rig import load_rig
+    check("--amplitude", args.amplitude, limits.AMPLITUDE)
+    check("--gap", args.gap, GAP)
+    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    check("--k1", args.k1, ENVELOPE["spring_constant"])
+    check("--k2", args.k2, limits.Interval(0.0, ENVELOPE["spring_constant"].high, "N/m",
+                                           low_open=False))
+    check("--f-low", args.f_low, limits.FREQUENCY)
+    check("--f-high", args.f_high, limits.FREQUENCY)
+    require_range("--f-high", args.f_high, args.f_low, math.inf, high_open=True, unit="Hz")
     pr = PiecewiseRig(load_rig(args.rig), args.k1, args.k2, args.amplitude, args.gap,
                       args.R_load)
     check_frequency_range(args.f_low, args.f_high)
@@ -135,6 +180,7 @@ def _piecewise_rig(args):
 def run_piecewise(args):
     """``symsusp piecewise``: bandwidth (Hz), E_p (W) and FoM (W·Hz), linear vs piecewise."""
     from symsusp.nonlinear.piecewise import summary
+    require_choice("--method", args.method, ("averaging", "numerical"))
     pr = _piecewise_rig(args)
     progress(f"piecewise: {args.method} over {args.f_low:g}-{args.f_high:g} Hz", args.quiet)
     res = summary(pr, args.f_low, args.f_high, args.method)
@@ -152,14 +198,20 @@ def run_piecewise(args):
 def run_chart_duffing(args):
     """``symsusp chart duffing``: Fig. 5.4/5.6-style frequency response to ``--out``."""
     from symsusp.plotting.nonlinear import duffing_response
+    check_output_path(args.out, "--out", FIGURE_FORMATS)
     p = _duffing_params(args)
     progress(f"chart duffing -> {args.out}", args.quiet)
-    duffing_response(args.out, p)
+    with atomic_path(args.out) as tmp:
+        duffing_response(tmp, p)
+    emit({"out": str(args.out), "figure": "duffing frequency response"}, args.json)
 
 
 def run_chart_piecewise(args):
     """``symsusp chart piecewise``: Fig. 5.13/5.14-style stroke response to ``--out``."""
     from symsusp.plotting.nonlinear import piecewise_response
+    check_output_path(args.out, "--out", FIGURE_FORMATS)
     pr = _piecewise_rig(args)
     progress(f"chart piecewise -> {args.out}", args.quiet)
-    piecewise_response(args.out, pr, np.linspace(args.f_low, args.f_high, 801))
+    with atomic_path(args.out) as tmp:
+        piecewise_response(tmp, pr, np.linspace(args.f_low, args.f_high, 801))
+    emit({"out": str(args.out), "figure": "piecewise frequency response"}, args.json)

@@ -6,7 +6,7 @@ import sys
 
 from symsusp.cli import common_options
 from symsusp.core.errors import InputError
-from symsusp.core.output import progress
+from symsusp.core.output import check_output_path, progress
 from symsusp.core.rig import load_rig
 
 
@@ -36,6 +36,7 @@ def run_reproduce(args):
         for name in args.only:
             if name not in known:
                 raise InputError(f"--only {name!r} is not a section; known: {', '.join(known)}")
+    check_output_path(args.out, "--out", directory=True)
     rig = load_rig(args.rig)
     path, failures = reproduce(args.out, rig, quiet=args.quiet, only=args.only)
     progress(f"wrote {path}", args.quiet)
@@ -48,6 +49,7 @@ def run_reproduce(args):
 
 def run_latex(args):
     from symsusp.report.latex import write
+    check_output_path(args.out, "--out", directory=True)
     path = write(args.out)
     progress(f"wrote {path}", args.quiet)
     return 0

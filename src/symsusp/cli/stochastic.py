@@ -7,15 +7,21 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import common_options, number
-from symsusp.core.errors import InputError, require_choice, require_positive, require_range
-from symsusp.core.output import atomic_path, emit, progress
-from symsusp.core.rig import load_rig
+from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.core import limits
+from symsusp.core.errors import InputError, require_choice, require_integer, require_range
+from symsusp.core.output import (FIGURE_FORMATS, atomic_path, check_output_path, emit,
+                                 progress)
+from symsusp.core.rig import ENVELOPE, load_rig
 
 UNITS = {"rms_a": "m/s²", "E_a2": "m²/s⁴", "E_zdot2": "m²/s²", "E_P": "W",
          "rms_relative_displacement": "m", "c_opt": "N·s/m", "R_load_opt": "Ω",
          "E_P_max": "W"}
 CLASSES = "ABCDEFGH"
+KMH = 3.6    # km/h per m/s
+_ALIASES = dict(speed=("speed_kmh", KMH, "km/h"), footprint="footprint", waviness="waviness",
+                spring_constant="k", electrical_damping="c", load_resistance="R_load",
+                duration="duration", sample_rate="sample_rate", seed="seed")
 
 
 def _road_options(p, need_class=True):
@@ -23,7 +29,7 @@ def _road_options(p, need_class=True):
         p.add_argument("--class", dest="road_class", required=True, metavar="A-H",
                        help="ISO 8608 road class")
         p.add_argument("--speed-kmh", dest="speed_kmh", type=number, required=True,
-                       metavar="KMH", help="vehicle speed, km/h (> 0)")
+                       metavar="KMH", help="vehicle speed, km/h (0 to 360)")
     p.add_argument("--class-level", dest="class_level", default="mean",
                    help="G_d(n0) of the class: mean (geometric, default), lower or upper")
     p.add_argument("--footprint", type=number, default=None, metavar="M",
@@ -45,6 +51,7 @@ def register(commands, optimize, chart):
                    help="electrical damping c, N·s/m (c_eq = c_f + c)")
     p.add_argument("--weighting", default="thesis", help="thesis (eq. 49) or iso2631 (W_k)")
     common_options(p)
+    flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_stochastic)
 
     o = optimize.add_parser("stochastic", help="global comfort/power optima and Pareto set "
@@ -52,26 +59,15 @@ def register(commands, optimize, chart):
     _situation_options(o)
     o.add_argument("--weighting", default="thesis", help="thesis or iso2631")
     common_options(o)
+    flag_aliases(o, **_ALIASES)
     o.set_defaults(func=run_optimize)
 
     c = chart.add_parser("stochastic", help="design chart of Fig. 4.1 for a situation")
     _situation_options(c)
     c.add_argument("--out", required=True, metavar="FILE", help="output file (.svg, .png, .pdf)")
     common_options(c)
+    flag_aliases(c, **_ALIASES)
     c.set_defaults(func=run_chart)
-
-    r = commands.add_parser("road", help="generate an ISO 8608 road profile in time (CSV)")
-    _road_options(r)
-    r.add_argument("--duration", type=number, default=60.0, metavar="S", help="seconds (> 0)")
-    r.add_argument("--seed", type=int, default=1, help="random seed")
-    r.add_argument("--sample-rate", dest="sample_rate", type=number, default=1000.0,
-                   metavar="HZ", help="samples per second")
-    r.add_argument("--method", default="harmonic",
-                   help="harmonic (random-phase superposition, any waviness) or white-noise "
-                        "(eq. 72, w = 2)")
-    r.add_argument("--out", required=True, metavar="FILE.csv", help="output CSV file")
-    common_options(r, rig=False)
-    r.set_defaults(func=run_road)
 
 
 def _situation_options(p):
@@ -85,40 +81,58 @@ def _situation_options(p):
                    metavar=("LOW", "HIGH"), help="load resistances, Ω (default 5 640)")
 
 
+def road_class(flag: str, text: str) -> str:
+    """An ISO 8608 class letter from the command line (``c`` or ``C``), upper case."""
+    name = str(text).strip().upper()
+    require_choice(flag, name if name in CLASSES else text, tuple(CLASSES))
+    return name
+
+
+def _check_road_flags(args):
+    from symsusp.roads import iso8608 as road_mod
+    road_class("--class", args.road_class)
+    require_choice("--class-level", args.class_level, road_mod.CLASS_LEVELS)
+    check("--speed-kmh", args.speed_kmh, limits.SPEED, KMH, "km/h")
+    if args.footprint is not None:
+        check("--footprint", args.footprint, limits.FOOTPRINT)
+    require_range("--waviness", args.waviness, 0.0, 10.0)
+
+
 def _road_from_args(args):
     from symsusp.roads import iso8608 as road_mod
     from symsusp.stochastic.analysis import Road
-    name = str(args.road_class).upper()
-    require_choice("--class", name if name in CLASSES else args.road_class, tuple(CLASSES))
-    require_choice("--class-level", args.class_level, road_mod.CLASS_LEVELS)
-    require_positive("--speed-kmh", args.speed_kmh, "km/h")
+    _check_road_flags(args)
     footprint = road_mod.DEFAULT_FOOTPRINT if args.footprint is None else args.footprint
-    require_positive("--footprint", footprint, "m")
-    require_range("--waviness", args.waviness, 0.0, 10.0)
-    return Road.from_class(name, args.speed_kmh / 3.6, footprint, args.class_level,
-                           args.waviness)
+    return Road.from_class(road_class("--class", args.road_class), args.speed_kmh / KMH,
+                           footprint, args.class_level, args.waviness)
 
 
 def run_stochastic(args):
     from symsusp.roads import iso8608 as road_mod
     from symsusp.stochastic.analysis import summary
     require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
+    _check_road_flags(args)
+    if args.waviness != 2.0:
+        raise InputError(parameter="--waviness", value=args.waviness,
+                         detail="is outside the closed-form range [2, 2] (the spectrum is "
+                                "not rational); use `symsusp road` and a time-domain "
+                                "simulation")
+    if args.k is not None:
+        check("--k", args.k, ENVELOPE["spring_constant"])
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
     road = _road_from_args(args)
-    if road.waviness != 2.0:
-        raise InputError(f"--waviness = {road.waviness:g} is outside the closed-form range "
-                         "[2, 2] (the spectrum is not rational); use `symsusp road` and a "
-                         "time-domain simulation")
     rig = load_rig(args.rig)
     k = rig.spring_constant if args.k is None else args.k
     if args.R_load is not None:
-        require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
-                      unit="Ω")
         c = float(rig.electrical_damping(args.R_load))
     else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
         c = args.c
-    result = {"road_class": args.road_class.upper(),
+    result = {"road_class": road_class("--class", args.road_class),
               "speed": road.speed, "footprint": road.footprint, "k": k, "c": c}
-    result.update(summary(rig, road, k, c, weighting=args.weighting))
+    result.update(summary(rig, road, k, c, weighting=args.weighting).to_dict())
     units = dict(UNITS, speed="m/s", footprint="m", k="N/m", c="N·s/m")
     emit(result, args.json, [(key, v, units.get(key, "")) for key, v in result.items()])
 
@@ -128,7 +142,7 @@ def _situation_from_args(args):
     from symsusp.stochastic.analysis import situation
     sit = situation(args.situation)
     footprint = road_mod.DEFAULT_FOOTPRINT if args.footprint is None else args.footprint
-    require_positive("--footprint", footprint, "m")
+    check("--footprint", footprint, limits.FOOTPRINT)
     return sit, sit.road(footprint)
 
 
@@ -137,15 +151,17 @@ def _ranges(args, rig):
     k_range = None
     if args.k_range is not None:
         lo, hi = args.k_range
-        require_positive("--k-range LOW", lo, "N/m")
-        require_range("--k-range HIGH", hi, lo, math.inf, unit="N/m")
+        check("--k-range LOW", lo, ENVELOPE["spring_constant"])
+        check("--k-range HIGH", hi, ENVELOPE["spring_constant"])
+        require_range("--k-range HIGH", hi, lo, math.inf, high_open=True,
+                      unit="N/m (above LOW)")
         k_range = (lo, hi)
     r_range = DEFAULT_LOAD_RANGE
     if args.R_range is not None:
         lo, hi = args.R_range
-        require_range("--R-range LOW", lo, 0.0, math.inf, low_open=False, high_open=True,
-                      unit="Ω")
-        require_range("--R-range HIGH", hi, lo, math.inf, unit="Ω")
+        check("--R-range LOW", lo, limits.LOAD_RESISTANCE)
+        check("--R-range HIGH", hi, limits.LOAD_RESISTANCE)
+        require_range("--R-range HIGH", hi, lo, math.inf, high_open=True, unit="Ω (above LOW)")
         r_range = (lo, hi)
     return k_range, damping_range(rig, r_range)
 
@@ -159,7 +175,7 @@ def run_optimize(args):
     k_range, c_range = _ranges(args, rig)
     result = optimize(rig, road, k_range, c_range, weighting=args.weighting)
     result = {"situation": sit.key, "road_class": sit.road_class, "speed": road.speed,
-              "footprint": road.footprint, **result}
+              "footprint": road.footprint, **result.to_dict()}
     rows = [("situation", sit.title, ""), ("comfort k", result["comfort"]["k"], "N/m"),
             ("comfort c", result["comfort"]["c"], "N·s/m"),
             ("comfort rms_a", result["comfort"]["rms_a"], "m/s²"),
@@ -171,6 +187,7 @@ def run_optimize(args):
 
 def run_chart(args):
     from symsusp.plotting.stochastic import design_chart
+    check_output_path(args.out, "--out", FIGURE_FORMATS)
     sit, road = _situation_from_args(args)
     rig = load_rig(args.rig)
     k_range, c_range = _ranges(args, rig)
@@ -180,25 +197,21 @@ def run_chart(args):
     emit({"out": str(args.out), "situation": sit.key}, args.json)
 
 
-def run_road(args):
-    import numpy as np
+def check_time_road_flags(args):
+    """Checks of ``symsusp road`` (a road in time) before any work, in the user's units.
 
-    from symsusp.roads import iso8608 as road_mod
-    require_choice("--method", args.method, ("harmonic", "white-noise"))
-    road = _road_from_args(args)
-    require_positive("--duration", args.duration, "s")
-    require_positive("--sample-rate", args.sample_rate, "Hz")
-    if args.method == "white-noise":
-        if road.waviness != 2.0:
-            raise InputError(f"--waviness = {road.waviness:g} is outside the range [2, 2] of "
-                             "the white-noise method; use --method harmonic")
-        t, y, v = road_mod.white_noise_profile(road.speed, road.roughness, args.duration,
-                                               args.sample_rate, args.seed)
-    else:
-        t, y, v = road_mod.harmonic_profile(road.speed, road.roughness, args.duration,
-                                            args.sample_rate, args.seed, road.waviness)
-    with atomic_path(args.out) as tmp:
-        np.savetxt(tmp, np.column_stack([t, y, v]), delimiter=",", fmt="%.9g",
-                   header="time_s,displacement_m,velocity_m_per_s", comments="")
-    emit({"out": str(args.out), "samples": int(t.size), "rms_displacement": float(np.std(y)),
-          "rms_velocity": float(np.std(v))}, args.json)
+    ``args`` has ``out``, ``road_class``, ``class_level``, ``speed_kmh``, ``footprint``,
+    ``waviness``, ``duration`` (s), ``sample_rate`` (Hz) and ``seed``: the output path is
+    writable, every value in its physical range, the seed a non-negative integer and
+    duration × sample rate within :data:`symsusp.core.limits.ROAD_SAMPLES`.
+    """
+    check_output_path(args.out, "--out")
+    _check_road_flags(args)
+    check("--duration", args.duration, limits.DURATION)
+    check("--sample-rate", args.sample_rate, limits.SAMPLE_RATE)
+    require_integer("--seed", args.seed, limits.SEED.low, limits.SEED.high)
+    samples = args.duration * args.sample_rate
+    limits.require_size("--duration", args.duration, samples, limits.ROAD_SAMPLES,
+                        f"samples at --sample-rate {args.sample_rate:g} Hz",
+                        "generate several shorter records (different --seed values) or "
+                        "lower --sample-rate", unit="s")

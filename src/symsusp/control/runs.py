@@ -24,6 +24,7 @@ import numpy as np
 
 from symsusp.control.laws import (STRATEGIES, ControlParameters, law_table)
 from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
 from symsusp.control.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
 from symsusp.generated import control as _ctl
 from symsusp.control.engine import WEIGHTS, integrate, node_states
@@ -308,6 +309,13 @@ def simulate_strategies(rig, strategies, excitations, params, time_step=DEFAULT_
     strategies = list(strategies)
     for s in strategies:
         require_choice("strategy", s, STRATEGIES)
+    require_range("time_step", time_step, 0.0, 0.01, unit="s")
+    longest = max((e.duration for e in excitations), default=0.0)
+    require_size("duration", longest,
+                 len(strategies) * len(excitations) * longest / time_step,
+                 CONTROL_MEMBER_STEPS, "member-steps (strategies × excitations × duration / "
+                 "time_step)", "simulate fewer strategies or excitations, or shorter ones, "
+                 "per call", unit="s")
     if params.skyhook_damping > rig.maximum_damping and "self-powered" in strategies:
         raise InputError(f"skyhook_damping = {params.skyhook_damping:g} N·s/m is above "
                          f"c_max = {rig.maximum_damping:g} N·s/m: the self-powered "

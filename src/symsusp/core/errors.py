@@ -1,7 +1,13 @@
 """The one exception type for errors a user can cause, and the checks that raise it.
 
 Every message names the parameter, its value and the allowed range, in one line. The CLI
-prints it on stderr and exits with status 2.
+prints it on stderr and exits with status 2. An :class:`InputError` raised by the checks
+below also carries that information as attributes (``parameter``, ``value``, ``detail``,
+``bounds``, ``unit``), so the CLI can name the flag the user typed and the value as typed
+without parsing the message.
+
+Numbers are printed with enough digits to round-trip (``0.99999999`` stays
+``0.99999999``, never ``1``), so a message cannot contradict itself.
 """
 
 from __future__ import annotations
@@ -11,14 +17,83 @@ import math
 import numpy as np
 
 
-class InputError(ValueError):
-    """Bad user input: a parameter outside its allowed range, a malformed file, ..."""
+def format_number(value) -> str:
+    """A number as text that round-trips: ``12``, ``0.95``, ``1e+300``, ``inf``.
+
+    Integral floats below 1e15 print without a decimal point; others use ``repr`` (the
+    shortest text that reads back as the same float).
+    """
+    if isinstance(value, (bool, np.bool_)):
+        return str(bool(value))
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        return repr(value)
+    if math.isnan(x):
+        return "nan"
+    if math.isinf(x):
+        return "inf" if x > 0 else "-inf"
+    if x.is_integer() and abs(x) < 1e15:
+        return str(int(x))
+    return repr(x)
 
 
 def _fmt(value) -> str:
-    if isinstance(value, float):
-        return f"{value:g}"
-    return repr(value) if isinstance(value, str) else str(value)
+    if isinstance(value, str):
+        return repr(value)
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        return format_number(value)
+    return str(value)
+
+
+def format_bounds(low, high, low_open=True, high_open=False) -> str:
+    """The interval as text: ``(0, 1]``, ``[0, inf)``."""
+    lb = "(" if low_open else "["
+    hb = ")" if high_open else "]"
+    return f"{lb}{format_number(low)}, {format_number(high)}{hb}"
+
+
+class InputError(ValueError):
+    """Bad user input: a parameter outside its allowed range, a malformed file, ...
+
+    Parameters
+    ----------
+    message : str, optional
+        The whole one-line message. When omitted it is composed as
+        ``f"{parameter} = {value} {detail}"``.
+    parameter : str, optional
+        Name of the offending parameter as the raising layer knows it (an API argument
+        such as ``speed``, a rig key, or a CLI flag such as ``--k-range LOW``).
+    value : optional
+        The offending value, in the raising layer's units (SI below the CLI).
+    detail : str, optional
+        What is wrong, after ``parameter = value``: ``is outside the allowed range
+        (0, 1]``.
+    bounds : (low, high, low_open, high_open), optional
+        The allowed interval, when there is one (in the units of ``value``).
+    unit : str
+        Unit of ``value`` and ``bounds``.
+
+    Attributes
+    ----------
+    parameter, value, detail, bounds, unit
+        As given (None where not known).
+    """
+
+    def __init__(self, message: str | None = None, *, parameter: str | None = None,
+                 value=None, detail: str | None = None, bounds=None, unit: str = ""):
+        if message is None:
+            if parameter is None or detail is None:
+                raise TypeError("InputError needs a message, or parameter and detail")
+            message = f"{parameter} = {_fmt(value)} {detail}"
+        super().__init__(message)
+        self.parameter = parameter
+        self.value = value
+        self.detail = detail
+        self.bounds = bounds
+        self.unit = unit
 
 
 def require_finite(name: str, value) -> None:
@@ -26,10 +101,10 @@ def require_finite(name: str, value) -> None:
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):
-        raise InputError(f"{name} = {_fmt(value)} is not a number") from None
+        raise InputError(parameter=name, value=value, detail="is not a number") from None
     if not np.all(np.isfinite(arr)):
-        bad = arr[~np.isfinite(arr)].flat[0] if arr.ndim else arr
-        raise InputError(f"{name} = {_fmt(float(bad))} must be a finite number")
+        bad = float(arr[~np.isfinite(arr)].flat[0]) if arr.ndim else float(arr)
+        raise InputError(parameter=name, value=bad, detail="must be a finite number")
 
 
 def require_range(name: str, value, low=-math.inf, high=math.inf, *,
@@ -56,11 +131,11 @@ def require_range(name: str, value, low=-math.inf, high=math.inf, *,
     ok = lo_ok & hi_ok
     if not np.all(ok):
         bad = float(arr[~ok].flat[0]) if arr.ndim else float(arr)
-        lb = "(" if low_open else "["
-        hb = ")" if high_open else "]"
-        rng = f"{lb}{_fmt(float(low))}, {_fmt(float(high))}{hb}"
-        unit = f" {unit}" if unit else ""
-        raise InputError(f"{name} = {_fmt(bad)} is outside the allowed range {rng}{unit}")
+        rng = format_bounds(float(low), float(high), low_open, high_open)
+        suffix = f" {unit}" if unit else ""
+        raise InputError(parameter=name, value=bad,
+                         detail=f"is outside the allowed range {rng}{suffix}",
+                         bounds=(float(low), float(high), low_open, high_open), unit=unit)
 
 
 def require_positive(name: str, value, unit: str = "") -> None:
@@ -71,4 +146,19 @@ def require_positive(name: str, value, unit: str = "") -> None:
 def require_choice(name: str, value, choices) -> None:
     """Raise :class:`InputError` unless ``value`` is one of ``choices``."""
     if value not in choices:
-        raise InputError(f"{name} = {_fmt(value)} is not one of {', '.join(map(str, choices))}")
+        raise InputError(parameter=name, value=value,
+                         detail=f"is not one of {', '.join(map(str, choices))}")
+
+
+def require_integer(name: str, value, low=-math.inf, high=math.inf, unit: str = "") -> int:
+    """Raise :class:`InputError` unless ``value`` is an integer in ``[low, high]``.
+
+    Returns the value as a Python ``int``.
+    """
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        else:
+            raise InputError(parameter=name, value=value, detail="must be an integer")
+    require_range(name, value, low, high, low_open=False, unit=unit)
+    return int(value)

@@ -2,22 +2,126 @@
 
 The default is thesis Table 2.1. A rig file is a TOML table whose keys are the field
 names of :class:`Rig` (SI units); any key not given keeps its Table 2.1 value.
+
+The rig envelope
+----------------
+:data:`ENVELOPE` is the physically meaningful range of every parameter, from a bench-top
+lab rig to a heavy-vehicle corner; :class:`Rig` refuses anything outside it (at every
+edge: the public API, rig files and the CLI all construct a :class:`Rig`). Where the
+bounds come from:
+
+=====================  ======================  =============================================
+parameter              envelope                source of the bounds
+=====================  ======================  =============================================
+sprung_mass            [1, 4000] kg            1 kg bench-top shaker mass; 4 t: a loaded
+                                               truck/bus axle end (quarter of a 16 t truck)
+spring_constant(s)     [100, 1e7] N/m          soft lab spring; stiffest truck leaf spring
+                                               per corner ~ 1-2 MN/m, with margin
+inherent_damping       [0, 1e5] N·s/m          0: ideal bearings; heavy-vehicle dampers
+                                               reach ~ 5e4 N·s/m
+motor_inertia          [0, 1e-2] kg·m²         0: neglected; micro motors (0.1 g·cm²) to
+                                               large servo motors (100 kg·cm²)
+torque_constant,       [1e-3, 10] N·m/A, V·s   catalogue DC machines (mW to ~ 10 kW)
+back_emf_constant
+internal_resistance    [1e-3, 1e3] Ω           large machines (mΩ) to micro motors (kΩ)
+gearhead_inertia,      [0, 1e-2] kg·m²         0: no gearhead / screw inertia neglected
+screw_inertia
+gear_ratio             [1, 500]                direct drive to a multi-stage planetary
+gearhead_efficiency,   [0.1, 1]                below 0.1 no catalogue gearhead or ball
+screw_efficiency                               screw is built; 1: lossless
+screw_lead             [1e-3, 0.5] m/rev       1 mm fine-pitch to high-helix screws
+=====================  ======================  =============================================
+
+Derived constraints (:data:`DERIVED_ENVELOPE`): ``spring_constant_low <
+spring_constant_high``, and the natural frequency √(k/(m + m'))/2π of each of the three
+spring constants is in [0.05, 100] Hz (cars ~ 1-1.5 Hz, trucks ~ 2-3 Hz, lab rigs up to
+~ 20 Hz; the wide margins keep rigs with a very large inertance m' -- a fine screw lead
+and a high gear ratio -- inside). :data:`ENVELOPE_CORNERS` lists rigs at
+the corners (light, heavy, soft, stiff, no inherent damping) for tests and the report.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
 
-from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.errors import InputError, format_bounds, format_number, require_range
+from symsusp.core.limits import Interval
 from symsusp.generated import damper as _damper
 
 _G_CM2 = 1e-7  # 1 g·cm² in kg·m²
+
+_SPRING = Interval(100.0, 1e7, "N/m", low_open=False, note="soft lab spring to the "
+                   "stiffest heavy-vehicle corner")
+_INERTIA = Interval(0.0, 1e-2, "kg·m²", low_open=False, note="0: neglected")
+_EFFICIENCY = Interval(0.1, 1.0, "1", low_open=False, note="catalogue gearheads and screws")
+ENVELOPE = {
+    "sprung_mass": Interval(1.0, 4000.0, "kg", low_open=False,
+                            note="bench-top rig to a loaded truck axle end"),
+    "spring_constant": _SPRING,
+    "spring_constant_low": _SPRING,
+    "spring_constant_high": _SPRING,
+    "inherent_damping": Interval(0.0, 1e5, "N·s/m", low_open=False,
+                                 note="ideal bearings to heavy-vehicle dampers"),
+    "motor_inertia": Interval(0.0, 1e-2, "kg·m²", low_open=False,
+                              note="0: neglected; micro motors to large servo motors"),
+    "torque_constant": Interval(1e-3, 10.0, "N·m/A", low_open=False,
+                                note="catalogue DC machines"),
+    "back_emf_constant": Interval(1e-3, 10.0, "V·s/rad", low_open=False,
+                                  note="catalogue DC machines"),
+    "internal_resistance": Interval(1e-3, 1e3, "Ω", low_open=False,
+                                    note="large machines to micro motors"),
+    "gearhead_inertia": _INERTIA,
+    "gear_ratio": Interval(1.0, 500.0, "1", low_open=False,
+                           note="direct drive to multi-stage planetary"),
+    "gearhead_efficiency": _EFFICIENCY,
+    "screw_inertia": _INERTIA,
+    "screw_lead": Interval(1e-3, 0.5, "m/rev", low_open=False,
+                           note="fine-pitch to high-helix ball screws"),
+    "screw_efficiency": _EFFICIENCY,
+}
+"""The rig envelope: the physically meaningful range of each :class:`Rig` field (SI)."""
+
+DERIVED_ENVELOPE = {
+    "natural_frequency": Interval(0.05, 100.0, "Hz", low_open=False,
+                                  note="√(k/(m + m'))/2π for k, k_low and k_high"),
+}
+"""Constraints on combinations of fields (checked after :data:`ENVELOPE`)."""
+
+
+def _outside(name, value, interval, context=None):
+    unit = "" if interval.unit == "1" else interval.unit
+    rng = format_bounds(interval.low, interval.high, interval.low_open, interval.high_open)
+    suffix = f" {unit}" if unit else ""
+    return InputError(parameter=name, value=value,
+                      detail=f"is outside the allowed range {rng}{suffix} of the rig "
+                             f"envelope ({context or interval.note})",
+                      bounds=(interval.low, interval.high, interval.low_open,
+                              interval.high_open), unit=unit)
+
+
+def _in(value, interval) -> bool:
+    lo = value > interval.low if interval.low_open else value >= interval.low
+    hi = value < interval.high if interval.high_open else value <= interval.high
+    return bool(lo and hi)
+
+
+def _as_number(name, value, unit):
+    """``value`` as a float if it is a real number (Python or NumPy), else InputError."""
+    if isinstance(value, np.ndarray) and value.ndim == 0:
+        value = value[()]
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
+        raise InputError(parameter=name, value=value, detail=f"must be a number ({unit})")
+    x = float(value)
+    if not math.isfinite(x):
+        raise InputError(parameter=name, value=x, detail="must be a finite number")
+    return x
 
 
 @dataclass(frozen=True)
@@ -82,25 +186,25 @@ class Rig:
     }
 
     def __post_init__(self):
+        """Validate against :data:`ENVELOPE` and :data:`DERIVED_ENVELOPE` (floats kept)."""
         for f in fields(self):
-            value = getattr(self, f.name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise InputError(f"{f.name} = {value!r} must be a number "
-                                 f"({self._UNITS[f.name]})")
-            object.__setattr__(self, f.name, float(value))
-        for name in ("sprung_mass", "spring_constant", "spring_constant_low",
-                     "spring_constant_high", "motor_inertia", "torque_constant",
-                     "back_emf_constant", "internal_resistance", "gear_ratio", "screw_lead"):
-            require_positive(name, getattr(self, name), self._UNITS[name])
-        for name in ("inherent_damping", "gearhead_inertia", "screw_inertia"):
-            require_range(name, getattr(self, name), 0.0, math.inf, low_open=False,
-                          high_open=True, unit=self._UNITS[name])
-        for name in ("gearhead_efficiency", "screw_efficiency"):
-            require_range(name, getattr(self, name), 0.0, 1.0)
+            value = _as_number(f.name, getattr(self, f.name), self._UNITS[f.name])
+            object.__setattr__(self, f.name, value)
+            if not _in(value, ENVELOPE[f.name]):
+                raise _outside(f.name, value, ENVELOPE[f.name])
         if self.spring_constant_low >= self.spring_constant_high:
             raise InputError(
-                f"spring_constant_low = {self.spring_constant_low:g} must be below "
-                f"spring_constant_high = {self.spring_constant_high:g} N/m")
+                parameter="spring_constant_low", value=self.spring_constant_low,
+                detail=f"N/m must be below spring_constant_high = "
+                       f"{format_number(self.spring_constant_high)} N/m",
+                bounds=(0.0, self.spring_constant_high, True, True), unit="N/m")
+        for name in ("spring_constant", "spring_constant_low", "spring_constant_high"):
+            k = getattr(self, name)
+            f_n = math.sqrt(k / self.equivalent_mass) / (2 * math.pi)
+            if not _in(f_n, DERIVED_ENVELOPE["natural_frequency"]):
+                raise _outside(f"natural frequency with {name} = {format_number(k)} N/m",
+                               float(f"{f_n:.6g}"), DERIVED_ENVELOPE["natural_frequency"],
+                               f"m + m' = {self.equivalent_mass:.6g} kg")
 
     # -- construction -------------------------------------------------------------------
     @classmethod
@@ -118,8 +222,17 @@ class Rig:
         except FileNotFoundError:
             raise InputError(f"rig file {str(path)!r} does not exist") from None
         except (tomllib.TOMLDecodeError, UnicodeDecodeError) as exc:
-            raise InputError(f"rig file {str(path)!r} is not valid TOML: {exc}") from None
-        return cls.from_mapping(data, source=str(path))
+            raise InputError(f"rig file {str(path)!r} is not valid TOML: "
+                             f"{' '.join(str(exc).split())}") from None
+        except OSError as exc:
+            raise InputError(f"rig file {str(path)!r} cannot be read: "
+                             f"{exc.strerror or exc}") from None
+        try:
+            return cls.from_mapping(data, source=str(path))
+        except InputError as exc:
+            raise InputError(f"rig file {str(path)!r}: {exc}", parameter=exc.parameter,
+                             value=exc.value, detail=exc.detail, bounds=exc.bounds,
+                             unit=exc.unit) from None
 
     @classmethod
     def from_mapping(cls, data: dict, source: str = "rig") -> "Rig":
@@ -207,10 +320,23 @@ class Rig:
 DEFAULT_RIG = Rig()
 """Thesis Table 2.1."""
 
+ENVELOPE_CORNERS = {
+    "light": {"sprung_mass": 2.0},
+    "heavy": {"sprung_mass": 4000.0, "spring_constant": 1e6, "spring_constant_low": 5e5,
+              "spring_constant_high": 2e6, "inherent_damping": 5000.0},
+    "soft": {"spring_constant": 2000.0, "spring_constant_low": 1000.0,
+             "spring_constant_high": 5000.0},
+    "stiff": {"spring_constant": 1e6, "spring_constant_low": 5e5,
+              "spring_constant_high": 2e6},
+    "undamped": {"inherent_damping": 0.0},
+}
+"""Rigs at the corners of the envelope, as changes to Table 2.1 (``Rig(**changes)``)."""
+
 
 def load_rig(path=None) -> Rig:
     """The rig from ``path`` (a TOML file), or Table 2.1 when ``path`` is None."""
     return DEFAULT_RIG if path is None else Rig.from_toml(path)
 
 
-__all__ = ["DEFAULT_RIG", "Rig", "load_rig"]
+__all__ = ["DEFAULT_RIG", "DERIVED_ENVELOPE", "ENVELOPE", "ENVELOPE_CORNERS", "Rig",
+           "load_rig"]

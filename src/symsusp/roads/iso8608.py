@@ -21,6 +21,7 @@ import math
 import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_positive, require_range
+from symsusp.core.limits import ROAD_SAMPLES, require_size
 
 REFERENCE_SPATIAL_FREQUENCY = 0.1
 """n0 of ISO 8608, cycle/m."""
@@ -159,9 +160,9 @@ def _check_generation(speed, roughness, duration, sample_rate):
     if n < 16:
         raise InputError(f"duration × sample_rate = {n} samples is outside the allowed "
                          "range [16, ∞)")
-    if n > 50_000_000:
-        raise InputError(f"duration × sample_rate = {n} samples is outside the allowed "
-                         "range [16, 5e7]")
+    require_size("duration", duration, n, ROAD_SAMPLES,
+                 f"samples (duration × sample_rate {sample_rate!r} Hz)",
+                 "generate several shorter records with different seeds", unit="s")
     return n
 
 

@@ -19,7 +19,9 @@ import numpy as np
 
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
-from symsusp.core.errors import InputError, require_choice, require_finite
+from symsusp.core.errors import InputError, require_choice, require_finite, require_range
+from symsusp.core.result import Result
+from symsusp.core.rig import ENVELOPE
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
 from symsusp.core.polyroots import (QuarticWorkspace, companion_roots, monic_quartic_real_roots,
@@ -612,8 +614,16 @@ def _nan_none(x):
 
 
 def summary(rig, road: Road, spring_constant: float, electrical_damping: float,
-            weighting: str = "thesis") -> dict:
-    """The ``symsusp stochastic`` contract for one (k, c) point (SI units)."""
+            weighting: str = "thesis") -> StochasticSummary:
+    """The ``symsusp stochastic`` contract for one (k, c) point (SI units; see
+    :class:`StochasticSummary`).
+
+    ``electrical_damping`` must be in [0, c_max] (what a load resistance realises: the
+    harvested power of a larger c would be negative).
+    """
+    ENVELOPE["spring_constant"].check("spring_constant", spring_constant)
+    require_range("electrical_damping", electrical_damping, 0.0, rig.maximum_damping,
+                  low_open=False, unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
     m = metrics(rig, road, spring_constant, electrical_damping, weighting=weighting)
     c_opt = float(power_optimal_damping(rig, road, spring_constant))
     r_opt = float(load_resistance_for(rig, c_opt))
