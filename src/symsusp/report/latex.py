@@ -217,7 +217,7 @@ def _items(s: str) -> list[str]:
 _OPERATORS = ("+", "-", "=")
 
 
-def _open(item: str) -> list[str] | None:
+def _open(item: str, width: float = LINE_WIDTH) -> list[str] | None:
     """Rewrite one wide factor as items with break points inside; None if it cannot."""
     if item.startswith("\\left"):
         end = _left_end(item, 0)
@@ -236,7 +236,9 @@ def _open(item: str) -> list[str] | None:
         if k != len(item):
             return None
         num, den = item[6:j - 1], item[j + 1:k - 1]
-        if _width(den) <= LINE_WIDTH / 2:
+        if num.strip() == "1":
+            return ["\\Bigl["] + _items(den) + ["\\Bigr]^{-1}"] if _width(den) > width / 2 else None
+        if _width(den) <= width / 2:
             return [f"\\frac{{1}}{{{den}}}", "\\Bigl["] + _items(num) + ["\\Bigr]"]
         return (["\\Bigl["] + _items(num) + ["\\Bigr]", "\\Bigm/", "\\Bigl["] + _items(den)
                 + ["\\Bigr]"])
@@ -258,15 +260,16 @@ def _terms(items: list[str]) -> list[list[str]]:
     return terms
 
 
-def _expand(items: list[str]) -> list[str]:
-    """Open the widest factor of every term too wide for a line, until all fit or none opens."""
+def _expand(items: list[str], width: float = LINE_WIDTH) -> list[str]:
+    """Open the widest factor of every term wider than ``width`` (pt), until all fit or
+    none opens."""
     out = []
     for term in _terms(items):
-        if sum(_width(x) for x in term) > LINE_WIDTH:
+        if sum(_width(x) for x in term) > width:
             for k in sorted(range(len(term)), key=lambda k: -_width(term[k])):
-                opened = None if term[k] in _BREAKS else _open(term[k])
-                if opened:
-                    term = _expand(term[:k] + opened + term[k + 1:])
+                opened = None if term[k] in _BREAKS else _open(term[k], width)
+                if opened and term[k] not in opened:
+                    term = _expand(term[:k] + opened + term[k + 1:], width)
                     break
         out.extend(term)
     return out
@@ -275,18 +278,19 @@ def _expand(items: list[str]) -> list[str]:
 _BREAKS = _OPERATORS + ("\\Bigm/",)
 
 
-def _fill(items: list[str]) -> list[str]:
-    """Greedy line filling: a new line before a term that would run past the line width;
+def _fill(items: list[str], width: float = LINE_WIDTH) -> list[str]:
+    """Greedy line filling: a new line before a term that would run past ``width`` (pt);
     a term wider than a line by itself is cut between its factors (``\\times``)."""
+    limit = width
     lines, line, width = [], [], 0.0
     for term in _terms(items):
         w = sum(_width(x) + 3.3 for x in term)
-        if line and width + w > LINE_WIDTH:
+        if line and width + w > limit:
             lines.append(line)
             line, width = [], 0.0
         for k, item in enumerate(term):
             w = _width(item) + 3.3
-            if line and width + w > LINE_WIDTH and k > 0 and item not in _BREAKS:
+            if line and width + w > limit and k > 0 and item not in _BREAKS:
                 lines.append(line)
                 line, width = ["\\times"], _WIDE["times"]
             line.append(item)
@@ -322,8 +326,11 @@ def break_equation(body: str) -> str:
     if "=" not in items:
         return body
     eq = items.index("=")
-    lhs, rhs = " ".join(items[:eq]), _expand(items[eq + 1:])
-    lines = _fill(rhs)
+    lhs = " ".join(items[:eq])
+    # every line starts at the alignment point after "lhs =" (continuations indented)
+    width = max(LINE_WIDTH / 2, min(LINE_WIDTH, DISPLAY_WIDTH - _width(lhs) - _BINARY
+                                    - _WIDE["quad"] - 10))
+    lines = _fill(_expand(items[eq + 1:], width), width)
     if len(lines) == 1:
         return body
     rows = [f"{lhs} ={{}}& {lines[0]}"] + [f"&\\quad {line}" for line in lines[1:]]
