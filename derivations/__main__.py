@@ -34,10 +34,14 @@ Modules: {names}.
 
 
 def module_names() -> list[str]:
-    """All derivation modules, sorted by name (every module but ``common``, ``_*`` and the
-    ``models`` package, whose models the engine derives through :mod:`derivations.linear`)."""
-    return sorted(info.name for info in pkgutil.iter_modules(derivations.__path__)
-                  if not info.name.startswith("_") and info.name not in ("common", "models"))
+    """All derivation modules, sorted by name: every module but ``common``, ``_*``, the
+    ``models`` package and the model engine ``linear``, plus ``model_<name>`` for every
+    model in ``derivations/models/`` (derived by :func:`derivations.linear.derive_model`)."""
+    from derivations.linear import model_names as models
+    topics = [info.name for info in pkgutil.iter_modules(derivations.__path__)
+              if not info.name.startswith("_")
+              and info.name not in ("common", "models", "linear")]
+    return sorted(topics + [f"model_{name}" for name in models()])
 
 
 def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]:

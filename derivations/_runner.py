@@ -28,7 +28,11 @@ def derive_one(name: str, outdir: Path) -> tuple[str, float, list[Path]]:
     # points; the result is unique, but an unlucky draw can cost minutes. A fixed seed
     # makes the run time as reproducible as the output.
     sympy_random.seed(20261214)
-    module = importlib.import_module(f"derivations.{name}").derive()
+    if name.startswith("model_"):
+        from derivations import linear
+        module = linear.derive_model(linear.load_model(name.removeprefix("model_")))
+    else:
+        module = importlib.import_module(f"derivations.{name}").derive()
     if module.name != name:
         raise SystemExit(f"derivations/{name}.py: derive() returned module {module.name!r}")
     return name, time.perf_counter() - t0, write_module(module, outdir)

@@ -1,0 +1,372 @@
+"""The engine: every analysis of a linear suspension model, derived from the model alone.
+
+Input: a :class:`derivations.models.base.LinearModel` (elements between nodes, parameters,
+road input, responses). Output, per model, ``generated/model_<name>.py`` with
+
+* ``denominator`` and ``<response>_numerator``: the transfer functions H(s) = N(s)/A(s)
+  from the road displacement Y(s) to each response, A(s) = det D(s) the characteristic
+  polynomial of the dynamic-stiffness matrix D(s) = M s² + C s + K (ascending powers of s).
+  Harmonic transmissibilities, band indices and spectral variances on ISO 8608 roads are
+  computed from these coefficients at run time (:mod:`symsusp.models`);
+* ``<response>_control_numerator``: the same from a controlled force U(s), where the model
+  has one;
+* ``state_space``: A, B and, per response, C and D of ẋ = A x + B w, r = C x + D w with the
+  state x = (displacements, velocities) and the input w = (y, ẏ, ÿ, u);
+* ``power_stationarity``: the polynomial in the electrical damping c whose real roots in
+  (0, c_max] are the stationary points of the expected harvested power
+  E_P(c) = c_h(c) E[ż²](c) on an ISO 8608 road (waviness 2, point contact): E[ż²] is the
+  closed-form spectral integral of :mod:`derivations.spectral`, c_h(c) the harvesting
+  coefficient of :mod:`derivations.damper`;
+* ``damper_power``: the expected total power dissipated in the damper, (c_f + c) E[ż²],
+  simplified: what it does not depend on is a result (for the quarter car it is
+  independent of the damping, the spring and both masses).
+
+The regenerative damper enters through the force law F_b = c ż + m' z̈ that
+:func:`derivations.damper.damper_force` eliminates from the component laws; it is checked
+here against the damper module's c(R_load) and m' before the model uses the symbols.
+"""
+
+from __future__ import annotations
+
+import importlib
+import pkgutil
+
+import sympy
+
+from derivations import damper as damper_derivation
+from derivations import spectral as spectral_derivation
+from derivations.models import base
+from derivations.models.base import (GROUND, ROAD, ROAD_DISPLACEMENT, ControlForce,
+                                     LinearModel, Mass, ModelError, s)
+from symsusp.codegen import Arg, Equation, Kernel, Module, Output
+
+U = sympy.Symbol("U")
+"""Laplace transform of the controlled force u(t)."""
+
+ROAD_INPUTS = ("y", "ydot", "yddot")
+
+
+def model_names() -> list[str]:
+    """Every model module in :mod:`derivations.models` (all but ``base`` and ``_*``)."""
+    import derivations.models as pkg
+    return sorted(i.name for i in pkgutil.iter_modules(pkg.__path__)
+                  if i.name != "base" and not i.name.startswith("_"))
+
+
+def load_model(name: str) -> LinearModel:
+    return importlib.import_module(f"derivations.models.{name}").MODEL
+
+
+# -- equations of motion ----------------------------------------------------------------
+def dynamic_stiffness(model: LinearModel):
+    """D(s), the road forcing F(s) and the control forcing G with D X = F Y + G U.
+
+    Newton's law for every free node, Laplace-transformed with zero initial conditions:
+    each element with impedance Z(s) between a and b adds Z to D[a, a] and −Z to D[a, b]
+    (or Z·Y to F[a] when b is the road).
+    """
+    index = {node: i for i, node in enumerate(model.nodes)}
+    n = len(model.nodes)
+    D = sympy.zeros(n, n)
+    F = sympy.zeros(n, 1)
+    G = sympy.zeros(n, 1)
+    for el in model.flat_elements():
+        if isinstance(el, Mass):
+            D[index[el.node], index[el.node]] += el.mass * s**2
+            continue
+        if isinstance(el, ControlForce):
+            for node, sign in ((el.a, 1), (el.b, -1)):
+                if node in index:
+                    G[index[node]] += sign
+            continue
+        Z = el.impedance()
+        for this, other in ((el.a, el.b), (el.b, el.a)):
+            if this not in index:
+                continue
+            i = index[this]
+            D[i, i] += Z
+            if other in index:
+                D[i, index[other]] -= Z
+            elif other == ROAD:
+                F[i] += Z
+            elif other != GROUND:
+                raise ModelError(f"unknown node {other!r}")
+    return D, F, G
+
+
+def transfer_functions(model: LinearModel):
+    """A(s) and, per response, N(s) with H = N/A from Y (and N_u from U).
+
+    Returns
+    -------
+    A : sympy.Poly
+        Characteristic polynomial det D(s) in s.
+    road, control : dict of str -> sympy.Poly
+        Numerators from the road displacement and from the controlled force.
+    """
+    D, F, G = dynamic_stiffness(model)
+    A = sympy.expand(D.det(method="berkowitz"))
+    adj = D.adjugate(method="berkowitz")
+    X_road = (adj * F).applyfunc(sympy.expand)       # X = adj·F·Y / A
+    X_ctrl = (adj * G).applyfunc(sympy.expand)
+    road, control = {}, {}
+    for resp in model.responses:
+        expr = sympy.expand(resp.expr)
+        for name, X_num, src in (("road", X_road, ROAD_DISPLACEMENT), ("control", X_ctrl, U)):
+            subs = {model.displacement(node): X_num[i] for i, node in enumerate(model.nodes)}
+            # Y appears only in the road transfer; A·(Y/Y) = A.
+            value = expr.subs(subs).subs(ROAD_DISPLACEMENT, A if name == "road" else 0)
+            poly = sympy.Poly(sympy.expand(value), s)
+            (road if name == "road" else control)[resp.name] = poly
+    return sympy.Poly(A, s), road, control
+
+
+def check_transfer_functions(model, A, road):
+    """Independent check: (D X − F Y) = 0 with X = adj·F/A, solved by LU at a rational point."""
+    D, F, _ = dynamic_stiffness(model)
+    point = {a.symbol: sympy.Rational(37 + 11 * i, 13 + i) for i, a in enumerate(model.parameters)}
+    sv = sympy.Rational(3, 7) + sympy.I * sympy.Rational(5, 3)
+    Dn = D.subs(point).subs(s, sv)
+    X = Dn.LUsolve(F.subs(point).subs(s, sv))
+    for resp in model.responses:
+        direct = resp.expr.subs({model.displacement(n): X[i] for i, n in enumerate(model.nodes)})
+        direct = direct.subs({ROAD_DISPLACEMENT: 1, s: sv}).subs(point)
+        via = (road[resp.name].as_expr() / A.as_expr()).subs(point).subs(s, sv)
+        if sympy.simplify(sympy.nsimplify(direct - via)) != 0:
+            raise ModelError(f"{model.name}: transfer function of {resp.name} fails the LU check")
+
+
+def state_space(model: LinearModel):
+    """A, B and per-response C, D of the state-space form (see the module docstring)."""
+    D, F, G = dynamic_stiffness(model)
+    n = len(model.nodes)
+    coeff = lambda mat, k: mat.applyfunc(lambda e: sympy.Poly(e, s).coeff_monomial(s**k))  # noqa: E731
+    M, C, K = coeff(D, 2), coeff(D, 1), coeff(D, 0)
+    B0, B1, B2 = coeff(F, 0), coeff(F, 1), coeff(F, 2)
+    Minv = M.inv()
+    accel_x = (-Minv * K).row_join(-Minv * C)          # Ẍ = accel_x·x + accel_w·w
+    accel_w = (Minv * B0).row_join(Minv * B1).row_join(Minv * B2)
+    if model.controls():
+        accel_w = accel_w.row_join(Minv * G)
+    n_w = accel_w.shape[1]
+    A_ss = sympy.zeros(n, n).row_join(sympy.eye(n)).col_join(accel_x)
+    B_ss = sympy.zeros(n, n_w).col_join(accel_w)
+    outputs = {}
+    for resp in model.responses:
+        poly = sympy.Poly(sympy.expand(resp.expr), s)
+        Crow, Drow = sympy.zeros(1, 2 * n), sympy.zeros(1, n_w)
+        for (power,), term in poly.terms():
+            for i, node in enumerate(model.nodes):
+                cx = sympy.expand(term).coeff(model.displacement(node))
+                if cx == 0:
+                    continue
+                if power in (0, 1):
+                    Crow[0, power * n + i] += cx
+                elif power == 2:
+                    Crow += cx * accel_x[i, :]
+                    Drow += cx * accel_w[i, :]
+                else:
+                    raise ModelError(f"{model.name}: response {resp.name} uses s^{power} "
+                                     "of a displacement; at most s² is a state-space output")
+            cy = sympy.expand(term).coeff(ROAD_DISPLACEMENT)
+            if cy != 0:
+                if power > 2:
+                    raise ModelError(f"{model.name}: response {resp.name} uses s^{power} Y")
+                Drow[0, power] += cy
+        outputs[resp.name] = (Crow.applyfunc(sympy.factor), Drow.applyfunc(sympy.factor))
+    return A_ss.applyfunc(sympy.factor), B_ss.applyfunc(sympy.factor), outputs
+
+
+# -- expected harvested power -----------------------------------------------------------
+MAXIMUM_DAMPING = Arg(sympy.Symbol("c_max", positive=True, real=True),
+                      "largest electrical damping c_max (R_load = 0), N·s/m", (500.0, 2e4),
+                      "maximum_damping")
+
+
+def damper_laws():
+    """The harvesting coefficient c_h(c) of Ch. 2 in terms of c and c_max.
+
+    The Ch. 2 derivation gives c(R_load), m' and c_h(c) in the machine constants; here it
+    is checked that its force law is F_b = c ż + m' z̈ and that
+    c_h(c) = (k_e/k_t) c (1 − c/c_max), so that the power optimum depends on the machine
+    only through c_max (the factor k_e/k_t scales E_P and moves no stationary point).
+
+    Returns
+    -------
+    c_h : sympy.Expr
+        c (1 − c/c_max) in the symbols c and ``MAXIMUM_DAMPING.symbol``.
+    """
+    module = damper_derivation.derive()
+    c_of_r = module.kernel("electrical_damping").outputs[0].expr
+    inertance = module.kernel("inertance").outputs[0].expr
+    harvesting = module.kernel("harvesting_coefficient").outputs[0].expr
+    c_max = module.kernel("maximum_damping").outputs[0].expr
+    force = sympy.expand(damper_derivation.damper_force()[damper_derivation.F_b])
+    zd, zdd = damper_derivation.zd, damper_derivation.zdd
+    if sympy.simplify(force - c_of_r * zd - inertance * zdd) != 0:
+        raise ModelError("the component laws do not give F_b = c ż + m' z̈")
+    c = damper_derivation.c
+    ratio = damper_derivation.k_e / damper_derivation.k_t
+    if sympy.simplify(harvesting - ratio * c * (1 - c / c_max)) != 0:
+        raise ModelError("c_h(c) is not (k_e/k_t) c (1 − c/c_max)")
+    return c * (1 - c / MAXIMUM_DAMPING.symbol)
+
+
+TIRE_CUTOFF = Arg(sympy.Symbol(r"\omega_c", positive=True, real=True),
+                  "tire-footprint cut-off ω_c = 0.8 π V/W, rad/s", (10.0, 3000.0), "tire_cutoff")
+"""The corner frequency of the tire-footprint low-pass ω_c/(s + ω_c) (thesis eq. 47)."""
+
+
+def stroke_velocity_variance(model: LinearModel, A, road):
+    """E[ż²]/(π G_d(n0) n0² V) on an ISO 8608 road (w = 2), closed form.
+
+    The road velocity ẏ is white with one-sided PSD 2π G_d(n0) n0² V, so
+    E[ż²] = π G_d(n0) n0² V ∫|H_ż(iω)/(iω)|² dω over the real line, and H_ż/(iω) is the
+    stroke transfer N_z/A with N_z = N_ż/s. Where that is not strictly proper (the 1-DOF
+    rig: the stroke follows the road's velocity at high frequency) the variance is finite
+    only behind the tire-footprint low-pass, which is then included.
+
+    Returns
+    -------
+    variance : sympy.Expr
+    uses_footprint : bool
+    """
+    num = road[model.stroke_velocity]
+    quotient, remainder = sympy.div(num, sympy.Poly(s, s))
+    if not remainder.is_zero:
+        raise ModelError(f"{model.name}: the stroke velocity must vanish at s = 0")
+    den = A
+    uses_footprint = quotient.degree() >= A.degree()
+    if uses_footprint:
+        wc = TIRE_CUTOFF.symbol
+        quotient = quotient * sympy.Poly(wc, s)
+        den = A * sympy.Poly(s + wc, s)
+    n = den.degree()
+    if quotient.degree() >= n:
+        raise ModelError(f"{model.name}: the stroke transfer function is not strictly proper")
+    if n > spectral_derivation.MAX_ORDER:
+        raise ModelError(f"{model.name}: degree {n} exceeds the closed spectral forms")
+    value, _, _ = spectral_derivation.integral_by_partial_fractions(n)
+    a_sym, b_sym = spectral_derivation.coefficient_symbols(n)
+    subs = {a_sym[i]: den.coeff_monomial(s**i) for i in range(n + 1)}
+    subs.update({b_sym[i]: quotient.coeff_monomial(s**i) for i in range(n)})
+    return sympy.cancel(value.subs(subs) / sympy.pi), uses_footprint
+
+
+def power_stationarity(model: LinearModel, variance, c_h):
+    """Numerator polynomial in c of dE_P/dc, with E_P ∝ c_h(c)·variance(c).
+
+    With c_h = n_h/d_h and variance = N/D (polynomials in c), the derivative's numerator
+    is (n_h' N + n_h N') d_h D − n_h N (d_h' D + d_h D'); its denominator (d_h D)² is
+    positive. The arithmetic is done on sparse multivariate polynomials (fast), with π
+    held as a generator.
+    """
+    c = model.damper.electrical_damping
+    pi = sympy.Dummy("pi", positive=True)
+    parts = [sympy.fraction(sympy.cancel(e.subs(sympy.pi, pi))) for e in (c_h, variance)]
+    gens = sorted(set().union(*(q.free_symbols for pair in parts for q in pair)) - {c},
+                  key=sympy.default_sort_key)
+    (n_h, d_h), (N, D) = [[sympy.Poly(q, c, *gens) for q in pair] for pair in parts]
+    dc = lambda q: q.diff(c)  # noqa: E731
+    numerator = (dc(n_h) * N + n_h * dc(N)) * d_h * D - n_h * N * (dc(d_h) * D + d_h * dc(D))
+    terms: dict[int, list] = {}
+    for monomial, coeff in numerator.terms():          # group by the power of c
+        rest = sympy.Mul(coeff, *(g**e for g, e in zip(gens, monomial[1:])))
+        terms.setdefault(monomial[0], []).append(rest)
+    return [sympy.Add(*terms.get(i, [])).subs(pi, sympy.pi)
+            for i in range(max(terms) + 1)]
+
+
+# -- module assembly --------------------------------------------------------------------
+def _coefficient_outputs(prefix, poly, unit):
+    return tuple(Output(f"{prefix}_{i}", sympy.factor(poly.coeff_monomial(s**i)),
+                        f"coefficient of s^{i}, {unit}") for i in range(poly.degree() + 1))
+
+
+def derive_model(model: LinearModel) -> Module:
+    """Everything :mod:`derivations.linear` derives for one model, as a codegen Module."""
+    A, road, control = transfer_functions(model)
+    check_transfer_functions(model, A, road)
+    params = model.parameters
+    kernels = [Kernel("denominator", f"Characteristic polynomial A(s) = det D(s) of the "
+                      f"{model.title}", params,
+                      _coefficient_outputs("a", A, "unit of A"))]
+    units = {r.name: r.unit for r in model.responses}
+    for resp in model.responses:
+        kernels.append(Kernel(
+            f"{resp.name}_numerator",
+            f"Numerator N(s) of the transfer function {resp.name}/road displacement",
+            params, _coefficient_outputs("b", road[resp.name], "unit of A·" + units[resp.name]
+                                         + "/m"),
+            notes=f"H(s) = N(s)/A(s) with A from ``denominator``: {resp.doc}."))
+        if model.controls():
+            kernels.append(Kernel(
+                f"{resp.name}_control_numerator",
+                f"Numerator of the transfer function {resp.name}/controlled force",
+                params, _coefficient_outputs("b", control[resp.name],
+                                             "unit of A·" + units[resp.name] + "/N")))
+    A_ss, B_ss, outs = state_space(model)
+    ss_outputs = [Output(f"A_{i}_{j}", A_ss[i, j], "state matrix entry")
+                  for i in range(A_ss.rows) for j in range(A_ss.cols)]
+    ss_outputs += [Output(f"B_{i}_{j}", B_ss[i, j], "input matrix entry")
+                   for i in range(B_ss.rows) for j in range(B_ss.cols)]
+    for name, (Crow, Drow) in outs.items():
+        ss_outputs += [Output(f"C_{name}_{j}", Crow[0, j], f"output row of {name}")
+                       for j in range(Crow.cols)]
+        ss_outputs += [Output(f"D_{name}_{j}", Drow[0, j], f"feedthrough of {name}")
+                       for j in range(Drow.cols)]
+    kernels.append(Kernel("state_space", "State-space matrices (x = displacements, "
+                          "velocities; w = y, ẏ, ÿ[, u])", params, tuple(ss_outputs)))
+
+    c_h = damper_laws().subs(damper_derivation.c, model.damper.electrical_damping)
+    variance, uses_footprint = stroke_velocity_variance(model, A, road)
+    stationarity = power_stationarity(model, variance, c_h)
+    c = model.damper.electrical_damping
+    road_args = (TIRE_CUTOFF,) if uses_footprint else ()
+    power_args = tuple(params) + road_args + (MAXIMUM_DAMPING,)
+    kernels.append(Kernel(
+        "power_stationarity",
+        "Polynomial in c whose roots are the stationary points of E_P(c)",
+        tuple(p for p in power_args if p.symbol != c),
+        tuple(Output(f"p_{i}", coeff, f"coefficient of c^{i}")
+              for i, coeff in enumerate(stationarity))))
+    total = sympy.factor(sympy.cancel((model.damper.inherent_damping + c) * variance))
+    contact = "the tire-footprint low-pass" if uses_footprint else "point contact"
+    kernels.append(Kernel(
+        "damper_power", "Expected power dissipated in the damper, per unit π G_d(n0) n0² V",
+        tuple(params) + road_args,
+        (Output("damper_power", total, "(c_f + c) E[ż²]/(π G_d n0² V), N·s/m·m²"),),
+        notes=f"With {contact}, ISO 8608 waviness 2. Multiply by π G_d(n0) n0² V for W."))
+
+    equations = [
+        Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()), ""),
+        Equation(f"{model.name}:Pd", sympy.Symbol(r"P_{damper}"),
+                 sympy.pi * sympy.Symbol("G_0") * sympy.Symbol("V") * total, "",
+                 "Total power dissipated in the damper on an ISO 8608 road (w = 2, point "
+                 "contact, $G_0 = G_d(n_0) n_0^2$); it depends only on the symbols shown."),
+    ]
+    for resp in model.responses:
+        equations.append(Equation(f"{model.name}:H:{resp.name}",
+                                  sympy.Symbol(f"H_{{{resp.name.replace('_', ' ')}}}"),
+                                  sympy.factor(road[resp.name].as_expr() / A.as_expr()), ""))
+    meta = {
+        "name": model.name, "title": model.title, "nodes": list(model.nodes),
+        "parameters": [a.pyname for a in params],
+        "responses": {r.name: {"doc": r.doc, "unit": r.unit} for r in model.responses},
+        "order": A.degree(), "stroke_velocity": model.stroke_velocity,
+        "damping": next(a.pyname for a in params if a.symbol == c),
+        "inputs": list(ROAD_INPUTS) + [f.name for f in model.controls()],
+        "damper_power_depends_on": sorted(a.pyname for a in tuple(params) + road_args
+                                          if a.symbol in total.free_symbols),
+        "footprint": uses_footprint,
+    }
+    return Module(
+        name=f"model_{model.name}", title=model.title,
+        doc=(f"Transfer functions, state space and power optimum of the {model.title},\n"
+             "derived by derivations/linear.py from derivations/models/"
+             f"{model.name}.py."),
+        kernels=kernels, equations=equations, constants={"MODEL": (meta, "model description")})
+
+
+__all__ = ["derive_model", "dynamic_stiffness", "load_model", "model_names", "state_space",
+           "transfer_functions", "base"]

@@ -1,0 +1,244 @@
+"""The model engine (symsusp.models) against independent numerics.
+
+* the 1-DOF rig written as a model reproduces the hand-derived thesis closed forms;
+* the quarter car's variances against a Lyapunov solve of a state-space model assembled
+  here by hand from Newton's law (≥ 100 random vehicles, relative 1e-9), its frequency
+  responses against a direct complex solve, its band indices against adaptive quadrature,
+  its power optimum against numerical maximisation;
+* the state-space kernels against the transfer functions.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy import integrate, linalg, optimize
+
+from symsusp.core.errors import InputError
+from symsusp.core.rig import DEFAULT_RIG as RIG
+from symsusp.harmonic.analysis import band_indices
+from symsusp.models import MODELS, get_model
+from symsusp.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY as N0
+from symsusp.stochastic import analysis as st
+
+RNG = np.random.default_rng(20261216)
+QC = MODELS["quarter-car"]
+
+
+def random_vehicle(rng, tyre_damping=True):
+    return dict(sprung_mass=rng.uniform(150, 700), unsprung_mass=rng.uniform(15, 80),
+                spring_constant=rng.uniform(1e4, 8e4), inherent_damping=rng.uniform(0, 500),
+                electrical_damping=rng.uniform(50, 4000), inertance=rng.uniform(0, 60),
+                tyre_stiffness=rng.uniform(1e5, 4e5),
+                tyre_damping=rng.uniform(0, 500) if tyre_damping else 0.0)
+
+
+def newton_matrices(p):
+    """M, C, K and the road forcing (K_y y + C_y ẏ) of the quarter car, by hand."""
+    ms, mu, mi = p["sprung_mass"], p["unsprung_mass"], p["inertance"]
+    c = p["inherent_damping"] + p["electrical_damping"]
+    k, kt, ct = p["spring_constant"], p["tyre_stiffness"], p["tyre_damping"]
+    M = np.array([[ms + mi, -mi], [-mi, mu + mi]])
+    C = np.array([[c, -c], [-c, c + ct]])
+    K = np.array([[k, -k], [-k, k + kt]])
+    return M, C, K, np.array([0.0, kt]), np.array([0.0, ct])
+
+
+def lyapunov_variances(p, road):
+    """E[r²] for white road velocity ẏ, by a Lyapunov solve.
+
+    States: deflections Z = X − y (both masses) and absolute velocities V = Ẋ; since
+    K·1 = K_y and C·1 = C_y, Newton's law reads Ż = V − 1 ẏ, M V̇ = −K Z − C V + C_y ẏ.
+    """
+    M, C, K, Ky, Cy = newton_matrices(p)
+    Minv = np.linalg.inv(M)
+    A = np.zeros((4, 4))
+    A[:2, 2:] = np.eye(2)
+    A[2:, :2] = -Minv @ K
+    A[2:, 2:] = -Minv @ C
+    B = np.concatenate([[-1.0, -1.0], Minv @ Cy])[:, None]
+    intensity = 2 * math.pi**2 * road.roughness * N0**2 * road.speed  # 2π S0, S0 = π G0 V
+    P = linalg.solve_continuous_lyapunov(A, -intensity * B @ B.T)
+    outputs = {
+        "suspension_travel": np.array([1, -1, 0, 0.0]),
+        "stroke_velocity": np.array([0, 0, 1, -1.0]),
+        "tyre_deflection": np.array([0, 1, 0, 0.0]),
+    }
+    if B[2, 0] == 0:
+        # ẍ_s = A[2] x + B[2] ẏ: with c_t > 0 and m' > 0 the white ẏ feeds through and the
+        # variance is infinite (the engine refuses it, tested separately).
+        outputs["body_acceleration"] = A[2]
+    return {name: float(row @ P @ row) for name, row in outputs.items()}
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_quarter_car_variances_match_lyapunov(seed):
+    rng = np.random.default_rng(seed)
+    road = st.Road.from_class("ABCDEFGH"[seed], rng.uniform(5, 40), footprint=0.0)
+    worst = 0.0
+    for _ in range(30):
+        p = random_vehicle(rng, tyre_damping=bool(seed % 2))
+        ref = lyapunov_variances(p, road)
+        for name, value in ref.items():
+            mine = QC.variance(name, road, **p)
+            worst = max(worst, abs(mine / value - 1))
+    assert worst < 1e-9, worst
+
+
+def test_body_acceleration_with_tyre_damping_is_refused_at_point_contact():
+    p = random_vehicle(RNG)
+    road = st.Road.from_class("C", 15.0, footprint=0.0)
+    with pytest.raises(InputError, match="infinite variance"):
+        QC.variance("body_acceleration", road, **p)
+    assert np.isfinite(QC.variance("body_acceleration", road, weighting="iso2631", **p))
+
+
+def test_quarter_car_frequency_response_matches_direct_solve():
+    for _ in range(20):
+        p = random_vehicle(RNG)
+        M, C, K, Ky, Cy = newton_matrices(p)
+        for w in RNG.uniform(0.5, 300, 5):
+            X = np.linalg.solve(-(w**2) * M + 1j * w * C + K, Ky + 1j * w * Cy)
+            ref = {"body_acceleration": -(w**2) * X[0], "suspension_travel": X[0] - X[1],
+                   "tyre_deflection": X[1] - 1,
+                   "dynamic_tyre_load": (p["tyre_stiffness"] + 1j * w * p["tyre_damping"])
+                   * (X[1] - 1)}
+            for name, value in ref.items():
+                h = QC.frequency_response(name, w, **p)
+                assert abs(h - value) <= 1e-11 * abs(value), (name, h, value)
+
+
+def test_state_space_reproduces_transfer_functions():
+    for model in MODELS.values():
+        names = list(model.responses)
+        for _ in range(10):
+            if model is QC:
+                p = random_vehicle(RNG)
+            else:
+                p = model.parameters(RIG, electrical_damping=RNG.uniform(50, 3000))
+            ss = model.state_space(**p)
+            w = RNG.uniform(1, 200)
+            x = np.linalg.solve(1j * w * np.eye(ss.A.shape[0]) - ss.A,
+                                ss.B[:, :3] @ np.array([1, 1j * w, -(w**2)]))
+            for name in names:
+                h = ss.C[name] @ x + ss.D[name][:3] @ np.array([1, 1j * w, -(w**2)])
+                ref = model.frequency_response(name, w, **p)
+                assert abs(h - ref) <= 1e-10 * max(abs(ref), 1e-300), (model.name, name)
+
+
+def test_band_mean_square_matches_quadrature():
+    worst = 0.0
+    for _ in range(40):
+        p = random_vehicle(RNG)
+        lo, hi = sorted(RNG.uniform(1, 150, 2))
+        for name in ("body_acceleration", "suspension_travel", "dynamic_tyre_load"):
+            mine = QC.band_mean_square(name, lo, hi, **p)
+            f = lambda w: abs(QC.frequency_response(name, w, **p)) ** 2  # noqa: E731
+            ref = integrate.quad(f, lo, hi, epsabs=0, epsrel=1e-13, limit=400)[0] / (hi - lo)
+            worst = max(worst, abs(mine / ref - 1))
+    assert worst < 1e-9, worst
+
+
+def test_band_mean_square_near_repeated_poles():
+    """A critically damped rig: the poles coincide and the quadrature path takes over."""
+    rig = get_model("rig")
+    m_eq = RIG.sprung_mass + RIG.inertance
+    c_crit = 2 * math.sqrt(RIG.spring_constant * m_eq) - RIG.inherent_damping
+    for rel in (0.0, 1e-9, 1e-6, 1e-3):
+        p = rig.parameters(RIG, electrical_damping=c_crit * (1 + rel))
+        mine = rig.band_mean_square("body_acceleration", 4.0, 60.0, **p)
+        f = lambda w: abs(rig.frequency_response("body_acceleration", w, **p)) ** 2  # noqa: E731
+        ref = integrate.quad(f, 4.0, 60.0, epsabs=0, epsrel=1e-13)[0] / 56.0
+        assert abs(mine / ref - 1) < 1e-9, (rel, mine, ref)
+
+
+def test_rig_model_reproduces_thesis_closed_forms():
+    """The generic engine on the 1-DOF model gives the hand-derived Ch. 3/4 numbers."""
+    rig = get_model("rig")
+    road = st.Road.from_class("C", 50 / 3.6)
+    for _ in range(25):
+        k = RNG.uniform(RIG.spring_constant_low, RIG.spring_constant_high)
+        c = RNG.uniform(50, RIG.maximum_damping)
+        p = rig.parameters(RIG, spring_constant=k, electrical_damping=c)
+        ind = band_indices(RIG, spring_constant=k, electrical_damping=c)
+        w1, w2 = 2 * math.pi * 2.0, 2 * math.pi * 9.0
+        rms_a = math.sqrt(rig.band_mean_square("body_acceleration", w1, w2, **p))
+        ref = ind.rms_a if hasattr(ind, "rms_a") else ind["rms_a"]
+        assert abs(rms_a / float(ref) - 1) < 1e-11
+        legacy = st.metrics(RIG, road, k, c)
+        get = (lambda key: legacy[key]) if isinstance(legacy, dict) else (
+            lambda key: getattr(legacy, key))
+        assert abs(rig.variance("stroke_velocity", road, **p) / get("E_zdot2") - 1) < 1e-12
+        e_a2 = rig.variance("body_acceleration", road, weighting="thesis", **p)
+        assert abs(e_a2 / get("E_a2") - 1) < 1e-12
+        assert abs(rig.harvested_power(road, RIG, **p) / get("E_P") - 1) < 1e-12
+        c_opt = rig.power_optimal_damping(road, RIG.maximum_damping, **p)
+        assert abs(c_opt / st.power_optimal_damping(RIG, road, k) - 1) < 1e-10
+
+
+def _numerical_optimum(model, road, c_max, p):
+    def negative(c):
+        q = dict(p, electrical_damping=c)
+        return -c * (1 - c / c_max) * model.variance(model.stroke_velocity, road, **q)
+    res = optimize.minimize_scalar(negative, bounds=(1e-9 * c_max, c_max), method="bounded",
+                                   options={"xatol": 1e-10 * c_max})
+    return res.x, -res.fun
+
+
+def test_quarter_car_power_optimum_matches_numerical_maximisation():
+    road = st.Road.from_class("B", 25.0, footprint=0.0)
+    for _ in range(40):
+        p = random_vehicle(RNG)
+        c_max = RNG.uniform(1e3, 2e4)
+        c_opt = QC.power_optimal_damping(road, c_max, **p)
+        c_num, best = _numerical_optimum(QC, road, c_max, p)
+        q = dict(p, electrical_damping=c_opt)
+        value = c_opt * (1 - c_opt / c_max) * QC.variance("stroke_velocity", road, **q)
+        assert value >= best * (1 - 1e-12)
+        assert abs(c_opt - c_num) <= 1e-5 * c_max, (c_opt, c_num)
+
+
+def test_power_optimum_broadcasts():
+    road = st.Road.from_class("C", 15.0, footprint=0.0)
+    ks = np.linspace(1.5e4, 6e4, 7)[:, None]
+    ms = np.linspace(200, 500, 3)
+    p = random_vehicle(RNG)
+    p.update(spring_constant=ks, sprung_mass=ms)
+    c = QC.power_optimal_damping(road, 5000.0, **p)
+    assert c.shape == (7, 3)
+    q = {key: (v[3, 0] if np.ndim(v) == 2 else v) for key, v in p.items()}
+    q["sprung_mass"] = ms[1]
+    assert c[3, 1] == pytest.approx(float(QC.power_optimal_damping(road, 5000.0, **q)),
+                                    rel=1e-13)
+
+
+def test_damper_power_is_independent_of_the_suspension_without_tyre_damping():
+    """Derived: with c_t = 0 the damper dissipates π G_d n0² V k_t, whatever c, k, m_s,
+    m_u and m' (and the numerical variance agrees)."""
+    road = st.Road.from_class("D", 20.0, footprint=0.0)
+    for _ in range(20):
+        p = random_vehicle(RNG, tyre_damping=False)
+        closed = QC.damper_power(road, **p)
+        expected = math.pi * road.roughness * N0**2 * road.speed * p["tyre_stiffness"]
+        numeric = (p["inherent_damping"] + p["electrical_damping"]) * QC.variance(
+            "stroke_velocity", road, **p)
+        assert closed == pytest.approx(expected, rel=1e-12)
+        assert numeric == pytest.approx(expected, rel=1e-10)
+    assert QC._gen.MODEL["damper_power_depends_on"]
+
+
+def test_bad_inputs_are_input_errors():
+    with pytest.raises(InputError, match="model"):
+        get_model("bus")
+    with pytest.raises(InputError, match="unsprung_mass is missing"):
+        QC.parameters(RIG)
+    with pytest.raises(InputError, match="not a parameter"):
+        QC.parameters(None, **random_vehicle(RNG), wheel_count=4)
+    road = st.Road.from_class("C", 15.0, footprint=0.0)
+    with pytest.raises(InputError, match="zero frequency"):
+        get_model("rig").variance("body_displacement", st.Road.from_class("C", 15.0),
+                                  **get_model("rig").parameters(RIG, electrical_damping=500.0))
+    with pytest.raises(InputError, match="Hurwitz"):
+        QC.variance("suspension_travel", road, **dict(random_vehicle(RNG), spring_constant=-1e4))
