@@ -1,8 +1,10 @@
 """Install as users do: build the wheel, install it into a fresh venv outside the clone.
 
-Slow (a venv and a wheel build, ~1 min) and needs the package index for the build
-backend and the dependencies, so it runs only where ``CI`` or ``SYMSUSP_WHEEL_TEST`` is
-set (``.ci/run`` does). Run it locally with ``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``.
+The wheel tests are slow (a venv and a wheel build, ~1 min) and need the package index
+for the build backend and the dependencies, so they run only where ``CI`` or
+``SYMSUSP_WHEEL_TEST`` is set (``.ci/run`` runs with ``CI=true``); locally:
+``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``. The shadowing check of the running
+install is fast and always runs.
 """
 
 import json
@@ -17,7 +19,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
-pytestmark = pytest.mark.skipif(
+needs_wheel = pytest.mark.skipif(
     not (os.environ.get("CI") or os.environ.get("SYMSUSP_WHEEL_TEST")),
     reason="wheel install test: set SYMSUSP_WHEEL_TEST=1 (CI sets CI=true)")
 
@@ -51,6 +53,7 @@ def _clean_env():
     return env
 
 
+@needs_wheel
 def test_wheel_holds_templates_kernels_and_licence(installed):
     _, _, wheel = installed
     names = zipfile.ZipFile(wheel).namelist()
@@ -66,6 +69,7 @@ def test_wheel_holds_templates_kernels_and_licence(installed):
     assert any(n.endswith(".dist-info/licenses/LICENSE") for n in names)
 
 
+@needs_wheel
 def test_cli_runs_from_the_venv(installed):
     bindir, work, _ = installed
     version = _run([bindir / "symsusp", "--version"], cwd=work, env=_clean_env())
@@ -76,6 +80,7 @@ def test_cli_runs_from_the_venv(installed):
     assert data  # the numbers themselves are tested in test_cli / test_damper
 
 
+@needs_wheel
 def test_kernels_import_from_the_parent_folder_of_a_clone(installed):
     bindir, work, _ = installed
     code = ("import symsusp, symsusp.generated.damper as d; from symsusp import __version__; "
@@ -87,3 +92,19 @@ def test_kernels_import_from_the_parent_folder_of_a_clone(installed):
     # and a script run from there (sys.path[0] is the script's folder)
     (work / "use.py").write_text("import symsusp.generated.damper\nprint('ok')\n")
     assert _run([bindir / "python", "use.py"], cwd=work, env=_clean_env()).stdout == "ok\n"
+
+
+def test_this_install_is_not_shadowed_by_a_folder_named_symsusp(tmp_path):
+    """The interpreter running the tests (the editable install of ``make install`` here)
+    from the folder that holds a clone named ``symsusp``: the package, not the folder."""
+    (tmp_path / "symsusp" / "src").mkdir(parents=True)
+    code = "import symsusp, symsusp.generated.damper; print(symsusp.__version__, symsusp.__file__)"
+    proc = _run([sys.executable, "-c", code], cwd=tmp_path, env=_clean_env())
+    version, path = proc.stdout.split()
+    assert version == symsusp_version() and Path(path).parent.name == "symsusp"
+    assert not Path(path).is_relative_to(tmp_path)
+
+
+def symsusp_version():
+    from importlib.metadata import version
+    return version("symsusp")
