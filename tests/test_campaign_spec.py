@@ -160,7 +160,8 @@ def test_seeds_depend_only_on_seed_coordinates_and_replicate():
     spec = S.parse_spec(_spec(sample__replicates=3))
     seeds = {r.seed for b in range(grid.batch_count(spec)) for r in grid.batch_runs(spec, b)}
     assert len(seeds) == S.run_count(spec)                         # all distinct
-    assert all(0 <= s < 2**63 for s in seeds)
+    from symsusp.core.limits import SEED
+    assert all(SEED.low <= s <= SEED.high for s in seeds)       # what the roads accept
     # a grid with one more value keeps the seeds of the runs it shares
     wider = S.parse_spec(_spec(sample__replicates=3, grid__R_load=[10, 20, 40]))
     wider_seeds = {(json.dumps(r.coordinates, sort_keys=True), r.replicate): r.seed

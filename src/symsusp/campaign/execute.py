@@ -104,7 +104,7 @@ def _client(workers, scheduler):
             raise InputError(f"--scheduler = {scheduler!r}: cannot connect ({exc})") from None
     with dask.config.set({PRE_SPAWN: worker_environment()}):
         cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None, silence_logs=logging.ERROR)
+                               dashboard_address=None, silence_logs=logging.CRITICAL)
     return Client(cluster), cluster
 
 

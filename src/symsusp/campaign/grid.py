@@ -40,7 +40,12 @@ def coordinate_key(coordinates: dict) -> tuple:
 
 
 def run_seed(campaign_seed: int, coordinates: dict, replicate: int) -> int:
-    """The seed (0 ≤ seed < 2⁶³, fits a Parquet int64) of one run.
+    """The seed (0 ≤ seed < 2³²) of one run.
+
+    32 bits because the road generators take seeds in that range
+    (:data:`symsusp.core.limits.SEED`): two of n runs share a seed with probability
+    ≈ n²/2³³ (10⁻⁶ for the replicates of one grid point with n = 100; such a pair draws the
+    same random phases).
 
     Parameters
     ----------
@@ -53,7 +58,7 @@ def run_seed(campaign_seed: int, coordinates: dict, replicate: int) -> int:
     """
     sequence = np.random.SeedSequence(entropy=campaign_seed,
                                       spawn_key=coordinate_key(coordinates) + (replicate,))
-    return int(sequence.generate_state(1, np.uint64)[0] >> np.uint64(1))
+    return int(sequence.generate_state(1, np.uint32)[0])
 
 
 def batch_count(spec: dict) -> int:
