@@ -21,7 +21,8 @@ import math
 import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_positive, require_range
-from symsusp.core.limits import ROAD_SAMPLES, require_size
+from symsusp.core.errors import require_integer
+from symsusp.core.limits import ROAD_SAMPLES, SEED, require_size
 
 REFERENCE_SPATIAL_FREQUENCY = 0.1
 """n0 of ISO 8608, cycle/m."""
@@ -193,6 +194,7 @@ def white_noise_profile(speed, roughness, duration, sample_rate=1000.0, seed=0):
         s, m, m/s. ``velocity[i]`` holds on [time[i], time[i+1]).
     """
     n = _check_generation(speed, roughness, duration, sample_rate)
+    require_integer("seed", seed, SEED.low, SEED.high)
     dt = 1.0 / sample_rate
     g0 = roughness * REFERENCE_SPATIAL_FREQUENCY**2
     sigma = math.sqrt(2 * math.pi**2 * g0 * speed / dt)   # two-sided PSD 2π²G0V per Hz
@@ -224,6 +226,7 @@ def harmonic_profile(speed, roughness, duration, sample_rate=1000.0, seed=0,
         s, m, m/s (the velocity is the exact derivative of the displacement).
     """
     n = _check_generation(speed, roughness, duration, sample_rate)
+    require_integer("seed", seed, SEED.low, SEED.high)
     check_road(waviness=waviness)
     lo, hi = spatial_band
     require_positive("spatial_band low", lo, "cycle/m")
