@@ -36,7 +36,9 @@ def _out(value, shape, dtype):
     return value
 
 
-RelativeDisplacementCoefficientsResult = namedtuple("RelativeDisplacementCoefficientsResult", ["b_0", "b_1", "b_2", "b_3", "a_0", "a_1", "a_2", "a_3", "a_4"])
+RelativeDisplacementCoefficientsResult = namedtuple("RelativeDisplacementCoefficientsResult",
+                                                    ["b_0", "b_1", "b_2", "b_3", "a_0", "a_1",
+                                                    "a_2", "a_3", "a_4"])
 
 
 def relative_displacement_coefficients(
@@ -80,7 +82,7 @@ def relative_displacement_coefficients(
     k2 = numpy.asarray(k2, dtype=float)
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape, )
+    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
     return RelativeDisplacementCoefficientsResult(
         _out(0, _shape, float),
         _out(0, _shape, float),
@@ -94,8 +96,9 @@ def relative_displacement_coefficients(
     )
 
 
-relative_displacement_coefficients.arg_names = ("k1", "k2", "c", "mu", )
-relative_displacement_coefficients.output_names = ("b_0", "b_1", "b_2", "b_3", "a_0", "a_1", "a_2", "a_3", "a_4", )
+relative_displacement_coefficients.arg_names = ("k1", "k2", "c", "mu",)
+relative_displacement_coefficients.output_names = ("b_0", "b_1", "b_2", "b_3", "a_0", "a_1", "a_2",
+                                                   "a_3", "a_4",)
 
 
 def relative_velocity_variance_integral(
@@ -127,12 +130,12 @@ def relative_velocity_variance_integral(
     k2 = numpy.asarray(k2, dtype=float)
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape, )
+    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
     return _out(numpy.pi*k1/c, _shape, float)
 
 
-relative_velocity_variance_integral.arg_names = ("k1", "k2", "c", "mu", )
-relative_velocity_variance_integral.output_names = ("I_4", )
+relative_velocity_variance_integral.arg_names = ("k1", "k2", "c", "mu",)
+relative_velocity_variance_integral.output_names = ("I_4",)
 
 
 def expected_iri_point(
@@ -175,12 +178,14 @@ def expected_iri_point(
     k2 = numpy.asarray(k2, dtype=float)
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(road_roughness.shape, speed.shape, k1.shape, k2.shape, c.shape, mu.shape, )
-    return _out(100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(road_roughness)/(numpy.sqrt(c)*numpy.sqrt(speed)), _shape, float)
+    _shape = numpy.broadcast_shapes(road_roughness.shape, speed.shape, k1.shape, k2.shape, c.shape,
+                                    mu.shape)
+    return _out((100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(road_roughness)/(
+                 numpy.sqrt(c)*numpy.sqrt(speed))), _shape, float)
 
 
-expected_iri_point.arg_names = ("road_roughness", "speed", "k1", "k2", "c", "mu", )
-expected_iri_point.output_names = ("iri_point", )
+expected_iri_point.arg_names = ("road_roughness", "speed", "k1", "k2", "c", "mu",)
+expected_iri_point.output_names = ("iri_point",)
 
 
 def roughness_for_iri_point(
@@ -220,9 +225,9 @@ def roughness_for_iri_point(
     k2 = numpy.asarray(k2, dtype=float)
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(iri.shape, speed.shape, k1.shape, k2.shape, c.shape, mu.shape, )
+    _shape = numpy.broadcast_shapes(iri.shape, speed.shape, k1.shape, k2.shape, c.shape, mu.shape)
     return _out((1/20000)*c*iri**2*speed/(numpy.pi*k1), _shape, float)
 
 
-roughness_for_iri_point.arg_names = ("iri", "speed", "k1", "k2", "c", "mu", )
-roughness_for_iri_point.output_names = ("road_roughness", )
+roughness_for_iri_point.arg_names = ("iri", "speed", "k1", "k2", "c", "mu",)
+roughness_for_iri_point.output_names = ("road_roughness",)

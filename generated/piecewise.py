@@ -3,15 +3,23 @@
 # Source-expression hash: a8b4cc8f88605388e93a39aa53f16b299d71176019b85774ba4e112fac137b5e
 # least_squares_fit(cubic_stiffness, maximum_displacement)
 # fit_at_clearance(cubic_stiffness, maximum_displacement, fit_clearance)
-# nondimensional_parameters(sprung_mass, equivalent_mass, total_damping, first_stiffness, second_stiffness, base_amplitude, clearance)
-# averaged_flow(amplitude, phase, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio)
-# linear_flow(amplitude, phase, frequency_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio)
-# response_coefficients(amplitude, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio)
-# amplitude_residual(amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio)
+# nondimensional_parameters(sprung_mass, equivalent_mass, total_damping, first_stiffness,
+#     second_stiffness, base_amplitude, clearance)
+# averaged_flow(amplitude, phase, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+#     stiffness_frequency_ratio)
+# linear_flow(amplitude, phase, frequency_ratio, damping_ratio, mass_ratio,
+#     stiffness_frequency_ratio)
+# response_coefficients(amplitude, clearance_ratio, damping_ratio, mass_ratio,
+#     stiffness_frequency_ratio)
+# amplitude_residual(amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+#     stiffness_frequency_ratio)
 # linear_amplitude(frequency_ratio, damping_ratio, mass_ratio)
-# steady_phase(amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio)
+# steady_phase(amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+#     stiffness_frequency_ratio)
 # stability(amplitude, frequency_ratio, clearance_ratio, damping_ratio, stiffness_frequency_ratio)
-# average_power(electrical_damping, internal_resistance, back_emf_constant, torque_constant, gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency, omega, base_amplitude, amplitude)
+# average_power(electrical_damping, internal_resistance, back_emf_constant, torque_constant,
+#     gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency, omega, base_amplitude,
+#     amplitude)
 """Piecewise-linear spring: fit, averaging, response, stability, power (Ch. 5.4)
 
 Least-squares piecewise fit of a cubic spring, method of averaging on the
@@ -39,7 +47,8 @@ def _out(value, shape, dtype):
     return value
 
 
-LeastSquaresFitResult = namedtuple("LeastSquaresFitResult", ["first_stiffness", "second_stiffness", "clearance"])
+LeastSquaresFitResult = namedtuple("LeastSquaresFitResult", ["first_stiffness", "second_stiffness",
+                                   "clearance"])
 
 
 def least_squares_fit(
@@ -68,7 +77,7 @@ def least_squares_fit(
     """
     cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
     maximum_displacement = numpy.asarray(maximum_displacement, dtype=float)
-    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape, )
+    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape)
     _x0 = numpy.sqrt(17)
     _x1 = cubic_stiffness*maximum_displacement**2
     return LeastSquaresFitResult(
@@ -78,11 +87,12 @@ def least_squares_fit(
     )
 
 
-least_squares_fit.arg_names = ("cubic_stiffness", "maximum_displacement", )
-least_squares_fit.output_names = ("first_stiffness", "second_stiffness", "clearance", )
+least_squares_fit.arg_names = ("cubic_stiffness", "maximum_displacement",)
+least_squares_fit.output_names = ("first_stiffness", "second_stiffness", "clearance",)
 
 
-FitAtClearanceResult = namedtuple("FitAtClearanceResult", ["first_stiffness", "second_stiffness", "mean_square_error"])
+FitAtClearanceResult = namedtuple("FitAtClearanceResult", ["first_stiffness", "second_stiffness",
+                                  "mean_square_error"])
 
 
 def fit_at_clearance(
@@ -113,7 +123,8 @@ def fit_at_clearance(
     cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
     maximum_displacement = numpy.asarray(maximum_displacement, dtype=float)
     fit_clearance = numpy.asarray(fit_clearance, dtype=float)
-    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape, fit_clearance.shape, )
+    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape,
+                                    fit_clearance.shape)
     _x0 = fit_clearance + 3*maximum_displacement
     _x1 = _x0**(-1.0)
     _x2 = (3/10)*_x1
@@ -154,15 +165,20 @@ def fit_at_clearance(
     return FitAtClearanceResult(
         _out(_x10*_x2*_x8, _shape, float),
         _out(-3/5*_x1*_x10*_x17, _shape, float),
-        _out((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19 - _x25*_x27 + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5 + _x32*maximum_displacement**5 + _x33*_x5 - _x36*fit_clearance**3)/maximum_displacement, _shape, float),
+        _out(((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19 - _x25*_x27
+              + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5
+              + _x32*maximum_displacement**5 + _x33*_x5
+              - _x36*fit_clearance**3)/maximum_displacement), _shape, float),
     )
 
 
-fit_at_clearance.arg_names = ("cubic_stiffness", "maximum_displacement", "fit_clearance", )
-fit_at_clearance.output_names = ("first_stiffness", "second_stiffness", "mean_square_error", )
+fit_at_clearance.arg_names = ("cubic_stiffness", "maximum_displacement", "fit_clearance",)
+fit_at_clearance.output_names = ("first_stiffness", "second_stiffness", "mean_square_error",)
 
 
-NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["natural_frequency", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", "clearance_ratio"])
+NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["natural_frequency",
+                                            "damping_ratio", "mass_ratio",
+                                            "stiffness_frequency_ratio", "clearance_ratio"])
 
 
 def nondimensional_parameters(
@@ -211,7 +227,9 @@ def nondimensional_parameters(
     second_stiffness = numpy.asarray(second_stiffness, dtype=float)
     base_amplitude = numpy.asarray(base_amplitude, dtype=float)
     clearance = numpy.asarray(clearance, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, equivalent_mass.shape, total_damping.shape, first_stiffness.shape, second_stiffness.shape, base_amplitude.shape, clearance.shape, )
+    _shape = numpy.broadcast_shapes(sprung_mass.shape, equivalent_mass.shape, total_damping.shape,
+                                    first_stiffness.shape, second_stiffness.shape,
+                                    base_amplitude.shape, clearance.shape)
     _x0 = 1/numpy.sqrt(equivalent_mass)
     _x1 = numpy.sqrt(first_stiffness)
     _x2 = _x1**(-1.0)
@@ -224,8 +242,11 @@ def nondimensional_parameters(
     )
 
 
-nondimensional_parameters.arg_names = ("sprung_mass", "equivalent_mass", "total_damping", "first_stiffness", "second_stiffness", "base_amplitude", "clearance", )
-nondimensional_parameters.output_names = ("natural_frequency", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", "clearance_ratio", )
+nondimensional_parameters.arg_names = ("sprung_mass", "equivalent_mass", "total_damping",
+                                       "first_stiffness", "second_stiffness", "base_amplitude",
+                                       "clearance",)
+nondimensional_parameters.output_names = ("natural_frequency", "damping_ratio", "mass_ratio",
+                                          "stiffness_frequency_ratio", "clearance_ratio",)
 
 
 AveragedFlowResult = namedtuple("AveragedFlowResult", ["a_rate", "beta_rate"])
@@ -274,7 +295,9 @@ def averaged_flow(
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape, clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape,
+                                    clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape,
+                                    stiffness_frequency_ratio.shape)
     _x0 = (1/2)*frequency_ratio
     _x1 = _x0*mass_ratio
     _x2 = frequency_ratio**(-1.0)
@@ -284,12 +307,14 @@ def averaged_flow(
     _x6 = numpy.arcsin(_x4*clearance_ratio)
     return AveragedFlowResult(
         _out(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
-        _out(-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6 - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6) + (1/2)*_x2*_x3 + (1/2)*_x2, _shape, float),
+        _out((-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6 - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6)
+              + (1/2)*_x2*_x3 + (1/2)*_x2), _shape, float),
     )
 
 
-averaged_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "clearance_ratio", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", )
-averaged_flow.output_names = ("a_rate", "beta_rate", )
+averaged_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "clearance_ratio",
+                           "damping_ratio", "mass_ratio", "stiffness_frequency_ratio",)
+averaged_flow.output_names = ("a_rate", "beta_rate",)
 
 
 LinearFlowResult = namedtuple("LinearFlowResult", ["a_rate", "beta_rate"])
@@ -334,7 +359,9 @@ def linear_flow(
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape, damping_ratio.shape, mass_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape,
+                                    damping_ratio.shape, mass_ratio.shape,
+                                    stiffness_frequency_ratio.shape)
     _x0 = (1/2)*frequency_ratio
     _x1 = _x0*mass_ratio
     return LinearFlowResult(
@@ -343,11 +370,13 @@ def linear_flow(
     )
 
 
-linear_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", )
-linear_flow.output_names = ("a_rate", "beta_rate", )
+linear_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "damping_ratio", "mass_ratio",
+                         "stiffness_frequency_ratio",)
+linear_flow.output_names = ("a_rate", "beta_rate",)
 
 
-ResponseCoefficientsResult = namedtuple("ResponseCoefficientsResult", ["H1", "H2", "H3", "H4", "H5", "discriminant"])
+ResponseCoefficientsResult = namedtuple("ResponseCoefficientsResult", ["H1", "H2", "H3", "H4", "H5",
+                                        "discriminant"])
 
 
 def response_coefficients(
@@ -391,7 +420,8 @@ def response_coefficients(
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, clearance_ratio.shape, damping_ratio.shape,
+                                    mass_ratio.shape, stiffness_frequency_ratio.shape)
     _x0 = stiffness_frequency_ratio**2
     _x1 = numpy.pi*_x0
     _x2 = clearance_ratio/amplitude
@@ -416,8 +446,9 @@ def response_coefficients(
     )
 
 
-response_coefficients.arg_names = ("amplitude", "clearance_ratio", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", )
-response_coefficients.output_names = ("H1", "H2", "H3", "H4", "H5", "discriminant", )
+response_coefficients.arg_names = ("amplitude", "clearance_ratio", "damping_ratio", "mass_ratio",
+                                   "stiffness_frequency_ratio",)
+response_coefficients.output_names = ("H1", "H2", "H3", "H4", "H5", "discriminant",)
 
 
 def amplitude_residual(
@@ -457,7 +488,9 @@ def amplitude_residual(
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
+                                    damping_ratio.shape, mass_ratio.shape,
+                                    stiffness_frequency_ratio.shape)
     _x0 = numpy.pi**2
     _x1 = amplitude**2
     _x2 = _x0*_x1
@@ -478,11 +511,14 @@ def amplitude_residual(
     _x17 = numpy.sqrt(_x16)*amplitude*clearance_ratio
     _x18 = numpy.pi*_x17
     _x19 = _x11*_x18
-    return _out(-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16 - _x13*_x18 + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3 + _x2*_x4 + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8 - _x7, _shape, float)
+    return _out((-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16 - _x13*_x18
+                 + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3 + _x2*_x4
+                 + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8 - _x7), _shape, float)
 
 
-amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", )
-amplitude_residual.output_names = ("residual", )
+amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
+                                "mass_ratio", "stiffness_frequency_ratio",)
+amplitude_residual.output_names = ("residual",)
 
 
 LinearAmplitudeResult = namedtuple("LinearAmplitudeResult", ["amplitude", "phase"])
@@ -515,7 +551,7 @@ def linear_amplitude(
     frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(frequency_ratio.shape, damping_ratio.shape, mass_ratio.shape, )
+    _shape = numpy.broadcast_shapes(frequency_ratio.shape, damping_ratio.shape, mass_ratio.shape)
     _x0 = frequency_ratio**2
     _x1 = 1/numpy.sqrt(4*_x0*damping_ratio**2 + (1 - _x0)**2)
     _x2 = _x0*_x1
@@ -525,8 +561,8 @@ def linear_amplitude(
     )
 
 
-linear_amplitude.arg_names = ("frequency_ratio", "damping_ratio", "mass_ratio", )
-linear_amplitude.output_names = ("amplitude", "phase", )
+linear_amplitude.arg_names = ("frequency_ratio", "damping_ratio", "mass_ratio",)
+linear_amplitude.output_names = ("amplitude", "phase",)
 
 
 def steady_phase(
@@ -566,17 +602,25 @@ def steady_phase(
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     mass_ratio = numpy.asarray(mass_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
+                                    damping_ratio.shape, mass_ratio.shape,
+                                    stiffness_frequency_ratio.shape)
     _x0 = mass_ratio**(-1.0)
     _x1 = _x0*amplitude
     _x2 = frequency_ratio**(-2.0)
     _x3 = stiffness_frequency_ratio**2
     _x4 = 2/numpy.pi
-    return _out(numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio, -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1 - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude + _x0*_x2*amplitude - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude) - _x1), _shape, float)
+    return _out(numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio,
+                              -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1
+                              - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude
+                              + _x0*_x2*amplitude
+                              - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude)
+                              - _x1), _shape, float)
 
 
-steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio", "mass_ratio", "stiffness_frequency_ratio", )
-steady_phase.output_names = ("phase", )
+steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
+                          "mass_ratio", "stiffness_frequency_ratio",)
+steady_phase.output_names = ("phase",)
 
 
 StabilityResult = namedtuple("StabilityResult", ["p", "q", "determinant", "trace"])
@@ -619,7 +663,8 @@ def stability(
     clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
     damping_ratio = numpy.asarray(damping_ratio, dtype=float)
     stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape, damping_ratio.shape, stiffness_frequency_ratio.shape, )
+    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
+                                    damping_ratio.shape, stiffness_frequency_ratio.shape)
     _x0 = frequency_ratio**(-1.0)
     _x1 = stiffness_frequency_ratio**2
     _x2 = clearance_ratio/amplitude
@@ -642,13 +687,16 @@ def stability(
     return StabilityResult(
         _out((1/2)*_x0*(-_x1 - 1) + _x9*(_x3 + _x6) + (1/2)*frequency_ratio, _shape, float),
         _out(_x9*(-_x10*_x2 + _x10*clearance_ratio**3/amplitude**3 - _x6), _shape, float),
-        _out((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16 - _x17*_x3*_x7 + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4 + damping_ratio**2 - 1/2, _shape, float),
+        _out(((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16 - _x17*_x3*_x7
+              + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4 + damping_ratio**2
+              - 1/2), _shape, float),
         _out(-2*damping_ratio, _shape, float),
     )
 
 
-stability.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio", "stiffness_frequency_ratio", )
-stability.output_names = ("p", "q", "determinant", "trace", )
+stability.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
+                       "stiffness_frequency_ratio",)
+stability.output_names = ("p", "q", "determinant", "trace",)
 
 
 AveragePowerResult = namedtuple("AveragePowerResult", ["power", "normalised_power"])
@@ -713,7 +761,11 @@ def average_power(
     omega = numpy.asarray(omega, dtype=float)
     base_amplitude = numpy.asarray(base_amplitude, dtype=float)
     amplitude = numpy.asarray(amplitude, dtype=float)
-    _shape = numpy.broadcast_shapes(electrical_damping.shape, internal_resistance.shape, back_emf_constant.shape, torque_constant.shape, gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape, screw_efficiency.shape, omega.shape, base_amplitude.shape, amplitude.shape, )
+    _shape = numpy.broadcast_shapes(electrical_damping.shape, internal_resistance.shape,
+                                    back_emf_constant.shape, torque_constant.shape,
+                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
+                                    screw_efficiency.shape, omega.shape, base_amplitude.shape,
+                                    amplitude.shape)
     _x0 = internal_resistance*screw_efficiency**2*screw_lead**2
     _x1 = numpy.pi**2
     _x2 = gear_ratio**2
@@ -722,10 +774,14 @@ def average_power(
     _x5 = _x4*electrical_damping
     _x6 = (1/8)/(_x1*_x2*_x3*torque_constant**2)
     return AveragePowerResult(
-        _out(_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping + 4*_x1*_x2*_x3*back_emf_constant*torque_constant), _shape, float),
-        _out(-_x0*_x4*_x6*electrical_damping**2 + (1/2)*_x5*back_emf_constant/torque_constant, _shape, float),
+        _out((_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping
+              + 4*_x1*_x2*_x3*back_emf_constant*torque_constant)), _shape, float),
+        _out((-_x0*_x4*_x6*electrical_damping**2
+              + (1/2)*_x5*back_emf_constant/torque_constant), _shape, float),
     )
 
 
-average_power.arg_names = ("electrical_damping", "internal_resistance", "back_emf_constant", "torque_constant", "gear_ratio", "gearhead_efficiency", "screw_lead", "screw_efficiency", "omega", "base_amplitude", "amplitude", )
-average_power.output_names = ("power", "normalised_power", )
+average_power.arg_names = ("electrical_damping", "internal_resistance", "back_emf_constant",
+                           "torque_constant", "gear_ratio", "gearhead_efficiency", "screw_lead",
+                           "screw_efficiency", "omega", "base_amplitude", "amplitude",)
+average_power.output_names = ("power", "normalised_power",)

@@ -81,6 +81,14 @@ def test_outputs_broadcast(module):
             assert out.shape == (3, 4), f"{module}.{kname}: {out.shape}"
 
 
+@pytest.mark.parametrize("module", MODULES)
+def test_no_generated_line_is_longer_than_100_characters(module):
+    """Issue 9: generated code a reviewer can read, wrapped deterministically at 100."""
+    lines = (GENERATED / f"{module}.py").read_text(encoding="utf-8").splitlines()
+    long = [(i, len(line)) for i, line in enumerate(lines, 1) if len(line) > 100]
+    assert long == [], f"generated/{module}.py: (line, length) over 100: {long[:5]}"
+
+
 def test_generation_is_deterministic_under_another_hash_seed(tmp_path):
     """Every module derived under a fixed PYTHONHASHSEED writes byte-identical files.
 

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import hashlib
 import json
+import textwrap
 from pathlib import Path
 
 import jinja2
 import sympy
 
 from symsusp import __version__
-from symsusp.codegen.printer import cse_lines
+from symsusp.codegen.printer import LINE_WIDTH, cse_lines, wrap_expression
 from symsusp.codegen.spec import Module
 
 GENERATOR = f"symsusp.codegen {__version__}"
@@ -22,6 +23,44 @@ _env = jinja2.Environment(
     lstrip_blocks=True,
     undefined=jinja2.StrictUndefined,
 )
+
+
+def _wrap(prefix: str, expr: str, suffix: str = "") -> str:
+    """``prefix + expr + suffix`` as Python source lines of at most LINE_WIDTH characters."""
+    return "\n".join(wrap_expression(prefix, expr, suffix))
+
+
+def _text(text: str, indent: int, hanging: int | None = None) -> str:
+    """Docstring prose wrapped at LINE_WIDTH, indented (continuation lines by ``hanging``)."""
+    hanging = indent if hanging is None else hanging
+    return "\n".join(textwrap.wrap(text, LINE_WIDTH, initial_indent=" " * indent,
+                                    subsequent_indent=" " * hanging,
+                                    break_long_words=False, break_on_hyphens=False))
+
+
+def _fit(text: str) -> str:
+    """Prose with every line longer than LINE_WIDTH re-wrapped (keeping its indentation);
+    lines that fit are kept as written."""
+    out = []
+    for line in text.splitlines():
+        if len(line) <= LINE_WIDTH:
+            out.append(line)
+            continue
+        lead = " " * (len(line) - len(line.lstrip()))
+        out += textwrap.wrap(line.strip(), LINE_WIDTH, initial_indent=lead,
+                             subsequent_indent=lead, break_long_words=False,
+                             break_on_hyphens=False)
+    return "\n".join(out)
+
+
+def _comment(text: str, lead: str = "# ", hanging: str = "#     ") -> str:
+    """A ``#`` comment wrapped at LINE_WIDTH (continuation lines start with ``hanging``)."""
+    return "\n".join(textwrap.wrap(text, LINE_WIDTH, initial_indent=lead,
+                                    subsequent_indent=hanging, break_long_words=False,
+                                    break_on_hyphens=False))
+
+
+_env.globals.update(wrap=_wrap, text=_text, comment=_comment, fit=_fit)
 
 
 def source_hash(module: Module) -> str:
@@ -50,6 +89,9 @@ def _kernel_context(kernel):
         "returns": list(zip(kernel.outputs, outputs)),
         "dtype": "complex" if kernel.complex else "float",
         "result_type": "".join(p.capitalize() for p in kernel.name.split("_")) + "Result",
+        "arg_shapes": ", ".join(f"{a.pyname}.shape" for a in kernel.args),
+        "arg_list": ", ".join(json.dumps(a.pyname) for a in kernel.args),
+        "output_list": ", ".join(json.dumps(o.name) for o in kernel.outputs),
     }
 
 
