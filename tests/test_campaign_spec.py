@@ -116,13 +116,34 @@ def test_analysis_specific_checks():
         S.parse_spec({"campaign": {"analysis": "stochastic", "sample_rate": 0}})
 
 
+def test_ranges_are_the_shared_limits():
+    from symsusp.core import limits
+    top = limits.SPEED.high * 3.6
+    assert S.parse_spec(_spec(grid__speed_kmh=[top]))["grid"]["speed_kmh"] == [top]
+    with pytest.raises(InputError, match="grid.speed_kmh"):
+        S.parse_spec(_spec(grid__speed_kmh=[top * 1.001]))
+    with pytest.raises(InputError, match="grid.amplitude"):
+        S.parse_spec({"campaign": {"analysis": "harmonic"},
+                      "grid": {"amplitude": [limits.AMPLITUDE.high * 2]}})
+    with pytest.raises(InputError, match="grid.spring_constant"):
+        S.parse_spec({"campaign": {"analysis": "harmonic"}, "grid": {"spring_constant": [1.0]}})
+
+
+def test_rig_option_overrides_the_spec(tmp_path):
+    (tmp_path / "a.toml").write_text("sprung_mass = 25.0\n")
+    (tmp_path / "b.toml").write_text("sprung_mass = 30.0\n")
+    (tmp_path / "c.toml").write_text('[campaign]\nanalysis = "control"\nrig = "a.toml"\n')
+    assert S.load_spec(tmp_path / "c.toml", rig_path=tmp_path / "b.toml")["rig"][
+        "sprung_mass"] == 30.0
+
+
 def test_resource_limits():
-    big = _spec(grid__R_load=list(range(1, 2001)), grid__speed_kmh=list(range(1, 401)),
+    big = _spec(grid__R_load=list(range(1, 2001)), grid__speed_kmh=list(range(1, 301)),
                 sample__replicates=20)
-    with pytest.raises(InputError, match=r"runs = 32000000 .*\[1, 10000000\]"):
+    with pytest.raises(InputError, match=r"runs = 24000000 .*\[1, 10000000\]"):
         S.parse_spec(big)
     with pytest.raises(InputError, match="campaign.duration / campaign.time_step"):
-        S.parse_spec(_spec(campaign__duration=3000.0))
+        S.parse_spec(_spec(campaign__duration=3000.0 + 1e-3))
     with pytest.raises(InputError, match="campaign.batch = 100 runs"):
         S.parse_spec(_spec(campaign__duration=100.0, campaign__batch=100))
     with pytest.raises(InputError, match="campaign.sample_rate"):

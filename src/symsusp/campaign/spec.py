@@ -34,8 +34,9 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
+from symsusp.core import limits
 from symsusp.core.errors import InputError, require_choice, require_range
-from symsusp.core.rig import Rig, load_rig
+from symsusp.core.rig import ENVELOPE, Rig, load_rig
 
 SCHEMA_VERSION = 1
 """Version of the canonical form (part of the hash)."""
@@ -43,11 +44,12 @@ SCHEMA_VERSION = 1
 MAX_RUNS = 10_000_000
 """Largest number of runs (grid points × replicates) one campaign may hold."""
 
-MAX_PERIODS_PER_RUN = 2_000_000
+MAX_PERIODS_PER_RUN = limits.ROAD_SAMPLES
 """Largest duration × rate of one time-domain run (controller periods or samples)."""
 
-MAX_PERIODS_PER_TASK = 5_000_000
-"""Largest batch × duration × rate of one task (≈ 1 GB of post-processing arrays)."""
+MAX_PERIODS_PER_TASK = limits.CONTROL_MEMBER_STEPS
+"""Largest batch × duration / time_step of one control task: its runs integrate together
+(:data:`symsusp.core.limits.CONTROL_MEMBER_STEPS`, within the memory budget)."""
 
 ROAD_CLASSES = tuple("ABCDEFGH")
 
@@ -71,31 +73,39 @@ def _strategies():
     return tuple(STRATEGIES)
 
 
-def _control_parameters():
+def _ranged(default, interval, scale=1.0, unit=None) -> Parameter:
+    """A float parameter on a :class:`symsusp.core.limits.Interval` (``scale``: SI → spec
+    unit, e.g. 3.6 for km/h)."""
+    return Parameter(default, low=interval.low * scale, high=interval.high * scale,
+                     low_open=interval.low_open, high_open=interval.high_open,
+                     unit=unit or interval.unit)
+
+
+def _road_parameters():
     return {
-        "strategy": Parameter("passive", "choice", choices=_strategies()),
         "road_class": Parameter("C", "choice", choices=ROAD_CLASSES),
-        "speed_kmh": Parameter(36.0, low=0.0, high=400.0, high_open=False, unit="km/h"),
-        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
+        "speed_kmh": _ranged(36.0, limits.SPEED, 3.6, "km/h"),
+        "R_load": _ranged(40.0, limits.LOAD_RESISTANCE),
     }
+
+
+def _control_parameters():
+    return {"strategy": Parameter("passive", "choice", choices=_strategies()),
+            **_road_parameters()}
 
 
 def _stochastic_parameters():
-    return {
-        "road_class": Parameter("C", "choice", choices=ROAD_CLASSES),
-        "speed_kmh": Parameter(36.0, low=0.0, high=400.0, high_open=False, unit="km/h"),
-        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
-        "spring_constant": Parameter(None, unit="N/m"),   # None: the rig's
-    }
+    return {**_road_parameters(),
+            "spring_constant": _ranged(None, ENVELOPE["spring_constant"])}  # None: the rig's
 
 
 def _harmonic_parameters():
     return {
-        "R_load": Parameter(40.0, low_open=False, unit="Ω"),
-        "spring_constant": Parameter(None, unit="N/m"),
-        "f_low": Parameter(2.0, unit="Hz"),
-        "f_high": Parameter(9.0, unit="Hz"),
-        "amplitude": Parameter(0.01, unit="m"),
+        "R_load": _ranged(40.0, limits.LOAD_RESISTANCE),
+        "spring_constant": _ranged(None, ENVELOPE["spring_constant"]),
+        "f_low": _ranged(2.0, limits.FREQUENCY),
+        "f_high": _ranged(9.0, limits.FREQUENCY),
+        "amplitude": _ranged(0.01, limits.AMPLITUDE),
     }
 
 
@@ -109,14 +119,16 @@ class Analysis:
     batch: int                  # default runs per task
 
 
+_DURATION = (20.0, limits.DURATION.low, limits.DURATION.high, "s")
 ANALYSES = {
     "control": Analysis(_control_parameters,
-                        {"duration": (20.0, 0.0, math.inf, "s"),
-                         "time_step": (1e-3, 0.0, 0.01, "s")}, True, 4),
+                        {"duration": _DURATION, "time_step": (1e-3, 0.0, 0.01, "s")},
+                        True, 4),
     "stochastic": Analysis(_stochastic_parameters,
-                           {"duration": (20.0, 0.0, math.inf, "s"),
-                            "sample_rate": (1000.0, 0.0, 1e6, "Hz"),
-                            "settle": (2.0, 0.0, math.inf, "s")}, True, 16),
+                           {"duration": _DURATION,
+                            "sample_rate": (1000.0, limits.SAMPLE_RATE.low,
+                                            limits.SAMPLE_RATE.high, "Hz"),
+                            "settle": (2.0, 0.0, limits.DURATION.high, "s")}, True, 16),
     "harmonic": Analysis(_harmonic_parameters, {}, False, 256),
 }
 """The analyses a campaign can run (:mod:`symsusp.campaign.tasks` computes them)."""
@@ -211,7 +223,7 @@ def parse_spec(data: dict, base: Path | None = None, rig_path=None) -> dict:
     settings = {}
     for key, (default, low, high, unit) in analysis.settings.items():
         settings[key] = _number(f"campaign.{key}", camp.get(key, default), low, high, unit,
-                                high_open=math.isinf(high))
+                                low_open=key != "settle", high_open=False)
     rig = _rig(camp.get("rig"), base, rig_path)
     params = analysis.parameters()
     _unknown("grid", grid, params)
@@ -285,12 +297,14 @@ def _check_limits(spec):
         raise InputError(f"runs = {runs} (grid × sample.replicates) is outside the allowed "
                          f"range [1, {MAX_RUNS}]")
     periods = periods_per_run(spec)
-    rate = "campaign.duration / campaign.time_step" if "time_step" in spec["settings"] \
+    control = "time_step" in spec["settings"]
+    rate = "campaign.duration / campaign.time_step" if control \
         else "(campaign.duration + campaign.settle) × campaign.sample_rate"
-    if periods > MAX_PERIODS_PER_RUN:
+    most = MAX_PERIODS_PER_TASK if control else MAX_PERIODS_PER_RUN
+    if periods > most:
         raise InputError(f"{rate} = {periods} steps per run is outside the allowed range "
-                         f"[1, {MAX_PERIODS_PER_RUN}]")
-    if periods * spec["batch"] > MAX_PERIODS_PER_TASK:
+                         f"[1, {most}]")
+    if "time_step" in spec["settings"] and periods * spec["batch"] > MAX_PERIODS_PER_TASK:
         raise InputError(f"campaign.batch = {spec['batch']} runs × {periods} steps is "
                          f"outside the allowed range [1, {MAX_PERIODS_PER_TASK}] steps per "
                          f"task; allowed batch ≤ {max(1, MAX_PERIODS_PER_TASK // periods)}")
