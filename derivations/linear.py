@@ -18,8 +18,9 @@ road input, responses). Output, per model, ``generated/model_<name>.py`` with
   closed-form spectral integral of :mod:`derivations.spectral`, c_h(c) the harvesting
   coefficient of :mod:`derivations.damper`;
 * ``damper_power``: the expected total power dissipated in the damper, (c_f + c) E[ż²],
-  simplified: what it does not depend on is a result (for the quarter car it is
-  independent of the damping, the spring and both masses).
+  simplified: what it does not depend on is a result (for the quarter car without tyre
+  damping it is π² G_d(n0) n0² V k_t: independent of the damping, the spring, both masses
+  and the inertance).
 
 The regenerative damper enters through the force law F_b = c ż + m' z̈ that
 :func:`derivations.damper.damper_force` eliminates from the component laws; it is checked
@@ -218,7 +219,7 @@ TIRE_CUTOFF = Arg(sympy.Symbol(r"\omega_c", positive=True, real=True),
 
 
 def stroke_velocity_variance(model: LinearModel, A, road):
-    """E[ż²]/(π G_d(n0) n0² V) on an ISO 8608 road (w = 2), closed form.
+    """E[ż²]/(π G_d(n0) n0² V) = ∫|N_z/A|² dω on an ISO 8608 road (w = 2), closed form.
 
     The road velocity ẏ is white with one-sided PSD 2π G_d(n0) n0² V, so
     E[ż²] = π G_d(n0) n0² V ∫|H_ż(iω)/(iω)|² dω over the real line, and H_ż/(iω) is the
@@ -250,7 +251,7 @@ def stroke_velocity_variance(model: LinearModel, A, road):
     a_sym, b_sym = spectral_derivation.coefficient_symbols(n)
     subs = {a_sym[i]: den.coeff_monomial(s**i) for i in range(n + 1)}
     subs.update({b_sym[i]: quotient.coeff_monomial(s**i) for i in range(n)})
-    return sympy.cancel(value.subs(subs) / sympy.pi), uses_footprint
+    return sympy.cancel(value.subs(subs)), uses_footprint
 
 
 def power_stationarity(model: LinearModel, variance, c_h):

@@ -215,13 +215,13 @@ def test_power_optimum_broadcasts():
 
 
 def test_damper_power_is_independent_of_the_suspension_without_tyre_damping():
-    """Derived: with c_t = 0 the damper dissipates π G_d n0² V k_t, whatever c, k, m_s,
-    m_u and m' (and the numerical variance agrees)."""
+    """Derived: with c_t = 0 the damper dissipates π² G_d n0² V k_t (one-sided ISO 8608
+    convention), whatever c, k, m_s, m_u and m' (and the numerical variance agrees)."""
     road = st.Road.from_class("D", 20.0, footprint=0.0)
     for _ in range(20):
         p = random_vehicle(RNG, tyre_damping=False)
         closed = QC.damper_power(road, **p)
-        expected = math.pi * road.roughness * N0**2 * road.speed * p["tyre_stiffness"]
+        expected = math.pi**2 * road.roughness * N0**2 * road.speed * p["tyre_stiffness"]
         numeric = (p["inherent_damping"] + p["electrical_damping"]) * QC.variance(
             "stroke_velocity", road, **p)
         assert closed == pytest.approx(expected, rel=1e-12)
@@ -233,6 +233,8 @@ def test_bad_inputs_are_input_errors():
     with pytest.raises(InputError, match="model"):
         get_model("bus")
     with pytest.raises(InputError, match="unsprung_mass is missing"):
+        QC.parameters(None, sprung_mass=300.0)
+    with pytest.raises(InputError, match="electrical_damping is missing"):
         QC.parameters(RIG)
     with pytest.raises(InputError, match="not a parameter"):
         QC.parameters(None, **random_vehicle(RNG), wheel_count=4)

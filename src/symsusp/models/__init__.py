@@ -96,7 +96,8 @@ class Model:
         for name in self.parameter_names:
             if name in values:
                 value = values[name]
-            elif rig is not None and hasattr(rig, name):
+            elif rig is not None and not callable(getattr(rig, name, None)) \
+                    and hasattr(rig, name):
                 value = getattr(rig, name)
             else:
                 raise InputError(f"{name} is missing: the {self.title} needs "

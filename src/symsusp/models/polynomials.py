@@ -84,14 +84,36 @@ def roots(coeffs):
     return np.linalg.eigvals(comp)
 
 
+def roots_any_degree(coeffs, tol=1e-13):
+    """Like :func:`roots`, where leading coefficients may vanish at some points.
+
+    The degree of each polynomial is the highest power whose coefficient exceeds ``tol``
+    times the largest; points are grouped by degree and the missing roots are NaN.
+    """
+    coeffs = np.asarray(coeffs, dtype=float)
+    n = coeffs.shape[-1] - 1
+    scale = np.max(np.abs(coeffs), axis=-1, keepdims=True)
+    significant = np.abs(coeffs) > tol * scale
+    degree = np.where(significant.any(axis=-1),
+                      n - np.argmax(significant[..., ::-1], axis=-1), 0)
+    out = np.full(coeffs.shape[:-1] + (n,), np.nan, dtype=complex)
+    for d in np.unique(degree):
+        if d == 0:
+            continue
+        mask = degree == d
+        out[mask, :d] = roots(coeffs[mask][:, :d + 1])
+    return out
+
+
 def real_roots(coeffs, tol=1e-8):
     """Real roots of batched polynomials, NaN where a root is complex; shape (..., n).
 
-    Each real root gets one Newton step on the original polynomial.
+    Leading coefficients may vanish (see :func:`roots_any_degree`). Each real root gets
+    one Newton step on the original polynomial.
     """
     coeffs = np.asarray(coeffs, dtype=float)
-    r = roots(coeffs)
-    real = np.abs(r.imag) <= tol * np.maximum(np.abs(r), 1.0)
+    r = roots_any_degree(coeffs)
+    real = np.isfinite(r) & (np.abs(r.imag) <= tol * np.maximum(np.abs(r), 1.0))
     x = np.where(real, r.real, np.nan)
     deriv = coeffs[..., 1:] * np.arange(1, coeffs.shape[-1])
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -165,4 +187,5 @@ def _quadrature(num, den, a, b):
     return (b - a) * np.sum(w * np.abs(h) ** 2, axis=-1)
 
 
-__all__ = ["band_mean_square", "polymul", "polyval", "real_roots", "roots", "trim_to_proper"]
+__all__ = ["band_mean_square", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
+           "trim_to_proper"]

@@ -1,0 +1,126 @@
+"""``--model quarter-car`` for ``symsusp stochastic`` and ``symsusp optimize stochastic``.
+
+The flags are those of the 1-DOF commands plus the quarter car's limits; the model's
+default road contact is a point (``--footprint 0``).
+"""
+
+from __future__ import annotations
+
+from symsusp.cli import check
+from symsusp.core import limits
+from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.output import emit
+from symsusp.core.rig import ENVELOPE, Rig, load_rig
+from symsusp.core.units import KMH_PER_MS
+
+MODELS = ("rig", "quarter-car")
+WEIGHTINGS = ("none", "thesis", "iso2631")
+EXAMPLE_RIG = "examples/rigs/passenger_car.toml"
+
+UNITS = {"rms_body_acceleration": "m/s²", "rms_suspension_travel": "m",
+         "rms_tyre_deflection": "m", "rms_dynamic_tyre_load": "N", "tyre_load_ratio": "1",
+         "E_zdot2": "m²/s²", "E_P": "W", "P_damper": "W", "c_opt": "N·s/m",
+         "E_P_max": "W", "speed": "m/s", "footprint": "m", "k": "N/m", "c": "N·s/m"}
+
+
+def add_model_option(parser) -> None:
+    parser.add_argument("--model", default="rig", metavar="MODEL",
+                        help="rig (the thesis' 1-DOF rig, default) or quarter-car (2-DOF: "
+                             "needs unsprung_mass and tyre_stiffness in --rig, e.g. "
+                             f"{EXAMPLE_RIG})")
+
+
+def vehicle_rig(args) -> Rig:
+    """The rig file, which must describe a wheel (the default rig has none)."""
+    rig = load_rig(args.rig)
+    if rig.unsprung_mass <= 0 or rig.tyre_stiffness <= 0:
+        raise InputError(parameter="--rig", value=args.rig or "(thesis Table 2.1)",
+                         detail="has no wheel: --model quarter-car needs unsprung_mass > 0 "
+                                f"and tyre_stiffness > 0 (see {EXAMPLE_RIG})")
+    return rig
+
+
+def _road(args):
+    from symsusp.cli.stochastic import road_class
+    from symsusp.stochastic.analysis import Road
+    name = road_class("--class", args.road_class)
+    check("--speed-kmh", args.speed_kmh, limits.SPEED, KMH_PER_MS, "km/h")
+    footprint = 0.0 if args.footprint is None else args.footprint
+    if footprint != 0:
+        check("--footprint", footprint, limits.FOOTPRINT)
+    if getattr(args, "waviness", 2.0) != 2.0:
+        raise InputError(parameter="--waviness", value=args.waviness,
+                         detail="is outside the closed-form range [2, 2]")
+    return Road.from_class(name, args.speed_kmh / KMH_PER_MS, footprint,
+                           getattr(args, "class_level", "mean"))
+
+
+def run_stochastic(args) -> None:
+    """``symsusp stochastic --model quarter-car``: the metrics of one design."""
+    from symsusp.stochastic import quarter_car
+    require_choice("--weighting", args.weighting, WEIGHTINGS)
+    road = _road(args)
+    rig = vehicle_rig(args)
+    k = rig.spring_constant if args.k is None else args.k
+    check("--k", k, ENVELOPE["spring_constant"])
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+        c = float(rig.electrical_damping(args.R_load))
+    else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping, low_open=False,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        c = args.c
+    result = {"model": "quarter-car", "road_class": road_class_name(args),
+              "speed": road.speed, "footprint": road.footprint, "k": k, "c": c}
+    result.update(quarter_car.metrics(rig, road, k, c, weighting=args.weighting).to_dict())
+    emit(result, args.json, [(key, v, UNITS.get(key, "")) for key, v in result.items()])
+
+
+def road_class_name(args) -> str:
+    from symsusp.cli.stochastic import road_class
+    return road_class("--class", args.road_class)
+
+
+def run_optimize(args) -> None:
+    """``symsusp optimize stochastic --model quarter-car``: comfort and power optima."""
+    from symsusp.stochastic import quarter_car
+    require_choice("--weighting", args.weighting, WEIGHTINGS)
+    if args.road_class is None or args.speed_kmh is None:
+        raise InputError(parameter="--class", value=args.road_class,
+                         detail="and --speed-kmh are required with --model quarter-car")
+    road = _road(args)
+    rig = vehicle_rig(args)
+    require_range("--travel-limit", args.travel_limit, 0.0, 10.0, unit="m")
+    require_range("--tyre-load-limit", args.tyre_load_limit, 0.0, 10.0)
+    k_range = tuple(args.k_range) if args.k_range else None
+    if k_range:
+        for value in k_range:
+            check("--k-range", value, ENVELOPE["spring_constant"])
+        require_range("--k-range HIGH", k_range[1], k_range[0], float("inf"), high_open=True,
+                      unit="N/m (above LOW)")
+    opt = quarter_car.optimize(rig, road, args.travel_limit, args.tyre_load_limit, k_range,
+                               weighting=args.weighting)
+    result = {"model": "quarter-car", "road_class": road_class_name(args),
+              "speed": road.speed, "footprint": road.footprint,
+              "travel_limit": opt.travel_limit, "tyre_load_limit": opt.tyre_load_limit}
+    rows = []
+    for goal in ("comfort", "power"):
+        design = getattr(opt, goal)
+        if design is None:
+            result[goal] = None
+            rows.append((goal, "no design meets the limits", ""))
+            continue
+        result[goal] = {"k": design.k, "c": design.c, **design.metrics.to_dict()}
+        rows += [(f"{goal} k", design.k, "N/m"), (f"{goal} c", design.c, "N·s/m"),
+                 (f"{goal} rms_body_acceleration", design.metrics.rms_body_acceleration,
+                  "m/s²"),
+                 (f"{goal} E_P", design.metrics.E_P, "W")]
+    result["pareto"] = [dict(zip(("k", "c", "rms_body_acceleration", "tyre_load_ratio",
+                                  "E_P"), row)) for row in opt.pareto]
+    rows.append(("pareto points", len(opt.pareto), ""))
+    emit(result, args.json, rows)
+
+
+def is_quarter_car(args) -> bool:
+    require_choice("--model", args.model, MODELS)
+    return args.model == "quarter-car"

@@ -1,0 +1,286 @@
+"""The 2-DOF quarter car on ISO 8608 roads: comfort, suspension travel, road holding and
+harvested power from the model engine's closed forms (:mod:`symsusp.models`).
+
+Conventions as in Ch. 4: one-sided ISO 8608 PSD, waviness 2, variance = ∫_0^∞ G dω.
+Point contact (footprint 0) is the default for this model; with tyre damping c_t > 0
+the dynamic tyre load and (with an inertance) the body acceleration need the
+tire-footprint low-pass for a finite variance (a white road velocity feeds through the
+tyre dashpot).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize as _optimize
+
+from symsusp.core.errors import InputError, require_range
+from symsusp.core.result import Result
+from symsusp.core.units import STANDARD_GRAVITY
+from symsusp.generated import damper as _damper
+from symsusp.models import get_model
+
+MODEL = get_model("quarter-car")
+
+
+def vehicle_parameters(rig, spring_constant=None, electrical_damping=None) -> dict:
+    """The quarter car's parameters from a rig (with the inertance of its damper).
+
+    Raises
+    ------
+    InputError
+        The rig has no wheel (``unsprung_mass`` or ``tyre_stiffness`` is 0).
+    """
+    for name in ("unsprung_mass", "tyre_stiffness"):
+        if getattr(rig, name) <= 0:
+            raise InputError(parameter=name, value=getattr(rig, name),
+                             detail="is outside the allowed range (0, inf) for the quarter "
+                                    "car: give the wheel in the rig file (see "
+                                    "examples/rigs/passenger_car.toml)")
+    values = {"inertance": rig.inertance}
+    if spring_constant is not None:
+        values["spring_constant"] = spring_constant
+    values["electrical_damping"] = (0.0 if electrical_damping is None
+                                    else electrical_damping)
+    return MODEL.parameters(rig, **values)
+
+
+def _harvesting_coefficient(rig, electrical_damping):
+    """c_h(c) of eq. 30 (generated from the component laws), N·s/m."""
+    return rig.call(_damper.harvesting_coefficient, electrical_damping=electrical_damping)
+
+
+def static_tyre_load(rig) -> float:
+    """(m_s + m_u) g, N."""
+    return (rig.sprung_mass + rig.unsprung_mass) * STANDARD_GRAVITY
+
+
+@dataclass(frozen=True)
+class QuarterCarMetrics(Result):
+    """Expected metrics of the quarter car on an ISO 8608 road (the CLI contract).
+
+    Attributes
+    ----------
+    rms_body_acceleration : float
+        RMS body acceleration, m/s², weighted as asked.
+    rms_suspension_travel : float
+        RMS suspension travel x_s − x_u, m.
+    rms_tyre_deflection : float
+        RMS tyre deflection x_u − y, m.
+    rms_dynamic_tyre_load : float
+        RMS dynamic tyre load, N (None where infinite: c_t > 0 at point contact).
+    tyre_load_ratio : float
+        rms_dynamic_tyre_load / static tyre load (m_s + m_u) g, 1.
+    E_zdot2 : float
+        Mean square stroke velocity, m²/s².
+    E_P : float
+        Expected harvested electrical power c_h(c) E[ż²], W.
+    P_damper : float
+        Expected power dissipated in the damper (c_f + c) E[ż²], W.
+    c_opt : float
+        Power-optimal electrical damping at this k, N·s/m.
+    E_P_max : float
+        E_P at c_opt, W.
+    """
+
+    rms_body_acceleration: float
+    rms_suspension_travel: float
+    rms_tyre_deflection: float
+    rms_dynamic_tyre_load: float | None
+    tyre_load_ratio: float | None
+    E_zdot2: float
+    E_P: float
+    P_damper: float
+    c_opt: float
+    E_P_max: float
+
+
+def _finite_or_none(model, response, road, weighting="none", **params):
+    try:
+        return model.variance(response, road, weighting=weighting, **params)
+    except InputError as exc:
+        if "infinite variance" in str(exc):
+            return None
+        raise
+
+
+def metrics(rig, road, spring_constant=None, electrical_damping=0.0,
+            weighting: str = "thesis") -> QuarterCarMetrics:
+    """The metrics of :class:`QuarterCarMetrics` at one design (k, c), SI units.
+
+    Parameters
+    ----------
+    rig : symsusp.core.rig.Rig
+        Vehicle corner and damper (``unsprung_mass``, ``tyre_stiffness`` > 0).
+    road : symsusp.stochastic.analysis.Road
+        Road class roughness, speed, footprint (0: point contact).
+    spring_constant : float, optional
+        k, N/m (default: the rig's).
+    electrical_damping : float
+        c in [0, c_max], N·s/m.
+    weighting : {"none", "thesis", "iso2631"}
+        Comfort weighting of the body acceleration.
+    """
+    require_range("electrical_damping", electrical_damping, 0.0, rig.maximum_damping,
+                  low_open=False, unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+    p = vehicle_parameters(rig, spring_constant, electrical_damping)
+    e_a2 = MODEL.variance("body_acceleration", road, weighting=weighting, **p)
+    e_z2 = MODEL.variance("suspension_travel", road, **p)
+    e_t2 = MODEL.variance("tyre_deflection", road, **p)
+    e_f2 = _finite_or_none(MODEL, "dynamic_tyre_load", road, **p)
+    e_v2 = MODEL.variance("stroke_velocity", road, **p)
+    c_h = _harvesting_coefficient(rig, electrical_damping)
+    c = electrical_damping
+    c_opt = power_optimal_damping(rig, road, p["spring_constant"])
+    e_p_max = expected_power(rig, road, p["spring_constant"], c_opt)
+    rms_f = None if e_f2 is None else math.sqrt(e_f2)
+    return QuarterCarMetrics(
+        rms_body_acceleration=math.sqrt(e_a2), rms_suspension_travel=math.sqrt(e_z2),
+        rms_tyre_deflection=math.sqrt(e_t2), rms_dynamic_tyre_load=rms_f,
+        tyre_load_ratio=None if rms_f is None else rms_f / static_tyre_load(rig),
+        E_zdot2=float(e_v2), E_P=float(c_h * e_v2),
+        P_damper=float((rig.inherent_damping + c) * e_v2), c_opt=float(c_opt),
+        E_P_max=float(e_p_max))
+
+
+def expected_power(rig, road, spring_constant, electrical_damping):
+    """E_P = c_h(c) E[ż²], W (arrays broadcast)."""
+    p = vehicle_parameters(rig, spring_constant, electrical_damping)
+    return MODEL.harvested_power(road, rig, **p)
+
+
+def power_optimal_damping(rig, road, spring_constant):
+    """The c in (0, c_max] maximising E_P, N·s/m: the real roots of the generated
+    stationarity polynomial at point contact; numerical maximisation behind a footprint."""
+    p = vehicle_parameters(rig, spring_constant)
+    if road.footprint == 0:
+        return MODEL.power_optimal_damping(road, rig.maximum_damping, **p)
+    c_max = rig.maximum_damping
+
+    def negative(c):
+        return -float(expected_power(rig, road, spring_constant, c))
+
+    res = _optimize.minimize_scalar(negative, bounds=(1e-9 * c_max, c_max), method="bounded",
+                                    options={"xatol": 1e-9 * c_max})
+    return res.x if -res.fun >= -negative(c_max) else c_max
+
+
+@dataclass(frozen=True)
+class QuarterCarDesign(Result):
+    """One design (k, c) and its metrics."""
+
+    k: float
+    c: float
+    metrics: QuarterCarMetrics
+
+
+@dataclass(frozen=True)
+class QuarterCarOptimum(Result):
+    """Comfort- and power-optimal designs under the travel and road-holding limits.
+
+    Attributes
+    ----------
+    comfort, power : QuarterCarDesign or None
+        Least RMS body acceleration / most harvested power among feasible designs
+        (None: no design on the grid meets the limits).
+    travel_limit : float
+        Largest RMS suspension travel allowed, m.
+    tyre_load_limit : float
+        Largest RMS dynamic tyre load / static load allowed, 1.
+    pareto : tuple of (k, c, rms_body_acceleration, tyre_load_ratio, E_P)
+        The feasible designs no other feasible design beats in all three.
+    """
+
+    comfort: QuarterCarDesign | None
+    power: QuarterCarDesign | None
+    travel_limit: float
+    tyre_load_limit: float
+    pareto: tuple
+
+
+def _grid(rig, road, ks, cs, weighting):
+    p = vehicle_parameters(rig)
+    p.update(spring_constant=ks[:, None], electrical_damping=cs[None, :])
+    e_a2 = MODEL.variance("body_acceleration", road, weighting=weighting, **p)
+    e_z2 = MODEL.variance("suspension_travel", road, **p)
+    e_f2 = MODEL.variance("dynamic_tyre_load", road, **p)
+    e_v2 = MODEL.variance("stroke_velocity", road, **p)
+    c_h = _harvesting_coefficient(rig, cs)
+    return (np.sqrt(e_a2), np.sqrt(e_z2), np.sqrt(e_f2) / static_tyre_load(rig),
+            c_h * e_v2)
+
+
+def optimize(rig, road, travel_limit=0.05, tyre_load_limit=1 / 3, k_range=None,
+             n_k=61, n_c=121, weighting: str = "thesis") -> QuarterCarOptimum:
+    """Comfort- and power-optimal (k, c) of the quarter car, with the Pareto set.
+
+    The (k, c) grid (k over ``k_range``, default the rig's spring_constant_low..high;
+    c over (0, c_max]) is evaluated in closed form; the best feasible grid point of
+    each goal is refined in c at its k by bounded scalar optimisation.
+
+    Parameters
+    ----------
+    travel_limit : float
+        RMS suspension travel limit, m (> 0).
+    tyre_load_limit : float
+        RMS dynamic tyre load / static load limit, 1 (> 0).
+    """
+    require_range("travel_limit", travel_limit, 0.0, 10.0, unit="m")
+    require_range("tyre_load_limit", tyre_load_limit, 0.0, 10.0)
+    lo, hi = k_range or (rig.spring_constant_low, rig.spring_constant_high)
+    ks = np.geomspace(lo, hi, n_k)
+    cs = np.linspace(rig.maximum_damping / n_c, rig.maximum_damping, n_c)
+    rms_a, rms_z, ratio, e_p = _grid(rig, road, ks, cs, weighting)
+    feasible = (rms_z <= travel_limit) & (ratio <= tyre_load_limit)
+
+    def design(k, c):
+        return QuarterCarDesign(float(k), float(c),
+                                metrics(rig, road, k, c, weighting=weighting))
+
+    def refine(score, goal_sign):
+        if not feasible.any():
+            return None
+        i, j = np.unravel_index(np.argmin(np.where(feasible, goal_sign * score, np.inf)),
+                                score.shape)
+        k = ks[i]
+
+        def objective(c):
+            a, z, r, e = (v.item() for v in _grid(rig, road, np.array([k]), np.array([c]),
+                                                   weighting))
+            ok = z <= travel_limit and r <= tyre_load_limit
+            return (a if goal_sign > 0 else -e) if ok else np.inf
+
+        lo_c, hi_c = cs[max(j - 1, 0)], cs[min(j + 1, cs.size - 1)]
+        res = _optimize.minimize_scalar(objective, bounds=(lo_c, hi_c), method="bounded")
+        best = res.x if np.isfinite(res.fun) and res.fun <= goal_sign * score[i, j] else cs[j]
+        return design(k, best)
+
+    points = np.stack([rms_a[feasible], ratio[feasible], -e_p[feasible]], axis=-1)
+    kk, cc = np.meshgrid(ks, cs, indexing="ij")
+    front = _pareto(points)
+    pareto = tuple((float(kk[feasible][i]), float(cc[feasible][i]), float(points[i, 0]),
+                    float(points[i, 1]), float(-points[i, 2])) for i in front)
+    return QuarterCarOptimum(refine(rms_a, 1), refine(e_p, -1), float(travel_limit),
+                             float(tyre_load_limit), pareto)
+
+
+def _pareto(points):
+    """Indices of the rows of ``points`` that no other row beats in every column.
+
+    In lexicographic order a row can only be dominated by an earlier one, and a row
+    dominated by anything is dominated by a row of the front (transitivity), so each row
+    is compared with the front found so far.
+    """
+    front: list[int] = []
+    for i in np.lexsort(points.T[::-1]):
+        kept = points[front]
+        if not np.any(np.all(kept <= points[i], axis=1) & np.any(kept < points[i], axis=1)):
+            front.append(int(i))
+    return sorted(front)
+
+
+__all__ = ["QuarterCarDesign", "QuarterCarMetrics", "QuarterCarOptimum", "expected_power",
+           "metrics", "optimize", "power_optimal_damping", "static_tyre_load",
+           "vehicle_parameters"]
