@@ -1,0 +1,96 @@
+"""``symsusp road`` (generate, classify, iri, analyze) and ``symsusp trip``: the CLI contract."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+
+@pytest.fixture(scope="module")
+def profile_csv(tmp_path_factory):
+    from symsusp.roads import profile as pr
+    path = tmp_path_factory.mktemp("roads") / "profile.csv"
+    pr.write_csv(path, pr.generate("D", 800.0, 0.05, 4))
+    return path
+
+
+def _json(proc):
+    assert proc.returncode == 0, proc.stderr
+    return json.loads(proc.stdout)
+
+
+def test_time_road_unchanged(cli, tmp_path):
+    out = _json(cli("road", "--class", "C", "--speed-kmh", "50", "--duration", "2", "--seed",
+                    "1", "--out", tmp_path / "road.csv", "--json"))
+    assert out["samples"] == 2000
+    assert (tmp_path / "road.csv").read_text().splitlines()[0] == \
+        "time_s,displacement_m,velocity_m_per_s"
+
+
+def test_distance_based_profile(cli, tmp_path):
+    out = _json(cli("road", "--class", "B", "--distance-based", "--length-m", "100",
+                    "--out", tmp_path / "p.csv", "--json"))
+    assert out["length_m"] == pytest.approx(100.0) and out["spacing_m"] == 0.05
+    assert (tmp_path / "p.csv").read_text().splitlines()[0] == "distance_m,elevation_m"
+
+
+def test_classify_contract(cli, profile_csv, tmp_path):
+    out = _json(cli("road", "classify", "--profile", profile_csv, "--json", "--plot",
+                    tmp_path / "psd.svg", "--quiet"))
+    assert {"class", "roughness", "waviness", "band"} <= set(out)
+    assert out["class"] == "D" and len(out["band"]) == 2
+    assert (tmp_path / "psd.svg").stat().st_size > 0
+
+
+def test_iri_contract(cli, profile_csv, tmp_path):
+    out = _json(cli("road", "iri", "--profile", profile_csv, "--segment-m", "200", "--json",
+                    "--plot", tmp_path / "iri.png", "--quiet"))
+    assert {"iri", "segments"} <= set(out)
+    assert (tmp_path / "iri.png").stat().st_size > 0
+    assert [s["start_m"] for s in out["segments"]] == [0.0, 200.0, 400.0, 600.0]
+    assert set(out["segments"][0]) == {"start_m", "end_m", "iri"}
+    cls = _json(cli("road", "iri", "--class", "c", "--json"))
+    assert {"iri", "iri_point"} <= set(cls) and cls["iri"] < cls["iri_point"]
+    inv = _json(cli("road", "iri", "--value", str(cls["iri"]), "--json"))
+    assert inv["roughness"] == pytest.approx(256e-6, rel=1e-9) and inv["class"] == "C"
+
+
+def test_trip_contract(cli, tmp_path, profile_csv):
+    trace = tmp_path / "trace.csv"
+    trace.write_text("time_s,speed_kmh\n0,0\n10,40\n40,40\n50,0\n")
+    for road in (["--class", "C"], ["--iri", "4", "--no-time-domain"],
+                 ["--profile", str(profile_csv), "--no-time-domain"]):
+        out = _json(cli("trip", "--speed-trace", trace, *road, "--R-load", "20", "--json"))
+        assert {"energy_wh", "energy_wh_per_km", "distance_km", "rms_a"} <= set(out)
+        assert out["distance_km"] == pytest.approx((5 * 40 + 30 * 40 + 5 * 40) / 3.6 / 1000)
+        assert (out["time_domain"] is None) == ("--no-time-domain" in road)
+
+
+def test_analyze_side_by_side(cli, profile_csv):
+    out = _json(cli("road", "analyze", "--profile", profile_csv, "--speed-kmh", "40",
+                    "--json"))
+    for path in ("closed_form", "fitted_in_band", "measured_psd", "time_domain"):
+        assert {"rms_a", "E_P"} <= set(out[path])
+
+
+@pytest.mark.parametrize("args, flag", [
+    (["road", "iri", "--class", "Q"], "--class"),
+    (["road", "iri", "--value", "-1"], "--value"),
+    (["road", "classify"], "--profile"),
+    (["road", "--class", "C", "--distance-based", "--out", "x.csv"], "--length-m"),
+    (["trip", "--speed-trace", "missing.csv", "--class", "C"], "speed trace"),
+])
+def test_bad_input_one_line(cli, tmp_path, args, flag):
+    proc = cli(*args, cwd=tmp_path)
+    assert proc.returncode == 2
+    assert flag in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
+    assert "Traceback" not in proc.stderr
+
+
+def test_bad_profile_names_the_line(cli, tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("distance_m,elevation_m\n" + "".join(
+        f"{0.25 * i},{'nan' if i == 7 else 0.001 * i}\n" for i in range(40)))
+    proc = cli("road", "iri", "--profile", bad)
+    assert proc.returncode == 2 and "line 9" in proc.stderr
