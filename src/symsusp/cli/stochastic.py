@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import InputError, require_choice, require_integer, require_range
 from symsusp.core.output import (FIGURE_FORMATS, atomic_path, check_output_path, emit,
@@ -49,15 +49,27 @@ def register(commands, optimize, chart):
                    help="load resistance R_load, Ω (≥ 0)")
     g.add_argument("--c", dest="c", type=number, metavar="NS/M",
                    help="electrical damping c, N·s/m (c_eq = c_f + c)")
-    p.add_argument("--weighting", default="thesis", help="thesis (eq. 49) or iso2631 (W_k)")
+    p.add_argument("--weighting", default="thesis",
+                   help="thesis (eq. 49), iso2631 (W_k) or none (quarter car)")
+    _vehicle.add_model_option(p)
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_stochastic)
 
     o = optimize.add_parser("stochastic", help="global comfort/power optima and Pareto set "
                             "over (k, c) for a driving situation of Table 4.1")
-    _situation_options(o)
-    o.add_argument("--weighting", default="thesis", help="thesis or iso2631")
+    _situation_options(o, required=False)
+    o.add_argument("--weighting", default="thesis", help="thesis or iso2631 (none: quarter car)")
+    _vehicle.add_model_option(o)
+    o.add_argument("--class", dest="road_class", default=None, metavar="A-H",
+                   help="ISO 8608 road class (--model quarter-car)")
+    o.add_argument("--speed-kmh", dest="speed_kmh", type=number, default=None, metavar="KMH",
+                   help="vehicle speed, km/h (--model quarter-car)")
+    o.add_argument("--travel-limit", dest="travel_limit", type=number, default=0.05,
+                   metavar="M", help="RMS suspension travel limit, m (quarter car; 0.05)")
+    o.add_argument("--tyre-load-limit", dest="tyre_load_limit", type=number, default=1 / 3,
+                   metavar="RATIO", help="RMS dynamic / static tyre load limit (quarter car; "
+                                         "1/3)")
     common_options(o)
     flag_aliases(o, **_ALIASES)
     o.set_defaults(func=run_optimize)
@@ -70,8 +82,8 @@ def register(commands, optimize, chart):
     c.set_defaults(func=run_chart)
 
 
-def _situation_options(p):
-    p.add_argument("--situation", required=True,
+def _situation_options(p, required=True):
+    p.add_argument("--situation", required=required,
                    help="highway-1, highway-2, city or off-road (Table 4.1)")
     p.add_argument("--footprint", type=number, default=None, metavar="M",
                    help="tire footprint length W, m (default 0.1)")
@@ -108,6 +120,8 @@ def _road_from_args(args):
 
 
 def run_stochastic(args):
+    if _vehicle.is_quarter_car(args):
+        return _vehicle.run_stochastic(args)
     from symsusp.roads import iso8608 as road_mod
     from symsusp.stochastic.analysis import summary
     require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
@@ -167,6 +181,12 @@ def _ranges(args, rig):
 
 
 def run_optimize(args):
+    if _vehicle.is_quarter_car(args):
+        return _vehicle.run_optimize(args)
+    if args.situation is None:
+        raise InputError(parameter="--situation", value=None,
+                         detail="is required for --model rig (highway-1, highway-2, city or "
+                                "off-road)")
     from symsusp.roads import iso8608 as road_mod
     from symsusp.stochastic.analysis import optimize
     require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)

@@ -85,6 +85,14 @@ ENVELOPE = {
     "screw_lead": Interval(1e-3, 0.5, "m/rev", low_open=False,
                            note="fine-pitch to high-helix ball screws"),
     "screw_efficiency": _EFFICIENCY,
+    "unsprung_mass": Interval(0.0, 1000.0, "kg", low_open=False,
+                              note="0: no wheel (the 1-DOF rig); cars 25-60 kg, trucks "
+                                   "to ~ 700 kg per corner"),
+    "tyre_stiffness": Interval(0.0, 1e7, "N/m", low_open=False,
+                               note="0: no tyre (the 1-DOF rig); cars ~ 2e5 N/m, trucks "
+                                    "to ~ 4e6 N/m"),
+    "tyre_damping": Interval(0.0, 1e4, "N·s/m", low_open=False,
+                             note="0: undamped tyre (the usual assumption)"),
 }
 """The rig envelope: the physically meaningful range of each :class:`Rig` field (SI)."""
 
@@ -158,6 +166,12 @@ class Rig:
         Lead of the ball screw l, m/rev.
     screw_efficiency : float
         Efficiency of the ball screw η_b, in (0, 1].
+    unsprung_mass : float
+        Unsprung (wheel) mass m_u of the quarter car, kg; 0 for the 1-DOF rig.
+    tyre_stiffness : float
+        Tyre stiffness k_t of the quarter car, N/m; 0 for the 1-DOF rig.
+    tyre_damping : float
+        Tyre damping c_t of the quarter car, N·s/m (default 0).
     """
 
     sprung_mass: float = 20.0
@@ -175,6 +189,9 @@ class Rig:
     screw_inertia: float = 1248 * _G_CM2
     screw_lead: float = 0.060
     screw_efficiency: float = 0.95
+    unsprung_mass: float = 0.0
+    tyre_stiffness: float = 0.0
+    tyre_damping: float = 0.0
 
     _UNITS = {
         "sprung_mass": "kg", "spring_constant": "N/m", "spring_constant_low": "N/m",
@@ -183,6 +200,7 @@ class Rig:
         "back_emf_constant": "V·s/rad", "internal_resistance": "Ω",
         "gearhead_inertia": "kg·m²", "gear_ratio": "1", "gearhead_efficiency": "1",
         "screw_inertia": "kg·m²", "screw_lead": "m/rev", "screw_efficiency": "1",
+        "unsprung_mass": "kg", "tyre_stiffness": "N/m", "tyre_damping": "N·s/m",
     }
 
     def __post_init__(self):

@@ -56,8 +56,9 @@ class Road:
     waviness: float = _road.DEFAULT_WAVINESS
 
     def __post_init__(self):
-        _road.check_road(speed=self.speed, footprint=self.footprint, waviness=self.waviness,
-                         roughness=self.roughness)
+        _road.check_road(speed=self.speed, waviness=self.waviness, roughness=self.roughness)
+        require_range("footprint", self.footprint, 0.0, math.inf, low_open=False,
+                      high_open=True, unit="m (0: point contact)")
 
     @classmethod
     def from_class(cls, road_class: str, speed: float, footprint: float = _road.DEFAULT_FOOTPRINT,
@@ -65,7 +66,12 @@ class Road:
         """Road of an ISO 8608 class ("A"…"H") at ``speed`` m/s."""
         return cls(_road.class_roughness(road_class, level), speed, footprint, waviness)
 
-    def require_closed_form(self):
+    def require_closed_form(self, point_contact: bool = False):
+        """Refuse a road the closed forms do not cover (waviness ≠ 2; point contact
+        unless ``point_contact`` — the 1-DOF rig's closed forms need the footprint)."""
+        if not point_contact and self.footprint == 0:
+            raise InputError("footprint = 0 is outside the allowed range (0, inf) m: the "
+                             "1-DOF rig's closed forms need the tire-footprint low-pass")
         if self.waviness != 2.0:
             raise InputError(f"waviness = {self.waviness:g} is outside the closed-form range "
                              "[2, 2]: with w ≠ 2 the road spectrum is not rational; use the "
