@@ -17,14 +17,13 @@ import time
 from pathlib import Path
 
 import cloudpickle
+import distributed
 import pyarrow.parquet as pq
 import pytest
 
 from symsusp.campaign import dataset, spec as S
 from symsusp.campaign.execute import ProgressBar, batch_task, run_campaign
 from symsusp.core.errors import InputError
-
-distributed = pytest.importorskip("distributed")
 
 SPEC = """
 [campaign]
@@ -123,6 +122,7 @@ def test_interrupted_run_resumes_to_the_same_dataset(spec_file, spec, reference,
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert "interrupted" in err and "Traceback" not in err
+    assert "campaign [" not in err                            # --quiet: no progress bar
     done = dataset.completed(tmp_path)
     assert 0 < len(done) < RUNS, done          # interrupted mid-campaign
     result = run_campaign(spec, tmp_path, client=client, quiet=True)
@@ -194,13 +194,15 @@ def test_cli_on_a_scheduler_json_and_report(spec_file, reference, client, tmp_pa
     address = client.scheduler.address
     out = tmp_path / "cli"
     first = cli("campaign", "run", spec_file, "--out", out, "--scheduler", address,
-                "--json", "--quiet")
+                "--json")
     assert first.returncode == 0, first.stderr
     data = json.loads(first.stdout)
     assert {k: data[k] for k in ("runs", "computed", "skipped")} == \
         {"runs": RUNS, "computed": RUNS, "skipped": 0}
     assert data["seconds"] > 0
-    assert "campaign [" not in first.stderr                   # --quiet: no progress bar
+    bar = first.stderr.splitlines()[-1]                       # stderr is no terminal
+    assert bar.startswith("campaign [") and f"{RUNS}/{RUNS} tasks, {RUNS}/{RUNS} runs" in bar
+    assert "runs/s" in bar and "ETA 0:00:00" in bar
     _assert_same(out, reference)
     again = cli("campaign", "run", spec_file, "--out", out, "--json")
     assert again.returncode == 0, again.stderr
@@ -239,11 +241,12 @@ def test_cli_bad_scheduler(spec_file, tmp_path, cli, monkeypatch):
 def test_progress_bar_line():
     import io
     stream = io.StringIO()
-    bar = ProgressBar(total_runs=10, done_runs=2, stream=stream, interval=0.0)
+    bar = ProgressBar(total_runs=10, done_runs=2, stream=stream, interval=0.0,
+                      total_tasks=5, done_tasks=1)
     bar.started -= 4.0                           # 4 s ago
-    bar.update(4)
+    bar.update(4, tasks=2)
     line = stream.getvalue().strip()
-    assert line.startswith("campaign [") and " 6/10 runs " in line
+    assert line.startswith("campaign [") and " 3/5 tasks, 6/10 runs " in line
     assert " 1 runs/s " in line and line.endswith("ETA 0:00:04")
     quiet = io.StringIO()
     ProgressBar(10, 0, quiet=True, stream=quiet).update(5, final=True)

@@ -42,14 +42,17 @@ def batch_task(spec: dict, batch: int, out: str) -> tuple[int, int, float]:
 
 
 class ProgressBar:
-    """Tasks done / total, runs per second and ETA on one self-overwriting stderr line.
+    """Tasks done / total (and runs), runs per second and ETA on one stderr line.
 
-    On a stream that is not a terminal, a plain line at most every ``interval`` seconds.
+    The line overwrites itself on a terminal; on another stream (a CI log) a plain line
+    is written at most every ``interval`` seconds, and at the end.
     """
 
     def __init__(self, total_runs: int, done_runs: int, quiet: bool = False, stream=None,
-                 interval: float = 2.0, width: int = 24):
+                 interval: float = 2.0, width: int = 24, total_tasks: int | None = None,
+                 done_tasks: int = 0):
         self.total, self.done, self.start_done = total_runs, done_runs, done_runs
+        self.total_tasks, self.done_tasks = total_tasks, done_tasks
         self.quiet, self.stream = quiet, stream or sys.stderr
         self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.interval, self.width = interval, width
@@ -65,11 +68,14 @@ class ProgressBar:
         eta = _clock(left / rate) if rate > 0 else "--:--:--"
         filled = int(self.width * self.done / self.total) if self.total else self.width
         bar = "#" * filled + "." * (self.width - filled)
-        return (f"campaign [{bar}] {self.done}/{self.total} runs  {rate:.3g} runs/s  "
-                f"ETA {eta}")
+        tasks = (f"{self.done_tasks}/{self.total_tasks} tasks, "
+                 if self.total_tasks is not None else "")
+        return (f"campaign [{bar}] {tasks}{self.done}/{self.total} runs  {rate:.3g} runs/s"
+                f"  ETA {eta}")
 
-    def update(self, runs: int = 0, final: bool = False) -> None:
+    def update(self, runs: int = 0, final: bool = False, tasks: int = 0) -> None:
         self.done += runs
+        self.done_tasks += tasks
         if self.quiet:
             return
         now = time.perf_counter()
@@ -187,7 +193,8 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
             client, cluster = _client(workers or os.cpu_count() or 1, scheduler)
         try:
             result["workers"] = _worker_count(client)
-            bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream)
+            bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream,
+                              total_tasks=total, done_tasks=total - len(missing))
             failures = []
             result["computed"] = _compute(client, spec, out, missing, task, bar,
                                           result["workers"], failures)
@@ -249,7 +256,7 @@ def _compute(client, spec, out, missing, task, bar, workers, failures) -> int:
                 rows, cpu = _unpack(future.result())
                 bar.cpu_seconds += cpu
                 computed += rows
-                bar.update(rows)
+                bar.update(rows, tasks=1)
             future.release()
             following = next(pending, None)
             if following is not None:
