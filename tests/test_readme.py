@@ -34,5 +34,7 @@ def _cli_lines():
 @pytest.mark.parametrize("line", list(_cli_lines()))
 def test_readme_cli_line_runs(cli, tmp_path, line):
     import shlex
+    import shutil
+    shutil.copytree(README.parent / "examples" / "rigs", tmp_path / "examples" / "rigs")
     proc = cli(*shlex.split(line)[1:], cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr
