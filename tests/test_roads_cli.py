@@ -94,3 +94,16 @@ def test_bad_profile_names_the_line(cli, tmp_path):
         f"{0.25 * i},{'nan' if i == 7 else 0.001 * i}\n" for i in range(40)))
     proc = cli("road", "iri", "--profile", bad)
     assert proc.returncode == 2 and "line 9" in proc.stderr
+
+
+def test_iri_per_wheel_path(cli, tmp_path):
+    from symsusp.roads import iri
+    from symsusp.roads import profile as pr
+    left, right = pr.generate("B", 300.0, 0.05, 1), pr.generate("C", 300.0, 0.05, 2)
+    path = pr.write_erd(tmp_path / "two.erd", [left, right], names=["LEFT", "RIGHT"])
+    assert pr.channel_count(path) == 2
+    out = _json(cli("road", "iri", "--profile", path, "--wheel-paths", "--json"))
+    values = [iri.iri(pr.read_erd(path, ch)).iri for ch in (1, 2)]
+    assert [p["iri"] for p in out["paths"]] == pytest.approx(values, rel=1e-12)
+    assert out["iri"] == pytest.approx(sum(values) / 2, rel=1e-12)
+    assert "RIGHT" in out["paths"][1]["notes"][0]

@@ -80,6 +80,9 @@ def register(commands, optimize, chart):
                    help="an IRI value, m/km: the G_d(n0) of the road (w = 2)")
     i.add_argument("--segment-m", dest="segment_m", type=number, default=100.0, metavar="M",
                    help="segment length for segment IRI values, m (default 100)")
+    i.add_argument("--wheel-paths", dest="wheel_paths", action="store_true",
+                   help="every channel of an ERD file: IRI per wheel path and their mean "
+                        "(iri, segments: the mean; paths: each channel)")
     i.add_argument("--plot", metavar="FILE", help="IRI along the distance (.svg, .png, .pdf)")
     common_options(i, rig=False)
     i.set_defaults(func=run_iri)
@@ -260,8 +263,10 @@ def run_iri(args):
                 ("class", out["class"], "")]
         return emit(out, args.json, rows)
     _check_plot(args)
-    profile = _read_profile(args)
     require_positive("--segment-m", args.segment_m, "m")
+    if args.wheel_paths:
+        return _run_wheel_paths(args)
+    profile = _read_profile(args)
     result = iri.iri(profile, args.segment_m)
     out = result.as_dict()
     out["notes"] = list(profile.notes)
@@ -272,6 +277,34 @@ def run_iri(args):
             iri_plot(result, tmp, title=profile.source)
         out["plot"] = str(args.plot)
     rows = [("iri", out["iri"], "m/km"), ("segments", len(out["segments"]), "")]
+    emit(out, args.json, rows)
+
+
+def _run_wheel_paths(args):
+    """IRI of every channel and their mean (the mean roughness index of the wheel paths)."""
+    from symsusp.roads import iri
+    from symsusp.roads.profile import channel_count, read_profile
+    if not args.profile:
+        raise InputError("--profile = (none) is required with --wheel-paths")
+    paths = []
+    for channel in range(1, channel_count(args.profile) + 1):
+        profile = read_profile(args.profile, channel, args.resample)
+        result = iri.iri(profile, args.segment_m)
+        paths.append({"channel": channel, "notes": list(profile.notes), **result.as_dict()})
+    segments = [{"start_m": seg["start_m"], "end_m": seg["end_m"],
+                 "iri": sum(p["segments"][j]["iri"] for p in paths) / len(paths)}
+                for j, seg in enumerate(paths[0]["segments"])]
+    out = {"iri": sum(p["iri"] for p in paths) / len(paths), "segments": segments,
+           "paths": paths}
+    if args.plot:
+        from symsusp.plotting.roads import iri_plot
+        progress(f"plot -> {args.plot}", args.quiet)
+        result = iri.iri(read_profile(args.profile, 1, args.resample), args.segment_m)
+        with atomic_path(args.plot) as tmp:
+            iri_plot(result, tmp, title=f"{args.profile} (channel 1)")
+        out["plot"] = str(args.plot)
+    rows = [("iri (mean of paths)", out["iri"], "m/km")] + [
+        (f"iri channel {p['channel']}", p["iri"], "m/km") for p in paths]
     emit(out, args.json, rows)
 
 

@@ -343,6 +343,23 @@ def read_erd(path, channel: int = 1, resample: bool = False) -> Profile:
                         resample, notes=(note,))
 
 
+def channel_count(path) -> int:
+    """Number of channels (wheel paths) of a profile file: NCHAN of an ERD file, 1 for CSV."""
+    path = Path(path)
+    try:
+        lines = path.read_text(encoding="utf-8", errors="replace").splitlines()[:2]
+    except OSError as exc:
+        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    if not lines or not lines[0].strip().upper().startswith("ERDFILEV2"):
+        return 1
+    fields = [f.strip() for f in (lines[1] if len(lines) > 1 else "").split(",") if f.strip()]
+    try:
+        return max(1, int(fields[0]))
+    except (IndexError, ValueError):
+        raise InputError(f"{path.name}: line 2 = {lines[1].strip() if len(lines) > 1 else ''!r}"
+                         " is not an ERD format line (NCHAN, NSAMP, ..., DX)") from None
+
+
 def read_profile(path, channel: int = 1, resample: bool = False) -> Profile:
     """Read a CSV or ERD profile, by content (an ERD file starts with ``ERDFILEV2``)."""
     path = Path(path)
@@ -444,5 +461,5 @@ def generate(road_class_or_roughness, length, spacing=0.05, seed=1,
 
 
 __all__ = ["GAP_FACTOR", "LENGTH_UNITS", "MAX_SLOPE", "Profile", "SPACING_RANGE",
-           "SPACING_TOLERANCE", "from_samples", "generate", "read_csv", "read_erd",
+           "SPACING_TOLERANCE", "channel_count", "from_samples", "generate", "read_csv", "read_erd",
            "read_profile", "write_csv", "write_erd"]
