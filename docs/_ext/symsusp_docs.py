@@ -4,7 +4,8 @@
   directive to MathML at build time (:mod:`symsusp.report.mathml`, the converter the HTML
   report uses). The pages need no script and no network: MathML Core renders in every
   current browser.
-* ``autodoc-process-docstring``: ``|x|`` (an absolute value) in a docstring stays text.
+* ``autodoc-process-docstring``: ``|x|`` (an absolute value) in a docstring stays text;
+  a generated kernel's wrapped output description is joined to its line.
 * :func:`derivation_rst`: the equations of ``generated/NAME.tex`` (written by
   ``make derive``) as a page of numbered displays with their notes and thesis tags
   (``conf.py`` writes ``docs/derivations/NAME.rst`` with it).
@@ -86,8 +87,31 @@ def escape_bars(app, what, name, obj, options, lines):
                                for p in parts)
 
 
+def join_wrapped_lines(app, what, name, obj, options, lines):
+    """Generated kernels wrap a long output description onto a deeper-indented line,
+    which reStructuredText reads as an unexpected block quote: join it to its line."""
+    if not name.startswith("symsusp.generated."):
+        return
+    indent = [len(line) - len(line.lstrip()) for line in lines]
+    literal = None
+    i = 1
+    while i < len(lines):
+        prev, line = lines[i - 1], lines[i]
+        if literal is not None and line.strip() and indent[i] <= literal:
+            literal = None
+        if prev.rstrip().endswith("::"):
+            literal = indent[i - 1]
+        if (literal is None and prev.strip() and line.strip() and indent[i - 1] > 0
+                and indent[i] > indent[i - 1]):
+            lines[i - 1] = prev.rstrip() + " " + line.strip()
+            del lines[i], indent[i]
+            continue
+        i += 1
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", escape_bars, priority=100)
+    app.connect("autodoc-process-docstring", join_wrapped_lines, priority=100)
     app.add_html_math_renderer("mathml", inline_renderers=(_visit_math, None),
                                block_renderers=(_visit_displaymath, None))
     return {"parallel_read_safe": True, "parallel_write_safe": True}
