@@ -7,8 +7,9 @@ from __future__ import annotations
 import sympy
 
 from derivations.common import ARG, c, c_f, k, m, m_i
-from derivations.models.base import (ROAD, ROAD_DISPLACEMENT, Damper, LinearModel, Mass,
-                                     RegenerativeDamper, Response, Spring, node_symbols, s)
+from derivations.models.base import (ROAD, ROAD_DISPLACEMENT, ControlForce, Damper,
+                                     LinearModel, Mass, RegenerativeDamper, Response, Spring,
+                                     node_symbols, s)
 from symsusp.codegen import Arg
 
 _pos = {"positive": True, "real": True}
@@ -34,7 +35,8 @@ MODEL = LinearModel(
     title="2-DOF quarter car with the regenerative damper",
     nodes=("body", "wheel"),
     elements=(Mass("body", m), Mass("wheel", m_u), Spring("body", "wheel", k), damper,
-              Spring("wheel", ROAD, k_tyre), Damper("wheel", ROAD, c_tyre)),
+              Spring("wheel", ROAD, k_tyre), Damper("wheel", ROAD, c_tyre),
+              ControlForce("body", "wheel", "damper_force_command")),
     parameters=(SPRUNG_MASS, UNSPRUNG_MASS, SPRING, ARG["inherent_damping"],
                 ARG["electrical_damping"], ARG["inertance"], TYRE_STIFFNESS, TYRE_DAMPING),
     responses=(

@@ -4,7 +4,7 @@ both acting between the mass and the shaker table (the road input)."""
 from __future__ import annotations
 
 from derivations.common import ARG, c, c_f, k, m, m_i
-from derivations.models.base import (ROAD, ROAD_DISPLACEMENT, LinearModel, Mass,
+from derivations.models.base import (ROAD, ROAD_DISPLACEMENT, ControlForce, LinearModel, Mass,
                                      RegenerativeDamper, Response, Spring, node_symbols, s)
 
 X = node_symbols(("body",))
@@ -16,7 +16,8 @@ MODEL = LinearModel(
     name="rig",
     title="1-DOF regenerative rig",
     nodes=("body",),
-    elements=(Mass("body", m), Spring("body", ROAD, k), damper),
+    elements=(Mass("body", m), Spring("body", ROAD, k), damper,
+              ControlForce("body", ROAD, "damper_force_command")),
     parameters=(ARG["sprung_mass"], ARG["spring_constant"], ARG["inherent_damping"],
                 ARG["electrical_damping"], ARG["inertance"]),
     responses=(
