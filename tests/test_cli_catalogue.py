@@ -49,9 +49,9 @@ CASES = [
     ("harmonic-k-overflow", "harmonic --R-load 40 --k 1e300",
      "--k = 1e300 is outside the allowed range [100, 10000000] N/m"),
     ("stochastic-speed-overflow", "stochastic --class C --speed-kmh 1e300 --R-load 40",
-     "--speed-kmh = 1e300 is outside the allowed range (0, 360] km/h"),
+     "--speed-kmh = 1e300 is outside the allowed range [0.036, 360] km/h"),
     ("harmonic-band-overflow", "harmonic --R-load 40 --f-high 1e300",
-     "--f-high = 1e300 is outside the allowed range (0, 1000] Hz"),
+     "--f-high = 1e300 is outside the allowed range [0.01, 1000] Hz"),
     ("harmonic-amplitude", "harmonic --R-load 40 --amplitude 1e200", "--amplitude = 1e200"),
     ("damper-R-overflow", "damper --R-load 1e300", "--R-load = 1e300"),
     ("control-c-sky-overflow", "control --excitation bump --c-sky 1e300", "--c-sky = 1e300"),
@@ -100,9 +100,9 @@ CASES = [
      "--seed = -1 is outside the allowed range [0, 4294967295]"),
     ("control-seed", "control --excitation road --seed -1", "--seed = -1"),
     ("control-speed-as-typed", "control --excitation road --speed-kmh -36",
-     "--speed-kmh = -36 is outside the allowed range (0, 360] km/h"),
+     "--speed-kmh = -36 is outside the allowed range [0.036, 360] km/h"),
     ("control-bump-mm-as-typed", "control --excitation bump --bump-height-mm 600",
-     "--bump-height-mm = 600 is outside the allowed range (0, 500] mm"),
+     "--bump-height-mm = 600 is outside the allowed range [0.001, 500] mm"),
     ("control-battery-wh", "control --excitation bump --battery-wh 0",
      "--battery-wh = 0 is outside the allowed range (0, 1000000] W·h"),
     ("control-road-class", "control --excitation road --road-class x",
@@ -116,7 +116,7 @@ CASES = [
      "screw_efficiency = 1.0000001 is outside the allowed range [0.1, 1]"),
     ("rig-unknown-key", "damper --R-load 40 --rig {tmp}/unknown.toml", "unknown key 'mass'"),
     ("duffing-sigma", "duffing --epsilon 0.1 --mu 1.51 --f 19.1 --kN 1.1 --sigma -20",
-     "--sigma = -20 is outside the allowed range (-10, 1000]"),
+     "--sigma = -20 is outside the allowed range (-10, 100]"),
 ]
 
 

@@ -74,6 +74,12 @@ def flag_aliases(parser: argparse.ArgumentParser, **aliases) -> None:
     parser.set_defaults(_aliases=table)
 
 
+def _scaled(bound: float, scale: float) -> float:
+    """A bound converted to the flag's units, without binary noise (0.036, not
+    0.036000000000000004)."""
+    return float(f"{bound * scale:.12g}") if scale != 1.0 else bound
+
+
 def check(flag: str, value, interval, scale: float = 1.0, unit: str | None = None) -> None:
     """Check a flag's value (in the flag's units) against a SI ``Interval`` of
     :mod:`symsusp.core.limits` or :data:`symsusp.core.rig.ENVELOPE`.
@@ -82,7 +88,7 @@ def check(flag: str, value, interval, scale: float = 1.0, unit: str | None = Non
     """
     from symsusp.core.errors import require_range
     u = interval.unit if unit is None else unit
-    require_range(flag, value, interval.low * scale, interval.high * scale,
+    require_range(flag, value, _scaled(interval.low, scale), _scaled(interval.high, scale),
                   low_open=interval.low_open, high_open=interval.high_open,
                   unit="" if u == "1" else u)
 
@@ -211,7 +217,8 @@ def cli_message(exc, sub, args, tokens) -> str:
         if exc.bounds is not None:
             lo, hi, lo_open, hi_open = exc.bounds
             detail = (f"is outside the allowed range "
-                      f"{format_bounds(lo * scale, hi * scale, lo_open, hi_open)} {unit}")
+                      f"{format_bounds(_scaled(lo, scale), _scaled(hi, scale), lo_open, hi_open)}"
+                      f" {unit}")
         else:
             detail = f"({parameter} = {format_number(exc.value)} {exc.unit}) {detail}"
     return f"{label} = {shown} {detail}".rstrip()

@@ -15,7 +15,7 @@ DEFAULT_DURATIONS = {"bump": 0.5, "harmonic": 6.0, "chirp": 70.0, "road": 10.0}
 """Simulated time of each excitation when ``--duration`` is not given, s."""
 KMH, WH = 3.6, 3600.0       # km/h per m/s, J per W·h
 TIME_STEP = limits.Interval(0.0, 0.01, "s", note="controller period")
-BUMP_WIDTH = limits.Interval(0.0, 10.0, "m", note="speed-hump length")
+BUMP_WIDTH = limits.Interval(1e-3, 10.0, "m", low_open=False, note="speed-hump length")
 _ALIASES = dict(load_resistance="R_load", skyhook_damping="c_sky", minimum_damping="c_min",
                 maximum_damping="c_max", battery_capacity=("battery_wh", 1 / WH, "W·h"),
                 initial_energy="initial_energy_j", duration="duration",

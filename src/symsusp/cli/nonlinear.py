@@ -12,12 +12,13 @@ from symsusp.core.errors import require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
 from symsusp.core.rig import ENVELOPE
 
-MU = limits.Interval(0.0, 100.0, "1", note="scaled damping")
-FORCING = limits.Interval(0.0, 1000.0, "1", note="scaled forcing")
+MU = limits.Interval(1e-3, 100.0, "1", low_open=False, note="scaled damping")
+FORCING = limits.Interval(1e-6, 1000.0, "1", low_open=False, note="scaled forcing")
 CUBIC = limits.Interval(-100.0, 100.0, "1", low_open=False, note="scaled cubic stiffness")
-SIGMA_MAX = 1000.0
-"""Largest detuning σ, 1 (ω* = 1 + εσ up to 1000 at ε ≈ 1)."""
-GAP = limits.Interval(0.0, 0.5, "m", note="clearance before the second spring")
+SIGMA_MAX = 100.0
+"""Largest detuning σ, 1 (the thesis sweeps σ up to 25; ω* = 1 + εσ up to 100)."""
+GAP = limits.Interval(1e-6, 0.5, "m", low_open=False,
+                      note="clearance before the second spring")
 _ALIASES = dict(epsilon="epsilon", mu="mu", f="f", kN="kN", sigma="sigma",
                 points="points", k1="k1", k2="k2", amplitude="amplitude", gap="gap",
                 load_resistance="R_load", f_low="f_low", f_high="f_high")
@@ -164,7 +165,8 @@ def _piecewise_rig(args):
     from symsusp.core.rig import load_rig
     check("--amplitude", args.amplitude, limits.AMPLITUDE)
     check("--gap", args.gap, GAP)
-    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    check("--R-load", args.R_load, limits.Interval(0.0, limits.LOAD_RESISTANCE.high, "Ω",
+                                                   note="R_load > 0"))
     check("--k1", args.k1, ENVELOPE["spring_constant"])
     check("--k2", args.k2, limits.Interval(0.0, ENVELOPE["spring_constant"].high, "N/m",
                                            low_open=False))

@@ -81,6 +81,9 @@ class SpeedHump(Excitation):
                                  f"allowed range (0, inf) {u}")
             require_positive(f"bump {p}", v, u)
         _require_duration(self.duration)
+        require_range("duration", self.duration, self.crossing_time, math.inf, low_open=False,
+                      high_open=True, unit=f"s (the wheel crosses the hump in width/speed "
+                                           f"= {self.crossing_time:.6g} s)")
 
     @property
     def crossing_time(self) -> float:

@@ -95,13 +95,14 @@ class Interval:
                       high_open=self.high_open, unit=self.unit)
 
 
-SPEED = Interval(0.0, 100.0, "m/s", note="up to 360 km/h")
+SPEED = Interval(0.01, 100.0, "m/s", low_open=False, note="0.036 to 360 km/h")
 """Vehicle speed over a road, m/s."""
 FOOTPRINT = Interval(0.001, 1.0, "m", low_open=False, note="tyre contact length")
 """Tyre footprint length, m."""
-FREQUENCY = Interval(0.0, 1000.0, "Hz", note="excitation and band frequencies")
+FREQUENCY = Interval(0.01, 1000.0, "Hz", low_open=False,
+                     note="excitation and band frequencies")
 """Excitation frequency or band edge, Hz."""
-AMPLITUDE = Interval(0.0, 0.5, "m", note="base excitation amplitude")
+AMPLITUDE = Interval(1e-6, 0.5, "m", low_open=False, note="base excitation amplitude")
 """Base excitation amplitude, m."""
 LOAD_RESISTANCE = Interval(0.0, 1e9, "Ω", low_open=False, note="R_load ≥ 0 (0: short)")
 """Load resistance, Ω."""
