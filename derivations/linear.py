@@ -355,6 +355,7 @@ def derive_model(model: LinearModel) -> Module:
         "parameters": [a.pyname for a in params],
         "responses": {r.name: {"doc": r.doc, "unit": r.unit} for r in model.responses},
         "order": A.degree(), "stroke_velocity": model.stroke_velocity,
+        "stroke": model.stroke,
         "damping": next(a.pyname for a in params if a.symbol == c),
         "inputs": list(ROAD_INPUTS) + [f.name for f in model.controls()],
         "damper_power_depends_on": sorted(a.pyname for a in tuple(params) + road_args

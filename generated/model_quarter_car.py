@@ -90,6 +90,7 @@ MODEL = {'damper_power_depends_on': ['electrical_damping',
                                    'unit': 'm'},
                'wheel_acceleration': {'doc': 'absolute wheel acceleration ẍ_u',
                                       'unit': 'm/s²'}},
+ 'stroke': 'suspension_travel',
  'stroke_velocity': 'stroke_velocity',
  'title': '2-DOF quarter car with the regenerative damper'}
 

@@ -67,6 +67,7 @@ MODEL = {'damper_power_depends_on': ['electrical_damping',
                                      'unit': 'm'},
                'stroke': {'doc': 'damper stroke z = x − y', 'unit': 'm'},
                'stroke_velocity': {'doc': 'stroke velocity ż', 'unit': 'm/s'}},
+ 'stroke': 'stroke',
  'stroke_velocity': 'stroke_velocity',
  'title': '1-DOF regenerative rig'}
 

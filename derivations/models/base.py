@@ -149,6 +149,8 @@ class LinearModel:
     stroke_velocity : str
         Name of the response that is the damper's stroke velocity ż (harvested power
         P = c_h(c) ż²).
+    stroke : str
+        Name of the response that is the damper's stroke z (bounce, rattle space).
     """
 
     name: str
@@ -159,6 +161,7 @@ class LinearModel:
     responses: tuple[Response, ...]
     damper: RegenerativeDamper
     stroke_velocity: str
+    stroke: str
     notes: str = ""
     symbols: dict = field(default_factory=dict, compare=False)
 
@@ -181,9 +184,10 @@ class LinearModel:
             raise ModelError(f"model {self.name}: symbols {sorted(map(str, missing))} are "
                              "used by elements but are not parameters")
         names = [r.name for r in self.responses]
-        if self.stroke_velocity not in names:
-            raise ModelError(f"model {self.name}: stroke_velocity {self.stroke_velocity!r} "
-                             f"is not a response ({names})")
+        for role in ("stroke_velocity", "stroke"):
+            if getattr(self, role) not in names:
+                raise ModelError(f"model {self.name}: {role} {getattr(self, role)!r} is not "
+                                 f"a response ({names})")
 
     def flat_elements(self):
         """Elements with the regenerative damper split into its viscous and inerter parts."""

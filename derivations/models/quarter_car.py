@@ -54,4 +54,5 @@ MODEL = LinearModel(
     ),
     damper=damper,
     stroke_velocity="stroke_velocity",
+    stroke="suspension_travel",
 )

@@ -29,4 +29,5 @@ MODEL = LinearModel(
     ),
     damper=damper,
     stroke_velocity="stroke_velocity",
+    stroke="stroke",
 )

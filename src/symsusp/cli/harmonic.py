@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
@@ -49,6 +49,7 @@ def register(commands, optimize, chart):
     _band_options(p)
     p.add_argument("--amplitude", type=number, default=0.01, metavar="M",
                    help="base excitation amplitude Y, m (default 0.01)")
+    _vehicle.add_model_option(p)
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_harmonic)
@@ -88,17 +89,29 @@ def run_harmonic(args):
         check("--k", args.k, ENVELOPE["spring_constant"])
     if args.R_load is not None:
         check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
-    rig = load_rig(args.rig)
+    quarter_car = _vehicle.is_quarter_car(args)
+    rig = _vehicle.vehicle_rig(args) if quarter_car else load_rig(args.rig)
     if args.R_load is not None:
         c = float(rig.electrical_damping(args.R_load))
     else:
         require_range("--c", args.c, 0.0, rig.maximum_damping,
                       unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
         c = args.c
-    result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
+    if quarter_car:
+        from symsusp.harmonic import model as harmonic_model
+        from symsusp.models import get_model
+        model = get_model("quarter-car")
+        k = rig.spring_constant if args.k is None else args.k
+        params = model.parameters(rig, spring_constant=k, electrical_damping=c,
+                                  inertance=rig.inertance)
+        result = harmonic_model.summary(model, rig, params, args.f_low, args.f_high,
+                                        args.amplitude)
+    else:
+        result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
     units = {"k": "N/m", "c": "N·s/m", "R_load": "Ω", "f_low": "Hz", "f_high": "Hz",
              "amplitude": "m", "rms_a": "1/s²", "avg_p": "W/m²", "rms_acceleration": "m/s²",
-             "avg_power": "W", "rms_relative_displacement": "m", "max_lambda": ""}
+             "avg_power": "W", "rms_relative_displacement": "m", "max_lambda": "",
+             "model": "", "rms_dynamic_tyre_load": "N"}
     data = result.to_dict()
     emit(data, args.json, [(k, v, units[k]) for k, v in data.items()])
 

@@ -77,6 +77,7 @@ class Model:
         self.order: int = meta["order"]
         self.damping_name: str = meta["damping"]
         self.stroke_velocity: str = meta["stroke_velocity"]
+        self.stroke: str = meta["stroke"]
         self.uses_footprint: bool = meta["footprint"]
         self.inputs: tuple[str, ...] = tuple(meta["inputs"])
 
