@@ -25,32 +25,33 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "6e558c036466f7cc489b75711696c91885c7c10326811aa4e48515fc3f1a61d5"
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
+class MotorConstantsResult(NamedTuple):
+    """Outputs of :func:`motor_constants`: arrays of the broadcast shape (units in its
+    docstring)."""
 
-
-MotorConstantsResult = namedtuple("MotorConstantsResult", ["emf_constant", "force_constant"])
+    emf_constant: numpy.ndarray
+    force_constant: numpy.ndarray
 
 
 def motor_constants(
     *,
-    back_emf_constant,
-    torque_constant,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> MotorConstantsResult:
     """Back-EMF constant K_E (E_m = K_E ż) and force constant K_F (F_d = K_F I) of the damper
     (thesis eqs. 1-9, 27).
 
@@ -87,8 +88,8 @@ def motor_constants(
                                     screw_efficiency.shape)
     _x0 = 2*numpy.pi*gear_ratio*gearhead_efficiency/(screw_efficiency*screw_lead)
     return MotorConstantsResult(
-        _out(_x0*back_emf_constant, _shape, float),
-        _out(_x0*torque_constant, _shape, float),
+        as_output(_x0*back_emf_constant, _shape, float),
+        as_output(_x0*torque_constant, _shape, float),
     )
 
 
@@ -97,21 +98,26 @@ motor_constants.arg_names = ("back_emf_constant", "torque_constant", "gear_ratio
 motor_constants.output_names = ("emf_constant", "force_constant",)
 
 
-ModeStateSpaceResult = namedtuple("ModeStateSpaceResult", ["stiffness_coefficient",
-                                  "damping_coefficient", "base_velocity_coefficient",
-                                  "base_acceleration_coefficient"])
+class ModeStateSpaceResult(NamedTuple):
+    """Outputs of :func:`mode_state_space`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    stiffness_coefficient: numpy.ndarray
+    damping_coefficient: numpy.ndarray
+    base_velocity_coefficient: numpy.ndarray
+    base_acceleration_coefficient: numpy.ndarray
 
 
 def mode_state_space(
     *,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    inertance,
-    displacement_gain,
-    velocity_gain,
-    base_velocity_gain,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    displacement_gain: ArrayLike,
+    velocity_gain: ArrayLike,
+    base_velocity_gain: ArrayLike,
+) -> ModeStateSpaceResult:
     """First-order form z̈ = a21 z + a22 ż + b1 ẏ + b2 ÿ for a damper force F_d = α z + β ż + γ ẏ
     (thesis eqs. 42-43 with F_d).
 
@@ -154,10 +160,10 @@ def mode_state_space(
                                     base_velocity_gain.shape)
     _x0 = (inertance + sprung_mass)**(-1.0)
     return ModeStateSpaceResult(
-        _out(-_x0*(displacement_gain + spring_constant), _shape, float),
-        _out(-_x0*(inherent_damping + velocity_gain), _shape, float),
-        _out(-_x0*base_velocity_gain, _shape, float),
-        _out(-_x0*sprung_mass, _shape, float),
+        as_output(-_x0*(displacement_gain + spring_constant), _shape, float),
+        as_output(-_x0*(inherent_damping + velocity_gain), _shape, float),
+        as_output(-_x0*base_velocity_gain, _shape, float),
+        as_output(-_x0*sprung_mass, _shape, float),
     )
 
 
@@ -167,21 +173,24 @@ mode_state_space.output_names = ("stiffness_coefficient", "damping_coefficient",
                                  "base_velocity_coefficient", "base_acceleration_coefficient",)
 
 
-AccelerationsResult = namedtuple("AccelerationsResult", ["absolute_acceleration",
-                                 "stroke_acceleration"])
+class AccelerationsResult(NamedTuple):
+    """Outputs of :func:`accelerations`: arrays of the broadcast shape (units in its docstring)."""
+
+    absolute_acceleration: numpy.ndarray
+    stroke_acceleration: numpy.ndarray
 
 
 def accelerations(
     *,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    inertance,
-    stroke,
-    stroke_velocity,
-    base_acceleration,
-    damper_force,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    stroke: ArrayLike,
+    stroke_velocity: ArrayLike,
+    base_acceleration: ArrayLike,
+    damper_force: ArrayLike,
+) -> AccelerationsResult:
     """Absolute acceleration ẍ and stroke acceleration z̈ for a damper force F_d (thesis eqs.
     42-43).
 
@@ -226,8 +235,8 @@ def accelerations(
     _x0 = (inertance + sprung_mass)**(-1.0)
     _x1 = damper_force + inherent_damping*stroke_velocity + spring_constant*stroke
     return AccelerationsResult(
-        _out(_x0*(-_x1 + base_acceleration*inertance), _shape, float),
-        _out(_x0*(-_x1 - base_acceleration*sprung_mass), _shape, float),
+        as_output(_x0*(-_x1 + base_acceleration*inertance), _shape, float),
+        as_output(_x0*(-_x1 - base_acceleration*sprung_mass), _shape, float),
     )
 
 
@@ -236,23 +245,30 @@ accelerations.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
 accelerations.output_names = ("absolute_acceleration", "stroke_acceleration",)
 
 
-ElectricalPowerResult = namedtuple("ElectricalPowerResult", ["current", "back_emf",
-                                   "terminal_power", "internal_loss", "mechanical_power",
-                                   "conversion_loss"])
+class ElectricalPowerResult(NamedTuple):
+    """Outputs of :func:`electrical_power`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    current: numpy.ndarray
+    back_emf: numpy.ndarray
+    terminal_power: numpy.ndarray
+    internal_loss: numpy.ndarray
+    mechanical_power: numpy.ndarray
+    conversion_loss: numpy.ndarray
 
 
 def electrical_power(
     *,
-    damper_force,
-    stroke_velocity,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    damper_force: ArrayLike,
+    stroke_velocity: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> ElectricalPowerResult:
     """Current, back-EMF and power flows of the machine for a damper force F_d at a stroke velocity
     ż (thesis eqs. 27, 184, 186).
 
@@ -313,15 +329,15 @@ def electrical_power(
     _x7 = (1/4)/(_x4*_x5*_x6*torque_constant**2)
     _x8 = damper_force*stroke_velocity
     return ElectricalPowerResult(
-        _out(((1/2)*_x0*damper_force*screw_efficiency*screw_lead/(numpy.pi*gear_ratio
-              *gearhead_efficiency)), _shape, float),
-        _out((2*numpy.pi*_x1*gear_ratio*gearhead_efficiency/(screw_efficiency
-              *screw_lead)), _shape, float),
-        _out((-_x7*damper_force*(-4*_x1*_x4*_x5*_x6*torque_constant
-              + _x2*_x3*damper_force*internal_resistance)), _shape, float),
-        _out(_x2*_x3*_x7*damper_force**2*internal_resistance, _shape, float),
-        _out(_x8, _shape, float),
-        _out(-_x0*_x8*(back_emf_constant - torque_constant), _shape, float),
+        as_output(((1/2)*_x0*damper_force*screw_efficiency*screw_lead/(numpy.pi*gear_ratio
+                   *gearhead_efficiency)), _shape, float),
+        as_output((2*numpy.pi*_x1*gear_ratio*gearhead_efficiency/(screw_efficiency
+                   *screw_lead)), _shape, float),
+        as_output((-_x7*damper_force*(-4*_x1*_x4*_x5*_x6*torque_constant
+                   + _x2*_x3*damper_force*internal_resistance)), _shape, float),
+        as_output(_x2*_x3*_x7*damper_force**2*internal_resistance, _shape, float),
+        as_output(_x8, _shape, float),
+        as_output(-_x0*_x8*(back_emf_constant - torque_constant), _shape, float),
     )
 
 
@@ -334,16 +350,16 @@ electrical_power.output_names = ("current", "back_emf", "terminal_power", "inter
 
 def synthesised_load_resistance(
     *,
-    damper_force,
-    stroke_velocity,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    damper_force: ArrayLike,
+    stroke_velocity: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Load resistance a passive resistor would need to give F_d at ż (negative: motoring) (thesis
     eq. 183).
 
@@ -387,9 +403,9 @@ def synthesised_load_resistance(
                                     internal_resistance.shape, gear_ratio.shape,
                                     gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                 *stroke_velocity*torque_constant/(damper_force*screw_efficiency**2*screw_lead**2)
-                 - internal_resistance), _shape, float)
+    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
+                      *stroke_velocity*torque_constant/(damper_force*screw_efficiency**2*screw_lead
+                      **2) - internal_resistance), _shape, float)
 
 
 synthesised_load_resistance.arg_names = ("damper_force", "stroke_velocity", "back_emf_constant",
@@ -400,16 +416,16 @@ synthesised_load_resistance.output_names = ("load_resistance",)
 
 def generated_power(
     *,
-    load_resistance,
-    stroke_velocity,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    load_resistance: ArrayLike,
+    stroke_velocity: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Power generated into a passive load resistance (eq. 186) (thesis eq. 186).
 
     Parameters
@@ -452,9 +468,9 @@ def generated_power(
                                     internal_resistance.shape, gear_ratio.shape,
                                     gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
-                 *load_resistance*stroke_velocity**2/(screw_efficiency**2*screw_lead**2*(
-                 internal_resistance + load_resistance)**2)), _shape, float)
+    return as_output((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
+                      *load_resistance*stroke_velocity**2/(screw_efficiency**2*screw_lead**2*(
+                      internal_resistance + load_resistance)**2)), _shape, float)
 
 
 generated_power.arg_names = ("load_resistance", "stroke_velocity", "back_emf_constant",
@@ -465,13 +481,13 @@ generated_power.output_names = ("generated_power",)
 
 def mechanical_energy(
     *,
-    sprung_mass,
-    spring_constant,
-    inertance,
-    stroke,
-    stroke_velocity,
-    base_velocity,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inertance: ArrayLike,
+    stroke: ArrayLike,
+    stroke_velocity: ArrayLike,
+    base_velocity: ArrayLike,
+) -> numpy.ndarray:
     """Kinetic energy of sprung and rotating mass plus spring energy.
 
     Parameters
@@ -502,8 +518,8 @@ def mechanical_energy(
     base_velocity = numpy.asarray(base_velocity, dtype=float)
     _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape, inertance.shape,
                                     stroke.shape, stroke_velocity.shape, base_velocity.shape)
-    return _out(((1/2)*inertance*stroke_velocity**2 + (1/2)*spring_constant*stroke**2
-                 + (1/2)*sprung_mass*(base_velocity + stroke_velocity)**2), _shape, float)
+    return as_output(((1/2)*inertance*stroke_velocity**2 + (1/2)*spring_constant*stroke**2
+                      + (1/2)*sprung_mass*(base_velocity + stroke_velocity)**2), _shape, float)
 
 
 mechanical_energy.arg_names = ("sprung_mass", "spring_constant", "inertance", "stroke",
@@ -513,10 +529,10 @@ mechanical_energy.output_names = ("mechanical_energy",)
 
 def base_power(
     *,
-    sprung_mass,
-    absolute_acceleration,
-    base_velocity,
-):
+    sprung_mass: ArrayLike,
+    absolute_acceleration: ArrayLike,
+    base_velocity: ArrayLike,
+) -> numpy.ndarray:
     """Mechanical power the road puts into the rig.
 
     Parameters
@@ -538,7 +554,7 @@ def base_power(
     base_velocity = numpy.asarray(base_velocity, dtype=float)
     _shape = numpy.broadcast_shapes(sprung_mass.shape, absolute_acceleration.shape,
                                     base_velocity.shape)
-    return _out(absolute_acceleration*base_velocity*sprung_mass, _shape, float)
+    return as_output(absolute_acceleration*base_velocity*sprung_mass, _shape, float)
 
 
 base_power.arg_names = ("sprung_mass", "absolute_acceleration", "base_velocity",)

@@ -25,31 +25,27 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "358d4b50eb803e3cfaa2330aaa7663e02ee9ba87ce8a803acf07415e78126485"
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
-
-
 def electrical_damping(
     *,
-    load_resistance,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    load_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Electrical damping coefficient c(R_load) (thesis eq. 14).
 
     Parameters
@@ -88,9 +84,9 @@ def electrical_damping(
                                     torque_constant.shape, internal_resistance.shape,
                                     gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                 *torque_constant/(screw_efficiency**2*screw_lead**2*(internal_resistance
-                 + load_resistance))), _shape, float)
+    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
+                      *torque_constant/(screw_efficiency**2*screw_lead**2*(internal_resistance
+                      + load_resistance))), _shape, float)
 
 
 electrical_damping.arg_names = ("load_resistance", "back_emf_constant", "torque_constant",
@@ -101,15 +97,15 @@ electrical_damping.output_names = ("electrical_damping",)
 
 def load_resistance(
     *,
-    electrical_damping,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    electrical_damping: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Load resistance that realises an electrical damping c (thesis eq. 29).
 
     Parameters
@@ -148,9 +144,9 @@ def load_resistance(
                                     torque_constant.shape, internal_resistance.shape,
                                     gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                 *torque_constant/(electrical_damping*screw_efficiency**2*screw_lead**2)
-                 - internal_resistance), _shape, float)
+    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
+                      *torque_constant/(electrical_damping*screw_efficiency**2*screw_lead**2)
+                      - internal_resistance), _shape, float)
 
 
 load_resistance.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
@@ -161,14 +157,14 @@ load_resistance.output_names = ("load_resistance",)
 
 def maximum_damping(
     *,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Largest electrical damping the machine can give (R_load = 0).
 
     Parameters
@@ -204,9 +200,9 @@ def maximum_damping(
                                     internal_resistance.shape, gear_ratio.shape,
                                     gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                 *torque_constant/(internal_resistance*screw_efficiency**2*screw_lead
-                 **2)), _shape, float)
+    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
+                      *torque_constant/(internal_resistance*screw_efficiency**2*screw_lead
+                      **2)), _shape, float)
 
 
 maximum_damping.arg_names = ("back_emf_constant", "torque_constant", "internal_resistance",
@@ -216,14 +212,14 @@ maximum_damping.output_names = ("c_max",)
 
 def inertance(
     *,
-    motor_inertia,
-    gearhead_inertia,
-    screw_inertia,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    motor_inertia: ArrayLike,
+    gearhead_inertia: ArrayLike,
+    screw_inertia: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Inertance m' of motor, gearhead and ball screw (thesis eq. 16, 44).
 
     Parameters
@@ -259,9 +255,9 @@ def inertance(
                                     screw_inertia.shape, gear_ratio.shape,
                                     gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((4*numpy.pi**2*(gear_ratio**2*gearhead_efficiency**2*motor_inertia
-                 + gearhead_inertia
-                 + screw_inertia)/(screw_efficiency**2*screw_lead**2)), _shape, float)
+    return as_output((4*numpy.pi**2*(gear_ratio**2*gearhead_efficiency**2*motor_inertia
+                      + gearhead_inertia
+                      + screw_inertia)/(screw_efficiency**2*screw_lead**2)), _shape, float)
 
 
 inertance.arg_names = ("motor_inertia", "gearhead_inertia", "screw_inertia", "gear_ratio",
@@ -269,18 +265,24 @@ inertance.arg_names = ("motor_inertia", "gearhead_inertia", "screw_inertia", "ge
 inertance.output_names = ("inertance",)
 
 
-EquivalentParametersResult = namedtuple("EquivalentParametersResult", ["equivalent_mass",
-                                        "total_damping", "damping_ratio", "natural_frequency"])
+class EquivalentParametersResult(NamedTuple):
+    """Outputs of :func:`equivalent_parameters`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    equivalent_mass: numpy.ndarray
+    total_damping: numpy.ndarray
+    damping_ratio: numpy.ndarray
+    natural_frequency: numpy.ndarray
 
 
 def equivalent_parameters(
     *,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> EquivalentParametersResult:
     """Equivalent mass, damping and damping ratio (thesis eqs. 16-18).
 
     Parameters
@@ -318,10 +320,10 @@ def equivalent_parameters(
     _x2 = numpy.sqrt(spring_constant)
     _x3 = 1/numpy.sqrt(_x0)
     return EquivalentParametersResult(
-        _out(_x0, _shape, float),
-        _out(_x1, _shape, float),
-        _out((1/2)*_x1*_x3/_x2, _shape, float),
-        _out(_x2*_x3, _shape, float),
+        as_output(_x0, _shape, float),
+        as_output(_x1, _shape, float),
+        as_output((1/2)*_x1*_x3/_x2, _shape, float),
+        as_output(_x2*_x3, _shape, float),
     )
 
 
@@ -333,15 +335,15 @@ equivalent_parameters.output_names = ("equivalent_mass", "total_damping", "dampi
 
 def harvesting_coefficient(
     *,
-    electrical_damping,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    electrical_damping: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Harvesting coefficient c_h = P_inst / ż² from c (thesis eq. 30).
 
     Parameters
@@ -383,9 +385,9 @@ def harvesting_coefficient(
     _x0 = numpy.pi**2
     _x1 = gear_ratio**2
     _x2 = gearhead_efficiency**2
-    return _out((-1/4*electrical_damping*(-4*_x0*_x1*_x2*back_emf_constant*torque_constant
-                 + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)/(_x0
-                 *_x1*_x2*torque_constant**2)), _shape, float)
+    return as_output((-1/4*electrical_damping*(-4*_x0*_x1*_x2*back_emf_constant*torque_constant
+                      + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)/(
+                      _x0*_x1*_x2*torque_constant**2)), _shape, float)
 
 
 harvesting_coefficient.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
@@ -394,22 +396,29 @@ harvesting_coefficient.arg_names = ("electrical_damping", "back_emf_constant", "
 harvesting_coefficient.output_names = ("harvesting_coefficient",)
 
 
-ElectricalResponseResult = namedtuple("ElectricalResponseResult", ["current", "back_emf",
-                                      "terminal_voltage", "power", "generator_efficiency"])
+class ElectricalResponseResult(NamedTuple):
+    """Outputs of :func:`electrical_response`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    current: numpy.ndarray
+    back_emf: numpy.ndarray
+    terminal_voltage: numpy.ndarray
+    power: numpy.ndarray
+    generator_efficiency: numpy.ndarray
 
 
 def electrical_response(
     *,
-    load_resistance,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-    zdot,
-):
+    load_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+    zdot: ArrayLike,
+) -> ElectricalResponseResult:
     """Current, back-EMF, terminal voltage and power at a stroke velocity (thesis eqs. 2, 20,
     27-28).
 
@@ -463,12 +472,13 @@ def electrical_response(
            *screw_lead))
     _x3 = _x1*load_resistance
     return ElectricalResponseResult(
-        _out(_x1*_x2, _shape, float),
-        _out(_x2, _shape, float),
-        _out(_x2*_x3, _shape, float),
-        _out((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
-              *load_resistance*zdot**2/(_x0**2*screw_efficiency**2*screw_lead**2)), _shape, float),
-        _out(_x3, _shape, float),
+        as_output(_x1*_x2, _shape, float),
+        as_output(_x2, _shape, float),
+        as_output(_x2*_x3, _shape, float),
+        as_output((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
+                   *load_resistance*zdot**2/(_x0**2*screw_efficiency**2*screw_lead
+                   **2)), _shape, float),
+        as_output(_x3, _shape, float),
     )
 
 

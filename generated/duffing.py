@@ -29,32 +29,28 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "23815d8a339e486549638e7d45f8d29a8c0d1e86331673e1459dae81a41f9663"
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
-
-
 def cubic_stiffness(
     *,
-    inductor_nonlinearity,
-    load_resistance,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    inductor_nonlinearity: ArrayLike,
+    load_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> numpy.ndarray:
     """Cubic stiffness k_N realised by the inductor (Table 5.1) (thesis Table 5.1, eq. 123).
 
     Parameters
@@ -97,9 +93,9 @@ def cubic_stiffness(
                                     internal_resistance.shape, gear_ratio.shape,
                                     gearhead_efficiency.shape, screw_lead.shape,
                                     screw_efficiency.shape)
-    return _out((16*numpy.pi**4*back_emf_constant**3*gear_ratio**4*gearhead_efficiency**4
-                 *inductor_nonlinearity*load_resistance*torque_constant/(screw_efficiency**4
-                 *screw_lead**4*(internal_resistance + load_resistance))), _shape, float)
+    return as_output((16*numpy.pi**4*back_emf_constant**3*gear_ratio**4*gearhead_efficiency**4
+                      *inductor_nonlinearity*load_resistance*torque_constant/(screw_efficiency**4
+                      *screw_lead**4*(internal_resistance + load_resistance))), _shape, float)
 
 
 cubic_stiffness.arg_names = ("inductor_nonlinearity", "load_resistance", "back_emf_constant",
@@ -108,21 +104,28 @@ cubic_stiffness.arg_names = ("inductor_nonlinearity", "load_resistance", "back_e
 cubic_stiffness.output_names = ("cubic_stiffness",)
 
 
-NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["natural_frequency",
-                                            "damping_ratio", "mu", "cubic_stiffness", "forcing"])
+class NondimensionalParametersResult(NamedTuple):
+    """Outputs of :func:`nondimensional_parameters`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    natural_frequency: numpy.ndarray
+    damping_ratio: numpy.ndarray
+    mu: numpy.ndarray
+    cubic_stiffness: numpy.ndarray
+    forcing: numpy.ndarray
 
 
 def nondimensional_parameters(
     *,
-    equivalent_mass,
-    total_damping,
-    spring_constant,
-    cubic_stiffness_si,
-    sprung_mass,
-    base_amplitude,
-    displacement_scale,
-    epsilon,
-):
+    equivalent_mass: ArrayLike,
+    total_damping: ArrayLike,
+    spring_constant: ArrayLike,
+    cubic_stiffness_si: ArrayLike,
+    sprung_mass: ArrayLike,
+    base_amplitude: ArrayLike,
+    displacement_scale: ArrayLike,
+    epsilon: ArrayLike,
+) -> NondimensionalParametersResult:
     """ω0, ζ and the scaled μ, k_N*, f (eqs. 84, 89-91) (thesis eqs. 84, 89-91).
 
     Parameters
@@ -171,11 +174,12 @@ def nondimensional_parameters(
     _x2 = (1/2)*_x0*total_damping/_x1
     _x3 = epsilon**(-1.0)
     return NondimensionalParametersResult(
-        _out(_x0*_x1, _shape, float),
-        _out(_x2, _shape, float),
-        _out(_x2*_x3, _shape, float),
-        _out(_x3*cubic_stiffness_si*displacement_scale**2/spring_constant, _shape, float),
-        _out(_x3*base_amplitude*sprung_mass/(displacement_scale*equivalent_mass), _shape, float),
+        as_output(_x0*_x1, _shape, float),
+        as_output(_x2, _shape, float),
+        as_output(_x2*_x3, _shape, float),
+        as_output(_x3*cubic_stiffness_si*displacement_scale**2/spring_constant, _shape, float),
+        as_output((_x3*base_amplitude*sprung_mass/(displacement_scale
+                   *equivalent_mass)), _shape, float),
     )
 
 
@@ -186,18 +190,22 @@ nondimensional_parameters.output_names = ("natural_frequency", "damping_ratio", 
                                           "cubic_stiffness", "forcing",)
 
 
-ModulationResult = namedtuple("ModulationResult", ["a_rate", "gamma_rate"])
+class ModulationResult(NamedTuple):
+    """Outputs of :func:`modulation`: arrays of the broadcast shape (units in its docstring)."""
+
+    a_rate: numpy.ndarray
+    gamma_rate: numpy.ndarray
 
 
 def modulation(
     *,
-    amplitude,
-    gamma,
-    sigma,
-    mu,
-    forcing,
-    cubic_stiffness,
-):
+    amplitude: ArrayLike,
+    gamma: ArrayLike,
+    sigma: ArrayLike,
+    mu: ArrayLike,
+    forcing: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> ModulationResult:
     """Right-hand sides of the slow flow a', γ' (multiple scales) (thesis eqs. 110-111).
 
     Parameters
@@ -231,9 +239,9 @@ def modulation(
     _shape = numpy.broadcast_shapes(amplitude.shape, gamma.shape, sigma.shape, mu.shape,
                                     forcing.shape, cubic_stiffness.shape)
     return ModulationResult(
-        _out(-amplitude*mu + (1/2)*forcing*numpy.sin(gamma), _shape, float),
-        _out((-3/8*amplitude**2*cubic_stiffness + sigma
-              + (1/2)*forcing*numpy.cos(gamma)/amplitude), _shape, float),
+        as_output(-amplitude*mu + (1/2)*forcing*numpy.sin(gamma), _shape, float),
+        as_output((-3/8*amplitude**2*cubic_stiffness + sigma
+                   + (1/2)*forcing*numpy.cos(gamma)/amplitude), _shape, float),
     )
 
 
@@ -241,16 +249,21 @@ modulation.arg_names = ("amplitude", "gamma", "sigma", "mu", "forcing", "cubic_s
 modulation.output_names = ("a_rate", "gamma_rate",)
 
 
-FrequencyResponseResult = namedtuple("FrequencyResponseResult", ["sigma_plus", "sigma_minus"])
+class FrequencyResponseResult(NamedTuple):
+    """Outputs of :func:`frequency_response`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    sigma_plus: numpy.ndarray
+    sigma_minus: numpy.ndarray
 
 
 def frequency_response(
     *,
-    amplitude,
-    mu,
-    forcing,
-    cubic_stiffness,
-):
+    amplitude: ArrayLike,
+    mu: ArrayLike,
+    forcing: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> FrequencyResponseResult:
     """The two detunings σ(a) of a steady amplitude a (thesis eq. 114).
 
     Real only for a ≤ f/(2μ) (the peak amplitude).
@@ -282,8 +295,8 @@ def frequency_response(
     _x1 = (3/8)*_x0*cubic_stiffness
     _x2 = numpy.sqrt(-mu**2 + (1/4)*forcing**2/_x0)
     return FrequencyResponseResult(
-        _out(_x1 + _x2, _shape, float),
-        _out(_x1 - _x2, _shape, float),
+        as_output(_x1 + _x2, _shape, float),
+        as_output(_x1 - _x2, _shape, float),
     )
 
 
@@ -291,16 +304,23 @@ frequency_response.arg_names = ("amplitude", "mu", "forcing", "cubic_stiffness",
 frequency_response.output_names = ("sigma_plus", "sigma_minus",)
 
 
-AmplitudeCubicResult = namedtuple("AmplitudeCubicResult", ["c3", "c2", "c1", "c0"])
+class AmplitudeCubicResult(NamedTuple):
+    """Outputs of :func:`amplitude_cubic`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    c3: numpy.ndarray
+    c2: numpy.ndarray
+    c1: numpy.ndarray
+    c0: numpy.ndarray
 
 
 def amplitude_cubic(
     *,
-    sigma,
-    mu,
-    forcing,
-    cubic_stiffness,
-):
+    sigma: ArrayLike,
+    mu: ArrayLike,
+    forcing: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> AmplitudeCubicResult:
     """Coefficients of the cubic in a² whose roots are the steady amplitudes at σ (thesis eq. 114
     squared).
 
@@ -330,10 +350,10 @@ def amplitude_cubic(
     cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
     _shape = numpy.broadcast_shapes(sigma.shape, mu.shape, forcing.shape, cubic_stiffness.shape)
     return AmplitudeCubicResult(
-        _out((9/64)*cubic_stiffness**2, _shape, float),
-        _out(-3/4*cubic_stiffness*sigma, _shape, float),
-        _out(mu**2 + sigma**2, _shape, float),
-        _out(-1/4*forcing**2, _shape, float),
+        as_output((9/64)*cubic_stiffness**2, _shape, float),
+        as_output(-3/4*cubic_stiffness*sigma, _shape, float),
+        as_output(mu**2 + sigma**2, _shape, float),
+        as_output(-1/4*forcing**2, _shape, float),
     )
 
 
@@ -341,16 +361,20 @@ amplitude_cubic.arg_names = ("sigma", "mu", "forcing", "cubic_stiffness",)
 amplitude_cubic.output_names = ("c3", "c2", "c1", "c0",)
 
 
-PhaseResponseResult = namedtuple("PhaseResponseResult", ["sigma", "amplitude"])
+class PhaseResponseResult(NamedTuple):
+    """Outputs of :func:`phase_response`: arrays of the broadcast shape (units in its docstring)."""
+
+    sigma: numpy.ndarray
+    amplitude: numpy.ndarray
 
 
 def phase_response(
     *,
-    gamma,
-    mu,
-    forcing,
-    cubic_stiffness,
-):
+    gamma: ArrayLike,
+    mu: ArrayLike,
+    forcing: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> PhaseResponseResult:
     """Detuning σ of a steady state with phase γ (thesis eqs. 112, 115).
 
     Parameters
@@ -378,8 +402,9 @@ def phase_response(
     _shape = numpy.broadcast_shapes(gamma.shape, mu.shape, forcing.shape, cubic_stiffness.shape)
     _x0 = numpy.sin(gamma)
     return PhaseResponseResult(
-        _out((3/32)*_x0**2*cubic_stiffness*forcing**2/mu**2 - mu/numpy.tan(gamma), _shape, float),
-        _out((1/2)*_x0*forcing/mu, _shape, float),
+        as_output(((3/32)*_x0**2*cubic_stiffness*forcing**2/mu**2
+                   - mu/numpy.tan(gamma)), _shape, float),
+        as_output((1/2)*_x0*forcing/mu, _shape, float),
     )
 
 
@@ -389,12 +414,12 @@ phase_response.output_names = ("sigma", "amplitude",)
 
 def steady_phase(
     *,
-    amplitude,
-    sigma,
-    mu,
-    forcing,
-    cubic_stiffness,
-):
+    amplitude: ArrayLike,
+    sigma: ArrayLike,
+    mu: ArrayLike,
+    forcing: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> numpy.ndarray:
     """Phase γ of a steady state (a, σ) from eqs. 112-113 (thesis eqs. 112-113).
 
     Parameters
@@ -423,24 +448,28 @@ def steady_phase(
     _shape = numpy.broadcast_shapes(amplitude.shape, sigma.shape, mu.shape, forcing.shape,
                                     cubic_stiffness.shape)
     _x0 = forcing**(-1.0)
-    return _out(numpy.arctan2(2*_x0*amplitude*mu, (1/4)*_x0*(3*amplitude**3*cubic_stiffness
-                              - 8*amplitude*sigma)), _shape, float)
+    return as_output(numpy.arctan2(2*_x0*amplitude*mu, (1/4)*_x0*(3*amplitude**3*cubic_stiffness
+                                   - 8*amplitude*sigma)), _shape, float)
 
 
 steady_phase.arg_names = ("amplitude", "sigma", "mu", "forcing", "cubic_stiffness",)
 steady_phase.output_names = ("gamma",)
 
 
-StabilityResult = namedtuple("StabilityResult", ["determinant", "trace"])
+class StabilityResult(NamedTuple):
+    """Outputs of :func:`stability`: arrays of the broadcast shape (units in its docstring)."""
+
+    determinant: numpy.ndarray
+    trace: numpy.ndarray
 
 
 def stability(
     *,
-    amplitude,
-    sigma,
-    mu,
-    cubic_stiffness,
-):
+    amplitude: ArrayLike,
+    sigma: ArrayLike,
+    mu: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> StabilityResult:
     """Jacobian determinant and trace at a steady state (thesis eqs. 119-122).
 
     Parameters
@@ -467,9 +496,9 @@ def stability(
     cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
     _shape = numpy.broadcast_shapes(amplitude.shape, sigma.shape, mu.shape, cubic_stiffness.shape)
     return StabilityResult(
-        _out(((27/64)*amplitude**4*cubic_stiffness**2 - 3/2*amplitude**2*cubic_stiffness*sigma
-              + mu**2 + sigma**2), _shape, float),
-        _out(-2*mu, _shape, float),
+        as_output(((27/64)*amplitude**4*cubic_stiffness**2 - 3/2*amplitude**2*cubic_stiffness*sigma
+                   + mu**2 + sigma**2), _shape, float),
+        as_output(-2*mu, _shape, float),
     )
 
 
@@ -479,13 +508,13 @@ stability.output_names = ("determinant", "trace",)
 
 def first_order_solution(
     *,
-    time,
-    amplitude,
-    gamma,
-    epsilon,
-    sigma,
-    cubic_stiffness,
-):
+    time: ArrayLike,
+    amplitude: ArrayLike,
+    gamma: ArrayLike,
+    epsilon: ArrayLike,
+    sigma: ArrayLike,
+    cubic_stiffness: ArrayLike,
+) -> numpy.ndarray:
     """First-order multiple-scales solution u(t*) (thesis eq. 118).
 
     Parameters
@@ -518,8 +547,8 @@ def first_order_solution(
                                     sigma.shape, cubic_stiffness.shape)
     _x0 = epsilon*sigma
     _x1 = 3*time
-    return _out(((1/32)*amplitude**3*cubic_stiffness*epsilon*numpy.cos(_x0*_x1 + _x1 - 3*gamma)
-                 + amplitude*numpy.cos(gamma - time*(_x0 + 1))), _shape, float)
+    return as_output(((1/32)*amplitude**3*cubic_stiffness*epsilon*numpy.cos(_x0*_x1 + _x1 - 3*gamma)
+                      + amplitude*numpy.cos(gamma - time*(_x0 + 1))), _shape, float)
 
 
 first_order_solution.arg_names = ("time", "amplitude", "gamma", "epsilon", "sigma",
@@ -527,25 +556,33 @@ first_order_solution.arg_names = ("time", "amplitude", "gamma", "epsilon", "sigm
 first_order_solution.output_names = ("u",)
 
 
-ElectricalResponseResult = namedtuple("ElectricalResponseResult", ["back_emf", "current_spring",
-                                      "voltage_spring", "power_spring", "current_inductor",
-                                      "voltage_inductor", "power_inductor"])
+class ElectricalResponseResult(NamedTuple):
+    """Outputs of :func:`electrical_response`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    back_emf: numpy.ndarray
+    current_spring: numpy.ndarray
+    voltage_spring: numpy.ndarray
+    power_spring: numpy.ndarray
+    current_inductor: numpy.ndarray
+    voltage_inductor: numpy.ndarray
+    power_inductor: numpy.ndarray
 
 
 def electrical_response(
     *,
-    stroke,
-    stroke_velocity,
-    inductor_nonlinearity,
-    load_resistance,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    stroke: ArrayLike,
+    stroke_velocity: ArrayLike,
+    inductor_nonlinearity: ArrayLike,
+    load_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> ElectricalResponseResult:
     """Current, voltage and power: physical spring vs inductor (thesis Section 5.3 tables, eqs.
     124-125).
 
@@ -631,21 +668,21 @@ def electrical_response(
     _x24 = (_x10*_x23 + _x12*_x23 + _x13*_x23)**(-1.0)
     _x25 = screw_efficiency**6*screw_lead**6
     return ElectricalResponseResult(
-        _out(_x0/(screw_efficiency*screw_lead), _shape, float),
-        _out(_x3, _shape, float),
-        _out((numpy.pi*_x2*_x4*back_emf_constant*gear_ratio*gearhead_efficiency
-              *stroke_velocity), _shape, float),
-        _out(4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance, _shape, float),
-        _out(_x18 + _x3, _shape, float),
-        _out((-_x18*internal_resistance
-              + 2*numpy.pi*_x2*back_emf_constant*gear_ratio*gearhead_efficiency*load_resistance
-              *stroke_velocity), _shape, float),
-        _out((16*_x12*_x16*_x19*_x20*_x21*_x22*_x24*inductor_nonlinearity*stroke_velocity
-              - 64*numpy.pi**6*_x12*back_emf_constant**6*gear_ratio**6*gearhead_efficiency**6
-              *inductor_nonlinearity**2*internal_resistance*stroke**6/(_x10*_x25 + _x12*_x25
-              + _x13*_x25) + 4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance
-              - 16*_x17*_x19*_x20*_x21*_x22*_x24*internal_resistance
-              *stroke_velocity), _shape, float),
+        as_output(_x0/(screw_efficiency*screw_lead), _shape, float),
+        as_output(_x3, _shape, float),
+        as_output((numpy.pi*_x2*_x4*back_emf_constant*gear_ratio*gearhead_efficiency
+                   *stroke_velocity), _shape, float),
+        as_output(4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance, _shape, float),
+        as_output(_x18 + _x3, _shape, float),
+        as_output((-_x18*internal_resistance
+                   + 2*numpy.pi*_x2*back_emf_constant*gear_ratio*gearhead_efficiency*load_resistance
+                   *stroke_velocity), _shape, float),
+        as_output((16*_x12*_x16*_x19*_x20*_x21*_x22*_x24*inductor_nonlinearity*stroke_velocity
+                   - 64*numpy.pi**6*_x12*back_emf_constant**6*gear_ratio**6*gearhead_efficiency**6
+                   *inductor_nonlinearity**2*internal_resistance*stroke**6/(_x10*_x25 + _x12*_x25
+                   + _x13*_x25) + 4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance
+                   - 16*_x17*_x19*_x20*_x21*_x22*_x24*internal_resistance
+                   *stroke_velocity), _shape, float),
     )
 
 
@@ -657,23 +694,27 @@ electrical_response.output_names = ("back_emf", "current_spring", "voltage_sprin
                                     "current_inductor", "voltage_inductor", "power_inductor",)
 
 
-AveragePowerResult = namedtuple("AveragePowerResult", ["spring", "inductor"])
+class AveragePowerResult(NamedTuple):
+    """Outputs of :func:`average_power`: arrays of the broadcast shape (units in its docstring)."""
+
+    spring: numpy.ndarray
+    inductor: numpy.ndarray
 
 
 def average_power(
     *,
-    stroke_amplitude,
-    omega,
-    inductor_nonlinearity,
-    load_resistance,
-    back_emf_constant,
-    torque_constant,
-    internal_resistance,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-):
+    stroke_amplitude: ArrayLike,
+    omega: ArrayLike,
+    inductor_nonlinearity: ArrayLike,
+    load_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> AveragePowerResult:
     """Average power per cycle for z = A cos(ωt − γ) (thesis eqs. 126-128).
 
     Parameters
@@ -730,11 +771,11 @@ def average_power(
     _x2 = (2*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2*load_resistance
            *stroke_amplitude**2/(2*_x1 + internal_resistance**2 + load_resistance**2))
     return AveragePowerResult(
-        _out(_x0*_x2/(screw_efficiency**2*screw_lead**2), _shape, float),
-        _out((_x2*(_x0*screw_efficiency**4*screw_lead**4
-              - 10*numpy.pi**4*_x1*back_emf_constant**4*gear_ratio**4*gearhead_efficiency**4
-              *inductor_nonlinearity**2*stroke_amplitude**4)/(screw_efficiency**6*screw_lead
-              **6)), _shape, float),
+        as_output(_x0*_x2/(screw_efficiency**2*screw_lead**2), _shape, float),
+        as_output((_x2*(_x0*screw_efficiency**4*screw_lead**4
+                   - 10*numpy.pi**4*_x1*back_emf_constant**4*gear_ratio**4*gearhead_efficiency**4
+                   *inductor_nonlinearity**2*stroke_amplitude**4)/(screw_efficiency**6*screw_lead
+                   **6)), _shape, float),
     )
 
 

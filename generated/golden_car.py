@@ -16,9 +16,12 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "3245c4c80501444512460481f652257d668593b153705df52039d43f795cb936"
 
@@ -29,25 +32,28 @@ GOLDEN_CAR = {'c': 6.0, 'k1': 653.0, 'k2': 63.3, 'mu': 0.15}
 REFERENCE_SPATIAL_FREQUENCY = 0.1
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
+class RelativeDisplacementCoefficientsResult(NamedTuple):
+    """Outputs of :func:`relative_displacement_coefficients`: arrays of the broadcast shape (units
+    in its docstring)."""
 
-
-RelativeDisplacementCoefficientsResult = namedtuple("RelativeDisplacementCoefficientsResult",
-                                                    ["b_0", "b_1", "b_2", "b_3", "a_0", "a_1",
-                                                    "a_2", "a_3", "a_4"])
+    b_0: numpy.ndarray
+    b_1: numpy.ndarray
+    b_2: numpy.ndarray
+    b_3: numpy.ndarray
+    a_0: numpy.ndarray
+    a_1: numpy.ndarray
+    a_2: numpy.ndarray
+    a_3: numpy.ndarray
+    a_4: numpy.ndarray
 
 
 def relative_displacement_coefficients(
     *,
-    k1,
-    k2,
-    c,
-    mu,
-):
+    k1: ArrayLike,
+    k2: ArrayLike,
+    c: ArrayLike,
+    mu: ArrayLike,
+) -> RelativeDisplacementCoefficientsResult:
     """Coefficients of (Z_s − Z_u)/Y of the Golden Car, ascending powers of s.
 
     Derived from the Laplace-transformed equations of motion; the relative velocity ż_s
@@ -84,15 +90,15 @@ def relative_displacement_coefficients(
     mu = numpy.asarray(mu, dtype=float)
     _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
     return RelativeDisplacementCoefficientsResult(
-        _out(0, _shape, float),
-        _out(0, _shape, float),
-        _out(-k1, _shape, float),
-        _out(0, _shape, float),
-        _out(k1*k2, _shape, float),
-        _out(c*k1, _shape, float),
-        _out(k1 + k2*mu + k2, _shape, float),
-        _out(c*(mu + 1), _shape, float),
-        _out(mu, _shape, float),
+        as_output(0, _shape, float),
+        as_output(0, _shape, float),
+        as_output(-k1, _shape, float),
+        as_output(0, _shape, float),
+        as_output(k1*k2, _shape, float),
+        as_output(c*k1, _shape, float),
+        as_output(k1 + k2*mu + k2, _shape, float),
+        as_output(c*(mu + 1), _shape, float),
+        as_output(mu, _shape, float),
     )
 
 
@@ -103,11 +109,11 @@ relative_displacement_coefficients.output_names = ("b_0", "b_1", "b_2", "b_3", "
 
 def relative_velocity_variance_integral(
     *,
-    k1,
-    k2,
-    c,
-    mu,
-):
+    k1: ArrayLike,
+    k2: ArrayLike,
+    c: ArrayLike,
+    mu: ArrayLike,
+) -> numpy.ndarray:
     """I₄ = ∫|(Z_s − Z_u)/Y (iω)|² dω over the real line, rad/s.
 
     Parameters
@@ -131,7 +137,7 @@ def relative_velocity_variance_integral(
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
     _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
-    return _out(numpy.pi*k1/c, _shape, float)
+    return as_output(numpy.pi*k1/c, _shape, float)
 
 
 relative_velocity_variance_integral.arg_names = ("k1", "k2", "c", "mu",)
@@ -140,13 +146,13 @@ relative_velocity_variance_integral.output_names = ("I_4",)
 
 def expected_iri_point(
     *,
-    road_roughness,
-    speed,
-    k1,
-    k2,
-    c,
-    mu,
-):
+    road_roughness: ArrayLike,
+    speed: ArrayLike,
+    k1: ArrayLike,
+    k2: ArrayLike,
+    c: ArrayLike,
+    mu: ArrayLike,
+) -> numpy.ndarray:
     """Expected IRI of an ISO 8608 road (w = 2), point contact, m/km.
 
     Without the 250 mm moving average of ASTM E1926 (see symsusp.roads.iri.expected_iri
@@ -180,8 +186,8 @@ def expected_iri_point(
     mu = numpy.asarray(mu, dtype=float)
     _shape = numpy.broadcast_shapes(road_roughness.shape, speed.shape, k1.shape, k2.shape, c.shape,
                                     mu.shape)
-    return _out((100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(road_roughness)/(
-                 numpy.sqrt(c)*numpy.sqrt(speed))), _shape, float)
+    return as_output((100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(
+                      road_roughness)/(numpy.sqrt(c)*numpy.sqrt(speed))), _shape, float)
 
 
 expected_iri_point.arg_names = ("road_roughness", "speed", "k1", "k2", "c", "mu",)
@@ -190,13 +196,13 @@ expected_iri_point.output_names = ("iri_point",)
 
 def roughness_for_iri_point(
     *,
-    iri,
-    speed,
-    k1,
-    k2,
-    c,
-    mu,
-):
+    iri: ArrayLike,
+    speed: ArrayLike,
+    k1: ArrayLike,
+    k2: ArrayLike,
+    c: ArrayLike,
+    mu: ArrayLike,
+) -> numpy.ndarray:
     """G_d(n0) of the ISO 8608 road (w = 2) whose point-contact IRI is given, m³.
 
     Parameters
@@ -226,7 +232,7 @@ def roughness_for_iri_point(
     c = numpy.asarray(c, dtype=float)
     mu = numpy.asarray(mu, dtype=float)
     _shape = numpy.broadcast_shapes(iri.shape, speed.shape, k1.shape, k2.shape, c.shape, mu.shape)
-    return _out((1/20000)*c*iri**2*speed/(numpy.pi*k1), _shape, float)
+    return as_output((1/20000)*c*iri**2*speed/(numpy.pi*k1), _shape, float)
 
 
 roughness_for_iri_point.arg_names = ("iri", "speed", "k1", "k2", "c", "mu",)

@@ -29,33 +29,35 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "8253b27d17d0fc48ca698b25f96db2906cbe3d8826a6af8f227120642a33d0c6"
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
+class FrequencyResponseResult(NamedTuple):
+    """Outputs of :func:`frequency_response`: arrays of the broadcast shape (units in its
+    docstring)."""
 
-
-FrequencyResponseResult = namedtuple("FrequencyResponseResult", ["displacement", "stroke",
-                                     "acceleration", "stroke_velocity"])
+    displacement: numpy.ndarray
+    stroke: numpy.ndarray
+    acceleration: numpy.ndarray
+    stroke_velocity: numpy.ndarray
 
 
 def frequency_response(
     *,
-    omega,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    omega: ArrayLike,
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> FrequencyResponseResult:
     """Complex frequency responses per unit base displacement (thesis eqs. 24, 32, 37 (before |·|)).
 
     Laplace transfer functions of the equations of motion at s = iω. For y = Y sin ωt
@@ -101,10 +103,10 @@ def frequency_response(
     _x4 = (_x2 + _x3)**(-1.0)
     _x5 = _x2*_x4
     return FrequencyResponseResult(
-        _out(_x5, _shape, complex),
-        _out(-_x3*_x4, _shape, complex),
-        _out(-_x0*_x5, _shape, complex),
-        _out(_x4*omega**3*sprung_mass, _shape, complex),
+        as_output(_x5, _shape, complex),
+        as_output(-_x3*_x4, _shape, complex),
+        as_output(-_x0*_x5, _shape, complex),
+        as_output(_x4*omega**3*sprung_mass, _shape, complex),
     )
 
 
@@ -113,20 +115,26 @@ frequency_response.arg_names = ("omega", "sprung_mass", "spring_constant", "inhe
 frequency_response.output_names = ("displacement", "stroke", "acceleration", "stroke_velocity",)
 
 
-TransmissibilitiesResult = namedtuple("TransmissibilitiesResult", ["acceleration",
-                                      "stroke_velocity", "stroke", "power"])
+class TransmissibilitiesResult(NamedTuple):
+    """Outputs of :func:`transmissibilities`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    acceleration: numpy.ndarray
+    stroke_velocity: numpy.ndarray
+    stroke: numpy.ndarray
+    power: numpy.ndarray
 
 
 def transmissibilities(
     *,
-    omega,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-    harvesting_coefficient,
-):
+    omega: ArrayLike,
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+    harvesting_coefficient: ArrayLike,
+) -> TransmissibilitiesResult:
     """Transmissibilities a, v, λ and p at a frequency (thesis eqs. 24, 32, 33, 37).
 
     Parameters
@@ -175,10 +183,10 @@ def transmissibilities(
     _x6 = (_x1*_x5 + 2*_x1*inertance*sprung_mass - _x3*sprung_mass + _x4)**(-1.0)
     _x7 = numpy.sqrt(_x6)*sprung_mass
     return TransmissibilitiesResult(
-        _out(_x0*numpy.sqrt(_x4*_x6), _shape, float),
-        _out(_x7*omega**3, _shape, float),
-        _out(_x0*_x7, _shape, float),
-        _out((1/2)*_x5*_x6*harvesting_coefficient*omega**6, _shape, float),
+        as_output(_x0*numpy.sqrt(_x4*_x6), _shape, float),
+        as_output(_x7*omega**3, _shape, float),
+        as_output(_x0*_x7, _shape, float),
+        as_output((1/2)*_x5*_x6*harvesting_coefficient*omega**6, _shape, float),
     )
 
 
@@ -187,18 +195,23 @@ transmissibilities.arg_names = ("omega", "sprung_mass", "spring_constant", "inhe
 transmissibilities.output_names = ("acceleration", "stroke_velocity", "stroke", "power",)
 
 
-CharacteristicRootsResult = namedtuple("CharacteristicRootsResult", ["root_mean",
-                                       "root_half_difference_squared", "root_product"])
+class CharacteristicRootsResult(NamedTuple):
+    """Outputs of :func:`characteristic_roots`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    root_mean: numpy.ndarray
+    root_half_difference_squared: numpy.ndarray
+    root_product: numpy.ndarray
 
 
 def characteristic_roots(
     *,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> CharacteristicRootsResult:
     """Midpoint and squared half-difference of the roots of D(σ).
 
     D(σ) = m_eq² σ² + (c_eq² − 2 k m_eq) σ + k², σ = ω²; the roots coalesce at critical
@@ -239,10 +252,10 @@ def characteristic_roots(
     _x3 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
     _x4 = 4*spring_constant
     return CharacteristicRootsResult(
-        _out(-1/2*_x1*(-_x2*inertance - _x2*sprung_mass + _x3), _shape, float),
-        _out(((1/4)*(electrical_damping + inherent_damping)**2*(_x3 - _x4*inertance
-              - _x4*sprung_mass)/_x0**4), _shape, float),
-        _out(_x1*spring_constant**2, _shape, float),
+        as_output(-1/2*_x1*(-_x2*inertance - _x2*sprung_mass + _x3), _shape, float),
+        as_output(((1/4)*(electrical_damping + inherent_damping)**2*(_x3 - _x4*inertance
+                   - _x4*sprung_mass)/_x0**4), _shape, float),
+        as_output(_x1*spring_constant**2, _shape, float),
     )
 
 
@@ -251,16 +264,21 @@ characteristic_roots.arg_names = ("sprung_mass", "spring_constant", "inherent_da
 characteristic_roots.output_names = ("root_mean", "root_half_difference_squared", "root_product",)
 
 
-BandDividedDifferencesResult = namedtuple("BandDividedDifferencesResult", ["dd_F", "dd_H"])
+class BandDividedDifferencesResult(NamedTuple):
+    """Outputs of :func:`band_divided_differences`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    dd_F: numpy.ndarray
+    dd_H: numpy.ndarray
 
 
 def band_divided_differences(
     *,
-    omega_low,
-    omega_high,
-    root_one,
-    root_two,
-):
+    omega_low: ArrayLike,
+    omega_high: ArrayLike,
+    root_one: ArrayLike,
+    root_two: ArrayLike,
+) -> BandDividedDifferencesResult:
     """Divided differences of F(σ) and σF(σ) over two distinct real roots.
 
     For an over-damped plant: both roots real and negative (pass the smaller one as
@@ -303,8 +321,8 @@ def band_divided_differences(
     _x8 = _x7**(-1.0)
     _x9 = numpy.arctan(_x3*_x7/(_x4 + _x6))
     return BandDividedDifferencesResult(
-        _out(_x1*(-_x5 + _x8*_x9), _shape, float),
-        _out(_x1*(-_x5*root_two + _x8*_x9*root_one), _shape, float),
+        as_output(_x1*(-_x5 + _x8*_x9), _shape, float),
+        as_output(_x1*(-_x5*root_two + _x8*_x9*root_one), _shape, float),
     )
 
 
@@ -312,17 +330,21 @@ band_divided_differences.arg_names = ("omega_low", "omega_high", "root_one", "ro
 band_divided_differences.output_names = ("dd_F", "dd_H",)
 
 
-BandDividedDifferencesConjugateResult = namedtuple("BandDividedDifferencesConjugateResult", ["dd_F",
-                                                   "dd_H"])
+class BandDividedDifferencesConjugateResult(NamedTuple):
+    """Outputs of :func:`band_divided_differences_conjugate`: arrays of the broadcast shape (units
+    in its docstring)."""
+
+    dd_F: numpy.ndarray
+    dd_H: numpy.ndarray
 
 
 def band_divided_differences_conjugate(
     *,
-    omega_low,
-    omega_high,
-    root_p,
-    root_q,
-):
+    omega_low: ArrayLike,
+    omega_high: ArrayLike,
+    root_p: ArrayLike,
+    root_q: ArrayLike,
+) -> BandDividedDifferencesConjugateResult:
     """Divided differences of F(σ) and σF(σ) over a conjugate root pair (real arithmetic).
 
     For an under-damped plant (s₂ = conj s₁) with r = p + iq = √(−s₁). One atan2 and one
@@ -366,8 +388,8 @@ def band_divided_differences_conjugate(
     _x12 = (1/2)*root_p*numpy.arctanh(_x7*_x9*root_q/(_x10 + 1))
     _x13 = (1/2)/(root_p*root_q)
     return BandDividedDifferencesConjugateResult(
-        _out(-_x13*(-_x11 - _x12)/_x2, _shape, float),
-        _out(-_x13*(-_x11 + _x12), _shape, float),
+        as_output(-_x13*(-_x11 - _x12)/_x2, _shape, float),
+        as_output(-_x13*(-_x11 + _x12), _shape, float),
     )
 
 
@@ -375,17 +397,21 @@ band_divided_differences_conjugate.arg_names = ("omega_low", "omega_high", "root
 band_divided_differences_conjugate.output_names = ("dd_F", "dd_H",)
 
 
-BandDividedDifferencesCoalescedResult = namedtuple("BandDividedDifferencesCoalescedResult", ["dd_F",
-                                                   "dd_H"])
+class BandDividedDifferencesCoalescedResult(NamedTuple):
+    """Outputs of :func:`band_divided_differences_coalesced`: arrays of the broadcast shape (units
+    in its docstring)."""
+
+    dd_F: numpy.ndarray
+    dd_H: numpy.ndarray
 
 
 def band_divided_differences_coalesced(
     *,
-    omega_low,
-    omega_high,
-    root_mean,
-    root_half_difference,
-):
+    omega_low: ArrayLike,
+    omega_high: ArrayLike,
+    root_mean: ArrayLike,
+    root_half_difference: ArrayLike,
+) -> BandDividedDifferencesCoalescedResult:
     """Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots).
 
     Truncation error O((δ/|s̄|)⁶): below 1e-18 relative for |δ| < 1e-3 |s̄|.
@@ -501,12 +527,12 @@ def band_divided_differences_coalesced(
     _x78 = (1/120)*root_half_difference**4
     _x79 = _x22*_x37
     return BandDividedDifferencesCoalescedResult(
-        _out((-_x0*_x10 + _x15 + _x50*(-15/8*_x16*_x9 - 9/8*_x18*_x23 - _x31*_x32 - _x33*_x49)
-              + _x78*(-_x22*_x48*_x56 - 525/32*_x23*_x53 - _x32*_x73 - _x33*_x77 - 945/32*_x51*_x9
-              - 75/16*_x54*_x55)), _shape, complex),
-        _out((_x10 + _x15*root_mean + _x50*((3/8)*_x17*_x9 + (3/8)*_x23*_x25 + _x31*_x33
-              - _x49*_x79) + _x78*((75/32)*_x23*_x54 + (5/16)*_x32*_x48 + _x33*_x73
-              + (105/32)*_x52*_x9 + _x55*_x56 - _x77*_x79)), _shape, complex),
+        as_output((-_x0*_x10 + _x15 + _x50*(-15/8*_x16*_x9 - 9/8*_x18*_x23 - _x31*_x32 - _x33*_x49)
+                   + _x78*(-_x22*_x48*_x56 - 525/32*_x23*_x53 - _x32*_x73 - _x33*_x77
+                   - 945/32*_x51*_x9 - 75/16*_x54*_x55)), _shape, complex),
+        as_output((_x10 + _x15*root_mean + _x50*((3/8)*_x17*_x9 + (3/8)*_x23*_x25 + _x31*_x33
+                   - _x49*_x79) + _x78*((75/32)*_x23*_x54 + (5/16)*_x32*_x48 + _x33*_x73
+                   + (105/32)*_x52*_x9 + _x55*_x56 - _x77*_x79)), _shape, complex),
     )
 
 
@@ -515,22 +541,26 @@ band_divided_differences_coalesced.arg_names = ("omega_low", "omega_high", "root
 band_divided_differences_coalesced.output_names = ("dd_F", "dd_H",)
 
 
-BandMeansResult = namedtuple("BandMeansResult", ["mean_acceleration_squared", "mean_power",
-                             "mean_stroke_squared"])
+class BandMeansResult(NamedTuple):
+    """Outputs of :func:`band_means`: arrays of the broadcast shape (units in its docstring)."""
+
+    mean_acceleration_squared: numpy.ndarray
+    mean_power: numpy.ndarray
+    mean_stroke_squared: numpy.ndarray
 
 
 def band_means(
     *,
-    omega_low,
-    omega_high,
-    sprung_mass,
-    spring_constant,
-    total_damping,
-    inertance,
-    harvesting_coefficient,
-    dd_F,
-    dd_H,
-):
+    omega_low: ArrayLike,
+    omega_high: ArrayLike,
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    total_damping: ArrayLike,
+    inertance: ArrayLike,
+    harvesting_coefficient: ArrayLike,
+    dd_F: ArrayLike,
+    dd_H: ArrayLike,
+) -> BandMeansResult:
     """Band means of a², p and λ² from the divided differences (thesis eqs. 25, 34).
 
     Exact: polynomial part integrated term by term, remainder (R₁σ + R₀)/D through J₀ =
@@ -606,15 +636,15 @@ def band_means(
     _x24 = 2*_x20 + _x23
     _x25 = (1/2)*_x21*_x24*_x6*harvesting_coefficient
     return BandMeansResult(
-        _out((_x1*(_x0*_x16 + (1/5)*_x4*inertance**2*(omega_high**5 - omega_low**5)
-              + _x4*(_x15*dd_H*sprung_mass*(-4*_x10*_x3*spring_constant - 6*_x11*_x20
-              + 2*_x12*_x13*_x8 - 4*_x13*_x19*inertance + 10*_x14*_x9 + _x18*_x2 + _x18*inertance
-              + 2*_x19*_x5) - _x16*_x17) - 1/3*_x6*_x7*sprung_mass*(-_x2*_x8
-              + 2*_x2*inertance*spring_constant - _x9))), _shape, float),
-        _out((_x1*(_x0*_x25 + (1/6)*_x22*_x7*harvesting_coefficient + _x4*(-_x17*_x25
-              + (1/2)*_x21*_x6*dd_H*harvesting_coefficient*(_x20 + _x23)*(3*_x20
-              + _x23)))), _shape, float),
-        _out(_x1*(_x0*_x22 + _x4*(-_x17*_x22 + _x21*_x24*_x4*dd_H)), _shape, float),
+        as_output((_x1*(_x0*_x16 + (1/5)*_x4*inertance**2*(omega_high**5 - omega_low**5)
+                   + _x4*(_x15*dd_H*sprung_mass*(-4*_x10*_x3*spring_constant - 6*_x11*_x20
+                   + 2*_x12*_x13*_x8 - 4*_x13*_x19*inertance + 10*_x14*_x9 + _x18*_x2
+                   + _x18*inertance + 2*_x19*_x5) - _x16*_x17) - 1/3*_x6*_x7*sprung_mass*(-_x2*_x8
+                   + 2*_x2*inertance*spring_constant - _x9))), _shape, float),
+        as_output((_x1*(_x0*_x25 + (1/6)*_x22*_x7*harvesting_coefficient + _x4*(-_x17*_x25
+                   + (1/2)*_x21*_x6*dd_H*harvesting_coefficient*(_x20 + _x23)*(3*_x20
+                   + _x23)))), _shape, float),
+        as_output(_x1*(_x0*_x22 + _x4*(-_x17*_x22 + _x21*_x24*_x4*dd_H)), _shape, float),
     )
 
 
@@ -625,13 +655,13 @@ band_means.output_names = ("mean_acceleration_squared", "mean_power", "mean_stro
 
 def stroke_transmissibility(
     *,
-    omega,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    omega: ArrayLike,
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> numpy.ndarray:
     """Relative-displacement transmissibility λ alone (thesis eq. 37).
 
     Parameters
@@ -667,10 +697,10 @@ def stroke_transmissibility(
     _x1 = omega**4
     _x2 = 2*spring_constant
     _x3 = _x0*sprung_mass
-    return _out((_x3*numpy.sqrt((-_x0*_x2*inertance + _x0*electrical_damping**2
-                 + 2*_x0*electrical_damping*inherent_damping + _x0*inherent_damping**2
-                 + _x1*inertance**2 + 2*_x1*inertance*sprung_mass + _x1*sprung_mass**2 - _x2*_x3
-                 + spring_constant**2)**(-1.0))), _shape, float)
+    return as_output((_x3*numpy.sqrt((-_x0*_x2*inertance + _x0*electrical_damping**2
+                      + 2*_x0*electrical_damping*inherent_damping + _x0*inherent_damping**2
+                      + _x1*inertance**2 + 2*_x1*inertance*sprung_mass + _x1*sprung_mass**2
+                      - _x2*_x3 + spring_constant**2)**(-1.0))), _shape, float)
 
 
 stroke_transmissibility.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -678,18 +708,22 @@ stroke_transmissibility.arg_names = ("omega", "sprung_mass", "spring_constant", 
 stroke_transmissibility.output_names = ("stroke",)
 
 
-BouncePeakFrequencyResult = namedtuple("BouncePeakFrequencyResult", ["omega_squared",
-                                       "peak_stroke_squared"])
+class BouncePeakFrequencyResult(NamedTuple):
+    """Outputs of :func:`bounce_peak_frequency`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    omega_squared: numpy.ndarray
+    peak_stroke_squared: numpy.ndarray
 
 
 def bounce_peak_frequency(
     *,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> BouncePeakFrequencyResult:
     """Squared frequency of the interior maximum of λ(ω) (thesis eq. 37).
 
     Parameters
@@ -725,9 +759,9 @@ def bounce_peak_frequency(
     _x2 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
     _x3 = 4*spring_constant
     return BouncePeakFrequencyResult(
-        _out(-2*_x0/(-_x1*inertance - _x1*sprung_mass + _x2), _shape, float),
-        _out((-4*_x0*sprung_mass**2/((electrical_damping + inherent_damping)**2*(_x2 - _x3*inertance
-              - _x3*sprung_mass))), _shape, float),
+        as_output(-2*_x0/(-_x1*inertance - _x1*sprung_mass + _x2), _shape, float),
+        as_output((-4*_x0*sprung_mass**2/((electrical_damping + inherent_damping)**2*(_x2
+                   - _x3*inertance - _x3*sprung_mass))), _shape, float),
     )
 
 
@@ -736,20 +770,27 @@ bounce_peak_frequency.arg_names = ("sprung_mass", "spring_constant", "inherent_d
 bounce_peak_frequency.output_names = ("omega_squared", "peak_stroke_squared",)
 
 
-CycleEnergiesResult = namedtuple("CycleEnergiesResult", ["electrical", "viscous", "oscillation",
-                                 "total", "mechanical_efficiency", "input_work"])
+class CycleEnergiesResult(NamedTuple):
+    """Outputs of :func:`cycle_energies`: arrays of the broadcast shape (units in its docstring)."""
+
+    electrical: numpy.ndarray
+    viscous: numpy.ndarray
+    oscillation: numpy.ndarray
+    total: numpy.ndarray
+    mechanical_efficiency: numpy.ndarray
+    input_work: numpy.ndarray
 
 
 def cycle_energies(
     *,
-    omega,
-    amplitude,
-    sprung_mass,
-    spring_constant,
-    inherent_damping,
-    electrical_damping,
-    inertance,
-):
+    omega: ArrayLike,
+    amplitude: ArrayLike,
+    sprung_mass: ArrayLike,
+    spring_constant: ArrayLike,
+    inherent_damping: ArrayLike,
+    electrical_damping: ArrayLike,
+    inertance: ArrayLike,
+) -> CycleEnergiesResult:
     """Energies per steady-state cycle of harmonic excitation (thesis eq. 19).
 
     Parameters
@@ -809,12 +850,12 @@ def cycle_energies(
     _x14 = numpy.pi*omega
     _x15 = _x14*_x4
     return CycleEnergiesResult(
-        _out(_x10, _shape, float),
-        _out(_x11, _shape, float),
-        _out(_x13, _shape, float),
-        _out(_x10 + _x11 + _x13, _shape, float),
-        _out(_x15/(_x12 + 2*_x14*inherent_damping + _x15), _shape, float),
-        _out(_x9*(electrical_damping + inherent_damping), _shape, float),
+        as_output(_x10, _shape, float),
+        as_output(_x11, _shape, float),
+        as_output(_x13, _shape, float),
+        as_output(_x10 + _x11 + _x13, _shape, float),
+        as_output(_x15/(_x12 + 2*_x14*inherent_damping + _x15), _shape, float),
+        as_output(_x9*(electrical_damping + inherent_damping), _shape, float),
     )
 
 

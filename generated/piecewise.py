@@ -30,9 +30,12 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "a8b4cc8f88605388e93a39aa53f16b299d71176019b85774ba4e112fac137b5e"
 
@@ -40,22 +43,20 @@ SOURCE_HASH = "a8b4cc8f88605388e93a39aa53f16b299d71176019b85774ba4e112fac137b5e"
 OPTIMAL_CLEARANCE_RATIO = 0.5615528128088303
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
+class LeastSquaresFitResult(NamedTuple):
+    """Outputs of :func:`least_squares_fit`: arrays of the broadcast shape (units in its
+    docstring)."""
 
-
-LeastSquaresFitResult = namedtuple("LeastSquaresFitResult", ["first_stiffness", "second_stiffness",
-                                   "clearance"])
+    first_stiffness: numpy.ndarray
+    second_stiffness: numpy.ndarray
+    clearance: numpy.ndarray
 
 
 def least_squares_fit(
     *,
-    cubic_stiffness,
-    maximum_displacement,
-):
+    cubic_stiffness: ArrayLike,
+    maximum_displacement: ArrayLike,
+) -> LeastSquaresFitResult:
     """Piecewise fit (k1, k2, x_d) of k_N x³ on [0, x_max] (thesis eq. 130).
 
     Minimises the mean-square force error on [0, x_max] over k1, k2, x_d.
@@ -81,9 +82,9 @@ def least_squares_fit(
     _x0 = numpy.sqrt(17)
     _x1 = cubic_stiffness*maximum_displacement**2
     return LeastSquaresFitResult(
-        _out(_x1*(39/10 - 9/10*_x0), _shape, float),
-        _out(_x1*((3/20)*_x0 + 21/20), _shape, float),
-        _out(maximum_displacement*((1/2)*_x0 - 3/2), _shape, float),
+        as_output(_x1*(39/10 - 9/10*_x0), _shape, float),
+        as_output(_x1*((3/20)*_x0 + 21/20), _shape, float),
+        as_output(maximum_displacement*((1/2)*_x0 - 3/2), _shape, float),
     )
 
 
@@ -91,16 +92,21 @@ least_squares_fit.arg_names = ("cubic_stiffness", "maximum_displacement",)
 least_squares_fit.output_names = ("first_stiffness", "second_stiffness", "clearance",)
 
 
-FitAtClearanceResult = namedtuple("FitAtClearanceResult", ["first_stiffness", "second_stiffness",
-                                  "mean_square_error"])
+class FitAtClearanceResult(NamedTuple):
+    """Outputs of :func:`fit_at_clearance`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    first_stiffness: numpy.ndarray
+    second_stiffness: numpy.ndarray
+    mean_square_error: numpy.ndarray
 
 
 def fit_at_clearance(
     *,
-    cubic_stiffness,
-    maximum_displacement,
-    fit_clearance,
-):
+    cubic_stiffness: ArrayLike,
+    maximum_displacement: ArrayLike,
+    fit_clearance: ArrayLike,
+) -> FitAtClearanceResult:
     """Least-squares (k1, k2) of k_N x³ at a fixed clearance (thesis eq. 130).
 
     Parameters
@@ -163,12 +169,12 @@ def fit_at_clearance(
     _x35 = (3/25)*_x34
     _x36 = -_x17*_x35*_x8 + _x21*_x26*_x35 + _x31*_x34
     return FitAtClearanceResult(
-        _out(_x10*_x2*_x8, _shape, float),
-        _out(-3/5*_x1*_x10*_x17, _shape, float),
-        _out(((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19 - _x25*_x27
-              + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5
-              + _x32*maximum_displacement**5 + _x33*_x5
-              - _x36*fit_clearance**3)/maximum_displacement), _shape, float),
+        as_output(_x10*_x2*_x8, _shape, float),
+        as_output(-3/5*_x1*_x10*_x17, _shape, float),
+        as_output(((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19
+                   - _x25*_x27 + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5
+                   + _x32*maximum_displacement**5 + _x33*_x5
+                   - _x36*fit_clearance**3)/maximum_displacement), _shape, float),
     )
 
 
@@ -176,21 +182,27 @@ fit_at_clearance.arg_names = ("cubic_stiffness", "maximum_displacement", "fit_cl
 fit_at_clearance.output_names = ("first_stiffness", "second_stiffness", "mean_square_error",)
 
 
-NondimensionalParametersResult = namedtuple("NondimensionalParametersResult", ["natural_frequency",
-                                            "damping_ratio", "mass_ratio",
-                                            "stiffness_frequency_ratio", "clearance_ratio"])
+class NondimensionalParametersResult(NamedTuple):
+    """Outputs of :func:`nondimensional_parameters`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    natural_frequency: numpy.ndarray
+    damping_ratio: numpy.ndarray
+    mass_ratio: numpy.ndarray
+    stiffness_frequency_ratio: numpy.ndarray
+    clearance_ratio: numpy.ndarray
 
 
 def nondimensional_parameters(
     *,
-    sprung_mass,
-    equivalent_mass,
-    total_damping,
-    first_stiffness,
-    second_stiffness,
-    base_amplitude,
-    clearance,
-):
+    sprung_mass: ArrayLike,
+    equivalent_mass: ArrayLike,
+    total_damping: ArrayLike,
+    first_stiffness: ArrayLike,
+    second_stiffness: ArrayLike,
+    base_amplitude: ArrayLike,
+    clearance: ArrayLike,
+) -> NondimensionalParametersResult:
     """ζ1, ρ, ω1, ω21, δ of eqs. 134-137 (thesis eqs. 134-137).
 
     Parameters
@@ -234,11 +246,11 @@ def nondimensional_parameters(
     _x1 = numpy.sqrt(first_stiffness)
     _x2 = _x1**(-1.0)
     return NondimensionalParametersResult(
-        _out(_x0*_x1, _shape, float),
-        _out((1/2)*_x0*_x2*total_damping, _shape, float),
-        _out(sprung_mass/equivalent_mass, _shape, float),
-        _out(_x2*numpy.sqrt(second_stiffness), _shape, float),
-        _out(clearance/base_amplitude, _shape, float),
+        as_output(_x0*_x1, _shape, float),
+        as_output((1/2)*_x0*_x2*total_damping, _shape, float),
+        as_output(sprung_mass/equivalent_mass, _shape, float),
+        as_output(_x2*numpy.sqrt(second_stiffness), _shape, float),
+        as_output(clearance/base_amplitude, _shape, float),
     )
 
 
@@ -249,19 +261,23 @@ nondimensional_parameters.output_names = ("natural_frequency", "damping_ratio", 
                                           "stiffness_frequency_ratio", "clearance_ratio",)
 
 
-AveragedFlowResult = namedtuple("AveragedFlowResult", ["a_rate", "beta_rate"])
+class AveragedFlowResult(NamedTuple):
+    """Outputs of :func:`averaged_flow`: arrays of the broadcast shape (units in its docstring)."""
+
+    a_rate: numpy.ndarray
+    beta_rate: numpy.ndarray
 
 
 def averaged_flow(
     *,
-    amplitude,
-    phase,
-    frequency_ratio,
-    clearance_ratio,
-    damping_ratio,
-    mass_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    phase: ArrayLike,
+    frequency_ratio: ArrayLike,
+    clearance_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> AveragedFlowResult:
     """Averaged slow flow a', β' with the spring engaged (a > δ) (thesis eqs. 151-152).
 
     Parameters
@@ -306,9 +322,9 @@ def averaged_flow(
     _x5 = numpy.pi**(-1.0)
     _x6 = numpy.arcsin(_x4*clearance_ratio)
     return AveragedFlowResult(
-        _out(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
-        _out((-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6 - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6)
-              + (1/2)*_x2*_x3 + (1/2)*_x2), _shape, float),
+        as_output(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
+        as_output((-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6
+                   - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6) + (1/2)*_x2*_x3 + (1/2)*_x2), _shape, float),
     )
 
 
@@ -317,18 +333,22 @@ averaged_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "clearance_r
 averaged_flow.output_names = ("a_rate", "beta_rate",)
 
 
-LinearFlowResult = namedtuple("LinearFlowResult", ["a_rate", "beta_rate"])
+class LinearFlowResult(NamedTuple):
+    """Outputs of :func:`linear_flow`: arrays of the broadcast shape (units in its docstring)."""
+
+    a_rate: numpy.ndarray
+    beta_rate: numpy.ndarray
 
 
 def linear_flow(
     *,
-    amplitude,
-    phase,
-    frequency_ratio,
-    damping_ratio,
-    mass_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    phase: ArrayLike,
+    frequency_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> LinearFlowResult:
     """Averaged slow flow a', β' in the free range (a ≤ δ) (thesis eqs. 151-152 with φ0 = π/2).
 
     Parameters
@@ -365,8 +385,8 @@ def linear_flow(
     _x0 = (1/2)*frequency_ratio
     _x1 = _x0*mass_ratio
     return LinearFlowResult(
-        _out(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
-        _out(-_x0 - _x1*numpy.cos(phase)/amplitude + (1/2)/frequency_ratio, _shape, float),
+        as_output(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
+        as_output(-_x0 - _x1*numpy.cos(phase)/amplitude + (1/2)/frequency_ratio, _shape, float),
     )
 
 
@@ -375,18 +395,26 @@ linear_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "damping_ratio
 linear_flow.output_names = ("a_rate", "beta_rate",)
 
 
-ResponseCoefficientsResult = namedtuple("ResponseCoefficientsResult", ["H1", "H2", "H3", "H4", "H5",
-                                        "discriminant"])
+class ResponseCoefficientsResult(NamedTuple):
+    """Outputs of :func:`response_coefficients`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    H1: numpy.ndarray
+    H2: numpy.ndarray
+    H3: numpy.ndarray
+    H4: numpy.ndarray
+    H5: numpy.ndarray
+    discriminant: numpy.ndarray
 
 
 def response_coefficients(
     *,
-    amplitude,
-    clearance_ratio,
-    damping_ratio,
-    mass_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    clearance_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> ResponseCoefficientsResult:
     """H1..H5 and the discriminant of the response quadratic (thesis eqs. 155-161).
 
     ω01² = (−H4 ± √(H4² − 4H3H5))/(2H3); admissible when positive.
@@ -437,12 +465,12 @@ def response_coefficients(
     _x12 = _x10 + _x6*(-_x1 + _x11*damping_ratio**2 + _x4 - numpy.pi)
     _x13 = (-_x10 + _x5*_x6)**2/_x6
     return ResponseCoefficientsResult(
-        _out(_x5, _shape, float),
-        _out(-_x2*_x7, _shape, float),
-        _out(_x9, _shape, float),
-        _out(_x11*_x12, _shape, float),
-        _out(_x13, _shape, float),
-        _out(4*_x12**2*_x8 - 4*_x13*_x9, _shape, float),
+        as_output(_x5, _shape, float),
+        as_output(-_x2*_x7, _shape, float),
+        as_output(_x9, _shape, float),
+        as_output(_x11*_x12, _shape, float),
+        as_output(_x13, _shape, float),
+        as_output(4*_x12**2*_x8 - 4*_x13*_x9, _shape, float),
     )
 
 
@@ -453,13 +481,13 @@ response_coefficients.output_names = ("H1", "H2", "H3", "H4", "H5", "discriminan
 
 def amplitude_residual(
     *,
-    amplitude,
-    frequency_ratio,
-    clearance_ratio,
-    damping_ratio,
-    mass_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    frequency_ratio: ArrayLike,
+    clearance_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> numpy.ndarray:
     """Squared-sum residual of eqs. 153-154 at (a, ω01) (thesis eq. 155).
 
     Parameters
@@ -511,9 +539,10 @@ def amplitude_residual(
     _x17 = numpy.sqrt(_x16)*amplitude*clearance_ratio
     _x18 = numpy.pi*_x17
     _x19 = _x11*_x18
-    return _out((-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16 - _x13*_x18
-                 + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3 + _x2*_x4
-                 + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8 - _x7), _shape, float)
+    return as_output((-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16
+                      - _x13*_x18 + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3
+                      + _x2*_x4 + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8
+                      - _x7), _shape, float)
 
 
 amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -521,15 +550,20 @@ amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio
 amplitude_residual.output_names = ("residual",)
 
 
-LinearAmplitudeResult = namedtuple("LinearAmplitudeResult", ["amplitude", "phase"])
+class LinearAmplitudeResult(NamedTuple):
+    """Outputs of :func:`linear_amplitude`: arrays of the broadcast shape (units in its
+    docstring)."""
+
+    amplitude: numpy.ndarray
+    phase: numpy.ndarray
 
 
 def linear_amplitude(
     *,
-    frequency_ratio,
-    damping_ratio,
-    mass_ratio,
-):
+    frequency_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+) -> LinearAmplitudeResult:
     """Amplitude and phase of the free (linear) response (thesis eq. 155 with φ0 = π/2).
 
     Parameters
@@ -556,8 +590,8 @@ def linear_amplitude(
     _x1 = 1/numpy.sqrt(4*_x0*damping_ratio**2 + (1 - _x0)**2)
     _x2 = _x0*_x1
     return LinearAmplitudeResult(
-        _out(_x2*mass_ratio, _shape, float),
-        _out(numpy.arctan2(-2*_x1*damping_ratio*frequency_ratio, _x1 - _x2), _shape, float),
+        as_output(_x2*mass_ratio, _shape, float),
+        as_output(numpy.arctan2(-2*_x1*damping_ratio*frequency_ratio, _x1 - _x2), _shape, float),
     )
 
 
@@ -567,13 +601,13 @@ linear_amplitude.output_names = ("amplitude", "phase",)
 
 def steady_phase(
     *,
-    amplitude,
-    frequency_ratio,
-    clearance_ratio,
-    damping_ratio,
-    mass_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    frequency_ratio: ArrayLike,
+    clearance_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    mass_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> numpy.ndarray:
     """Phase β of an engaged steady state (quadrant-correct) (thesis eq. 163).
 
     Parameters
@@ -610,12 +644,12 @@ def steady_phase(
     _x2 = frequency_ratio**(-2.0)
     _x3 = stiffness_frequency_ratio**2
     _x4 = 2/numpy.pi
-    return _out(numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio,
-                              -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1
-                              - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude
-                              + _x0*_x2*amplitude
-                              - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude)
-                              - _x1), _shape, float)
+    return as_output(numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio,
+                                   -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1
+                                   - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude
+                                   + _x0*_x2*amplitude
+                                   - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude)
+                                   - _x1), _shape, float)
 
 
 steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -623,17 +657,23 @@ steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "da
 steady_phase.output_names = ("phase",)
 
 
-StabilityResult = namedtuple("StabilityResult", ["p", "q", "determinant", "trace"])
+class StabilityResult(NamedTuple):
+    """Outputs of :func:`stability`: arrays of the broadcast shape (units in its docstring)."""
+
+    p: numpy.ndarray
+    q: numpy.ndarray
+    determinant: numpy.ndarray
+    trace: numpy.ndarray
 
 
 def stability(
     *,
-    amplitude,
-    frequency_ratio,
-    clearance_ratio,
-    damping_ratio,
-    stiffness_frequency_ratio,
-):
+    amplitude: ArrayLike,
+    frequency_ratio: ArrayLike,
+    clearance_ratio: ArrayLike,
+    damping_ratio: ArrayLike,
+    stiffness_frequency_ratio: ArrayLike,
+) -> StabilityResult:
     """Jacobian p, q, determinant and trace at an engaged steady state (thesis eqs. 164-167).
 
     Parameters
@@ -685,12 +725,12 @@ def stability(
     _x17 = _x12*_x15
     _x18 = _x17/numpy.pi**2
     return StabilityResult(
-        _out((1/2)*_x0*(-_x1 - 1) + _x9*(_x3 + _x6) + (1/2)*frequency_ratio, _shape, float),
-        _out(_x9*(-_x10*_x2 + _x10*clearance_ratio**3/amplitude**3 - _x6), _shape, float),
-        _out(((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16 - _x17*_x3*_x7
-              + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4 + damping_ratio**2
-              - 1/2), _shape, float),
-        _out(-2*damping_ratio, _shape, float),
+        as_output((1/2)*_x0*(-_x1 - 1) + _x9*(_x3 + _x6) + (1/2)*frequency_ratio, _shape, float),
+        as_output(_x9*(-_x10*_x2 + _x10*clearance_ratio**3/amplitude**3 - _x6), _shape, float),
+        as_output(((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16
+                   - _x17*_x3*_x7 + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4
+                   + damping_ratio**2 - 1/2), _shape, float),
+        as_output(-2*damping_ratio, _shape, float),
     )
 
 
@@ -699,23 +739,27 @@ stability.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "dampi
 stability.output_names = ("p", "q", "determinant", "trace",)
 
 
-AveragePowerResult = namedtuple("AveragePowerResult", ["power", "normalised_power"])
+class AveragePowerResult(NamedTuple):
+    """Outputs of :func:`average_power`: arrays of the broadcast shape (units in its docstring)."""
+
+    power: numpy.ndarray
+    normalised_power: numpy.ndarray
 
 
 def average_power(
     *,
-    electrical_damping,
-    internal_resistance,
-    back_emf_constant,
-    torque_constant,
-    gear_ratio,
-    gearhead_efficiency,
-    screw_lead,
-    screw_efficiency,
-    omega,
-    base_amplitude,
-    amplitude,
-):
+    electrical_damping: ArrayLike,
+    internal_resistance: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+    omega: ArrayLike,
+    base_amplitude: ArrayLike,
+    amplitude: ArrayLike,
+) -> AveragePowerResult:
     """Average harvested power and its normalisation by (ωY)² (thesis eqs. 168-169).
 
     Parameters
@@ -774,10 +818,10 @@ def average_power(
     _x5 = _x4*electrical_damping
     _x6 = (1/8)/(_x1*_x2*_x3*torque_constant**2)
     return AveragePowerResult(
-        _out((_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping
-              + 4*_x1*_x2*_x3*back_emf_constant*torque_constant)), _shape, float),
-        _out((-_x0*_x4*_x6*electrical_damping**2
-              + (1/2)*_x5*back_emf_constant/torque_constant), _shape, float),
+        as_output((_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping
+                   + 4*_x1*_x2*_x3*back_emf_constant*torque_constant)), _shape, float),
+        as_output((-_x0*_x4*_x6*electrical_damping**2
+                   + (1/2)*_x5*back_emf_constant/torque_constant), _shape, float),
     )
 
 

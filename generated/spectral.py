@@ -18,9 +18,12 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from collections import namedtuple
+from typing import NamedTuple
 
 import numpy
+from numpy.typing import ArrayLike
+
+from symsusp.core.kernel_support import as_output
 
 SOURCE_HASH = "3d6a232c6b564146eaf5baf7da4bd7447f01b2c4d655fa1144c008b4ca753218"
 
@@ -28,19 +31,12 @@ SOURCE_HASH = "3d6a232c6b564146eaf5baf7da4bd7447f01b2c4d655fa1144c008b4ca753218"
 MAX_ORDER = 6
 
 
-def _out(value, shape, dtype):
-    value = numpy.asarray(value, dtype=dtype)
-    if value.shape != shape:
-        value = numpy.broadcast_to(value, shape).copy()
-    return value
-
-
 def spectral_integral_1(
     *,
-    a0,
-    a1,
-    b0,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    b0: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 1 (thesis eqs. 52-53).
 
     The denominator must be Hurwitz (check with
@@ -64,7 +60,7 @@ def spectral_integral_1(
     a1 = numpy.asarray(a1, dtype=float)
     b0 = numpy.asarray(b0, dtype=float)
     _shape = numpy.broadcast_shapes(a0.shape, a1.shape, b0.shape)
-    return _out(numpy.pi*b0**2/(a0*a1), _shape, float)
+    return as_output(numpy.pi*b0**2/(a0*a1), _shape, float)
 
 
 spectral_integral_1.arg_names = ("a0", "a1", "b0",)
@@ -73,12 +69,12 @@ spectral_integral_1.output_names = ("integral",)
 
 def spectral_integral_2(
     *,
-    a0,
-    a1,
-    a2,
-    b0,
-    b1,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 2 (thesis eqs. 52-53).
 
     The denominator must be Hurwitz (check with
@@ -108,7 +104,7 @@ def spectral_integral_2(
     b0 = numpy.asarray(b0, dtype=float)
     b1 = numpy.asarray(b1, dtype=float)
     _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, b0.shape, b1.shape)
-    return _out(numpy.pi*(a0*b1**2 + a2*b0**2)/(a0*a1*a2), _shape, float)
+    return as_output(numpy.pi*(a0*b1**2 + a2*b0**2)/(a0*a1*a2), _shape, float)
 
 
 spectral_integral_2.arg_names = ("a0", "a1", "a2", "b0", "b1",)
@@ -117,14 +113,14 @@ spectral_integral_2.output_names = ("integral",)
 
 def spectral_integral_3(
     *,
-    a0,
-    a1,
-    a2,
-    a3,
-    b0,
-    b1,
-    b2,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    a3: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+    b2: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 3 (thesis eqs. 52-53, 56,
     65).
 
@@ -163,8 +159,8 @@ def spectral_integral_3(
     _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, a3.shape, b0.shape, b1.shape,
                                     b2.shape)
     _x0 = a0*a3
-    return _out((-numpy.pi*(-2*_x0*b0*b2 + _x0*b1**2 + a0*a1*b2**2 + a2*a3*b0**2)/(a0*a3*(_x0
-                 - a1*a2))), _shape, float)
+    return as_output((-numpy.pi*(-2*_x0*b0*b2 + _x0*b1**2 + a0*a1*b2**2 + a2*a3*b0**2)/(a0*a3*(_x0
+                      - a1*a2))), _shape, float)
 
 
 spectral_integral_3.arg_names = ("a0", "a1", "a2", "a3", "b0", "b1", "b2",)
@@ -173,16 +169,16 @@ spectral_integral_3.output_names = ("integral",)
 
 def spectral_integral_4(
     *,
-    a0,
-    a1,
-    a2,
-    a3,
-    a4,
-    b0,
-    b1,
-    b2,
-    b3,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    a3: ArrayLike,
+    a4: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+    b2: ArrayLike,
+    b3: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 4 (thesis eqs. 52-53).
 
     The denominator must be Hurwitz (check with
@@ -231,9 +227,9 @@ def spectral_integral_4(
     _x3 = _x1*a3
     _x4 = b3**2
     _x5 = b0**2
-    return _out((numpy.pi*(-_x0*_x4*a0 + 2*_x2*b1*b3 - _x2*b2**2 + 2*_x3*b0*b2 - _x3*b1**2
-                 + _x4*a0**2*a3 + _x5*a1*a4**2 - _x5*a2*a3*a4)/(a0*a4*(-_x0*a3 + a0*a3**2
-                 + a1**2*a4))), _shape, float)
+    return as_output((numpy.pi*(-_x0*_x4*a0 + 2*_x2*b1*b3 - _x2*b2**2 + 2*_x3*b0*b2 - _x3*b1**2
+                      + _x4*a0**2*a3 + _x5*a1*a4**2 - _x5*a2*a3*a4)/(a0*a4*(-_x0*a3 + a0*a3**2
+                      + a1**2*a4))), _shape, float)
 
 
 spectral_integral_4.arg_names = ("a0", "a1", "a2", "a3", "a4", "b0", "b1", "b2", "b3",)
@@ -242,18 +238,18 @@ spectral_integral_4.output_names = ("integral",)
 
 def spectral_integral_5(
     *,
-    a0,
-    a1,
-    a2,
-    a3,
-    a4,
-    a5,
-    b0,
-    b1,
-    b2,
-    b3,
-    b4,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    a3: ArrayLike,
+    a4: ArrayLike,
+    a5: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+    b2: ArrayLike,
+    b3: ArrayLike,
+    b4: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 5 (thesis eqs. 52-53, 56,
     65).
 
@@ -336,11 +332,11 @@ def spectral_integral_5(
     _x30 = _x10*_x16
     _x31 = _x20*_x9
     _x32 = 2*_x11
-    return _out((-numpy.pi*(-_x0*_x29 - _x1*_x12*_x14 + _x1*_x28 - _x11*_x18 - _x13*_x22*_x3
-                 + _x14*_x7*a1 + _x15*_x17 - _x15*_x31 - _x17*_x24 + _x18*_x4 + _x19*_x21
-                 - _x19*_x30 - _x2*_x28 - _x21*_x27 + _x22*_x8*a5 + _x24*_x31 - _x25*_x32 + _x25*_x5
-                 + _x26*_x32 - _x26*_x5 + _x27*_x30 + _x29*_x3)/(a0*a5*(_x0*_x1 + _x11 + _x12*_x13
-                 + _x2*_x3 - _x5 - _x7*a5 - _x8*a1))), _shape, float)
+    return as_output((-numpy.pi*(-_x0*_x29 - _x1*_x12*_x14 + _x1*_x28 - _x11*_x18 - _x13*_x22*_x3
+                      + _x14*_x7*a1 + _x15*_x17 - _x15*_x31 - _x17*_x24 + _x18*_x4 + _x19*_x21
+                      - _x19*_x30 - _x2*_x28 - _x21*_x27 + _x22*_x8*a5 + _x24*_x31 - _x25*_x32
+                      + _x25*_x5 + _x26*_x32 - _x26*_x5 + _x27*_x30 + _x29*_x3)/(a0*a5*(_x0*_x1
+                      + _x11 + _x12*_x13 + _x2*_x3 - _x5 - _x7*a5 - _x8*a1))), _shape, float)
 
 
 spectral_integral_5.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "b0", "b1", "b2", "b3", "b4",)
@@ -349,20 +345,20 @@ spectral_integral_5.output_names = ("integral",)
 
 def spectral_integral_6(
     *,
-    a0,
-    a1,
-    a2,
-    a3,
-    a4,
-    a5,
-    a6,
-    b0,
-    b1,
-    b2,
-    b3,
-    b4,
-    b5,
-):
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    a3: ArrayLike,
+    a4: ArrayLike,
+    a5: ArrayLike,
+    a6: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+    b2: ArrayLike,
+    b3: ArrayLike,
+    b4: ArrayLike,
+    b5: ArrayLike,
+) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 6 (thesis eqs. 52-53).
 
     The denominator must be Hurwitz (check with
@@ -483,18 +479,19 @@ def spectral_integral_6(
     _x62 = _x13*_x49
     _x63 = _x1*_x34
     _x64 = _x0*_x33
-    return _out((numpy.pi*(_x10*_x19*_x2*b3*b5 - _x10*_x5*_x57 - _x10*_x64*a5 - _x11*_x2*_x40
-                 - _x11*_x35*a4 + _x12*_x35*_x8 + _x13*_x33*a0**3 - _x13*_x34*_x41 + _x14*_x57
-                 - _x15*_x33*_x44 + _x15*_x34*a6**3 + _x16*_x46*_x7 + _x17*_x35 + _x19*_x36*a5*b0*b2
-                 - _x2*_x21*_x48*a1 - _x2*_x39*_x5 - _x22*_x63*a1 - _x23*_x25 - _x24*_x63
-                 + _x25*b2*b4 - _x26*_x28 + _x26*_x51 + 2*_x26*_x62 - _x27*_x64 + _x28*_x29
-                 - _x29*_x51 + _x31*_x32 - _x31*_x45 - _x31*_x59 - _x32*_x43 + _x33*_x47*a3
-                 + _x33*_x60*a4 - _x36*_x43*_x8 + _x37*_x39 + _x37*_x46 + _x38*_x62 + _x40*_x42
-                 - _x40*_x54 + _x40*_x61 - _x42*_x53 + _x43*_x45 + _x43*_x59 + _x48*_x50 + _x48*_x58
-                 + _x50*_x55 - _x50*_x56 - _x52*_x62*b1 + _x53*_x54 - _x53*_x61 + _x55*_x58
-                 - _x56*_x58 + _x6*_x63)/(a0*a6*(_x0*a5**3 + _x1*a1**3 - _x10*_x18 - _x11*_x5
-                 + _x14*a1 + _x17*a5 - _x18*_x19*a4 - _x2*a3**3 - 2*_x20*_x21 - _x20*_x22 + _x4*_x5
-                 + _x6*_x7 + 3*_x8*_x9))), _shape, float)
+    return as_output((numpy.pi*(_x10*_x19*_x2*b3*b5 - _x10*_x5*_x57 - _x10*_x64*a5 - _x11*_x2*_x40
+                      - _x11*_x35*a4 + _x12*_x35*_x8 + _x13*_x33*a0**3 - _x13*_x34*_x41 + _x14*_x57
+                      - _x15*_x33*_x44 + _x15*_x34*a6**3 + _x16*_x46*_x7 + _x17*_x35
+                      + _x19*_x36*a5*b0*b2 - _x2*_x21*_x48*a1 - _x2*_x39*_x5 - _x22*_x63*a1
+                      - _x23*_x25 - _x24*_x63 + _x25*b2*b4 - _x26*_x28 + _x26*_x51 + 2*_x26*_x62
+                      - _x27*_x64 + _x28*_x29 - _x29*_x51 + _x31*_x32 - _x31*_x45 - _x31*_x59
+                      - _x32*_x43 + _x33*_x47*a3 + _x33*_x60*a4 - _x36*_x43*_x8 + _x37*_x39
+                      + _x37*_x46 + _x38*_x62 + _x40*_x42 - _x40*_x54 + _x40*_x61 - _x42*_x53
+                      + _x43*_x45 + _x43*_x59 + _x48*_x50 + _x48*_x58 + _x50*_x55 - _x50*_x56
+                      - _x52*_x62*b1 + _x53*_x54 - _x53*_x61 + _x55*_x58 - _x56*_x58
+                      + _x6*_x63)/(a0*a6*(_x0*a5**3 + _x1*a1**3 - _x10*_x18 - _x11*_x5 + _x14*a1
+                      + _x17*a5 - _x18*_x19*a4 - _x2*a3**3 - 2*_x20*_x21 - _x20*_x22 + _x4*_x5
+                      + _x6*_x7 + 3*_x8*_x9))), _shape, float)
 
 
 spectral_integral_6.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "a6", "b0", "b1", "b2", "b3",

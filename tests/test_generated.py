@@ -9,6 +9,7 @@ kernel at 50 random points drawn from each argument's sample range.
 from __future__ import annotations
 
 import importlib
+import inspect
 import json
 import os
 import subprocess
@@ -19,6 +20,7 @@ import mpmath
 import numpy as np
 import pytest
 import sympy
+from numpy.typing import ArrayLike
 
 ROOT = Path(__file__).resolve().parent.parent
 GENERATED = ROOT / "generated"
@@ -79,6 +81,29 @@ def test_outputs_broadcast(module):
         outputs = result if len(spec["outputs"]) > 1 else (result,)
         for out in outputs:
             assert out.shape == (3, 4), f"{module}.{kname}: {out.shape}"
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_kernels_are_keyword_only_and_typed(module):
+    """Issue 9: ``def kernel(*, a: ArrayLike, ...) -> numpy.ndarray | <Name>Result``, the
+    run-time helpers imported from symsusp.core.kernel_support, not copied."""
+    data = json.loads((GENERATED / f"{module}.json").read_text())
+    mod = importlib.import_module(f"symsusp.generated.{module}")
+    assert not hasattr(mod, "_out")
+    for kname, spec in data["kernels"].items():
+        func = getattr(mod, kname)
+        hints = func.__annotations__
+        params = inspect.signature(func).parameters
+        assert [p.name for p in params.values()] == [a[0] for a in spec["args"]]
+        assert list(func.arg_names) == [a[0] for a in spec["args"]]
+        assert all(p.kind is inspect.Parameter.KEYWORD_ONLY for p in params.values()), kname
+        assert all(hints[name] is ArrayLike for name in params), kname
+        if len(spec["outputs"]) > 1:
+            assert hints["return"]._fields == tuple(o[0] for o in spec["outputs"]), kname
+        else:
+            assert hints["return"] is np.ndarray, kname
+        with pytest.raises(TypeError):
+            func(*[0.5 * (a[2] + a[3]) for a in spec["args"]])
 
 
 @pytest.mark.parametrize("module", MODULES)

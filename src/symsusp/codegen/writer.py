@@ -90,6 +90,7 @@ def _kernel_context(kernel):
         "dtype": "complex" if kernel.complex else "float",
         "result_type": "".join(p.capitalize() for p in kernel.name.split("_")) + "Result",
         "arg_shapes": ", ".join(f"{a.pyname}.shape" for a in kernel.args),
+        "arg_names": ", ".join(a.pyname for a in kernel.args),
         "arg_list": ", ".join(json.dumps(a.pyname) for a in kernel.args),
         "output_list": ", ".join(json.dumps(o.name) for o in kernel.outputs),
     }
