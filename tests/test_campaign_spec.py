@@ -261,9 +261,33 @@ def test_stochastic_rows_sample_the_closed_form():
         assert row["harvested_energy"] == pytest.approx(20.0 * row["mean_power"], rel=1e-12)
 
 
-@pytest.mark.parametrize("name", ["city-fleet", "throughput", "stochastic", "harmonic"])
+@pytest.mark.parametrize("name", ["city-fleet", "throughput", "stochastic", "harmonic",
+                                  "quarter-car"])
 def test_example_specs_are_valid(name):
     from pathlib import Path
     path = Path(__file__).resolve().parent.parent / "examples" / "campaigns" / f"{name}.toml"
     spec = S.load_spec(path)
     assert S.run_count(spec) >= 16 and spec["name"]
+
+
+def test_quarter_car_rows_match_the_model():
+    from pathlib import Path
+
+    from symsusp.core.rig import load_rig
+    from symsusp.stochastic import quarter_car
+    from symsusp.stochastic.analysis import Road
+    car = Path(__file__).resolve().parent.parent / "examples" / "rigs" / "passenger_car.toml"
+    spec = S.parse_spec({"campaign": {"analysis": "quarter-car", "rig": str(car)},
+                         "grid": {"road_class": ["B", "D"], "R_load": [20, 80]}})
+    rig = load_rig(car)
+    rows = tasks.compute_batch(spec, 0).to_pylist()
+    assert len(rows) == 4 and all(r["spring_constant"] == rig.spring_constant for r in rows)
+    for row in rows:
+        c = rig.electrical_damping(row["R_load"])
+        road = Road.from_class(row["road_class"], row["speed_kmh"] / 3.6, 0.0)
+        ref = quarter_car.metrics(rig, road, electrical_damping=c)
+        for name in ("rms_body_acceleration", "rms_suspension_travel", "tyre_load_ratio",
+                     "E_P", "c_opt"):
+            assert row[name] == pytest.approx(tasks.field(ref, name), rel=1e-13), name
+    with pytest.raises(InputError, match="campaign.rig has no wheel"):
+        S.parse_spec({"campaign": {"analysis": "quarter-car"}})

@@ -21,6 +21,8 @@ HEADLINE = {
     "stochastic": ("rms_weighted_acceleration", "peak_acceleration", "mean_power",
                    "peak_stroke"),
     "harmonic": ("rms_acceleration", "avg_power", "rms_relative_displacement"),
+    "quarter-car": ("rms_body_acceleration", "rms_suspension_travel", "tyre_load_ratio",
+                    "E_P"),
 }
 """Metrics drawn by :func:`distribution_figure` for each analysis."""
 

@@ -6,7 +6,7 @@ replicates::
     [campaign]
     name = "city-fleet"
     seed = 1
-    analysis = "control"            # control | stochastic | harmonic
+    analysis = "control"            # control | stochastic | harmonic | quarter-car
     duration = 20.0                 # s per time-domain run
     rig = "rig.toml"                # optional, relative to the spec file
     batch = 4                       # optional: runs per Dask task
@@ -109,6 +109,11 @@ def _harmonic_parameters():
     }
 
 
+def _quarter_car_parameters():
+    return {**_road_parameters(),
+            "spring_constant": _ranged(None, ENVELOPE["spring_constant"])}
+
+
 @dataclass(frozen=True)
 class Analysis:
     """What an analysis accepts: grid parameters and [campaign] settings with defaults."""
@@ -130,6 +135,7 @@ ANALYSES = {
                                             limits.SAMPLE_RATE.high, "Hz"),
                             "settle": (2.0, 0.0, limits.DURATION.high, "s")}, True, 16),
     "harmonic": Analysis(_harmonic_parameters, {}, False, 256),
+    "quarter-car": Analysis(_quarter_car_parameters, {}, False, 64),
 }
 """The analyses a campaign can run (:mod:`symsusp.campaign.tasks` computes them)."""
 

@@ -13,6 +13,10 @@ public functions of its package:
     expectations of :func:`symsusp.stochastic.analysis.metrics`.
 ``harmonic``
     :func:`symsusp.harmonic.analysis.harmonic_summary` (closed-form band indices).
+``quarter-car``
+    :func:`symsusp.stochastic.quarter_car.metrics`: the 2-DOF quarter car on an ISO 8608
+    road, point contact (closed form; the rig must have a wheel, e.g.
+    ``examples/rigs/passenger_car.toml``).
 
 :data:`METRICS` lists each analysis' metric columns with their units.
 """
@@ -45,6 +49,11 @@ METRICS = {
         "electrical_damping": "N·s/m", "rms_a": "1/s²", "avg_p": "W/m²",
         "rms_acceleration": "m/s²", "avg_power": "W", "rms_relative_displacement": "m",
         "max_lambda": "1"},
+    "quarter-car": {
+        "electrical_damping": "N·s/m", "rms_body_acceleration": "m/s²",
+        "rms_suspension_travel": "m", "rms_tyre_deflection": "m",
+        "rms_dynamic_tyre_load": "N", "tyre_load_ratio": "1", "E_P": "W",
+        "P_damper": "W", "c_opt": "N·s/m", "E_P_max": "W"},
 }
 """Metric columns of each analysis and their units (SI)."""
 
@@ -90,6 +99,18 @@ def check(spec: dict) -> None:
         for v in grid["speed_kmh"]:
             for c in grid["road_class"]:
                 _wrap("speed_kmh", v, lambda: Road.from_class(c, v * KMH))
+        for r in grid["R_load"]:
+            _wrap("R_load", r, lambda: rig.electrical_damping(r))
+    elif spec["analysis"] == "quarter-car":
+        from symsusp.stochastic.analysis import Road
+        if rig.unsprung_mass <= 0 or rig.tyre_stiffness <= 0:
+            raise InputError("campaign.rig has no wheel (unsprung_mass = "
+                             f"{rig.unsprung_mass:g} kg, tyre_stiffness = "
+                             f"{rig.tyre_stiffness:g} N/m): analysis = 'quarter-car' needs "
+                             "both > 0 (see examples/rigs/passenger_car.toml)")
+        for v in grid["speed_kmh"]:
+            for c in grid["road_class"]:
+                _wrap("speed_kmh", v, lambda: Road.from_class(c, v * KMH, 0.0))
         for r in grid["R_load"]:
             _wrap("R_load", r, lambda: rig.electrical_damping(r))
     elif spec["analysis"] == "harmonic":
@@ -182,7 +203,25 @@ def _harmonic(spec, rig, runs_):
     return rows
 
 
-_COMPUTE = {"control": _control, "stochastic": _stochastic, "harmonic": _harmonic}
+def _quarter_car(spec, rig, runs_):
+    from symsusp.stochastic import quarter_car
+    from symsusp.stochastic.analysis import Road
+    rows = []
+    for run in runs_:
+        x = run.coordinates
+        road = Road.from_class(x["road_class"], x["speed_kmh"] * KMH, 0.0)  # point contact
+        c = float(rig.electrical_damping(x["R_load"]))
+        result = quarter_car.metrics(rig, road, spring_constant=x["spring_constant"],
+                                     electrical_damping=c)
+        row = {"electrical_damping": c}
+        for name in list(METRICS["quarter-car"])[1:]:
+            row[name] = field(result, name)
+        rows.append(row)
+    return rows
+
+
+_COMPUTE = {"control": _control, "stochastic": _stochastic, "harmonic": _harmonic,
+            "quarter-car": _quarter_car}
 
 
 def schema(spec: dict):
@@ -214,6 +253,10 @@ def compute_batch(spec: dict, batch: int):
 
 
 def _finite_or_nan(value):
+    """float(value); None (an infinite variance) and ±inf become NaN (a Parquet null-free
+    float column)."""
+    if value is None:
+        return math.nan
     value = float(value)
     return value if math.isfinite(value) else math.nan
 
