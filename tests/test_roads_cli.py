@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +68,11 @@ def test_trip_contract(cli, tmp_path, profile_csv):
         assert {"energy_wh", "energy_wh_per_km", "distance_km", "rms_a"} <= set(out)
         assert out["distance_km"] == pytest.approx((5 * 40 + 30 * 40 + 5 * 40) / 3.6 / 1000)
         assert (out["time_domain"] is None) == ("--no-time-domain" in road)
+    car = ROOT / "examples" / "rigs" / "passenger_car.toml"
+    out = _json(cli("trip", "--speed-trace", trace, "--class", "C", "--model", "quarter-car",
+                    "--rig", car, "--json"))
+    assert out["model"] == "quarter-car"
+    assert out["time_domain"]["energy_wh"] == pytest.approx(out["energy_wh"], rel=0.1)
 
 
 def test_analyze_side_by_side(cli, profile_csv):

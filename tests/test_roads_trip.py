@@ -127,3 +127,40 @@ def test_short_profile_repeated(setting):
     result = trip.trip(rig, tr, k, c, profile=profile)
     assert "repeated 3.00 times" in result["time_domain"]["notes"][0]
     assert result["roughness"] == pytest.approx(iso8608.class_roughness("B"), rel=0.3)
+
+
+@pytest.fixture(scope="module")
+def car():
+    from pathlib import Path
+    rig = load_rig(Path(__file__).resolve().parent.parent / "examples/rigs/passenger_car.toml")
+    return rig, rig.spring_constant, float(rig.electrical_damping(40.0))
+
+
+def test_quarter_car_state_space_matches_model_transfer(car, rng):
+    """The augmented state space (road velocity in, comfort filter) against the model
+    engine's transfer functions from the road displacement."""
+    from symsusp.stochastic import quarter_car
+    rig, k, c = car
+    A, B, C, D = trip.quarter_car_state_space(rig, k, c)
+    p = quarter_car.vehicle_parameters(rig, k, c)
+    wnum, wden = iso8608.weighting("thesis")
+    for omega in rng.uniform(0.5, 300.0, 10):
+        x = np.linalg.solve(1j * omega * np.eye(A.shape[0]) - A, B[:, 0])
+        per_displacement = (C @ x + D[:, 0]) * 1j * omega        # v = iω y
+        stroke = quarter_car.MODEL.frequency_response("stroke_velocity", omega, **p)
+        body = quarter_car.MODEL.frequency_response("body_acceleration", omega, **p)
+        weight = iso8608.frequency_response(wnum, wden, omega)
+        np.testing.assert_allclose(per_displacement[1], stroke, rtol=1e-9)
+        np.testing.assert_allclose(per_displacement[3], body, rtol=1e-9)
+        np.testing.assert_allclose(per_displacement[0], body * weight, rtol=1e-9)
+
+
+def test_quarter_car_trip_time_domain_matches_closed_forms(car):
+    """Point contact: the quarter car's stroke velocity is band-limited by the tyre, so
+    the time domain on a generated class C road agrees with the closed forms."""
+    rig, k, c = car
+    tr = trip.SpeedTrace(np.array([0.0, 120.0]), np.array([15.0, 15.0]))
+    result = trip.trip(rig, tr, k, c, road_class="C", seed=3, model="quarter-car")
+    td = result["time_domain"]
+    assert td["energy_wh"] == pytest.approx(result["energy_wh"], rel=0.03)
+    assert td["rms_a"] == pytest.approx(result["rms_a"], rel=0.03)

@@ -112,6 +112,10 @@ def register(commands, optimize, chart):
                    help="random seed of the road generated for the time domain")
     t.add_argument("--no-time-domain", dest="time_domain", action="store_false",
                    help="quasi-stationary closed forms only")
+    t.add_argument("--model", default="rig", metavar="MODEL",
+                   help="rig (the thesis' 1-DOF rig, default) or quarter-car (2-DOF, point "
+                        "contact: needs unsprung_mass and tyre_stiffness in --rig, e.g. "
+                        "examples/rigs/passenger_car.toml)")
     _rig_point_options(t)
     common_options(t)
     t.set_defaults(func=run_trip)
@@ -325,6 +329,10 @@ def run_analyze(args):
 
 def run_trip(args):
     from symsusp.roads import trip
+    require_choice("--model", args.model, trip.MODELS)
+    if args.model == "quarter-car" and args.footprint is not None:
+        raise InputError(f"--footprint = {args.footprint:g} is not used by --model "
+                         "quarter-car (point contact); leave it out")
     trace = trip.read_speed_trace(args.speed_trace)
     rig, k, c, footprint = _rig_point(args)
     road = {}
@@ -336,7 +344,7 @@ def run_trip(args):
     else:
         road["profile"] = _read_profile(args)
     result = trip.trip(rig, trace, k, c, footprint=footprint, seed=args.seed,
-                       time_domain_path=args.time_domain, **road)
+                       time_domain_path=args.time_domain, model=args.model, **road)
     rows = [("energy_wh", result["energy_wh"], "Wh"),
             ("energy_wh_per_km", result["energy_wh_per_km"], "Wh/km"),
             ("distance_km", result["distance_km"], "km"), ("rms_a", result["rms_a"], "m/s²")]

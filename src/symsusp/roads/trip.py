@@ -124,10 +124,35 @@ def read_speed_trace(path) -> SpeedTrace:
     return SpeedTrace(np.array(times), np.array(speeds))
 
 
-def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electrical_damping,
-                     footprint=iso8608.DEFAULT_FOOTPRINT) -> dict:
-    """Energy (J), mean power (W) and RMS weighted acceleration (m/s²) from the closed forms."""
+MODELS = ("rig", "quarter-car")
+"""Models a trip can be driven with: the thesis' 1-DOF rig (footprint filter) or the 2-DOF
+quarter car of :mod:`symsusp.stochastic.quarter_car` (point contact)."""
+
+
+def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_damping,
+                        footprint, model):
+    """E_P (W) and E[a_w²] (m²/s⁴, thesis weighting) at the speeds ``speed`` (array)."""
     from symsusp.stochastic.analysis import Road, metrics
+    if model == "rig":
+        m = metrics(rig, Road(roughness, speed, footprint), spring_constant,
+                    electrical_damping)
+        return m["E_P"], m["E_a2"]
+    from symsusp.stochastic import quarter_car
+    road = Road(roughness, speed, 0.0)
+    p = quarter_car.vehicle_parameters(rig, spring_constant, electrical_damping)
+    e_a2 = quarter_car.MODEL.variance("body_acceleration", road, weighting="thesis", **p)
+    return quarter_car.expected_power(rig, road, spring_constant, electrical_damping), e_a2
+
+
+def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electrical_damping,
+                     footprint=iso8608.DEFAULT_FOOTPRINT, model: str = "rig") -> dict:
+    """Energy (J), mean power (W) and RMS weighted acceleration (m/s²) from the closed forms.
+
+    ``model`` "rig" (the footprint filter of width ``footprint``) or "quarter-car" (point
+    contact; body acceleration with the thesis weighting).
+    """
+    from symsusp.core.errors import require_choice
+    require_choice("model", model, MODELS)
     n = max(2, int(math.ceil(trace.duration * QUASI_STATIONARY_RATE)) + 1)
     t = np.linspace(trace.time[0], trace.time[-1], n)
     v = trace.at(t)
@@ -135,9 +160,8 @@ def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electri
     e_p = np.zeros(n)
     e_a2 = np.zeros(n)
     if moving.any():
-        m = metrics(rig, Road(roughness, v[moving], footprint), spring_constant,
-                    electrical_damping)
-        e_p[moving], e_a2[moving] = m["E_P"], m["E_a2"]
+        e_p[moving], e_a2[moving] = _stationary_metrics(
+            rig, roughness, v[moving], spring_constant, electrical_damping, footprint, model)
     energy = float(np.trapezoid(e_p, t))
     return {"energy": energy, "mean_power": energy / trace.duration,
             "rms_a": float(np.sqrt(np.trapezoid(e_a2, t) / trace.duration))}
@@ -176,6 +200,71 @@ def _propagate(modal, x0, u):
         modes[i] = lfilter([0.0, beta[i]], [1.0, -lam[i]], u, zi=[xi0[i]])[0]
     final = vec @ (lam * modes[:, -1] + beta * u[-1])
     return np.real(CV @ modes) + D * u[None, :], np.real(final)
+
+
+def _discretise_expm(matrices, dt):
+    """As :func:`_discretise`, by the matrix exponential (A may be singular)."""
+    from scipy.linalg import expm
+    A, B, C, D = matrices
+    n = A.shape[0]
+    M = np.zeros((n + 1, n + 1))
+    M[:n, :n], M[:n, n:] = A * dt, B * dt
+    E = expm(M)
+    lam, vec = np.linalg.eig(E[:n, :n])
+    beta = np.linalg.solve(vec, E[:n, n:].astype(complex))[:, 0]
+    return lam, vec, beta, C @ vec, D
+
+
+def quarter_car_state_space(rig, spring_constant, electrical_damping):
+    """(A, B, C, D) of the quarter car driven by the road velocity v = ẏ, outputs
+    (a_w, ż, z, ẍ_s) like :func:`symsusp.stochastic.simulate.state_space`.
+
+    The model engine's state space (:meth:`symsusp.models.Model.state_space`, inputs y,
+    ẏ, ÿ) is augmented with the road elevation y (ẏ = v) and the thesis comfort filter
+    (eq. 49, controllable canonical form) driven by the body acceleration.
+
+    Raises
+    ------
+    InputError
+        If the model needs ÿ as an input (not with a road velocity held over each step).
+    """
+    from symsusp.stochastic import quarter_car
+    ss = quarter_car.MODEL.state_space(**quarter_car.vehicle_parameters(
+        rig, spring_constant, electrical_damping))
+    names = ("body_acceleration", "stroke_velocity", "suspension_travel")
+    if np.any(ss.B[:, 2] != 0) or any(ss.D[r][2] != 0 for r in names):
+        raise InputError("model = quarter-car needs the road acceleration as an input here; "
+                         "the time domain drives it with the road velocity only")
+    wnum, wden = iso8608.weighting("thesis")
+    wnum = np.asarray(wnum, dtype=float) / wden[-1]
+    wden = np.asarray(wden, dtype=float) / wden[-1]
+    n = ss.A.shape[0]
+    size = n + 1 + 2                           # x, y, comfort filter (2 states)
+    A = np.zeros((size, size))
+    B = np.zeros((size, 1))
+    A[:n, :n] = ss.A
+    A[:n, n] = ss.B[:, 0]
+    B[:n, 0] = ss.B[:, 1]
+    B[n, 0] = 1.0                              # ẏ = v
+
+    def row(response):
+        r = np.zeros(size)
+        r[:n] = ss.C[response]
+        r[n] = ss.D[response][0]
+        return r, float(ss.D[response][1])
+
+    accel, accel_v = row("body_acceleration")
+    A[n + 1, n + 2] = 1.0
+    A[n + 2, n + 1:] -= wden[:2]
+    A[n + 2, :] += accel
+    B[n + 2, 0] += accel_v
+    C = np.zeros((4, size))
+    D = np.zeros((4, 1))
+    C[0, n + 1:n + 1 + wnum.size] = wnum
+    for i, response in ((1, "stroke_velocity"), (2, "suspension_travel")):
+        C[i], D[i, 0] = row(response)
+    C[3], D[3, 0] = accel, accel_v
+    return A, B, C, D
 
 
 def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, speed, dt,
@@ -223,7 +312,8 @@ def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, s
 
 
 def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, electrical_damping,
-                footprint=iso8608.DEFAULT_FOOTPRINT, sample_rate=None) -> dict:
+                footprint=iso8608.DEFAULT_FOOTPRINT, sample_rate=None,
+                model: str = "rig") -> dict:
     """Energy (J), mean power (W), RMS weighted acceleration (m/s²) from a simulation.
 
     The road velocity is v_j = (y(x_{j+1}) − y(x_j))/Δt with y linear between the
@@ -234,6 +324,10 @@ def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, elect
     sample_rate : float, optional
         Hz; default: fine enough that one step covers at most half a profile sample at
         the trace's top speed, and at least 2 kHz.
+    model : str
+        "rig" (:func:`simulate_varying_speed`) or "quarter-car"
+        (:func:`quarter_car_state_space`, point contact: no speed dependence, one exact
+        discretisation).
     """
     top = float(np.max(trace.speed))
     if sample_rate is None:
@@ -257,8 +351,15 @@ def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, elect
                      profile.distance - profile.start, y)
     dt = 1.0 / sample_rate
     velocity = np.diff(road) / dt
-    out = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, v[:-1],
-                                 dt, footprint)
+    if model == "rig":
+        out = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity,
+                                     v[:-1], dt, footprint)
+    else:
+        modal = _discretise_expm(quarter_car_state_space(rig, spring_constant,
+                                                         electrical_damping), dt)
+        outputs, _ = _propagate(modal, np.zeros(modal[0].size), velocity)
+        c_h = float(rig.harvesting_coefficient(electrical_damping))
+        out = {"a_w": outputs[0], "power": c_h * outputs[1] ** 2}
     energy = float(np.sum(out["power"]) * dt)
     duration = velocity.size * dt
     return {"energy": energy, "mean_power": energy / duration,
@@ -284,7 +385,7 @@ def road_for_trip(road_class=None, iri_value=None, profile=None, length=None, se
 
 def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class=None,
          iri_value=None, profile=None, footprint=iso8608.DEFAULT_FOOTPRINT, seed=1,
-         time_domain_path=True) -> dict:
+         time_domain_path=True, model: str = "rig") -> dict:
     """Harvested energy and comfort over a trip (both paths).
 
     Returns
@@ -299,13 +400,15 @@ def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class
         raise InputError("speed trace distance = 0 m is outside the allowed range (0, ∞) m")
     roughness, road = road_for_trip(road_class, iri_value, profile, distance, seed)
     qs = quasi_stationary(rig, roughness, trace, spring_constant, electrical_damping,
-                          footprint)
+                          footprint, model)
     km = distance / 1000.0
     result = {"energy_wh": qs["energy"] / 3600.0, "energy_wh_per_km": qs["energy"] / 3600.0 / km,
               "distance_km": km, "rms_a": qs["rms_a"], "mean_power": qs["mean_power"],
-              "duration_s": trace.duration, "roughness": roughness, "time_domain": None}
+              "duration_s": trace.duration, "roughness": roughness, "model": model,
+              "time_domain": None}
     if time_domain_path:
-        td = time_domain(rig, road, trace, spring_constant, electrical_damping, footprint)
+        td = time_domain(rig, road, trace, spring_constant, electrical_damping, footprint,
+                         model=model)
         result["time_domain"] = {"energy_wh": td["energy"] / 3600.0,
                                  "energy_wh_per_km": td["energy"] / 3600.0 / km,
                                  "rms_a": td["rms_a"], "mean_power": td["mean_power"],
@@ -313,6 +416,6 @@ def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class
     return result
 
 
-__all__ = ["GENERATED_BAND", "GENERATED_SPACING", "QUASI_STATIONARY_RATE", "STANDSTILL",
+__all__ = ["MODELS", "GENERATED_BAND", "GENERATED_SPACING", "QUASI_STATIONARY_RATE", "STANDSTILL",
            "BLOCK_SECONDS", "SPEED_STEP", "SpeedTrace", "quasi_stationary", "read_speed_trace", "road_for_trip",
-           "simulate_varying_speed", "time_domain", "trip"]
+           "quarter_car_state_space", "simulate_varying_speed", "time_domain", "trip"]
