@@ -78,3 +78,18 @@ def test_short_profile_refused(setting):
     rig, k, c, speed = setting
     with pytest.raises(InputError, match="profile length"):
         measured.time_domain(rig, pr.generate("C", 50.0, 0.05, 1), speed, k, c)
+
+
+def test_quarter_car_paths_agree(wide_profile):
+    """Point-contact quarter car: the tyre band-limits the response, so even the closed
+    form (spectrum to n → ∞) agrees with the in-band sum, and all four paths agree."""
+    from pathlib import Path
+    rig = load_rig(Path(__file__).resolve().parent.parent / "examples/rigs/passenger_car.toml")
+    c = float(rig.electrical_damping(40.0))
+    result = measured.compare(rig, wide_profile, 50 / 3.6, rig.spring_constant, c,
+                              model="quarter-car")
+    for key in measured.METRICS:
+        closed = result["closed_form"][key]
+        assert result["fitted_in_band"][key] == pytest.approx(closed, rel=1e-3), key
+        assert result["measured_psd"][key] == pytest.approx(closed, rel=0.03), key
+        assert result["time_domain"][key] == pytest.approx(closed, rel=0.03), key

@@ -92,6 +92,8 @@ def register(commands, optimize, chart):
     _profile_options(a)
     a.add_argument("--speed-kmh", dest="analyze_speed_kmh", type=number, required=True,
                    metavar="KMH", help="vehicle speed, km/h (> 0)")
+    a.add_argument("--model", default="rig", metavar="MODEL",
+                   help="rig (default) or quarter-car (point contact; --rig with a wheel)")
     _rig_point_options(a)
     common_options(a)
     a.set_defaults(func=run_analyze)
@@ -316,9 +318,12 @@ def run_analyze(args):
     from symsusp.roads import measured
     profile = _read_profile(args)
     require_positive("--speed-kmh", args.analyze_speed_kmh, "km/h")
+    require_choice("--model", args.model, measured.MODELS)
     rig, k, c, footprint = _rig_point(args)
-    result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint)
-    out = {"speed": args.analyze_speed_kmh / 3.6, "k": k, "c": c, **result,
+    result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
+                              model=args.model)
+    out = {"model": args.model, "speed": args.analyze_speed_kmh / 3.6, "k": k, "c": c,
+           **result,
            "notes": list(profile.notes)}
     rows = []
     for key in measured.METRICS:

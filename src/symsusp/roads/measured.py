@@ -15,6 +15,11 @@
 
 Only the closed form assumes the spectrum is a w = 2 power law; 2 and 3 use the road as
 measured.
+
+``model="quarter-car"`` runs the 2-DOF quarter car of :mod:`symsusp.stochastic.quarter_car`
+instead (point contact; ``rms_a`` is the body acceleration with the thesis weighting,
+``rms_relative_displacement`` the suspension travel), through the state space of
+:func:`symsusp.roads.trip.quarter_car_state_space` for paths 2 and 3.
 """
 
 from __future__ import annotations
@@ -35,21 +40,39 @@ def fitted_roughness(profile: Profile) -> float:
     return classify(profile, waviness=2.0).roughness
 
 
+MODELS = ("rig", "quarter-car")
+
+
 def closed_form(rig, profile: Profile, speed, spring_constant, electrical_damping,
-                footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None) -> dict:
+                footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None, model="rig") -> dict:
     """Metrics from the closed forms on the fitted w = 2 spectrum (path 1)."""
     from symsusp.stochastic.analysis import Road, metrics
     g = fitted_roughness(profile) if roughness is None else roughness
+    if model == "quarter-car":
+        from symsusp.stochastic import quarter_car
+        q = quarter_car.metrics(rig, Road(g, speed, 0.0), spring_constant, electrical_damping)
+        return {"rms_a": q.rms_body_acceleration, "E_P": q.E_P, "E_zdot2": q.E_zdot2,
+                "rms_relative_displacement": q.rms_suspension_travel, "roughness": float(g)}
     m = metrics(rig, Road(g, speed, footprint), spring_constant, electrical_damping)
     return {"rms_a": float(m["rms_a"]), "E_P": float(m["E_P"]), "E_zdot2": float(m["E_zdot2"]),
             "rms_relative_displacement": float(m["rms_relative_displacement"]),
             "roughness": float(g)}
 
 
-def frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega):
-    """Complex response (4, n) of a_w, ż, z, ẍ to the road velocity at ω (rad/s)."""
+def _system(rig, spring_constant, electrical_damping, speed, footprint, model):
+    from symsusp.core.errors import require_choice
+    require_choice("model", model, MODELS)
+    if model == "quarter-car":
+        from symsusp.roads.trip import quarter_car_state_space
+        return quarter_car_state_space(rig, spring_constant, electrical_damping)
     from symsusp.stochastic.simulate import state_space
-    A, B, C, D = state_space(rig, spring_constant, electrical_damping, speed, footprint)
+    return state_space(rig, spring_constant, electrical_damping, speed, footprint)
+
+
+def frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega,
+                       model="rig"):
+    """Complex response (4, n) of a_w, ż, z, ẍ to the road velocity at ω (rad/s)."""
+    A, B, C, D = _system(rig, spring_constant, electrical_damping, speed, footprint, model)
     omega = np.asarray(omega, dtype=float)
     eye = np.eye(A.shape[0])
     x = np.linalg.solve(1j * omega[:, None, None] * eye - A, np.broadcast_to(
@@ -59,7 +82,7 @@ def frequency_response(rig, spring_constant, electrical_damping, speed, footprin
 
 def measured_psd(rig, profile: Profile, speed, spring_constant, electrical_damping,
                  footprint=iso8608.DEFAULT_FOOTPRINT, segment_length=None,
-                 roughness=None) -> dict:
+                 roughness=None, model="rig") -> dict:
     """Metrics from the profile's own Welch PSD by numerical spectral integration (path 2).
 
     With ``roughness`` (m³) the fitted w = 2 spectrum G_d(n0)(n/n0)⁻² replaces the
@@ -74,7 +97,8 @@ def measured_psd(rig, profile: Profile, speed, spring_constant, electrical_dampi
         g = iso8608.spatial_psd(n, roughness)
     dn = n[1] - n[0]
     omega = 2 * np.pi * speed * n
-    h = frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega)
+    h = frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega,
+                           model)
     weight = omega**2 * g * dn
     e_aw2, e_zd2, e_z2 = (float(np.sum(np.abs(h[i]) ** 2 * weight)) for i in (0, 1, 2))
     c_h = float(rig.harvesting_coefficient(electrical_damping))
@@ -89,7 +113,7 @@ def road_velocity(profile: Profile, speed):
 
 
 def time_domain(rig, profile: Profile, speed, spring_constant, electrical_damping,
-                footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0) -> dict:
+                footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0, model="rig") -> dict:
     """Metrics from driving the rig over the profile at constant speed (path 3)."""
     from symsusp.stochastic.simulate import simulate
     v, dt = road_velocity(profile, speed)
@@ -98,7 +122,16 @@ def time_domain(rig, profile: Profile, speed, spring_constant, electrical_dampin
         raise InputError(f"profile length = {profile.length:g} m is outside the allowed "
                          f"range [{2 * settle * speed:g}, ∞) m for {settle:g} s of settling "
                          f"at {speed:g} m/s")
-    out = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
+    if model == "quarter-car":
+        from symsusp.roads import trip
+        matrices = _system(rig, spring_constant, electrical_damping, speed, footprint, model)
+        modal = trip._discretise_expm(matrices, dt)
+        outputs, _ = trip._propagate(modal, np.zeros(modal[0].size), v)
+        c_h = float(rig.harvesting_coefficient(electrical_damping))
+        out = {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2],
+               "power": c_h * outputs[1] ** 2}
+    else:
+        out = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
     return {"rms_a": float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
             "E_P": float(np.mean(out["power"][skip:])),
             "E_zdot2": float(np.mean(out["zdot"][skip:] ** 2)),
@@ -106,7 +139,7 @@ def time_domain(rig, profile: Profile, speed, spring_constant, electrical_dampin
 
 
 def compare(rig, profile: Profile, speed, spring_constant, electrical_damping,
-            footprint=iso8608.DEFAULT_FOOTPRINT) -> dict:
+            footprint=iso8608.DEFAULT_FOOTPRINT, model="rig") -> dict:
     """The three paths side by side, and the fitted spectrum on the measured band.
 
     Returns
@@ -119,16 +152,17 @@ def compare(rig, profile: Profile, speed, spring_constant, electrical_damping,
         frequency: with the first-order footprint filter, ż and the weighted acceleration
         of the rig still see road content well above 2.83 cycle/m.
     """
-    closed = closed_form(rig, profile, speed, spring_constant, electrical_damping, footprint)
+    closed = closed_form(rig, profile, speed, spring_constant, electrical_damping, footprint,
+                         model=model)
     return {"closed_form": closed,
             "fitted_in_band": measured_psd(rig, profile, speed, spring_constant,
                                            electrical_damping, footprint,
-                                           roughness=closed["roughness"]),
+                                           roughness=closed["roughness"], model=model),
             "measured_psd": measured_psd(rig, profile, speed, spring_constant,
-                                         electrical_damping, footprint),
+                                         electrical_damping, footprint, model=model),
             "time_domain": time_domain(rig, profile, speed, spring_constant,
-                                       electrical_damping, footprint)}
+                                       electrical_damping, footprint, model=model)}
 
 
-__all__ = ["METRICS", "closed_form", "compare", "fitted_roughness", "frequency_response",
+__all__ = ["METRICS", "MODELS", "closed_form", "compare", "fitted_roughness", "frequency_response",
            "measured_psd", "road_velocity", "time_domain"]
