@@ -80,6 +80,8 @@ class InputError(ValueError):
     ----------
     parameter, value, detail, bounds, unit
         As given (None where not known).
+    allowed : str or None
+        ``bounds`` as text with the unit.
     """
 
     def __init__(self, message: str | None = None, *, parameter: str | None = None,
@@ -94,6 +96,14 @@ class InputError(ValueError):
         self.detail = detail
         self.bounds = bounds
         self.unit = unit
+
+    @property
+    def allowed(self) -> str | None:
+        """The allowed range as text (``"(0, 1]"``, with the unit), or None."""
+        if self.bounds is None:
+            return None
+        text = format_bounds(*self.bounds)
+        return f"{text} {self.unit}" if self.unit else text
 
 
 def require_finite(name: str, value) -> None:
