@@ -177,10 +177,13 @@ def test_summary_scales_with_amplitude():
     c = float(rig.electrical_damping(40.0))
     s1 = H.harmonic_summary(rig, c, amplitude=0.01)
     s2 = H.harmonic_summary(rig, c, amplitude=0.02)
-    assert s2["rms_acceleration"] == pytest.approx(2 * s1["rms_acceleration"], rel=1e-14)
-    assert s2["avg_power"] == pytest.approx(4 * s1["avg_power"], rel=1e-14)
-    assert s1["rms_acceleration"] == pytest.approx(s1["rms_a"] * 0.01, rel=1e-14)
-    assert s1["R_load"] == pytest.approx(40.0, rel=1e-12)
+    assert s2.rms_acceleration == pytest.approx(2 * s1.rms_acceleration, rel=1e-14)
+    assert s2.avg_power == pytest.approx(4 * s1.avg_power, rel=1e-14)
+    assert s1.rms_acceleration == pytest.approx(s1.rms_a * 0.01, rel=1e-14)
+    assert s1.R_load == pytest.approx(40.0, rel=1e-12)
+    assert list(s1.to_dict()) == ["k", "c", "R_load", "f_low", "f_high", "amplitude", "rms_a",
+                                  "avg_p", "rms_acceleration", "avg_power",
+                                  "rms_relative_displacement", "max_lambda"]
 
 
 def test_normalise_spans_zero_to_one(rng):

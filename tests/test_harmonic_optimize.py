@@ -26,14 +26,14 @@ def test_global_optimum_vs_differential_evolution(goal, limit):
     rig = DEFAULT_RIG
     ranges = harmonic_ranges(rig)
     best = harmonic_global_optimum(rig, goal, ranges, limit)
-    assert best["max_lambda"] <= limit * (1 + 1e-12)
+    assert best.max_lambda <= limit * (1 + 1e-12)
     bounce = NonlinearConstraint(
         lambda x: float(band_indices(rig, x[0], x[1], ranges.f_low, ranges.f_high).max_lambda),
         -np.inf, limit)
     res = differential_evolution(_scalar(rig, ranges, goal), [ranges.k_range, ranges.c_range],
                                  constraints=(bounce,), seed=3, tol=1e-12, maxiter=300,
                                  polish=True)
-    ours = best["rms_a"] if goal == "comfort" else -best["avg_p"]
+    ours = best.rms_a if goal == "comfort" else -best.avg_p
     # ours is at least as good (to 1e-7) and the two agree to 1e-5
     assert ours <= res.fun + 1e-7 * abs(res.fun)
     assert abs(ours - res.fun) <= 1e-5 * abs(res.fun)
@@ -48,12 +48,12 @@ def test_local_optima_satisfy_eqs_38_39():
         for goal in ("comfort", "power"):
             f = lambda c, g=goal: float(  # noqa: E731
                 (lambda i: i.rms_a if g == "comfort" else -i.avg_p)(band_indices(rig, k, c)))
-            c_opt = opt[f"{goal}_c"]
+            c_opt = getattr(opt, f"{goal}_c")
             res = minimize_scalar(f, bounds=(c_lo, c_hi), method="bounded",
                                   options={"xatol": 1e-9 * c_hi})
             dense = min(f(c) for c in np.linspace(c_lo, c_hi, 600))
             assert f(c_opt) <= min(res.fun, dense) + 1e-10 * abs(dense)
-            if not opt[f"{goal}_on_boundary"]:
+            if not getattr(opt, f"{goal}_on_boundary"):
                 h = 1e-4 * c_opt
                 d1 = (f(c_opt + h) - f(c_opt - h)) / (2 * h)
                 d2 = (f(c_opt + h) - 2 * f(c_opt) + f(c_opt - h)) / h**2
@@ -62,7 +62,7 @@ def test_local_optima_satisfy_eqs_38_39():
 
 
 def test_optimize_contract_keys():
-    out = harmonic_optimize(DEFAULT_RIG, k_count=3)
+    out = harmonic_optimize(DEFAULT_RIG, k_count=3).to_dict()
     for goal in ("comfort", "power"):
         for key in ("k", "c", "rms_a", "avg_p", "local"):
             assert key in out[goal]

@@ -156,9 +156,10 @@ def test_summary_and_methods_agree():
     s = P.summary(pr, 2, 10, "averaging")
     n = P.summary(pr, 2, 10, "numerical")
     for key in ("bandwidth_hz", "E_p", "FoM", "f_peak"):
-        assert abs(s["linear"][key] - n["linear"][key]) < 0.02 * abs(n["linear"][key])
-    assert s["nonlinear"]["E_p"] > s["linear"]["E_p"]
-    assert abs(s["nonlinear"]["E_p"] - n["nonlinear"]["E_p"]) < 0.1 * n["nonlinear"]["E_p"]
+        assert abs(getattr(s.linear, key) - getattr(n.linear, key)) < 0.02 * abs(
+            getattr(n.linear, key))
+    assert s.nonlinear.E_p > s.linear.E_p
+    assert abs(s.nonlinear.E_p - n.nonlinear.E_p) < 0.1 * n.nonlinear.E_p
 
 
 def test_bad_input():

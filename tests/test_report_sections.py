@@ -132,10 +132,10 @@ def test_chapter_5_validators():
 
 def test_table_5_2_numbers():
     s = P.summary(P.PiecewiseRig(DEFAULT_RIG), 2, 10, "averaging")
-    _close(s["linear"]["bandwidth_hz"], 1.54279276935257)
-    _close(s["nonlinear"]["E_p"], 14.021869006862332)
+    _close(s.linear.bandwidth_hz, 1.54279276935257)
+    _close(s.nonlinear.E_p, 14.021869006862332)
     _close(sensitivity.damping_for_linear_bandwidth(DEFAULT_RIG, 1.39, 50.0, xtol=0.01),
            210.50178633471805)
     low = sensitivity.summary_at(DEFAULT_RIG, 50.0)
-    _close(low["nonlinear"]["E_p"], 51.61864941366332)
-    assert low["nonlinear"]["up"]["f_jump"] == pytest.approx(9.86, abs=5e-3)
+    _close(low.nonlinear.E_p, 51.61864941366332)
+    assert low.nonlinear.up.f_jump == pytest.approx(9.86, abs=5e-3)

@@ -225,7 +225,8 @@ def test_optimize_and_pareto():
     (lambda: st.Road.from_class("Q", 10.0), "road class"),
     (lambda: st.Road.from_class("C", 0.0), "speed"),
     (lambda: st.Road.from_class("C", -5.0), "speed"),
-    (lambda: st.Road.from_class("C", 10.0, footprint=0.0), "footprint"),
+    (lambda: st.metrics(DEFAULT_RIG, st.Road.from_class("C", 10.0, footprint=0.0), 25220.0,
+                        500.0), "footprint"),  # point contact: finite only for the quarter car
     (lambda: st.Road.from_class("C", 10.0, footprint=-0.2), "footprint"),
     (lambda: st.Road.from_class("C", 10.0, waviness=0.0), "waviness"),
     (lambda: st.Road.from_class("C", 10.0, waviness=-2.0), "waviness"),

@@ -158,27 +158,27 @@ def control_result(rig, params, strategies, excitation_name, kw, time_step) -> d
         resp = control.frequency_response(rig, strategies, params, time_step=time_step,
                                           **({"duration": kw["duration"]}
                                              if "duration" in kw else {}))
-        F = resp["frequencies"].size
-        out["frequencies"] = resp["frequencies"]
+        F = resp.frequencies.size
+        out["frequencies"] = resp.frequencies
         for i, s in enumerate(strategies):
-            members = resp["results"][i * F:(i + 1) * F]
+            members = resp.results[i * F:(i + 1) * F]
             summ = [m.metrics for m in members]
             out["strategies"][s] = {
-                "peak_acceleration": [float(v) for v in resp["peak"][i]],
+                "peak_acceleration": [float(v) for v in resp.peak[i]],
                 "rms_acceleration": math.sqrt(sum(m.mean_square_acceleration
                                                   for m in members) / F),
-                "energy_generated": sum(x["energy_generated"] for x in summ),
-                "energy_consumed": sum(x["energy_consumed"] for x in summ),
-                "energy_stored_min": min(x["energy_stored_min"] for x in summ),
-                "energy_balance_error": max(x["energy_balance_error"] for x in summ),
-                "transmissibility": [float(v) for v in resp["transmissibility"][i]],
-                "rms_transmissibility": float(resp["rms_transmissibility"][i]),
+                "energy_generated": sum(x.energy_generated for x in summ),
+                "energy_consumed": sum(x.energy_consumed for x in summ),
+                "energy_stored_min": min(x.energy_stored_min for x in summ),
+                "energy_balance_error": max(x.energy_balance_error for x in summ),
+                "transmissibility": [float(v) for v in resp.transmissibility[i]],
+                "rms_transmissibility": float(resp.rms_transmissibility[i]),
             }
         return out
     exc = control.excitation(excitation_name, **kw)
     out["excitation_parameters"] = exc.describe()
     for r in control.simulate_strategies(rig, strategies, [exc], params, time_step=time_step):
-        out["strategies"][r.strategy] = r.metrics
+        out["strategies"][r.strategy] = r.metrics.to_dict()
     return out
 
 

@@ -185,7 +185,7 @@ def run_piecewise(args):
     require_choice("--method", args.method, ("averaging", "numerical"))
     pr = _piecewise_rig(args)
     progress(f"piecewise: {args.method} over {args.f_low:g}-{args.f_high:g} Hz", args.quiet)
-    res = summary(pr, args.f_low, args.f_high, args.method)
+    res = summary(pr, args.f_low, args.f_high, args.method).to_dict()
     res.pop("curves")
     lin, non = res["linear"], res["nonlinear"]
     rows = [("linear bandwidth", lin["bandwidth_hz"], "Hz"), ("linear E_p", lin["E_p"], "W"),

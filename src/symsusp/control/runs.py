@@ -25,6 +25,7 @@ import numpy as np
 from symsusp.control.laws import (STRATEGIES, ControlParameters, law_table)
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
+from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.control.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
 from symsusp.generated import control as _ctl
 from symsusp.control.engine import WEIGHTS, integrate, node_states
@@ -275,8 +276,80 @@ def transmissibility(result, cycles=None):
     return math.sqrt(msq) / base_rms
 
 
-def summarise(result) -> dict:
-    """The CLI contract for one member (SI units)."""
+@dataclass(frozen=True)
+class ControlSummary(Result):
+    """The CLI contract for one simulated member (strategy × excitation; SI units).
+
+    Attributes
+    ----------
+    peak_acceleration : list of float
+        |ẍ| at the bump's Points 1-3 (speed hump), else the largest |ẍ|, m/s².
+    rms_acceleration : float
+        RMS absolute acceleration over the run, m/s².
+    energy_generated, energy_consumed : float
+        Energy harvested, and spent on active force, J.
+    energy_stored_min : float
+        Lowest stored energy, J.
+    energy_balance_error : float
+        Relative closure error of the energy ledger, 1.
+    ledger : dict of float
+        Every ledger entry (J; see :func:`post_process`).
+    reference_current_max : float
+        Largest |I_ref| (eq. 184), A.
+    load_resistance_min : float
+        Smallest load resistance asked for (eq. 183; negative: motoring), Ω.
+    motoring_fraction : float
+        Fraction of periods with R_load < 0, 1.
+    """
+
+    peak_acceleration: list
+    rms_acceleration: float
+    energy_generated: float
+    energy_consumed: float
+    energy_stored_min: float
+    energy_balance_error: float
+    ledger: dict
+    reference_current_max: float
+    load_resistance_min: float
+    motoring_fraction: float
+
+
+@dataclass(frozen=True)
+class FrequencyResponse(Result):
+    """Steady-state acceleration transmissibility per strategy and frequency (Figs. 6.5-6.6).
+
+    Attributes
+    ----------
+    strategies : tuple of str
+        The strategies, in row order.
+    frequencies : numpy.ndarray, shape (F,)
+        Excitation frequencies, Hz.
+    transmissibility : numpy.ndarray, shape (S, F)
+        RMS(ẍ)/RMS(ÿ) over the last 2 s, 1.
+    rms_transmissibility : numpy.ndarray, shape (S,)
+        RMS of ``transmissibility`` over the frequencies (Fig. 6.6), 1.
+    peak : numpy.ndarray, shape (S, F)
+        Steady-state max |ẍ|, m/s².
+    results : list of MemberResult
+        The simulated members, strategy-major (not in ``to_dict()``).
+    """
+
+    strategies: tuple
+    frequencies: np.ndarray
+    transmissibility: np.ndarray
+    rms_transmissibility: np.ndarray
+    peak: np.ndarray
+    results: list = field(default_factory=list, metadata=NOT_IN_DICT)
+
+    def plot(self, ax=None):
+        """Fig. 6.5: transmissibility vs frequency per strategy
+        (:func:`symsusp.plotting.control.transmissibility_axes`)."""
+        from symsusp.plotting.control import transmissibility_axes
+        return transmissibility_axes(self, ax=ax)
+
+
+def summarise(result) -> ControlSummary:
+    """The CLI contract for one member (SI units; see :class:`ControlSummary`)."""
     from symsusp.control.excitations import SpeedHump
     if isinstance(result.excitation, SpeedHump):
         peaks = bump_peaks(result)
@@ -284,19 +357,19 @@ def summarise(result) -> dict:
         peaks = [float(max(np.abs(result.acceleration).max(),
                            np.abs(result.acceleration_left).max()))]
     L = result.ledger
-    return {
-        "peak_acceleration": peaks,
-        "rms_acceleration": math.sqrt(result.mean_square_acceleration),
-        "energy_generated": L["harvested"],
-        "energy_consumed": L["spent_active"],
-        "energy_stored_min": float(result.stored_energy.min()),
-        "energy_balance_error": L["balance_error"],
-        "ledger": {k: v for k, v in L.items() if k not in ("balance_error",)},
+    return ControlSummary(
+        peak_acceleration=peaks,
+        rms_acceleration=math.sqrt(result.mean_square_acceleration),
+        energy_generated=L["harvested"],
+        energy_consumed=L["spent_active"],
+        energy_stored_min=float(result.stored_energy.min()),
+        energy_balance_error=L["balance_error"],
+        ledger={k: v for k, v in L.items() if k not in ("balance_error",)},
         # SMR outputs (full series in MemberResult): eq. 184 current, eq. 183 resistance
-        "reference_current_max": float(np.abs(result.reference_current).max()),
-        "load_resistance_min": float(np.min(result.load_resistance)),
-        "motoring_fraction": float(np.mean(result.load_resistance < 0)),
-    }
+        reference_current_max=float(np.abs(result.reference_current).max()),
+        load_resistance_min=float(np.min(result.load_resistance)),
+        motoring_fraction=float(np.mean(result.load_resistance < 0)),
+    )
 
 
 def simulate_strategies(rig, strategies, excitations, params, time_step=DEFAULT_TIME_STEP):
@@ -347,10 +420,7 @@ def frequency_response(rig, strategies, params, frequencies=THESIS_FREQUENCIES,
 
     Returns
     -------
-    dict
-        ``transmissibility`` (S, F) array, ``rms_transmissibility`` (S,) (RMS over the
-        frequencies, Fig. 6.6), ``peak`` (S, F) steady-state max |ẍ| (m/s²),
-        ``results`` the members (strategy-major).
+    FrequencyResponse
     """
     excs = [Harmonic(frequency=float(f), amplitude=amplitude, duration=duration)
             for f in frequencies]
@@ -362,9 +432,11 @@ def frequency_response(rig, strategies, params, frequencies=THESIS_FREQUENCIES,
         tail = r.times >= r.times[-1] - 2.0
         peak.flat[i] = max(np.abs(r.acceleration[tail]).max(),
                            np.abs(r.acceleration_left[tail]).max())
-    return {"frequencies": np.asarray(frequencies, dtype=float), "transmissibility": tr,
-            "rms_transmissibility": np.sqrt(np.mean(tr**2, axis=1)), "peak": peak,
-            "results": results}
+    return FrequencyResponse(strategies=tuple(strategies),
+                             frequencies=np.asarray(frequencies, dtype=float),
+                             transmissibility=tr,
+                             rms_transmissibility=np.sqrt(np.mean(tr**2, axis=1)), peak=peak,
+                             results=results)
 
 
 def percent_change(value, passive):

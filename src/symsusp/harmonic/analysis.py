@@ -18,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
 
@@ -325,35 +326,79 @@ def normalise(values):
     return (values - lo) / (hi - lo)
 
 
+@dataclass(frozen=True)
+class HarmonicSummary(Result):
+    """Band indices of one (k, c) point under harmonic base excitation (the ``symsusp
+    harmonic`` contract; SI units).
+
+    Attributes
+    ----------
+    k : float
+        Spring constant, N/m.
+    c : float
+        Electrical damping, N·s/m.
+    R_load : float
+        Load resistance realising ``c``, Ω.
+    f_low, f_high : float
+        Frequency band, Hz.
+    amplitude : float
+        Base amplitude Y, m.
+    rms_a : float
+        RMS of the acceleration transmissibility a over the band (eq. 25), 1/s².
+    avg_p : float
+        Band mean of the power transmissibility p (eq. 34), W/m².
+    rms_acceleration : float
+        RMS absolute acceleration, rms_a·Y, m/s².
+    avg_power : float
+        Average harvested power, avg_p·Y², W.
+    rms_relative_displacement : float
+        RMS of the stroke amplitude λY over the band, m.
+    max_lambda : float
+        Largest stroke transmissibility λ over the band (eq. 37), 1.
+    """
+
+    k: float
+    c: float
+    R_load: float
+    f_low: float
+    f_high: float
+    amplitude: float
+    rms_a: float
+    avg_p: float
+    rms_acceleration: float
+    avg_power: float
+    rms_relative_displacement: float
+    max_lambda: float
+
+
 def harmonic_summary(rig, electrical_damping, spring_constant=None, f_low=2.0, f_high=9.0,
-                     amplitude=0.01):
+                     amplitude=0.01) -> HarmonicSummary:
     """The ``symsusp harmonic`` contract for one (k, c) point (SI units).
 
     Returns
     -------
-    dict
-        ``rms_a`` (1/s²), ``avg_p`` (W/m²), ``rms_acceleration`` (m/s²),
-        ``avg_power`` (W), ``rms_relative_displacement`` (m), ``max_lambda`` (1), plus the
-        inputs ``k``, ``c``, ``R_load`` (Ω), ``f_low``, ``f_high`` (Hz), ``amplitude`` (m).
+    HarmonicSummary
+        Inputs (k, c, R_load, band, amplitude) and band indices; ``.to_dict()`` gives the
+        CLI's JSON.
     """
     require_positive("amplitude", amplitude, "m")
     k = rig.spring_constant if spring_constant is None else float(spring_constant)
     ind = band_indices(rig, k, float(electrical_damping), f_low, f_high)
     rms_a, avg_p = float(ind.rms_a), float(ind.avg_p)
-    return {
-        "k": k,
-        "c": float(electrical_damping),
-        "R_load": float(rig.load_resistance(float(electrical_damping))),
-        "f_low": float(f_low),
-        "f_high": float(f_high),
-        "amplitude": float(amplitude),
-        "rms_a": rms_a,
-        "avg_p": avg_p,
-        "rms_acceleration": rms_a * amplitude,
-        "avg_power": avg_p * amplitude**2,
-        "rms_relative_displacement": float(ind.rms_lambda) * amplitude,
-        "max_lambda": float(ind.max_lambda),
-    }
+    return HarmonicSummary(
+        k=k,
+        c=float(electrical_damping),
+        R_load=float(rig.load_resistance(float(electrical_damping))),
+        f_low=float(f_low),
+        f_high=float(f_high),
+        amplitude=float(amplitude),
+        rms_a=rms_a,
+        avg_p=avg_p,
+        rms_acceleration=rms_a * amplitude,
+        avg_power=avg_p * amplitude**2,
+        rms_relative_displacement=float(ind.rms_lambda) * amplitude,
+        max_lambda=float(ind.max_lambda),
+    )
 
 
 # -- responses of the rig (Figs. 2.7-2.9) -------------------------------------------------
@@ -572,5 +617,5 @@ def energy_balance(rig, frequency_hz, load_resistance=30.0, amplitude=0.01,
 __all__ = ["DEFAULT_BAND_HZ", "EnergyBalance", "FrequencySweep", "HarmonicIndices",
            "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_means", "band_rad",
            "divided_differences", "energy_balance", "frequency_response", "frequency_sweep",
-           "harmonic_summary", "max_stroke_transmissibility", "normalise", "stroke_ode",
+           "HarmonicSummary", "harmonic_summary", "max_stroke_transmissibility", "normalise", "stroke_ode",
            "time_response", "transmissibilities"]

@@ -10,12 +10,14 @@ Units: k in N/m, c in N·s/m, R_load in Ω, frequencies in Hz.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.result import Result
 from symsusp.harmonic.analysis import band_indices, band_rad
 
 DEFAULT_LOAD_RANGE = (10.0, 490.0)
@@ -84,6 +86,115 @@ def _best_on_grid(rig, ranges, k, c, goal, bounce_limit):
     return i, j, float(score[i, j])
 
 
+@dataclass(frozen=True)
+class HarmonicOptimum(Result):
+    """A global optimum of eq. 36 (SI units).
+
+    Attributes
+    ----------
+    k : float
+        Spring constant, N/m.
+    c : float
+        Electrical damping, N·s/m.
+    R_load : float
+        Load resistance realising ``c``, Ω.
+    rms_a : float
+        RMS_a there (eq. 25), 1/s².
+    avg_p : float
+        AVG_p there (eq. 34), W/m².
+    max_lambda : float
+        Largest stroke transmissibility over the band (eq. 37), 1.
+    """
+
+    k: float
+    c: float
+    R_load: float
+    rms_a: float
+    avg_p: float
+    max_lambda: float
+
+
+@dataclass(frozen=True)
+class LocalOptimum(Result):
+    """The comfort- and power-optimal damping for one spring constant (eqs. 38-39).
+
+    Attributes
+    ----------
+    k : float
+        Spring constant, N/m.
+    comfort_c, power_c : float
+        Optimal electrical damping for comfort (min RMS_a) and for power (max AVG_p),
+        N·s/m.
+    comfort_rms_a : float
+        RMS_a at ``comfort_c``, 1/s².
+    power_avg_p : float
+        AVG_p at ``power_c``, W/m².
+    comfort_max_lambda, power_max_lambda : float
+        Largest stroke transmissibility at each optimum, 1.
+    comfort_on_boundary, power_on_boundary : bool
+        The optimum lies on the boundary of the damping range.
+    """
+
+    k: float
+    comfort_c: float
+    comfort_rms_a: float
+    comfort_max_lambda: float
+    comfort_on_boundary: bool
+    power_c: float
+    power_avg_p: float
+    power_max_lambda: float
+    power_on_boundary: bool
+
+
+@dataclass(frozen=True)
+class LocalChoice(Result):
+    """One spring constant's local optimum as listed under a goal of
+    :class:`HarmonicOptimization` (SI units; ``rms_a`` or ``avg_p`` is None for the
+    other goal)."""
+
+    k: float
+    c: float
+    comfort_c: float
+    power_c: float
+    rms_a: float | None
+    avg_p: float | None
+    max_lambda: float
+    on_boundary: bool
+
+
+@dataclass(frozen=True)
+class GoalOptimum(HarmonicOptimum):
+    """:class:`HarmonicOptimum` of one goal with ``local``: a :class:`LocalChoice` per
+    spring constant."""
+
+    local: tuple[LocalChoice, ...] = ()
+
+
+@dataclass(frozen=True)
+class HarmonicOptimization(Result):
+    """The ``symsusp optimize harmonic`` contract.
+
+    Attributes
+    ----------
+    comfort, power : GoalOptimum
+        The global optimum of each goal with the local optima per spring constant.
+    bounce_limit : float
+        Largest admitted max λ, 1.
+    k_range, c_range : tuple of float
+        The design box, N/m and N·s/m.
+    f_low, f_high : float
+        Frequency band, Hz.
+    """
+
+    comfort: GoalOptimum
+    power: GoalOptimum
+    bounce_limit: float
+    k_range: tuple[float, float]
+    c_range: tuple[float, float]
+    f_low: float
+    f_high: float
+
+
 def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
                             refinements=8):
     """Global optimum of eq. 36 for ``goal`` "comfort" (min RMS_a) or "power" (max AVG_p).
@@ -94,9 +205,7 @@ def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
 
     Returns
     -------
-    dict
-        ``k`` (N/m), ``c`` (N·s/m), ``R_load`` (Ω), ``rms_a`` (1/s²), ``avg_p`` (W/m²),
-        ``max_lambda`` (1).
+    HarmonicOptimum
 
     Raises
     ------
@@ -127,9 +236,9 @@ def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
         k0, c0 = k[i], c[j]
         dk, dc = dk / 10, dc / 10
     ind = band_indices(rig, k0, c0, ranges.f_low, ranges.f_high)
-    return {"k": float(k0), "c": float(c0), "R_load": float(rig.load_resistance(c0)),
-            "rms_a": float(ind.rms_a), "avg_p": float(ind.avg_p),
-            "max_lambda": float(ind.max_lambda)}
+    return HarmonicOptimum(k=float(k0), c=float(c0), R_load=float(rig.load_resistance(c0)),
+                           rms_a=float(ind.rms_a), avg_p=float(ind.avg_p),
+                           max_lambda=float(ind.max_lambda))
 
 
 def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
@@ -142,10 +251,7 @@ def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
 
     Returns
     -------
-    dict
-        ``k``; ``comfort_c``, ``comfort_rms_a``, ``comfort_max_lambda``,
-        ``comfort_on_boundary``; ``power_c``, ``power_avg_p``, ``power_max_lambda``,
-        ``power_on_boundary`` (SI units).
+    LocalOptimum
     """
     from scipy.optimize import minimize_scalar
 
@@ -184,7 +290,7 @@ def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
         else:
             out.update(power_c=float(c_best), power_avg_p=float(best.avg_p),
                        power_max_lambda=float(best.max_lambda), power_on_boundary=on_edge)
-    return out
+    return LocalOptimum(**out)
 
 
 def harmonic_spring_constants(ranges, count=8):
@@ -199,32 +305,32 @@ def harmonic_optimize(rig, ranges=None, bounce_limit=2.0, k_count=8):
 
     Returns
     -------
-    dict
+    HarmonicOptimization
         ``comfort`` and ``power``: the global optima (see
         :func:`harmonic_global_optimum`), each with ``local``: the comfort- and
         power-optimal c per spring constant (:func:`harmonic_local_optimum`); plus the
-        ranges used.
+        ranges used. ``.to_dict()`` gives the CLI's JSON.
     """
     ranges = ranges or harmonic_ranges(rig)
     local = [harmonic_local_optimum(rig, k, ranges)
              for k in harmonic_spring_constants(ranges, k_count)]
-    result = {}
+    goals = {}
     for goal in ("comfort", "power"):
         best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
-        best["local"] = [{"k": e["k"], "c": e[f"{goal}_c"],
-                          "comfort_c": e["comfort_c"], "power_c": e["power_c"],
-                          "rms_a": e["comfort_rms_a"] if goal == "comfort" else None,
-                          "avg_p": e["power_avg_p"] if goal == "power" else None,
-                          "max_lambda": e[f"{goal}_max_lambda"],
-                          "on_boundary": e[f"{goal}_on_boundary"]} for e in local]
-        result[goal] = best
-    result["bounce_limit"] = float(bounce_limit)
-    result["k_range"] = list(ranges.k_range)
-    result["c_range"] = list(ranges.c_range)
-    result["f_low"], result["f_high"] = ranges.f_low, ranges.f_high
-    return result
+        choices = tuple(LocalChoice(
+            k=e.k, c=getattr(e, f"{goal}_c"), comfort_c=e.comfort_c, power_c=e.power_c,
+            rms_a=e.comfort_rms_a if goal == "comfort" else None,
+            avg_p=e.power_avg_p if goal == "power" else None,
+            max_lambda=getattr(e, f"{goal}_max_lambda"),
+            on_boundary=getattr(e, f"{goal}_on_boundary")) for e in local)
+        goals[goal] = GoalOptimum(**dataclasses.asdict(best), local=choices)
+    return HarmonicOptimization(comfort=goals["comfort"], power=goals["power"],
+                                bounce_limit=float(bounce_limit),
+                                k_range=tuple(ranges.k_range), c_range=tuple(ranges.c_range),
+                                f_low=ranges.f_low, f_high=ranges.f_high)
 
 
-__all__ = ["DEFAULT_LOAD_RANGE", "DesignRanges", "harmonic_global_optimum",
+__all__ = ["DEFAULT_LOAD_RANGE", "DesignRanges", "GoalOptimum", "HarmonicOptimization",
+           "HarmonicOptimum", "LocalChoice", "LocalOptimum", "harmonic_global_optimum",
            "harmonic_local_optimum", "harmonic_optimize", "harmonic_ranges",
            "harmonic_spring_constants"]

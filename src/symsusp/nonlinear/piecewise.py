@@ -18,6 +18,7 @@ from scipy.integrate import odeint
 
 from symsusp.roads import iso8608 as _road
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.result import Result
 from symsusp.generated import piecewise as _gen
 from symsusp.nonlinear.hbm import Branch, HarmonicBalance, Oscillator, sweep_from_branch
 
@@ -429,6 +430,84 @@ def jump_frequency(f, a):
     return float(f[i + 1])
 
 
+@dataclass(frozen=True)
+class SweepBand(Result):
+    """Half-power band of one sweep: ``f_peak``, ``f_low``, ``f_high`` and ``f_jump`` (Hz;
+    ``f_jump`` None when the sweeps show no hysteresis)."""
+
+    f_peak: float
+    f_low: float
+    f_high: float
+    f_jump: float | None
+
+
+@dataclass(frozen=True)
+class LinearBand(Result):
+    """The linear rig: ``bandwidth_hz`` (Hz), ``E_p`` (band-mean power, W), ``FoM``
+    (E_p·Δf, W·Hz) and ``f_peak`` (Hz)."""
+
+    bandwidth_hz: float
+    E_p: float
+    FoM: float
+    f_peak: float
+
+
+@dataclass(frozen=True)
+class PiecewiseBand(Result):
+    """The piecewise rig: ``bandwidth_hz`` = f_HU − f_LD (eq. 170, Hz), ``E_p`` (eq. 171,
+    W), ``FoM`` (W·Hz) and the ``up`` and ``down`` sweeps (:class:`SweepBand`)."""
+
+    bandwidth_hz: float
+    E_p: float
+    FoM: float
+    up: SweepBand
+    down: SweepBand
+
+
+@dataclass(frozen=True)
+class PowerCurves(Result):
+    """The curves behind :class:`PiecewiseSummary`, each of shape (points,): ``f`` (Hz);
+    amplitudes ``a_up``, ``a_down``, ``a_linear`` (nondimensional, z/Δ-scaled as in
+    eq. 155); powers ``P_up``, ``P_down``, ``P_linear`` (W) and ``P_hat_*`` = P/(ωY)²
+    (eq. 169, N·s/m)."""
+
+    f: np.ndarray
+    a_up: np.ndarray
+    a_down: np.ndarray
+    a_linear: np.ndarray
+    P_up: np.ndarray
+    P_down: np.ndarray
+    P_linear: np.ndarray
+    P_hat_up: np.ndarray
+    P_hat_down: np.ndarray
+    P_hat_linear: np.ndarray
+
+
+@dataclass(frozen=True)
+class PiecewiseSummary(Result):
+    """Bandwidth, E_p and FoM of the linear and the piecewise rig (Table 5.2 style).
+
+    Attributes
+    ----------
+    method : str
+        "averaging" or "numerical" (harmonic balance).
+    linear : LinearBand
+    nonlinear : PiecewiseBand
+    curves : PowerCurves
+    """
+
+    method: str
+    linear: LinearBand
+    nonlinear: PiecewiseBand
+    curves: PowerCurves
+
+    def plot(self, ax=None):
+        """Fig. 5.15: P̂ of both sweeps and the linear rig with the half-power points
+        (:func:`symsusp.plotting.nonlinear.piecewise_power_axes`)."""
+        from symsusp.plotting.nonlinear import piecewise_power_axes
+        return piecewise_power_axes(self, ax=ax)
+
+
 def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points=None,
             p_up=0.5):
     """Bandwidth, E_p and FoM of the linear and the piecewise rig (Table 5.2 style).
@@ -448,7 +527,7 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
 
     Returns
     -------
-    dict
+    PiecewiseSummary
         ``linear`` {bandwidth_hz, E_p (W), FoM (W·Hz), f_peak (Hz)} and ``nonlinear``
         {bandwidth_hz, E_p, FoM, up {f_peak, f_low, f_high, f_jump}, down {...}} (f_jump
         is None when the sweeps show no hysteresis, i.e. no jump), plus
@@ -477,17 +556,17 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     bw_lin = band_li["f_high"] - band_li["f_low"]
     # a jump needs hysteresis: the two sweeps differ (by > 1 %) somewhere
     hysteresis = bool(np.any(np.abs(up - down) > 0.01 * np.maximum(np.abs(up), np.abs(down))))
-    return {
-        "method": method,
-        "linear": {"bandwidth_hz": bw_lin, "E_p": E_lin, "FoM": E_lin * bw_lin,
-                   "f_peak": band_li["f_peak"]},
-        "nonlinear": {"bandwidth_hz": bw_non, "E_p": E_non, "FoM": E_non * bw_non,
-                      "up": _sweep_description(band_up, f, up, hysteresis),
-                      "down": _sweep_description(band_dn, f[::-1], down[::-1], hysteresis)},
-        "curves": {"f": f, "a_up": up, "a_down": down, "a_linear": a_lin, "P_up": P_up,
-                   "P_down": P_dn, "P_linear": P_li, "P_hat_up": Ph_up,
-                   "P_hat_down": Ph_dn, "P_hat_linear": Ph_li},
-    }
+    return PiecewiseSummary(
+        method=method,
+        linear=LinearBand(bandwidth_hz=bw_lin, E_p=E_lin, FoM=E_lin * bw_lin,
+                          f_peak=band_li["f_peak"]),
+        nonlinear=PiecewiseBand(
+            bandwidth_hz=bw_non, E_p=E_non, FoM=E_non * bw_non,
+            up=_sweep_description(band_up, f, up, hysteresis),
+            down=_sweep_description(band_dn, f[::-1], down[::-1], hysteresis)),
+        curves=PowerCurves(f=f, a_up=up, a_down=down, a_linear=a_lin, P_up=P_up,
+                           P_down=P_dn, P_linear=P_li, P_hat_up=Ph_up, P_hat_down=Ph_dn,
+                           P_hat_linear=Ph_li))
 
 
 def _sweep_amplitudes(pr: PiecewiseRig, f, method):
@@ -505,11 +584,10 @@ def _sweep_amplitudes(pr: PiecewiseRig, f, method):
 
 
 def _sweep_description(band, f_in_sweep_order, a_in_sweep_order, hysteresis):
-    """{f_peak, f_low, f_high, f_jump} (Hz) of one sweep; f_jump is None without hysteresis."""
-    out = {k: band[k] for k in ("f_peak", "f_low", "f_high")}
-    out["f_jump"] = (jump_frequency(f_in_sweep_order, a_in_sweep_order) if hysteresis
-                     else None)
-    return out
+    """The :class:`SweepBand` of one sweep; f_jump is None without hysteresis."""
+    return SweepBand(f_peak=band["f_peak"], f_low=band["f_low"], f_high=band["f_high"],
+                     f_jump=(jump_frequency(f_in_sweep_order, a_in_sweep_order)
+                             if hysteresis else None))
 
 
 # ------------------------------------------------------------------------- road

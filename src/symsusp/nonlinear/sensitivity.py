@@ -26,7 +26,7 @@ def damping_for_linear_bandwidth(rig, bandwidth, low=50.0, xtol=0.01):
     high = rig.inherent_damping
 
     def gap(c_f):
-        return summary_at(rig, c_f)["linear"]["bandwidth_hz"] - bandwidth
+        return summary_at(rig, c_f).linear.bandwidth_hz - bandwidth
     if not high > low or gap(low) * gap(high) > 0:
         return None
     return brentq(gap, low, high, xtol=xtol)
@@ -39,7 +39,7 @@ def hysteresis_threshold(rig, low=20.0, tol=0.1):
 
     def jumps(c_f):
         pr = P.PiecewiseRig(rig.replace(inherent_damping=c_f))
-        return P.summary(pr, 2, 10)["nonlinear"]["up"]["f_jump"] is not None
+        return P.summary(pr, 2, 10).nonlinear.up.f_jump is not None
     while high - low > tol:
         mid = 0.5 * (low + high)
         low, high = (mid, high) if jumps(mid) else (low, mid)

@@ -83,16 +83,24 @@ def bump_peaks_chart(results, path):
     _save(fig, path)
 
 
-def transmissibility_chart(response, strategies, path):
-    """Acceleration transmissibility vs frequency (Fig. 6.5)."""
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 4))
-    for s, tr in zip(strategies, response["transmissibility"]):
-        ax.plot(response["frequencies"], tr, marker="o", ms=3, label=LABELS.get(s, s))
+def transmissibility_axes(response, ax=None, strategies=None):
+    """Acceleration transmissibility vs frequency of a
+    :class:`symsusp.control.runs.FrequencyResponse` into ``ax`` (Fig. 6.5); returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(7, 4))
+    for s, tr in zip(strategies or response.strategies, response.transmissibility):
+        ax.plot(response.frequencies, tr, marker="o", ms=3, label=LABELS.get(s, s))
     ax.set_xlabel("excitation frequency, Hz")
     ax.set_ylabel("acceleration transmissibility RMS(ẍ)/RMS(ÿ)")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
+    return ax
+
+
+def transmissibility_chart(response, strategies, path):
+    """Acceleration transmissibility vs frequency (Fig. 6.5), written to ``path``."""
+    fig, ax = _plt().subplots(figsize=(7, 4))
+    transmissibility_axes(response, ax, strategies)
     _save(fig, path)
 
 
@@ -100,7 +108,7 @@ def rms_transmissibility_chart(response, strategies, path):
     """RMS of the transmissibility curve per strategy (Fig. 6.6)."""
     plt = _plt()
     fig, ax = plt.subplots(figsize=(7, 3.6))
-    ax.barh([LABELS.get(s, s) for s in strategies], response["rms_transmissibility"])
+    ax.barh([LABELS.get(s, s) for s in strategies], response.rms_transmissibility)
     ax.set_xlabel("RMS of acceleration transmissibility (2-9 Hz)")
     ax.grid(alpha=0.3, axis="x")
     _save(fig, path)

@@ -106,9 +106,9 @@ def design_chart(rig, path, ranges=None, bounce_limit=2.0, k_count=8, c_count=8,
                 lw=0.7)
     for goal, marker in (("comfort", "o"), ("power", "s")):
         best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
-        ax.plot((best["rms_a"] - lo_a) / (hi_a - lo_a), (best["avg_p"] - lo_p) / (hi_p - lo_p),
+        ax.plot((best.rms_a - lo_a) / (hi_a - lo_a), (best.avg_p - lo_p) / (hi_p - lo_p),
                 marker, color="red", ms=8, mfc="none", mew=2,
-                label=f"{goal} optimum: k = {best['k']:.0f} N/m, c = {best['c']:.0f} N·s/m")
+                label=f"{goal} optimum: k = {best.k:.0f} N/m, c = {best.c:.0f} N·s/m")
     ax.plot([], [], "k-", label="constant k (c varies)")
     ax.plot([], [], "k--", label="constant c (k varies)")
     ax.fill([], [], color="0.85", label=f"feasible: max λ ≤ {bounce_limit:g}")
@@ -136,8 +136,8 @@ def local_optimum_chart(rig, path, goal="comfort", ranges=None, k_count=8, dense
     for row, kk in zip(values, ks):
         line, = ax.plot(c, (row - lo) / (hi - lo), lw=1, label=f"k = {kk:.0f} N/m")
         opt = harmonic_local_optimum(rig, kk, ranges)
-        v = opt["comfort_rms_a"] if goal == "comfort" else opt["power_avg_p"]
-        ax.plot(opt[f"{goal}_c"], (v - lo) / (hi - lo), "o", color=line.get_color())
+        v = opt.comfort_rms_a if goal == "comfort" else opt.power_avg_p
+        ax.plot(getattr(opt, f"{goal}_c"), (v - lo) / (hi - lo), "o", color=line.get_color())
     ax.set_xlabel("electrical damping c (N·s/m)")
     ax.set_ylabel(r"$\overline{RMS_a}$" if goal == "comfort" else r"$\overline{AVG_p}$")
     ax.set_title("Local optimisation for " + ("ride comfort (eq. 38)" if goal == "comfort"

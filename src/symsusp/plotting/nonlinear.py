@@ -190,23 +190,31 @@ def piecewise_response(path, pr, f=None, hb_result=None):
     _save(fig, path)
 
 
-def piecewise_power(path, summary):
-    """Fig. 5.15: P̂ = P/(ωY)² for sweep up, down and the linear rig, with 3 dB points."""
-    plt = _plt()
-    c = summary["curves"]
-    fig, ax = plt.subplots(figsize=(6.5, 4))
-    ax.plot(c["f"], c["P_hat_up"], "b-", label="piecewise, sweep up")
-    ax.plot(c["f"], c["P_hat_down"], "r--", label="piecewise, sweep down")
-    ax.plot(c["f"], c["P_hat_linear"], "k-", lw=0.8, label="linear")
-    nl = summary["nonlinear"]
-    for d, col in (("up", "b"), ("down", "r")):
-        for key in ("f_low", "f_high"):
-            ax.axvline(nl[d][key], color=col, lw=0.5, ls=":")
+def piecewise_power_axes(summary, ax=None):
+    """Fig. 5.15 of a :class:`symsusp.nonlinear.piecewise.PiecewiseSummary` into ``ax``:
+    P̂ = P/(ωY)² for sweep up, down and the linear rig, with the half-power points."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(6.5, 4))
+    c = summary.curves
+    ax.plot(c.f, c.P_hat_up, "b-", label="piecewise, sweep up")
+    ax.plot(c.f, c.P_hat_down, "r--", label="piecewise, sweep down")
+    ax.plot(c.f, c.P_hat_linear, "k-", lw=0.8, label="linear")
+    nl = summary.nonlinear
+    for sweep, col in ((nl.up, "b"), (nl.down, "r")):
+        for f_edge in (sweep.f_low, sweep.f_high):
+            ax.axvline(f_edge, color=col, lw=0.5, ls=":")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("P̂ = P_avg/(ωY)² (N·s/m)")
-    ax.set_title(f"Δf_non = {nl['bandwidth_hz']:.2f} Hz, Δf_lin = "
-                 f"{summary['linear']['bandwidth_hz']:.2f} Hz", fontsize=8)
+    ax.set_title(f"Δf_non = {nl.bandwidth_hz:.2f} Hz, Δf_lin = "
+                 f"{summary.linear.bandwidth_hz:.2f} Hz", fontsize=8)
     ax.legend(fontsize=7)
+    return ax
+
+
+def piecewise_power(path, summary):
+    """Fig. 5.15 (see :func:`piecewise_power_axes`) written to ``path``."""
+    fig, ax = _plt().subplots(figsize=(6.5, 4))
+    piecewise_power_axes(summary, ax)
     fig.tight_layout()
     _save(fig, path)
 

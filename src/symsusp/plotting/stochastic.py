@@ -25,6 +25,29 @@ def _save(fig, path):
     save_figure(fig, path, tight=True)
 
 
+def _mark_optima(ax, opt):
+    ax.plot(opt.comfort.rms_a, opt.comfort.E_P, "o", color="red", ms=8,
+            label=f"comfort optimum k={opt.comfort.k:.0f}, c={opt.comfort.c:.0f}")
+    ax.plot(opt.power.rms_a, opt.power.E_P, "s", color="green", ms=8,
+            label=f"power optimum k={opt.power.k:.0f}, c={opt.power.c:.0f}")
+
+
+def pareto_plot(optimum, ax=None, title="", optima=True):
+    """The Pareto front of a :class:`symsusp.stochastic.analysis.StochasticOptimum`
+    (RMS_a in m/s² vs E_P in W, coloured by k) with its optima; returns the scatter."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(5, 3.8))
+    front = np.array([[p.rms_a, p.E_P, p.k] for p in optimum.pareto])
+    sc = ax.scatter(front[:, 0], front[:, 1], c=front[:, 2], s=6, cmap="viridis")
+    if optima:
+        _mark_optima(ax, optimum)
+        ax.set_ylabel("E_P, W")
+    ax.set_title(title)
+    ax.set_xlabel("RMS_a, m/s²")
+    ax.grid(alpha=0.3)
+    return sc
+
+
 def design_chart(rig, sit, road, path, k_range=None, c_range=None, n_lines=8, ax=None):
     """Fig. 4.1: RMS_a vs E_P, solid curves of constant k, dashed of constant c, optima
     (global comfort: red circle, global power: green square) and the Pareto front."""
@@ -47,13 +70,10 @@ def design_chart(rig, sit, road, path, k_range=None, c_range=None, n_lines=8, ax
         ax.plot(m["rms_a"][:, j], m["E_P"][:, j], "k--", lw=0.7,
                 label="constant c" if j == 0 else None)
     opt = _st.optimize(rig, road, (k_lo, k_hi), (c_lo, c_hi), n_k=81, n_c=161)
-    front = np.array([[p["rms_a"], p["E_P"]] for p in opt["pareto"]])
+    front = np.array([[p.rms_a, p.E_P] for p in opt.pareto])
     ax.plot(front[:, 0], front[:, 1], "-", color="orange", lw=2, alpha=0.6,
             label="Pareto front")
-    ax.plot(opt["comfort"]["rms_a"], opt["comfort"]["E_P"], "o", color="red", ms=8,
-            label=f"comfort optimum k={opt['comfort']['k']:.0f}, c={opt['comfort']['c']:.0f}")
-    ax.plot(opt["power"]["rms_a"], opt["power"]["E_P"], "s", color="green", ms=8,
-            label=f"power optimum k={opt['power']['k']:.0f}, c={opt['power']['c']:.0f}")
+    _mark_optima(ax, opt)
     ax.set_xlabel("RMS_a (weighted), m/s²")
     ax.set_ylabel("E_P, W")
     ax.set_title(f"{sit.title}: class {sit.road_class}, {sit.speed_kmh:g} km/h")
@@ -101,11 +121,7 @@ def pareto_fronts(rig, path, footprint=_road.DEFAULT_FOOTPRINT):
     fig, axes = plt.subplots(1, 4, figsize=(15, 3.8))
     for ax, sit in zip(axes, _st.SITUATIONS.values()):
         opt = _st.optimize(rig, sit.road(footprint), n_k=81, n_c=161)
-        front = np.array([[p["rms_a"], p["E_P"], p["k"]] for p in opt["pareto"]])
-        sc = ax.scatter(front[:, 0], front[:, 1], c=front[:, 2], s=6, cmap="viridis")
-        ax.set_title(sit.title)
-        ax.set_xlabel("RMS_a, m/s²")
-        ax.grid(alpha=0.3)
+        sc = pareto_plot(opt, ax=ax, title=sit.title, optima=False)
     axes[0].set_ylabel("E_P, W")
     fig.colorbar(sc, ax=axes, label="k, N/m", shrink=0.8)
     save_figure(fig, path)
@@ -172,13 +188,13 @@ def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0,
     t = np.arange(v.size - skip) / sample_rate
     shown = t <= plot_seconds
     for col, which in enumerate(("comfort", "power")):
-        p = opt[which]
-        out = simulate(rig, p["k"], p["c"], road.speed, road.footprint, v, 1 / sample_rate)
+        p = getattr(opt, which)
+        out = simulate(rig, p.k, p.c, road.speed, road.footprint, v, 1 / sample_rate)
         a, pw = out["a_w"][skip:], out["power"][skip:]
-        stats[which] = {"k": p["k"], "c": p["c"], "rms_a": float(np.sqrt(np.mean(a**2))),
+        stats[which] = {"k": p.k, "c": p.c, "rms_a": float(np.sqrt(np.mean(a**2))),
                         "mean_power": float(np.mean(pw))}
         axes[0, col].plot(t[shown], a[shown], lw=0.6)
-        axes[0, col].set_title(f"{which} optimum: k={p['k']:.0f} N/m, c={p['c']:.0f} N·s/m")
+        axes[0, col].set_title(f"{which} optimum: k={p.k:.0f} N/m, c={p.c:.0f} N·s/m")
         axes[0, col].set_ylabel("a_w, m/s²")
         axes[1, col].plot(t[shown], pw[shown], lw=0.6, color="green")
         axes[1, col].set_ylabel("P, W")
@@ -191,4 +207,4 @@ def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0,
 
 
 __all__ = ["design_chart", "design_charts", "local_optimisation", "pareto_fronts",
-           "road_profiles", "road_psds", "time_responses"]
+           "pareto_plot", "road_profiles", "road_psds", "time_responses"]

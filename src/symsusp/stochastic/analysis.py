@@ -69,7 +69,7 @@ class Road:
     def require_closed_form(self, point_contact: bool = False):
         """Refuse a road the closed forms do not cover (waviness ≠ 2; point contact
         unless ``point_contact`` — the 1-DOF rig's closed forms need the footprint)."""
-        if not point_contact and self.footprint == 0:
+        if not point_contact and np.any(np.asarray(self.footprint) == 0):   # arrays too
             raise InputError("footprint = 0 is outside the allowed range (0, inf) m: the "
                              "1-DOF rig's closed forms need the tire-footprint low-pass")
         if self.waviness != 2.0:
@@ -531,8 +531,106 @@ def pareto_front(rms_a, e_p):
     return order[keep]
 
 
+@dataclass(frozen=True)
+class DesignPoint(Result):
+    """One (k, c) design on a random road (SI units).
+
+    Attributes
+    ----------
+    k : float
+        Spring constant, N/m.
+    c : float
+        Electrical damping, N·s/m.
+    R_load : float or None
+        Load resistance realising ``c``, Ω (None when no R_load ≥ 0 realises it).
+    rms_a : float
+        RMS of the weighted absolute acceleration, m/s².
+    E_P : float
+        Expected harvested power, W.
+    """
+
+    k: float
+    c: float
+    R_load: float | None
+    rms_a: float
+    E_P: float
+
+
+@dataclass(frozen=True)
+class ParetoPoint(Result):
+    """A point of the Pareto front (min RMS_a, max E_P): k (N/m), c (N·s/m), rms_a (m/s²),
+    E_P (W)."""
+
+    k: float
+    c: float
+    rms_a: float
+    E_P: float
+
+
+@dataclass(frozen=True)
+class StochasticOptimum(Result):
+    """Global optima and Pareto front over a (k, c) box on one road (the ``symsusp
+    optimize stochastic`` contract).
+
+    Attributes
+    ----------
+    comfort, power : DesignPoint
+        The design of least weighted RMS_a and of largest E_P.
+    pareto : tuple of ParetoPoint
+        The non-dominated grid points, by increasing RMS_a (and E_P).
+    k_range, c_range : tuple of float
+        The box, N/m and N·s/m.
+    """
+
+    comfort: DesignPoint
+    power: DesignPoint
+    pareto: tuple[ParetoPoint, ...]
+    k_range: tuple[float, float]
+    c_range: tuple[float, float]
+
+    def plot(self, ax=None, title=""):
+        """The Pareto front with both optima (:func:`symsusp.plotting.stochastic.pareto_plot`)."""
+        from symsusp.plotting.stochastic import pareto_plot
+        return pareto_plot(self, ax=ax, title=title)
+
+
+@dataclass(frozen=True)
+class StochasticSummary(Result):
+    """Closed-form expectations at one (k, c) on one road and the power optimum at that k
+    (the ``symsusp stochastic`` contract; SI units).
+
+    Attributes
+    ----------
+    rms_a : float
+        RMS of the weighted absolute acceleration, m/s².
+    E_a2 : float
+        Mean square of the weighted absolute acceleration, m²/s⁴.
+    E_zdot2 : float
+        Mean square stroke velocity, m²/s².
+    E_P : float
+        Expected harvested power, W.
+    rms_relative_displacement : float
+        RMS stroke, m.
+    c_opt : float or None
+        Power-optimal electrical damping at this k, N·s/m (None: no interior optimum).
+    R_load_opt : float or None
+        Load resistance realising ``c_opt``, Ω.
+    E_P_max : float or None
+        Expected power at ``c_opt``, W.
+    """
+
+    rms_a: float
+    E_a2: float
+    E_zdot2: float
+    E_P: float
+    rms_relative_displacement: float
+    c_opt: float | None
+    R_load_opt: float | None
+    E_P_max: float | None
+
+
 def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
-             weighting="thesis") -> dict:
+             weighting="thesis") -> StochasticOptimum:
     """Global comfort and power optima over the box k_range × c_range, and the Pareto set.
 
     The box is scanned on a grid of k × c plus, for every k, the analytic local optima
@@ -543,9 +641,9 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
 
     Returns
     -------
-    dict
-        ``comfort``/``power``: {k, c, R_load, rms_a, E_P}; ``pareto``: list of
-        {k, c, rms_a, E_P}; ``k_range``, ``c_range``.
+    StochasticOptimum
+        ``.to_dict()`` gives the CLI's JSON: ``comfort``/``power``: {k, c, R_load, rms_a,
+        E_P}; ``pareto``: list of {k, c, rms_a, E_P}; ``k_range``, ``c_range``.
     """
     k_lo, k_hi = k_range or (rig.spring_constant_low, rig.spring_constant_high)
     c_lo, c_hi = c_range or damping_range(rig)
@@ -570,17 +668,18 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
 
     grid_k, grid_c = K[:, :n_c], C[:, :n_c]
     front = pareto_front(m["rms_a"][:, :n_c], m["E_P"][:, :n_c])
-    pareto = [{"k": float(grid_k.flat[j]), "c": float(grid_c.flat[j]),
-               "rms_a": float(m["rms_a"][:, :n_c].flat[j]),
-               "E_P": float(m["E_P"][:, :n_c].flat[j])} for j in front]
-    return {"comfort": comfort, "power": power, "pareto": pareto,
-            "k_range": [k_lo, k_hi], "c_range": [c_lo, c_hi]}
+    pareto = tuple(ParetoPoint(k=float(grid_k.flat[j]), c=float(grid_c.flat[j]),
+                               rms_a=float(m["rms_a"][:, :n_c].flat[j]),
+                               E_P=float(m["E_P"][:, :n_c].flat[j])) for j in front)
+    return StochasticOptimum(comfort=comfort, power=power, pareto=pareto,
+                             k_range=(float(k_lo), float(k_hi)),
+                             c_range=(float(c_lo), float(c_hi)))
 
 
 def _point(rig, road, k, c, weighting="thesis"):
     m = metrics(rig, road, k, c, weighting=weighting)
-    return {"k": k, "c": c, "R_load": _nan_none(float(load_resistance_for(rig, c))),
-            "rms_a": float(m["rms_a"]), "E_P": float(m["E_P"])}
+    return DesignPoint(k=k, c=c, R_load=_nan_none(float(load_resistance_for(rig, c))),
+                       rms_a=float(m["rms_a"]), E_P=float(m["E_P"]))
 
 
 def _best_damping(rig, road, k, c_range, goal):
@@ -610,7 +709,7 @@ def _refine(rig, road, ks, i, c_range, goal, grid_point):
     k_best, (c_best, value) = min(candidates, key=lambda t: t[1][1])
     key = "E_P" if goal == "power" else "rms_a"
     sign = -1.0 if goal == "power" else 1.0
-    if sign * grid_point[key] <= value:
+    if sign * getattr(grid_point, key) <= value:
         return grid_point
     return _point(rig, road, k_best, c_best)
 
@@ -634,13 +733,13 @@ def summary(rig, road: Road, spring_constant: float, electrical_damping: float,
     c_opt = float(power_optimal_damping(rig, road, spring_constant))
     r_opt = float(load_resistance_for(rig, c_opt))
     e_p_max = float(expected_power(rig, road, spring_constant, c_opt))
-    out = {key: float(v) for key, v in m.items()}
-    out.update({"c_opt": _nan_none(c_opt), "R_load_opt": _nan_none(r_opt),
-                "E_P_max": _nan_none(e_p_max)})
-    return out
+    return StochasticSummary(**{key: float(v) for key, v in m.items()},
+                             c_opt=_nan_none(c_opt), R_load_opt=_nan_none(r_opt),
+                             E_P_max=_nan_none(e_p_max))
 
 
-__all__ = ["DEFAULT_LOAD_RANGE", "Road", "SITUATIONS", "Situation", "THESIS_NORMALISATION",
+__all__ = ["DEFAULT_LOAD_RANGE", "DesignPoint", "ParetoPoint", "Road", "StochasticOptimum",
+           "StochasticSummary", "SITUATIONS", "Situation", "THESIS_NORMALISATION",
            "check_hurwitz", "comfort_optimal_damping", "damping_range", "expected_power",
            "grid_metrics",
            "load_resistance_for", "metrics", "optimize", "pareto_front",

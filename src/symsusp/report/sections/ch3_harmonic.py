@@ -62,9 +62,9 @@ def _table_3_1(rig):
     ratios = []
     for R, disp_t, acc_t, pow_t in THESIS_TABLE_3_1:
         s = H.harmonic_summary(rig, float(rig.electrical_damping(R)), amplitude=AMPLITUDE)
-        disp = s["rms_relative_displacement"] * 1e3
-        rows.append([R, disp_t, disp, acc_t, s["rms_acceleration"], pow_t, s["avg_power"]])
-        ratios.append((disp / disp_t, s["rms_acceleration"] / acc_t, s["avg_power"] / pow_t))
+        disp = s.rms_relative_displacement * 1e3
+        rows.append([R, disp_t, disp, acc_t, s.rms_acceleration, pow_t, s.avg_power])
+        ratios.append((disp / disp_t, s.rms_acceleration / acc_t, s.avg_power / pow_t))
     ratios = np.array(ratios)
     best_R = THESIS_TABLE_3_1[int(np.argmax([r[6] for r in rows]))][0]
     note = (
@@ -98,9 +98,9 @@ def _optima_table(rig):
     rows = []
     for goal in ("comfort", "power"):
         c_t, R_t = THESIS_OPTIMA[goal]
-        c = opt[f"{goal}_c"]
+        c = getattr(opt, f"{goal}_c")
         rows.append([goal, c_t, R_t, c, float(rig.load_resistance(c)),
-                     "boundary" if opt[f"{goal}_on_boundary"] else "interior"])
+                     "boundary" if getattr(opt, f"{goal}_on_boundary") else "interior"])
     note = ("Optimum electrical damping at k = {:.0f} N/m over the range that 10-490 Ω "
             "realise. The thesis reads the optima off the measured loads (a discrete set), so "
             "its power optimum is the best of the tested loads; symsusp's is the continuous "
@@ -121,20 +121,19 @@ def _global_table(rig):
     for goal in ("comfort", "power"):
         b = harmonic_global_optimum(rig, goal, ranges, 2.0)
         found[goal] = b
-        rows.append([goal, thesis[goal], b["k"], b["c"], b["R_load"], b["rms_a"], b["avg_p"],
-                     b["max_lambda"]])
+        rows.append([goal, thesis[goal], b.k, b.c, b.R_load, b.rms_a, b.avg_p, b.max_lambda])
     soft = band_indices_at(rig, ranges.k_range[0], ranges.c_range[0], ranges)
     note = (f"Bounce limit 2, k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
             f"c from R_load 490-10 Ω, 2-9 Hz. The power optimum agrees with the thesis "
-            f"(hardest spring, moderate damping; max λ = {found['power']['max_lambda']:.2f}, "
-            f"so the bounce limit is {'active' if found['power']['max_lambda'] > 1.999 else 'not active'}). For "
+            f"(hardest spring, moderate damping; max λ = {found['power'].max_lambda:.2f}, "
+            f"so the bounce limit is {'active' if found['power'].max_lambda > 1.999 else 'not active'}). For "
             f"comfort the softest damping is optimal as in the thesis, but the model's best "
-            f"spring is k = {found['comfort']['k']:.0f} N/m, slightly above k_low: at k_low "
-            f"RMS_a is {soft:.1f} 1/s², {100 * (soft / found['comfort']['rms_a'] - 1):.2f} % "
+            f"spring is k = {found['comfort'].k:.0f} N/m, slightly above k_low: at k_low "
+            f"RMS_a is {soft:.1f} 1/s², {100 * (soft / found['comfort'].rms_a - 1):.2f} % "
             "higher (the thesis reads its optimum off a coarse 8-value grid of k).")
     user_note = (f"Bounce limit 2, k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
                  f"c from R_load 490-10 Ω, 2-9 Hz; at the power optimum max λ = "
-                 f"{found['power']['max_lambda']:.2f}; at (k_low, c(490 Ω)) RMS_a is "
+                 f"{found['power'].max_lambda:.2f}; at (k_low, c(490 Ω)) RMS_a is "
                  f"{soft:.1f} 1/s².")
     return Table("Global optima of eq. 36 (Sec. 3.3.3)",
                  ["goal", "thesis", "k (N/m)", "c (N·s/m)", "R_load (Ω)", "RMS_a (1/s²)",

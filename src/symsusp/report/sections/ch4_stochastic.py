@@ -144,12 +144,12 @@ def _table_4_1():
 def _table_4_2(rig, optima, responses):
     rows = []
     for (key, which), (acc_t, pow_t) in THESIS_TABLE_4_2.items():
-        p = optima[key][which]
+        p = getattr(optima[key], which)
         sim = responses[key][which]
-        rows.append([f"{st.SITUATIONS[key].title}, {which} optimum (k={p['k']:.0f}, "
-                     f"c={p['c']:.0f})", acc_t, p["rms_a"],
-                     p["rms_a"] * math.sqrt(st.THESIS_NORMALISATION), sim["rms_a"], pow_t,
-                     p["E_P"], p["E_P"] * st.THESIS_NORMALISATION, sim["mean_power"]])
+        rows.append([f"{st.SITUATIONS[key].title}, {which} optimum (k={p.k:.0f}, "
+                     f"c={p.c:.0f})", acc_t, p.rms_a,
+                     p.rms_a * math.sqrt(st.THESIS_NORMALISATION), sim["rms_a"], pow_t,
+                     p.E_P, p.E_P * st.THESIS_NORMALISATION, sim["mean_power"]])
     return Table(
         "Performance at the optima, Highway I and City (4.2)",
         ["point", "thesis RMS_a", "symsusp RMS_a (ISO)", "symsusp RMS_a (thesis norm.)",

@@ -94,19 +94,19 @@ def _city_road(outdir, pr, tables, duration=10.0, seed=1):
 
 def _table_row(label, result, linear_band=None, nonlinear_band=None):
     """One sensitivity row: linear and piecewise Δf (Hz), E_p (W), FoM (W·Hz), jump (Hz)."""
-    lin, non = result["linear"], result["nonlinear"]
-    bw_lin = lin["bandwidth_hz"] if linear_band is None else linear_band
-    bw_non = non["bandwidth_hz"] if nonlinear_band is None else nonlinear_band
-    jump = non["up"]["f_jump"]
-    return [label, bw_lin, lin["E_p"], lin["E_p"] * bw_lin, bw_non, non["E_p"],
-            non["E_p"] * bw_non, "none" if jump is None else f"{jump:.2f}"]
+    lin, non = result.linear, result.nonlinear
+    bw_lin = lin.bandwidth_hz if linear_band is None else linear_band
+    bw_non = non.bandwidth_hz if nonlinear_band is None else nonlinear_band
+    jump = non.up.f_jump
+    return [label, bw_lin, lin.E_p, lin.E_p * bw_lin, bw_non, non.E_p,
+            non.E_p * bw_non, "none" if jump is None else f"{jump:.2f}"]
 
 
 def _watts_bands(result):
     """Δf of the linear and piecewise rig from the half-power points of P in W (not P̂)."""
-    c = result["curves"]
-    lin = P.half_power_band(c["f"], c["P_linear"])
-    up, down = P.half_power_band(c["f"], c["P_up"]), P.half_power_band(c["f"], c["P_down"])
+    c = result.curves
+    lin = P.half_power_band(c.f, c.P_linear)
+    up, down = P.half_power_band(c.f, c.P_up), P.half_power_band(c.f, c.P_down)
     return lin["f_high"] - lin["f_low"], up["f_high"] - down["f_low"]
 
 
@@ -134,8 +134,8 @@ def _table_5_2_sensitivity(rig, base):
             _table_row("c_f = 500 N·s/m", at(500.0))]
     grid = (20.0, 50.0, 100.0, 150.0, 200.0, rig.inherent_damping, 300.0, 500.0)
     results = [at(c) for c in grid]
-    ratio = max(r["nonlinear"]["bandwidth_hz"] / r["linear"]["bandwidth_hz"] for r in results)
-    jumps = [r["nonlinear"]["up"]["f_jump"] for r in results]
+    ratio = max(r.nonlinear.bandwidth_hz / r.linear.bandwidth_hz for r in results)
+    jumps = [r.nonlinear.up.f_jump for r in results]
     lowest_jump = min(j for j in jumps if j is not None)
     jump_c_f = [c for c, j in zip(grid, jumps) if j is not None]
     return rows, {"c_f_band": c_f_band, "c_f_coulomb": c_f_coulomb,
@@ -343,7 +343,8 @@ def _table_5_2(outdir, rig, pr, figures, tables, notices):
         th = THESIS_TABLE_5_2[key]
         for j, (q, unit) in enumerate((("bandwidth_hz", "Δf (Hz)"), ("E_p", "E_p (W)"),
                                        ("FoM", "FoM (W·Hz)"))):
-            t_rows.append([f"{label} {unit}", th[j], s_avg[key][q], s_num[key][q]])
+            t_rows.append([f"{label} {unit}", th[j], getattr(getattr(s_avg, key), q),
+                           getattr(getattr(s_num, key), q)])
     title = ("Bandwidth, E_p and FoM, linear vs piecewise (490 Ω, Y = 7 mm, Δ = 4 mm, "
              "2-10 Hz, p_U = p_D = 1/2)")
     columns = ["quantity", "thesis (experiment)", "symsusp averaging",
@@ -363,7 +364,7 @@ def _table_5_2(outdir, rig, pr, figures, tables, notices):
     f12 = math.sqrt((pr.first_stiffness + pr.second_stiffness) / pr.equivalent_mass) / (
         2 * math.pi)
     th_lin, th_non = THESIS_TABLE_5_2["linear"], THESIS_TABLE_5_2["nonlinear"]
-    lin_ep, non_ep = s_avg["linear"]["E_p"], s_avg["nonlinear"]["E_p"]
+    lin_ep, non_ep = s_avg.linear.E_p, s_avg.nonlinear.E_p
     tables.append(Table(
         title, columns, t_rows, thesis="Table 5.2", thesis_columns=(1,), user_note=user_note,
         note=(f"The thesis values are measured on the prototype; symsusp evaluates the model "
@@ -372,7 +373,7 @@ def _table_5_2(outdir, rig, pr, figures, tables, notices):
               f"of P̂ = P/(ωY)² (eqs. 169-170) and E_p the 2-10 Hz mean of P in W (eq. 171). "
               f"The engaged resonance √((k1 + k2)/m_eq)/2π = {f12:.2f} Hz lies at the top of "
               f"the band, so the model's sweep-up peak sits near "
-              f"{s_avg['nonlinear']['up']['f_peak']:.2f} Hz and, at this damping, sweep up "
+              f"{s_avg.nonlinear.up.f_peak:.2f} Hz and, at this damping, sweep up "
               f"and down coincide (no jump). The averaging sweeps jump only for c_f < "
               f"{sens['threshold']:.1f} N·s/m, and then at or above {sens['lowest_jump']:.2f} Hz "
               f"(the lowest sweep-up jump for c_f = {sens['jump_c_f'][0]:g}-"
@@ -404,16 +405,20 @@ def _table_5_2(outdir, rig, pr, figures, tables, notices):
               f"mismatch alone explains the piecewise row (it does not).")))
 
 
+def _foms(pr):
+    """(FoM piecewise, FoM linear), W·Hz, averaging over 2-10 Hz on 801 points."""
+    s = P.summary(pr, 2, 10, points=801)
+    return s.nonlinear.FoM, s.linear.FoM
+
+
 def _fom_figures(outdir, rig, figures, tables):
     """Figs. 5.21-5.22: FoM vs load resistance and clearance (averaging)."""
     Rs = np.array([50, 100, 200, 300, 490, 700, 1000.0])
-    fom_R = np.array([[P.summary(P.PiecewiseRig(rig, load_resistance=R), 2, 10, points=801)[k][
-        "FoM"] for k in ("nonlinear", "linear")] for R in Rs])
+    fom_R = np.array([_foms(P.PiecewiseRig(rig, load_resistance=R)) for R in Rs])
     figures.append(_fig(outdir, "fig_5_21.svg", "FoM vs load resistance (averaging, Y = 7 mm, "
                         "Δ = 4 mm).", "Fig. 5.21", NF.fom_sweep, Rs, fom_R, "R_load (Ω)"))
     gaps = np.array([1, 2, 3, 4, 5, 6, 8.0])
-    fom_g = np.array([[P.summary(P.PiecewiseRig(rig, gap=g * 1e-3), 2, 10, points=801)[k][
-        "FoM"] for k in ("nonlinear", "linear")] for g in gaps])
+    fom_g = np.array([_foms(P.PiecewiseRig(rig, gap=g * 1e-3)) for g in gaps])
     figures.append(_fig(outdir, "fig_5_22.svg", "FoM vs clearance Δ (averaging, 490 Ω, "
                         "Y = 7 mm).", "Fig. 5.22", NF.fom_sweep, gaps, fom_g, "clearance Δ (mm)"))
     tables.append(Table("FoM vs R_load and clearance (averaging)",

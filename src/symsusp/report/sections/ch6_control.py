@@ -213,9 +213,9 @@ def build(outdir, rig, quiet=False) -> Section:
                  "(lower is better).", "Fig. 6.6")
     charts.rms_transmissibility_chart(resp, STRATEGIES, outdir / f66.filename)
     figures += [f65, f66]
-    rms_p = resp["rms_transmissibility"][0]
-    low = resp["frequencies"] < f_n
-    tr = resp["transmissibility"]
+    rms_p = resp.rms_transmissibility[0]
+    low = resp.frequencies < f_n
+    tr = resp.transmissibility
     def mean_ratio(band):   # mean ratio to passive over the band (NaN: band empty)
         if not band.any():
             return np.full(len(STRATEGIES), np.nan)
@@ -224,7 +224,7 @@ def build(outdir, rig, quiet=False) -> Section:
     better_low = [s for s, v in zip(STRATEGIES, ratio_low) if v < 0.99]
     worse_low = [s for s, v in zip(STRATEGIES, ratio_low) if v > 1.01]
     i_mod = STRATEGIES.index("modified-skyhook")
-    mod_worse = resp["frequencies"][tr[i_mod] > tr[0] * (1 + 1e-3)]
+    mod_worse = resp.frequencies[tr[i_mod] > tr[0] * (1 + 1e-3)]
     tables.append(Table(
         "RMS acceleration transmissibility over 2-9 Hz", thesis="Fig. 6.6",
         columns=["strategy", "RMS transmissibility", "change vs passive (%)",
@@ -232,7 +232,7 @@ def build(outdir, rig, quiet=False) -> Section:
                  "mean ratio to passive above f_n"],
         rows=[[s, f"{v:.4f}", f"{100 * (v / rms_p - 1):+.1f}", _ratio_text(lo),
                _ratio_text(hi)]
-              for s, v, lo, hi in zip(STRATEGIES, resp["rms_transmissibility"], ratio_low,
+              for s, v, lo, hi in zip(STRATEGIES, resp.rms_transmissibility, ratio_low,
                                       ratio_high)],
         user_note=(f"Mean ratio to passive below f_n (1 % margin): better "
                    f"{', '.join(better_low) or 'none'}; worse {', '.join(worse_low) or 'none'}"
