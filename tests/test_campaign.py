@@ -1,6 +1,6 @@
 """symsusp.campaign on a Dask LocalCluster: determinism, resume, fault tolerance, CLI.
 
-One small control campaign (2 strategies × 2 load resistances × 2 replicates of 2 s,
+One small control campaign (2 strategies × 2 load resistances × 2 replicates of 3 s,
 one run per task) is computed by a 1-worker cluster as the reference; every other way
 of computing it — 2 workers, an interrupted run resumed, a run whose worker dies
 mid-task, the CLI on an existing scheduler — must give the same dataset.
@@ -30,7 +30,7 @@ SPEC = """
 name = "test-fleet"
 seed = 11
 analysis = "control"
-duration = 2.0
+duration = 3.0
 batch = 1
 [grid]
 strategy = ["passive", "skyhook-onoff"]
@@ -190,11 +190,21 @@ def _toml(path):
     return tomllib.loads(Path(path).read_text())
 
 
-def test_cli_on_a_scheduler_json_and_report(spec_file, reference, client, tmp_path, cli):
+def _main(capsys, *args):
+    """The CLI in this process (``symsusp.cli.main``): exit status, stdout, stderr."""
+    from types import SimpleNamespace
+
+    from symsusp.cli import main
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return SimpleNamespace(returncode=code, stdout=out, stderr=err)
+
+
+def test_cli_on_a_scheduler_json_and_report(spec_file, reference, client, tmp_path, capsys):
     address = client.scheduler.address
     out = tmp_path / "cli"
-    first = cli("campaign", "run", spec_file, "--out", out, "--scheduler", address,
-                "--json")
+    first = _main(capsys, "campaign", "run", spec_file, "--out", out, "--scheduler",
+                  address, "--json")
     assert first.returncode == 0, first.stderr
     data = json.loads(first.stdout)
     assert {k: data[k] for k in ("runs", "computed", "skipped")} == \
@@ -204,11 +214,11 @@ def test_cli_on_a_scheduler_json_and_report(spec_file, reference, client, tmp_pa
     assert bar.startswith("campaign [") and f"{RUNS}/{RUNS} tasks, {RUNS}/{RUNS} runs" in bar
     assert "runs/s" in bar and "ETA 0:00:00" in bar
     _assert_same(out, reference)
-    again = cli("campaign", "run", spec_file, "--out", out, "--json")
+    again = _main(capsys, "campaign", "run", spec_file, "--out", out, "--json")
     assert again.returncode == 0, again.stderr
     assert {k: json.loads(again.stdout)[k] for k in ("computed", "skipped")} == \
         {"computed": 0, "skipped": RUNS}
-    rep = cli("campaign", "report", out, "--json", "--quiet")
+    rep = _main(capsys, "campaign", "report", out, "--json", "--quiet")
     assert rep.returncode == 0, rep.stderr
     summary = json.loads(rep.stdout)
     assert summary["runs"] == RUNS and len(summary["summary"]) == 4
@@ -222,19 +232,20 @@ def test_cli_on_a_scheduler_json_and_report(spec_file, reference, client, tmp_pa
         assert row["peak_stroke_std"] == pytest.approx(abs(values[0] - values[1]) / 2**0.5,
                                                        rel=1e-12)
     assert Path(summary["plot"]).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    text = cli("campaign", "report", out, "--quiet")
+    text = _main(capsys, "campaign", "report", out, "--quiet")
     assert text.returncode == 0 and text.stdout.count("(n=2)") == 4
 
 
-def test_cli_bad_scheduler(spec_file, tmp_path, cli, monkeypatch):
-    monkeypatch.setenv("DASK_DISTRIBUTED__COMM__TIMEOUTS__CONNECT", "1s")
-    out = cli("campaign", "run", spec_file, "--out", tmp_path, "--scheduler",
-              "tcp://127.0.0.1:9")
+def test_cli_bad_scheduler(spec_file, tmp_path, capsys):
+    import dask
+    with dask.config.set({"distributed.comm.timeouts.connect": "1s"}):
+        out = _main(capsys, "campaign", "run", spec_file, "--out", tmp_path, "--scheduler",
+                    "tcp://127.0.0.1:9")
     assert out.returncode == 2 and "Traceback" not in out.stderr
     assert out.stderr.splitlines()[-1].startswith(
         "symsusp: error: --scheduler = 'tcp://127.0.0.1:9': cannot connect")
-    both = cli("campaign", "run", spec_file, "--out", tmp_path, "--scheduler",
-               "tcp://127.0.0.1:9", "--workers", "2")
+    both = _main(capsys, "campaign", "run", spec_file, "--out", tmp_path, "--scheduler",
+                 "tcp://127.0.0.1:9", "--workers", "2")
     assert both.returncode == 2 and both.stderr.startswith("symsusp: error: --workers = 2")
 
 
