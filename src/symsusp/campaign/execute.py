@@ -154,7 +154,8 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     stream : file, optional
         Where the progress bar goes (stderr).
     task : callable
-        ``task(spec, batch, out) -> (batch, rows)`` (default :func:`batch_task`).
+        ``task(spec, batch, out) -> (batch, rows[, cpu_seconds])`` (default
+        :func:`batch_task`).
     client : distributed.Client, optional
         A connected client to use (and leave open) instead of ``workers``/``scheduler``.
 
@@ -193,6 +194,9 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
             client, cluster = _client(workers or os.cpu_count() or 1, scheduler)
         try:
             result["workers"] = _worker_count(client)
+            if not result["workers"] and not quiet:
+                print("campaign: the scheduler has no workers yet; the tasks wait for them",
+                      file=stream or sys.stderr, flush=True)
             bar = ProgressBar(result["runs"], skipped, quiet=quiet, stream=stream,
                               total_tasks=total, done_tasks=total - len(missing))
             failures = []
