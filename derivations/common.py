@@ -3,9 +3,17 @@
 Each parameter is a SymPy symbol with its thesis name (used in LaTeX) and an
 :class:`~symsusp.codegen.Arg` with its spelled-out Python name (used in generated code
 and in rig files), its SI unit, and the range the tests sample it from.
+
+Proof steps of a derivation (an identity SymPy must confirm, a degree, a sign) are
+checked with :func:`require`, which raises :class:`DerivationError`; ``assert`` is not
+used because ``python -O`` strips it.
 """
 
 from __future__ import annotations
+
+import inspect
+import linecache
+from pathlib import Path
 
 import sympy
 
@@ -84,3 +92,37 @@ def args(*names: str) -> tuple[Arg, ...]:
 MOTOR_CHAIN = ("back_emf_constant", "torque_constant", "internal_resistance", "gear_ratio",
                "gearhead_efficiency", "screw_lead", "screw_efficiency")
 """The parameters that set the electrical damping c(R_load), in kernel argument order."""
+
+
+class DerivationError(RuntimeError):
+    """A proof step of a derivation does not hold: generated/ would be wrong."""
+
+
+def require(condition, what: str = "", *, detail=None) -> None:
+    """Raise :class:`DerivationError` unless ``condition`` is true (a derivation's proof step).
+
+    Parameters
+    ----------
+    condition : bool or sympy Boolean
+        The step, e.g. ``sympy.simplify(lhs - rhs) == 0``.
+    what : str, optional
+        What the step establishes; by default the source line of the call.
+    detail : object, optional
+        Values shown in the message (the objects involved).
+
+    Raises
+    ------
+    DerivationError
+        ``derivations/<module>.py:<line> (<function>): proof step failed: <what>``.
+    """
+    if condition:
+        return
+    caller = inspect.currentframe().f_back
+    code = caller.f_code
+    if not what:
+        what = linecache.getline(code.co_filename, caller.f_lineno).strip()
+    message = (f"derivations/{Path(code.co_filename).name}:{caller.f_lineno} "
+               f"({code.co_name}): proof step failed: {what}")
+    if detail is not None:
+        message += f"; detail: {detail!r}"
+    raise DerivationError(message)

@@ -24,6 +24,7 @@ from sympy import Eq, Rational, solve
 from derivations import damper
 from derivations.common import (ARG, MOTOR_CHAIN, R_int, R_load, args, c, c_f, eta_b,
                                 eta_g, k, k_e, k_g, k_t, lead, m, m_i)
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 t, x, y, z = damper.t, damper.x, damper.y, damper.z
@@ -70,7 +71,7 @@ def _electrical():
     c_expr = sympy.factor(force.coeff(zd))
     # The electrical part of F_b is c ż; the current is I; so F_d = (c / (I/ż)) I.
     force_constant = sympy.factor(sympy.simplify(c_expr / current_per_velocity))
-    assert force_constant.free_symbols.isdisjoint({R_int, R_load})
+    require(force_constant.free_symbols.isdisjoint({R_int, R_load}))
     return emf_constant, force_constant, c_expr, sol
 
 
@@ -85,10 +86,10 @@ def controlled_eom():
     eom_z, eom_x = damper.equations_of_motion()
     zt = z.diff(t)
     passive_z = sympy.expand(c * zt)
-    assert sympy.expand(eom_z - eom_z.subs(c, 0)) == passive_z
+    require(sympy.expand(eom_z - eom_z.subs(c, 0)) == passive_z)
     eom_z_ctrl = eom_z.subs(c, 0) + F_d
     passive_x = sympy.expand(c * (x.diff(t) - y.diff(t)))
-    assert sympy.expand(eom_x - eom_x.subs(c, 0)) == passive_x
+    require(sympy.expand(eom_x - eom_x.subs(c, 0)) == passive_x)
     eom_x_ctrl = eom_x.subs(c, 0) + F_d
     return eom_z_ctrl, eom_x_ctrl
 
@@ -103,9 +104,9 @@ def derive() -> Module:
     accel = sympy.simplify(zdd_sol + ydds)                       # a = ẍ = z̈ + ÿ
     # The absolute (x) form gives the same a with x = z + y.
     lin_x = eom_x.subs(x, z + y).doit()
-    assert sympy.simplify(sympy.expand(lin_x - eom_z)) == 0
+    require(sympy.simplify(sympy.expand(lin_x - eom_z)) == 0)
     m_eq = m + m_i
-    assert sympy.simplify(zdd_sol * m_eq + c_f * zds + k * zs + F_d + m * ydds) == 0
+    require(sympy.simplify(zdd_sol * m_eq + c_f * zds + k * zs + F_d + m * ydds) == 0)
 
     # First-order form for one control mode: F_d = α z + β ż + γ ẏ.
     mode_force = alpha * zs + beta * zds + gamma * yds
@@ -114,7 +115,7 @@ def derive() -> Module:
     a22 = sympy.factor(zdd_mode.coeff(zds))
     b_yd = sympy.factor(zdd_mode.coeff(yds))
     b_ydd = sympy.factor(zdd_mode.coeff(ydds))
-    assert sympy.simplify(zdd_mode - (a21 * zs + a22 * zds + b_yd * yds + b_ydd * ydds)) == 0
+    require(sympy.simplify(zdd_mode - (a21 * zs + a22 * zds + b_yd * yds + b_ydd * ydds)) == 0)
 
     # Electrical side for a general F_d: I = F_d / K_F, E_m = K_E ż.
     current = F_d / force_constant
@@ -123,28 +124,28 @@ def derive() -> Module:
     internal_loss = sympy.factor(current**2 * R_int)
     mech_power = F_d * zds
     conversion = sympy.factor(sympy.simplify(mech_power - emf * current))
-    assert sympy.simplify(conversion.subs(k_e, k_t)) == 0
+    require(sympy.simplify(conversion.subs(k_e, k_t)) == 0)
     # Synthesised load resistance: the R_load for which a passive resistor gives F_d.
     r_synth = sympy.simplify(emf / current - R_int)
     # Eq. 183: c_sky realised by R_load; eq. 184: I_ref for F_d = c_sky ż.
     r_183 = solve(Eq(c_expr, c_sky), R_load)[0]
-    assert sympy.simplify(r_synth.subs(F_d, c_sky * zds) - r_183) == 0
+    require(sympy.simplify(r_synth.subs(F_d, c_sky * zds) - r_183) == 0)
     printed_183 = k_e * k_t * k_g**2 * eta_g**2 / (c_sky * damper.d**2 * eta_b**2) - R_int
-    assert sympy.simplify(r_183 - printed_183) == 0
+    require(sympy.simplify(r_183 - printed_183) == 0)
     i_ref_printed = k_e * k_g * eta_g * zds / ((R_int + R_load) * damper.d * eta_b)
-    assert sympy.simplify(i_ref_printed.subs(R_load, r_183)
-                          - current.subs(F_d, c_sky * zds)) == 0
+    require(sympy.simplify(i_ref_printed.subs(R_load, r_183)
+                           - current.subs(F_d, c_sky * zds)) == 0)
     # Eq. 186: generated power of a passive load; equals Ch. 2 P_inst = I² R_load.
     p_gen = sympy.factor((emf / (R_int + R_load))**2 * R_load)
     i_passive = emf / (R_int + R_load)
-    assert sympy.simplify(p_gen - terminal_power.subs(F_d, c_expr * zds)) == 0
-    assert sympy.simplify(i_passive - current.subs(F_d, c_expr * zds)) == 0
+    require(sympy.simplify(p_gen - terminal_power.subs(F_d, c_expr * zds)) == 0)
+    require(sympy.simplify(i_passive - current.subs(F_d, c_expr * zds)) == 0)
     # Eq. 189 (printed): P_d = F_d^- ż = -c_sky ż²; the battery actually supplies
     # -(E_m I - I² R_int) for F_d^- = -c_sky ż, i.e. P_d plus the R_int loss (k_e = k_t).
     battery_draw = sympy.factor(-terminal_power.subs(F_d, -c_sky * zds))
     p_d = -c_sky * zds**2
     extra = sympy.simplify((battery_draw + p_d).subs(k_e, k_t))
-    assert sympy.simplify(extra - internal_loss.subs(F_d, -c_sky * zds).subs(k_e, k_t)) == 0
+    require(sympy.simplify(extra - internal_loss.subs(F_d, -c_sky * zds).subs(k_e, k_t)) == 0)
 
     # Power balance of the rig (Newton times ẋ).
     e_mech = (Rational(1, 2) * m * (z.diff(t) + y.diff(t))**2
@@ -153,7 +154,7 @@ def derive() -> Module:
     xdd = z_acc + y.diff(t, 2)
     balance = (e_mech.diff(t) - (m * xdd * y.diff(t) - c_f * z.diff(t)**2
                                  - F_d * z.diff(t)))
-    assert sympy.simplify(balance.subs(z.diff(t, 2), z_acc)) == 0
+    require(sympy.simplify(balance.subs(z.diff(t, 2), z_acc)) == 0)
     e_mech_s = e_mech.subs({z.diff(t): zds, y.diff(t): yds, z: zs})
 
     mc = args(*MOTOR_CHAIN)

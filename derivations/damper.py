@@ -16,6 +16,7 @@ from sympy import Eq, Function, Rational, solve, sqrt
 from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args, c,
                                 c_eq, c_f, eta_b, eta_g, k, k_e, k_g, k_t, lead, m, m_eq,
                                 m_i)
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 t = sympy.Symbol("t", real=True)
@@ -56,7 +57,7 @@ def derive() -> Module:
     force = sympy.expand(sol[F_b])
     c_expr = sympy.factor(force.coeff(zd))                # eq. 14
     inertance = sympy.factor(force.coeff(zdd))            # eq. 16/44
-    assert sympy.simplify(force - c_expr * zd - inertance * zdd) == 0
+    require(sympy.simplify(force - c_expr * zd - inertance * zdd) == 0)
     current = sympy.factor(sol[I])                        # eq. 27
     emf = sympy.factor(sol[E_m])
     v_load = sympy.factor(current * R_load)               # terminal voltage I·R_load
@@ -76,12 +77,12 @@ def derive() -> Module:
                     for e in equations_of_motion())
     # Collect: z form  m_eq z̈ + c_eq ż + k z = -m ÿ
     zdd_coef = sympy.factor(eom_z.coeff(z.diff(t, 2)))
-    assert sympy.simplify(zdd_coef - (m + inertance)) == 0
-    assert sympy.simplify(eom_z.coeff(z.diff(t)) - (c_f + c_expr)) == 0
-    assert sympy.simplify(eom_z.coeff(y.diff(t, 2)) - m) == 0
+    require(sympy.simplify(zdd_coef - (m + inertance)) == 0)
+    require(sympy.simplify(eom_z.coeff(z.diff(t)) - (c_f + c_expr)) == 0)
+    require(sympy.simplify(eom_z.coeff(y.diff(t, 2)) - m) == 0)
     # x form  m_eq ẍ + c_eq ẋ + k x = m' ÿ + c_eq ẏ + k y
-    assert sympy.simplify(eom_x.coeff(x.diff(t, 2)) - (m + inertance)) == 0
-    assert sympy.simplify(eom_x.coeff(y.diff(t, 2)) + inertance) == 0
+    require(sympy.simplify(eom_x.coeff(x.diff(t, 2)) - (m + inertance)) == 0)
+    require(sympy.simplify(eom_x.coeff(y.diff(t, 2)) + inertance) == 0)
 
     mc = args(*MOTOR_CHAIN)
     inertia_args = args("motor_inertia", "gearhead_inertia", "screw_inertia", "gear_ratio",
@@ -128,8 +129,8 @@ def derive() -> Module:
 
     printed_inertance = (J_m * k_g**2 * eta_g**2 + J_g + J_b) / (d**2 * eta_b**2)
     printed_c = k_e * k_t * k_g**2 * eta_g**2 / ((R_int + R_load) * d**2 * eta_b**2)
-    assert sympy.simplify(inertance - printed_inertance) == 0
-    assert sympy.simplify(c_expr - printed_c) == 0
+    require(sympy.simplify(inertance - printed_inertance) == 0)
+    require(sympy.simplify(c_expr - printed_c) == 0)
     d_sym = sympy.Symbol("d", positive=True)
     to_d = {lead: 2 * sympy.pi * d_sym}
     F = sympy.Symbol("F_b")

@@ -19,6 +19,7 @@ from sympy import Function, I, Rational, cos, exp, sin, sqrt
 
 from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args,
                                 eta_b, eta_g, k, k_e, k_g, k_t, lead, m)
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 t = sympy.Symbol("t", real=True)
@@ -116,14 +117,14 @@ def multiple_scales():
     series = sympy.expand(lhs)
     order0 = series.coeff(eps, 0)
     order1 = series.coeff(eps, 1)
-    assert sympy.simplify(order0 - (u0.diff(T0, 2) + u0)) == 0                # eq. 99
+    require(sympy.simplify(order0 - (u0.diff(T0, 2) + u0)) == 0)                # eq. 99
     # Order ε: D0² u1 + u1 = rhs (eq. 100)
     rhs1 = sympy.expand(-(order1 - u1.diff(T0, 2) - u1))
     # u0 = A e^{iT0} + Ā e^{-iT0} (eq. 101). A, Ā, A' as symbols; E stands for e^{iT0}.
     A = Function("A")(T1)
     Ab = Function("Abar")(T1)
     u0_sol = A * exp(I * T0) + Ab * exp(-I * T0)
-    assert sympy.simplify(u0_sol.diff(T0, 2) + u0_sol) == 0
+    require(sympy.simplify(u0_sol.diff(T0, 2) + u0_sol) == 0)
     rhs1 = rhs1.subs(u0, u0_sol).doit()
     As, Abs_, Ap, Abp, E = sympy.symbols("A Abar Aprime Abarprime E")
     rhs1 = rhs1.subs({A.diff(T1): Ap, Ab.diff(T1): Abp}).subs({A: As, Ab: Abs_})
@@ -160,14 +161,14 @@ def cubic_stiffness(circ, F_b, zdd):
     k_N = sympy.factor(F_b.coeff(zs, 3))                                      # Table 5.1
     c_el = sympy.factor(F_b.coeff(zds))
     m_in = sympy.factor(F_b.coeff(zdd))
-    assert sympy.simplify(F_b - k_N * zs**3 - c_el * zds - m_in * zdd) == 0
+    require(sympy.simplify(F_b - k_N * zs**3 - c_el * zds - m_in * zdd) == 0)
     printed_kN = (R_load * alpha_N * k_t * k_e**3 * k_g**4 * eta_g**4
                   / ((R_int + R_load) * d**4 * eta_b**4))
-    assert sympy.simplify(k_N - printed_kN) == 0
+    require(sympy.simplify(k_N - printed_kN) == 0)
     theta = circ["theta"]
     printed_I = (k_e * k_g * eta_g * theta.diff(t) / (R_int + R_load)
                  + R_load * alpha_N * k_e**3 * k_g**3 * eta_g**3 * theta**3 / (R_int + R_load))
-    assert sympy.simplify(circ["current"] - printed_I) == 0                   # eq. 77
+    require(sympy.simplify(circ["current"] - printed_I) == 0)                   # eq. 77
 
     return k_N
 
@@ -185,13 +186,13 @@ def nondimensional_motion():
     zeta = sympy.simplify(nd.coeff(uf.diff(tstar)) / 2)                       # eq. 84
     cubic = sympy.simplify(nd.coeff(uf**3))
     forcing_amp = sympy.simplify(-nd.coeff(cos(om / omega0 * tstar)) / (om / omega0)**2)
-    assert sympy.simplify(nd.coeff(uf.diff(tstar, 2)) - 1) == 0
+    require(sympy.simplify(nd.coeff(uf.diff(tstar, 2)) - 1) == 0)
     mu_expr = zeta / eps                                                      # eq. 91
     kstar_expr = cubic / eps                                                  # eq. 89
     f_expr = forcing_amp / eps                                                # F* = ε f
-    assert sympy.simplify(zeta - c_eq / (2 * sqrt(m_eq * k))) == 0
-    assert sympy.simplify(kstar_expr - kN / k * z0**2 / eps) == 0
-    assert sympy.simplify(forcing_amp - m * Yb / (m_eq * z0)) == 0
+    require(sympy.simplify(zeta - c_eq / (2 * sqrt(m_eq * k))) == 0)
+    require(sympy.simplify(kstar_expr - kN / k * z0**2 / eps) == 0)
+    require(sympy.simplify(forcing_amp - m * Yb / (m_eq * z0)) == 0)
     return {"omega0": omega0, "zeta": zeta, "mu": mu_expr, "kstar": kstar_expr,
             "f": f_expr}
 
@@ -202,8 +203,8 @@ def steady_state(ms):
     a_prime, gamma_prime = ms["a_prime"], ms["gamma_prime"]
     printed_ap = -mu * a + f / 2 * sin(gamma)
     printed_gp = (sigma * a - Rational(3, 8) * kstar * a**3 + f / 2 * cos(gamma)) / a
-    assert sympy.simplify(a_prime - printed_ap) == 0                          # eq. 110
-    assert sympy.simplify(gamma_prime - printed_gp) == 0                      # eq. 111
+    require(sympy.simplify(a_prime - printed_ap) == 0)                          # eq. 110
+    require(sympy.simplify(gamma_prime - printed_gp) == 0)                      # eq. 111
     # Steady state (112-113): a' = γ' = 0 → sin γ, cos γ; sin² + cos² = 1 → σ(a) (114)
     sg, cg = sympy.symbols("s_gamma c_gamma", real=True)
     ss = sympy.solve([a_prime.subs(sin(gamma), sg),
@@ -215,19 +216,19 @@ def steady_state(ms):
     width = sqrt(f**2 / (4 * a**2) - mu**2)
     plus = [r for r in sig_roots if sympy.simplify(r - (backbone + width)) == 0]
     minus = [r for r in sig_roots if sympy.simplify(r - (backbone - width)) == 0]
-    assert len(plus) == 1 and len(minus) == 1                                 # eq. 114
+    require(len(plus) == 1 and len(minus) == 1)                                 # eq. 114
     sigma_plus, sigma_minus = backbone + width, backbone - width
     # The same relation as a cubic in a² (all steady amplitudes at a given σ)
     A2 = sympy.Symbol("A2", positive=True)
     cubic_a2 = sympy.Poly(sympy.expand((ss[sg]**2 + ss[cg]**2 - 1) * f**2 / 4)
                           .subs(a, sqrt(A2)), A2)
-    assert cubic_a2.degree() == 3
+    require(cubic_a2.degree() == 3)
     cubic_coeffs = cubic_a2.all_coeffs()
     # Phase relation (115): a from 112 into 113
     a_of_gamma = sympy.solve(a_prime, a)[0]
     sigma_of_gamma = sympy.solve(gamma_prime.subs(a, a_of_gamma), sigma)[0]
     printed_115 = 3 * kstar * f**2 / (32 * mu**2) * sin(gamma)**2 - mu * sympy.cot(gamma)
-    assert sympy.simplify(sympy.expand_trig(sigma_of_gamma - printed_115)) == 0
+    require(sympy.simplify(sympy.expand_trig(sigma_of_gamma - printed_115)) == 0)
     gamma_ss = sympy.atan2(ss[sg], ss[cg])
     return {"a_prime": a_prime, "gamma_prime": gamma_prime, "ss": ss, "sg": sg, "cg": cg,
             "sigma_plus": sigma_plus, "sigma_minus": sigma_minus,
@@ -245,13 +246,13 @@ def stability(st):
     Jss = Jac.subs({sin(gamma): ss[sg], cos(gamma): ss[cg]}).applyfunc(sympy.simplify)
     printed_J = sympy.Matrix([[-mu, -a * (sigma - Rational(3, 8) * kstar * a**2)],
                               [(sigma - Rational(9, 8) * kstar * a**2) / a, -mu]])
-    assert (Jss - printed_J).applyfunc(sympy.simplify) == sympy.zeros(2, 2)
+    require((Jss - printed_J).applyfunc(sympy.simplify) == sympy.zeros(2, 2))
     lam = sympy.Symbol("lambda")
     char = sympy.expand((Jss - lam * sympy.eye(2)).det())
     discriminant = sympy.expand(char.subs(lam, 0) - mu**2) + mu**2            # det J
     printed_122 = mu**2 + (sigma - Rational(3, 8) * kstar * a**2) * (
         sigma - Rational(9, 8) * kstar * a**2)
-    assert sympy.simplify(discriminant - printed_122) == 0
+    require(sympy.simplify(discriminant - printed_122) == 0)
     return discriminant
 
 
@@ -261,7 +262,7 @@ def first_order_solution(ms):
     w = 1 + eps * sigma
     u1_t = u1.subs(ms["beta"], sigma * eps * tt - gamma).subs(ms["T0"], tt)
     u1_t = sympy.simplify(u1_t)
-    assert sympy.simplify(u1_t - kstar * a**3 / 32 * cos(3 * w * tt - 3 * gamma)) == 0
+    require(sympy.simplify(u1_t - kstar * a**3 / 32 * cos(3 * w * tt - 3 * gamma)) == 0)
     u_first = a * cos(w * tt - gamma) + eps * u1_t
 
     return u_first
@@ -276,7 +277,7 @@ def spring_vs_inductor(circ):
     V_ind = sympy.expand(circ["voltage"].subs(to_z))
     I_spr = sympy.expand(E_z / (R_int + R_load))               # R_load only (Ch. 2)
     V_spr = sympy.expand(I_spr * R_load)
-    assert sympy.simplify(V_ind - (E_z - I_ind * R_int)) == 0                 # eq. 124
+    require(sympy.simplify(V_ind - (E_z - I_ind * R_int)) == 0)                 # eq. 124
     P_spr = sympy.expand(V_spr * I_spr)                                       # eq. 125
     P_ind = sympy.expand(V_ind * I_ind)
     # Average over one period of z = A cos(ωt − γ) (eqs. 126-127)
@@ -295,14 +296,14 @@ def spring_vs_inductor(circ):
     printed_avg_spr = R_load * K**2 * om**2 * Amp**2 / (2 * (R_int + R_load)**2 * d**2 * eta_b**2)
     printed_avg_ind = printed_avg_spr - 5 * R_int * R_load**2 * alpha_N**2 * K**6 * Amp**6 / (
         16 * (R_int + R_load)**2 * d**6 * eta_b**6)
-    assert sympy.simplify(Pavg_spr - printed_avg_spr) == 0
-    assert sympy.simplify(Pavg_ind - printed_avg_ind) == 0
+    require(sympy.simplify(Pavg_spr - printed_avg_spr) == 0)
+    require(sympy.simplify(Pavg_ind - printed_avg_ind) == 0)
     printed_Pind = (R_load * K**2 * zds**2 / ((R_int + R_load)**2 * d**2 * eta_b**2)
                     + alpha_N * R_load * (R_load - R_int) * K**4 * zs**3 * zds
                     / ((R_int + R_load)**2 * d**4 * eta_b**4)
                     - R_int * R_load**2 * alpha_N**2 * K**6 * zs**6
                     / ((R_int + R_load)**2 * d**6 * eta_b**6))
-    assert sympy.simplify(P_ind - printed_Pind) == 0
+    require(sympy.simplify(P_ind - printed_Pind) == 0)
     # The power the inductor costs: P_spr − P_ind = R_int R_load² α² φ⁶/(…)² − α R_load
     # (R_load − R_int) E φ³/(…)²; the second term is d(φ⁴)/dt: zero mean on any periodic z.
     deficit = sympy.factor(sympy.expand(P_spr - P_ind))

@@ -1,7 +1,8 @@
 """Chapter 3 (and 2.3.2-2.3.4): harmonic base excitation, transmissibilities, band indices.
 
 Starting point: the Laplace-transform transfer functions X/Y and Z/Y of
-:func:`derivations.damper.transfer_functions` (obtained from the equations of motion).
+:func:`derivations.models.rig.transfer_functions` (the model engine on the rig model,
+checked against the Laplace transform of the equation of motion).
 Substituting s = iω gives the complex frequency responses; their squared magnitudes
 are rational functions of ω² with the common denominator
 
@@ -24,7 +25,9 @@ from sympy import I, Rational, atan, integrate, pi, sqrt
 from derivations.common import ARG, c, c_f, c_h, k, m, m_i, omega
 from derivations.common import c_eq as c_total
 from derivations.common import m_eq as m_total
-from derivations.damper import s, transfer_functions
+from derivations.damper import s
+from derivations.models.rig import transfer_functions
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 _pos = {"positive": True, "real": True}
@@ -110,7 +113,7 @@ def in_sigma(expr):
     S = sympy.Symbol("S", positive=True)
     num_s = sympy.expand(num.subs(to_sigma)).subs(S, sigma)
     den_s = sympy.expand(den.subs(to_sigma)).subs(S, sigma)
-    assert not sympy.expand(num_s).has(sqrt(sigma)) and num_s.is_polynomial(sigma)
+    require(not sympy.expand(num_s).has(sqrt(sigma)) and num_s.is_polynomial(sigma))
     return sympy.Poly(num_s, sigma), sympy.Poly(den_s, sigma)
 
 
@@ -128,11 +131,11 @@ def antiderivative_F(root):
     """
     r = sympy.Symbol("r", positive=True)
     anti = integrate(1 / (omega**2 + r**2), omega)
-    assert sympy.simplify(anti - atan(omega / r) / r) == 0
+    require(sympy.simplify(anti - atan(omega / r) / r) == 0)
     two_ends = anti.subs(omega, omega_high) - anti.subs(omega, omega_low)
     merged = atan((omega_high - omega_low) * r / (r**2 + omega_high * omega_low)) / r
-    assert sympy.simplify(sympy.expand_trig(sympy.tan(two_ends * r))
-                          - sympy.tan(merged * r)) == 0
+    require(sympy.simplify(sympy.expand_trig(sympy.tan(two_ends * r))
+                           - sympy.tan(merged * r)) == 0)
     rng_points = [(3 + 2j, 5.0, 40.0), (-200 + 1e-3j, 2.0, 90.0), (-1e4 - 5j, 1.0, 30.0),
                   (500 + 900j, 10.0, 11.0), (-0.5 - 40j, 0.5, 200.0)]
     for sig, lo, hi in rng_points:
@@ -140,7 +143,7 @@ def antiderivative_F(root):
         rr_n = sympy.sqrt(-sympy.nsimplify(sig))
         lhs = (sympy.atan(hi / rr_n) - sympy.atan(lo / rr_n)).evalf(30)
         rhs = sympy.atan((hi - lo) * rr_n / (-sympy.nsimplify(sig) + hi * lo)).evalf(30)
-        assert abs(complex(lhs - rhs)) < 1e-25, (sig, lhs, rhs)
+        require(abs(complex(lhs - rhs)) < 1e-25, detail=(sig, lhs, rhs))
     rr = sqrt(-root)
     return merged.subs(r, rr).subs(rr**2, -root)
 
@@ -161,7 +164,7 @@ def display(expr):
     e = e.subs(sympy.expand(delta_display()), DELTA)
     back = {m_total: m + m_i, c_total: c_f + c, DELTA: sympy.expand((k - m_eq * omega**2)**2
                                                                       + c_eq**2 * omega**2)}
-    assert sympy.simplify(e.subs(back) - sympy.sympify(expr).subs(c_total, c_f + c)) == 0
+    require(sympy.simplify(e.subs(back) - sympy.sympify(expr).subs(c_total, c_f + c)) == 0)
     return e
 
 
@@ -197,7 +200,7 @@ def conjugate_divided_differences():
         sub = dict(zip((omega_low, omega_high, p, q), map(sympy.nsimplify, vals)))
         for mine, ref in ((dd_F, ref_F), (dd_H, ref_H)):
             a, b = complex(mine.subs(sub).evalf(30)), complex(ref.subs(sub).evalf(30))
-            assert abs(a - b) <= 1e-25 * abs(b), (vals, a, b)
+            require(abs(a - b) <= 1e-25 * abs(b), detail=(vals, a, b))
     return dd_F, dd_H
 
 
@@ -208,23 +211,23 @@ def derive() -> Module:
 
     # Check: the magnitudes are the eq.-40/43 forms the thesis should have printed.
     den = (k - m_eq * omega**2)**2 + c_eq**2 * omega**2
-    assert sympy.simplify(a2 - omega**4 * ((k - m_i * omega**2)**2 + c_eq**2 * omega**2) / den) == 0
-    assert sympy.simplify(lam2 - m**2 * omega**4 / den) == 0
-    assert sympy.simplify(v2 - m**2 * omega**6 / den) == 0
+    require(sympy.simplify(a2 - omega**4 * ((k - m_i * omega**2)**2 + c_eq**2 * omega**2) / den) == 0)
+    require(sympy.simplify(lam2 - m**2 * omega**4 / den) == 0)
+    require(sympy.simplify(v2 - m**2 * omega**6 / den) == 0)
 
     # -- band integrals ------------------------------------------------------------------
     D = in_sigma(sympy.factor(lam2.subs(c, c_total - c_f)))[1]
     D_lead = D.LC()
     roots = sympy.solve(D_of_plant := sympy.expand(D.as_expr().subs(c_total, c_f + c)), sigma)
-    assert len(roots) == 2
+    require(len(roots) == 2)
     s1, s2 = roots
     mean_root = sympy.factor(sympy.simplify((s1 + s2) / 2))
     half_diff = sympy.simplify((s1 - s2) / 2)
     # δ² in a form that is exact in complex arithmetic: δ = √(δ²) (principal branch).
     half_sq = sympy.factor(sympy.expand(half_diff**2))
     half_diff = sqrt(half_sq)
-    assert sympy.simplify(sympy.expand(D_lead * (sigma - mean_root - half_diff)
-                                       * (sigma - mean_root + half_diff)) - D_of_plant) == 0
+    require(sympy.simplify(sympy.expand(D_lead * (sigma - mean_root - half_diff)
+                                        * (sigma - mean_root + half_diff)) - D_of_plant) == 0)
 
     F = antiderivative_F
     dd_conj = conjugate_divided_differences()
@@ -235,7 +238,7 @@ def derive() -> Module:
     dd_exact = {name: (g(s_one) - g(s_two)) / (s_one - s_two)
                 for name, g in (("F", F), ("H", Hfun))}
     product = sympy.factor(sympy.simplify(s1 * s2))
-    assert sympy.simplify(product - (k / m_eq)**2) == 0
+    require(sympy.simplify(product - (k / m_eq)**2) == 0)
     # Taylor form about the midpoint for coalescing roots: g' + δ² g'''/6 + δ⁴ g⁽⁵⁾/120
     x = sympy.Symbol("x")
     dd_taylor = {}
@@ -249,7 +252,7 @@ def derive() -> Module:
 
     M = sympy.Symbol("M", positive=True)                 # m_eq, restored at the end
     D_M = sympy.Poly(sympy.expand(D.as_expr().subs(m, M - m_i)), sigma)
-    assert not D_M.as_expr().has(m) and not D_M.as_expr().has(m_i)
+    require(not D_M.as_expr().has(m) and not D_M.as_expr().has(m_i))
 
     def band_mean(expr):
         """Mean of an even rational function of ω over the band, from dd_F, dd_H.
@@ -258,18 +261,18 @@ def derive() -> Module:
         the numerator needs, which keeps the kernel short.
         """
         expr = sympy.factor(expr.subs(to_total))
-        assert not expr.has(c_f)
+        require(not expr.has(c_f))
         candidates = [sympy.factor(expr.subs(m, M - m_i)), sympy.factor(expr.subs(m_i, M - m))]
         expr = min(candidates, key=sympy.count_ops)
         num, den_p = in_sigma(expr)
         kappa = sympy.cancel(den_p.as_expr() / D_M.as_expr())   # e.g. the ½ of p
-        assert not kappa.has(sigma)
+        require(not kappa.has(sigma))
         num = sympy.Poly(sympy.expand(num.as_expr() / kappa), sigma, field=True)
         quotient, remainder = sympy.div(num, sympy.Poly(D_M.as_expr(), sigma, field=True))
         poly_part = sum(sympy.factor(coef) * (omega_high**(2 * n + 1) - omega_low**(2 * n + 1))
                         / (2 * n + 1) for (n,), coef in quotient.terms())
-        assert sympy.simplify(poly_part - integrate(quotient.as_expr().subs(sigma, omega**2),
-                                                    (omega, omega_low, omega_high))) == 0
+        require(sympy.simplify(poly_part - integrate(quotient.as_expr().subs(sigma, omega**2),
+                                                     (omega, omega_low, omega_high))) == 0)
         r1 = sympy.factor(remainder.coeff_monomial(sigma))
         r0 = sympy.factor(remainder.coeff_monomial(1))
         # ∫ (r1 σ + r0)/D dω = (r1 J1 + r0 J0),  J0 = dd_F/m_eq², J1 = dd_H/m_eq²
@@ -277,8 +280,8 @@ def derive() -> Module:
         result = (total / (omega_high - omega_low)).xreplace({M: m + m_i})
         parts[0] = tuple(sympy.factor(x.xreplace({M: m_total}))
                          for x in (quotient.as_expr(), r1, r0))
-        assert sympy.cancel(quotient.as_expr() * D_M.as_expr() + remainder.as_expr()
-                            - num.as_expr()) == 0
+        require(sympy.cancel(quotient.as_expr() * D_M.as_expr() + remainder.as_expr()
+                             - num.as_expr()) == 0)
         return result
 
     parts = [None]
@@ -293,8 +296,8 @@ def derive() -> Module:
     stationary = sympy.solve(sympy.numer(sympy.together(sympy.diff(lam2, omega))), omega)
     interior = [w for w in stationary if w != 0]
     w_star_sq = sympy.factor(sympy.simplify(interior[0]**2))
-    assert all(sympy.simplify(w**2 - w_star_sq) == 0 for w in interior)
-    assert sympy.simplify(w_star_sq - 2 * k**2 / (2 * k * m_eq - c_eq**2)) == 0
+    require(all(sympy.simplify(w**2 - w_star_sq) == 0 for w in interior))
+    require(sympy.simplify(w_star_sq - 2 * k**2 / (2 * k * m_eq - c_eq**2)) == 0)
     lam_peak_sq = sympy.factor(sympy.simplify(lam2.subs(omega, sqrt(w_star_sq))))
 
     # -- energies per steady-state cycle (eqs. 19-23) --------------------------------------
@@ -318,7 +321,7 @@ def derive() -> Module:
     W_in = sympy.factor(sympy.simplify(W_in))
     Z0_sq = lam2 * amplitude**2
     balance = sympy.simplify(W_in - (E_c + E_f).subs(Z0, sqrt(Z0_sq)))
-    assert balance == 0, balance
+    require(balance == 0, detail=balance)
     energies = {name: sympy.factor(sympy.simplify(e.subs(Z0, sqrt(Z0_sq))))
                 for name, e in (("E_c", E_c), ("E_f", E_f), ("E_k", E_k))}
     E_all = energies["E_c"] + energies["E_f"] + energies["E_k"]

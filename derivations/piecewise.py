@@ -16,6 +16,7 @@ from sympy import asin, cos, pi, sin, sqrt
 
 from derivations.common import (ARG, R_int, R_load, args, c, eta_b, eta_g,
                                 k_e, k_g, k_t, lead, m, omega)
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 _p = {"positive": True}
@@ -79,7 +80,7 @@ def least_squares_fit():
     numer = sympy.numer(sympy.together(sympy.diff(m_r, r)))
     roots = [rt for rt in sympy.solve(numer, r) if rt.is_real and 0 < rt < 1]
     best = min(roots, key=lambda rt: m_r.subs(r, rt).evalf(30))
-    assert sympy.diff(m_r, r, 2).subs(r, best).evalf() > 0                  # a minimum
+    require(sympy.diff(m_r, r, 2).subs(r, best).evalf() > 0)                  # a minimum
     kap1 = sympy.radsimp(sympy.simplify((sol[k1].subs(scale) / (kN * xm**2)).subs(r, best)))
     kap2 = sympy.radsimp(sympy.simplify((sol[k2].subs(scale) / (kN * xm**2)).subs(r, best)))
     return {"k1": sol[k1], "k2": sol[k2], "mse": mse, "ratio": sympy.radsimp(best),
@@ -133,8 +134,8 @@ def response(av):
     printed_151 = -(zeta1 * a + rho * w * sin(beta) / 2)
     printed_152 = (-(a / w * (w**2 - 1) + rho * w * cos(beta)) / 2
                    + w21**2 * a / (2 * pi * w) * (pi - 2 * phi0 - sin(2 * phi0)))
-    assert sympy.simplify(a_rate - printed_151) == 0
-    assert sympy.simplify(sympy.expand_trig(ab_rate - printed_152)) == 0
+    require(sympy.simplify(a_rate - printed_151) == 0)
+    require(sympy.simplify(sympy.expand_trig(ab_rate - printed_152)) == 0)
     # φ0 = asin(δ/a): sin φ0 = δ/a, cos φ0 = √(1 − δ²/a²) (eq. 150)
     on_a = {phi0: asin(delta / a)}
     a_rate_d = a_rate.subs(on_a)
@@ -149,7 +150,7 @@ def response(av):
     quad = sympy.expand(sympy.expand_trig(quad).subs(w, sqrt(W)))
     quad = sympy.expand(quad.subs(sin(phi0), delta / a))
     poly = sympy.Poly(quad, W)
-    assert poly.degree() == 2
+    require(poly.degree() == 2)
     C2, C1, C0 = poly.all_coeffs()
     H1 = pi * w21**2 + pi - 2 * w21**2 * phi0                                 # printed 156
     H2 = -2 * delta * w21**2 * cos(phi0)                                      # printed 157
@@ -162,16 +163,16 @@ def response(av):
     def same(expr, printed):
         diff = sympy.expand(expr - scale * printed).subs(cos(phi0), sqrt(1 - delta**2 / a**2))
         return sympy.simplify(diff) == 0
-    assert same(C2, H3) and same(C1, H4) and same(C0, H5)
+    require(same(C2, H3) and same(C1, H4) and same(C0, H5))
     H = {n: sympy.simplify(h.subs(on_a)) for n, h in
          (("H1", H1), ("H2", H2), ("H3", H3), ("H4", H4), ("H5", H5))}
     disc = H["H4"]**2 - 4 * H["H3"] * H["H5"]                                 # eq. 161
     # Phase (163) with the quadrant: sin β and cos β from 153-154 (sin β < 0)
     beta_ss = sympy.atan2(ss[sb], ss[cb]).subs(on_a)
     printed_tan = 2 * zeta1 * a * pi * w / (a * pi * w**2 - a * H1 - H2)
-    assert sympy.simplify(sympy.expand_trig((ss[sb] / ss[cb]).subs(sin(phi0), delta / a)
-                                            - printed_tan).subs(
-        cos(phi0), sqrt(1 - delta**2 / a**2))) == 0
+    require(sympy.simplify(sympy.expand_trig((ss[sb] / ss[cb]).subs(sin(phi0), delta / a)
+                                             - printed_tan).subs(
+         cos(phi0), sqrt(1 - delta**2 / a**2))) == 0)
     return {"on_a": on_a, "a_rate": a_rate_d, "beta_rate": beta_rate_d, "ss": ss, "sb": sb,
             "cb": cb, "W": W, "quad": quad, "scale": scale, "H": H, "H3": H3, "H4": H4,
             "H1": H1, "H2": H2, "disc": disc, "beta": beta_ss}
@@ -193,9 +194,9 @@ def stability(r):
                                + s_**3 / sqrt(1 - s_**2))                     # printed 166
     printed_J = sympy.Matrix([[-zeta1, a * p_pr], [-(p_pr + q_pr) / a, -zeta1]])
     jdiff = (Jss - printed_J).applyfunc(sympy.simplify)
-    assert jdiff == sympy.zeros(2, 2)
+    require(jdiff == sympy.zeros(2, 2))
     det_J = sympy.simplify(Jss.det())
-    assert sympy.simplify(det_J - (zeta1**2 + p_pr * (p_pr + q_pr))) == 0     # eq. 167
+    require(sympy.simplify(det_J - (zeta1**2 + p_pr * (p_pr + q_pr))) == 0)     # eq. 167
     trace_J = sympy.simplify(Jss.trace())
     return {"p": p_pr, "q": q_pr, "det": det_J, "trace": trace_J}
 
@@ -205,8 +206,8 @@ def free_response(r):
     ss, sb, cb = r["ss"], r["sb"], r["cb"]
     lin_sin = ss[sb]
     a_lin = rho * w**2 / sqrt((1 - w**2)**2 + (2 * zeta1 * w)**2)
-    assert sympy.simplify(sympy.expand_trig(
-        (ss[sb]**2 + ss[cb]**2 - 1).subs(phi0, pi / 2).subs(a, a_lin))) == 0
+    require(sympy.simplify(sympy.expand_trig(
+         (ss[sb]**2 + ss[cb]**2 - 1).subs(phi0, pi / 2).subs(a, a_lin))) == 0)
     beta_lin = sympy.atan2(lin_sin, ss[cb].subs(phi0, pi / 2))
 
     return {"amplitude": a_lin, "phase": beta_lin.subs(a, a_lin)}
@@ -224,11 +225,11 @@ def nondimensional_motion():
     nd = sympy.expand(eom_free / (m_eq * w1**2 * Yb))
     zeta1_expr = sympy.simplify(nd.coeff(uf.diff(tau)) / 2)
     rho_expr = sympy.simplify(nd.coeff(sin(om / w1 * tau)) / -(om / w1)**2)
-    assert sympy.simplify(zeta1_expr - c_eq / (2 * sqrt(m_eq * k1))) == 0
-    assert sympy.simplify(rho_expr - m / m_eq) == 0
+    require(sympy.simplify(zeta1_expr - c_eq / (2 * sqrt(m_eq * k1))) == 0)
+    require(sympy.simplify(rho_expr - m / m_eq) == 0)
     # Second spring: k2 (z − Δ)/ (m_eq ω1² Y) = ω21² (u − δ): eq. 137
     g2_nd = sympy.simplify(k2 * (Yb * uf - Dl) / (m_eq * w1**2 * Yb))
-    assert sympy.simplify(g2_nd - (k2 / k1) * (uf - Dl / Yb)) == 0
+    require(sympy.simplify(g2_nd - (k2 / k1) * (uf - Dl / Yb)) == 0)
     # middle branch of g1 (eq. 134): g(z)/m_eq for |z| < Δ is k1 z/m_eq = ω1² z
     g1_mid = sympy.simplify(piecewise_force(sympy.Symbol("z"), k1, k2, Dl).args[1][0] / m_eq)
     return {"w1": w1, "zeta1": zeta1_expr, "rho": rho_expr, "g1_mid": g1_mid}
@@ -250,7 +251,7 @@ def harvested_power():
     printed_168 = (c - c**2 * d**2 * eta_b**2 * R_int / (k_e * k_t * k_g**2 * eta_g**2)) / 2 \
         * omega**2 * Yb**2 * a**2
     ratio_168 = sympy.simplify(p_avg / printed_168)
-    assert sympy.simplify(ratio_168 - k_e / k_t) == 0      # agrees when k_e = k_t
+    require(sympy.simplify(ratio_168 - k_e / k_t) == 0)      # agrees when k_e = k_t
     p_hat = sympy.simplify(p_avg / (omega * Yb)**2)         # eq. 169
     return {"power": p_avg, "normalised": p_hat}
 

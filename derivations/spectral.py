@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import sympy
 
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 s = sympy.Symbol("s")
@@ -56,7 +57,7 @@ def integral_by_partial_fractions(n: int):
     Q = sum(q[i] * s**i for i in range(n))
     identity = sympy.Poly(sympy.expand(B * _mirror(B) - Q * _mirror(A) - _mirror(Q) * A), s)
     # Odd powers vanish identically; s^{2n} cannot occur (deg Q A = 2n - 1).
-    assert all(identity.coeff_monomial(s**(2 * j + 1)) == 0 for j in range(n))
+    require(all(identity.coeff_monomial(s**(2 * j + 1)) == 0 for j in range(n)))
     equations = [identity.coeff_monomial(s**(2 * j)) for j in range(n)]
     M, rhs = sympy.linear_eq_to_matrix(equations, q)
     determinant = sympy.factor(M.det(method="berkowitz"))
@@ -122,13 +123,13 @@ def kernels_and_equations():
         value, _num, det = integral_by_partial_fractions(n)
         a, b = coefficient_symbols(n)
         if n <= 4:
-            assert sympy.simplify(integral_by_lyapunov(n) - value) == 0, n
+            require(sympy.simplify(integral_by_lyapunov(n) - value) == 0, detail=n)
         else:  # exact rational Lyapunov solve at a Hurwitz point ((s+1)…(s+n), b = 1…n)
             point = dict(zip(a, sympy.Poly(sympy.prod([s + i for i in range(1, n + 1)]),
                                            s).all_coeffs()[::-1]))
             point.update({b[i]: sympy.Integer(i + 1) for i in range(n)})
             lyap = integral_by_lyapunov_at(n, point)
-            assert sympy.simplify(lyap - value.xreplace(point)) == 0, n
+            require(sympy.simplify(lyap - value.xreplace(point)) == 0, detail=n)
         ranges = sample_ranges(n)
         args = tuple(Arg(a[i], f"denominator coefficient of s^{i}, any consistent unit",
                          ranges[i], f"a{i}") for i in range(n + 1))

@@ -1,6 +1,7 @@
 """Chapter 4: comfort, power and rattle space on ISO 8608 random roads, optimal damping.
 
-Chain (all from the Laplace transform of the equation of motion, ``damper.transfer_functions``):
+Chain (from the rig model's transfer functions, ``derivations.models.rig.transfer_functions``,
+checked against the Laplace transform of the equation of motion):
 
 * road: displacement PSD ``G_d(n) = G_d(n0) (n/n0)^-2`` (n0 = 0.1 cycle/m, w = 2), so the
   road velocity ẏ is white with one-sided PSD ``2π G0 V`` per rad/s (eq. 46,
@@ -28,7 +29,9 @@ import sympy
 from sympy import Rational
 
 from derivations import damper, spectral
+from derivations.models import rig as rig_model
 from derivations.common import MOTOR_CHAIN, args, c, c_f, k, m, m_i
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 s = sympy.Symbol("s")
@@ -57,7 +60,7 @@ ARG_K, ARG_CF = args("spring_constant", "inherent_damping")
 
 def responses():
     """Transfer functions from the road velocity ẏ to each response (rational in s)."""
-    tf = damper.transfer_functions()
+    tf = rig_model.transfer_functions()
     H_a = sympy.factor(s**2 * tf["x"])          # eq. 48 (to the road displacement)
     H_v = sympy.factor(s * tf["z"])             # eq. 61
     H_z = sympy.factor(tf["z"])
@@ -85,7 +88,7 @@ def variance(H, cache):
     num_c, den_c = coefficients(H)
     n = len(den_c) - 1
     # Not strictly proper (e.g. the unweighted acceleration with m' > 0): infinite variance.
-    assert len(num_c) <= n, "response is not strictly proper: its variance is infinite"
+    require(len(num_c) <= n, "response is not strictly proper: its variance is infinite")
     if n not in cache:
         cache[n] = spectral.integral_by_partial_fractions(n)[0]
     a, b = spectral.coefficient_symbols(n)
@@ -106,7 +109,7 @@ def _strip_positive_factors(expr, variable):
         if f.has(variable):
             poly *= f**mult
         else:
-            assert f.is_positive or mult % 2 == 0, f
+            require(f.is_positive or mult % 2 == 0, detail=f)
     return sympy.Poly(sympy.expand(poly), variable)
 
 
@@ -114,9 +117,9 @@ def optimum_polynomial(objective, variable):
     """Polynomial with the sign of ∂objective/∂variable (positive denominator removed)."""
     num, den = sympy.fraction(sympy.together(sympy.diff(objective, variable)))
     coeff, factors = sympy.factor_list(den)
-    assert coeff > 0
+    require(coeff > 0)
     for f, mult in factors:   # every factor positive for positive parameters, or squared
-        assert mult % 2 == 0 or f.is_positive, f
+        require(mult % 2 == 0 or f.is_positive, detail=f)
     return _strip_positive_factors(num, variable)
 
 
@@ -145,11 +148,11 @@ def power_optimum_monic(c_h, E_v2):
     ep = (c_h * E_v2).subs(R_int, r_int_of_cmax).subs(V, 5 * wc * W / (4 * sympy.pi))
     ep = ep.subs(m, meq_s - m_i)      # E[ż²] carries m² as a positive factor only
     poly = optimum_polynomial(ep.subs(c, x * cmax), x)
-    assert poly.degree() == 4
+    require(poly.degree() == 4)
     lead = poly.coeff_monomial(x**4)
-    assert (-lead).is_positive, lead          # the maximiser is where the monic form rises
+    require((-lead).is_positive, detail=lead)          # the maximiser is where the monic form rises
     coeffs = [sympy.factor(sympy.cancel(poly.coeff_monomial(x**i) / lead)) for i in range(4)]
-    assert not any(co.has(m_i) or co.has(W) for co in coeffs), coeffs
+    require(not any(co.has(m_i) or co.has(W) for co in coeffs), detail=coeffs)
     return coeffs, (wc, cmax, meq_s)
 
 
@@ -166,7 +169,7 @@ def power_optimum_reduced(monic, syms):
     reduced = []
     for co in monic:
         e = sympy.expand(sympy.cancel(co.subs(subs).subs(c_f, phi * cmax)))
-        assert not e.has(wc) and not e.has(cmax), e
+        require(not e.has(wc) and not e.has(cmax), detail=e)
         sympy.Poly(e, a, b, phi)   # raises PolynomialError unless polynomial in a, b, φ
         reduced.append(sympy.factor(e))
     return reduced, (a, b, phi)
@@ -185,9 +188,9 @@ def resolvent_root_polynomial(reduced):
     r = e0 - e1 * e3 / 4 + e2 * e3**2 / 16 - Rational(3, 256) * e3**4
     g_squared = sympy.factor(sympy.expand(p**2 / 36 + r / 3))
     coeff, factors = sympy.factor_list(g_squared)
-    assert coeff > 0 and len(factors) == 1 and factors[0][1] == 2, (coeff, factors)
+    require(coeff > 0 and len(factors) == 1 and factors[0][1] == 2, detail=(coeff, factors))
     g = sympy.sqrt(coeff) * factors[0][0]
-    assert sympy.expand(g**2 - g_squared) == 0
+    require(sympy.expand(g**2 - g_squared) == 0)
     return g
 
 
@@ -236,9 +239,9 @@ def derive() -> Module:
 
     # Checks against the printed transfer functions and coefficients (eqs. 48, 55, 61, 66).
     meq, ceq = m + m_i, c_f + c
-    assert sympy.simplify(tfs["H_a"] - (m_i * s**4 + ceq * s**3 + k * s**2) /
-                          (meq * s**2 + ceq * s + k)) == 0
-    assert sympy.simplify(tfs["H_v"] - (-m * s**3) / (meq * s**2 + ceq * s + k)) == 0
+    require(sympy.simplify(tfs["H_a"] - (m_i * s**4 + ceq * s**3 + k * s**2) /
+                           (meq * s**2 + ceq * s + k)) == 0)
+    require(sympy.simplify(tfs["H_v"] - (-m * s**3) / (meq * s**2 + ceq * s + k)) == 0)
     A_pr, B_pr, C_pr, D_pr = printed_coefficients()
     # Printed coefficients are those of ω_c⁻¹ × (B/A) with A scaled by m_eq's coefficient:
     # compare the rational functions themselves.
@@ -257,7 +260,7 @@ def derive() -> Module:
     a_num, a_den = rational_in(E_a2, c)
     p_num, p_den = rational_in(E_P, c)
     power_poly = optimum_polynomial(E_P, c)
-    assert power_poly.degree() == 4
+    require(power_poly.degree() == 4)
     monic, monic_syms = power_optimum_monic(c_h, E_v2)
     reduced, reduced_syms = power_optimum_reduced(monic, monic_syms)
     lam, sig = sympy.symbols("lambda sigma", positive=True)
@@ -268,7 +271,7 @@ def derive() -> Module:
                        reduced_syms[2]: c_f / cmax_s}
     in_lambda_sigma = [sympy.expand(e.xreplace(to_lambda_sigma).subs(V, sig * W))
                        for e in reduced + [resolvent_root_polynomial(reduced)]]
-    assert not any(e.has(V) or e.has(W) for e in in_lambda_sigma)
+    require(not any(e.has(V) or e.has(W) for e in in_lambda_sigma))
     monomials_lambda_sigma, table_lambda_sigma = monomial_table(in_lambda_sigma, (lam, sig))
     bivariate = {name: bivariate_coefficients(co) for name, co in
                  (("a_num", a_num), ("a_den", a_den), ("p_num", p_num), ("p_den", p_den))}
