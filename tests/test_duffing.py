@@ -131,10 +131,10 @@ def test_physical_spring_harvests_at_least_as_much():
         for Y in (0.002, 0.006):
             for freq in (3.0, 4.5, 6.0):
                 r = D.power_comparison(rig, alpha, 490.0, Y, freq)
-                assert r["converged"]
-                assert r["spring"] >= r["inductor"] - 1e-12 * r["spring"]
+                assert r.converged
+                assert r.spring >= r.inductor - 1e-12 * r.spring
                 # the analytic deficit (eq. 128) on the first harmonic is ≥ 0 as well
-                assert r["spring_formula"] >= r["inductor_formula"]
+                assert r.spring_formula >= r.inductor_formula
 
 
 def test_bad_input():

@@ -19,6 +19,7 @@ import numpy as np
 from scipy.integrate import odeint, solve_ivp
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.result import Result
 from symsusp.generated import duffing as _gen
 from symsusp.nonlinear.hbm import HarmonicBalance, Oscillator, sweep_from_branch
 
@@ -349,6 +350,33 @@ def time_response(p: DuffingParameters, sigma, a0, gamma0, duration, points=2000
 
 
 # --------------------------------------------------------------------- section 5.3
+@dataclass(frozen=True)
+class PowerComparison(Result):
+    """Physical cubic spring vs synthesised inductor on one computed periodic response.
+
+    Attributes
+    ----------
+    spring, inductor : float
+        Average power on the computed response, W.
+    spring_formula, inductor_formula : float
+        Eqs. 127-128 at the first-harmonic amplitude, W.
+    amplitude : float
+        First-harmonic stroke amplitude, m.
+    k_N : float
+        Cubic stiffness of the inductor, N/m³.
+    converged : bool
+        Harmonic balance converged.
+    """
+
+    spring: float
+    inductor: float
+    spring_formula: float
+    inductor_formula: float
+    amplitude: float
+    k_N: float
+    converged: bool
+
+
 def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude, frequency,
                      harmonics=7):
     """Physical cubic spring vs synthesised inductor on the computed periodic response.
@@ -372,10 +400,7 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
 
     Returns
     -------
-    dict
-        ``spring``, ``inductor``: average power on the computed response, W;
-        ``spring_formula``, ``inductor_formula``: eq. 127-128 at the first-harmonic
-        amplitude, W; ``amplitude``: first-harmonic stroke amplitude, m; ``k_N``, N/m³.
+    PowerComparison
     """
     require_positive("alpha_N", inductor_nonlinearity, "A/Wb³")
     require_positive("R_load", load_resistance, "Ω")
@@ -390,11 +415,11 @@ def power_comparison(rig, inductor_nonlinearity, load_resistance, base_amplitude
     formula = rig.call(_gen.average_power, stroke_amplitude=amp, omega=2 * math.pi * frequency,
                        inductor_nonlinearity=inductor_nonlinearity,
                        load_resistance=load_resistance)
-    return {"spring": float(np.mean(er.power_spring)),
-            "inductor": float(np.mean(er.power_inductor)),
-            "spring_formula": float(formula.spring),
-            "inductor_formula": float(formula.inductor),
-            "amplitude": amp, "k_N": kN, "converged": ok}
+    return PowerComparison(spring=float(np.mean(er.power_spring)),
+                           inductor=float(np.mean(er.power_inductor)),
+                           spring_formula=float(formula.spring),
+                           inductor_formula=float(formula.inductor),
+                           amplitude=float(amp), k_N=kN, converged=bool(ok))
 
 
 def _periodic_stroke(rig, total_damping, cubic_stiffness, base_amplitude, frequency,

@@ -42,9 +42,9 @@ def _power_cases(rig):
     for alpha, Y, f in ((0.05, 0.004, 4.0), (0.3, 0.004, 4.5), (1.0, 0.006, 5.0),
                         (0.3, 0.002, 3.0)):
         r = D.power_comparison(rig, alpha, 490.0, Y, f)
-        rows.append([alpha, Y * 1e3, f, r["k_N"], r["amplitude"] * 1e3, r["spring"],
-                     r["inductor"], r["spring_formula"], r["inductor_formula"]])
-        worst_order = max(worst_order, (r["inductor"] - r["spring"]) / r["spring"])
+        rows.append([alpha, Y * 1e3, f, r.k_N, r.amplitude * 1e3, r.spring, r.inductor,
+                     r.spring_formula, r.inductor_formula])
+        worst_order = max(worst_order, (r.inductor - r.spring) / r.spring)
     return rows, RD.average_power_formula_error(rig), max(worst_order, 0.0)
 
 
