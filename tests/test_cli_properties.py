@@ -16,6 +16,7 @@ import math
 import re
 
 import matplotlib
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -95,6 +96,18 @@ COMMANDS = {
                                   "--k2": values("0", "116109", "1e7"),
                                   "--f-low": values("1", "2"), "--f-high": values("5", "10")},
                   set(), [], 10),
+    "road distance": (["road", "--distance-based"], {
+        "--class": CLASS, "--length-m": values("10", "100", "1e9"),
+        "--spacing-m": values("0.05", "0.25", "1e-9"), "--seed": values("1", "-1"),
+        "--out": st.just("d.csv")}, {"--class", "--length-m", "--out"}, [], 6),
+    "road iri": (["road", "iri"], {}, set(),
+                 [{"--value": values("1", "4", "20"), "--profile": values("profile.csv")}], 6),
+    "road analyze": (["road", "analyze", "--profile", "profile.csv"], {
+        "--speed-kmh": SPEED, "--k": SPRING, "--R-load": R_LOAD, "--footprint": FOOT},
+        {"--speed-kmh"}, [], 6),
+    "trip": (["trip", "--speed-trace", "trace.csv", "--no-time-domain"], {
+        "--k": SPRING, "--R-load": R_LOAD, "--footprint": FOOT}, set(),
+        [{"--class": CLASS, "--iri": values("1", "4", "20")}], 6),
     "chart harmonic": (["chart", "harmonic"], {"--out": OUT_FIG,
                                                "--figure": values("3.2", "2.7", "9.9")},
                        {"--out"}, [], 5),
@@ -130,8 +143,8 @@ def command_lines(draw, name):
     return argv + ["--json", "--quiet"]
 
 
-OPTIONAL = re.compile(r"jump")
-"""Outputs that are null when the event does not happen (no jump in the sweep)."""
+OPTIONAL = re.compile(r"jump|^time_domain$")
+"""Outputs that are null when absent: no jump in the sweep, --no-time-domain."""
 
 
 def assert_finite(obj, where="output"):
@@ -176,6 +189,14 @@ def check_run(capsys, workdir, argv):
 def workdir(tmp_path, monkeypatch):
     (tmp_path / "afile").write_text("a regular file\n")
     (tmp_path / "adir.svg").mkdir()
+    rng = np.random.default_rng(8608)           # a 500 m profile and a 1 min speed trace
+    x = np.arange(2000) * 0.25
+    np.savetxt(tmp_path / "profile.csv", np.column_stack([x, np.cumsum(
+        rng.standard_normal(x.size)) * 1e-3]), delimiter=",", fmt="%.9g",
+        header="distance_m,elevation_m", comments="")
+    t = np.arange(0.0, 60.0)
+    np.savetxt(tmp_path / "trace.csv", np.column_stack([t, 40 + 20 * np.sin(t / 10)]),
+               delimiter=",", fmt="%.6g", header="time_s,speed_kmh", comments="")
     monkeypatch.chdir(tmp_path)
     return tmp_path
 
