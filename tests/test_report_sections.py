@@ -139,3 +139,15 @@ def test_table_5_2_numbers():
     low = sensitivity.summary_at(DEFAULT_RIG, 50.0)
     _close(low.nonlinear.E_p, 51.61864941366332)
     assert low.nonlinear.up.f_jump == pytest.approx(9.86, abs=5e-3)
+
+
+def test_chapter_6_engine_check():
+    from symsusp.control import runs as C
+    from symsusp.control.excitations import SpeedHump
+    from symsusp.reference import control_ivp
+    worst, ch2, members = control_ivp.engine_errors(
+        DEFAULT_RIG, C.control_parameters(DEFAULT_RIG, initial_energy=0.5),
+        SpeedHump(duration=0.4))
+    assert members == 9
+    _roundoff(worst, 3.552713678800501e-15)
+    _roundoff(ch2, 1.3322676295501878e-15)

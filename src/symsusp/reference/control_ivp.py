@@ -133,3 +133,29 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
             "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
             "mean_square_acceleration": w[2] / (N * h),
             "terminal_energy": w[3], "passive_harvested_ch2": w[4]}
+
+
+def engine_errors(rig, params, bump):
+    """Worst relative difference of the control engine from per-period solve_ivp on
+    ``bump`` for every strategy (bump peaks and mean-square ẍ), and of the passive
+    harvested energy from the integral of the Ch. 2 power; returns (worst, ch2, members)."""
+    from symsusp.control import runs as C
+    from symsusp.control.laws import STRATEGIES
+    res = C.simulate_strategies(rig, STRATEGIES, [bump], params)
+    worst = 0.0
+    for r in res:
+        ref = simulate(rig, r.strategy, params, bump, r.times[1] - r.times[0],
+                       n_periods=r.times.size - 1)
+
+        class _M:
+            pass
+        m = _M()
+        m.excitation, m.times = bump, ref["times"]
+        m.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
+        m.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
+        pk = np.array(C.bump_peaks(m))
+        worst = max(worst, float(np.max(np.abs(np.array(C.bump_peaks(r)) / pk - 1))),
+                    abs(r.mean_square_acceleration / ref["mean_square_acceleration"] - 1))
+        if r.strategy == "passive":
+            ch2 = abs(r.ledger["harvested"] / ref["passive_harvested_ch2"] - 1)
+    return worst, ch2, len(res)

@@ -11,6 +11,7 @@ from symsusp.plotting import control as charts
 from symsusp.control.laws import STRATEGIES
 from symsusp.control.excitations import Chirp, SpeedHump
 from symsusp.core.output import progress
+from symsusp.reference import control_ivp
 from symsusp.report.sections import (Check, Erratum, Figure, Section, Table, is_thesis_rig,
                                      not_applicable)
 
@@ -31,29 +32,6 @@ BUMP_POINTS = ("Points: 1 = first positive maximum (rising half of the hump), 2 
 
 def _ratio_text(value) -> str:
     return "—" if not np.isfinite(value) else f"{value:.3f}"
-
-
-def _engine_check(rig, params, bump):
-    """Worst relative difference engine vs per-period solve_ivp (bump, every strategy)."""
-    from symsusp.reference import control_ivp as R
-    res = C.simulate_strategies(rig, STRATEGIES, [bump], params)
-    worst = 0.0
-    for r in res:
-        ref = R.simulate(rig, r.strategy, params, bump, r.times[1] - r.times[0],
-                         n_periods=r.times.size - 1)
-
-        class _M:
-            pass
-        m = _M()
-        m.excitation, m.times = bump, ref["times"]
-        m.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
-        m.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
-        pk = np.array(C.bump_peaks(m))
-        worst = max(worst, float(np.max(np.abs(np.array(C.bump_peaks(r)) / pk - 1))),
-                    abs(r.mean_square_acceleration / ref["mean_square_acceleration"] - 1))
-        if r.strategy == "passive":
-            ch2 = abs(r.ledger["harvested"] / ref["passive_harvested_ch2"] - 1)
-    return worst, ch2, len(res)
 
 
 def _run_laws(rig, laws, excitations, time_step=1e-3):
@@ -302,8 +280,8 @@ def build(outdir, rig, quiet=False) -> Section:
 
     # -- checks ------------------------------------------------------------------------------
     progress("ch6: engine vs solve_ivp (bump, every strategy)", quiet)
-    worst_engine, ch2_err, n = _engine_check(rig, C.control_parameters(rig, initial_energy=0.5),
-                                             SpeedHump(duration=0.4))
+    worst_engine, ch2_err, n = control_ivp.engine_errors(
+        rig, C.control_parameters(rig, initial_energy=0.5), SpeedHump(duration=0.4))
     checks += [
         Check("control engine: bump peaks and RMS ẍ (exact per-period propagation)",
               "per-period solve_ivp DOP853, rtol 1e-12, independent scalar laws", n,
