@@ -1,4 +1,8 @@
-"""``symsusp road`` (generate, classify, iri, analyze) and ``symsusp trip``: the CLI contract."""
+"""``symsusp road`` (generate, classify, iri, analyze) and ``symsusp trip``: the CLI contract.
+
+In-process through :func:`symsusp.cli.main` (fast); one subprocess run checks the real
+entry point and the one-line error.
+"""
 
 from __future__ import annotations
 
@@ -18,9 +22,34 @@ def profile_csv(tmp_path_factory):
     return path
 
 
+class _Run:
+    def __init__(self, code, out, err):
+        self.returncode, self.stdout, self.stderr = code, out, err
+
+
+@pytest.fixture
+def cli(capsys):
+    """Run ``symsusp ARGS`` in this process; returns an object like CompletedProcess."""
+    from symsusp import cli as entry
+
+    def run(*args, cwd=None):
+        code = entry.main([str(a) for a in args])
+        out, err = capsys.readouterr()
+        return _Run(code, out, err)
+    return run
+
+
 def _json(proc):
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)
+
+
+def test_entry_point_subprocess(tmp_path):
+    from conftest import run_cli
+    proc = run_cli("road", "iri", "--value", "3.5", "--json")
+    assert proc.returncode == 0 and json.loads(proc.stdout)["class"] == "B"
+    proc = run_cli("road", "iri", "--class", "Q")
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
 
 
 def test_time_road_unchanged(cli, tmp_path):
@@ -86,11 +115,11 @@ def test_analyze_side_by_side(cli, profile_csv):
     (["road", "iri", "--class", "Q"], "--class"),
     (["road", "iri", "--value", "-1"], "--value"),
     (["road", "classify"], "--profile"),
-    (["road", "--class", "C", "--distance-based", "--out", "x.csv"], "--length-m"),
-    (["trip", "--speed-trace", "missing.csv", "--class", "C"], "speed trace"),
+    (["road", "--class", "C", "--distance-based", "--out", "{tmp}/x.csv"], "--length-m"),
+    (["trip", "--speed-trace", "{tmp}/missing.csv", "--class", "C"], "speed trace"),
 ])
 def test_bad_input_one_line(cli, tmp_path, args, flag):
-    proc = cli(*args, cwd=tmp_path)
+    proc = cli(*[a.format(tmp=tmp_path) for a in args])
     assert proc.returncode == 2
     assert flag in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert "Traceback" not in proc.stderr
