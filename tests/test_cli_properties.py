@@ -203,6 +203,7 @@ def workdir(tmp_path, monkeypatch):
 
 def _settings(name):
     return settings(max_examples=COMMANDS[name][4], deadline=None, derandomize=True,
+                    database=None,
                     suppress_health_check=[HealthCheck.function_scoped_fixture,
                                            HealthCheck.too_slow])
 
@@ -238,7 +239,7 @@ RIG_COMMANDS = [
 ]
 
 
-@settings(max_examples=30, deadline=None, derandomize=True,
+@settings(max_examples=30, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(rig_files(), st.sampled_from(RIG_COMMANDS))
 def test_commands_on_rigs_across_the_envelope(capsys, workdir, text, words):

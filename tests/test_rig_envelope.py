@@ -21,7 +21,7 @@ from symsusp.core.errors import InputError, format_number
 from symsusp.core.rig import (DEFAULT_RIG, DERIVED_ENVELOPE, ENVELOPE, ENVELOPE_CORNERS, Rig,
                               load_rig)
 
-FAST = settings(max_examples=60, deadline=None, derandomize=True,
+FAST = settings(max_examples=60, deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 
