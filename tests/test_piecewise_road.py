@@ -58,7 +58,7 @@ def test_linear_rig_matches_the_periodic_frequency_domain_solution(rig):
     spectrum = np.fft.rfft(ydd) * H
     z, zd = np.fft.irfft(spectrum, n), np.fft.irfft(spectrum * 1j * omega, n)
     out = P.road_response(rig, t, ydd, initial=(z[0], zd[0]))
-    assert np.max(np.abs(out["linear"]["stroke"] - z)) < 5e-6 * np.max(np.abs(z))
+    assert np.max(np.abs(out.linear.stroke - z)) < 5e-6 * np.max(np.abs(z))
 
 
 def test_piecewise_rig_matches_adaptive_integration_with_exact_input(rig):
@@ -75,7 +75,7 @@ def test_piecewise_rig_matches_adaptive_integration_with_exact_input(rig):
         return [zd, (-m * acceleration(time) - c_eq * zd - spring) / m_eq]
     sol = solve_ivp(rhs, (0, t[-1]), [0.0, 0.0], method="DOP853", rtol=1e-11,
                     atol=1e-14, t_eval=t, max_step=2e-3)
-    stroke = out["piecewise"]["stroke"]
+    stroke = out.piecewise.stroke
     assert np.max(np.abs(sol.y[0])) > 2 * gap          # the second spring is engaged
     assert np.max(np.abs(stroke - sol.y[0])) < 5e-6 * np.max(np.abs(sol.y[0]))
 

@@ -80,6 +80,11 @@ def test_nonlinear_results():
     assert list(data["nonlinear"]["up"]) == ["f_peak", "f_low", "f_high", "f_jump"]
     assert len(data["curves"]["f"]) == 201
     assert s.plot() is not None
+    t, _, ydd = P.city_road(duration=0.5, seed=2)
+    road = P.road_response(P.PiecewiseRig(DEFAULT_RIG), t, ydd)
+    data = _check(road, ["time", "linear", "piecewise"])
+    assert list(data["piecewise"]) == ["stroke", "acceleration", "power"]
+    assert road.plot(quantity="power") is not None
     r = D.power_comparison(DEFAULT_RIG, 0.3, 490.0, 0.004, 4.5)
     _check(r, ["spring", "inductor", "spring_formula", "inductor_formula", "amplitude", "k_N",
                "converged"])

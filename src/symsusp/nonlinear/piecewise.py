@@ -634,6 +634,39 @@ def city_road(duration=10.0, sample_interval=1e-3, seed=1, road_class=CITY_ROAD_
     return time, displacement, acceleration
 
 
+@dataclass(frozen=True)
+class RoadSeries(Result):
+    """Time series of one rig on a road record, each of shape (samples,): ``stroke`` z (m),
+    ``acceleration`` ẍ = ÿ + z̈ (absolute, m/s²) and ``power`` P = c_h ż² (W)."""
+
+    stroke: np.ndarray
+    acceleration: np.ndarray
+    power: np.ndarray
+
+
+@dataclass(frozen=True)
+class RoadResponse(Result):
+    """The linear and the piecewise rig driven by one road record.
+
+    Attributes
+    ----------
+    time : numpy.ndarray, shape (samples,)
+        Sample times, s.
+    linear, piecewise : RoadSeries
+        The rig without and with the second spring.
+    """
+
+    time: np.ndarray
+    linear: RoadSeries
+    piecewise: RoadSeries
+
+    def plot(self, ax=None, quantity="stroke"):
+        """``quantity`` ("stroke", "acceleration" or "power") of both rigs against time
+        (:func:`symsusp.plotting.nonlinear.road_axes`)."""
+        from symsusp.plotting.nonlinear import road_axes
+        return road_axes(self, ax=ax, quantity=quantity)
+
+
 def road_response(pr: PiecewiseRig, time, road_acceleration, initial=(0.0, 0.0), rtol=1e-9):
     """Linear (k1 only) and piecewise rig on a sampled road (eq. 131 in time).
 
@@ -654,7 +687,7 @@ def road_response(pr: PiecewiseRig, time, road_acceleration, initial=(0.0, 0.0),
 
     Returns
     -------
-    dict
+    RoadResponse
         For ``linear`` and ``piecewise``: ``stroke`` z (m), ``acceleration`` ẍ = ÿ + z̈
         (absolute, m/s²) and ``power`` P = c_h ż² (W), at ``time``.
     """
@@ -680,6 +713,6 @@ def road_response(pr: PiecewiseRig, time, road_acceleration, initial=(0.0, 0.0),
     z, zd = sol.y[:2].T, sol.y[2:].T
     zdd = relative_acceleration(z, zd, ydd[:, None])
     c_h = float(pr.rig.harvesting_coefficient(pr.electrical_damping))
-    return {name: {"stroke": z[:, j], "acceleration": ydd + zdd[:, j],
-                   "power": c_h * zd[:, j] ** 2}
-            for j, name in enumerate(("linear", "piecewise"))}
+    series = [RoadSeries(stroke=z[:, j], acceleration=ydd + zdd[:, j],
+                         power=c_h * zd[:, j] ** 2) for j in range(2)]
+    return RoadResponse(time=t, linear=series[0], piecewise=series[1])

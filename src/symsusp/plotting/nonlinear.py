@@ -243,3 +243,23 @@ def road_figure(path, t, series, ylabel):
     ax.legend(fontsize=7)
     fig.tight_layout()
     _save(fig, path)
+
+
+_ROAD_LABELS = {"stroke": ("z (mm)", 1e3), "acceleration": ("ẍ (m/s²)", 1.0),
+                "power": ("P (W)", 1.0)}
+
+
+def road_axes(response, ax=None, quantity="stroke"):
+    """``quantity`` of both rigs of a :class:`symsusp.nonlinear.piecewise.RoadResponse`
+    against time (stroke in mm, acceleration in m/s², power in W); returns ax."""
+    if quantity not in _ROAD_LABELS:
+        raise ValueError(f"quantity = {quantity!r} is not one of {', '.join(_ROAD_LABELS)}")
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(7, 3))
+    ylabel, scale = _ROAD_LABELS[quantity]
+    for label, series in (("linear", response.linear), ("piecewise", response.piecewise)):
+        ax.plot(response.time, getattr(series, quantity) * scale, lw=0.6, label=label)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+    return ax

@@ -146,7 +146,7 @@ def road_integration_error(pr, duration=2.0, seed=5):
     """Worst stroke error (relative to max|z|) of :func:`piecewise.road_response` against
     DOP853 driven by the exact Fourier-sum road acceleration (no interpolation)."""
     t, _, ydd = P.city_road(duration=duration, seed=seed)
-    stroke = P.road_response(pr, t, ydd)["piecewise"]["stroke"]
+    stroke = P.road_response(pr, t, ydd).piecewise.stroke
     coefficients = np.fft.rfft(ydd) / t.size
     coefficients[1:] *= 2
     omega = 2 * np.pi * np.fft.rfftfreq(t.size, t[1] - t[0])

@@ -53,7 +53,7 @@ def _city_road(outdir, pr, tables, duration=10.0, seed=1):
     from symsusp.roads import iso8608 as road
     t, y, ydd = P.city_road(duration=duration, seed=seed)
     out = P.road_response(pr, t, ydd)
-    lin, pw = out["linear"], out["piecewise"]
+    lin, pw = out.linear, out.piecewise
     roughness = road.class_roughness(P.CITY_ROAD_CLASS)
     figures = [_fig(outdir, "fig_5_23.svg", f"City road (Table 4.1: ISO 8608 class "
                     f"{P.CITY_ROAD_CLASS}, geometric-mean G_d(n0) = {roughness * 1e6:g}e-6 m³, "
@@ -67,20 +67,21 @@ def _city_road(outdir, pr, tables, duration=10.0, seed=1):
             ("fig_5_26.svg", "Fig. 5.26", "harvested power", "power", 1.0, "P (W)")):
         figures.append(_fig(outdir, name, f"City road: {label} of the linear and the "
                             "piecewise rig (490 Ω, Δ = 4 mm).", th, NF.road_figure, t,
-                            [("linear", lin[key] * scale), ("piecewise", pw[key] * scale)],
+                            [("linear", getattr(lin, key) * scale),
+                             ("piecewise", getattr(pw, key) * scale)],
                             unit))
 
     def rms(v):
         return float(np.sqrt(np.mean(v**2)))
     tables.append(Table(f"City road ({duration:g} s, {P.CITY_SPEED * 3.6:g} km/h)",
                         ["quantity", "linear", "piecewise"],
-                        [["RMS stroke (mm)", rms(lin["stroke"]) * 1e3, rms(pw["stroke"]) * 1e3],
-                         ["RMS absolute acceleration (m/s²)", rms(lin["acceleration"]),
-                          rms(pw["acceleration"])],
-                         ["mean power (W)", float(np.mean(lin["power"])),
-                          float(np.mean(pw["power"]))],
-                         ["max |stroke| (mm)", float(np.max(np.abs(lin["stroke"]))) * 1e3,
-                          float(np.max(np.abs(pw["stroke"]))) * 1e3]],
+                        [["RMS stroke (mm)", rms(lin.stroke) * 1e3, rms(pw.stroke) * 1e3],
+                         ["RMS absolute acceleration (m/s²)", rms(lin.acceleration),
+                          rms(pw.acceleration)],
+                         ["mean power (W)", float(np.mean(lin.power)),
+                          float(np.mean(pw.power))],
+                         ["max |stroke| (mm)", float(np.max(np.abs(lin.stroke))) * 1e3,
+                          float(np.max(np.abs(pw.stroke))) * 1e3]],
                         thesis="Figs. 5.24-5.26",
                         note="Road from symsusp.roads.iso8608 (harmonic_profile, 1 kHz samples; the "
                              "acceleration is the spectral derivative of its periodic, "
