@@ -31,3 +31,30 @@ MODEL = LinearModel(
     stroke_velocity="stroke_velocity",
     stroke="stroke",
 )
+
+
+def transfer_functions():
+    """X/Y and Z/Y of the rig from the model engine, checked against the Laplace transform.
+
+    The Ch. 3 and Ch. 4 derivations take their transfer functions from here: the engine
+    assembles them from the elements above; :func:`derivations.damper.transfer_functions`
+    derives them independently by Laplace-transforming Newton's law.
+
+    Returns
+    -------
+    dict
+        ``{"x": X/Y, "z": Z/Y}`` as rational functions of ``s``.
+    """
+    import sympy
+
+    from derivations import damper, linear
+
+    A, road, _ = linear.transfer_functions(MODEL)
+    out = {"x": sympy.factor(road["body_displacement"].as_expr() / A.as_expr()),
+           "z": sympy.factor(road["stroke"].as_expr() / A.as_expr())}
+    laplace = damper.transfer_functions()
+    for key, value in out.items():
+        if sympy.simplify(value - laplace[key]) != 0:
+            raise linear.ModelError(f"rig: the engine's {key}/Y differs from the Laplace "
+                                    "transform of the equation of motion")
+    return out
