@@ -51,30 +51,34 @@ def _reduce(b, a):
     """Åström's reduction on descending-order coefficients.
 
     Returns ``(integral, alpha)`` with ``alpha`` of shape (..., n): the Routh ratios.
+    Each coefficient is held as its own contiguous array (the recursion then streams
+    through memory instead of striding over the last axis).
     """
-    A = a[..., ::-1].astype(float)     # descending: A[..., 0] multiplies s^n
-    B = b[..., ::-1].astype(float)     # descending: B[..., 0] multiplies s^(n-1)
-    sign = np.sign(A[..., :1])
-    A = A * np.where(sign == 0, 1.0, sign)
-    n = A.shape[-1] - 1
-    total = np.zeros(A.shape[:-1])
-    alphas = np.empty(A.shape[:-1] + (n,))
+    n = a.shape[-1] - 1
+    sign = np.sign(a[..., n])
+    sign = np.where(sign == 0, 1.0, sign)
+    A = [a[..., n - i] * sign for i in range(n + 1)]      # A[0] multiplies s^n
+    B = [np.array(b[..., n - 1 - i], dtype=float) for i in range(n)]
+    total = np.zeros(np.broadcast_shapes(a.shape[:-1], b.shape[:-1]))
+    alphas = []
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for k in range(n, 0, -1):
-            alpha = A[..., 0] / A[..., 1]
-            beta = B[..., 0] / A[..., 1]
-            alphas[..., n - k] = alpha
+            alpha = A[0] / A[1]
+            beta = B[0] / A[1]
+            alphas.append(alpha)
             total = total + beta * beta / alpha
             if k == 1:
                 break
-            padded = np.concatenate([A, np.zeros(A.shape[:-1] + (1,))], axis=-1)
-            odd_a = padded[..., 3::2]               # a_{i+2} for odd i (0 past the end)
-            A_next = A[..., 1:].copy()              # a_{i+1}
-            A_next[..., 1::2] -= alpha[..., None] * odd_a[..., :A_next[..., 1::2].shape[-1]]
-            B_next = B[..., 1:].copy()              # b_{i+1}
-            B_next[..., 1::2] -= beta[..., None] * odd_a[..., :B_next[..., 1::2].shape[-1]]
+            # A_next[j] = A[j+1] − α A[j+2] and B_next[j] = B[j+1] − β A[j+2] for odd j
+            A_next, B_next = A[1:], B[1:]
+            for j in range(1, len(A_next), 2):
+                if j + 2 < len(A):
+                    A_next[j] = A_next[j] - alpha * A[j + 2]
+            for j in range(1, len(B_next), 2):
+                if j + 2 < len(A):
+                    B_next[j] = B_next[j] - beta * A[j + 2]
             A, B = A_next, B_next
-    return np.pi * total, alphas
+    return np.pi * total, np.stack(np.broadcast_arrays(*alphas), axis=-1)
 
 
 def hurwitz_margin(denominator):
