@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
@@ -21,7 +21,7 @@ _ALIASES = dict(load_resistance="R_load", skyhook_damping="c_sky", minimum_dampi
                 initial_energy="initial_energy_j", duration="duration",
                 time_step="time_step", speed=("speed_kmh", KMH, "km/h"),
                 width=("bump_width_mm", 1e3, "mm"), height=("bump_height_mm", 1e3, "mm"),
-                seed="seed")
+                seed="seed", groundhook_damping="c_gnd", hybrid_weight="hybrid_weight")
 
 
 def _options(p):
@@ -29,7 +29,8 @@ def _options(p):
     p.add_argument("--excitation", required=True, metavar="NAME",
                    help="bump | harmonic (2-9 Hz frequency response) | chirp | road")
     p.add_argument("--strategy", default="all", metavar="NAME",
-                   help="all | " + " | ".join(STRATEGIES))
+                   help="all | " + " | ".join(STRATEGIES) + " (--model quarter-car also: "
+                   "groundhook-active | groundhook | hybrid)")
     p.add_argument("--R-load", dest="R_load", type=number, default=40.0, metavar="OHM",
                    help="load resistance setting c = c_sky = c_max = c(R_load), Ω (40)")
     p.add_argument("--c-sky", dest="c_sky", type=number, metavar="NS_PER_M",
@@ -55,6 +56,11 @@ def _options(p):
     p.add_argument("--road-class", dest="road_class", default="C", metavar="A-H",
                    help="ISO 8608 road class (C)")
     p.add_argument("--seed", type=int, default=8608, help="random-road seed (8608)")
+    p.add_argument("--c-gnd", dest="c_gnd", type=number, metavar="NS_PER_M",
+                   help="groundhook damping c_gnd, N·s/m (--model quarter-car; default c_sky)")
+    p.add_argument("--hybrid-weight", dest="hybrid_weight", type=number, default=0.5,
+                   metavar="ALPHA", help="hybrid law: α skyhook + (1 − α) groundhook (0.5)")
+    _vehicle.add_model_option(p)
     common_options(p)
     flag_aliases(p, **_ALIASES)
 
@@ -89,6 +95,11 @@ def _check_flags(args):
     from symsusp.control.runs import THESIS_FREQUENCIES
     from symsusp.cli.stochastic import road_class
     require_choice("--excitation", args.excitation, EXCITATIONS)
+    if _vehicle.is_quarter_car(args):
+        from symsusp.control.vehicle import VEHICLE_STRATEGIES as STRATEGIES  # noqa: N811
+        if args.c_gnd is not None:
+            check("--c-gnd", args.c_gnd, limits.DAMPING)
+        require_range("--hybrid-weight", args.hybrid_weight, 0.0, 1.0, low_open=False)
     require_choice("--strategy", args.strategy, ("all",) + STRATEGIES)
     strategies = list(STRATEGIES) if args.strategy == "all" else [args.strategy]
     check("--time-step", args.time_step, TIME_STEP)
@@ -124,11 +135,17 @@ def _setup(args):
     from symsusp.control import runs as control
     from symsusp.cli.stochastic import road_class
     strategies = _check_flags(args)
-    rig = load_rig(args.rig)
+    quarter_car = _vehicle.is_quarter_car(args)
+    rig = _vehicle.vehicle_rig(args) if quarter_car else load_rig(args.rig)
     params = control.control_parameters(
         rig, load_resistance=args.R_load, skyhook_damping=args.c_sky,
         minimum_damping=args.c_min, maximum_damping=args.c_max,
         battery_capacity=args.battery_wh * WH, initial_energy=args.initial_energy_j)
+    if quarter_car:
+        from symsusp.control.vehicle import VehicleControlParameters
+        params = VehicleControlParameters(
+            params, params.skyhook_damping if args.c_gnd is None else args.c_gnd,
+            args.hybrid_weight)
     kw = {}
     if args.duration is not None:
         kw["duration"] = args.duration
@@ -185,7 +202,11 @@ def control_result(rig, params, strategies, excitation_name, kw, time_step) -> d
 def run(args):
     rig, params, strategies, kw = _setup(args)
     progress(f"control: {args.excitation}, {len(strategies)} strategies", args.quiet)
-    result = control_result(rig, params, strategies, args.excitation, kw, args.time_step)
+    if _vehicle.is_quarter_car(args):
+        from symsusp.control.vehicle import control_result as vehicle_result
+        result = vehicle_result(rig, params, strategies, args.excitation, kw, args.time_step)
+    else:
+        result = control_result(rig, params, strategies, args.excitation, kw, args.time_step)
     rows = []
     for s, v in result["strategies"].items():
         peaks = ", ".join(f"{p:.3g}" for p in v["peak_acceleration"][:3])
@@ -198,6 +219,10 @@ def run(args):
 def run_chart(args):
     from symsusp.plotting.control import control_chart
     check_output_path(args.out, "--out", FIGURE_FORMATS)
+    if _vehicle.is_quarter_car(args):
+        from symsusp.core.errors import InputError
+        raise InputError(parameter="--model", value=args.model,
+                         detail="is not charted yet: chart control draws --model rig only")
     rig, params, strategies, kw = _setup(args)
     progress(f"chart control: {args.excitation} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:

@@ -52,7 +52,7 @@ import numpy as np
 
 from symsusp.control import laws as _laws
 from symsusp.control.engine import _tall_matmul, time_grid
-from symsusp.control.excitations import Harmonic, SpeedHump
+from symsusp.control.excitations import Harmonic
 from symsusp.control.laws import CLIP, OFF, ON, UNFUNDED, ControlParameters
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
@@ -472,7 +472,7 @@ class VehicleMemberResult:
     ledger: dict
     mean_square: dict               # (1/T)∫r² dt for body_acceleration, dynamic_tyre_load,
     #                                 suspension_travel
-    period_square_acceleration: np.ndarray   # ∫ẍ_s² dt over each period, (m/s²)²·s (N,)
+    period_square: dict             # ∫r² dt over each period (N,), same responses
     metrics: object = None
 
 
@@ -558,16 +558,16 @@ def post_process(rig, plant, traj, inputs=None) -> VehicleMemberResult:
         r_syn = rig.call(_ctl.synthesised_load_resistance, damper_force=F_r, stroke_velocity=zd)
         r_syn = np.where(F_r != 0, r_syn, np.inf)
     T = times[-1]
-    mean_square = {"body_acceleration": quad(acc_n * acc_n) / T,
-                   "dynamic_tyre_load": quad(tyre_n * tyre_n) / T,
-                   "suspension_travel": quad(travel_n * travel_n) / T}
+    period_square = {name: np.einsum("q,pq->p", wq, v * v) for name, v in
+                     (("body_acceleration", acc_n), ("dynamic_tyre_load", tyre_n),
+                      ("suspension_travel", travel_n))}
+    mean_square = {name: float(v.sum() / T) for name, v in period_square.items()}
     return VehicleMemberResult(
         strategy=law.strategy, excitation=e, times=times, states=x, body_acceleration=a_r,
         body_acceleration_left=a_l, suspension_travel=x @ STROKE, stroke_velocity=zd,
         dynamic_tyre_load=tyre, damper_force=F_r, reference_current=el_r.current,
         load_resistance=r_syn, terminal_power=el_r.terminal_power, stored_energy=stored,
-        modes=md, ledger=ledger, mean_square=mean_square,
-        period_square_acceleration=np.einsum("q,pq->p", wq, acc_n * acc_n))
+        modes=md, ledger=ledger, mean_square=mean_square, period_square=period_square)
 
 
 @dataclass(frozen=True)
@@ -721,7 +721,7 @@ def _tail_transmissibility(r, span=2.0):
     e = r.excitation
     h = r.times[1] - r.times[0]
     n_per = int(round(max(2, int(span * e.frequency)) / e.frequency / h))
-    msq = r.period_square_acceleration[-n_per:].sum() / (n_per * h)
+    msq = r.period_square["body_acceleration"][-n_per:].sum() / (n_per * h)
     base_rms = e.amplitude * (2 * math.pi * e.frequency) ** 2 / math.sqrt(2)
     k = n_per + 1
     peak = max(np.abs(r.body_acceleration[-k:]).max(),
@@ -753,7 +753,52 @@ def frequency_response(rig, strategies, params, frequencies=None, amplitude=0.02
                                     np.sqrt(np.mean(tr**2, axis=1)), peak, results)
 
 
-__all__ = ["VEHICLE_STRATEGIES", "VehicleControlParameters", "VehicleControlSummary",
+def control_result(rig, params, strategies, excitation_name, kw, time_step) -> dict:
+    """The ``symsusp control --model quarter-car --json`` contract: the keys of the 1-DOF
+    form (:func:`symsusp.cli.control.control_result`) plus ``model``, ``c_gnd``,
+    ``hybrid_weight`` and the quarter car's metrics per strategy (SI units).
+
+    ``excitation_name`` bump | harmonic | chirp | road, ``kw`` its keyword arguments
+    (harmonic: only ``duration``), ``time_step`` s.
+    """
+    from symsusp.control.runs import excitation
+    b = params.base
+    out = {"model": "quarter-car", "excitation": excitation_name, "parameters": {
+        "c": b.passive_damping, "c_sky": b.skyhook_damping, "c_min": b.minimum_damping,
+        "c_max": b.maximum_damping, "battery_capacity_j": b.battery_capacity,
+        "initial_energy_j": b.initial_energy, "time_step": time_step,
+        "c_gnd": params.groundhook_damping, "hybrid_weight": params.hybrid_weight},
+        "strategies": {}}
+    if excitation_name == "harmonic":
+        resp = frequency_response(rig, strategies, params, time_step=time_step,
+                                  **({"duration": kw["duration"]} if "duration" in kw else {}))
+        F = resp.frequencies.size
+        out["frequencies"] = resp.frequencies
+        for i, s in enumerate(strategies):
+            members = resp.results[i * F:(i + 1) * F]
+            summ = [m.metrics for m in members]
+            out["strategies"][s] = {
+                "peak_acceleration": [float(v) for v in resp.peak[i]],
+                "rms_acceleration": math.sqrt(sum(m.mean_square["body_acceleration"]
+                                                  for m in members) / F),
+                "energy_generated": sum(x.energy_generated for x in summ),
+                "energy_consumed": sum(x.energy_consumed for x in summ),
+                "energy_stored_min": min(x.energy_stored_min for x in summ),
+                "energy_balance_error": max(x.energy_balance_error for x in summ),
+                "transmissibility": [float(v) for v in resp.transmissibility[i]],
+                "rms_transmissibility": float(resp.rms_transmissibility[i]),
+                "peak_suspension_travel": max(x.peak_suspension_travel for x in summ),
+                "rms_dynamic_tyre_load": [x.rms_dynamic_tyre_load for x in summ],
+            }
+        return out
+    exc = excitation(excitation_name, **kw)
+    out["excitation_parameters"] = exc.describe()
+    for r in simulate_strategies(rig, strategies, [exc], params, time_step=time_step):
+        out["strategies"][r.strategy] = r.metrics.to_dict()
+    return out
+
+
+__all__ = ["control_result", "VEHICLE_STRATEGIES", "VehicleControlParameters", "VehicleControlSummary",
            "VehicleFrequencyResponse", "VehicleLaw", "VehicleMemberResult", "frequency_response",
            "integrate", "post_process", "simulate_strategies", "summarise", "vehicle_law",
            "vehicle_control_parameters", "vehicle_plant"]
