@@ -340,15 +340,19 @@ DEFAULT_RIG = Rig()
 
 ENVELOPE_CORNERS = {
     "light": {"sprung_mass": 2.0},
-    "heavy": {"sprung_mass": 4000.0, "spring_constant": 1e6, "spring_constant_low": 5e5,
-              "spring_constant_high": 2e6, "inherent_damping": 5000.0},
+    "heavy": {"sprung_mass": 2000.0, "spring_constant": 5e5, "spring_constant_low": 2.5e5,
+              "spring_constant_high": 1e6, "inherent_damping": 2500.0},
     "soft": {"spring_constant": 2000.0, "spring_constant_low": 1000.0,
              "spring_constant_high": 5000.0},
     "stiff": {"spring_constant": 1e6, "spring_constant_low": 5e5,
               "spring_constant_high": 2e6},
     "undamped": {"inherent_damping": 0.0},
 }
-"""Rigs at the corners of the envelope, as changes to Table 2.1 (``Rig(**changes)``)."""
+"""Rigs near the corners of the envelope, as changes to Table 2.1 (``Rig(**changes)``).
+
+Each keeps a factor of two from the bounds it approaches, so that an analysis that
+perturbs a parameter (a sensitivity table, a scaled mass) stays inside the envelope.
+"""
 
 
 def load_rig(path=None) -> Rig:
