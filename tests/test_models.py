@@ -14,12 +14,14 @@ import math
 
 import numpy as np
 import pytest
-from scipy import integrate, linalg, optimize
+from scipy import integrate, optimize
 
 from symsusp.core.errors import InputError
 from symsusp.core.rig import DEFAULT_RIG as RIG
 from symsusp.harmonic.analysis import band_indices
 from symsusp.models import MODELS, get_model
+from symsusp.reference.quarter_car import (frequency_responses, lyapunov_variances,
+                                           random_vehicles)
 from symsusp.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY as N0
 from symsusp.stochastic import analysis as st
 
@@ -28,49 +30,7 @@ QC = MODELS["quarter-car"]
 
 
 def random_vehicle(rng, tyre_damping=True):
-    return dict(sprung_mass=rng.uniform(150, 700), unsprung_mass=rng.uniform(15, 80),
-                spring_constant=rng.uniform(1e4, 8e4), inherent_damping=rng.uniform(0, 500),
-                electrical_damping=rng.uniform(50, 4000), inertance=rng.uniform(0, 60),
-                tyre_stiffness=rng.uniform(1e5, 4e5),
-                tyre_damping=rng.uniform(0, 500) if tyre_damping else 0.0)
-
-
-def newton_matrices(p):
-    """M, C, K and the road forcing (K_y y + C_y ẏ) of the quarter car, by hand."""
-    ms, mu, mi = p["sprung_mass"], p["unsprung_mass"], p["inertance"]
-    c = p["inherent_damping"] + p["electrical_damping"]
-    k, kt, ct = p["spring_constant"], p["tyre_stiffness"], p["tyre_damping"]
-    M = np.array([[ms + mi, -mi], [-mi, mu + mi]])
-    C = np.array([[c, -c], [-c, c + ct]])
-    K = np.array([[k, -k], [-k, k + kt]])
-    return M, C, K, np.array([0.0, kt]), np.array([0.0, ct])
-
-
-def lyapunov_variances(p, road):
-    """E[r²] for white road velocity ẏ, by a Lyapunov solve.
-
-    States: deflections Z = X − y (both masses) and absolute velocities V = Ẋ; since
-    K·1 = K_y and C·1 = C_y, Newton's law reads Ż = V − 1 ẏ, M V̇ = −K Z − C V + C_y ẏ.
-    """
-    M, C, K, Ky, Cy = newton_matrices(p)
-    Minv = np.linalg.inv(M)
-    A = np.zeros((4, 4))
-    A[:2, 2:] = np.eye(2)
-    A[2:, :2] = -Minv @ K
-    A[2:, 2:] = -Minv @ C
-    B = np.concatenate([[-1.0, -1.0], Minv @ Cy])[:, None]
-    intensity = 2 * math.pi**2 * road.roughness * N0**2 * road.speed  # 2π S0, S0 = π G0 V
-    P = linalg.solve_continuous_lyapunov(A, -intensity * B @ B.T)
-    outputs = {
-        "suspension_travel": np.array([1, -1, 0, 0.0]),
-        "stroke_velocity": np.array([0, 0, 1, -1.0]),
-        "tyre_deflection": np.array([0, 1, 0, 0.0]),
-    }
-    if B[2, 0] == 0:
-        # ẍ_s = A[2] x + B[2] ẏ: with c_t > 0 and m' > 0 the white ẏ feeds through and the
-        # variance is infinite (the engine refuses it, tested separately).
-        outputs["body_acceleration"] = A[2]
-    return {name: float(row @ P @ row) for name, row in outputs.items()}
+    return random_vehicles(rng, 1, tyre_damping)[0]
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -98,14 +58,8 @@ def test_body_acceleration_with_tyre_damping_is_refused_at_point_contact():
 def test_quarter_car_frequency_response_matches_direct_solve():
     for _ in range(20):
         p = random_vehicle(RNG)
-        M, C, K, Ky, Cy = newton_matrices(p)
         for w in RNG.uniform(0.5, 300, 5):
-            X = np.linalg.solve(-(w**2) * M + 1j * w * C + K, Ky + 1j * w * Cy)
-            ref = {"body_acceleration": -(w**2) * X[0], "suspension_travel": X[0] - X[1],
-                   "tyre_deflection": X[1] - 1,
-                   "dynamic_tyre_load": (p["tyre_stiffness"] + 1j * w * p["tyre_damping"])
-                   * (X[1] - 1)}
-            for name, value in ref.items():
+            for name, value in frequency_responses(p, w).items():
                 h = QC.frequency_response(name, w, **p)
                 assert abs(h - value) <= 1e-11 * abs(value), (name, h, value)
 

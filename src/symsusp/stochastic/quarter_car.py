@@ -200,9 +200,11 @@ class QuarterCarOptimum(Result):
     pareto: tuple
 
 
-def _grid(rig, road, ks, cs, weighting):
+def _grid(rig, road, ks, cs, weighting, inertance=None):
     p = vehicle_parameters(rig)
     p.update(spring_constant=ks[:, None], electrical_damping=cs[None, :])
+    if inertance is not None:
+        p["inertance"] = inertance
     e_a2 = MODEL.variance("body_acceleration", road, weighting=weighting, **p)
     e_z2 = MODEL.variance("suspension_travel", road, **p)
     e_f2 = MODEL.variance("dynamic_tyre_load", road, **p)
@@ -210,6 +212,82 @@ def _grid(rig, road, ks, cs, weighting):
     c_h = _harvesting_coefficient(rig, cs)
     return (np.sqrt(e_a2), np.sqrt(e_z2), np.sqrt(e_f2) / static_tyre_load(rig),
             c_h * e_v2)
+
+
+@dataclass(frozen=True)
+class QuarterCarGrid(Result):
+    """The quarter car's metrics over a (k, c) grid (arrays of shape (n_k, n_c)).
+
+    Attributes
+    ----------
+    k : numpy.ndarray, shape (n_k,)
+        Spring constants, N/m.
+    c : numpy.ndarray, shape (n_c,)
+        Electrical damping, N·s/m.
+    rms_body_acceleration, rms_suspension_travel, tyre_load_ratio, E_P : numpy.ndarray
+        m/s² (weighted as asked), m, 1 and W.
+    weighting : str
+        Comfort weighting of the body acceleration.
+    """
+
+    k: np.ndarray
+    c: np.ndarray
+    rms_body_acceleration: np.ndarray
+    rms_suspension_travel: np.ndarray
+    tyre_load_ratio: np.ndarray
+    E_P: np.ndarray
+    weighting: str
+
+    def plot(self, ax=None, optimum=None):
+        """Design chart: comfort and power contours, limits (see plotting.quarter_car)."""
+        from symsusp.plotting.quarter_car import design_chart
+        return design_chart(self, ax=ax, optimum=optimum)
+
+
+def design_grid(rig, road, k_range=None, n_k=61, n_c=121,
+                weighting: str = "thesis") -> QuarterCarGrid:
+    """The metrics over a (k, c) grid: k geometric over ``k_range`` (default the rig's
+    spring_constant_low..high), c linear over (0, c_max]."""
+    lo, hi = k_range or (rig.spring_constant_low, rig.spring_constant_high)
+    ks = np.geomspace(lo, hi, n_k)
+    cs = np.linspace(rig.maximum_damping / n_c, rig.maximum_damping, n_c)
+    return QuarterCarGrid(ks, cs, *_grid(rig, road, ks, cs, weighting), weighting)
+
+
+@dataclass(frozen=True)
+class InertanceStudy(Result):
+    """What the damper's inertance m' does to comfort, road holding and power at one k.
+
+    Attributes
+    ----------
+    inertance : numpy.ndarray, shape (n,)
+        m', kg.
+    electrical_damping : float
+        The c held fixed, N·s/m.
+    rms_body_acceleration, rms_suspension_travel, tyre_load_ratio, E_P : numpy.ndarray
+        At that c (m/s², m, 1, W).
+    """
+
+    inertance: np.ndarray
+    electrical_damping: float
+    rms_body_acceleration: np.ndarray
+    rms_suspension_travel: np.ndarray
+    tyre_load_ratio: np.ndarray
+    E_P: np.ndarray
+
+    def plot(self, axes=None):
+        from symsusp.plotting.quarter_car import inertance_chart
+        return inertance_chart(self, axes=axes)
+
+
+def inertance_study(rig, road, inertances, electrical_damping,
+                    weighting: str = "thesis") -> InertanceStudy:
+    """Metrics at the rig's k and a fixed c for each inertance m' (kg) in ``inertances``."""
+    m = np.asarray(inertances, dtype=float)
+    rows = _grid(rig, road, np.array([rig.spring_constant]), np.array([electrical_damping]),
+                 weighting, inertance=m[:, None, None])
+    return InertanceStudy(m, float(electrical_damping),
+                          *(np.asarray(v)[:, 0, 0] for v in rows))
 
 
 def optimize(rig, road, travel_limit=0.05, tyre_load_limit=1 / 3, k_range=None,
@@ -229,10 +307,10 @@ def optimize(rig, road, travel_limit=0.05, tyre_load_limit=1 / 3, k_range=None,
     """
     require_range("travel_limit", travel_limit, 0.0, 10.0, unit="m")
     require_range("tyre_load_limit", tyre_load_limit, 0.0, 10.0)
-    lo, hi = k_range or (rig.spring_constant_low, rig.spring_constant_high)
-    ks = np.geomspace(lo, hi, n_k)
-    cs = np.linspace(rig.maximum_damping / n_c, rig.maximum_damping, n_c)
-    rms_a, rms_z, ratio, e_p = _grid(rig, road, ks, cs, weighting)
+    grid = design_grid(rig, road, k_range, n_k, n_c, weighting)
+    ks, cs = grid.k, grid.c
+    rms_a, rms_z, ratio, e_p = (grid.rms_body_acceleration, grid.rms_suspension_travel,
+                                grid.tyre_load_ratio, grid.E_P)
     feasible = (rms_z <= travel_limit) & (ratio <= tyre_load_limit)
 
     def design(k, c):
@@ -281,6 +359,17 @@ def _pareto(points):
     return sorted(front)
 
 
-__all__ = ["QuarterCarDesign", "QuarterCarMetrics", "QuarterCarOptimum", "expected_power",
-           "metrics", "optimize", "power_optimal_damping", "static_tyre_load",
-           "vehicle_parameters"]
+def example_car():
+    """The example passenger-car corner shipped with symsusp (passenger_car.toml; the
+    same file as examples/rigs/passenger_car.toml)."""
+    from importlib import resources
+
+    from symsusp.core.rig import Rig
+    with resources.as_file(resources.files("symsusp.models") / "passenger_car.toml") as path:
+        return Rig.from_toml(path)
+
+
+__all__ = ["InertanceStudy", "QuarterCarDesign", "QuarterCarGrid", "QuarterCarMetrics",
+           "QuarterCarOptimum", "design_grid", "example_car", "expected_power",
+           "inertance_study", "metrics", "optimize", "power_optimal_damping",
+           "static_tyre_load", "vehicle_parameters"]

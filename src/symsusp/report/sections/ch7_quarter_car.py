@@ -1,0 +1,88 @@
+"""Report section "Beyond the thesis: the quarter car" (2-DOF model of the engine)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from symsusp.core.output import progress
+from symsusp.models import get_model
+from symsusp.plotting.quarter_car import design_chart, inertance_chart
+from symsusp.reference.quarter_car import random_vehicles, worst_variance_error
+from symsusp.report.sections import Check, Figure, Section, Table
+from symsusp.stochastic import quarter_car as qc
+from symsusp.stochastic.analysis import SITUATIONS, Road
+
+TRAVEL_LIMIT = 0.02        # m, RMS suspension travel
+TYRE_LOAD_LIMIT = 0.3      # RMS dynamic / static tyre load
+
+
+def _vehicle(rig):
+    """The report's rig if it has a wheel, else the example car (with its note)."""
+    if rig.unsprung_mass > 0 and rig.tyre_stiffness > 0:
+        return rig, "the report's rig"
+    return qc.example_car(), ("the example passenger-car corner (examples/rigs/"
+                              "passenger_car.toml: the thesis' damper on a car corner)")
+
+
+def build(outdir, rig, quiet=False) -> Section:
+    progress("ch7: the quarter car", quiet)
+    car, which = _vehicle(rig)
+    rows = []
+    for sit in SITUATIONS.values():
+        road = Road.from_class(sit.road_class, sit.speed_kmh / 3.6, footprint=0.0)
+        c = float(car.electrical_damping(40.0))
+        m = qc.metrics(car, road, car.spring_constant, c)
+        rows.append([sit.title, sit.road_class, sit.speed_kmh, m.rms_body_acceleration,
+                     m.rms_suspension_travel * 1e3, m.tyre_load_ratio, m.E_P, m.P_damper,
+                     m.c_opt, m.E_P_max])
+    table = Table("The quarter car on the driving situations of Table 4.1 (R_load = 40 Ω, "
+                  "point contact)",
+                  ["situation", "class", "V (km/h)", "RMS a (m/s², thesis weighting)",
+                   "RMS travel (mm)", "tyre load ratio", "E_P (W)", "P_damper (W)",
+                   "c_opt (N·s/m)", "E_P at c_opt (W)"], rows,
+                  note="P_damper = (c_f + c) E[ż²] is π² G_d(n0) n0² V k_t for every design "
+                       "(no tyre damping), so c_opt = √(c_f (c_f + c_max)) − c_f is the same "
+                       "on every road.")
+    city = SITUATIONS["city"]
+    road = Road.from_class(city.road_class, city.speed_kmh / 3.6, footprint=0.0)
+    grid = qc.design_grid(car, road, n_k=41, n_c=61)
+    optimum = qc.optimize(car, road, TRAVEL_LIMIT, TYRE_LOAD_LIMIT, n_k=41, n_c=61)
+    design_chart(grid, optimum=optimum, path=outdir / "fig_qc_design.svg")
+    study = qc.inertance_study(car, road, np.linspace(0.0, 60.0, 61),
+                               float(car.electrical_damping(40.0)))
+    inertance_chart(study, path=outdir / "fig_qc_inertance.svg")
+    opt_rows = [[goal, d.k, d.c, d.metrics.rms_body_acceleration,
+                 d.metrics.rms_suspension_travel * 1e3, d.metrics.tyre_load_ratio,
+                 d.metrics.E_P] for goal, d in (("comfort", optimum.comfort),
+                                                ("power", optimum.power)) if d is not None]
+    opt_table = Table(f"Optima on the City road (RMS travel ≤ {TRAVEL_LIMIT * 1e3:g} mm, "
+                      f"tyre load ratio ≤ {TYRE_LOAD_LIMIT:g})",
+                      ["goal", "k (N/m)", "c (N·s/m)", "RMS a (m/s²)", "RMS travel (mm)",
+                       "tyre load ratio", "E_P (W)"], opt_rows,
+                      note=f"{len(optimum.pareto)} designs form the comfort – road holding – "
+                           "power Pareto set on the grid.")
+    rng = np.random.default_rng(11)
+    lyap = Road.from_class("C", 50 / 3.6, footprint=0.0)
+    model = get_model("quarter-car")
+    worst = max(worst_variance_error(model, random_vehicles(rng, 60, tyre_damping=False), lyap),
+                worst_variance_error(model, random_vehicles(rng, 60), lyap))
+    a0, a60 = study.rms_body_acceleration[[0, -1]]
+    r0, r60 = study.tyre_load_ratio[[0, -1]]
+    text = (f"The engine derives the 2-DOF quarter car from its elements (body, wheel, "
+            f"spring, the regenerative damper with its inertance, tyre). Shown for {which}. "
+            f"On the City road, raising the inertance from 0 to 60 kg at c(40 Ω) changes the "
+            f"RMS body acceleration from {a0:.3f} to {a60:.3f} m/s² and the tyre load ratio "
+            f"from {r0:.3f} to {r60:.3f}: the inerter couples the wheel's motion into the "
+            "body above the wheel-hop frequency.")
+    return Section(
+        key="quarter_car", title="Beyond the thesis: the quarter car", chapter="7",
+        text=text,
+        figures=[Figure("fig_qc_design.svg", "Quarter-car design chart, City road: RMS body "
+                        "acceleration and E_P over (k, c); grey: travel or road-holding "
+                        "limit broken"),
+                 Figure("fig_qc_inertance.svg", "What the damper's inertance does to comfort, "
+                        "road holding and power (City road, R_load = 40 Ω)")],
+        tables=[table, opt_table],
+        checks=[Check("quarter-car variances (travel, stroke velocity, tyre deflection, body "
+                      "acceleration)", "Lyapunov solve of Newton's law written by hand",
+                      120, worst, 1e-9)])
