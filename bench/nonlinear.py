@@ -80,7 +80,7 @@ def run(quiet: bool = False) -> dict:
         ref, _ = P.time_sweep(pr, f[idx[0] - 3:idx[-1] + 1], rtol=1e-11, tol=1e-9)
         base_peaks.append(pk)
         ref_peaks.append(ref[3:])
-        hb_peaks.append(res["up"][idx])
+        hb_peaks.append(res.up[idx])
     base_peaks, ref_peaks, hb_peaks = map(np.concatenate, (base_peaks, ref_peaks, hb_peaks))
     err_hb = float(np.max(np.abs(hb_peaks - ref_peaks) / ref_peaks))
     err_base = float(np.max(np.abs(base_peaks - ref_peaks) / ref_peaks))

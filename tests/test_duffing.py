@@ -96,7 +96,7 @@ def test_turning_points_vs_time_sweep_jumps():
     # the continued branch and the integration agree on the amplitude before the jump
     r = D.hb_sweeps(p, s_up)
     ok = s_up < hi - step
-    assert np.max(np.abs(r["up"][ok] - a_up[ok]) / a_up[ok]) < 1e-3
+    assert np.max(np.abs(r.up[ok] - a_up[ok]) / a_up[ok]) < 1e-3
 
 
 def test_first_order_solution_vs_integration():

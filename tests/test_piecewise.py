@@ -122,7 +122,7 @@ def test_turning_points_vs_time_sweep_and_stability():
     assert 0 < folds[0] - P.jump_frequency(f_dn, first_d) <= step
     r = P.hb_sweeps(pr, f_up)
     ok = f_up < folds[1] - step
-    assert np.max(np.abs(r["up"][ok] - first[ok]) / first[ok]) < 1e-3
+    assert np.max(np.abs(r.up[ok] - first[ok]) / first[ok]) < 1e-3
 
 
 def test_averaging_sweep_matches_slow_flow_integration():

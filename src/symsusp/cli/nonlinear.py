@@ -129,8 +129,8 @@ def duffing_result(p, sigma=None, sigma_range=None, points=301) -> dict:
             "down": {"a": dn[::-1], "gamma": g_dn[::-1]},
             "jump_up": D.jump_sigmas(s, up), "jump_down": D.jump_sigmas(s[::-1], dn),
             "turning_points": D.mms_folds(p),
-            "numerical": {"up": num["up"], "down": num["down"],
-                          "turning_points": np.sort(num["folds"])}}
+            "numerical": {"up": num.up, "down": num.down,
+                          "turning_points": np.sort(num.folds)}}
 
 
 def run_duffing(args):

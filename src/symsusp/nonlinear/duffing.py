@@ -13,13 +13,13 @@ All quantities are nondimensional (u = z/z0, t* = ω0 t) except in :func:`power_
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import odeint, solve_ivp
 
 from symsusp.core.errors import InputError, require_positive, require_range
-from symsusp.core.result import Result
+from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.generated import duffing as _gen
 from symsusp.nonlinear.hbm import HarmonicBalance, Oscillator, sweep_from_branch
 
@@ -266,16 +266,44 @@ def hb_states_at(p: DuffingParameters, sigma, hb=None, branch=None):
     return sorted(out, key=lambda o: o["a"])
 
 
-def hb_sweeps(p: DuffingParameters, sigmas):
+@dataclass(frozen=True)
+class DuffingSweeps(Result):
+    """Sweep-up and sweep-down first-harmonic amplitudes of eq. 94 by harmonic balance.
+
+    Attributes
+    ----------
+    sigmas : numpy.ndarray, shape (S,)
+        Detuning σ of the sweep, 1.
+    up, down : numpy.ndarray, shape (S,)
+        First-harmonic amplitude sweeping up and down, 1.
+    jumps_up, jumps_down : list of float
+        σ where each sweep jumps.
+    folds : numpy.ndarray
+        σ of the turning points of the continued branch.
+    branch, hb
+        The continued branch and the solver (not in ``to_dict()``).
+    """
+
+    sigmas: np.ndarray
+    up: np.ndarray
+    down: np.ndarray
+    jumps_up: list
+    jumps_down: list
+    folds: np.ndarray
+    branch: object = field(repr=False, metadata=NOT_IN_DICT)
+    hb: HarmonicBalance = field(repr=False, metadata=NOT_IN_DICT)
+
+
+def hb_sweeps(p: DuffingParameters, sigmas) -> DuffingSweeps:
     """Sweep-up and sweep-down first-harmonic amplitudes by harmonic balance."""
     sigmas = np.asarray(sigmas, dtype=float)
     hb, br = hb_branch(p, min(sigmas.min(), continuation_range(p)[0]),
                        max(sigmas.max(), continuation_range(p)[1]))
     up, jumps_up = sweep_from_branch(hb, br, sigmas, "up")
     down, jumps_down = sweep_from_branch(hb, br, sigmas, "down")
-    return {"up": hb.first_harmonic(up), "down": hb.first_harmonic(down),
-            "jumps_up": jumps_up, "jumps_down": jumps_down, "folds": br.folds,
-            "branch": br, "hb": hb}
+    return DuffingSweeps(sigmas=sigmas, up=hb.first_harmonic(up), down=hb.first_harmonic(down),
+                         jumps_up=list(jumps_up), jumps_down=list(jumps_down), folds=br.folds,
+                         branch=br, hb=hb)
 
 
 def _rhs_factory(p: DuffingParameters, sigma):

@@ -11,14 +11,14 @@ Figs. 5.23-5.26 takes its road from :mod:`symsusp.roads.iso8608`. SI units at th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.integrate import odeint
 
 from symsusp.roads import iso8608 as _road
 from symsusp.core.errors import InputError, require_positive, require_range
-from symsusp.core.result import Result
+from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.generated import piecewise as _gen
 from symsusp.nonlinear.hbm import Branch, HarmonicBalance, Oscillator, sweep_from_branch
 
@@ -324,13 +324,48 @@ def hb_branch(pr: PiecewiseRig, f_low, f_high, harmonics=15, samples=512, step=0
     return hb, br
 
 
+@dataclass(frozen=True)
+class HarmonicBalanceSweeps(Result):
+    """Sweeps up and down of the piecewise rig by harmonic balance.
+
+    Attributes
+    ----------
+    frequencies : numpy.ndarray, shape (F,)
+        Excitation frequencies, Hz.
+    up, down : numpy.ndarray, shape (F,)
+        First-harmonic amplitude of u = z/z0 sweeping up and down, 1.
+    peak_up, peak_down : numpy.ndarray, shape (F,)
+        max |u| over a period, 1.
+    rate_up, rate_down : numpy.ndarray, shape (F,)
+        Mean u'(τ)² over a period, 1.
+    folds_hz : numpy.ndarray
+        Turning points of the continued branch, Hz.
+    jumps_up_hz, jumps_down_hz : numpy.ndarray
+        Frequencies where each sweep jumps, Hz.
+    branch, hb
+        The continued branch and the solver (for further solves; not in ``to_dict()``).
+    """
+
+    frequencies: np.ndarray
+    up: np.ndarray
+    down: np.ndarray
+    peak_up: np.ndarray
+    peak_down: np.ndarray
+    rate_up: np.ndarray
+    rate_down: np.ndarray
+    folds_hz: np.ndarray
+    jumps_up_hz: np.ndarray
+    jumps_down_hz: np.ndarray
+    branch: Branch = field(repr=False, metadata=NOT_IN_DICT)
+    hb: HarmonicBalance = field(repr=False, metadata=NOT_IN_DICT)
+
+
 def hb_sweeps(pr: PiecewiseRig, frequency_hz, harmonics=15, samples=512):
     """Sweep up and down by harmonic balance: continuation once, Newton per frequency.
 
     Returns
     -------
-    dict with ``up``, ``down`` (first-harmonic a), ``peak_up``, ``peak_down`` (max|u|),
-    ``rate_up``, ``rate_down`` (mean u'(τ)²), ``folds_hz``, ``branch``, ``hb``.
+    HarmonicBalanceSweeps
     """
     f = np.asarray(frequency_hz, dtype=float)
     hb, br = hb_branch(pr, f.min(), f.max(), harmonics, samples)
@@ -338,12 +373,12 @@ def hb_sweeps(pr: PiecewiseRig, frequency_hz, harmonics=15, samples=512):
     up, ju = sweep_from_branch(hb, br, w, "up")
     down, jd = sweep_from_branch(hb, br, w, "down")
     w1 = float(pr.nondimensional().natural_frequency)
-    return {"up": hb.first_harmonic(up), "down": hb.first_harmonic(down),
-            "peak_up": hb.peak(up), "peak_down": hb.peak(down),
-            "rate_up": hb.mean_square_rate(up, w), "rate_down": hb.mean_square_rate(down, w),
-            "folds_hz": br.folds * w1 / (2 * np.pi), "branch": br, "hb": hb,
-            "jumps_up_hz": np.array(ju) * w1 / (2 * np.pi),
-            "jumps_down_hz": np.array(jd) * w1 / (2 * np.pi)}
+    return HarmonicBalanceSweeps(
+        frequencies=f, up=hb.first_harmonic(up), down=hb.first_harmonic(down),
+        peak_up=hb.peak(up), peak_down=hb.peak(down), rate_up=hb.mean_square_rate(up, w),
+        rate_down=hb.mean_square_rate(down, w), folds_hz=br.folds * w1 / (2 * np.pi),
+        jumps_up_hz=np.array(ju) * w1 / (2 * np.pi),
+        jumps_down_hz=np.array(jd) * w1 / (2 * np.pi), branch=br, hb=hb)
 
 
 def _rhs(pr: PiecewiseRig, w):
@@ -580,7 +615,7 @@ def _sweep_amplitudes(pr: PiecewiseRig, f, method):
         return averaging_sweeps(pr, f)
     r = hb_sweeps(pr, f)
     w = pr.frequency_ratio(f)
-    return np.sqrt(2 * r["rate_up"]) / w, np.sqrt(2 * r["rate_down"]) / w
+    return np.sqrt(2 * r.rate_up) / w, np.sqrt(2 * r.rate_down) / w
 
 
 def _sweep_description(band, f_in_sweep_order, a_in_sweep_order, hysteresis):

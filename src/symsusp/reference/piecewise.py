@@ -98,7 +98,7 @@ def hb_vs_time_error(pr, freqs):
     stepped-sine time integration at ``freqs`` (Hz)."""
     r = P.hb_sweeps(pr, freqs)
     first, _ = P.time_sweep(pr, freqs)
-    return float(np.max(np.abs(r["up"] - first) / first))
+    return float(np.max(np.abs(r.up - first) / first))
 
 
 def small_parameter_error(eps):

@@ -172,8 +172,8 @@ def _phase_163_evidence(pr):
             pick = (f_e[j], w_j, a_j, printed, derived, j)
             break
     if pick is not None:
-        hbq = sw["hb"]
-        guess = sw["branch"].coefficients[int(np.argmin(np.abs(sw["branch"].parameter
+        hbq = sw.hb
+        guess = sw.branch.coefficients[int(np.argmin(np.abs(sw.branch.parameter
                                                                 - pick[1])))]
         Xq, _ = hbq.solve(pick[1], guess)
         beta_hb = math.atan2(Xq[0], Xq[1])     # u ≈ a sin(θ + β): a1 = a sinβ, b1 = a cosβ
