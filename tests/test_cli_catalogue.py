@@ -208,3 +208,11 @@ def test_sigint_during_start_up_in_a_real_process(delay):
         return
     assert p.returncode in (130, -signal.SIGINT), err
     assert "Traceback" not in err.decode() and err.decode().count("\n") <= 1, err
+
+
+def test_cli_imports_no_numpy_before_main():
+    """An interrupt while NumPy loads is handled: ``symsusp.cli`` itself is stdlib only."""
+    code = "import sys, symsusp.cli; print('numpy' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env=_env(), timeout=60)
+    assert out.stdout.strip() == "False", out.stderr
