@@ -85,6 +85,9 @@ def test_nonlinear_results():
     data = _check(road, ["time", "linear", "piecewise"])
     assert list(data["piecewise"]) == ["stroke", "acceleration", "power"]
     assert road.plot(quantity="power") is not None
+    curve = D.mms_curve(D.DuffingParameters(), points=50)
+    assert list(_check(curve)) == ["a", "sigma", "gamma", "stable"]
+    assert curve.plot(quantity="gamma") is not None
     r = D.power_comparison(DEFAULT_RIG, 0.3, 490.0, 0.004, 4.5)
     _check(r, ["spring", "inductor", "spring_formula", "inductor_formula", "amplitude", "k_N",
                "converged"])

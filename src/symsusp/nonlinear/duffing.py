@@ -106,13 +106,41 @@ def mms_steady_states(p: DuffingParameters, sigma):
     return amp, gamma, np.where(np.isnan(amp), False, det > 0)
 
 
-def mms_curve(p: DuffingParameters, points: int = 801):
+@dataclass(frozen=True)
+class MultipleScalesCurve(Result):
+    """The first-order multiple-scales frequency response (eq. 114), one continuous curve
+    (the − branch, then the + branch reversed), each of shape (2·points,).
+
+    Attributes
+    ----------
+    a : numpy.ndarray
+        Amplitude, 1.
+    sigma : numpy.ndarray
+        Detuning σ, 1.
+    gamma : numpy.ndarray
+        Phase γ, rad.
+    stable : numpy.ndarray of bool
+        Stability of the steady state (eq. 122).
+    """
+
+    a: np.ndarray
+    sigma: np.ndarray
+    gamma: np.ndarray
+    stable: np.ndarray
+
+    def plot(self, ax=None, quantity="a"):
+        """``quantity`` ("a" or "gamma") against σ, stable solid, unstable dotted
+        (:func:`symsusp.plotting.nonlinear.mms_curve_axes`)."""
+        from symsusp.plotting.nonlinear import mms_curve_axes
+        return mms_curve_axes(self, ax=ax, quantity=quantity)
+
+
+def mms_curve(p: DuffingParameters, points: int = 801) -> MultipleScalesCurve:
     """Frequency-response curve from eq. 114, parametrised by a ∈ (0, a_p].
 
     Returns
     -------
-    dict with ``a``, ``sigma``, ``gamma``, ``stable`` (1-D, the − branch then the +
-    branch reversed so the curve is continuous).
+    MultipleScalesCurve
     """
     ap = p.peak_amplitude
     a = np.linspace(ap * 1e-3, ap, points)
@@ -124,13 +152,13 @@ def mms_curve(p: DuffingParameters, points: int = 801):
                               cubic_stiffness=p.cubic_stiffness)
     det = _gen.stability(amplitude=a_all, sigma=s_all, mu=p.mu,
                          cubic_stiffness=p.cubic_stiffness).determinant
-    return {"a": a_all, "sigma": s_all, "gamma": gamma, "stable": det > 0}
+    return MultipleScalesCurve(a=a_all, sigma=s_all, gamma=gamma, stable=det > 0)
 
 
 def mms_folds(p: DuffingParameters):
     """σ at the turning points of the multiple-scales curve (det J = 0), sorted."""
     cur = mms_curve(p, 20001)
-    s, st = cur["sigma"], cur["stable"]
+    s, st = cur.sigma, cur.stable
     idx = np.nonzero(st[:-1] != st[1:])[0]
     return np.sort(0.5 * (s[idx] + s[idx + 1]))
 

@@ -28,6 +28,20 @@ def _save(fig, path):
 
 
 # ---------------------------------------------------------------------- Duffing
+def mms_curve_axes(curve, ax=None, quantity="a"):
+    """A :class:`symsusp.nonlinear.duffing.MultipleScalesCurve` into ``ax``: ``quantity``
+    ("a" or "gamma") against σ, stable solid, unstable dotted; returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(5, 3.8))
+    st = curve.stable
+    values = getattr(curve, quantity)
+    ax.plot(np.where(st, curve.sigma, np.nan), np.where(st, values, np.nan), "k-",
+            lw=1, label="multiple scales, stable")
+    ax.plot(np.where(~st, curve.sigma, np.nan), np.where(~st, values, np.nan), "r:",
+            lw=2, label="multiple scales, unstable (eq. 122)")
+    return ax
+
+
 def duffing_response(path, p=None, hb_result=None, sigma_range=(-5.0, 25.0)):
     """Fig. 5.4/5.6: MMS curve (stable/unstable), MMS sweeps, HB branch with Floquet."""
     plt = _plt()
@@ -37,12 +51,8 @@ def duffing_response(path, p=None, hb_result=None, sigma_range=(-5.0, 25.0)):
     up, gu = D.mms_sweep(p, s)
     dn, gd = D.mms_sweep(p, s[::-1])
     fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
-    st = cur["stable"]
     for axis, key in ((ax[0], "a"), (ax[1], "gamma")):
-        axis.plot(np.where(st, cur["sigma"], np.nan), np.where(st, cur[key], np.nan), "k-",
-                  lw=1, label="multiple scales, stable")
-        axis.plot(np.where(~st, cur["sigma"], np.nan), np.where(~st, cur[key], np.nan), "r:",
-                  lw=2, label="multiple scales, unstable (eq. 122)")
+        mms_curve_axes(cur, axis, key)
     ax[0].plot(s, up, "b--", lw=1, label="sweep up")
     ax[0].plot(s[::-1], dn, "m-.", lw=1, label="sweep down")
     ax[1].plot(s, gu, "b--", lw=1)
