@@ -201,6 +201,19 @@ def test_input_errors():
                                                            maximum_damping=2500.0))
 
 
+def test_unstable_law_is_reported_not_overflowed():
+    """Eq. 182's negative force −c_sky ż (c_sky = c(40 Ω) > c_f) pumps the wheel hop: the
+    run stops with an InputError naming the strategy instead of returning inf/NaN."""
+    p = V.vehicle_control_parameters(RIG)
+    with pytest.raises(InputError, match="modified-skyhook.* diverges"):
+        V.simulate_strategies(RIG, ["modified-skyhook"], [SpeedHump(duration=40.0)], p,
+                              time_step=2e-3)
+    (r,) = V.simulate_strategies(RIG, ["modified-skyhook"], [SpeedHump(duration=2.0)], p,
+                                 time_step=2e-3)
+    early = np.abs(r.suspension_travel[:250]).max()
+    assert np.abs(r.suspension_travel[-250:]).max() > 10 * early   # growing, still finite
+
+
 def test_cli_contract(cli):
     from symsusp.control.runs import ControlSummary
     import dataclasses

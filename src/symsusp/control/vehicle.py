@@ -447,7 +447,26 @@ def integrate(rig, law, excitation, time_step=DEFAULT_TIME_STEP, plant=None, inp
     if N:
         states[1:] = out
         modes[:] = mode_list
+    _require_bounded(law, states, times)
     return VehicleTrajectory(law, excitation, h, times, states, modes, stored, spilled)
+
+
+DIVERGED = 1e50
+"""|state| (m, m/s) beyond which a run is reported as diverged instead of overflowing."""
+
+
+def _require_bounded(law, states, times):
+    """InputError when the closed loop has diverged (an unstable law, e.g. the negative
+    force of eq. 182 on the wheel hop); finite but large values are kept."""
+    with np.errstate(invalid="ignore"):
+        bad = ~(np.abs(states) <= DIVERGED).all(axis=1)
+    if bad.any():
+        t = float(times[np.argmax(bad)])
+        raise InputError(parameter="strategy", value=law.strategy,
+                         detail=f"diverges on this excitation: |x| passes {DIVERGED:g} by "
+                                f"t = {t:.6g} s (the closed loop is unstable; for "
+                                "modified-skyhook keep c_sky below about c_f, or simulate "
+                                "a shorter duration)")
 
 
 @dataclass
