@@ -93,3 +93,16 @@ def test_quarter_car_paths_agree(wide_profile):
         assert result["fitted_in_band"][key] == pytest.approx(closed, rel=1e-3), key
         assert result["measured_psd"][key] == pytest.approx(closed, rel=0.03), key
         assert result["time_domain"][key] == pytest.approx(closed, rel=0.03), key
+
+
+def test_control_engine_passive_matches_time_domain(setting):
+    """The control engine's passive strategy over the footprint-filtered profile (cubic
+    spline, its own integrator) against the lfilter simulation of the raw profile."""
+    rig, k, _, speed = setting
+    profile = pr.generate("C", 150.0, 0.02, 1, spatial_band=(0.005, 6.0))
+    c = float(rig.electrical_damping(40.0))
+    control = measured.control_strategies(rig, profile, speed, ("passive",), 40.0)
+    td = measured.time_domain(rig, profile, speed, k, c, settle=0.0)
+    assert control["passive"]["mean_power"] == pytest.approx(td["E_P"], rel=0.05)
+    assert control["passive"]["energy_consumed"] == 0.0
+

@@ -94,6 +94,9 @@ def register(commands, optimize, chart):
                    metavar="KMH", help="vehicle speed, km/h (> 0)")
     a.add_argument("--model", default="rig", metavar="MODEL",
                    help="rig (default) or quarter-car (point contact; --rig with a wheel)")
+    a.add_argument("--strategies", default=None, metavar="LIST",
+                   help="also drive these control strategies of Ch. 6 over the profile "
+                        "(comma-separated, e.g. passive,skyhook-active; the rig only)")
     _rig_point_options(a)
     common_options(a)
     a.set_defaults(func=run_analyze)
@@ -322,6 +325,16 @@ def run_analyze(args):
     rig, k, c, footprint = _rig_point(args)
     result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
                               model=args.model)
+    if args.strategies:
+        from symsusp.control.laws import STRATEGIES
+        if args.model != "rig":
+            raise InputError(f"--strategies = {args.strategies!r} runs the rig only; leave "
+                             "out --model quarter-car")
+        names = [n.strip() for n in args.strategies.split(",") if n.strip()]
+        for name in names:
+            require_choice("--strategies", name, STRATEGIES)
+        result["control"] = measured.control_strategies(
+            rig, profile, args.analyze_speed_kmh / 3.6, names, args.R_load, footprint)
     out = {"model": args.model, "speed": args.analyze_speed_kmh / 3.6, "k": k, "c": c,
            **result,
            "notes": list(profile.notes)}
@@ -329,6 +342,8 @@ def run_analyze(args):
     for key in measured.METRICS:
         for path in ("closed_form", "fitted_in_band", "measured_psd", "time_domain"):
             rows.append((f"{key} {path}", result[path][key], ""))
+    for name, values in result.get("control", {}).items():
+        rows.append((f"mean power {name}", values["mean_power"], "W"))
     emit(out, args.json, rows)
 
 

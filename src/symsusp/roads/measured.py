@@ -164,5 +164,90 @@ def compare(rig, profile: Profile, speed, spring_constant, electrical_damping,
                                        electrical_damping, footprint, model=model)}
 
 
+def footprint_filtered(profile: Profile, footprint=iso8608.DEFAULT_FOOTPRINT) -> Profile:
+    """The profile after the footprint low-pass applied along the distance.
+
+    The time-domain filter u̇ = ω_c(ẏ − u), ω_c = 0.8πV/W, is at constant speed the
+    spatial filter du/dx = κ(y' − u) with κ = 0.8π/W, whatever V. Exact for the slope
+    s_i held over each interval: u_{i+1} = a u_i + (1 − a) s_i, a = e^{−κΔx}, and
+    ỹ_{i+1} = ỹ_i + s_iΔx + (u_i − s_i)(1 − a)/κ, u_0 = s_0.
+    """
+    from scipy.signal import lfilter
+    require_positive("footprint", footprint, "m")
+    kappa = 0.8 * np.pi / footprint
+    dx = profile.spacing
+    s = np.diff(profile.elevation) / dx
+    a = float(np.exp(-kappa * dx))
+    after, _ = lfilter([1 - a], [1.0, -a], s, zi=[a * s[0]])     # u_1 … u_{n-1}
+    u = np.concatenate([[s[0]], after[:-1]])                       # u_0 … u_{n-2}
+    steps = s * dx + (u - s) * (1 - a) / kappa
+    elevation = profile.elevation[0] + np.concatenate([[0.0], np.cumsum(steps)])
+    return Profile(elevation, profile.spacing, profile.start, profile.source,
+                   profile.notes + (f"footprint filter W = {footprint:g} m along the distance",))
+
+
+class ProfileExcitation:
+    """A profile driven at constant speed as a base excitation of the control engine.
+
+    The control engine (:func:`symsusp.control.runs.simulate_strategies`) evaluates
+    y, ẏ, ÿ at its quadrature nodes; a cubic spline S through the profile gives them
+    as S(Vt), V S'(Vt), V² S''(Vt) (ÿ continuous: no breakpoints).
+    """
+
+    name = "profile"
+    breakpoints = ()
+
+    def __init__(self, profile: Profile, speed: float, duration: float | None = None):
+        from scipy.interpolate import CubicSpline
+        require_positive("speed", speed, "m/s")
+        self.speed = float(speed)
+        self.duration = profile.length / self.speed if duration is None else float(duration)
+        if self.duration * self.speed > profile.length * (1 + 1e-12):
+            raise InputError(f"duration = {self.duration:g} s is outside the allowed range "
+                             f"(0, {profile.length / self.speed:g}] s of the profile at "
+                             f"{self.speed:g} m/s")
+        self._spline = CubicSpline(profile.distance - profile.start, profile.elevation)
+        self._source = profile.source
+
+    def evaluate(self, t, side: int = 1):
+        x = self.speed * np.asarray(t, dtype=float)
+        s = self._spline
+        return s(x), self.speed * s(x, 1), self.speed**2 * s(x, 2)
+
+    def describe(self) -> dict:
+        return {"excitation": "profile", "source": self._source, "speed": self.speed,
+                "duration": self.duration}
+
+
+def control_strategies(rig, profile: Profile, speed, strategies=("passive",),
+                       load_resistance=40.0, footprint=iso8608.DEFAULT_FOOTPRINT,
+                       time_step=1e-3, duration=None) -> dict:
+    """Drive the control engine's strategies over the profile at constant speed.
+
+    The profile is footprint-filtered along the distance (:func:`footprint_filtered`,
+    the same filter as the other paths) and driven as a :class:`ProfileExcitation`.
+
+    Returns
+    -------
+    dict
+        ``{strategy: {"mean_power": W harvested, "rms_acceleration": m/s² (absolute,
+        unweighted), "energy_generated": J, "energy_consumed": J, "duration": s}}``.
+    """
+    from symsusp.control.runs import control_parameters, simulate_strategies
+    excitation = ProfileExcitation(footprint_filtered(profile, footprint), speed, duration)
+    params = control_parameters(rig, load_resistance)
+    results = simulate_strategies(rig, strategies, [excitation], params, time_step)
+    out = {}
+    for r in results:
+        m = r.metrics
+        out[r.strategy] = {"mean_power": m.energy_generated / excitation.duration,
+                           "rms_acceleration": m.rms_acceleration,
+                           "energy_generated": m.energy_generated,
+                           "energy_consumed": m.energy_consumed,
+                           "duration": excitation.duration}
+    return out
+
+
 __all__ = ["METRICS", "MODELS", "closed_form", "compare", "fitted_roughness", "frequency_response",
-           "measured_psd", "road_velocity", "time_domain"]
+           "measured_psd", "road_velocity", "time_domain", "ProfileExcitation",
+           "control_strategies", "footprint_filtered"]
