@@ -35,7 +35,8 @@ def _rig_file(tmp_path, name):
 
 
 def _columns(html):
-    return re.findall(r"<th[^>]*>([^<]*)</th>", html)
+    """Header texts of every table (markup such as MathML stripped)."""
+    return [re.sub(r"<[^>]+>", "", h) for h in re.findall(r"<th[^>]*>(.*?)</th>", html, re.S)]
 
 
 @pytest.mark.parametrize("name, sections", CASES)
@@ -57,7 +58,7 @@ def test_reproduce_on_a_corner_rig(cli, tmp_path, name, sections):
 def test_thesis_rig_keeps_thesis_columns(tmp_path):
     path, failures = reproduce(tmp_path, DEFAULT_RIG, quiet=True, only=["ch2_damper"])
     assert failures == []
-    assert "c_eq thesis" in _columns(path.read_text(encoding="utf-8"))
+    assert any("thesis" in c for c in _columns(path.read_text(encoding="utf-8")))
 
 
 def test_user_rig_table_drops_thesis_columns_and_notes():

@@ -170,13 +170,45 @@ def averaging_states(pr: PiecewiseRig, frequency_hz, grid: int = 600):
     return np.take_along_axis(amp, order, 1), np.take_along_axis(st, order, 1)
 
 
-def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
+@dataclass(frozen=True)
+class FreeBranch(Result):
+    """The response while the second spring is not engaged (a ≤ δ): ``f`` (Hz), ``a``
+    (amplitude ratio, 1) and ``phase`` (rad), each of shape (n,)."""
+
+    f: np.ndarray
+    a: np.ndarray
+    phase: np.ndarray
+
+
+@dataclass(frozen=True)
+class EngagedBranch(Result):
+    """The engaged response from eq. 155 (both roots of the quadratic in ω01², admissible
+    ones only, eqs. 161-162; NaN elsewhere): ``f`` (Hz), ``a`` (1), ``phase`` (rad) and
+    ``stable`` (eq. 167), each of shape (2·points,)."""
+
+    f: np.ndarray
+    a: np.ndarray
+    phase: np.ndarray
+    stable: np.ndarray
+
+
+@dataclass(frozen=True)
+class AveragingCurve(Result):
+    """Frequency-response curve of the piecewise rig by averaging (Fig. 5.13): the
+    ``free`` and the ``engaged`` branch."""
+
+    free: FreeBranch
+    engaged: EngagedBranch
+
+
+def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500) -> AveragingCurve:
     """Frequency-response curve (Fig. 5.13) from eq. 155 (engaged) and the free response.
 
     Returns
     -------
-    dict with ``free`` {f, a, phase} (a ≤ δ) and ``engaged`` {f, a, phase, stable} (both
-    roots of the quadratic in ω01², admissible ones only, eqs. 161-162), f in Hz.
+    AveragingCurve
+        ``free`` {f, a, phase} (a ≤ δ) and ``engaged`` {f, a, phase, stable} (both roots
+        of the quadratic in ω01², admissible ones only, eqs. 161-162), f in Hz.
     """
     z1, rho, w21, dl = pr.ratios()
     w1 = float(pr.nondimensional().natural_frequency)
@@ -207,8 +239,9 @@ def averaging_curve(pr: PiecewiseRig, frequency_hz, points: int = 1500):
         out["phase"].append(np.where(ok, ph, np.nan))
         out["stable"].append(ok & (det > 0))
     engaged = {k: np.concatenate([v[0][::-1], v[1]]) for k, v in out.items()}
-    return {"free": {"f": f[free], "a": lin.amplitude[free], "phase": lin.phase[free]},
-            "engaged": engaged}
+    return AveragingCurve(free=FreeBranch(f=f[free], a=lin.amplitude[free],
+                                          phase=lin.phase[free]),
+                          engaged=EngagedBranch(**engaged))
 
 
 def _nearest_sweep(amp, stable):
@@ -433,13 +466,30 @@ def time_sweep(pr: PiecewiseRig, frequency_hz, block=20, tol=1e-6, rtol=1e-10):
 
 
 # --------------------------------------------------------------- bandwidth and FoM
-def half_power_band(f, p_hat):
+@dataclass(frozen=True)
+class HalfPowerBand(Result):
+    """Peak and 3 dB points of a power curve: ``f_peak``, ``f_low``, ``f_high`` (Hz) and
+    ``P_peak`` (the curve's unit)."""
+
+    f_peak: float
+    f_low: float
+    f_high: float
+    P_peak: float
+
+    @property
+    def width(self) -> float:
+        """f_high − f_low, Hz."""
+        return self.f_high - self.f_low
+
+
+def half_power_band(f, p_hat) -> HalfPowerBand:
     """Peak and the 3 dB (half-power) points around it (eq. 170), Hz.
 
     Returns
     -------
-    dict ``f_peak``, ``f_low``, ``f_high`` (linear interpolation; the range ends
-    where the curve does not fall to half), and ``P_peak``.
+    HalfPowerBand
+        ``f_peak``, ``f_low``, ``f_high`` (linear interpolation; the range ends where
+        the curve does not fall to half), and ``P_peak``.
     """
     f = np.asarray(f, dtype=float)
     p = np.asarray(p_hat, dtype=float)
@@ -455,8 +505,8 @@ def half_power_band(f, p_hat):
         if p[j + 1] < half <= p[j]:
             hi = f[j] + (p[j] - half) / (p[j] - p[j + 1]) * (f[j + 1] - f[j])
             break
-    return {"f_peak": float(f[i]), "f_low": float(lo), "f_high": float(hi),
-            "P_peak": float(p[i])}
+    return HalfPowerBand(f_peak=float(f[i]), f_low=float(lo), f_high=float(hi),
+                         P_peak=float(p[i]))
 
 
 def jump_frequency(f, a):
@@ -587,14 +637,14 @@ def summary(pr: PiecewiseRig, f_low=2.0, f_high=10.0, method="averaging", points
     span = f_high - f_low
     E_non = float(np.trapezoid(p_up * P_up + (1 - p_up) * P_dn, f) / span)     # eq. 171
     E_lin = float(np.trapezoid(P_li, f) / span)
-    bw_non = band_up["f_high"] - band_dn["f_low"]                            # eq. 170
-    bw_lin = band_li["f_high"] - band_li["f_low"]
+    bw_non = band_up.f_high - band_dn.f_low                                  # eq. 170
+    bw_lin = band_li.f_high - band_li.f_low
     # a jump needs hysteresis: the two sweeps differ (by > 1 %) somewhere
     hysteresis = bool(np.any(np.abs(up - down) > 0.01 * np.maximum(np.abs(up), np.abs(down))))
     return PiecewiseSummary(
         method=method,
         linear=LinearBand(bandwidth_hz=bw_lin, E_p=E_lin, FoM=E_lin * bw_lin,
-                          f_peak=band_li["f_peak"]),
+                          f_peak=band_li.f_peak),
         nonlinear=PiecewiseBand(
             bandwidth_hz=bw_non, E_p=E_non, FoM=E_non * bw_non,
             up=_sweep_description(band_up, f, up, hysteresis),
@@ -620,7 +670,7 @@ def _sweep_amplitudes(pr: PiecewiseRig, f, method):
 
 def _sweep_description(band, f_in_sweep_order, a_in_sweep_order, hysteresis):
     """The :class:`SweepBand` of one sweep; f_jump is None without hysteresis."""
-    return SweepBand(f_peak=band["f_peak"], f_low=band["f_low"], f_high=band["f_high"],
+    return SweepBand(f_peak=band.f_peak, f_low=band.f_low, f_high=band.f_high,
                      f_jump=(jump_frequency(f_in_sweep_order, a_in_sweep_order)
                              if hysteresis else None))
 

@@ -173,14 +173,14 @@ def piecewise_response(path, pr, f=None, hb_result=None):
     lin = P._gen.linear_amplitude(frequency_ratio=pr.frequency_ratio(f),
                                   damping_ratio=float(nd.damping_ratio),
                                   mass_ratio=float(nd.mass_ratio))
-    e = cur["engaged"]
+    e, free = cur.engaged, cur.free
     for ax, key, scale, sw_up, sw_dn, hbv, linv in (
             (axes[0], "a", Y, up * Y, dn * Y, a_hb * Y, lin.amplitude * Y),
             (axes[1], "phase", 1.0, ph_up, ph_dn, ph_hb, lin.phase)):
-        ax.plot(cur["free"]["f"], cur["free"][key] * scale, "k-", lw=1, label="averaging, free")
-        ax.plot(np.where(e["stable"], e["f"], np.nan), e[key] * scale, "k-", lw=1,
+        ax.plot(free.f, getattr(free, key) * scale, "k-", lw=1, label="averaging, free")
+        ax.plot(np.where(e.stable, e.f, np.nan), getattr(e, key) * scale, "k-", lw=1,
                 label="averaging, engaged")
-        ax.plot(np.where(~e["stable"], e["f"], np.nan), e[key] * scale, "g.", ms=3,
+        ax.plot(np.where(~e.stable, e.f, np.nan), getattr(e, key) * scale, "g.", ms=3,
                 label="averaging, unstable (eq. 167)")
         ax.plot(f, sw_up, "b--", lw=1, label="sweep up (averaging)")
         ax.plot(f, sw_dn, "r:", lw=1.5, label="sweep down (averaging)")

@@ -104,8 +104,8 @@ def time_domain_error(rig, points=(("highway-1", 73320.0, 1500.0), ("city", 2522
         road = st.situation(key).road()
         m = st.metrics(rig, road, k, c)
         mc = monte_carlo(rig, road, k, c, duration=duration, seeds=seeds)
-        worst_t = max(worst_t, abs(mc["E_P"] / float(m["E_P"]) - 1),
-                      abs(math.sqrt(mc["E_a2"]) / float(m["rms_a"]) - 1))
+        worst_t = max(worst_t, abs(mc.E_P / float(m["E_P"]) - 1),
+                      abs(math.sqrt(mc.E_a2) / float(m["rms_a"]) - 1))
     return worst_t
 
 

@@ -11,7 +11,11 @@ transition matrix), so a 10⁶-sample record takes milliseconds.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
+
+from symsusp.core.result import Result
 
 from symsusp.roads import iso8608 as _road
 
@@ -101,6 +105,34 @@ def simulate(rig, spring_constant, electrical_damping, speed, footprint, velocit
             "power": c_h * outputs[1] ** 2}
 
 
+@dataclass(frozen=True)
+class MonteCarloEstimate(Result):
+    """Sample estimates from simulated white-noise roads (pooled over the records).
+
+    Attributes
+    ----------
+    E_a2 : float
+        Mean square weighted absolute acceleration, m²/s⁴.
+    E_zdot2 : float
+        Mean square stroke velocity, m²/s².
+    E_P : float
+        Mean harvested power, W.
+    E_z2 : float
+        Mean square stroke, m².
+    per_seed : dict of list of float
+        The same per record (keys as above).
+    seconds : float
+        Simulated time used (all records, settling excluded), s.
+    """
+
+    E_a2: float
+    E_zdot2: float
+    E_P: float
+    E_z2: float
+    per_seed: dict
+    seconds: float
+
+
 def monte_carlo(rig, road, spring_constant, electrical_damping, duration=200.0, seeds=4,
                 sample_rate=4000.0, weighting="thesis", settle=5.0):
     """Sample estimates of E[a_w²], E[ż²], E_P, E[z²] from white-noise roads (eq. 72 path).
@@ -110,8 +142,7 @@ def monte_carlo(rig, road, spring_constant, electrical_damping, duration=200.0, 
 
     Returns
     -------
-    dict
-        ``E_a2``, ``E_zdot2``, ``E_P``, ``E_z2`` (pooled means) and ``per_seed`` lists.
+    MonteCarloEstimate
     """
     per = {"E_a2": [], "E_zdot2": [], "E_P": [], "E_z2": []}
     skip = int(settle * sample_rate)
@@ -124,10 +155,8 @@ def monte_carlo(rig, road, spring_constant, electrical_damping, duration=200.0, 
         per["E_zdot2"].append(float(np.mean(out["zdot"][skip:] ** 2)))
         per["E_P"].append(float(np.mean(out["power"][skip:])))
         per["E_z2"].append(float(np.mean(out["z"][skip:] ** 2)))
-    result = {key: float(np.mean(vals)) for key, vals in per.items()}
-    result["per_seed"] = per
-    result["seconds"] = duration * seeds
-    return result
+    return MonteCarloEstimate(**{key: float(np.mean(vals)) for key, vals in per.items()},
+                              per_seed=per, seconds=float(duration * seeds))
 
 
 __all__ = ["monte_carlo", "simulate", "state_space"]

@@ -100,12 +100,13 @@ def build(outdir, rig, quiet=False) -> Section:
                 "typo: the inertance of eq. 16 contains J_b; J_a is not defined anywhere"),
     ]
     c_640, c_5 = (float(rig.electrical_damping(r)) for r in (640.0, 5.0))
-    errata.append(Erratum(
-        "Sec. 4.3.2", "differs", "c from 70.2 N·s/m (640 Ω) to 3042.5 N·s/m (5 Ω)",
-        f"eq. 14 with Table 2.1: {c_640:.1f} N·s/m (640 Ω) to {c_5:.1f} N·s/m (5 Ω)",
-        f"the printed range is {70.2 / c_640:.3f}× and {3042.5 / c_5:.3f}× the derived one "
-        "at its two ends: nearly one factor, as from different machine constants in the "
-        "Ch. 4 set-up (the thesis does not give them); Table 2.2 (Ch. 2) agrees with eq. 14."))
+    if is_thesis_rig(rig):    # printed numbers of the thesis rig, compared on that rig only
+        errata.append(Erratum(
+            "Sec. 4.3.2", "differs", "c from 70.2 N·s/m (640 Ω) to 3042.5 N·s/m (5 Ω)",
+            f"eq. 14 with Table 2.1: {c_640:.1f} N·s/m (640 Ω) to {c_5:.1f} N·s/m (5 Ω)",
+            f"the printed range is {70.2 / c_640:.3f}× and {3042.5 / c_5:.3f}× the derived one "
+            "at its two ends: nearly one factor, as from different machine constants in the "
+            "Ch. 4 set-up (the thesis does not give them); Table 2.2 (Ch. 2) agrees with eq. 14."))
     checks = [Check("damper force F_b (eq. 10)", "numerical linear solve of eqs. 1-9",
                     len(rigs), worst_law, 1e-10)]
     thesis_rig = is_thesis_rig(rig)

@@ -108,7 +108,7 @@ def _watts_bands(result):
     c = result.curves
     lin = P.half_power_band(c.f, c.P_linear)
     up, down = P.half_power_band(c.f, c.P_up), P.half_power_band(c.f, c.P_down)
-    return lin["f_high"] - lin["f_low"], up["f_high"] - down["f_low"]
+    return lin.f_high - lin.f_low, up.f_high - down.f_low
 
 
 def _table_5_2_sensitivity(rig, base):
