@@ -106,15 +106,18 @@ def test_trip_contract(cli, tmp_path, profile_csv):
 
 def test_analyze_side_by_side(cli, profile_csv):
     out = _json(cli("road", "analyze", "--profile", profile_csv, "--speed-kmh", "40",
-                    "--json"))
+                    "--strategies", "passive", "--json"))
     for path in ("closed_form", "fitted_in_band", "measured_psd", "time_domain"):
         assert {"rms_a", "E_P"} <= set(out[path])
+    assert out["control"]["passive"]["mean_power"] > 0
 
 
 @pytest.mark.parametrize("args, flag", [
     (["road", "iri", "--class", "Q"], "--class"),
     (["road", "iri", "--value", "-1"], "--value"),
     (["road", "classify"], "--profile"),
+    (["road", "analyze", "--profile", "{tmp}/p.csv", "--speed-kmh", "40", "--strategies",
+      "lazy"], "--strategies"),
     (["road", "--class", "C", "--distance-based", "--out", "{tmp}/x.csv"], "--length-m"),
     (["trip", "--speed-trace", "{tmp}/missing.csv", "--class", "C"], "speed trace"),
 ])

@@ -317,22 +317,29 @@ def _run_wheel_paths(args):
     emit(out, args.json, rows)
 
 
+def _strategy_names(args):
+    from symsusp.control.laws import STRATEGIES
+    if not args.strategies:
+        return []
+    if args.model != "rig":
+        raise InputError(f"--strategies = {args.strategies!r} runs the rig only; leave out "
+                         "--model quarter-car")
+    names = [n.strip() for n in args.strategies.split(",") if n.strip()]
+    for name in names:
+        require_choice("--strategies", name, STRATEGIES)
+    return names
+
+
 def run_analyze(args):
     from symsusp.roads import measured
+    names = _strategy_names(args)
     profile = _read_profile(args)
     require_positive("--speed-kmh", args.analyze_speed_kmh, "km/h")
     require_choice("--model", args.model, measured.MODELS)
     rig, k, c, footprint = _rig_point(args)
     result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
                               model=args.model)
-    if args.strategies:
-        from symsusp.control.laws import STRATEGIES
-        if args.model != "rig":
-            raise InputError(f"--strategies = {args.strategies!r} runs the rig only; leave "
-                             "out --model quarter-car")
-        names = [n.strip() for n in args.strategies.split(",") if n.strip()]
-        for name in names:
-            require_choice("--strategies", name, STRATEGIES)
+    if names:
         result["control"] = measured.control_strategies(
             rig, profile, args.analyze_speed_kmh / 3.6, names, args.R_load, footprint)
     out = {"model": args.model, "speed": args.analyze_speed_kmh / 3.6, "k": k, "c": c,
