@@ -188,6 +188,19 @@ def test_passive_random_road_matches_closed_form_variance():
         assert abs(time_ms / variance - 1) < truncation + 1e-5, name
 
 
+def test_passive_transmissibility_matches_frequency_response():
+    """Harmonic road: the steady-state RMS(ẍ_s)/RMS(ÿ) of the passive car equals
+    |H(iω)|/ω² of the generated body-acceleration transfer function."""
+    freqs = np.array([1.5, 4.0, 11.0])
+    resp = V.frequency_response(RIG, ["passive"], PARAMS, frequencies=freqs, duration=16.0,
+                                time_step=2e-3)        # transient e^{-σ·14 s} ≈ 3e-7
+    p = vehicle_parameters(RIG, electrical_damping=PARAMS.base.passive_damping)
+    omega = 2 * math.pi * freqs
+    H = np.abs(get_model("quarter-car").frequency_response("body_acceleration", omega, **p))
+    np.testing.assert_allclose(resp.transmissibility[0], H / omega**2, rtol=1e-6)  # 4e-8
+    assert resp.to_dict()["strategies"] == ["passive"]
+
+
 def test_input_errors():
     with pytest.raises(InputError, match="strategy"):
         V.simulate_strategies(RIG, ["sky"], [SpeedHump()], PARAMS)
