@@ -4,9 +4,9 @@ Every public analysis returns a frozen dataclass whose fields are named in its n
 docstring with their units (the pattern of python-control's ``TimeResponseData``).
 ``to_dict()`` gives plain JSON-ready data (NumPy arrays and scalars become lists and
 floats, NaN and ±inf become None, nested results become dicts) with the field names as
-keys: the keys the CLI prints (a field declared with ``metadata={"to_dict": False}``,
-such as a solver object kept for plotting, is left out). Results that have a natural figure add ``plot(ax=None)``,
-delegating to :mod:`symsusp.plotting`.
+keys: the keys the CLI prints. A field declared with ``metadata=NOT_IN_DICT``, such as a
+solver object kept for further solves, is left out. Results that have a natural figure
+add ``plot(ax=None)``, delegating to :mod:`symsusp.plotting`.
 """
 
 from __future__ import annotations

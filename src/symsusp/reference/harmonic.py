@@ -136,7 +136,8 @@ def random_plants(rng, n, near_critical=0):
         k = float(np.exp(rng.uniform(np.log(5e3), np.log(1e5))))
         cf = rng.uniform(10, 300)
         if i < near_critical:
-            c = math.sqrt(4 * k * (m + mi)) * (1 + rng.choice([-1, 1]) * 10**rng.uniform(-14, -6)) - cf
+            offset = rng.choice([-1, 1]) * 10**rng.uniform(-14, -6)
+            c = math.sqrt(4 * k * (m + mi)) * (1 + offset) - cf
             if c <= 0:
                 c = 100.0
         else:

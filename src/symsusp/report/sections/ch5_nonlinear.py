@@ -16,7 +16,6 @@ import numpy as np
 from symsusp.nonlinear import duffing as D
 from symsusp.plotting import nonlinear as NF
 from symsusp.nonlinear import piecewise as P
-from symsusp.generated import duffing as gd
 from symsusp.generated import piecewise as gp
 from symsusp.nonlinear import sensitivity
 from symsusp.core.output import progress
