@@ -36,7 +36,8 @@ myst_heading_anchors = 3
 # docs/*.md link to files of the repository (README, sources) that are not pages here
 suppress_warnings = ["myst.xref_missing"]
 
-autodoc_default_options = {"members": True, "undoc-members": True}
+# each object on the page of the module that defines it (re-exports would be duplicates)
+autodoc_default_options = {"members": True, "undoc-members": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
@@ -55,7 +56,7 @@ sphinx_gallery_conf = {
 
 html_theme = "alabaster"
 html_title = f"symsusp {release}"
-html_static_path = []
+html_static_path = ["_static"]
 
 
 def public_modules() -> list[str]:

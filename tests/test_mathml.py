@@ -80,3 +80,27 @@ def test_every_derived_equation_converts(name, fragment):
         mathml = to_mathml(m.group(2), display=True)
         assert "\\" not in mathml, (name, m.group(1))
         ET.fromstring(mathml)
+
+
+def test_report_page_shows_no_raw_latex_in_any_text_field():
+    """Every text field of a section (text, notices, table titles, columns, cells, notes,
+    captions, errata, checks) goes through the MathML filter in the report template."""
+    from symsusp.core.rig import DEFAULT_RIG
+    from symsusp.report import _env, _fmt
+    from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+
+    tex = r"$P_{avg} = \frac12 c_h$ and R_load"
+    section = Section("ch0", tex, "Ch. 0", text=tex, notices=[tex],
+                      figures=[Figure("f.svg", tex, "Fig. 0")],
+                      tables=[Table(tex, [tex, "x"], [[tex, 1.5]], "Table 0", note=tex)],
+                      errata=[Erratum("1", "differs", tex, tex, tex)],
+                      checks=[Check(tex, tex, 3, 1e-12, 1e-9)])
+    section.key = "ch0"
+    html = _env.get_template("report.html.j2").render(
+        version="0", rig=DEFAULT_RIG.as_dict(), thesis_rig=True,
+        sections=[(section, None, 0.1)], bench={}, embed=lambda fig: "", fmt=_fmt,
+        date="today", elapsed=1.0)
+    body = html[html.find("<body>"):html.find('<h2 id="rig"')]
+    outside = re.sub(r"<[^>]+>", " ", _text_outside_math(body))
+    assert "\\" not in outside and "$" not in outside and "R_load" not in outside
+    assert body.count("<math") >= 15

@@ -65,7 +65,8 @@ def derivation_rst(name: str) -> list[str]:
     for m in latex._DISPLAY.finditer(text):
         label = m.group(1)[len("\\label{eq:"):-1]
         lines += [".. math::", f"   :label: {label}", ""]
-        lines += ["   " + line for line in m.group(2).strip().splitlines()] + [""]
+        body = latex.break_equation(m.group(2).strip())  # the PDF's line breaks
+        lines += ["   " + line for line in body.splitlines()] + [""]
         after = text[m.end():]
         nxt = latex._DISPLAY.search(after)
         note = _NOTE.search(after[: nxt.start() if nxt else len(after)])
@@ -110,6 +111,7 @@ def join_wrapped_lines(app, what, name, obj, options, lines):
 
 
 def setup(app):
+    app.add_css_file("mathml.css")
     app.connect("autodoc-process-docstring", escape_bars, priority=100)
     app.connect("autodoc-process-docstring", join_wrapped_lines, priority=100)
     app.add_html_math_renderer("mathml", inline_renderers=(_visit_math, None),

@@ -31,7 +31,7 @@ _MARKUP = re.compile(r"\\[A-Za-z]+|[_^]")
 _SHORT_WORDS = {"as", "at", "of", "to", "in", "on", "or", "is", "it", "by", "if", "be", "no",
                 "an", "so", "eq", "vs", "ch", "do", "up", "we"}
 _MATH_WORDS = {"sin", "cos", "tan", "exp", "log", "atan", "asin", "det", "arg", "dt", "dz"}
-_PROSE = re.compile(r"""^[(\["']*([A-Za-z][a-z]*|[A-Z][a-z]+[A-Za-z]*)(?:'s)?[.,;:)\]"']*$""")
+_PROSE = re.compile(r"""^[(\["']*([A-Za-z][a-z]*(?:-[A-Za-z]+)*|[A-Z][a-z]+[A-Za-z]*)(?:'s)?[.,;:)\]"']*$""")
 _NUMBER = re.compile(r"^[(\[]*[\d.,;:–-]+(e[-+]?\d+)?[.,;:)\]×]*$")
 _SHORT = re.compile(r"^[(\[]*([A-Za-z][a-z]|a)[.,;:)\]]*$")
 # A Python name (``power_optimum_polynomial``, ``spectral_integral_5``): code, not math.
