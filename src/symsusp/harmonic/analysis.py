@@ -18,6 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.limits import FREQUENCY
+from symsusp.core.rig import ENVELOPE
 from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
@@ -44,11 +46,13 @@ def band_rad(f_low: float, f_high: float) -> tuple[float, float]:
     require_positive("f_low", f_low, "Hz")
     require_range("f_high", f_high, float(f_low), math.inf, high_open=True,
                   unit="Hz (above f_low)")
+    FREQUENCY.check("f_high", f_high)
     return 2 * math.pi * float(f_low), 2 * math.pi * float(f_high)
 
 
 def _check_plant(rig, spring_constant, electrical_damping):
     require_positive("spring_constant", spring_constant, "N/m")
+    ENVELOPE["spring_constant"].check("spring_constant", spring_constant)   # finite results
     require_range("electrical_damping", electrical_damping, 0.0, rig.maximum_damping,
                   unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
 
