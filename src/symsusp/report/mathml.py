@@ -9,7 +9,8 @@ Two entry points:
 * :func:`render_text` converts a string that mixes prose and math, the way the errata of
   the report sections are written: ``$...$`` marks math where present; otherwise runs of
   prose words are kept as text and everything between them that looks like math (a
-  backslash command, a sub- or superscript) is converted.
+  backslash command, a sub- or superscript) is converted; a Python name
+  (``power_optimum_polynomial``) is set as code.
 
 Both return :class:`markupsafe.Markup`, so jinja2's autoescaping leaves the MathML alone;
 every piece of prose is HTML-escaped.
@@ -31,7 +32,8 @@ _MARKUP = re.compile(r"\\[A-Za-z]+|[_^]")
 _SHORT_WORDS = {"as", "at", "of", "to", "in", "on", "or", "is", "it", "by", "if", "be", "no",
                 "an", "so", "eq", "vs", "ch", "do", "up", "we"}
 _MATH_WORDS = {"sin", "cos", "tan", "exp", "log", "atan", "asin", "det", "arg", "dt", "dz"}
-_PROSE = re.compile(r"""^[(\["']*([A-Za-z][a-z]*(?:-[A-Za-z]+)*|[A-Z][a-z]+[A-Za-z]*)(?:'s)?[.,;:)\]"']*$""")
+_PROSE = re.compile(r"""^[(\["']*([A-Za-z][a-z]*(?:-[A-Za-z]+)*|[A-Z][a-z]+[A-Za-z]*)"""
+                    r"""(?:'s)?[.,;:)\]"']*$""")
 _NUMBER = re.compile(r"^[(\[]*[\d.,;:–-]+(e[-+]?\d+)?[.,;:)\]×]*$")
 _SHORT = re.compile(r"^[(\[]*([A-Za-z][a-z]|a)[.,;:)\]]*$")
 # A Python name (``power_optimum_polynomial``, ``spectral_integral_5``): code, not math.
