@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import ROOT
 from scipy.linalg import expm
 
 from symsusp.control import vehicle as V
@@ -23,7 +24,6 @@ from symsusp.models import get_model
 from symsusp.reference import vehicle_ivp
 from symsusp.stochastic.analysis import Road
 from symsusp.stochastic.quarter_car import vehicle_parameters
-from conftest import ROOT
 
 RIG = load_rig(ROOT / "examples/rigs/passenger_car.toml")
 # off the thesis defaults so that every clip, the c_min branch and the battery are used
@@ -228,8 +228,9 @@ def test_unstable_law_is_reported_not_overflowed():
 
 
 def test_cli_contract(cli):
-    from symsusp.control.runs import ControlSummary
     import dataclasses
+
+    from symsusp.control.runs import ControlSummary
     rig = ROOT / "examples/rigs/passenger_car.toml"
     out = cli("control", "--model", "quarter-car", "--rig", rig, "--excitation", "bump",
               "--strategy", "all", "--json", "--quiet")

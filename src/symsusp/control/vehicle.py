@@ -19,7 +19,8 @@ Two laws of the quarter-car literature are added:
 * groundhook (semi-active): the force of a damper c_gnd from the wheel to the ground,
   F_d = −c_gnd ẋ_u, where it dissipates (−ẋ_u ż ≥ 0), realised as c ż with c clipped to
   [c_min, c_max]; else c_min ż. ``groundhook-active`` is the unconstrained −c_gnd ẋ_u.
-* hybrid (semi-active): F* = α c_sky ẋ_s [ẋ_s ż ≥ 0] − (1 − α) c_gnd ẋ_u [−ẋ_u ż ≥ 0]
+* hybrid (semi-active):
+  F* = α c_sky ẋ_s [ẋ_s ż ≥ 0] − (1 − α) c_gnd ẋ_u [−ẋ_u ż ≥ 0]
   (each part only where it dissipates), realised as c ż with c = F*/ż clipped to
   [c_min, c_max].
 
@@ -36,9 +37,9 @@ quadrature on [0, hξ_q]. The period recursion is a plain-Python float loop per 
 Energy ledger
 -------------
 Road work ∫ −F_t ẏ dt (F_t = k_t (x_u − y) + c_t (ẋ_u − ẏ), the dynamic tyre load) =
-Δ(½m_s ẋ_s² + ½m_u ẋ_u² + ½m' ż² + ½k z² + ½k_t (x_u − y)²) + ∫c_f ż² + ∫c_t (ẋ_u − ẏ)²
-+ ∫I²R_int + ∫(F_d ż − E_m I) + harvested − spent, every integral by Gauss-Legendre over
-the exact trajectory. The self-powered battery is that of the 1-DOF engine: the negative
+Δ(½m_s ẋ_s² + ½m_u ẋ_u² + ½m' ż² + ½k z² + ½k_t (x_u − y)²) + ∫c_f ż²
++ ∫c_t (ẋ_u − ẏ)² + ∫I²R_int + ∫(F_d ż − E_m I) + harvested − spent, every integral by
+Gauss-Legendre over the exact trajectory. The self-powered battery is that of the 1-DOF engine: the negative
 force is chosen only when the stored energy covers the exact terminal energy of the
 coming period (a quadratic form in the state), so the store never goes below zero.
 """
@@ -213,8 +214,8 @@ class VehiclePlant:
 
 def vehicle_plant(rig) -> VehiclePlant:
     """The quarter car of ``rig`` (needs ``unsprung_mass`` and ``tyre_stiffness``)."""
-    from symsusp.stochastic.quarter_car import vehicle_parameters
     from symsusp.models import get_model
+    from symsusp.stochastic.quarter_car import vehicle_parameters
     p = vehicle_parameters(rig, electrical_damping=0.0)
     ss = get_model("quarter-car").state_space(**p)
     iu = ss.inputs.index("damper_force_command")
@@ -496,7 +497,9 @@ class VehicleMemberResult:
 
 
 def _energy_terms(plant, x, w):
-    """½m_s ẋ_s² + ½m_u ẋ_u² + ½m' ż² + ½k z² + ½k_t (x_u − y)², J (x (…, 4), w (…, 3))."""
+    """½m_s ẋ_s² + ½m_u ẋ_u² + ½m' ż² + ½k z² + ½k_t (x_u − y)², J.
+
+    ``x`` (…, 4) states, ``w`` (…, 3) road inputs."""
     p = plant.params
     z, zd = x[..., 0] - x[..., 1], x[..., 2] - x[..., 3]
     return 0.5 * (p["sprung_mass"] * x[..., 2]**2 + p["unsprung_mass"] * x[..., 3]**2
@@ -531,7 +534,7 @@ def post_process(rig, plant, traj, inputs=None) -> VehicleMemberResult:
     p = plant.params
     el = rig.call(_ctl.electrical_power, damper_force=Fn, stroke_velocity=zdn)
     wq = h * WEIGHTS
-    quad = lambda v: float(np.einsum("q,pq->", wq, v))  # noqa: E731
+    quad = lambda v: float(np.einsum("q,pq->", wq, v))
     c_t = p["tyre_damping"]
     tyre_rel = xn[..., 3] - wn[..., 1]
     ledger = {
@@ -817,7 +820,20 @@ def control_result(rig, params, strategies, excitation_name, kw, time_step) -> d
     return out
 
 
-__all__ = ["control_result", "VEHICLE_STRATEGIES", "VehicleControlParameters", "VehicleControlSummary",
-           "VehicleFrequencyResponse", "VehicleLaw", "VehicleMemberResult", "frequency_response",
-           "integrate", "post_process", "simulate_strategies", "summarise", "vehicle_law",
-           "vehicle_control_parameters", "vehicle_plant"]
+__all__ = [
+    "VEHICLE_STRATEGIES",
+    "VehicleControlParameters",
+    "VehicleControlSummary",
+    "VehicleFrequencyResponse",
+    "VehicleLaw",
+    "VehicleMemberResult",
+    "control_result",
+    "frequency_response",
+    "integrate",
+    "post_process",
+    "simulate_strategies",
+    "summarise",
+    "vehicle_control_parameters",
+    "vehicle_law",
+    "vehicle_plant",
+]

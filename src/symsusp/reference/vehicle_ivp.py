@@ -146,7 +146,7 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         y0, yd0, _ = (float(v) for v in excitation.evaluate(t0))
         xs, xu, vs, vu = w[:4]
         start = np.r_[w[:4], np.zeros(5)]
-        draw = lambda rule: run_period(rule, t0, start)[7]  # noqa: E731
+        draw = lambda rule: run_period(rule, t0, start)[7]
         rule = _force_rule(strategy, params, xs - xu, vs - vu, vs, vu, stored, draw)
         acc.append(accelerations(xs, xu, vs, vu, y0, yd0, rule(xs, xu, vs, vu))[0])
         w_new = run_period(rule, t0, start)
