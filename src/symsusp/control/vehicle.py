@@ -41,7 +41,8 @@ Road work ∫ −F_t ẏ dt (F_t = k_t (x_u − y) + c_t (ẋ_u − ẏ), the dy
 + ∫c_t (ẋ_u − ẏ)² + ∫I²R_int + ∫(F_d ż − E_m I) + harvested − spent, every integral by
 Gauss-Legendre over the exact trajectory. The self-powered battery is that of the 1-DOF
 engine: the negative force is chosen only when the stored energy covers the exact
-terminal energy of the coming period (a quadratic form in the state), so the store never goes below zero.
+terminal energy of the coming period (a quadratic form in the state), so the store never
+goes below zero.
 """
 
 from __future__ import annotations
