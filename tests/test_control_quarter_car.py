@@ -249,6 +249,14 @@ def test_cli_contract(cli):
             assert v[key] > 0, (name, key)
         assert v["energy_balance_error"] < 1e-9
     assert math.isclose(data["parameters"]["c_gnd"], data["parameters"]["c_sky"])
+    args = ("--excitation", "harmonic", "--strategy", "passive", "--duration", "0.5",
+            "--json", "--quiet")
+    one_dof = json.loads(cli("control", *args).stdout)
+    out = cli("control", "--model", "quarter-car", "--rig", rig, *args)
+    assert out.returncode == 0, out.stderr
+    harmonic = json.loads(out.stdout)
+    assert set(one_dof) <= set(harmonic)
+    assert set(one_dof["strategies"]["passive"]) <= set(harmonic["strategies"]["passive"])
     bad = cli("control", "--model", "quarter-car", "--excitation", "bump")
     assert bad.returncode == 2 and "--rig" in bad.stderr and "Traceback" not in bad.stderr
     bad = cli("control", "--model", "quarter-car", "--rig", rig, "--excitation", "bump",
