@@ -72,7 +72,10 @@ def spectral_integral_error(rng, per_degree=20):
 
 def power_optimum_search_error(rig, rng, n=1000):
     """Worst relative difference of c_opt (quartic ∂E_P/∂c = 0) from a 1200-point grid
-    plus golden-section maximisation of E_P, at ``n`` random (k, V, W)."""
+    plus golden-section maximisation of E_P, at ``n`` random (k, V, W); where E_P is too
+    flat for the search to locate c (changes below 1e-13 over ±1e-6 of c, or the maximum
+    below the grid), the relative shortfall of E_P(c_opt) from the best E_P found
+    instead (0 when the closed form is at least as good)."""
     kk = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, n)
     V = rng.uniform(10, 150, n) / 3.6
     W = rng.uniform(0.05, 0.5, n)
@@ -91,7 +94,23 @@ def power_optimum_search_error(rig, rng, n=1000):
         left = f(x1) > f(x2)
         a_, b_ = np.where(left, a_, x1), np.where(left, x2, b_)
     c_num = 0.5 * (a_ + b_)
-    return float(np.nanmax(np.abs(c_opt / c_num - 1)))
+    # Where E_P is too flat for the search to locate its maximiser (c_f = 0 at low speed:
+    # E_P changes by < 1e-13 over ±1e-6 of c, or the maximum lies below the grid), compare
+    # the power instead: the relative shortfall of E_P(c_opt) from the best E_P found.
+    c_safe = np.where(np.isnan(c_opt), c_num, c_opt)
+    e_opt = st.expected_power(rig, road, kk, c_safe)
+    flat = (e_opt - np.maximum(st.expected_power(rig, road, kk, c_safe * (1 - 1e-6)),
+                               st.expected_power(rig, road, kk, c_safe * (1 + 1e-6)))
+            ) <= 1e-13 * e_opt
+    resolved = (j > 0) & ~flat
+    if np.any(np.isnan(c_opt) & resolved):   # the search found an interior maximum the
+        return math.inf                      # closed form says does not exist
+    worst = float(np.max(np.abs(c_opt[resolved] / c_num[resolved] - 1), initial=0.0))
+    if not resolved.all():
+        best = np.maximum(f(c_num), vals[:, 0])[~resolved]
+        shortfall = (best - e_opt[~resolved]) / best
+        worst = max(worst, float(np.max(shortfall, initial=0.0)))
+    return worst
 
 
 def time_domain_error(rig, points=(("highway-1", 73320.0, 1500.0), ("city", 25220.0, 300.0)),
