@@ -105,7 +105,10 @@ def design_chart(rig, path, ranges=None, bounce_limit=2.0, k_count=8, c_count=8,
         ax.plot((i.rms_a - lo_a) / (hi_a - lo_a), (i.avg_p - lo_p) / (hi_p - lo_p), "k--",
                 lw=0.7)
     for goal, marker in (("comfort", "o"), ("power", "s")):
-        best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
+        try:
+            best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
+        except InputError:      # no design in the box meets the bounce limit: no marker
+            continue
         ax.plot((best.rms_a - lo_a) / (hi_a - lo_a), (best.avg_p - lo_p) / (hi_p - lo_p),
                 marker, color="red", ms=8, mfc="none", mew=2,
                 label=f"{goal} optimum: k = {best.k:.0f} N/m, c = {best.c:.0f} N·s/m")

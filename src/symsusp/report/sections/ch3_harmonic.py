@@ -18,7 +18,8 @@ from symsusp.harmonic.optimize import (harmonic_global_optimum, harmonic_local_o
                               harmonic_ranges)
 from symsusp.core.output import progress
 from symsusp.reference import harmonic as ref
-from symsusp.report.sections import Check, Erratum, Figure, Section, Table
+from symsusp.core.errors import InputError
+from symsusp.report.sections import Check, Erratum, Figure, Section, Table, not_applicable
 
 #: Thesis Table 3.1 (experimental): R_load (Ω), RMS relative displacement (mm),
 #: RMS absolute acceleration (m/s²), average generated power (W); 2-9 Hz, Y = 10 mm.
@@ -312,7 +313,13 @@ def build(outdir, rig, quiet=False) -> Section:
     progress("ch3: harmonic excitation, design chart", quiet)
     rng = np.random.default_rng(3)
     figures = _figures(outdir, rig)
-    tables = [_table_3_1(rig), _global_table(rig), _optima_table(rig), _efficiency_table(rig)]
+    notices = []
+    try:
+        global_table = [_global_table(rig)]
+    except InputError as exc:   # the bounce limit excludes the whole design box
+        global_table = []
+        notices.append(not_applicable("Global optima of eq. 36 (Sec. 3.3.3)", str(exc)))
+    tables = [_table_3_1(rig), *global_table, _optima_table(rig), _efficiency_table(rig)]
     errata = _errata(rig)
     checks = _checks(rig, rng)
     ranges = harmonic_ranges(rig)
@@ -329,4 +336,5 @@ def build(outdir, rig, quiet=False) -> Section:
         f"c ∈ [{ranges.c_range[0]:.1f}, {ranges.c_range[1]:.1f}] N·s/m (R_load 490-10 Ω), "
         "2-9 Hz, bounce limit 2.")
     return Section("ch3", "Harmonic excitation and the design chart", "Chapters 2.3, 3",
-                   text=text, figures=figures, tables=tables, errata=errata, checks=checks)
+                   text=text, figures=figures, tables=tables, errata=errata, checks=checks,
+                   notices=notices)
