@@ -16,9 +16,9 @@ curve = mms_curve(p)
 folds = mms_folds(p)
 
 fig, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
-stable = curve["stable"]
-ax.plot(curve["sigma"][stable], curve["a"][stable], ".", ms=2, label="stable")
-ax.plot(curve["sigma"][~stable], curve["a"][~stable], ".", ms=2, color="C3", label="unstable")
+stable = curve.stable
+ax.plot(curve.sigma[stable], curve.a[stable], ".", ms=2, label="stable")
+ax.plot(curve.sigma[~stable], curve.a[~stable], ".", ms=2, color="C3", label="unstable")
 for s in folds:
     ax.axvline(s, color="0.6", lw=0.8)
 ax.set(xlabel="detuning σ", ylabel="amplitude a")
