@@ -237,19 +237,35 @@ class Model:
     def power_optimal_damping(self, road, maximum_damping, **params):
         """The electrical damping c in (0, c_max] that maximises E_P, N·s/m.
 
-        The stationary points are the real roots of the generated polynomial (its
-        coefficients depend on the machine only through c_max); the best of them and
-        the bound c_max is taken. Arrays broadcast.
+        The generated polynomial has the sign of dE_P/dc (its denominator, a square, is
+        dropped; its coefficients depend on the machine only through c_max). Where it
+        falls through zero once on (0, c_max] that root is the maximum; where it stays
+        positive, c_max is. Points with several candidate maxima are settled exactly: all
+        real roots (companion eigenvalues) and c_max are compared by their E_P.
+        Arrays broadcast.
         """
         self._check_footprint(road)
         params = {k: v for k, v in params.items() if k != self.damping_name}
         coeffs = np.stack(self._call("power_stationarity", params,
                                      maximum_damping=maximum_damping,
                                      **self._road_extra(road)), axis=-1)
-        c_max = np.asarray(maximum_damping, dtype=float)
-        roots = P.real_roots(coeffs)                          # (..., d), NaN where none
-        candidates = np.concatenate(
-            [roots, np.broadcast_to(c_max[..., None], roots.shape[:-1] + (1,))], axis=-1)
+        c_max = np.broadcast_to(np.asarray(maximum_damping, dtype=float), coeffs.shape[:-1])
+        root, count = P.descending_root(coeffs, c_max)
+        rising = P.polyval(coeffs, c_max) > 0           # E_P still increasing at c_max
+        best = np.where((count == 1) & ~rising, root, c_max)
+        unsure = (count > 1) | ((count == 1) & rising)
+        if np.any(unsure):
+            sub = {k: np.broadcast_to(np.asarray(v, dtype=float), c_max.shape)[unsure]
+                   for k, v in params.items()}
+            best = np.array(best, dtype=float)
+            best[unsure] = self._compare_stationary_points(road, coeffs[unsure], c_max[unsure],
+                                                           sub)
+        return best
+
+    def _compare_stationary_points(self, road, coeffs, c_max, params):
+        """The E_P-best of every real root in (0, c_max] and c_max (exact, slower)."""
+        roots = P.real_roots(coeffs)
+        candidates = np.concatenate([roots, c_max[..., None]], axis=-1)
         inside = (candidates > 0) & (candidates <= c_max[..., None] * (1 + 1e-12))
         candidates = np.where(inside, np.minimum(candidates, c_max[..., None]), np.nan)
         cand_params = {k: np.asarray(v, dtype=float)[..., None] for k, v in params.items()}
@@ -257,8 +273,8 @@ class Model:
                                 **{self.damping_name: np.nan_to_num(candidates, nan=1.0)})
         objective = candidates * (1 - candidates / c_max[..., None]) * e_zdot2
         objective = np.where(np.isnan(candidates), -np.inf, objective)
-        best = np.argmax(objective, axis=-1)
-        return np.take_along_axis(candidates, best[..., None], axis=-1)[..., 0]
+        pick = np.argmax(objective, axis=-1)
+        return np.take_along_axis(candidates, pick[..., None], axis=-1)[..., 0]
 
     # -- time domain ----------------------------------------------------------------------
     def state_space(self, **params) -> StateSpace:

@@ -121,6 +121,57 @@ def real_roots(coeffs, tol=1e-8):
     return np.where(np.isfinite(step), x - step, x)
 
 
+_BRACKET_GRID = 48
+"""Sample points of the sign scan in :func:`descending_roots`."""
+
+
+def descending_root(coeffs, upper, iterations=60):
+    """Where a batched polynomial P first falls through zero on (0, upper]: the maximum
+    of a function whose derivative has the sign of P, where it has only one.
+
+    P is sampled on a fixed grid of (0, upper]; the first + → − sign change is refined by
+    bisection with a final Newton step. Two sign changes within one grid cell (a local
+    minimum and maximum closer than upper/48) are not seen; ``count`` tells the caller
+    how many falls the grid shows, so that it can settle the rest exactly.
+
+    Returns
+    -------
+    root : numpy.ndarray, shape (...)
+        The first + → − root (NaN where there is none).
+    count : numpy.ndarray of int, shape (...)
+        How many + → − sign changes the grid shows.
+    """
+    coeffs = np.asarray(coeffs, dtype=float)
+    upper = np.asarray(upper, dtype=float)
+    shape = np.broadcast_shapes(coeffs.shape[:-1], upper.shape)
+    coeffs = np.broadcast_to(coeffs, shape + coeffs.shape[-1:])
+    upper = np.broadcast_to(upper, shape)
+    fractions = np.linspace(0.0, 1.0, _BRACKET_GRID + 1)
+    count = np.zeros(shape, dtype=int)
+    lo = np.full(shape, np.nan)
+    hi = np.full(shape, np.nan)
+    previous = polyval(coeffs, np.zeros(shape))
+    for j in range(1, fractions.size):
+        x = fractions[j] * upper
+        value = polyval(coeffs, x)
+        falls = (previous > 0) & (value <= 0)
+        first = falls & (count == 0)
+        lo = np.where(first, fractions[j - 1] * upper, lo)
+        hi = np.where(first, x, hi)
+        count += falls
+        previous = value
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        positive = polyval(coeffs, mid) > 0
+        lo, hi = np.where(positive, mid, lo), np.where(positive, hi, mid)
+    x = 0.5 * (lo + hi)
+    deriv = coeffs[..., 1:] * np.arange(1, coeffs.shape[-1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        step = polyval(coeffs, x) / polyval(deriv, x)
+    root = np.where(np.isfinite(step) & (np.abs(step) <= (hi - lo)), x - step, x)
+    return root, count
+
+
 def band_mean_square(num, den, omega_low, omega_high):
     """Mean of |N(iω)/A(iω)|² over [ω_low, ω_high], rad/s (exact; see Model.band_mean_square).
 
@@ -187,5 +238,5 @@ def _quadrature(num, den, a, b):
     return (b - a) * np.sum(w * np.abs(h) ** 2, axis=-1)
 
 
-__all__ = ["band_mean_square", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
+__all__ = ["band_mean_square", "descending_root", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
            "trim_to_proper"]
