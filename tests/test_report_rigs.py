@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from symsusp.core.errors import InputError
-from symsusp.core.rig import DEFAULT_RIG, Rig
+from symsusp.core.rig import DEFAULT_RIG, ENVELOPE_CORNERS, Rig
 from symsusp.report import LOCK_NAME, reproduce, run_lock
 from symsusp.report.sections import Table, is_thesis_rig
 
@@ -23,9 +23,12 @@ CORNERS = {   # rig file contents (SI units); the README's example is 25 kg, 180
                    "spring_constant_high = 5000.0\n"),
 }
 # (rig, sections): the sections that failed on that rig before issue 10, kept under ~60 s
+CORNERS["envelope_heavy"] = "".join(f"{k} = {float(v)!r}\n"
+                                    for k, v in ENVELOPE_CORNERS["heavy"].items())
 CASES = [("no_inherent_damping", ["ch3_harmonic", "ch4_stochastic"]),
          ("heavy", ["ch2_damper", "ch6_control"]),
-         ("readme", ["ch5_nonlinear"])]
+         ("readme", ["ch5_nonlinear"]),
+         ("envelope_heavy", ["ch3_harmonic"])]   # no design meets the bounce limit
 
 
 def _rig_file(tmp_path, name):
@@ -50,6 +53,8 @@ def test_reproduce_on_a_corner_rig(cli, tmp_path, name, sections):
     assert "failed to build" not in html
     assert [c for c in _columns(html) if "thesis" in c.lower() and "norm" not in c] == []
     assert "your rig" in html
+    if name == "envelope_heavy":
+        assert "Global optima of eq. 36 (Sec. 3.3.3): not shown for this rig" in html
     figures = sorted(p.name for p in (out / "figures").iterdir())
     assert figures and not any(n.startswith(".") for n in figures)
     assert [p.name for p in out.iterdir() if p.name.startswith(".reproduce-")] == []
