@@ -113,7 +113,7 @@ def frequency_response(rig, omega, electrical_damping, spring_constant=None):
 
 # -- band indices -------------------------------------------------------------------------
 @dataclass(frozen=True)
-class HarmonicIndices:
+class HarmonicIndices(Result):
     """Band indices over [ω_low, ω_high] (arrays of the broadcast shape of k and c).
 
     Attributes
@@ -407,7 +407,7 @@ def harmonic_summary(rig, electrical_damping, spring_constant=None, f_low=2.0, f
 
 # -- responses of the rig (Figs. 2.7-2.9) -------------------------------------------------
 @dataclass(frozen=True)
-class TimeResponse:
+class TimeResponse(Result):
     """Response to y = Y sin(2π f t) (SI units).
 
     Attributes
@@ -501,7 +501,7 @@ def time_response(rig, frequency_hz, amplitude=0.01, load_resistance=490.0, peri
 
 
 @dataclass(frozen=True)
-class FrequencySweep:
+class FrequencySweep(Result):
     """Steady-state amplitudes over frequency for several loads (Fig. 2.8).
 
     Attributes
@@ -542,7 +542,7 @@ def frequency_sweep(rig, load_resistances=TABLE_2_2_LOADS, frequency_hz=None, am
 
 
 @dataclass(frozen=True)
-class EnergyBalance:
+class EnergyBalance(Result):
     """Energy per steady-state cycle and the efficiencies of 2.3.4 (eqs. 19-23).
 
     Attributes
