@@ -264,7 +264,11 @@ def power_stationarity(model: LinearModel, variance, c_h):
     """
     c = model.damper.electrical_damping
     pi = sympy.Dummy("pi", positive=True)
-    parts = [sympy.fraction(sympy.cancel(e.subs(sympy.pi, pi))) for e in (c_h, variance)]
+    # Factors free of c (the contents of numerator and denominator) scale E_P and move no
+    # stationary point: only the primitive parts in c are kept. A content may be negative
+    # at some parameter point, so the run time fixes the sign (dE_P/dc > 0 at c → 0+).
+    parts = [[sympy.Poly(q, c).primitive()[1].as_expr() for q in
+              sympy.fraction(sympy.cancel(e.subs(sympy.pi, pi)))] for e in (c_h, variance)]
     gens = sorted(set().union(*(q.free_symbols for pair in parts for q in pair)) - {c},
                   key=sympy.default_sort_key)
     (n_h, d_h), (N, D) = [[sympy.Poly(q, c, *gens) for q in pair] for pair in parts]

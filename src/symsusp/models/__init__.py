@@ -237,8 +237,9 @@ class Model:
     def power_optimal_damping(self, road, maximum_damping, **params):
         """The electrical damping c in (0, c_max] that maximises E_P, N·s/m.
 
-        The generated polynomial has the sign of dE_P/dc (its denominator, a square, is
-        dropped; its coefficients depend on the machine only through c_max). Where it
+        The generated polynomial has the sign of dE_P/dc up to a factor free of c, fixed
+        here by E_P rising from c = 0 (its coefficients depend on the machine only
+        through c_max). Where it
         falls through zero once on (0, c_max] that root is the maximum; where it stays
         positive, c_max is. Points with several candidate maxima are settled exactly: all
         real roots (companion eigenvalues) and c_max are compared by their E_P.
@@ -249,6 +250,7 @@ class Model:
         coeffs = np.stack(self._call("power_stationarity", params,
                                      maximum_damping=maximum_damping,
                                      **self._road_extra(road)), axis=-1)
+        coeffs = P.orient_increasing(coeffs)
         c_max = np.broadcast_to(np.asarray(maximum_damping, dtype=float), coeffs.shape[:-1])
         root, count = P.descending_root(coeffs, c_max)
         rising = P.polyval(coeffs, c_max) > 0           # E_P still increasing at c_max

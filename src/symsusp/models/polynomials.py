@@ -121,17 +121,27 @@ def real_roots(coeffs, tol=1e-8):
     return np.where(np.isfinite(step), x - step, x)
 
 
-_BRACKET_GRID = 48
+_BRACKET_GRID = 24
 """Sample points of the sign scan in :func:`descending_roots`."""
 
 
-def descending_root(coeffs, upper, iterations=60):
+def orient_increasing(coeffs):
+    """``coeffs`` times ±1 so that the polynomial is positive just above 0 (the sign of its
+    lowest non-zero coefficient)."""
+    coeffs = np.asarray(coeffs, dtype=float)
+    nonzero = coeffs != 0
+    first = np.argmax(nonzero, axis=-1)
+    lowest = np.take_along_axis(coeffs, first[..., None], axis=-1)
+    return coeffs * np.where(lowest < 0, -1.0, 1.0)
+
+
+def descending_root(coeffs, upper, iterations=40):
     """Where a batched polynomial P first falls through zero on (0, upper]: the maximum
     of a function whose derivative has the sign of P, where it has only one.
 
     P is sampled on a fixed grid of (0, upper]; the first + → − sign change is refined by
-    bisection with a final Newton step. Two sign changes within one grid cell (a local
-    minimum and maximum closer than upper/48) are not seen; ``count`` tells the caller
+    Newton's method safeguarded by bisection inside the shrinking bracket. Two sign changes within one grid cell (a local
+    minimum and maximum closer than upper/24) are not seen; ``count`` tells the caller
     how many falls the grid shows, so that it can settle the rest exactly.
 
     Returns
@@ -160,15 +170,17 @@ def descending_root(coeffs, upper, iterations=60):
         hi = np.where(first, x, hi)
         count += falls
         previous = value
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        positive = polyval(coeffs, mid) > 0
-        lo, hi = np.where(positive, mid, lo), np.where(positive, hi, mid)
-    x = 0.5 * (lo + hi)
     deriv = coeffs[..., 1:] * np.arange(1, coeffs.shape[-1])
+    x = 0.5 * (lo + hi)
     with np.errstate(invalid="ignore", divide="ignore"):
-        step = polyval(coeffs, x) / polyval(deriv, x)
-    root = np.where(np.isfinite(step) & (np.abs(step) <= (hi - lo)), x - step, x)
+        for _ in range(iterations):
+            value = polyval(coeffs, x)
+            positive = value > 0
+            lo, hi = np.where(positive, x, lo), np.where(positive, hi, x)
+            newton = x - value / polyval(deriv, x)
+            inside = (newton > lo) & (newton < hi)
+            x = np.where(inside, newton, 0.5 * (lo + hi))
+    root = x
     return root, count
 
 
@@ -238,5 +250,5 @@ def _quadrature(num, den, a, b):
     return (b - a) * np.sum(w * np.abs(h) ** 2, axis=-1)
 
 
-__all__ = ["band_mean_square", "descending_root", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
+__all__ = ["band_mean_square", "descending_root", "orient_increasing", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
            "trim_to_proper"]
