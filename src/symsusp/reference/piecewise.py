@@ -165,11 +165,12 @@ def road_integration_error(pr, duration=2.0, seed=5):
 def turning_point_error(pr_low, step=0.01, f_low=8.0, f_high=10.5):
     """|f_jump − f_fold| (Hz) of time-integration sweeps (step ``step``, Hz) against the
     continuation turning points in ``f_low``-``f_high`` (Hz), worst of sweep up and down;
-    None when the harmonic-balance branch has no turning point there."""
+    None unless the harmonic-balance branch has exactly one pair of turning points (one
+    hysteresis loop: the down sweep jumps at the lower, the up sweep at the upper) there."""
     _, br = P.hb_branch(pr_low, f_low, f_high)
     w1 = float(pr_low.nondimensional().natural_frequency)
     folds = np.sort(br.folds * w1 / (2 * np.pi))
-    if folds.size == 0:
+    if folds.size != 2:
         return None
     f_up = np.r_[np.arange(f_low, folds[-1] - 0.1, 0.2),
                  np.arange(folds[-1] - 0.1037, folds[-1] + 0.05, step)]

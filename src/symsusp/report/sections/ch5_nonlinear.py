@@ -454,8 +454,9 @@ def _piecewise_checks(pr, pr_low, checks, notices):
     fold_error = RP.turning_point_error(pr_low, step)
     if fold_error is None:
         notices.append(not_applicable(
-            "Turning-point check (c_f = 50 N·s/m)", "on this rig the response has no fold "
-            "(jump) in 8-10.5 Hz, the window the thesis rig's jumps fall in"))
+            "Turning-point check (c_f = 50 N·s/m)", "on this rig the response has no single "
+            "hysteresis loop (one pair of folds) in 8-10.5 Hz, the window the thesis rig's "
+            "jumps fall in"))
     else:
         checks.append(Check("continuation turning points (c_f = 50 N·s/m), |f_jump − f_fold| "
                             "in Hz", f"time-integration sweeps up/down, step {step} Hz "
