@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "6e558c036466f7cc489b75711696c91885c7c10326811aa4e48515fc3f1a61d5"
 
@@ -41,6 +41,16 @@ class MotorConstantsResult(NamedTuple):
 
     emf_constant: numpy.ndarray
     force_constant: numpy.ndarray
+
+
+def _motor_constants_block(back_emf_constant, torque_constant, gear_ratio, gearhead_efficiency,
+                           screw_lead, screw_efficiency):
+    """One block of :func:`motor_constants`: arrays that broadcast in, the outputs out."""
+    _x0 = 2*numpy.pi*gear_ratio*gearhead_efficiency/(screw_efficiency*screw_lead)
+    return (
+        _x0*back_emf_constant,
+        _x0*torque_constant,
+    )
 
 
 def motor_constants(
@@ -77,20 +87,9 @@ def motor_constants(
         ``emf_constant``: K_E, V·s/m
         ``force_constant``: K_F, N/A
     """
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(back_emf_constant.shape, torque_constant.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = 2*numpy.pi*gear_ratio*gearhead_efficiency/(screw_efficiency*screw_lead)
-    return MotorConstantsResult(
-        as_output(_x0*back_emf_constant, _shape, float),
-        as_output(_x0*torque_constant, _shape, float),
-    )
+    _args = (back_emf_constant, torque_constant, gear_ratio, gearhead_efficiency, screw_lead,
+             screw_efficiency,)
+    return MotorConstantsResult(*evaluate(_motor_constants_block, _args, float, 2))
 
 
 motor_constants.arg_names = ("back_emf_constant", "torque_constant", "gear_ratio",
@@ -106,6 +105,18 @@ class ModeStateSpaceResult(NamedTuple):
     damping_coefficient: numpy.ndarray
     base_velocity_coefficient: numpy.ndarray
     base_acceleration_coefficient: numpy.ndarray
+
+
+def _mode_state_space_block(sprung_mass, spring_constant, inherent_damping, inertance,
+                            displacement_gain, velocity_gain, base_velocity_gain):
+    """One block of :func:`mode_state_space`: arrays that broadcast in, the outputs out."""
+    _x0 = (inertance + sprung_mass)**(-1.0)
+    return (
+        -_x0*(displacement_gain + spring_constant),
+        -_x0*(inherent_damping + velocity_gain),
+        -_x0*base_velocity_gain,
+        -_x0*sprung_mass,
+    )
 
 
 def mode_state_space(
@@ -147,24 +158,9 @@ def mode_state_space(
         ``base_velocity_coefficient``: b1, 1/s
         ``base_acceleration_coefficient``: b2, 1
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    displacement_gain = numpy.asarray(displacement_gain, dtype=float)
-    velocity_gain = numpy.asarray(velocity_gain, dtype=float)
-    base_velocity_gain = numpy.asarray(base_velocity_gain, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, inertance.shape,
-                                    displacement_gain.shape, velocity_gain.shape,
-                                    base_velocity_gain.shape)
-    _x0 = (inertance + sprung_mass)**(-1.0)
-    return ModeStateSpaceResult(
-        as_output(-_x0*(displacement_gain + spring_constant), _shape, float),
-        as_output(-_x0*(inherent_damping + velocity_gain), _shape, float),
-        as_output(-_x0*base_velocity_gain, _shape, float),
-        as_output(-_x0*sprung_mass, _shape, float),
-    )
+    _args = (sprung_mass, spring_constant, inherent_damping, inertance, displacement_gain,
+             velocity_gain, base_velocity_gain,)
+    return ModeStateSpaceResult(*evaluate(_mode_state_space_block, _args, float, 4))
 
 
 mode_state_space.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "inertance",
@@ -178,6 +174,17 @@ class AccelerationsResult(NamedTuple):
 
     absolute_acceleration: numpy.ndarray
     stroke_acceleration: numpy.ndarray
+
+
+def _accelerations_block(sprung_mass, spring_constant, inherent_damping, inertance, stroke,
+                         stroke_velocity, base_acceleration, damper_force):
+    """One block of :func:`accelerations`: arrays that broadcast in, the outputs out."""
+    _x0 = (inertance + sprung_mass)**(-1.0)
+    _x1 = damper_force + inherent_damping*stroke_velocity + spring_constant*stroke
+    return (
+        _x0*(-_x1 + base_acceleration*inertance),
+        _x0*(-_x1 - base_acceleration*sprung_mass),
+    )
 
 
 def accelerations(
@@ -220,24 +227,9 @@ def accelerations(
         ``absolute_acceleration``: ẍ, m/s²
         ``stroke_acceleration``: z̈, m/s²
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    stroke = numpy.asarray(stroke, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    base_acceleration = numpy.asarray(base_acceleration, dtype=float)
-    damper_force = numpy.asarray(damper_force, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, inertance.shape, stroke.shape,
-                                    stroke_velocity.shape, base_acceleration.shape,
-                                    damper_force.shape)
-    _x0 = (inertance + sprung_mass)**(-1.0)
-    _x1 = damper_force + inherent_damping*stroke_velocity + spring_constant*stroke
-    return AccelerationsResult(
-        as_output(_x0*(-_x1 + base_acceleration*inertance), _shape, float),
-        as_output(_x0*(-_x1 - base_acceleration*sprung_mass), _shape, float),
-    )
+    _args = (sprung_mass, spring_constant, inherent_damping, inertance, stroke, stroke_velocity,
+             base_acceleration, damper_force,)
+    return AccelerationsResult(*evaluate(_accelerations_block, _args, float, 2))
 
 
 accelerations.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "inertance",
@@ -255,6 +247,31 @@ class ElectricalPowerResult(NamedTuple):
     internal_loss: numpy.ndarray
     mechanical_power: numpy.ndarray
     conversion_loss: numpy.ndarray
+
+
+def _electrical_power_block(damper_force, stroke_velocity, back_emf_constant, torque_constant,
+                            internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                            screw_efficiency):
+    """One block of :func:`electrical_power`: arrays that broadcast in, the outputs out."""
+    _x0 = torque_constant**(-1.0)
+    _x1 = back_emf_constant*stroke_velocity
+    _x2 = screw_efficiency**2
+    _x3 = screw_lead**2
+    _x4 = numpy.pi**2
+    _x5 = gear_ratio**2
+    _x6 = gearhead_efficiency**2
+    _x7 = (1/4)/(_x4*_x5*_x6*torque_constant**2)
+    _x8 = damper_force*stroke_velocity
+    return (
+        ((1/2)*_x0*damper_force*screw_efficiency*screw_lead/(numpy.pi*gear_ratio
+         *gearhead_efficiency)),
+        2*numpy.pi*_x1*gear_ratio*gearhead_efficiency/(screw_efficiency*screw_lead),
+        (-_x7*damper_force*(-4*_x1*_x4*_x5*_x6*torque_constant
+         + _x2*_x3*damper_force*internal_resistance)),
+        _x2*_x3*_x7*damper_force**2*internal_resistance,
+        _x8,
+        -_x0*_x8*(back_emf_constant - torque_constant),
+    )
 
 
 def electrical_power(
@@ -305,40 +322,9 @@ def electrical_power(
         ``mechanical_power``: power absorbed by F_d, F_d ż, W
         ``conversion_loss``: F_d ż - E_m I, W (zero when k_e = k_t)
     """
-    damper_force = numpy.asarray(damper_force, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(damper_force.shape, stroke_velocity.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = torque_constant**(-1.0)
-    _x1 = back_emf_constant*stroke_velocity
-    _x2 = screw_efficiency**2
-    _x3 = screw_lead**2
-    _x4 = numpy.pi**2
-    _x5 = gear_ratio**2
-    _x6 = gearhead_efficiency**2
-    _x7 = (1/4)/(_x4*_x5*_x6*torque_constant**2)
-    _x8 = damper_force*stroke_velocity
-    return ElectricalPowerResult(
-        as_output(((1/2)*_x0*damper_force*screw_efficiency*screw_lead/(numpy.pi*gear_ratio
-                   *gearhead_efficiency)), _shape, float),
-        as_output((2*numpy.pi*_x1*gear_ratio*gearhead_efficiency/(screw_efficiency
-                   *screw_lead)), _shape, float),
-        as_output((-_x7*damper_force*(-4*_x1*_x4*_x5*_x6*torque_constant
-                   + _x2*_x3*damper_force*internal_resistance)), _shape, float),
-        as_output(_x2*_x3*_x7*damper_force**2*internal_resistance, _shape, float),
-        as_output(_x8, _shape, float),
-        as_output(-_x0*_x8*(back_emf_constant - torque_constant), _shape, float),
-    )
+    _args = (damper_force, stroke_velocity, back_emf_constant, torque_constant, internal_resistance,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return ElectricalPowerResult(*evaluate(_electrical_power_block, _args, float, 6))
 
 
 electrical_power.arg_names = ("damper_force", "stroke_velocity", "back_emf_constant",
@@ -346,6 +332,17 @@ electrical_power.arg_names = ("damper_force", "stroke_velocity", "back_emf_const
                               "gearhead_efficiency", "screw_lead", "screw_efficiency",)
 electrical_power.output_names = ("current", "back_emf", "terminal_power", "internal_loss",
                                  "mechanical_power", "conversion_loss",)
+
+
+def _synthesised_load_resistance_block(damper_force, stroke_velocity, back_emf_constant,
+                                       torque_constant, internal_resistance, gear_ratio,
+                                       gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`synthesised_load_resistance`: arrays that broadcast in, the outputs
+    out."""
+    return (
+        (4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2*stroke_velocity
+         *torque_constant/(damper_force*screw_efficiency**2*screw_lead**2) - internal_resistance),
+    )
 
 
 def synthesised_load_resistance(
@@ -389,29 +386,26 @@ def synthesised_load_resistance(
     load_resistance : numpy.ndarray
         R_load = E_m/I - R_int, Ω
     """
-    damper_force = numpy.asarray(damper_force, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(damper_force.shape, stroke_velocity.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                      *stroke_velocity*torque_constant/(damper_force*screw_efficiency**2*screw_lead
-                      **2) - internal_resistance), _shape, float)
+    _args = (damper_force, stroke_velocity, back_emf_constant, torque_constant, internal_resistance,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_synthesised_load_resistance_block, _args, float, 1)[0]
 
 
 synthesised_load_resistance.arg_names = ("damper_force", "stroke_velocity", "back_emf_constant",
                                          "torque_constant", "internal_resistance", "gear_ratio",
                                          "gearhead_efficiency", "screw_lead", "screw_efficiency",)
 synthesised_load_resistance.output_names = ("load_resistance",)
+
+
+def _generated_power_block(load_resistance, stroke_velocity, back_emf_constant, torque_constant,
+                           internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                           screw_efficiency):
+    """One block of :func:`generated_power`: arrays that broadcast in, the outputs out."""
+    return (
+        (4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2*load_resistance
+         *stroke_velocity**2/(screw_efficiency**2*screw_lead**2*(internal_resistance
+         + load_resistance)**2)),
+    )
 
 
 def generated_power(
@@ -454,29 +448,24 @@ def generated_power(
     generated_power : numpy.ndarray
         P_gen = (E_m/(R_int+R_load))² R_load, W
     """
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(load_resistance.shape, stroke_velocity.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
-                      *load_resistance*stroke_velocity**2/(screw_efficiency**2*screw_lead**2*(
-                      internal_resistance + load_resistance)**2)), _shape, float)
+    _args = (load_resistance, stroke_velocity, back_emf_constant, torque_constant,
+             internal_resistance, gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_generated_power_block, _args, float, 1)[0]
 
 
 generated_power.arg_names = ("load_resistance", "stroke_velocity", "back_emf_constant",
                              "torque_constant", "internal_resistance", "gear_ratio",
                              "gearhead_efficiency", "screw_lead", "screw_efficiency",)
 generated_power.output_names = ("generated_power",)
+
+
+def _mechanical_energy_block(sprung_mass, spring_constant, inertance, stroke, stroke_velocity,
+                             base_velocity):
+    """One block of :func:`mechanical_energy`: arrays that broadcast in, the outputs out."""
+    return (
+        ((1/2)*inertance*stroke_velocity**2 + (1/2)*spring_constant*stroke**2
+         + (1/2)*sprung_mass*(base_velocity + stroke_velocity)**2),
+    )
 
 
 def mechanical_energy(
@@ -510,21 +499,20 @@ def mechanical_energy(
     mechanical_energy : numpy.ndarray
         ½mẋ² + ½m'ż² + ½kz², J
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    stroke = numpy.asarray(stroke, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    base_velocity = numpy.asarray(base_velocity, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape, inertance.shape,
-                                    stroke.shape, stroke_velocity.shape, base_velocity.shape)
-    return as_output(((1/2)*inertance*stroke_velocity**2 + (1/2)*spring_constant*stroke**2
-                      + (1/2)*sprung_mass*(base_velocity + stroke_velocity)**2), _shape, float)
+    _args = (sprung_mass, spring_constant, inertance, stroke, stroke_velocity, base_velocity,)
+    return evaluate(_mechanical_energy_block, _args, float, 1)[0]
 
 
 mechanical_energy.arg_names = ("sprung_mass", "spring_constant", "inertance", "stroke",
                                "stroke_velocity", "base_velocity",)
 mechanical_energy.output_names = ("mechanical_energy",)
+
+
+def _base_power_block(sprung_mass, absolute_acceleration, base_velocity):
+    """One block of :func:`base_power`: arrays that broadcast in, the outputs out."""
+    return (
+        absolute_acceleration*base_velocity*sprung_mass,
+    )
 
 
 def base_power(
@@ -549,12 +537,8 @@ def base_power(
     base_power : numpy.ndarray
         m ẍ ẏ, W
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    absolute_acceleration = numpy.asarray(absolute_acceleration, dtype=float)
-    base_velocity = numpy.asarray(base_velocity, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, absolute_acceleration.shape,
-                                    base_velocity.shape)
-    return as_output(absolute_acceleration*base_velocity*sprung_mass, _shape, float)
+    _args = (sprung_mass, absolute_acceleration, base_velocity,)
+    return evaluate(_base_power_block, _args, float, 1)[0]
 
 
 base_power.arg_names = ("sprung_mass", "absolute_acceleration", "base_velocity",)

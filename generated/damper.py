@@ -30,9 +30,19 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "358d4b50eb803e3cfaa2330aaa7663e02ee9ba87ce8a803acf07415e78126485"
+
+
+def _electrical_damping_block(load_resistance, back_emf_constant, torque_constant,
+                              internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                              screw_efficiency):
+    """One block of :func:`electrical_damping`: arrays that broadcast in, the outputs out."""
+    return (
+        (4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2*torque_constant/(
+         screw_efficiency**2*screw_lead**2*(internal_resistance + load_resistance))),
+    )
 
 
 def electrical_damping(
@@ -72,27 +82,25 @@ def electrical_damping(
     electrical_damping : numpy.ndarray
         electrical damping c, N·s/m
     """
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(load_resistance.shape, back_emf_constant.shape,
-                                    torque_constant.shape, internal_resistance.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                      *torque_constant/(screw_efficiency**2*screw_lead**2*(internal_resistance
-                      + load_resistance))), _shape, float)
+    _args = (load_resistance, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_electrical_damping_block, _args, float, 1)[0]
 
 
 electrical_damping.arg_names = ("load_resistance", "back_emf_constant", "torque_constant",
                                 "internal_resistance", "gear_ratio", "gearhead_efficiency",
                                 "screw_lead", "screw_efficiency",)
 electrical_damping.output_names = ("electrical_damping",)
+
+
+def _load_resistance_block(electrical_damping, back_emf_constant, torque_constant,
+                           internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                           screw_efficiency):
+    """One block of :func:`load_resistance`: arrays that broadcast in, the outputs out."""
+    return (
+        (4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2*torque_constant/(
+         electrical_damping*screw_efficiency**2*screw_lead**2) - internal_resistance),
+    )
 
 
 def load_resistance(
@@ -132,27 +140,24 @@ def load_resistance(
     load_resistance : numpy.ndarray
         load resistance R_load, Ω (negative where c > c_max: not realisable)
     """
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(electrical_damping.shape, back_emf_constant.shape,
-                                    torque_constant.shape, internal_resistance.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                      *torque_constant/(electrical_damping*screw_efficiency**2*screw_lead**2)
-                      - internal_resistance), _shape, float)
+    _args = (electrical_damping, back_emf_constant, torque_constant, internal_resistance,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_load_resistance_block, _args, float, 1)[0]
 
 
 load_resistance.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
                              "internal_resistance", "gear_ratio", "gearhead_efficiency",
                              "screw_lead", "screw_efficiency",)
 load_resistance.output_names = ("load_resistance",)
+
+
+def _maximum_damping_block(back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+                           gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`maximum_damping`: arrays that broadcast in, the outputs out."""
+    return (
+        (4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2*torque_constant/(
+         internal_resistance*screw_efficiency**2*screw_lead**2)),
+    )
 
 
 def maximum_damping(
@@ -189,25 +194,23 @@ def maximum_damping(
     c_max : numpy.ndarray
         c at R_load = 0, N·s/m
     """
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*back_emf_constant*gear_ratio**2*gearhead_efficiency**2
-                      *torque_constant/(internal_resistance*screw_efficiency**2*screw_lead
-                      **2)), _shape, float)
+    _args = (back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_maximum_damping_block, _args, float, 1)[0]
 
 
 maximum_damping.arg_names = ("back_emf_constant", "torque_constant", "internal_resistance",
                              "gear_ratio", "gearhead_efficiency", "screw_lead", "screw_efficiency",)
 maximum_damping.output_names = ("c_max",)
+
+
+def _inertance_block(motor_inertia, gearhead_inertia, screw_inertia, gear_ratio,
+                     gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`inertance`: arrays that broadcast in, the outputs out."""
+    return (
+        (4*numpy.pi**2*(gear_ratio**2*gearhead_efficiency**2*motor_inertia + gearhead_inertia
+         + screw_inertia)/(screw_efficiency**2*screw_lead**2)),
+    )
 
 
 def inertance(
@@ -244,20 +247,9 @@ def inertance(
     inertance : numpy.ndarray
         inertance m', kg
     """
-    motor_inertia = numpy.asarray(motor_inertia, dtype=float)
-    gearhead_inertia = numpy.asarray(gearhead_inertia, dtype=float)
-    screw_inertia = numpy.asarray(screw_inertia, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(motor_inertia.shape, gearhead_inertia.shape,
-                                    screw_inertia.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((4*numpy.pi**2*(gear_ratio**2*gearhead_efficiency**2*motor_inertia
-                      + gearhead_inertia
-                      + screw_inertia)/(screw_efficiency**2*screw_lead**2)), _shape, float)
+    _args = (motor_inertia, gearhead_inertia, screw_inertia, gear_ratio, gearhead_efficiency,
+             screw_lead, screw_efficiency,)
+    return evaluate(_inertance_block, _args, float, 1)[0]
 
 
 inertance.arg_names = ("motor_inertia", "gearhead_inertia", "screw_inertia", "gear_ratio",
@@ -273,6 +265,21 @@ class EquivalentParametersResult(NamedTuple):
     total_damping: numpy.ndarray
     damping_ratio: numpy.ndarray
     natural_frequency: numpy.ndarray
+
+
+def _equivalent_parameters_block(sprung_mass, spring_constant, inherent_damping, electrical_damping,
+                                 inertance):
+    """One block of :func:`equivalent_parameters`: arrays that broadcast in, the outputs out."""
+    _x0 = inertance + sprung_mass
+    _x1 = electrical_damping + inherent_damping
+    _x2 = numpy.sqrt(spring_constant)
+    _x3 = 1/numpy.sqrt(_x0)
+    return (
+        _x0,
+        _x1,
+        (1/2)*_x1*_x3/_x2,
+        _x2*_x3,
+    )
 
 
 def equivalent_parameters(
@@ -307,30 +314,28 @@ def equivalent_parameters(
         ``damping_ratio``: ζ_eq = c_eq / (2 √(k m_eq)), 1
         ``natural_frequency``: ω_n = √(k/m_eq), rad/s
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape)
-    _x0 = inertance + sprung_mass
-    _x1 = electrical_damping + inherent_damping
-    _x2 = numpy.sqrt(spring_constant)
-    _x3 = 1/numpy.sqrt(_x0)
-    return EquivalentParametersResult(
-        as_output(_x0, _shape, float),
-        as_output(_x1, _shape, float),
-        as_output((1/2)*_x1*_x3/_x2, _shape, float),
-        as_output(_x2*_x3, _shape, float),
-    )
+    _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
+    return EquivalentParametersResult(*evaluate(_equivalent_parameters_block, _args, float, 4))
 
 
 equivalent_parameters.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
                                    "electrical_damping", "inertance",)
 equivalent_parameters.output_names = ("equivalent_mass", "total_damping", "damping_ratio",
                                       "natural_frequency",)
+
+
+def _harvesting_coefficient_block(electrical_damping, back_emf_constant, torque_constant,
+                                  internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                                  screw_efficiency):
+    """One block of :func:`harvesting_coefficient`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.pi**2
+    _x1 = gear_ratio**2
+    _x2 = gearhead_efficiency**2
+    return (
+        (-1/4*electrical_damping*(-4*_x0*_x1*_x2*back_emf_constant*torque_constant
+         + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)/(_x0*_x1*_x2
+         *torque_constant**2)),
+    )
 
 
 def harvesting_coefficient(
@@ -370,24 +375,9 @@ def harvesting_coefficient(
     harvesting_coefficient : numpy.ndarray
         c_h, N·s/m (P_inst = c_h ż²)
     """
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(electrical_damping.shape, back_emf_constant.shape,
-                                    torque_constant.shape, internal_resistance.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = numpy.pi**2
-    _x1 = gear_ratio**2
-    _x2 = gearhead_efficiency**2
-    return as_output((-1/4*electrical_damping*(-4*_x0*_x1*_x2*back_emf_constant*torque_constant
-                      + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)/(
-                      _x0*_x1*_x2*torque_constant**2)), _shape, float)
+    _args = (electrical_damping, back_emf_constant, torque_constant, internal_resistance,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_harvesting_coefficient_block, _args, float, 1)[0]
 
 
 harvesting_coefficient.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
@@ -405,6 +395,25 @@ class ElectricalResponseResult(NamedTuple):
     terminal_voltage: numpy.ndarray
     power: numpy.ndarray
     generator_efficiency: numpy.ndarray
+
+
+def _electrical_response_block(load_resistance, back_emf_constant, torque_constant,
+                               internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+                               screw_efficiency, zdot):
+    """One block of :func:`electrical_response`: arrays that broadcast in, the outputs out."""
+    _x0 = internal_resistance + load_resistance
+    _x1 = _x0**(-1.0)
+    _x2 = (2*numpy.pi*back_emf_constant*gear_ratio*gearhead_efficiency*zdot/(screw_efficiency
+           *screw_lead))
+    _x3 = _x1*load_resistance
+    return (
+        _x1*_x2,
+        _x2,
+        _x2*_x3,
+        (4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2*load_resistance
+         *zdot**2/(_x0**2*screw_efficiency**2*screw_lead**2)),
+        _x3,
+    )
 
 
 def electrical_response(
@@ -453,33 +462,9 @@ def electrical_response(
         ``power``: P_inst = I² R_load, W
         ``generator_efficiency``: η_gen = R_load/(R_int + R_load), 1
     """
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    zdot = numpy.asarray(zdot, dtype=float)
-    _shape = numpy.broadcast_shapes(load_resistance.shape, back_emf_constant.shape,
-                                    torque_constant.shape, internal_resistance.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape, zdot.shape)
-    _x0 = internal_resistance + load_resistance
-    _x1 = _x0**(-1.0)
-    _x2 = (2*numpy.pi*back_emf_constant*gear_ratio*gearhead_efficiency*zdot/(screw_efficiency
-           *screw_lead))
-    _x3 = _x1*load_resistance
-    return ElectricalResponseResult(
-        as_output(_x1*_x2, _shape, float),
-        as_output(_x2, _shape, float),
-        as_output(_x2*_x3, _shape, float),
-        as_output((4*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2
-                   *load_resistance*zdot**2/(_x0**2*screw_efficiency**2*screw_lead
-                   **2)), _shape, float),
-        as_output(_x3, _shape, float),
-    )
+    _args = (load_resistance, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency, zdot,)
+    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 5))
 
 
 electrical_response.arg_names = ("load_resistance", "back_emf_constant", "torque_constant",

@@ -34,9 +34,20 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "23815d8a339e486549638e7d45f8d29a8c0d1e86331673e1459dae81a41f9663"
+
+
+def _cubic_stiffness_block(inductor_nonlinearity, load_resistance, back_emf_constant,
+                           torque_constant, internal_resistance, gear_ratio, gearhead_efficiency,
+                           screw_lead, screw_efficiency):
+    """One block of :func:`cubic_stiffness`: arrays that broadcast in, the outputs out."""
+    return (
+        (16*numpy.pi**4*back_emf_constant**3*gear_ratio**4*gearhead_efficiency**4
+         *inductor_nonlinearity*load_resistance*torque_constant/(screw_efficiency**4*screw_lead**4*(
+         internal_resistance + load_resistance))),
+    )
 
 
 def cubic_stiffness(
@@ -79,23 +90,9 @@ def cubic_stiffness(
     cubic_stiffness : numpy.ndarray
         k_N, N/m³
     """
-    inductor_nonlinearity = numpy.asarray(inductor_nonlinearity, dtype=float)
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(inductor_nonlinearity.shape, load_resistance.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    return as_output((16*numpy.pi**4*back_emf_constant**3*gear_ratio**4*gearhead_efficiency**4
-                      *inductor_nonlinearity*load_resistance*torque_constant/(screw_efficiency**4
-                      *screw_lead**4*(internal_resistance + load_resistance))), _shape, float)
+    _args = (inductor_nonlinearity, load_resistance, back_emf_constant, torque_constant,
+             internal_resistance, gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_cubic_stiffness_block, _args, float, 1)[0]
 
 
 cubic_stiffness.arg_names = ("inductor_nonlinearity", "load_resistance", "back_emf_constant",
@@ -113,6 +110,23 @@ class NondimensionalParametersResult(NamedTuple):
     mu: numpy.ndarray
     cubic_stiffness: numpy.ndarray
     forcing: numpy.ndarray
+
+
+def _nondimensional_parameters_block(equivalent_mass, total_damping, spring_constant,
+                                     cubic_stiffness_si, sprung_mass, base_amplitude,
+                                     displacement_scale, epsilon):
+    """One block of :func:`nondimensional_parameters`: arrays that broadcast in, the outputs out."""
+    _x0 = 1/numpy.sqrt(equivalent_mass)
+    _x1 = numpy.sqrt(spring_constant)
+    _x2 = (1/2)*_x0*total_damping/_x1
+    _x3 = epsilon**(-1.0)
+    return (
+        _x0*_x1,
+        _x2,
+        _x2*_x3,
+        _x3*cubic_stiffness_si*displacement_scale**2/spring_constant,
+        _x3*base_amplitude*sprung_mass/(displacement_scale*equivalent_mass),
+    )
 
 
 def nondimensional_parameters(
@@ -157,30 +171,10 @@ def nondimensional_parameters(
         ``cubic_stiffness``: k_N* = k_N z0²/(k ε), 1
         ``forcing``: f = m Y/(m_eq z0 ε), 1
     """
-    equivalent_mass = numpy.asarray(equivalent_mass, dtype=float)
-    total_damping = numpy.asarray(total_damping, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    cubic_stiffness_si = numpy.asarray(cubic_stiffness_si, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    base_amplitude = numpy.asarray(base_amplitude, dtype=float)
-    displacement_scale = numpy.asarray(displacement_scale, dtype=float)
-    epsilon = numpy.asarray(epsilon, dtype=float)
-    _shape = numpy.broadcast_shapes(equivalent_mass.shape, total_damping.shape,
-                                    spring_constant.shape, cubic_stiffness_si.shape,
-                                    sprung_mass.shape, base_amplitude.shape,
-                                    displacement_scale.shape, epsilon.shape)
-    _x0 = 1/numpy.sqrt(equivalent_mass)
-    _x1 = numpy.sqrt(spring_constant)
-    _x2 = (1/2)*_x0*total_damping/_x1
-    _x3 = epsilon**(-1.0)
-    return NondimensionalParametersResult(
-        as_output(_x0*_x1, _shape, float),
-        as_output(_x2, _shape, float),
-        as_output(_x2*_x3, _shape, float),
-        as_output(_x3*cubic_stiffness_si*displacement_scale**2/spring_constant, _shape, float),
-        as_output((_x3*base_amplitude*sprung_mass/(displacement_scale
-                   *equivalent_mass)), _shape, float),
-    )
+    _args = (equivalent_mass, total_damping, spring_constant, cubic_stiffness_si, sprung_mass,
+             base_amplitude, displacement_scale, epsilon,)
+    return NondimensionalParametersResult(*evaluate(_nondimensional_parameters_block, _args, float,
+                                                     5))
 
 
 nondimensional_parameters.arg_names = ("equivalent_mass", "total_damping", "spring_constant",
@@ -195,6 +189,14 @@ class ModulationResult(NamedTuple):
 
     a_rate: numpy.ndarray
     gamma_rate: numpy.ndarray
+
+
+def _modulation_block(amplitude, gamma, sigma, mu, forcing, cubic_stiffness):
+    """One block of :func:`modulation`: arrays that broadcast in, the outputs out."""
+    return (
+        -amplitude*mu + (1/2)*forcing*numpy.sin(gamma),
+        -3/8*amplitude**2*cubic_stiffness + sigma + (1/2)*forcing*numpy.cos(gamma)/amplitude,
+    )
 
 
 def modulation(
@@ -230,19 +232,8 @@ def modulation(
         ``a_rate``: da/dT1, 1
         ``gamma_rate``: dγ/dT1, rad
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    gamma = numpy.asarray(gamma, dtype=float)
-    sigma = numpy.asarray(sigma, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    forcing = numpy.asarray(forcing, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, gamma.shape, sigma.shape, mu.shape,
-                                    forcing.shape, cubic_stiffness.shape)
-    return ModulationResult(
-        as_output(-amplitude*mu + (1/2)*forcing*numpy.sin(gamma), _shape, float),
-        as_output((-3/8*amplitude**2*cubic_stiffness + sigma
-                   + (1/2)*forcing*numpy.cos(gamma)/amplitude), _shape, float),
-    )
+    _args = (amplitude, gamma, sigma, mu, forcing, cubic_stiffness,)
+    return ModulationResult(*evaluate(_modulation_block, _args, float, 2))
 
 
 modulation.arg_names = ("amplitude", "gamma", "sigma", "mu", "forcing", "cubic_stiffness",)
@@ -255,6 +246,17 @@ class FrequencyResponseResult(NamedTuple):
 
     sigma_plus: numpy.ndarray
     sigma_minus: numpy.ndarray
+
+
+def _frequency_response_block(amplitude, mu, forcing, cubic_stiffness):
+    """One block of :func:`frequency_response`: arrays that broadcast in, the outputs out."""
+    _x0 = amplitude**2
+    _x1 = (3/8)*_x0*cubic_stiffness
+    _x2 = numpy.sqrt(-mu**2 + (1/4)*forcing**2/_x0)
+    return (
+        _x1 + _x2,
+        _x1 - _x2,
+    )
 
 
 def frequency_response(
@@ -286,18 +288,8 @@ def frequency_response(
         ``sigma_plus``: σ on the right branch, 1
         ``sigma_minus``: σ on the left branch, 1
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    forcing = numpy.asarray(forcing, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, mu.shape, forcing.shape, cubic_stiffness.shape)
-    _x0 = amplitude**2
-    _x1 = (3/8)*_x0*cubic_stiffness
-    _x2 = numpy.sqrt(-mu**2 + (1/4)*forcing**2/_x0)
-    return FrequencyResponseResult(
-        as_output(_x1 + _x2, _shape, float),
-        as_output(_x1 - _x2, _shape, float),
-    )
+    _args = (amplitude, mu, forcing, cubic_stiffness,)
+    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, float, 2))
 
 
 frequency_response.arg_names = ("amplitude", "mu", "forcing", "cubic_stiffness",)
@@ -312,6 +304,16 @@ class AmplitudeCubicResult(NamedTuple):
     c2: numpy.ndarray
     c1: numpy.ndarray
     c0: numpy.ndarray
+
+
+def _amplitude_cubic_block(sigma, mu, forcing, cubic_stiffness):
+    """One block of :func:`amplitude_cubic`: arrays that broadcast in, the outputs out."""
+    return (
+        (9/64)*cubic_stiffness**2,
+        -3/4*cubic_stiffness*sigma,
+        mu**2 + sigma**2,
+        -1/4*forcing**2,
+    )
 
 
 def amplitude_cubic(
@@ -344,17 +346,8 @@ def amplitude_cubic(
         ``c1``: coefficient of (a²)^1, 1
         ``c0``: coefficient of (a²)^0, 1
     """
-    sigma = numpy.asarray(sigma, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    forcing = numpy.asarray(forcing, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(sigma.shape, mu.shape, forcing.shape, cubic_stiffness.shape)
-    return AmplitudeCubicResult(
-        as_output((9/64)*cubic_stiffness**2, _shape, float),
-        as_output(-3/4*cubic_stiffness*sigma, _shape, float),
-        as_output(mu**2 + sigma**2, _shape, float),
-        as_output(-1/4*forcing**2, _shape, float),
-    )
+    _args = (sigma, mu, forcing, cubic_stiffness,)
+    return AmplitudeCubicResult(*evaluate(_amplitude_cubic_block, _args, float, 4))
 
 
 amplitude_cubic.arg_names = ("sigma", "mu", "forcing", "cubic_stiffness",)
@@ -366,6 +359,15 @@ class PhaseResponseResult(NamedTuple):
 
     sigma: numpy.ndarray
     amplitude: numpy.ndarray
+
+
+def _phase_response_block(gamma, mu, forcing, cubic_stiffness):
+    """One block of :func:`phase_response`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.sin(gamma)
+    return (
+        (3/32)*_x0**2*cubic_stiffness*forcing**2/mu**2 - mu/numpy.tan(gamma),
+        (1/2)*_x0*forcing/mu,
+    )
 
 
 def phase_response(
@@ -395,21 +397,21 @@ def phase_response(
         ``sigma``: σ, 1
         ``amplitude``: a = f sin γ/(2μ), 1
     """
-    gamma = numpy.asarray(gamma, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    forcing = numpy.asarray(forcing, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(gamma.shape, mu.shape, forcing.shape, cubic_stiffness.shape)
-    _x0 = numpy.sin(gamma)
-    return PhaseResponseResult(
-        as_output(((3/32)*_x0**2*cubic_stiffness*forcing**2/mu**2
-                   - mu/numpy.tan(gamma)), _shape, float),
-        as_output((1/2)*_x0*forcing/mu, _shape, float),
-    )
+    _args = (gamma, mu, forcing, cubic_stiffness,)
+    return PhaseResponseResult(*evaluate(_phase_response_block, _args, float, 2))
 
 
 phase_response.arg_names = ("gamma", "mu", "forcing", "cubic_stiffness",)
 phase_response.output_names = ("sigma", "amplitude",)
+
+
+def _steady_phase_block(amplitude, sigma, mu, forcing, cubic_stiffness):
+    """One block of :func:`steady_phase`: arrays that broadcast in, the outputs out."""
+    _x0 = forcing**(-1.0)
+    return (
+        numpy.arctan2(2*_x0*amplitude*mu, (1/4)*_x0*(3*amplitude**3*cubic_stiffness
+                      - 8*amplitude*sigma)),
+    )
 
 
 def steady_phase(
@@ -440,16 +442,8 @@ def steady_phase(
     gamma : numpy.ndarray
         γ in (0, π), rad
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    sigma = numpy.asarray(sigma, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    forcing = numpy.asarray(forcing, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, sigma.shape, mu.shape, forcing.shape,
-                                    cubic_stiffness.shape)
-    _x0 = forcing**(-1.0)
-    return as_output(numpy.arctan2(2*_x0*amplitude*mu, (1/4)*_x0*(3*amplitude**3*cubic_stiffness
-                                   - 8*amplitude*sigma)), _shape, float)
+    _args = (amplitude, sigma, mu, forcing, cubic_stiffness,)
+    return evaluate(_steady_phase_block, _args, float, 1)[0]
 
 
 steady_phase.arg_names = ("amplitude", "sigma", "mu", "forcing", "cubic_stiffness",)
@@ -461,6 +455,15 @@ class StabilityResult(NamedTuple):
 
     determinant: numpy.ndarray
     trace: numpy.ndarray
+
+
+def _stability_block(amplitude, sigma, mu, cubic_stiffness):
+    """One block of :func:`stability`: arrays that broadcast in, the outputs out."""
+    return (
+        ((27/64)*amplitude**4*cubic_stiffness**2 - 3/2*amplitude**2*cubic_stiffness*sigma + mu**2
+         + sigma**2),
+        -2*mu,
+    )
 
 
 def stability(
@@ -490,20 +493,22 @@ def stability(
         ``determinant``: det J = μ² + (σ − 3k a²/8)(σ − 9k a²/8); < 0: saddle (unstable)
         ``trace``: tr J = −2μ, 1
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    sigma = numpy.asarray(sigma, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, sigma.shape, mu.shape, cubic_stiffness.shape)
-    return StabilityResult(
-        as_output(((27/64)*amplitude**4*cubic_stiffness**2 - 3/2*amplitude**2*cubic_stiffness*sigma
-                   + mu**2 + sigma**2), _shape, float),
-        as_output(-2*mu, _shape, float),
-    )
+    _args = (amplitude, sigma, mu, cubic_stiffness,)
+    return StabilityResult(*evaluate(_stability_block, _args, float, 2))
 
 
 stability.arg_names = ("amplitude", "sigma", "mu", "cubic_stiffness",)
 stability.output_names = ("determinant", "trace",)
+
+
+def _first_order_solution_block(time, amplitude, gamma, epsilon, sigma, cubic_stiffness):
+    """One block of :func:`first_order_solution`: arrays that broadcast in, the outputs out."""
+    _x0 = epsilon*sigma
+    _x1 = 3*time
+    return (
+        ((1/32)*amplitude**3*cubic_stiffness*epsilon*numpy.cos(_x0*_x1 + _x1 - 3*gamma)
+         + amplitude*numpy.cos(gamma - time*(_x0 + 1))),
+    )
 
 
 def first_order_solution(
@@ -537,18 +542,8 @@ def first_order_solution(
     u : numpy.ndarray
         u = z/z0, 1
     """
-    time = numpy.asarray(time, dtype=float)
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    gamma = numpy.asarray(gamma, dtype=float)
-    epsilon = numpy.asarray(epsilon, dtype=float)
-    sigma = numpy.asarray(sigma, dtype=float)
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    _shape = numpy.broadcast_shapes(time.shape, amplitude.shape, gamma.shape, epsilon.shape,
-                                    sigma.shape, cubic_stiffness.shape)
-    _x0 = epsilon*sigma
-    _x1 = 3*time
-    return as_output(((1/32)*amplitude**3*cubic_stiffness*epsilon*numpy.cos(_x0*_x1 + _x1 - 3*gamma)
-                      + amplitude*numpy.cos(gamma - time*(_x0 + 1))), _shape, float)
+    _args = (time, amplitude, gamma, epsilon, sigma, cubic_stiffness,)
+    return evaluate(_first_order_solution_block, _args, float, 1)[0]
 
 
 first_order_solution.arg_names = ("time", "amplitude", "gamma", "epsilon", "sigma",
@@ -567,6 +562,54 @@ class ElectricalResponseResult(NamedTuple):
     current_inductor: numpy.ndarray
     voltage_inductor: numpy.ndarray
     power_inductor: numpy.ndarray
+
+
+def _electrical_response_block(stroke, stroke_velocity, inductor_nonlinearity, load_resistance,
+                               back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+                               gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`electrical_response`: arrays that broadcast in, the outputs out."""
+    _x0 = 2*numpy.pi*back_emf_constant*gear_ratio*gearhead_efficiency*stroke_velocity
+    _x1 = screw_efficiency*screw_lead
+    _x2 = (_x1*internal_resistance + _x1*load_resistance)**(-1.0)
+    _x3 = _x0*_x2
+    _x4 = 2*load_resistance
+    _x5 = numpy.pi**2
+    _x6 = back_emf_constant**2
+    _x7 = gear_ratio**2
+    _x8 = gearhead_efficiency**2
+    _x9 = stroke_velocity**2
+    _x10 = internal_resistance**2
+    _x11 = screw_efficiency**2*screw_lead**2
+    _x12 = load_resistance**2
+    _x13 = _x4*internal_resistance
+    _x14 = (_x10*_x11 + _x11*_x12 + _x11*_x13)**(-1.0)
+    _x15 = screw_efficiency**3*screw_lead**3
+    _x16 = stroke**3
+    _x17 = _x16*inductor_nonlinearity*load_resistance
+    _x18 = (8*numpy.pi**3*_x17*back_emf_constant**3*gear_ratio**3*gearhead_efficiency**3/(_x15
+            *internal_resistance + _x15*load_resistance))
+    _x19 = numpy.pi**4
+    _x20 = back_emf_constant**4
+    _x21 = gear_ratio**4
+    _x22 = gearhead_efficiency**4
+    _x23 = screw_efficiency**4*screw_lead**4
+    _x24 = (_x10*_x23 + _x12*_x23 + _x13*_x23)**(-1.0)
+    _x25 = screw_efficiency**6*screw_lead**6
+    return (
+        _x0/(screw_efficiency*screw_lead),
+        _x3,
+        numpy.pi*_x2*_x4*back_emf_constant*gear_ratio*gearhead_efficiency*stroke_velocity,
+        4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance,
+        _x18 + _x3,
+        (-_x18*internal_resistance
+         + 2*numpy.pi*_x2*back_emf_constant*gear_ratio*gearhead_efficiency*load_resistance
+         *stroke_velocity),
+        (16*_x12*_x16*_x19*_x20*_x21*_x22*_x24*inductor_nonlinearity*stroke_velocity
+         - 64*numpy.pi**6*_x12*back_emf_constant**6*gear_ratio**6*gearhead_efficiency**6
+         *inductor_nonlinearity**2*internal_resistance*stroke**6/(_x10*_x25 + _x12*_x25 + _x13*_x25)
+         + 4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance
+         - 16*_x17*_x19*_x20*_x21*_x22*_x24*internal_resistance*stroke_velocity),
+    )
 
 
 def electrical_response(
@@ -623,67 +666,10 @@ def electrical_response(
         ``voltage_inductor``: V_load (synthesised inductor), V
         ``power_inductor``: P_inst (synthesised inductor), W
     """
-    stroke = numpy.asarray(stroke, dtype=float)
-    stroke_velocity = numpy.asarray(stroke_velocity, dtype=float)
-    inductor_nonlinearity = numpy.asarray(inductor_nonlinearity, dtype=float)
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(stroke.shape, stroke_velocity.shape,
-                                    inductor_nonlinearity.shape, load_resistance.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = 2*numpy.pi*back_emf_constant*gear_ratio*gearhead_efficiency*stroke_velocity
-    _x1 = screw_efficiency*screw_lead
-    _x2 = (_x1*internal_resistance + _x1*load_resistance)**(-1.0)
-    _x3 = _x0*_x2
-    _x4 = 2*load_resistance
-    _x5 = numpy.pi**2
-    _x6 = back_emf_constant**2
-    _x7 = gear_ratio**2
-    _x8 = gearhead_efficiency**2
-    _x9 = stroke_velocity**2
-    _x10 = internal_resistance**2
-    _x11 = screw_efficiency**2*screw_lead**2
-    _x12 = load_resistance**2
-    _x13 = _x4*internal_resistance
-    _x14 = (_x10*_x11 + _x11*_x12 + _x11*_x13)**(-1.0)
-    _x15 = screw_efficiency**3*screw_lead**3
-    _x16 = stroke**3
-    _x17 = _x16*inductor_nonlinearity*load_resistance
-    _x18 = (8*numpy.pi**3*_x17*back_emf_constant**3*gear_ratio**3*gearhead_efficiency**3/(_x15
-            *internal_resistance + _x15*load_resistance))
-    _x19 = numpy.pi**4
-    _x20 = back_emf_constant**4
-    _x21 = gear_ratio**4
-    _x22 = gearhead_efficiency**4
-    _x23 = screw_efficiency**4*screw_lead**4
-    _x24 = (_x10*_x23 + _x12*_x23 + _x13*_x23)**(-1.0)
-    _x25 = screw_efficiency**6*screw_lead**6
-    return ElectricalResponseResult(
-        as_output(_x0/(screw_efficiency*screw_lead), _shape, float),
-        as_output(_x3, _shape, float),
-        as_output((numpy.pi*_x2*_x4*back_emf_constant*gear_ratio*gearhead_efficiency
-                   *stroke_velocity), _shape, float),
-        as_output(4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance, _shape, float),
-        as_output(_x18 + _x3, _shape, float),
-        as_output((-_x18*internal_resistance
-                   + 2*numpy.pi*_x2*back_emf_constant*gear_ratio*gearhead_efficiency*load_resistance
-                   *stroke_velocity), _shape, float),
-        as_output((16*_x12*_x16*_x19*_x20*_x21*_x22*_x24*inductor_nonlinearity*stroke_velocity
-                   - 64*numpy.pi**6*_x12*back_emf_constant**6*gear_ratio**6*gearhead_efficiency**6
-                   *inductor_nonlinearity**2*internal_resistance*stroke**6/(_x10*_x25 + _x12*_x25
-                   + _x13*_x25) + 4*_x14*_x5*_x6*_x7*_x8*_x9*load_resistance
-                   - 16*_x17*_x19*_x20*_x21*_x22*_x24*internal_resistance
-                   *stroke_velocity), _shape, float),
-    )
+    _args = (stroke, stroke_velocity, inductor_nonlinearity, load_resistance, back_emf_constant,
+             torque_constant, internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+             screw_efficiency,)
+    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 7))
 
 
 electrical_response.arg_names = ("stroke", "stroke_velocity", "inductor_nonlinearity",
@@ -699,6 +685,22 @@ class AveragePowerResult(NamedTuple):
 
     spring: numpy.ndarray
     inductor: numpy.ndarray
+
+
+def _average_power_block(stroke_amplitude, omega, inductor_nonlinearity, load_resistance,
+                         back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+                         gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`average_power`: arrays that broadcast in, the outputs out."""
+    _x0 = omega**2
+    _x1 = internal_resistance*load_resistance
+    _x2 = (2*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2*load_resistance
+           *stroke_amplitude**2/(2*_x1 + internal_resistance**2 + load_resistance**2))
+    return (
+        _x0*_x2/(screw_efficiency**2*screw_lead**2),
+        (_x2*(_x0*screw_efficiency**4*screw_lead**4
+         - 10*numpy.pi**4*_x1*back_emf_constant**4*gear_ratio**4*gearhead_efficiency**4
+         *inductor_nonlinearity**2*stroke_amplitude**4)/(screw_efficiency**6*screw_lead**6)),
+    )
 
 
 def average_power(
@@ -749,34 +751,10 @@ def average_power(
         ``spring``: P_avg (physical spring), W
         ``inductor``: P_avg (synthesised inductor), W
     """
-    stroke_amplitude = numpy.asarray(stroke_amplitude, dtype=float)
-    omega = numpy.asarray(omega, dtype=float)
-    inductor_nonlinearity = numpy.asarray(inductor_nonlinearity, dtype=float)
-    load_resistance = numpy.asarray(load_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(stroke_amplitude.shape, omega.shape,
-                                    inductor_nonlinearity.shape, load_resistance.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = omega**2
-    _x1 = internal_resistance*load_resistance
-    _x2 = (2*numpy.pi**2*back_emf_constant**2*gear_ratio**2*gearhead_efficiency**2*load_resistance
-           *stroke_amplitude**2/(2*_x1 + internal_resistance**2 + load_resistance**2))
-    return AveragePowerResult(
-        as_output(_x0*_x2/(screw_efficiency**2*screw_lead**2), _shape, float),
-        as_output((_x2*(_x0*screw_efficiency**4*screw_lead**4
-                   - 10*numpy.pi**4*_x1*back_emf_constant**4*gear_ratio**4*gearhead_efficiency**4
-                   *inductor_nonlinearity**2*stroke_amplitude**4)/(screw_efficiency**6*screw_lead
-                   **6)), _shape, float),
-    )
+    _args = (stroke_amplitude, omega, inductor_nonlinearity, load_resistance, back_emf_constant,
+             torque_constant, internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
+             screw_efficiency,)
+    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2))
 
 
 average_power.arg_names = ("stroke_amplitude", "omega", "inductor_nonlinearity", "load_resistance",

@@ -21,7 +21,7 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "3245c4c80501444512460481f652257d668593b153705df52039d43f795cb936"
 
@@ -45,6 +45,22 @@ class RelativeDisplacementCoefficientsResult(NamedTuple):
     a_2: numpy.ndarray
     a_3: numpy.ndarray
     a_4: numpy.ndarray
+
+
+def _relative_displacement_coefficients_block(k1, k2, c, mu):
+    """One block of :func:`relative_displacement_coefficients`: arrays that broadcast in, the
+    outputs out."""
+    return (
+        0,
+        0,
+        -k1,
+        0,
+        k1*k2,
+        c*k1,
+        k1 + k2*mu + k2,
+        c*(mu + 1),
+        mu,
+    )
 
 
 def relative_displacement_coefficients(
@@ -84,27 +100,22 @@ def relative_displacement_coefficients(
         ``a_3``: denominator coefficient of s^3, s^-1
         ``a_4``: denominator coefficient of s^4, s^0
     """
-    k1 = numpy.asarray(k1, dtype=float)
-    k2 = numpy.asarray(k2, dtype=float)
-    c = numpy.asarray(c, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
-    return RelativeDisplacementCoefficientsResult(
-        as_output(0, _shape, float),
-        as_output(0, _shape, float),
-        as_output(-k1, _shape, float),
-        as_output(0, _shape, float),
-        as_output(k1*k2, _shape, float),
-        as_output(c*k1, _shape, float),
-        as_output(k1 + k2*mu + k2, _shape, float),
-        as_output(c*(mu + 1), _shape, float),
-        as_output(mu, _shape, float),
-    )
+    _args = (k1, k2, c, mu,)
+    return RelativeDisplacementCoefficientsResult(*evaluate(
+        _relative_displacement_coefficients_block, _args, float, 9))
 
 
 relative_displacement_coefficients.arg_names = ("k1", "k2", "c", "mu",)
 relative_displacement_coefficients.output_names = ("b_0", "b_1", "b_2", "b_3", "a_0", "a_1", "a_2",
                                                    "a_3", "a_4",)
+
+
+def _relative_velocity_variance_integral_block(k1, k2, c, mu):
+    """One block of :func:`relative_velocity_variance_integral`: arrays that broadcast in, the
+    outputs out."""
+    return (
+        numpy.pi*k1/c,
+    )
 
 
 def relative_velocity_variance_integral(
@@ -132,16 +143,20 @@ def relative_velocity_variance_integral(
     I_4 : numpy.ndarray
         spectral integral I₄, rad/s
     """
-    k1 = numpy.asarray(k1, dtype=float)
-    k2 = numpy.asarray(k2, dtype=float)
-    c = numpy.asarray(c, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(k1.shape, k2.shape, c.shape, mu.shape)
-    return as_output(numpy.pi*k1/c, _shape, float)
+    _args = (k1, k2, c, mu,)
+    return evaluate(_relative_velocity_variance_integral_block, _args, float, 1)[0]
 
 
 relative_velocity_variance_integral.arg_names = ("k1", "k2", "c", "mu",)
 relative_velocity_variance_integral.output_names = ("I_4",)
+
+
+def _expected_iri_point_block(road_roughness, speed, k1, k2, c, mu):
+    """One block of :func:`expected_iri_point`: arrays that broadcast in, the outputs out."""
+    return (
+        (100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(road_roughness)/(
+         numpy.sqrt(c)*numpy.sqrt(speed))),
+    )
 
 
 def expected_iri_point(
@@ -178,20 +193,19 @@ def expected_iri_point(
     iri_point : numpy.ndarray
         1000·√(2/π)·σ/V with σ² = πG0V·I₄, m/km
     """
-    road_roughness = numpy.asarray(road_roughness, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    k1 = numpy.asarray(k1, dtype=float)
-    k2 = numpy.asarray(k2, dtype=float)
-    c = numpy.asarray(c, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(road_roughness.shape, speed.shape, k1.shape, k2.shape, c.shape,
-                                    mu.shape)
-    return as_output((100*numpy.sqrt(2)*numpy.sqrt(numpy.pi)*numpy.sqrt(k1)*numpy.sqrt(
-                      road_roughness)/(numpy.sqrt(c)*numpy.sqrt(speed))), _shape, float)
+    _args = (road_roughness, speed, k1, k2, c, mu,)
+    return evaluate(_expected_iri_point_block, _args, float, 1)[0]
 
 
 expected_iri_point.arg_names = ("road_roughness", "speed", "k1", "k2", "c", "mu",)
 expected_iri_point.output_names = ("iri_point",)
+
+
+def _roughness_for_iri_point_block(iri, speed, k1, k2, c, mu):
+    """One block of :func:`roughness_for_iri_point`: arrays that broadcast in, the outputs out."""
+    return (
+        (1/20000)*c*iri**2*speed/(numpy.pi*k1),
+    )
 
 
 def roughness_for_iri_point(
@@ -225,14 +239,8 @@ def roughness_for_iri_point(
     road_roughness : numpy.ndarray
         G_d(n0), m³
     """
-    iri = numpy.asarray(iri, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    k1 = numpy.asarray(k1, dtype=float)
-    k2 = numpy.asarray(k2, dtype=float)
-    c = numpy.asarray(c, dtype=float)
-    mu = numpy.asarray(mu, dtype=float)
-    _shape = numpy.broadcast_shapes(iri.shape, speed.shape, k1.shape, k2.shape, c.shape, mu.shape)
-    return as_output((1/20000)*c*iri**2*speed/(numpy.pi*k1), _shape, float)
+    _args = (iri, speed, k1, k2, c, mu,)
+    return evaluate(_roughness_for_iri_point_block, _args, float, 1)[0]
 
 
 roughness_for_iri_point.arg_names = ("iri", "speed", "k1", "k2", "c", "mu",)

@@ -34,7 +34,7 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "8253b27d17d0fc48ca698b25f96db2906cbe3d8826a6af8f227120642a33d0c6"
 
@@ -47,6 +47,23 @@ class FrequencyResponseResult(NamedTuple):
     stroke: numpy.ndarray
     acceleration: numpy.ndarray
     stroke_velocity: numpy.ndarray
+
+
+def _frequency_response_block(omega, sprung_mass, spring_constant, inherent_damping,
+                              electrical_damping, inertance):
+    """One block of :func:`frequency_response`: arrays that broadcast in, the outputs out."""
+    _x0 = omega**2
+    _x1 = 1j*_x0
+    _x2 = _x1*inertance + electrical_damping*omega + inherent_damping*omega - 1j*spring_constant
+    _x3 = _x1*sprung_mass
+    _x4 = (_x2 + _x3)**(-1.0)
+    _x5 = _x2*_x4
+    return (
+        _x5,
+        -_x3*_x4,
+        -_x0*_x5,
+        _x4*omega**3*sprung_mass,
+    )
 
 
 def frequency_response(
@@ -87,27 +104,8 @@ def frequency_response(
         ``acceleration``: Ẍ/Y, 1/s²
         ``stroke_velocity``: Ż/Y, 1/s
     """
-    omega = numpy.asarray(omega, dtype=complex)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=complex)
-    spring_constant = numpy.asarray(spring_constant, dtype=complex)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=complex)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=complex)
-    inertance = numpy.asarray(inertance, dtype=complex)
-    _shape = numpy.broadcast_shapes(omega.shape, sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape)
-    _x0 = omega**2
-    _x1 = 1j*_x0
-    _x2 = _x1*inertance + electrical_damping*omega + inherent_damping*omega - 1j*spring_constant
-    _x3 = _x1*sprung_mass
-    _x4 = (_x2 + _x3)**(-1.0)
-    _x5 = _x2*_x4
-    return FrequencyResponseResult(
-        as_output(_x5, _shape, complex),
-        as_output(-_x3*_x4, _shape, complex),
-        as_output(-_x0*_x5, _shape, complex),
-        as_output(_x4*omega**3*sprung_mass, _shape, complex),
-    )
+    _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
+    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, complex, 4))
 
 
 frequency_response.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -123,6 +121,26 @@ class TransmissibilitiesResult(NamedTuple):
     stroke_velocity: numpy.ndarray
     stroke: numpy.ndarray
     power: numpy.ndarray
+
+
+def _transmissibilities_block(omega, sprung_mass, spring_constant, inherent_damping,
+                              electrical_damping, inertance, harvesting_coefficient):
+    """One block of :func:`transmissibilities`: arrays that broadcast in, the outputs out."""
+    _x0 = omega**2
+    _x1 = omega**4
+    _x2 = 2*_x0
+    _x3 = _x2*spring_constant
+    _x4 = (_x0*electrical_damping**2 + _x0*inherent_damping**2 + _x1*inertance**2
+           + _x2*electrical_damping*inherent_damping - _x3*inertance + spring_constant**2)
+    _x5 = sprung_mass**2
+    _x6 = (_x1*_x5 + 2*_x1*inertance*sprung_mass - _x3*sprung_mass + _x4)**(-1.0)
+    _x7 = numpy.sqrt(_x6)*sprung_mass
+    return (
+        _x0*numpy.sqrt(_x4*_x6),
+        _x7*omega**3,
+        _x0*_x7,
+        (1/2)*_x5*_x6*harvesting_coefficient*omega**6,
+    )
 
 
 def transmissibilities(
@@ -163,31 +181,9 @@ def transmissibilities(
         ``stroke``: λ = |Z/Y|, 1
         ``power``: p = P_avg/Y² = ½ c_h v², W/m²
     """
-    omega = numpy.asarray(omega, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    harvesting_coefficient = numpy.asarray(harvesting_coefficient, dtype=float)
-    _shape = numpy.broadcast_shapes(omega.shape, sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape, harvesting_coefficient.shape)
-    _x0 = omega**2
-    _x1 = omega**4
-    _x2 = 2*_x0
-    _x3 = _x2*spring_constant
-    _x4 = (_x0*electrical_damping**2 + _x0*inherent_damping**2 + _x1*inertance**2
-           + _x2*electrical_damping*inherent_damping - _x3*inertance + spring_constant**2)
-    _x5 = sprung_mass**2
-    _x6 = (_x1*_x5 + 2*_x1*inertance*sprung_mass - _x3*sprung_mass + _x4)**(-1.0)
-    _x7 = numpy.sqrt(_x6)*sprung_mass
-    return TransmissibilitiesResult(
-        as_output(_x0*numpy.sqrt(_x4*_x6), _shape, float),
-        as_output(_x7*omega**3, _shape, float),
-        as_output(_x0*_x7, _shape, float),
-        as_output((1/2)*_x5*_x6*harvesting_coefficient*omega**6, _shape, float),
-    )
+    _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,
+             harvesting_coefficient,)
+    return TransmissibilitiesResult(*evaluate(_transmissibilities_block, _args, float, 4))
 
 
 transmissibilities.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -202,6 +198,22 @@ class CharacteristicRootsResult(NamedTuple):
     root_mean: numpy.ndarray
     root_half_difference_squared: numpy.ndarray
     root_product: numpy.ndarray
+
+
+def _characteristic_roots_block(sprung_mass, spring_constant, inherent_damping, electrical_damping,
+                                inertance):
+    """One block of :func:`characteristic_roots`: arrays that broadcast in, the outputs out."""
+    _x0 = inertance + sprung_mass
+    _x1 = _x0**(-2.0)
+    _x2 = 2*spring_constant
+    _x3 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
+    _x4 = 4*spring_constant
+    return (
+        -1/2*_x1*(-_x2*inertance - _x2*sprung_mass + _x3),
+        ((1/4)*(electrical_damping + inherent_damping)**2*(_x3 - _x4*inertance
+         - _x4*sprung_mass)/_x0**4),
+        _x1*spring_constant**2,
+    )
 
 
 def characteristic_roots(
@@ -238,25 +250,8 @@ def characteristic_roots(
         ``root_half_difference_squared``: δ² = ((s₁ − s₂)/2)², negative when under-damped, rad⁴/s⁴
         ``root_product``: s₁ s₂ = k²/m_eq², rad⁴/s⁴
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape)
-    _x0 = inertance + sprung_mass
-    _x1 = _x0**(-2.0)
-    _x2 = 2*spring_constant
-    _x3 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
-    _x4 = 4*spring_constant
-    return CharacteristicRootsResult(
-        as_output(-1/2*_x1*(-_x2*inertance - _x2*sprung_mass + _x3), _shape, float),
-        as_output(((1/4)*(electrical_damping + inherent_damping)**2*(_x3 - _x4*inertance
-                   - _x4*sprung_mass)/_x0**4), _shape, float),
-        as_output(_x1*spring_constant**2, _shape, float),
-    )
+    _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
+    return CharacteristicRootsResult(*evaluate(_characteristic_roots_block, _args, float, 3))
 
 
 characteristic_roots.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -270,6 +265,24 @@ class BandDividedDifferencesResult(NamedTuple):
 
     dd_F: numpy.ndarray
     dd_H: numpy.ndarray
+
+
+def _band_divided_differences_block(omega_low, omega_high, root_one, root_two):
+    """One block of :func:`band_divided_differences`: arrays that broadcast in, the outputs out."""
+    _x0 = -root_two
+    _x1 = (_x0 + root_one)**(-1.0)
+    _x2 = numpy.sqrt(_x0)
+    _x3 = omega_high - omega_low
+    _x4 = omega_high*omega_low
+    _x5 = numpy.arctan(_x2*_x3/(_x0 + _x4))/_x2
+    _x6 = -root_one
+    _x7 = numpy.sqrt(_x6)
+    _x8 = _x7**(-1.0)
+    _x9 = numpy.arctan(_x3*_x7/(_x4 + _x6))
+    return (
+        _x1*(-_x5 + _x8*_x9),
+        _x1*(-_x5*root_two + _x8*_x9*root_one),
+    )
 
 
 def band_divided_differences(
@@ -304,26 +317,8 @@ def band_divided_differences(
         ``dd_F``: [F(s₁) − F(s₂)]/(s₁ − s₂), s³/rad³
         ``dd_H``: [s₁F(s₁) − s₂F(s₂)]/(s₁ − s₂), s/rad
     """
-    omega_low = numpy.asarray(omega_low, dtype=float)
-    omega_high = numpy.asarray(omega_high, dtype=float)
-    root_one = numpy.asarray(root_one, dtype=float)
-    root_two = numpy.asarray(root_two, dtype=float)
-    _shape = numpy.broadcast_shapes(omega_low.shape, omega_high.shape, root_one.shape,
-                                    root_two.shape)
-    _x0 = -root_two
-    _x1 = (_x0 + root_one)**(-1.0)
-    _x2 = numpy.sqrt(_x0)
-    _x3 = omega_high - omega_low
-    _x4 = omega_high*omega_low
-    _x5 = numpy.arctan(_x2*_x3/(_x0 + _x4))/_x2
-    _x6 = -root_one
-    _x7 = numpy.sqrt(_x6)
-    _x8 = _x7**(-1.0)
-    _x9 = numpy.arctan(_x3*_x7/(_x4 + _x6))
-    return BandDividedDifferencesResult(
-        as_output(_x1*(-_x5 + _x8*_x9), _shape, float),
-        as_output(_x1*(-_x5*root_two + _x8*_x9*root_one), _shape, float),
-    )
+    _args = (omega_low, omega_high, root_one, root_two,)
+    return BandDividedDifferencesResult(*evaluate(_band_divided_differences_block, _args, float, 2))
 
 
 band_divided_differences.arg_names = ("omega_low", "omega_high", "root_one", "root_two",)
@@ -336,6 +331,29 @@ class BandDividedDifferencesConjugateResult(NamedTuple):
 
     dd_F: numpy.ndarray
     dd_H: numpy.ndarray
+
+
+def _band_divided_differences_conjugate_block(omega_low, omega_high, root_p, root_q):
+    """One block of :func:`band_divided_differences_conjugate`: arrays that broadcast in, the
+    outputs out."""
+    _x0 = root_p**2
+    _x1 = root_q**2
+    _x2 = _x0 + _x1
+    _x3 = omega_high*omega_low
+    _x4 = _x2 + _x3
+    _x5 = 4*_x0*_x1 + (_x0 - _x1 + _x3)**2
+    _x6 = omega_high - omega_low
+    _x7 = 2*_x6/_x5
+    _x8 = _x6**2/_x5**2
+    _x9 = _x2 - _x3
+    _x10 = _x0*_x4**2*_x8 + _x1*_x8*_x9**2
+    _x11 = (1/2)*root_q*numpy.arctan2(_x4*_x7*root_p, 1 - _x10)
+    _x12 = (1/2)*root_p*numpy.arctanh(_x7*_x9*root_q/(_x10 + 1))
+    _x13 = (1/2)/(root_p*root_q)
+    return (
+        -_x13*(-_x11 - _x12)/_x2,
+        -_x13*(-_x11 + _x12),
+    )
 
 
 def band_divided_differences_conjugate(
@@ -368,29 +386,9 @@ def band_divided_differences_conjugate(
         ``dd_F``: Im F(s₁)/Im s₁, s³/rad³
         ``dd_H``: Im(s₁F(s₁))/Im s₁, s/rad
     """
-    omega_low = numpy.asarray(omega_low, dtype=float)
-    omega_high = numpy.asarray(omega_high, dtype=float)
-    root_p = numpy.asarray(root_p, dtype=float)
-    root_q = numpy.asarray(root_q, dtype=float)
-    _shape = numpy.broadcast_shapes(omega_low.shape, omega_high.shape, root_p.shape, root_q.shape)
-    _x0 = root_p**2
-    _x1 = root_q**2
-    _x2 = _x0 + _x1
-    _x3 = omega_high*omega_low
-    _x4 = _x2 + _x3
-    _x5 = 4*_x0*_x1 + (_x0 - _x1 + _x3)**2
-    _x6 = omega_high - omega_low
-    _x7 = 2*_x6/_x5
-    _x8 = _x6**2/_x5**2
-    _x9 = _x2 - _x3
-    _x10 = _x0*_x4**2*_x8 + _x1*_x8*_x9**2
-    _x11 = (1/2)*root_q*numpy.arctan2(_x4*_x7*root_p, 1 - _x10)
-    _x12 = (1/2)*root_p*numpy.arctanh(_x7*_x9*root_q/(_x10 + 1))
-    _x13 = (1/2)/(root_p*root_q)
-    return BandDividedDifferencesConjugateResult(
-        as_output(-_x13*(-_x11 - _x12)/_x2, _shape, float),
-        as_output(-_x13*(-_x11 + _x12), _shape, float),
-    )
+    _args = (omega_low, omega_high, root_p, root_q,)
+    return BandDividedDifferencesConjugateResult(*evaluate(
+        _band_divided_differences_conjugate_block, _args, float, 2))
 
 
 band_divided_differences_conjugate.arg_names = ("omega_low", "omega_high", "root_p", "root_q",)
@@ -405,41 +403,10 @@ class BandDividedDifferencesCoalescedResult(NamedTuple):
     dd_H: numpy.ndarray
 
 
-def band_divided_differences_coalesced(
-    *,
-    omega_low: ArrayLike,
-    omega_high: ArrayLike,
-    root_mean: ArrayLike,
-    root_half_difference: ArrayLike,
-) -> BandDividedDifferencesCoalescedResult:
-    """Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots).
-
-    Truncation error O((δ/|s̄|)⁶): below 1e-18 relative for |δ| < 1e-3 |s̄|.
-
-    Parameters
-    ----------
-    omega_low : array_like
-        lower band edge ω_low, rad/s
-    omega_high : array_like
-        upper band edge ω_high, rad/s
-    root_mean : array_like
-        midpoint s̄ = (s₁ + s₂)/2 of the roots of D(σ), rad²/s²
-    root_half_difference : array_like
-        half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)
-
-    Returns
-    -------
-    BandDividedDifferencesCoalescedResult
-        Named tuple of arrays:
-        ``dd_F``: F'(s̄) + δ²F'''(s̄)/6 + δ⁴F⁽⁵⁾(s̄)/120, s³/rad³
-        ``dd_H``: same for σF(σ), s/rad
-    """
-    omega_low = numpy.asarray(omega_low, dtype=complex)
-    omega_high = numpy.asarray(omega_high, dtype=complex)
-    root_mean = numpy.asarray(root_mean, dtype=complex)
-    root_half_difference = numpy.asarray(root_half_difference, dtype=complex)
-    _shape = numpy.broadcast_shapes(omega_low.shape, omega_high.shape, root_mean.shape,
-                                    root_half_difference.shape)
+def _band_divided_differences_coalesced_block(omega_low, omega_high, root_mean,
+                                              root_half_difference):
+    """One block of :func:`band_divided_differences_coalesced`: arrays that broadcast in, the
+    outputs out."""
     _x0 = root_mean**(-1.0)
     _x1 = -root_mean
     _x2 = numpy.sqrt(_x1)
@@ -526,14 +493,48 @@ def band_divided_differences_coalesced(
             + 120*_x69 - 36*_x43*_x66*_x68/_x4**7 + (3/32)*_x27**4*_x6**8*_x74/(_x14**4*_x4**8))
     _x78 = (1/120)*root_half_difference**4
     _x79 = _x22*_x37
-    return BandDividedDifferencesCoalescedResult(
-        as_output((-_x0*_x10 + _x15 + _x50*(-15/8*_x16*_x9 - 9/8*_x18*_x23 - _x31*_x32 - _x33*_x49)
-                   + _x78*(-_x22*_x48*_x56 - 525/32*_x23*_x53 - _x32*_x73 - _x33*_x77
-                   - 945/32*_x51*_x9 - 75/16*_x54*_x55)), _shape, complex),
-        as_output((_x10 + _x15*root_mean + _x50*((3/8)*_x17*_x9 + (3/8)*_x23*_x25 + _x31*_x33
-                   - _x49*_x79) + _x78*((75/32)*_x23*_x54 + (5/16)*_x32*_x48 + _x33*_x73
-                   + (105/32)*_x52*_x9 + _x55*_x56 - _x77*_x79)), _shape, complex),
+    return (
+        (-_x0*_x10 + _x15 + _x50*(-15/8*_x16*_x9 - 9/8*_x18*_x23 - _x31*_x32 - _x33*_x49)
+         + _x78*(-_x22*_x48*_x56 - 525/32*_x23*_x53 - _x32*_x73 - _x33*_x77 - 945/32*_x51*_x9
+         - 75/16*_x54*_x55)),
+        (_x10 + _x15*root_mean + _x50*((3/8)*_x17*_x9 + (3/8)*_x23*_x25 + _x31*_x33 - _x49*_x79)
+         + _x78*((75/32)*_x23*_x54 + (5/16)*_x32*_x48 + _x33*_x73 + (105/32)*_x52*_x9 + _x55*_x56
+         - _x77*_x79)),
     )
+
+
+def band_divided_differences_coalesced(
+    *,
+    omega_low: ArrayLike,
+    omega_high: ArrayLike,
+    root_mean: ArrayLike,
+    root_half_difference: ArrayLike,
+) -> BandDividedDifferencesCoalescedResult:
+    """Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots).
+
+    Truncation error O((δ/|s̄|)⁶): below 1e-18 relative for |δ| < 1e-3 |s̄|.
+
+    Parameters
+    ----------
+    omega_low : array_like
+        lower band edge ω_low, rad/s
+    omega_high : array_like
+        upper band edge ω_high, rad/s
+    root_mean : array_like
+        midpoint s̄ = (s₁ + s₂)/2 of the roots of D(σ), rad²/s²
+    root_half_difference : array_like
+        half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)
+
+    Returns
+    -------
+    BandDividedDifferencesCoalescedResult
+        Named tuple of arrays:
+        ``dd_F``: F'(s̄) + δ²F'''(s̄)/6 + δ⁴F⁽⁵⁾(s̄)/120, s³/rad³
+        ``dd_H``: same for σF(σ), s/rad
+    """
+    _args = (omega_low, omega_high, root_mean, root_half_difference,)
+    return BandDividedDifferencesCoalescedResult(*evaluate(
+        _band_divided_differences_coalesced_block, _args, complex, 2))
 
 
 band_divided_differences_coalesced.arg_names = ("omega_low", "omega_high", "root_mean",
@@ -547,6 +548,48 @@ class BandMeansResult(NamedTuple):
     mean_acceleration_squared: numpy.ndarray
     mean_power: numpy.ndarray
     mean_stroke_squared: numpy.ndarray
+
+
+def _band_means_block(omega_low, omega_high, sprung_mass, spring_constant, total_damping, inertance,
+                      harvesting_coefficient, dd_F, dd_H):
+    """One block of :func:`band_means`: arrays that broadcast in, the outputs out."""
+    _x0 = omega_high - omega_low
+    _x1 = _x0**(-1.0)
+    _x2 = inertance + sprung_mass
+    _x3 = _x2**2
+    _x4 = _x3**(-1.0)
+    _x5 = _x2**4
+    _x6 = _x5**(-1.0)
+    _x7 = omega_high**3 - omega_low**3
+    _x8 = total_damping**2
+    _x9 = _x8*inertance
+    _x10 = total_damping**4
+    _x11 = _x10*inertance
+    _x12 = spring_constant**2
+    _x13 = _x2**3
+    _x14 = _x12*_x3
+    _x15 = _x2**(-6.0)
+    _x16 = (_x15*sprung_mass*(-_x10*_x2 - _x11 + _x12*_x13 - 3*_x14*inertance
+            + 4*_x2*_x8*inertance*spring_constant + 2*_x3*_x8*spring_constant))
+    _x17 = _x12*dd_F
+    _x18 = total_damping**6
+    _x19 = spring_constant**3
+    _x20 = _x2*spring_constant
+    _x21 = sprung_mass**2
+    _x22 = _x21*_x4
+    _x23 = -_x8
+    _x24 = 2*_x20 + _x23
+    _x25 = (1/2)*_x21*_x24*_x6*harvesting_coefficient
+    return (
+        (_x1*(_x0*_x16 + (1/5)*_x4*inertance**2*(omega_high**5 - omega_low**5)
+         + _x4*(_x15*dd_H*sprung_mass*(-4*_x10*_x3*spring_constant - 6*_x11*_x20 + 2*_x12*_x13*_x8
+         - 4*_x13*_x19*inertance + 10*_x14*_x9 + _x18*_x2 + _x18*inertance + 2*_x19*_x5)
+         - _x16*_x17) - 1/3*_x6*_x7*sprung_mass*(-_x2*_x8 + 2*_x2*inertance*spring_constant
+         - _x9))),
+        (_x1*(_x0*_x25 + (1/6)*_x22*_x7*harvesting_coefficient + _x4*(-_x17*_x25
+         + (1/2)*_x21*_x6*dd_H*harvesting_coefficient*(_x20 + _x23)*(3*_x20 + _x23)))),
+        _x1*(_x0*_x22 + _x4*(-_x17*_x22 + _x21*_x24*_x4*dd_H)),
+    )
 
 
 def band_means(
@@ -596,61 +639,29 @@ def band_means(
         ``mean_power``: (1/(ω_high − ω_low)) ∫ p dω = AVG_p, W/m²
         ``mean_stroke_squared``: (1/(ω_high − ω_low)) ∫ λ² dω, 1
     """
-    omega_low = numpy.asarray(omega_low, dtype=float)
-    omega_high = numpy.asarray(omega_high, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    total_damping = numpy.asarray(total_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    harvesting_coefficient = numpy.asarray(harvesting_coefficient, dtype=float)
-    dd_F = numpy.asarray(dd_F, dtype=float)
-    dd_H = numpy.asarray(dd_H, dtype=float)
-    _shape = numpy.broadcast_shapes(omega_low.shape, omega_high.shape, sprung_mass.shape,
-                                    spring_constant.shape, total_damping.shape, inertance.shape,
-                                    harvesting_coefficient.shape, dd_F.shape, dd_H.shape)
-    _x0 = omega_high - omega_low
-    _x1 = _x0**(-1.0)
-    _x2 = inertance + sprung_mass
-    _x3 = _x2**2
-    _x4 = _x3**(-1.0)
-    _x5 = _x2**4
-    _x6 = _x5**(-1.0)
-    _x7 = omega_high**3 - omega_low**3
-    _x8 = total_damping**2
-    _x9 = _x8*inertance
-    _x10 = total_damping**4
-    _x11 = _x10*inertance
-    _x12 = spring_constant**2
-    _x13 = _x2**3
-    _x14 = _x12*_x3
-    _x15 = _x2**(-6.0)
-    _x16 = (_x15*sprung_mass*(-_x10*_x2 - _x11 + _x12*_x13 - 3*_x14*inertance
-            + 4*_x2*_x8*inertance*spring_constant + 2*_x3*_x8*spring_constant))
-    _x17 = _x12*dd_F
-    _x18 = total_damping**6
-    _x19 = spring_constant**3
-    _x20 = _x2*spring_constant
-    _x21 = sprung_mass**2
-    _x22 = _x21*_x4
-    _x23 = -_x8
-    _x24 = 2*_x20 + _x23
-    _x25 = (1/2)*_x21*_x24*_x6*harvesting_coefficient
-    return BandMeansResult(
-        as_output((_x1*(_x0*_x16 + (1/5)*_x4*inertance**2*(omega_high**5 - omega_low**5)
-                   + _x4*(_x15*dd_H*sprung_mass*(-4*_x10*_x3*spring_constant - 6*_x11*_x20
-                   + 2*_x12*_x13*_x8 - 4*_x13*_x19*inertance + 10*_x14*_x9 + _x18*_x2
-                   + _x18*inertance + 2*_x19*_x5) - _x16*_x17) - 1/3*_x6*_x7*sprung_mass*(-_x2*_x8
-                   + 2*_x2*inertance*spring_constant - _x9))), _shape, float),
-        as_output((_x1*(_x0*_x25 + (1/6)*_x22*_x7*harvesting_coefficient + _x4*(-_x17*_x25
-                   + (1/2)*_x21*_x6*dd_H*harvesting_coefficient*(_x20 + _x23)*(3*_x20
-                   + _x23)))), _shape, float),
-        as_output(_x1*(_x0*_x22 + _x4*(-_x17*_x22 + _x21*_x24*_x4*dd_H)), _shape, float),
-    )
+    _args = (omega_low, omega_high, sprung_mass, spring_constant, total_damping, inertance,
+             harvesting_coefficient, dd_F, dd_H,)
+    return BandMeansResult(*evaluate(_band_means_block, _args, float, 3))
 
 
 band_means.arg_names = ("omega_low", "omega_high", "sprung_mass", "spring_constant",
                         "total_damping", "inertance", "harvesting_coefficient", "dd_F", "dd_H",)
 band_means.output_names = ("mean_acceleration_squared", "mean_power", "mean_stroke_squared",)
+
+
+def _stroke_transmissibility_block(omega, sprung_mass, spring_constant, inherent_damping,
+                                   electrical_damping, inertance):
+    """One block of :func:`stroke_transmissibility`: arrays that broadcast in, the outputs out."""
+    _x0 = omega**2
+    _x1 = omega**4
+    _x2 = 2*spring_constant
+    _x3 = _x0*sprung_mass
+    return (
+        (_x3*numpy.sqrt((-_x0*_x2*inertance + _x0*electrical_damping**2
+         + 2*_x0*electrical_damping*inherent_damping + _x0*inherent_damping**2 + _x1*inertance**2
+         + 2*_x1*inertance*sprung_mass + _x1*sprung_mass**2 - _x2*_x3
+         + spring_constant**2)**(-1.0))),
+    )
 
 
 def stroke_transmissibility(
@@ -684,23 +695,8 @@ def stroke_transmissibility(
     stroke : numpy.ndarray
         λ = |Z/Y|, 1
     """
-    omega = numpy.asarray(omega, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    _shape = numpy.broadcast_shapes(omega.shape, sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape)
-    _x0 = omega**2
-    _x1 = omega**4
-    _x2 = 2*spring_constant
-    _x3 = _x0*sprung_mass
-    return as_output((_x3*numpy.sqrt((-_x0*_x2*inertance + _x0*electrical_damping**2
-                      + 2*_x0*electrical_damping*inherent_damping + _x0*inherent_damping**2
-                      + _x1*inertance**2 + 2*_x1*inertance*sprung_mass + _x1*sprung_mass**2
-                      - _x2*_x3 + spring_constant**2)**(-1.0))), _shape, float)
+    _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
+    return evaluate(_stroke_transmissibility_block, _args, float, 1)[0]
 
 
 stroke_transmissibility.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -714,6 +710,20 @@ class BouncePeakFrequencyResult(NamedTuple):
 
     omega_squared: numpy.ndarray
     peak_stroke_squared: numpy.ndarray
+
+
+def _bounce_peak_frequency_block(sprung_mass, spring_constant, inherent_damping, electrical_damping,
+                                 inertance):
+    """One block of :func:`bounce_peak_frequency`: arrays that broadcast in, the outputs out."""
+    _x0 = spring_constant**2
+    _x1 = 2*spring_constant
+    _x2 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
+    _x3 = 4*spring_constant
+    return (
+        -2*_x0/(-_x1*inertance - _x1*sprung_mass + _x2),
+        (-4*_x0*sprung_mass**2/((electrical_damping + inherent_damping)**2*(_x2 - _x3*inertance
+         - _x3*sprung_mass))),
+    )
 
 
 def bounce_peak_frequency(
@@ -746,23 +756,8 @@ def bounce_peak_frequency(
         ``omega_squared``: ω*² = 2k²/(2k m_eq − c_eq²), rad²/s²; no interior maximum unless > 0
         ``peak_stroke_squared``: λ(ω*)², 1 (valid where ω*² > 0)
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, spring_constant.shape,
-                                    inherent_damping.shape, electrical_damping.shape,
-                                    inertance.shape)
-    _x0 = spring_constant**2
-    _x1 = 2*spring_constant
-    _x2 = electrical_damping**2 + 2*electrical_damping*inherent_damping + inherent_damping**2
-    _x3 = 4*spring_constant
-    return BouncePeakFrequencyResult(
-        as_output(-2*_x0/(-_x1*inertance - _x1*sprung_mass + _x2), _shape, float),
-        as_output((-4*_x0*sprung_mass**2/((electrical_damping + inherent_damping)**2*(_x2
-                   - _x3*inertance - _x3*sprung_mass))), _shape, float),
-    )
+    _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
+    return BouncePeakFrequencyResult(*evaluate(_bounce_peak_frequency_block, _args, float, 2))
 
 
 bounce_peak_frequency.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -779,6 +774,37 @@ class CycleEnergiesResult(NamedTuple):
     total: numpy.ndarray
     mechanical_efficiency: numpy.ndarray
     input_work: numpy.ndarray
+
+
+def _cycle_energies_block(omega, amplitude, sprung_mass, spring_constant, inherent_damping,
+                          electrical_damping, inertance):
+    """One block of :func:`cycle_energies`: arrays that broadcast in, the outputs out."""
+    _x0 = sprung_mass**2
+    _x1 = omega**2
+    _x2 = omega**4
+    _x3 = _x0*_x2
+    _x4 = 2*electrical_damping
+    _x5 = _x1*inertance
+    _x6 = 2*spring_constant
+    _x7 = _x1*sprung_mass
+    _x8 = (amplitude**2/(_x1*_x4*inherent_damping + _x1*electrical_damping**2
+           + _x1*inherent_damping**2 + _x2*inertance**2 + 2*_x2*inertance*sprung_mass + _x3
+           - _x5*_x6 - _x6*_x7 + spring_constant**2))
+    _x9 = numpy.pi*_x0*_x8*omega**5
+    _x10 = _x9*electrical_damping
+    _x11 = _x9*inherent_damping
+    _x12 = _x5 + _x7 + spring_constant
+    _x13 = (1/2)*_x12*_x3*_x8
+    _x14 = numpy.pi*omega
+    _x15 = _x14*_x4
+    return (
+        _x10,
+        _x11,
+        _x13,
+        _x10 + _x11 + _x13,
+        _x15/(_x12 + 2*_x14*inherent_damping + _x15),
+        _x9*(electrical_damping + inherent_damping),
+    )
 
 
 def cycle_energies(
@@ -821,42 +847,9 @@ def cycle_energies(
         ``mechanical_efficiency``: η_mech = E_c / E_all, 1
         ``input_work``: ∮ m ω² Y sin(ωt) ż dt (= E_c + E_f), J
     """
-    omega = numpy.asarray(omega, dtype=float)
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    _shape = numpy.broadcast_shapes(omega.shape, amplitude.shape, sprung_mass.shape,
-                                    spring_constant.shape, inherent_damping.shape,
-                                    electrical_damping.shape, inertance.shape)
-    _x0 = sprung_mass**2
-    _x1 = omega**2
-    _x2 = omega**4
-    _x3 = _x0*_x2
-    _x4 = 2*electrical_damping
-    _x5 = _x1*inertance
-    _x6 = 2*spring_constant
-    _x7 = _x1*sprung_mass
-    _x8 = (amplitude**2/(_x1*_x4*inherent_damping + _x1*electrical_damping**2
-           + _x1*inherent_damping**2 + _x2*inertance**2 + 2*_x2*inertance*sprung_mass + _x3
-           - _x5*_x6 - _x6*_x7 + spring_constant**2))
-    _x9 = numpy.pi*_x0*_x8*omega**5
-    _x10 = _x9*electrical_damping
-    _x11 = _x9*inherent_damping
-    _x12 = _x5 + _x7 + spring_constant
-    _x13 = (1/2)*_x12*_x3*_x8
-    _x14 = numpy.pi*omega
-    _x15 = _x14*_x4
-    return CycleEnergiesResult(
-        as_output(_x10, _shape, float),
-        as_output(_x11, _shape, float),
-        as_output(_x13, _shape, float),
-        as_output(_x10 + _x11 + _x13, _shape, float),
-        as_output(_x15/(_x12 + 2*_x14*inherent_damping + _x15), _shape, float),
-        as_output(_x9*(electrical_damping + inherent_damping), _shape, float),
-    )
+    _args = (omega, amplitude, sprung_mass, spring_constant, inherent_damping, electrical_damping,
+             inertance,)
+    return CycleEnergiesResult(*evaluate(_cycle_energies_block, _args, float, 6))
 
 
 cycle_energies.arg_names = ("omega", "amplitude", "sprung_mass", "spring_constant",

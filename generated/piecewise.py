@@ -35,7 +35,7 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "a8b4cc8f88605388e93a39aa53f16b299d71176019b85774ba4e112fac137b5e"
 
@@ -50,6 +50,17 @@ class LeastSquaresFitResult(NamedTuple):
     first_stiffness: numpy.ndarray
     second_stiffness: numpy.ndarray
     clearance: numpy.ndarray
+
+
+def _least_squares_fit_block(cubic_stiffness, maximum_displacement):
+    """One block of :func:`least_squares_fit`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.sqrt(17)
+    _x1 = cubic_stiffness*maximum_displacement**2
+    return (
+        _x1*(39/10 - 9/10*_x0),
+        _x1*((3/20)*_x0 + 21/20),
+        maximum_displacement*((1/2)*_x0 - 3/2),
+    )
 
 
 def least_squares_fit(
@@ -76,16 +87,8 @@ def least_squares_fit(
         ``second_stiffness``: k2, N/m
         ``clearance``: x_d, m
     """
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    maximum_displacement = numpy.asarray(maximum_displacement, dtype=float)
-    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape)
-    _x0 = numpy.sqrt(17)
-    _x1 = cubic_stiffness*maximum_displacement**2
-    return LeastSquaresFitResult(
-        as_output(_x1*(39/10 - 9/10*_x0), _shape, float),
-        as_output(_x1*((3/20)*_x0 + 21/20), _shape, float),
-        as_output(maximum_displacement*((1/2)*_x0 - 3/2), _shape, float),
-    )
+    _args = (cubic_stiffness, maximum_displacement,)
+    return LeastSquaresFitResult(*evaluate(_least_squares_fit_block, _args, float, 3))
 
 
 least_squares_fit.arg_names = ("cubic_stiffness", "maximum_displacement",)
@@ -101,36 +104,8 @@ class FitAtClearanceResult(NamedTuple):
     mean_square_error: numpy.ndarray
 
 
-def fit_at_clearance(
-    *,
-    cubic_stiffness: ArrayLike,
-    maximum_displacement: ArrayLike,
-    fit_clearance: ArrayLike,
-) -> FitAtClearanceResult:
-    """Least-squares (k1, k2) of k_N x³ at a fixed clearance (thesis eq. 130).
-
-    Parameters
-    ----------
-    cubic_stiffness : array_like
-        cubic stiffness k_N, N/m³
-    maximum_displacement : array_like
-        largest displacement of the fit x_max, m
-    fit_clearance : array_like
-        clearance x_d of the fit, m
-
-    Returns
-    -------
-    FitAtClearanceResult
-        Named tuple of arrays:
-        ``first_stiffness``: k1, N/m
-        ``second_stiffness``: k2, N/m
-        ``mean_square_error``: mean of (F_est − k_N x³)² over [0, x_max], N²
-    """
-    cubic_stiffness = numpy.asarray(cubic_stiffness, dtype=float)
-    maximum_displacement = numpy.asarray(maximum_displacement, dtype=float)
-    fit_clearance = numpy.asarray(fit_clearance, dtype=float)
-    _shape = numpy.broadcast_shapes(cubic_stiffness.shape, maximum_displacement.shape,
-                                    fit_clearance.shape)
+def _fit_at_clearance_block(cubic_stiffness, maximum_displacement, fit_clearance):
+    """One block of :func:`fit_at_clearance`: arrays that broadcast in, the outputs out."""
     _x0 = fit_clearance + 3*maximum_displacement
     _x1 = _x0**(-1.0)
     _x2 = (3/10)*_x1
@@ -168,14 +143,42 @@ def fit_at_clearance(
     _x34 = _x24/_x3
     _x35 = (3/25)*_x34
     _x36 = -_x17*_x35*_x8 + _x21*_x26*_x35 + _x31*_x34
-    return FitAtClearanceResult(
-        as_output(_x10*_x2*_x8, _shape, float),
-        as_output(-3/5*_x1*_x10*_x17, _shape, float),
-        as_output(((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19
-                   - _x25*_x27 + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5
-                   + _x32*maximum_displacement**5 + _x33*_x5
-                   - _x36*fit_clearance**3)/maximum_displacement), _shape, float),
+    return (
+        _x10*_x2*_x8,
+        -3/5*_x1*_x10*_x17,
+        ((_x11*_x18*_x23*_x28 + _x11*_x36 + _x19*_x20*_x22 - _x19*_x23 + (1/7)*_x19 - _x25*_x27
+         + _x25*_x31 - _x28*_x30*_x8 - _x3*_x33 - _x32*fit_clearance**5
+         + _x32*maximum_displacement**5 + _x33*_x5 - _x36*fit_clearance**3)/maximum_displacement),
     )
+
+
+def fit_at_clearance(
+    *,
+    cubic_stiffness: ArrayLike,
+    maximum_displacement: ArrayLike,
+    fit_clearance: ArrayLike,
+) -> FitAtClearanceResult:
+    """Least-squares (k1, k2) of k_N x³ at a fixed clearance (thesis eq. 130).
+
+    Parameters
+    ----------
+    cubic_stiffness : array_like
+        cubic stiffness k_N, N/m³
+    maximum_displacement : array_like
+        largest displacement of the fit x_max, m
+    fit_clearance : array_like
+        clearance x_d of the fit, m
+
+    Returns
+    -------
+    FitAtClearanceResult
+        Named tuple of arrays:
+        ``first_stiffness``: k1, N/m
+        ``second_stiffness``: k2, N/m
+        ``mean_square_error``: mean of (F_est − k_N x³)² over [0, x_max], N²
+    """
+    _args = (cubic_stiffness, maximum_displacement, fit_clearance,)
+    return FitAtClearanceResult(*evaluate(_fit_at_clearance_block, _args, float, 3))
 
 
 fit_at_clearance.arg_names = ("cubic_stiffness", "maximum_displacement", "fit_clearance",)
@@ -191,6 +194,21 @@ class NondimensionalParametersResult(NamedTuple):
     mass_ratio: numpy.ndarray
     stiffness_frequency_ratio: numpy.ndarray
     clearance_ratio: numpy.ndarray
+
+
+def _nondimensional_parameters_block(sprung_mass, equivalent_mass, total_damping, first_stiffness,
+                                     second_stiffness, base_amplitude, clearance):
+    """One block of :func:`nondimensional_parameters`: arrays that broadcast in, the outputs out."""
+    _x0 = 1/numpy.sqrt(equivalent_mass)
+    _x1 = numpy.sqrt(first_stiffness)
+    _x2 = _x1**(-1.0)
+    return (
+        _x0*_x1,
+        (1/2)*_x0*_x2*total_damping,
+        sprung_mass/equivalent_mass,
+        _x2*numpy.sqrt(second_stiffness),
+        clearance/base_amplitude,
+    )
 
 
 def nondimensional_parameters(
@@ -232,26 +250,10 @@ def nondimensional_parameters(
         ``stiffness_frequency_ratio``: ω21 = √(k2/k1), 1
         ``clearance_ratio``: δ = Δ/Y, 1
     """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    equivalent_mass = numpy.asarray(equivalent_mass, dtype=float)
-    total_damping = numpy.asarray(total_damping, dtype=float)
-    first_stiffness = numpy.asarray(first_stiffness, dtype=float)
-    second_stiffness = numpy.asarray(second_stiffness, dtype=float)
-    base_amplitude = numpy.asarray(base_amplitude, dtype=float)
-    clearance = numpy.asarray(clearance, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, equivalent_mass.shape, total_damping.shape,
-                                    first_stiffness.shape, second_stiffness.shape,
-                                    base_amplitude.shape, clearance.shape)
-    _x0 = 1/numpy.sqrt(equivalent_mass)
-    _x1 = numpy.sqrt(first_stiffness)
-    _x2 = _x1**(-1.0)
-    return NondimensionalParametersResult(
-        as_output(_x0*_x1, _shape, float),
-        as_output((1/2)*_x0*_x2*total_damping, _shape, float),
-        as_output(sprung_mass/equivalent_mass, _shape, float),
-        as_output(_x2*numpy.sqrt(second_stiffness), _shape, float),
-        as_output(clearance/base_amplitude, _shape, float),
-    )
+    _args = (sprung_mass, equivalent_mass, total_damping, first_stiffness, second_stiffness,
+             base_amplitude, clearance,)
+    return NondimensionalParametersResult(*evaluate(_nondimensional_parameters_block, _args, float,
+                                                     5))
 
 
 nondimensional_parameters.arg_names = ("sprung_mass", "equivalent_mass", "total_damping",
@@ -266,6 +268,23 @@ class AveragedFlowResult(NamedTuple):
 
     a_rate: numpy.ndarray
     beta_rate: numpy.ndarray
+
+
+def _averaged_flow_block(amplitude, phase, frequency_ratio, clearance_ratio, damping_ratio,
+                         mass_ratio, stiffness_frequency_ratio):
+    """One block of :func:`averaged_flow`: arrays that broadcast in, the outputs out."""
+    _x0 = (1/2)*frequency_ratio
+    _x1 = _x0*mass_ratio
+    _x2 = frequency_ratio**(-1.0)
+    _x3 = stiffness_frequency_ratio**2
+    _x4 = amplitude**(-1.0)
+    _x5 = numpy.pi**(-1.0)
+    _x6 = numpy.arcsin(_x4*clearance_ratio)
+    return (
+        -_x1*numpy.sin(phase) - amplitude*damping_ratio,
+        (-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6 - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6)
+         + (1/2)*_x2*_x3 + (1/2)*_x2),
+    )
 
 
 def averaged_flow(
@@ -304,28 +323,9 @@ def averaged_flow(
         ``a_rate``: da/dτ, 1
         ``beta_rate``: dβ/dτ, rad
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    phase = numpy.asarray(phase, dtype=float)
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape,
-                                    clearance_ratio.shape, damping_ratio.shape, mass_ratio.shape,
-                                    stiffness_frequency_ratio.shape)
-    _x0 = (1/2)*frequency_ratio
-    _x1 = _x0*mass_ratio
-    _x2 = frequency_ratio**(-1.0)
-    _x3 = stiffness_frequency_ratio**2
-    _x4 = amplitude**(-1.0)
-    _x5 = numpy.pi**(-1.0)
-    _x6 = numpy.arcsin(_x4*clearance_ratio)
-    return AveragedFlowResult(
-        as_output(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
-        as_output((-_x0 - _x1*_x4*numpy.cos(phase) - _x2*_x3*_x5*_x6
-                   - 1/2*_x2*_x3*_x5*numpy.sin(2*_x6) + (1/2)*_x2*_x3 + (1/2)*_x2), _shape, float),
-    )
+    _args = (amplitude, phase, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+             stiffness_frequency_ratio,)
+    return AveragedFlowResult(*evaluate(_averaged_flow_block, _args, float, 2))
 
 
 averaged_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "clearance_ratio",
@@ -338,6 +338,17 @@ class LinearFlowResult(NamedTuple):
 
     a_rate: numpy.ndarray
     beta_rate: numpy.ndarray
+
+
+def _linear_flow_block(amplitude, phase, frequency_ratio, damping_ratio, mass_ratio,
+                       stiffness_frequency_ratio):
+    """One block of :func:`linear_flow`: arrays that broadcast in, the outputs out."""
+    _x0 = (1/2)*frequency_ratio
+    _x1 = _x0*mass_ratio
+    return (
+        -_x1*numpy.sin(phase) - amplitude*damping_ratio,
+        -_x0 - _x1*numpy.cos(phase)/amplitude + (1/2)/frequency_ratio,
+    )
 
 
 def linear_flow(
@@ -373,21 +384,9 @@ def linear_flow(
         ``a_rate``: da/dτ, 1
         ``beta_rate``: dβ/dτ, rad
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    phase = numpy.asarray(phase, dtype=float)
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, phase.shape, frequency_ratio.shape,
-                                    damping_ratio.shape, mass_ratio.shape,
-                                    stiffness_frequency_ratio.shape)
-    _x0 = (1/2)*frequency_ratio
-    _x1 = _x0*mass_ratio
-    return LinearFlowResult(
-        as_output(-_x1*numpy.sin(phase) - amplitude*damping_ratio, _shape, float),
-        as_output(-_x0 - _x1*numpy.cos(phase)/amplitude + (1/2)/frequency_ratio, _shape, float),
-    )
+    _args = (amplitude, phase, frequency_ratio, damping_ratio, mass_ratio,
+             stiffness_frequency_ratio,)
+    return LinearFlowResult(*evaluate(_linear_flow_block, _args, float, 2))
 
 
 linear_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "damping_ratio", "mass_ratio",
@@ -405,6 +404,33 @@ class ResponseCoefficientsResult(NamedTuple):
     H4: numpy.ndarray
     H5: numpy.ndarray
     discriminant: numpy.ndarray
+
+
+def _response_coefficients_block(amplitude, clearance_ratio, damping_ratio, mass_ratio,
+                                 stiffness_frequency_ratio):
+    """One block of :func:`response_coefficients`: arrays that broadcast in, the outputs out."""
+    _x0 = stiffness_frequency_ratio**2
+    _x1 = numpy.pi*_x0
+    _x2 = clearance_ratio/amplitude
+    _x3 = 2*_x0
+    _x4 = _x3*numpy.arcsin(_x2)
+    _x5 = _x1 - _x4 + numpy.pi
+    _x6 = amplitude**2
+    _x7 = _x3*numpy.sqrt(_x6 - clearance_ratio**2)
+    _x8 = numpy.pi**2
+    _x9 = _x8*(_x6 - mass_ratio**2)
+    _x10 = _x7*clearance_ratio
+    _x11 = 2*numpy.pi
+    _x12 = _x10 + _x6*(-_x1 + _x11*damping_ratio**2 + _x4 - numpy.pi)
+    _x13 = (-_x10 + _x5*_x6)**2/_x6
+    return (
+        _x5,
+        -_x2*_x7,
+        _x9,
+        _x11*_x12,
+        _x13,
+        4*_x12**2*_x8 - 4*_x13*_x9,
+    )
 
 
 def response_coefficients(
@@ -443,40 +469,43 @@ def response_coefficients(
         ``H5``: H5 (eq. 160), 1
         ``discriminant``: H4² − 4 H3 H5 (≥ 0: real roots), 1
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, clearance_ratio.shape, damping_ratio.shape,
-                                    mass_ratio.shape, stiffness_frequency_ratio.shape)
-    _x0 = stiffness_frequency_ratio**2
-    _x1 = numpy.pi*_x0
-    _x2 = clearance_ratio/amplitude
-    _x3 = 2*_x0
-    _x4 = _x3*numpy.arcsin(_x2)
-    _x5 = _x1 - _x4 + numpy.pi
-    _x6 = amplitude**2
-    _x7 = _x3*numpy.sqrt(_x6 - clearance_ratio**2)
-    _x8 = numpy.pi**2
-    _x9 = _x8*(_x6 - mass_ratio**2)
-    _x10 = _x7*clearance_ratio
-    _x11 = 2*numpy.pi
-    _x12 = _x10 + _x6*(-_x1 + _x11*damping_ratio**2 + _x4 - numpy.pi)
-    _x13 = (-_x10 + _x5*_x6)**2/_x6
-    return ResponseCoefficientsResult(
-        as_output(_x5, _shape, float),
-        as_output(-_x2*_x7, _shape, float),
-        as_output(_x9, _shape, float),
-        as_output(_x11*_x12, _shape, float),
-        as_output(_x13, _shape, float),
-        as_output(4*_x12**2*_x8 - 4*_x13*_x9, _shape, float),
-    )
+    _args = (amplitude, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio,)
+    return ResponseCoefficientsResult(*evaluate(_response_coefficients_block, _args, float, 6))
 
 
 response_coefficients.arg_names = ("amplitude", "clearance_ratio", "damping_ratio", "mass_ratio",
                                    "stiffness_frequency_ratio",)
 response_coefficients.output_names = ("H1", "H2", "H3", "H4", "H5", "discriminant",)
+
+
+def _amplitude_residual_block(amplitude, frequency_ratio, clearance_ratio, damping_ratio,
+                              mass_ratio, stiffness_frequency_ratio):
+    """One block of :func:`amplitude_residual`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.pi**2
+    _x1 = amplitude**2
+    _x2 = _x0*_x1
+    _x3 = frequency_ratio**4
+    _x4 = stiffness_frequency_ratio**4
+    _x5 = frequency_ratio**2
+    _x6 = 2*_x2
+    _x7 = _x5*_x6
+    _x8 = stiffness_frequency_ratio**2
+    _x9 = numpy.arcsin(clearance_ratio/amplitude)
+    _x10 = numpy.pi*_x9
+    _x11 = 4*_x8
+    _x12 = _x1*_x10*_x11
+    _x13 = 4*_x4
+    _x14 = _x1*_x13
+    _x15 = clearance_ratio**2
+    _x16 = 1 - _x15/_x1
+    _x17 = numpy.sqrt(_x16)*amplitude*clearance_ratio
+    _x18 = numpy.pi*_x17
+    _x19 = _x11*_x18
+    return (
+        (-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16 - _x13*_x18
+         + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3 + _x2*_x4
+         + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8 - _x7),
+    )
 
 
 def amplitude_residual(
@@ -510,39 +539,9 @@ def amplitude_residual(
     residual : numpy.ndarray
         H3 ω01⁴ + H4 ω01² + H5, 1
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
-                                    damping_ratio.shape, mass_ratio.shape,
-                                    stiffness_frequency_ratio.shape)
-    _x0 = numpy.pi**2
-    _x1 = amplitude**2
-    _x2 = _x0*_x1
-    _x3 = frequency_ratio**4
-    _x4 = stiffness_frequency_ratio**4
-    _x5 = frequency_ratio**2
-    _x6 = 2*_x2
-    _x7 = _x5*_x6
-    _x8 = stiffness_frequency_ratio**2
-    _x9 = numpy.arcsin(clearance_ratio/amplitude)
-    _x10 = numpy.pi*_x9
-    _x11 = 4*_x8
-    _x12 = _x1*_x10*_x11
-    _x13 = 4*_x4
-    _x14 = _x1*_x13
-    _x15 = clearance_ratio**2
-    _x16 = 1 - _x15/_x1
-    _x17 = numpy.sqrt(_x16)*amplitude*clearance_ratio
-    _x18 = numpy.pi*_x17
-    _x19 = _x11*_x18
-    return as_output((-_x0*_x3*mass_ratio**2 - _x10*_x14 + _x12*_x5 - _x12 + _x13*_x15*_x16
-                      - _x13*_x18 + _x14*_x9**2 + 8*_x17*_x4*_x9 + _x19*_x5 - _x19 + _x2*_x3
-                      + _x2*_x4 + 4*_x2*_x5*damping_ratio**2 + _x2 + _x6*_x8 - _x7*_x8
-                      - _x7), _shape, float)
+    _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+             stiffness_frequency_ratio,)
+    return evaluate(_amplitude_residual_block, _args, float, 1)[0]
 
 
 amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -556,6 +555,17 @@ class LinearAmplitudeResult(NamedTuple):
 
     amplitude: numpy.ndarray
     phase: numpy.ndarray
+
+
+def _linear_amplitude_block(frequency_ratio, damping_ratio, mass_ratio):
+    """One block of :func:`linear_amplitude`: arrays that broadcast in, the outputs out."""
+    _x0 = frequency_ratio**2
+    _x1 = 1/numpy.sqrt(4*_x0*damping_ratio**2 + (1 - _x0)**2)
+    _x2 = _x0*_x1
+    return (
+        _x2*mass_ratio,
+        numpy.arctan2(-2*_x1*damping_ratio*frequency_ratio, _x1 - _x2),
+    )
 
 
 def linear_amplitude(
@@ -582,21 +592,28 @@ def linear_amplitude(
         ``amplitude``: a = ρω01²/√((1−ω01²)² + (2ζ1ω01)²), 1
         ``phase``: β, rad
     """
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(frequency_ratio.shape, damping_ratio.shape, mass_ratio.shape)
-    _x0 = frequency_ratio**2
-    _x1 = 1/numpy.sqrt(4*_x0*damping_ratio**2 + (1 - _x0)**2)
-    _x2 = _x0*_x1
-    return LinearAmplitudeResult(
-        as_output(_x2*mass_ratio, _shape, float),
-        as_output(numpy.arctan2(-2*_x1*damping_ratio*frequency_ratio, _x1 - _x2), _shape, float),
-    )
+    _args = (frequency_ratio, damping_ratio, mass_ratio,)
+    return LinearAmplitudeResult(*evaluate(_linear_amplitude_block, _args, float, 2))
 
 
 linear_amplitude.arg_names = ("frequency_ratio", "damping_ratio", "mass_ratio",)
 linear_amplitude.output_names = ("amplitude", "phase",)
+
+
+def _steady_phase_block(amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+                        stiffness_frequency_ratio):
+    """One block of :func:`steady_phase`: arrays that broadcast in, the outputs out."""
+    _x0 = mass_ratio**(-1.0)
+    _x1 = _x0*amplitude
+    _x2 = frequency_ratio**(-2.0)
+    _x3 = stiffness_frequency_ratio**2
+    _x4 = 2/numpy.pi
+    return (
+        numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio,
+                      -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1
+                      - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude + _x0*_x2*amplitude
+                      - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude) - _x1),
+    )
 
 
 def steady_phase(
@@ -630,26 +647,9 @@ def steady_phase(
     phase : numpy.ndarray
         β in (−π, 0), rad
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    mass_ratio = numpy.asarray(mass_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
-                                    damping_ratio.shape, mass_ratio.shape,
-                                    stiffness_frequency_ratio.shape)
-    _x0 = mass_ratio**(-1.0)
-    _x1 = _x0*amplitude
-    _x2 = frequency_ratio**(-2.0)
-    _x3 = stiffness_frequency_ratio**2
-    _x4 = 2/numpy.pi
-    return as_output(numpy.arctan2(-2*_x1*damping_ratio/frequency_ratio,
-                                   -_x0*_x2*_x3*_x4*clearance_ratio*numpy.sqrt(1
-                                   - clearance_ratio**2/amplitude**2) + _x0*_x2*_x3*amplitude
-                                   + _x0*_x2*amplitude
-                                   - _x1*_x2*_x3*_x4*numpy.arcsin(clearance_ratio/amplitude)
-                                   - _x1), _shape, float)
+    _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
+             stiffness_frequency_ratio,)
+    return evaluate(_steady_phase_block, _args, float, 1)[0]
 
 
 steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -664,6 +664,37 @@ class StabilityResult(NamedTuple):
     q: numpy.ndarray
     determinant: numpy.ndarray
     trace: numpy.ndarray
+
+
+def _stability_block(amplitude, frequency_ratio, clearance_ratio, damping_ratio,
+                     stiffness_frequency_ratio):
+    """One block of :func:`stability`: arrays that broadcast in, the outputs out."""
+    _x0 = frequency_ratio**(-1.0)
+    _x1 = stiffness_frequency_ratio**2
+    _x2 = clearance_ratio/amplitude
+    _x3 = numpy.arcsin(_x2)
+    _x4 = clearance_ratio**2/amplitude**2
+    _x5 = numpy.sqrt(1 - _x4)
+    _x6 = _x2*_x5
+    _x7 = numpy.pi**(-1.0)
+    _x8 = _x1*_x7
+    _x9 = _x0*_x8
+    _x10 = _x5**(-1.0)
+    _x11 = frequency_ratio**2
+    _x12 = _x11**(-1.0)
+    _x13 = (1/4)*_x12
+    _x14 = (1/2)*_x1
+    _x15 = stiffness_frequency_ratio**4
+    _x16 = _x3*_x8
+    _x17 = _x12*_x15
+    _x18 = _x17/numpy.pi**2
+    return (
+        (1/2)*_x0*(-_x1 - 1) + _x9*(_x3 + _x6) + (1/2)*frequency_ratio,
+        _x9*(-_x10*_x2 + _x10*clearance_ratio**3/amplitude**3 - _x6),
+        ((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16 - _x17*_x3*_x7
+         + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4 + damping_ratio**2 - 1/2),
+        -2*damping_ratio,
+    )
 
 
 def stability(
@@ -698,40 +729,8 @@ def stability(
         ``determinant``: det J = ζ1² + p(p + q); < 0 unstable, 1
         ``trace``: tr J = −2ζ1, 1
     """
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    frequency_ratio = numpy.asarray(frequency_ratio, dtype=float)
-    clearance_ratio = numpy.asarray(clearance_ratio, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    stiffness_frequency_ratio = numpy.asarray(stiffness_frequency_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(amplitude.shape, frequency_ratio.shape, clearance_ratio.shape,
-                                    damping_ratio.shape, stiffness_frequency_ratio.shape)
-    _x0 = frequency_ratio**(-1.0)
-    _x1 = stiffness_frequency_ratio**2
-    _x2 = clearance_ratio/amplitude
-    _x3 = numpy.arcsin(_x2)
-    _x4 = clearance_ratio**2/amplitude**2
-    _x5 = numpy.sqrt(1 - _x4)
-    _x6 = _x2*_x5
-    _x7 = numpy.pi**(-1.0)
-    _x8 = _x1*_x7
-    _x9 = _x0*_x8
-    _x10 = _x5**(-1.0)
-    _x11 = frequency_ratio**2
-    _x12 = _x11**(-1.0)
-    _x13 = (1/4)*_x12
-    _x14 = (1/2)*_x1
-    _x15 = stiffness_frequency_ratio**4
-    _x16 = _x3*_x8
-    _x17 = _x12*_x15
-    _x18 = _x17/numpy.pi**2
-    return StabilityResult(
-        as_output((1/2)*_x0*(-_x1 - 1) + _x9*(_x3 + _x6) + (1/2)*frequency_ratio, _shape, float),
-        as_output(_x9*(-_x10*_x2 + _x10*clearance_ratio**3/amplitude**3 - _x6), _shape, float),
-        as_output(((1/4)*_x11 + _x12*_x14 - _x12*_x16 + _x13*_x15 + _x13 - _x14 + _x16
-                   - _x17*_x3*_x7 + _x18*_x3**2 - _x18*_x4 + _x18*clearance_ratio**4/amplitude**4
-                   + damping_ratio**2 - 1/2), _shape, float),
-        as_output(-2*damping_ratio, _shape, float),
-    )
+    _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, stiffness_frequency_ratio,)
+    return StabilityResult(*evaluate(_stability_block, _args, float, 4))
 
 
 stability.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -744,6 +743,24 @@ class AveragePowerResult(NamedTuple):
 
     power: numpy.ndarray
     normalised_power: numpy.ndarray
+
+
+def _average_power_block(electrical_damping, internal_resistance, back_emf_constant,
+                         torque_constant, gear_ratio, gearhead_efficiency, screw_lead,
+                         screw_efficiency, omega, base_amplitude, amplitude):
+    """One block of :func:`average_power`: arrays that broadcast in, the outputs out."""
+    _x0 = internal_resistance*screw_efficiency**2*screw_lead**2
+    _x1 = numpy.pi**2
+    _x2 = gear_ratio**2
+    _x3 = gearhead_efficiency**2
+    _x4 = amplitude**2
+    _x5 = _x4*electrical_damping
+    _x6 = (1/8)/(_x1*_x2*_x3*torque_constant**2)
+    return (
+        (_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping
+         + 4*_x1*_x2*_x3*back_emf_constant*torque_constant)),
+        -_x0*_x4*_x6*electrical_damping**2 + (1/2)*_x5*back_emf_constant/torque_constant,
+    )
 
 
 def average_power(
@@ -794,35 +811,10 @@ def average_power(
         ``power``: P_avg, W
         ``normalised_power``: P̂_avg = P_avg/(ωY)², N·s/m
     """
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    omega = numpy.asarray(omega, dtype=float)
-    base_amplitude = numpy.asarray(base_amplitude, dtype=float)
-    amplitude = numpy.asarray(amplitude, dtype=float)
-    _shape = numpy.broadcast_shapes(electrical_damping.shape, internal_resistance.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape, omega.shape, base_amplitude.shape,
-                                    amplitude.shape)
-    _x0 = internal_resistance*screw_efficiency**2*screw_lead**2
-    _x1 = numpy.pi**2
-    _x2 = gear_ratio**2
-    _x3 = gearhead_efficiency**2
-    _x4 = amplitude**2
-    _x5 = _x4*electrical_damping
-    _x6 = (1/8)/(_x1*_x2*_x3*torque_constant**2)
-    return AveragePowerResult(
-        as_output((_x5*_x6*base_amplitude**2*omega**2*(-_x0*electrical_damping
-                   + 4*_x1*_x2*_x3*back_emf_constant*torque_constant)), _shape, float),
-        as_output((-_x0*_x4*_x6*electrical_damping**2
-                   + (1/2)*_x5*back_emf_constant/torque_constant), _shape, float),
-    )
+    _args = (electrical_damping, internal_resistance, back_emf_constant, torque_constant,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency, omega, base_amplitude,
+             amplitude,)
+    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2))
 
 
 average_power.arg_names = ("electrical_damping", "internal_resistance", "back_emf_constant",

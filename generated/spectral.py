@@ -23,12 +23,19 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "3d6a232c6b564146eaf5baf7da4bd7447f01b2c4d655fa1144c008b4ca753218"
 
 #: Highest denominator degree with a closed form
 MAX_ORDER = 6
+
+
+def _spectral_integral_1_block(a0, a1, b0):
+    """One block of :func:`spectral_integral_1`: arrays that broadcast in, the outputs out."""
+    return (
+        numpy.pi*b0**2/(a0*a1),
+    )
 
 
 def spectral_integral_1(
@@ -56,15 +63,19 @@ def spectral_integral_1(
     integral : numpy.ndarray
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, b0.shape)
-    return as_output(numpy.pi*b0**2/(a0*a1), _shape, float)
+    _args = (a0, a1, b0,)
+    return evaluate(_spectral_integral_1_block, _args, float, 1)[0]
 
 
 spectral_integral_1.arg_names = ("a0", "a1", "b0",)
 spectral_integral_1.output_names = ("integral",)
+
+
+def _spectral_integral_2_block(a0, a1, a2, b0, b1):
+    """One block of :func:`spectral_integral_2`: arrays that broadcast in, the outputs out."""
+    return (
+        numpy.pi*(a0*b1**2 + a2*b0**2)/(a0*a1*a2),
+    )
 
 
 def spectral_integral_2(
@@ -98,17 +109,20 @@ def spectral_integral_2(
     integral : numpy.ndarray
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    a2 = numpy.asarray(a2, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    b1 = numpy.asarray(b1, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, b0.shape, b1.shape)
-    return as_output(numpy.pi*(a0*b1**2 + a2*b0**2)/(a0*a1*a2), _shape, float)
+    _args = (a0, a1, a2, b0, b1,)
+    return evaluate(_spectral_integral_2_block, _args, float, 1)[0]
 
 
 spectral_integral_2.arg_names = ("a0", "a1", "a2", "b0", "b1",)
 spectral_integral_2.output_names = ("integral",)
+
+
+def _spectral_integral_3_block(a0, a1, a2, a3, b0, b1, b2):
+    """One block of :func:`spectral_integral_3`: arrays that broadcast in, the outputs out."""
+    _x0 = a0*a3
+    return (
+        -numpy.pi*(-2*_x0*b0*b2 + _x0*b1**2 + a0*a1*b2**2 + a2*a3*b0**2)/(a0*a3*(_x0 - a1*a2)),
+    )
 
 
 def spectral_integral_3(
@@ -149,22 +163,26 @@ def spectral_integral_3(
     integral : numpy.ndarray
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    a2 = numpy.asarray(a2, dtype=float)
-    a3 = numpy.asarray(a3, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    b1 = numpy.asarray(b1, dtype=float)
-    b2 = numpy.asarray(b2, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, a3.shape, b0.shape, b1.shape,
-                                    b2.shape)
-    _x0 = a0*a3
-    return as_output((-numpy.pi*(-2*_x0*b0*b2 + _x0*b1**2 + a0*a1*b2**2 + a2*a3*b0**2)/(a0*a3*(_x0
-                      - a1*a2))), _shape, float)
+    _args = (a0, a1, a2, a3, b0, b1, b2,)
+    return evaluate(_spectral_integral_3_block, _args, float, 1)[0]
 
 
 spectral_integral_3.arg_names = ("a0", "a1", "a2", "a3", "b0", "b1", "b2",)
 spectral_integral_3.output_names = ("integral",)
+
+
+def _spectral_integral_4_block(a0, a1, a2, a3, a4, b0, b1, b2, b3):
+    """One block of :func:`spectral_integral_4`: arrays that broadcast in, the outputs out."""
+    _x0 = a1*a2
+    _x1 = a0*a4
+    _x2 = _x1*a1
+    _x3 = _x1*a3
+    _x4 = b3**2
+    _x5 = b0**2
+    return (
+        (numpy.pi*(-_x0*_x4*a0 + 2*_x2*b1*b3 - _x2*b2**2 + 2*_x3*b0*b2 - _x3*b1**2 + _x4*a0**2*a3
+         + _x5*a1*a4**2 - _x5*a2*a3*a4)/(a0*a4*(-_x0*a3 + a0*a3**2 + a1**2*a4))),
+    )
 
 
 def spectral_integral_4(
@@ -210,30 +228,56 @@ def spectral_integral_4(
     integral : numpy.ndarray
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    a2 = numpy.asarray(a2, dtype=float)
-    a3 = numpy.asarray(a3, dtype=float)
-    a4 = numpy.asarray(a4, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    b1 = numpy.asarray(b1, dtype=float)
-    b2 = numpy.asarray(b2, dtype=float)
-    b3 = numpy.asarray(b3, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, a3.shape, a4.shape, b0.shape,
-                                    b1.shape, b2.shape, b3.shape)
-    _x0 = a1*a2
-    _x1 = a0*a4
-    _x2 = _x1*a1
-    _x3 = _x1*a3
-    _x4 = b3**2
-    _x5 = b0**2
-    return as_output((numpy.pi*(-_x0*_x4*a0 + 2*_x2*b1*b3 - _x2*b2**2 + 2*_x3*b0*b2 - _x3*b1**2
-                      + _x4*a0**2*a3 + _x5*a1*a4**2 - _x5*a2*a3*a4)/(a0*a4*(-_x0*a3 + a0*a3**2
-                      + a1**2*a4))), _shape, float)
+    _args = (a0, a1, a2, a3, a4, b0, b1, b2, b3,)
+    return evaluate(_spectral_integral_4_block, _args, float, 1)[0]
 
 
 spectral_integral_4.arg_names = ("a0", "a1", "a2", "a3", "a4", "b0", "b1", "b2", "b3",)
 spectral_integral_4.output_names = ("integral",)
+
+
+def _spectral_integral_5_block(a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4):
+    """One block of :func:`spectral_integral_5`: arrays that broadcast in, the outputs out."""
+    _x0 = a3**2
+    _x1 = a0*a4
+    _x2 = a2**2
+    _x3 = a1*a5
+    _x4 = _x1*_x3
+    _x5 = 2*_x4
+    _x6 = a2*a3
+    _x7 = _x6*a0
+    _x8 = _x6*a4
+    _x9 = a0**2
+    _x10 = a5**2
+    _x11 = _x10*_x9
+    _x12 = a1**2
+    _x13 = a4**2
+    _x14 = b4**2
+    _x15 = b3**2
+    _x16 = a0*a2
+    _x17 = _x16*_x3
+    _x18 = b2**2
+    _x19 = b1**2
+    _x20 = a3*a5
+    _x21 = _x1*_x20
+    _x22 = b0**2
+    _x23 = 2*b2
+    _x24 = _x23*b4
+    _x25 = b0*b4
+    _x26 = b1*b3
+    _x27 = _x23*b0
+    _x28 = _x10*_x22
+    _x29 = _x14*_x9
+    _x30 = _x10*_x16
+    _x31 = _x20*_x9
+    _x32 = 2*_x11
+    return (
+        (-numpy.pi*(-_x0*_x29 - _x1*_x12*_x14 + _x1*_x28 - _x11*_x18 - _x13*_x22*_x3 + _x14*_x7*a1
+         + _x15*_x17 - _x15*_x31 - _x17*_x24 + _x18*_x4 + _x19*_x21 - _x19*_x30 - _x2*_x28
+         - _x21*_x27 + _x22*_x8*a5 + _x24*_x31 - _x25*_x32 + _x25*_x5 + _x26*_x32 - _x26*_x5
+         + _x27*_x30 + _x29*_x3)/(a0*a5*(_x0*_x1 + _x11 + _x12*_x13 + _x2*_x3 - _x5 - _x7*a5
+         - _x8*a1))),
+    )
 
 
 def spectral_integral_5(
@@ -286,134 +330,16 @@ def spectral_integral_5(
     integral : numpy.ndarray
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    a2 = numpy.asarray(a2, dtype=float)
-    a3 = numpy.asarray(a3, dtype=float)
-    a4 = numpy.asarray(a4, dtype=float)
-    a5 = numpy.asarray(a5, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    b1 = numpy.asarray(b1, dtype=float)
-    b2 = numpy.asarray(b2, dtype=float)
-    b3 = numpy.asarray(b3, dtype=float)
-    b4 = numpy.asarray(b4, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, a3.shape, a4.shape, a5.shape,
-                                    b0.shape, b1.shape, b2.shape, b3.shape, b4.shape)
-    _x0 = a3**2
-    _x1 = a0*a4
-    _x2 = a2**2
-    _x3 = a1*a5
-    _x4 = _x1*_x3
-    _x5 = 2*_x4
-    _x6 = a2*a3
-    _x7 = _x6*a0
-    _x8 = _x6*a4
-    _x9 = a0**2
-    _x10 = a5**2
-    _x11 = _x10*_x9
-    _x12 = a1**2
-    _x13 = a4**2
-    _x14 = b4**2
-    _x15 = b3**2
-    _x16 = a0*a2
-    _x17 = _x16*_x3
-    _x18 = b2**2
-    _x19 = b1**2
-    _x20 = a3*a5
-    _x21 = _x1*_x20
-    _x22 = b0**2
-    _x23 = 2*b2
-    _x24 = _x23*b4
-    _x25 = b0*b4
-    _x26 = b1*b3
-    _x27 = _x23*b0
-    _x28 = _x10*_x22
-    _x29 = _x14*_x9
-    _x30 = _x10*_x16
-    _x31 = _x20*_x9
-    _x32 = 2*_x11
-    return as_output((-numpy.pi*(-_x0*_x29 - _x1*_x12*_x14 + _x1*_x28 - _x11*_x18 - _x13*_x22*_x3
-                      + _x14*_x7*a1 + _x15*_x17 - _x15*_x31 - _x17*_x24 + _x18*_x4 + _x19*_x21
-                      - _x19*_x30 - _x2*_x28 - _x21*_x27 + _x22*_x8*a5 + _x24*_x31 - _x25*_x32
-                      + _x25*_x5 + _x26*_x32 - _x26*_x5 + _x27*_x30 + _x29*_x3)/(a0*a5*(_x0*_x1
-                      + _x11 + _x12*_x13 + _x2*_x3 - _x5 - _x7*a5 - _x8*a1))), _shape, float)
+    _args = (a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4,)
+    return evaluate(_spectral_integral_5_block, _args, float, 1)[0]
 
 
 spectral_integral_5.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "b0", "b1", "b2", "b3", "b4",)
 spectral_integral_5.output_names = ("integral",)
 
 
-def spectral_integral_6(
-    *,
-    a0: ArrayLike,
-    a1: ArrayLike,
-    a2: ArrayLike,
-    a3: ArrayLike,
-    a4: ArrayLike,
-    a5: ArrayLike,
-    a6: ArrayLike,
-    b0: ArrayLike,
-    b1: ArrayLike,
-    b2: ArrayLike,
-    b3: ArrayLike,
-    b4: ArrayLike,
-    b5: ArrayLike,
-) -> numpy.ndarray:
-    """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 6 (thesis eqs. 52-53).
-
-    The denominator must be Hurwitz (check with
-    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
-
-    Parameters
-    ----------
-    a0 : array_like
-        denominator coefficient of s^0, any consistent unit
-    a1 : array_like
-        denominator coefficient of s^1, any consistent unit
-    a2 : array_like
-        denominator coefficient of s^2, any consistent unit
-    a3 : array_like
-        denominator coefficient of s^3, any consistent unit
-    a4 : array_like
-        denominator coefficient of s^4, any consistent unit
-    a5 : array_like
-        denominator coefficient of s^5, any consistent unit
-    a6 : array_like
-        denominator coefficient of s^6, any consistent unit
-    b0 : array_like
-        numerator coefficient of s^0, any consistent unit
-    b1 : array_like
-        numerator coefficient of s^1, any consistent unit
-    b2 : array_like
-        numerator coefficient of s^2, any consistent unit
-    b3 : array_like
-        numerator coefficient of s^3, any consistent unit
-    b4 : array_like
-        numerator coefficient of s^4, any consistent unit
-    b5 : array_like
-        numerator coefficient of s^5, any consistent unit
-
-    Returns
-    -------
-    integral : numpy.ndarray
-        ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
-    """
-    a0 = numpy.asarray(a0, dtype=float)
-    a1 = numpy.asarray(a1, dtype=float)
-    a2 = numpy.asarray(a2, dtype=float)
-    a3 = numpy.asarray(a3, dtype=float)
-    a4 = numpy.asarray(a4, dtype=float)
-    a5 = numpy.asarray(a5, dtype=float)
-    a6 = numpy.asarray(a6, dtype=float)
-    b0 = numpy.asarray(b0, dtype=float)
-    b1 = numpy.asarray(b1, dtype=float)
-    b2 = numpy.asarray(b2, dtype=float)
-    b3 = numpy.asarray(b3, dtype=float)
-    b4 = numpy.asarray(b4, dtype=float)
-    b5 = numpy.asarray(b5, dtype=float)
-    _shape = numpy.broadcast_shapes(a0.shape, a1.shape, a2.shape, a3.shape, a4.shape, a5.shape,
-                                    a6.shape, b0.shape, b1.shape, b2.shape, b3.shape, b4.shape,
-                                    b5.shape)
+def _spectral_integral_6_block(a0, a1, a2, a3, a4, a5, a6, b0, b1, b2, b3, b4, b5):
+    """One block of :func:`spectral_integral_6`: arrays that broadcast in, the outputs out."""
     _x0 = a0**2
     _x1 = a6**2
     _x2 = a0*a6
@@ -479,19 +405,78 @@ def spectral_integral_6(
     _x62 = _x13*_x49
     _x63 = _x1*_x34
     _x64 = _x0*_x33
-    return as_output((numpy.pi*(_x10*_x19*_x2*b3*b5 - _x10*_x5*_x57 - _x10*_x64*a5 - _x11*_x2*_x40
-                      - _x11*_x35*a4 + _x12*_x35*_x8 + _x13*_x33*a0**3 - _x13*_x34*_x41 + _x14*_x57
-                      - _x15*_x33*_x44 + _x15*_x34*a6**3 + _x16*_x46*_x7 + _x17*_x35
-                      + _x19*_x36*a5*b0*b2 - _x2*_x21*_x48*a1 - _x2*_x39*_x5 - _x22*_x63*a1
-                      - _x23*_x25 - _x24*_x63 + _x25*b2*b4 - _x26*_x28 + _x26*_x51 + 2*_x26*_x62
-                      - _x27*_x64 + _x28*_x29 - _x29*_x51 + _x31*_x32 - _x31*_x45 - _x31*_x59
-                      - _x32*_x43 + _x33*_x47*a3 + _x33*_x60*a4 - _x36*_x43*_x8 + _x37*_x39
-                      + _x37*_x46 + _x38*_x62 + _x40*_x42 - _x40*_x54 + _x40*_x61 - _x42*_x53
-                      + _x43*_x45 + _x43*_x59 + _x48*_x50 + _x48*_x58 + _x50*_x55 - _x50*_x56
-                      - _x52*_x62*b1 + _x53*_x54 - _x53*_x61 + _x55*_x58 - _x56*_x58
-                      + _x6*_x63)/(a0*a6*(_x0*a5**3 + _x1*a1**3 - _x10*_x18 - _x11*_x5 + _x14*a1
-                      + _x17*a5 - _x18*_x19*a4 - _x2*a3**3 - 2*_x20*_x21 - _x20*_x22 + _x4*_x5
-                      + _x6*_x7 + 3*_x8*_x9))), _shape, float)
+    return (
+        (numpy.pi*(_x10*_x19*_x2*b3*b5 - _x10*_x5*_x57 - _x10*_x64*a5 - _x11*_x2*_x40 - _x11*_x35*a4
+         + _x12*_x35*_x8 + _x13*_x33*a0**3 - _x13*_x34*_x41 + _x14*_x57 - _x15*_x33*_x44
+         + _x15*_x34*a6**3 + _x16*_x46*_x7 + _x17*_x35 + _x19*_x36*a5*b0*b2 - _x2*_x21*_x48*a1
+         - _x2*_x39*_x5 - _x22*_x63*a1 - _x23*_x25 - _x24*_x63 + _x25*b2*b4 - _x26*_x28 + _x26*_x51
+         + 2*_x26*_x62 - _x27*_x64 + _x28*_x29 - _x29*_x51 + _x31*_x32 - _x31*_x45 - _x31*_x59
+         - _x32*_x43 + _x33*_x47*a3 + _x33*_x60*a4 - _x36*_x43*_x8 + _x37*_x39 + _x37*_x46
+         + _x38*_x62 + _x40*_x42 - _x40*_x54 + _x40*_x61 - _x42*_x53 + _x43*_x45 + _x43*_x59
+         + _x48*_x50 + _x48*_x58 + _x50*_x55 - _x50*_x56 - _x52*_x62*b1 + _x53*_x54 - _x53*_x61
+         + _x55*_x58 - _x56*_x58 + _x6*_x63)/(a0*a6*(_x0*a5**3 + _x1*a1**3 - _x10*_x18 - _x11*_x5
+         + _x14*a1 + _x17*a5 - _x18*_x19*a4 - _x2*a3**3 - 2*_x20*_x21 - _x20*_x22 + _x4*_x5
+         + _x6*_x7 + 3*_x8*_x9))),
+    )
+
+
+def spectral_integral_6(
+    *,
+    a0: ArrayLike,
+    a1: ArrayLike,
+    a2: ArrayLike,
+    a3: ArrayLike,
+    a4: ArrayLike,
+    a5: ArrayLike,
+    a6: ArrayLike,
+    b0: ArrayLike,
+    b1: ArrayLike,
+    b2: ArrayLike,
+    b3: ArrayLike,
+    b4: ArrayLike,
+    b5: ArrayLike,
+) -> numpy.ndarray:
+    """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 6 (thesis eqs. 52-53).
+
+    The denominator must be Hurwitz (check with
+    symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.
+
+    Parameters
+    ----------
+    a0 : array_like
+        denominator coefficient of s^0, any consistent unit
+    a1 : array_like
+        denominator coefficient of s^1, any consistent unit
+    a2 : array_like
+        denominator coefficient of s^2, any consistent unit
+    a3 : array_like
+        denominator coefficient of s^3, any consistent unit
+    a4 : array_like
+        denominator coefficient of s^4, any consistent unit
+    a5 : array_like
+        denominator coefficient of s^5, any consistent unit
+    a6 : array_like
+        denominator coefficient of s^6, any consistent unit
+    b0 : array_like
+        numerator coefficient of s^0, any consistent unit
+    b1 : array_like
+        numerator coefficient of s^1, any consistent unit
+    b2 : array_like
+        numerator coefficient of s^2, any consistent unit
+    b3 : array_like
+        numerator coefficient of s^3, any consistent unit
+    b4 : array_like
+        numerator coefficient of s^4, any consistent unit
+    b5 : array_like
+        numerator coefficient of s^5, any consistent unit
+
+    Returns
+    -------
+    integral : numpy.ndarray
+        ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
+    """
+    _args = (a0, a1, a2, a3, a4, a5, a6, b0, b1, b2, b3, b4, b5,)
+    return evaluate(_spectral_integral_6_block, _args, float, 1)[0]
 
 
 spectral_integral_6.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "a6", "b0", "b1", "b2", "b3",

@@ -43,7 +43,7 @@ from typing import NamedTuple
 import numpy
 from numpy.typing import ArrayLike
 
-from symsusp.core.kernel_support import as_output
+from symsusp.core.kernel_support import evaluate
 
 SOURCE_HASH = "2af55a46a0eb0ae11229dca8f1672175d8af2828383f8c3e410d5566364fd58b"
 
@@ -78,6 +78,13 @@ REFERENCE_SPATIAL_FREQUENCY = 0.1
 VELOCITY_COEFFICIENTS_AGREE_WITH_EQ66 = True
 
 
+def _tire_cutoff_block(speed, footprint):
+    """One block of :func:`tire_cutoff`: arrays that broadcast in, the outputs out."""
+    return (
+        (4/5)*numpy.pi*speed/footprint,
+    )
+
+
 def tire_cutoff(
     *,
     speed: ArrayLike,
@@ -97,10 +104,8 @@ def tire_cutoff(
     omega_c : numpy.ndarray
         ω_c = 0.8πV/W, rad/s
     """
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(speed.shape, footprint.shape)
-    return as_output((4/5)*numpy.pi*speed/footprint, _shape, float)
+    _args = (speed, footprint,)
+    return evaluate(_tire_cutoff_block, _args, float, 1)[0]
 
 
 tire_cutoff.arg_names = ("speed", "footprint",)
@@ -122,6 +127,46 @@ class AccelerationSpectrumCoefficientsResult(NamedTuple):
     B_2: numpy.ndarray
     B_3: numpy.ndarray
     B_4: numpy.ndarray
+
+
+def _acceleration_spectrum_coefficients_block(spring_constant, electrical_damping, sprung_mass,
+                                              inherent_damping, inertance, speed, footprint):
+    """One block of :func:`acceleration_spectrum_coefficients`: arrays that broadcast in, the
+    outputs out."""
+    _x0 = numpy.pi*speed
+    _x1 = _x0*spring_constant
+    _x2 = 1/(footprint*(inertance + sprung_mass))
+    _x3 = _x1*_x2
+    _x4 = footprint*spring_constant
+    _x5 = 17200*_x0
+    _x6 = 946000*footprint
+    _x7 = 32868*_x0
+    _x8 = 756800*_x0
+    _x9 = (1/500)*_x2
+    _x10 = 41085*footprint
+    _x11 = 400*_x0
+    _x12 = 100*footprint
+    _x13 = 8217*footprint
+    _x14 = 80*_x0
+    _x15 = _x0*_x2
+    _x16 = (1/125)*_x15
+    return (
+        (7568/5)*_x3,
+        (11/125)*_x2*(747*_x1 + 21500*_x4 + _x5*electrical_damping + _x5*inherent_damping),
+        (_x9*(400*_x1 + 41085*_x4 + _x6*electrical_damping + _x6*inherent_damping
+         + _x7*electrical_damping + _x7*inherent_damping + _x8*inertance + _x8*sprung_mass)),
+        (_x9*(_x10*electrical_damping + _x10*inherent_damping + _x11*electrical_damping
+         + _x11*inherent_damping + 500*_x4 + _x6*inertance + _x6*sprung_mass + _x7*inertance
+         + _x7*sprung_mass)),
+        ((1/100)*_x2*(_x12*electrical_damping + _x12*inherent_damping + _x13*inertance
+         + _x13*sprung_mass + _x14*inertance + _x14*sprung_mass)),
+        1,
+        0,
+        (10922/25)*_x3,
+        _x16*(54610*electrical_damping + 54610*inherent_damping + 8651*spring_constant),
+        _x16*(8651*electrical_damping + 54610*inertance + 8651*inherent_damping),
+        (8651/125)*_x15*inertance,
+    )
 
 
 def acceleration_spectrum_coefficients(
@@ -172,54 +217,10 @@ def acceleration_spectrum_coefficients(
         ``B_3``: numerator coefficient of s^3, s^-1·(m/s²)/(m/s)
         ``B_4``: numerator coefficient of s^4, s^0·(m/s²)/(m/s)
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, electrical_damping.shape,
-                                    sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, footprint.shape)
-    _x0 = numpy.pi*speed
-    _x1 = _x0*spring_constant
-    _x2 = 1/(footprint*(inertance + sprung_mass))
-    _x3 = _x1*_x2
-    _x4 = footprint*spring_constant
-    _x5 = 17200*_x0
-    _x6 = 946000*footprint
-    _x7 = 32868*_x0
-    _x8 = 756800*_x0
-    _x9 = (1/500)*_x2
-    _x10 = 41085*footprint
-    _x11 = 400*_x0
-    _x12 = 100*footprint
-    _x13 = 8217*footprint
-    _x14 = 80*_x0
-    _x15 = _x0*_x2
-    _x16 = (1/125)*_x15
-    return AccelerationSpectrumCoefficientsResult(
-        as_output((7568/5)*_x3, _shape, float),
-        as_output(((11/125)*_x2*(747*_x1 + 21500*_x4 + _x5*electrical_damping
-                   + _x5*inherent_damping)), _shape, float),
-        as_output((_x9*(400*_x1 + 41085*_x4 + _x6*electrical_damping + _x6*inherent_damping
-                   + _x7*electrical_damping + _x7*inherent_damping + _x8*inertance
-                   + _x8*sprung_mass)), _shape, float),
-        as_output((_x9*(_x10*electrical_damping + _x10*inherent_damping + _x11*electrical_damping
-                   + _x11*inherent_damping + 500*_x4 + _x6*inertance + _x6*sprung_mass
-                   + _x7*inertance + _x7*sprung_mass)), _shape, float),
-        as_output(((1/100)*_x2*(_x12*electrical_damping + _x12*inherent_damping + _x13*inertance
-                   + _x13*sprung_mass + _x14*inertance + _x14*sprung_mass)), _shape, float),
-        as_output(1, _shape, float),
-        as_output(0, _shape, float),
-        as_output((10922/25)*_x3, _shape, float),
-        as_output((_x16*(54610*electrical_damping + 54610*inherent_damping
-                   + 8651*spring_constant)), _shape, float),
-        as_output((_x16*(8651*electrical_damping + 54610*inertance
-                   + 8651*inherent_damping)), _shape, float),
-        as_output((8651/125)*_x15*inertance, _shape, float),
-    )
+    _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
+             footprint,)
+    return AccelerationSpectrumCoefficientsResult(*evaluate(
+        _acceleration_spectrum_coefficients_block, _args, float, 11))
 
 
 acceleration_spectrum_coefficients.arg_names = ("spring_constant", "electrical_damping",
@@ -241,6 +242,29 @@ class AccelerationRawCoefficientsResult(NamedTuple):
     B_1: numpy.ndarray
     B_2: numpy.ndarray
     B_3: numpy.ndarray
+
+
+def _acceleration_raw_coefficients_block(spring_constant, electrical_damping, sprung_mass,
+                                         inherent_damping, inertance, speed, footprint):
+    """One block of :func:`acceleration_raw_coefficients`: arrays that broadcast in, the outputs
+    out."""
+    _x0 = numpy.pi*speed
+    _x1 = 1/(footprint*(inertance + sprung_mass))
+    _x2 = (4/5)*_x0*_x1
+    _x3 = _x2*spring_constant
+    _x4 = 5*footprint
+    _x5 = 4*_x0
+    _x6 = (1/5)*_x1
+    return (
+        _x3,
+        _x6*(_x4*spring_constant + _x5*electrical_damping + _x5*inherent_damping),
+        _x6*(_x4*electrical_damping + _x4*inherent_damping + _x5*inertance + _x5*sprung_mass),
+        1,
+        0,
+        _x3,
+        _x2*(electrical_damping + inherent_damping),
+        _x2*inertance,
+    )
 
 
 def acceleration_raw_coefficients(
@@ -288,35 +312,10 @@ def acceleration_raw_coefficients(
         ``B_2``: numerator coefficient of s^2
         ``B_3``: numerator coefficient of s^3
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, electrical_damping.shape,
-                                    sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, footprint.shape)
-    _x0 = numpy.pi*speed
-    _x1 = 1/(footprint*(inertance + sprung_mass))
-    _x2 = (4/5)*_x0*_x1
-    _x3 = _x2*spring_constant
-    _x4 = 5*footprint
-    _x5 = 4*_x0
-    _x6 = (1/5)*_x1
-    return AccelerationRawCoefficientsResult(
-        as_output(_x3, _shape, float),
-        as_output((_x6*(_x4*spring_constant + _x5*electrical_damping
-                   + _x5*inherent_damping)), _shape, float),
-        as_output((_x6*(_x4*electrical_damping + _x4*inherent_damping + _x5*inertance
-                   + _x5*sprung_mass)), _shape, float),
-        as_output(1, _shape, float),
-        as_output(0, _shape, float),
-        as_output(_x3, _shape, float),
-        as_output(_x2*(electrical_damping + inherent_damping), _shape, float),
-        as_output(_x2*inertance, _shape, float),
-    )
+    _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
+             footprint,)
+    return AccelerationRawCoefficientsResult(*evaluate(_acceleration_raw_coefficients_block, _args,
+                                                        float, 8))
 
 
 acceleration_raw_coefficients.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -336,6 +335,27 @@ class VelocitySpectrumCoefficientsResult(NamedTuple):
     D_0: numpy.ndarray
     D_1: numpy.ndarray
     D_2: numpy.ndarray
+
+
+def _velocity_spectrum_coefficients_block(spring_constant, electrical_damping, sprung_mass,
+                                          inherent_damping, inertance, speed, footprint):
+    """One block of :func:`velocity_spectrum_coefficients`: arrays that broadcast in, the outputs
+    out."""
+    _x0 = numpy.pi*speed
+    _x1 = 1/(footprint*(inertance + sprung_mass))
+    _x2 = (4/5)*_x0*_x1
+    _x3 = 5*footprint
+    _x4 = 4*_x0
+    _x5 = (1/5)*_x1
+    return (
+        _x2*spring_constant,
+        _x5*(_x3*spring_constant + _x4*electrical_damping + _x4*inherent_damping),
+        _x5*(_x3*electrical_damping + _x3*inherent_damping + _x4*inertance + _x4*sprung_mass),
+        1,
+        0,
+        0,
+        -_x2*sprung_mass,
+    )
 
 
 def velocity_spectrum_coefficients(
@@ -379,33 +399,10 @@ def velocity_spectrum_coefficients(
         ``D_1``: numerator coefficient of s^1
         ``D_2``: numerator coefficient of s^2
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, electrical_damping.shape,
-                                    sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, footprint.shape)
-    _x0 = numpy.pi*speed
-    _x1 = 1/(footprint*(inertance + sprung_mass))
-    _x2 = (4/5)*_x0*_x1
-    _x3 = 5*footprint
-    _x4 = 4*_x0
-    _x5 = (1/5)*_x1
-    return VelocitySpectrumCoefficientsResult(
-        as_output(_x2*spring_constant, _shape, float),
-        as_output((_x5*(_x3*spring_constant + _x4*electrical_damping
-                   + _x4*inherent_damping)), _shape, float),
-        as_output((_x5*(_x3*electrical_damping + _x3*inherent_damping + _x4*inertance
-                   + _x4*sprung_mass)), _shape, float),
-        as_output(1, _shape, float),
-        as_output(0, _shape, float),
-        as_output(0, _shape, float),
-        as_output(-_x2*sprung_mass, _shape, float),
-    )
+    _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
+             footprint,)
+    return VelocitySpectrumCoefficientsResult(*evaluate(_velocity_spectrum_coefficients_block,
+                                                         _args, float, 7))
 
 
 velocity_spectrum_coefficients.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -422,61 +419,9 @@ class StochasticResponseResult(NamedTuple):
     E_z2: numpy.ndarray
 
 
-def stochastic_response(
-    *,
-    spring_constant: ArrayLike,
-    electrical_damping: ArrayLike,
-    sprung_mass: ArrayLike,
-    inherent_damping: ArrayLike,
-    inertance: ArrayLike,
-    speed: ArrayLike,
-    road_roughness: ArrayLike,
-    footprint: ArrayLike,
-) -> StochasticResponseResult:
-    """Variances of weighted acceleration, relative velocity and displacement on an ISO 8608 road (w
-    = 2) (thesis eqs. 56, 65).
-
-    Variance = ∫_0^∞ S dω with the one-sided ISO 8608 PSD (π times the thesis'
-    (1/2π)∫_{-∞}^{∞} normalisation).
-
-    Parameters
-    ----------
-    spring_constant : array_like
-        spring constant k, N/m
-    electrical_damping : array_like
-        electrical damping coefficient c, N·s/m
-    sprung_mass : array_like
-        sprung mass m, kg
-    inherent_damping : array_like
-        inherent viscous damping c_f, N·s/m
-    inertance : array_like
-        inertance of the damper m', kg
-    speed : array_like
-        vehicle speed V, m/s
-    road_roughness : array_like
-        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
-    footprint : array_like
-        tire footprint length W, m
-
-    Returns
-    -------
-    StochasticResponseResult
-        Named tuple of arrays:
-        ``E_a2``: E[a²], comfort-weighted (thesis filter), m²/s⁴
-        ``E_zdot2``: E[ż²], m²/s²
-        ``E_z2``: E[z²] (rattle space squared), m²
-    """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    road_roughness = numpy.asarray(road_roughness, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, electrical_damping.shape,
-                                    sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, road_roughness.shape, footprint.shape)
+def _stochastic_response_block(spring_constant, electrical_damping, sprung_mass, inherent_damping,
+                               inertance, speed, road_roughness, footprint):
+    """One block of :func:`stochastic_response`: arrays that broadcast in, the outputs out."""
     _x0 = inertance + sprung_mass
     _x1 = footprint**2
     _x2 = spring_constant**2
@@ -539,30 +484,101 @@ def stochastic_response(
     _x55 = (_x31*_x40*road_roughness*sprung_mass**2/((electrical_damping
             + inherent_damping)*(25*_x1*spring_constant + _x53*electrical_damping
             + _x53*inherent_damping + _x54*inertance + _x54*sprung_mass)))
-    return StochasticResponseResult(
-        as_output((-1/151360*numpy.pi*_x0*footprint*road_roughness*(-17133225322532/30517578125*_x16
-                   *_x43*_x45 - 454617328/48828125*_x2*_x30*_x44*_x49
-                   - 57274624/390625*_x2*_x33*_x35 - 267901341406864/6103515625*_x25*_x37*_x43
-                   + (389391484603/152587890625)*_x26*_x43*_x50*_x8 - 225696838928/390625*_x27*_x42
-                   + (56424209732/9765625)*_x28*_x38*_x42 + (1251106886656/78125)*_x29*_x30*_x33
-                   + (20812/244140625)*_x35*_x45*_x49 + (47150636087608064/48828125)*_x36*_x39*_x8
-                   + (247741386112/48828125)*_x46*_x47 - 14318656/48828125*_x46*_x48
-                   - 360089224/1220703125*_x47*_x51
-                   + (20812/1220703125)*_x48*_x51)/(spring_constant*(-41624/15625*_x10*_x15
-                   + (11/31250000)*_x10*_x21**2 + (121/156250000)*_x14**2*_x16*_x17
-                   + (473/7812500)*_x15*_x17*_x25 - 473/78125*_x26*_x7*_x9
-                   - 11/3125000000*_x27*_x28*_x8
-                   + (57274624/25)*_x2*_x3/(_x0**2*_x1)))), _shape, float),
-        as_output(((4/125)*_x55*(5*_x4 + _x52*electrical_damping
-                   + _x52*inherent_damping)/(_x0*footprint)), _shape, float),
-        as_output((4/25)*_x55, _shape, float),
+    return (
+        (-1/151360*numpy.pi*_x0*footprint*road_roughness*(-17133225322532/30517578125*_x16*_x43*_x45
+         - 454617328/48828125*_x2*_x30*_x44*_x49 - 57274624/390625*_x2*_x33*_x35
+         - 267901341406864/6103515625*_x25*_x37*_x43
+         + (389391484603/152587890625)*_x26*_x43*_x50*_x8 - 225696838928/390625*_x27*_x42
+         + (56424209732/9765625)*_x28*_x38*_x42 + (1251106886656/78125)*_x29*_x30*_x33
+         + (20812/244140625)*_x35*_x45*_x49 + (47150636087608064/48828125)*_x36*_x39*_x8
+         + (247741386112/48828125)*_x46*_x47 - 14318656/48828125*_x46*_x48
+         - 360089224/1220703125*_x47*_x51
+         + (20812/1220703125)*_x48*_x51)/(spring_constant*(-41624/15625*_x10*_x15
+         + (11/31250000)*_x10*_x21**2 + (121/156250000)*_x14**2*_x16*_x17
+         + (473/7812500)*_x15*_x17*_x25 - 473/78125*_x26*_x7*_x9 - 11/3125000000*_x27*_x28*_x8
+         + (57274624/25)*_x2*_x3/(_x0**2*_x1)))),
+        (4/125)*_x55*(5*_x4 + _x52*electrical_damping + _x52*inherent_damping)/(_x0*footprint),
+        (4/25)*_x55,
     )
+
+
+def stochastic_response(
+    *,
+    spring_constant: ArrayLike,
+    electrical_damping: ArrayLike,
+    sprung_mass: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    speed: ArrayLike,
+    road_roughness: ArrayLike,
+    footprint: ArrayLike,
+) -> StochasticResponseResult:
+    """Variances of weighted acceleration, relative velocity and displacement on an ISO 8608 road (w
+    = 2) (thesis eqs. 56, 65).
+
+    Variance = ∫_0^∞ S dω with the one-sided ISO 8608 PSD (π times the thesis'
+    (1/2π)∫_{-∞}^{∞} normalisation).
+
+    Parameters
+    ----------
+    spring_constant : array_like
+        spring constant k, N/m
+    electrical_damping : array_like
+        electrical damping coefficient c, N·s/m
+    sprung_mass : array_like
+        sprung mass m, kg
+    inherent_damping : array_like
+        inherent viscous damping c_f, N·s/m
+    inertance : array_like
+        inertance of the damper m', kg
+    speed : array_like
+        vehicle speed V, m/s
+    road_roughness : array_like
+        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
+    footprint : array_like
+        tire footprint length W, m
+
+    Returns
+    -------
+    StochasticResponseResult
+        Named tuple of arrays:
+        ``E_a2``: E[a²], comfort-weighted (thesis filter), m²/s⁴
+        ``E_zdot2``: E[ż²], m²/s²
+        ``E_z2``: E[z²] (rattle space squared), m²
+    """
+    _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
+             road_roughness, footprint,)
+    return StochasticResponseResult(*evaluate(_stochastic_response_block, _args, float, 3))
 
 
 stochastic_response.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
                                  "inherent_damping", "inertance", "speed", "road_roughness",
                                  "footprint",)
 stochastic_response.output_names = ("E_a2", "E_zdot2", "E_z2",)
+
+
+def _expected_power_block(spring_constant, electrical_damping, sprung_mass, inherent_damping,
+                          inertance, speed, road_roughness, footprint, back_emf_constant,
+                          torque_constant, internal_resistance, gear_ratio, gearhead_efficiency,
+                          screw_lead, screw_efficiency):
+    """One block of :func:`expected_power`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.pi**2
+    _x1 = gear_ratio**2
+    _x2 = gearhead_efficiency**2
+    _x3 = numpy.pi*speed
+    _x4 = 4*_x3
+    _x5 = 20*_x3*footprint
+    _x6 = 16*_x0*speed**2
+    return (
+        (-1/125*_x0*electrical_damping*road_roughness*speed**3*sprung_mass**2*(-4*_x0*_x1*_x2
+         *back_emf_constant*torque_constant
+         + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)*(_x4
+         *electrical_damping + _x4*inherent_damping
+         + 5*footprint*spring_constant)/(_x1*_x2*footprint*torque_constant**2*(electrical_damping
+         + inherent_damping)*(inertance + sprung_mass)*(_x5*electrical_damping
+         + _x5*inherent_damping + _x6*inertance + _x6*sprung_mass
+         + 25*footprint**2*spring_constant))),
+    )
 
 
 def expected_power(
@@ -623,43 +639,10 @@ def expected_power(
     E_P : numpy.ndarray
         E_P, W
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    electrical_damping = numpy.asarray(electrical_damping, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    road_roughness = numpy.asarray(road_roughness, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, electrical_damping.shape,
-                                    sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, road_roughness.shape, footprint.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = numpy.pi**2
-    _x1 = gear_ratio**2
-    _x2 = gearhead_efficiency**2
-    _x3 = numpy.pi*speed
-    _x4 = 4*_x3
-    _x5 = 20*_x3*footprint
-    _x6 = 16*_x0*speed**2
-    return as_output((-1/125*_x0*electrical_damping*road_roughness*speed**3*sprung_mass**2*(-4*_x0
-                      *_x1*_x2*back_emf_constant*torque_constant
-                      + electrical_damping*internal_resistance*screw_efficiency**2*screw_lead**2)*(
-                      _x4*electrical_damping + _x4*inherent_damping
-                      + 5*footprint*spring_constant)/(_x1*_x2*footprint*torque_constant**2*(
-                      electrical_damping + inherent_damping)*(inertance
-                      + sprung_mass)*(_x5*electrical_damping + _x5*inherent_damping + _x6*inertance
-                      + _x6*sprung_mass + 25*footprint**2*spring_constant))), _shape, float)
+    _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
+             road_roughness, footprint, back_emf_constant, torque_constant, internal_resistance,
+             gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
+    return evaluate(_expected_power_block, _args, float, 1)[0]
 
 
 expected_power.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -692,101 +675,13 @@ class ComfortPowerRationalCoefficientsResult(NamedTuple):
     p_den_2: numpy.ndarray
 
 
-def comfort_power_rational_coefficients(
-    *,
-    spring_constant: ArrayLike,
-    sprung_mass: ArrayLike,
-    inherent_damping: ArrayLike,
-    inertance: ArrayLike,
-    speed: ArrayLike,
-    road_roughness: ArrayLike,
-    footprint: ArrayLike,
-    back_emf_constant: ArrayLike,
-    torque_constant: ArrayLike,
-    internal_resistance: ArrayLike,
-    gear_ratio: ArrayLike,
-    gearhead_efficiency: ArrayLike,
-    screw_lead: ArrayLike,
-    screw_efficiency: ArrayLike,
-) -> ComfortPowerRationalCoefficientsResult:
-    """E[a²] and E_P as rational functions of the electrical damping c.
-
-    E[a²] = Σ a_num_i c^i / Σ a_den_i c^i (m²/s⁴), E_P = Σ p_num_i c^i / Σ p_den_i c^i
-    (W): a design grid over (k, c) is then a matrix product with the powers of c.
-
-    Parameters
-    ----------
-    spring_constant : array_like
-        spring constant k, N/m
-    sprung_mass : array_like
-        sprung mass m, kg
-    inherent_damping : array_like
-        inherent viscous damping c_f, N·s/m
-    inertance : array_like
-        inertance of the damper m', kg
-    speed : array_like
-        vehicle speed V, m/s
-    road_roughness : array_like
-        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
-    footprint : array_like
-        tire footprint length W, m
-    back_emf_constant : array_like
-        back-EMF coefficient k_e, V·s/rad
-    torque_constant : array_like
-        torque constant k_t, N·m/A
-    internal_resistance : array_like
-        internal resistance of the DC motor R_int, Ω
-    gear_ratio : array_like
-        gear ratio of the gearhead k_g, 1
-    gearhead_efficiency : array_like
-        efficiency of the gearhead η_g, 1
-    screw_lead : array_like
-        lead of the ball screw l, m/rev
-    screw_efficiency : array_like
-        efficiency of the ball screw η_b, 1
-
-    Returns
-    -------
-    ComfortPowerRationalCoefficientsResult
-        Named tuple of arrays:
-        ``a_num_0``: E[a²] numerator, c^0 coefficient
-        ``a_num_1``: E[a²] numerator, c^1 coefficient
-        ``a_num_2``: E[a²] numerator, c^2 coefficient
-        ``a_num_3``: E[a²] numerator, c^3 coefficient
-        ``a_num_4``: E[a²] numerator, c^4 coefficient
-        ``a_den_0``: E[a²] denominator, c^0 coefficient
-        ``a_den_1``: E[a²] denominator, c^1 coefficient
-        ``a_den_2``: E[a²] denominator, c^2 coefficient
-        ``a_den_3``: E[a²] denominator, c^3 coefficient
-        ``a_den_4``: E[a²] denominator, c^4 coefficient
-        ``p_num_0``: E_P numerator, c^0 coefficient
-        ``p_num_1``: E_P numerator, c^1 coefficient
-        ``p_num_2``: E_P numerator, c^2 coefficient
-        ``p_num_3``: E_P numerator, c^3 coefficient
-        ``p_den_0``: E_P denominator, c^0 coefficient
-        ``p_den_1``: E_P denominator, c^1 coefficient
-        ``p_den_2``: E_P denominator, c^2 coefficient
-    """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    road_roughness = numpy.asarray(road_roughness, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, sprung_mass.shape,
-                                    inherent_damping.shape, inertance.shape, speed.shape,
-                                    road_roughness.shape, footprint.shape, back_emf_constant.shape,
-                                    torque_constant.shape, internal_resistance.shape,
-                                    gear_ratio.shape, gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
+def _comfort_power_rational_coefficients_block(spring_constant, sprung_mass, inherent_damping,
+                                               inertance, speed, road_roughness, footprint,
+                                               back_emf_constant, torque_constant,
+                                               internal_resistance, gear_ratio, gearhead_efficiency,
+                                               screw_lead, screw_efficiency):
+    """One block of :func:`comfort_power_rational_coefficients`: arrays that broadcast in, the
+    outputs out."""
     _x0 = inertance**4
     _x1 = _x0*road_roughness
     _x2 = numpy.pi**7*speed**6
@@ -1202,168 +1097,230 @@ def comfort_power_rational_coefficients(
     _x412 = 4000*_x411
     _x413 = 2000*_x411
     _x414 = 5000*_x409
-    return ComfortPowerRationalCoefficientsResult(
-        as_output((-_x100*_x101 - _x102*_x103 - _x107*_x26 - 629246703001052812500*_x108*_x128
-                   - 303128021751291000000*_x109*_x46 - 2891583111840000000*_x109*_x9 - _x11*_x5
-                   - _x110*_x111 - _x112*_x134 - _x113*_x135 - _x113*_x95 - _x114*_x61 - _x114*_x99
-                   - 363594298748051250000*_x115*_x63 - _x117*_x22 - _x118*_x26
-                   - 12632787961153222500*_x119*_x63 - _x12*_x55*_x66 - _x120*_x22 - _x121*_x61
-                   - _x121*_x99 - _x122*_x123 - _x124*inherent_damping - _x126*_x127
-                   - 371252162968582500000*_x128*_x96 - _x13*inherent_damping - _x130*_x67
-                   - _x131*_x26 - _x133*_x26 - _x135*_x97 - _x136*_x137 - _x138*_x139 - _x140*_x26
-                   - _x141*_x142 - _x15*_x5 - _x19*_x20 - _x20*_x42 - _x21*inherent_damping
-                   - _x22*_x25 - _x22*_x52 - _x22*_x57
-                   + 2359795242482928624000*_x23*_x7*_x8*footprint*inherent_damping*road_roughness
-                   *spring_constant*sprung_mass - _x26*_x27
-                   + 12670393394201515500000*_x26*_x43*_x44*_x45*inertance*road_roughness
-                   *spring_constant*sprung_mass - _x26*_x53 - _x26*_x69
-                   + 455598636195225600000*_x26*_x7*_x8*footprint*inertance*road_roughness
-                   *spring_constant*sprung_mass - _x26*_x70 - _x28*_x30 - _x28*_x80 - _x28*_x89
-                   - _x30*_x40 - _x31*_x33 - _x33*_x90 - _x36*_x37 - _x38*_x39
-                   - _x4*inherent_damping - _x40*_x80 - _x40*_x89
-                   + 23181886568392200000000*_x43*_x44*_x45*_x54*inertance*inherent_damping
-                   *road_roughness*spring_constant
-                   + 569498295244032000000*_x43*_x44*_x45*_x59*inertance*inherent_damping
-                   *road_roughness*sprung_mass - _x48*_x5 - _x49*_x5
-                   + 10941750495202560000000*_x54*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness*spring_constant - 122991728963400000*_x56*_x63
-                   + 14429294514165156000*_x59*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness*sprung_mass
-                   + 15837991742751894375000*_x59*_x73*_x74*_x75*inertance*inherent_damping
-                   *road_roughness*sprung_mass - _x61*_x62 - _x62*_x99 - _x64*inherent_damping
-                   - _x65*_x67 - _x78*inherent_damping - _x82*inherent_damping
-                   - _x85*inherent_damping - _x87*inherent_damping - _x92*_x93
-                   - _x94*inherent_damping - _x95*_x97), _shape, float),
-        as_output((-_x100*_x51 - _x100*_x56 - 1205259262633510868520*_x101*spring_constant
-                   - 73775589316808392728000*_x102
-                   - 1779621767126874950400000*_x106*inherent_damping
-                   - 16412625742803840000000*_x110 - _x112*_x159 - 629246703001052812500*_x115*_x59
-                   - _x116*_x136 - 303128021751291000000*_x119*_x59 - _x12*_x50*_x54 - _x122*_x151
-                   - _x122*_x163 - _x123*_x152 - _x124 - _x125*_x127
-                   - 25877239921154054400000000*_x126 - 742504325937165000000*_x128*_x145
-                   - 742504325937165000000*_x129*_x160 - _x13 - _x130*_x50
-                   - 69257357776802872380000*_x137*spring_constant - 1685781821607739416000000*_x138
-                   - 34772829852588300000000*_x141 - _x143*_x28 - _x143*_x40 - _x144*_x26
-                   - _x146*_x147 - _x146*_x161 - _x147*_x155 - _x148*_x159 - _x149*_x150
-                   - _x149*_x162 - _x150*_x156 - 9802066202280000000*_x153*spring_constant
-                   - _x155*_x161 - _x156*_x162 - _x157*_x28 - _x157*_x40
-                   - 57954716420980500000000*_x158*_x79
-                   - 1006794724801684500000*_x164*spring_constant - _x18*_x20
-                   - 30593580572802428121600*_x19 - _x20*_x41 - _x21
-                   + 2359795242482928624000*_x23*_x7*_x8*footprint*road_roughness*spring_constant
-                   *sprung_mass - _x35*_x37 - 1779621767126874950400000*_x36 - _x39*sprung_mass
-                   - _x4 - 30593580572802428121600*_x42
-                   + 23181886568392200000000*_x43*_x44*_x45*_x54*inertance*road_roughness
-                   *spring_constant
-                   + 569498295244032000000*_x43*_x44*_x45*_x59*inertance*road_roughness*sprung_mass
-                   + 25340786788403031000000*_x43*_x44*_x45*inertance*inherent_damping
-                   *road_roughness*spring_constant*sprung_mass - _x50*_x65
-                   + 10941750495202560000000*_x54*_x7*_x8*footprint*inertance*road_roughness
-                   *spring_constant
-                   + 14429294514165156000*_x59*_x7*_x8*footprint*inertance*road_roughness
-                   *sprung_mass
-                   + 15837991742751894375000*_x59*_x73*_x74*_x75*inertance*road_roughness
-                   *sprung_mass - _x64 - 1404818184673116180000000*_x67*_x79
-                   - 16169968590276124800*_x68*inherent_damping
-                   + 911197272390451200000*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness*spring_constant*sprung_mass - _x78 - _x82 - _x85 - _x87
-                   - _x91*_x93 - 25877239921154054400000000*_x92 - _x94), _shape, float),
-        as_output((-73775589316808392728000*_x101 - _x103*_x51 - _x107 - _x111*_x56 - _x112*_x167
-                   - _x112*_x171 - _x116*_x139 - _x118 - _x119*_x142 - _x131 - _x133 - _x134*_x14
-                   - _x134*_x6 - _x135*_x154 - _x135*_x168 - 1685781821607739416000000*_x137 - _x140
-                   - _x144*inherent_damping - _x148*_x167 - _x148*_x171 - _x151*_x158
-                   - 16412625742803840000000*_x153 - _x154*_x95 - _x158*_x163 - _x159*_x160
-                   - _x159*_x165 - _x160*_x166 - _x160*_x170 - 34772829852588300000000*_x164
-                   - _x165*_x166 - _x165*_x170 - _x168*_x95 - 28977358210490250000000*_x169*_x6*_x76
-                   - _x27
-                   + 12670393394201515500000*_x43*_x44*_x45*inertance*road_roughness*spring_constant
-                   *sprung_mass - _x53 - _x69
-                   + 455598636195225600000*_x7*_x8*footprint*inertance*road_roughness
-                   *spring_constant*sprung_mass - _x70), _shape, float),
-        as_output((-_x117 - _x120 - _x14*_x80 - _x143*_x160 - _x143*_x165 - _x157*_x160
-                   - _x157*_x165 - _x172*_x29 - _x172*_x88 - _x173*_x31 - _x173*_x90 - _x174*_x29
-                   - _x174*_x88 - _x25 - _x52 - _x57 - _x6*_x80), _shape, float),
-        as_output(-_x11 - _x15 - _x48 - _x49, _shape, float),
-        as_output((-_x108*_x244 - _x108*_x304 - _x108*_x333 - _x108*_x342 - _x177*inherent_damping
-                   - _x180*_x22 - _x182*inherent_damping - _x183*inherent_damping
-                   - _x184*inherent_damping - _x185*_x22 - 118054507418780625000000*_x187*_x237
-                   - _x189*_x5 - _x190*_x5 - _x192*inherent_damping - _x195*inherent_damping
-                   - _x197*_x96 - _x198*inherent_damping - _x200*_x26 - _x202*inherent_damping
-                   - _x204*_x26 - _x205*inherent_damping - _x206*_x26 - _x207*_x26
-                   - _x209*inherent_damping - _x210*_x212 - _x210*_x288 - _x210*_x296 - _x212*_x32
-                   - _x213*_x214 - _x214*_x253 - _x214*_x289 - _x214*_x297 - _x215*_x217
-                   - _x215*_x255 - _x215*_x291 - _x215*_x299 - _x217*_x218 - _x218*_x255
-                   - _x218*_x291 - _x218*_x299 - _x219*inherent_damping - _x22*_x220 - _x22*_x224
-                   - _x22*_x276 - _x22*_x280 - _x22*_x311 - _x22*_x315 - _x22*_x317 - _x22*_x321
-                   - _x222*_x26 - _x223*_x26 - 270076356000000000*_x226*_x237
-                   - _x228*inherent_damping - _x230*inherent_damping - _x231*_x233 - _x231*_x282
-                   - _x231*_x323 - _x231*_x326 - _x233*_x238 - _x234*_x236 - _x236*_x283
-                   - _x236*_x324 - _x236*_x327 - 2849267112118700625000*_x237*_x260
-                   - 39933871431300000000*_x237*_x268 - _x238*_x282 - _x238*_x323 - _x238*_x326
-                   - _x240*_x250 - _x240*_x96 - _x242*_x26 - _x244*_x66 - _x245*_x247 - _x245*_x308
-                   - _x245*_x336 - _x245*_x345 - _x247*_x249 - _x248*_x26 - _x249*_x308
-                   - _x249*_x336 - _x249*_x345 - _x250*_x329 - _x250*_x339 - _x251*_x252
-                   - _x252*_x286 - _x252*_x294 - _x257*inherent_damping - _x26*_x278 - _x26*_x279
-                   - _x26*_x302 - _x26*_x309 - _x26*_x313 - _x26*_x314 - _x26*_x319 - _x26*_x320
-                   - _x26*_x331 - _x26*_x337 - _x26*_x341 - _x26*_x346 - _x262*_x5
-                   - _x264*inherent_damping - _x265*inherent_damping - _x266*_x5 - _x270*_x5
-                   - _x272*inherent_damping - _x273*inherent_damping - _x274*_x5
-                   - _x285*inherent_damping - _x288*_x32 - _x292*inherent_damping
-                   - _x293*inherent_damping - _x296*_x32 - _x300*inherent_damping - _x304*_x66
-                   - _x305*_x306 - _x306*_x334 - _x306*_x343 - _x329*_x96 - _x333*_x66 - _x339*_x96
-                   - _x342*_x66), _shape, float),
-        as_output((-_x104*_x233 - _x104*_x282 - _x104*_x323 - _x104*_x326 - _x108*_x196
-                   - _x108*_x361 - _x108*_x372 - _x108*_x383 - _x108*_x388 - _x16*_x217 - _x177
-                   - 4720618207150312500000000*_x178*_x235 - _x182 - _x183 - _x184 - _x192
-                   - _x193*_x347*sprung_mass - _x194*_x347 - _x195 - _x196*_x66 - _x198 - _x202
-                   - _x205 - _x209 - _x210*_x350 - _x210*_x373 - _x210*_x375 - _x215*_x351
-                   - _x215*_x367 - _x215*_x374 - _x215*_x376 - _x217*_x58 - _x218*_x351
-                   - _x218*_x367 - _x218*_x374 - _x218*_x376 - _x219 - _x228 - _x230 - _x231*_x355
-                   - _x231*_x370 - _x231*_x380 - _x231*_x385 - _x232*_x245 - _x232*_x249
-                   - _x233*_x98 - _x234*_x360 - 540152712000000000*_x235*_x281
-                   - 5698534224237401250000*_x235*_x322 - 79867742862600000000*_x235*_x325
-                   - 236109014837561250000000*_x235*_x352 - _x238*_x355 - _x238*_x370 - _x238*_x380
-                   - _x238*_x385 - _x243*_x364 - _x243*_x365 - _x245*_x377 - _x245*_x389
-                   - _x245*_x390 - _x249*_x377 - _x249*_x389 - _x249*_x390 - _x250*_x356
-                   - _x250*_x381 - _x250*_x386 - _x251*_x366 - _x254*_x368 - _x254*_x369 - _x257
-                   - _x26*_x349 - _x264 - _x265 - _x272 - _x273 - _x282*_x98 - _x283*_x360 - _x285
-                   - _x286*_x366 - _x290*_x368 - _x290*_x369 - _x292 - _x293 - _x294*_x366
-                   - _x295*_x364 - _x295*_x365 - _x298*_x368 - _x298*_x369 - _x300 - _x303*_x364
-                   - _x303*_x365 - _x305*_x378 - _x32*_x350 - _x32*_x373 - _x32*_x375 - _x323*_x98
-                   - _x324*_x360 - _x326*_x98 - _x327*_x360 - _x332*_x364 - _x332*_x365
-                   - _x334*_x378 - _x343*_x378 - _x348*_x96 - _x353*_x354 - _x353*_x363
-                   - _x354*_x379 - _x354*_x384 - _x356*_x96 - _x357*_x358 - _x357*_x371
-                   - _x357*_x382 - _x357*_x387 - _x361*_x66 - _x363*_x379 - _x363*_x384 - _x372*_x66
-                   - _x381*_x96 - _x383*_x66 - _x386*_x96 - _x388*_x66), _shape, float),
-        as_output((-_x108*_x232 - _x108*_x377 - _x108*_x389 - _x108*_x390 - _x145*_x348
-                   - _x145*_x356 - _x145*_x381 - _x145*_x386 - _x197*inertance - _x200 - _x204
-                   - _x206 - _x207 - _x222 - _x223 - _x232*_x66 - _x235*_x358 - _x235*_x371
-                   - _x235*_x382 - _x235*_x387 - _x239*_x359 - _x239*_x362 - _x242 - _x246*_x393
-                   - _x246*_x394 - _x248 - _x250*_x392 - _x250*_x395 - _x250*_x396 - _x278 - _x279
-                   - _x302 - _x307*_x393 - _x307*_x394 - _x309 - _x313 - _x314 - _x319 - _x320
-                   - _x328*_x359 - _x328*_x362 - _x331 - _x335*_x393 - _x335*_x394 - _x337
-                   - _x338*_x359 - _x338*_x362 - _x341 - _x344*_x393 - _x344*_x394 - _x346
-                   - _x349*inherent_damping - _x356*_x38 - _x361*_x391 - _x372*_x391 - _x377*_x66
-                   - _x38*_x381 - _x38*_x386 - _x383*_x391 - _x388*_x391 - _x389*_x66 - _x390*_x66
-                   - _x392*_x96 - _x395*_x96 - _x396*_x96), _shape, float),
-        as_output((-_x145*_x350 - _x145*_x373 - _x145*_x375 - _x169*_x211 - _x169*_x287
-                   - _x169*_x295 - _x180 - _x185 - _x211*_x397 - _x213*_x391 - _x220 - _x224
-                   - _x253*_x391 - _x276 - _x280 - _x287*_x397 - _x289*_x391 - _x295*_x397
-                   - _x297*_x391 - _x311 - _x315 - _x317 - _x321 - _x350*_x38 - _x373*_x38
-                   - _x375*_x38), _shape, float),
-        as_output(-_x189 - _x190 - _x262 - _x266 - _x270 - _x274, _shape, float),
-        as_output(0, _shape, float),
-        as_output(20*_x225*_x402*_x403 + 16*_x398*_x402*_x45, _shape, float),
-        as_output((-5*_x258*_x403*_x404*footprint - _x398*_x405
-                   + 16*_x399*_x400*_x44*_x45*_x54*back_emf_constant*road_roughness
-                   *torque_constant), _shape, float),
-        as_output(-_x405*_x44*_x55, _shape, float),
-        as_output((_x108*_x413 + _x145*_x408 + _x235*_x412 + _x250*_x410 + _x38*_x408 + _x410*_x96
-                   + _x413*_x66), _shape, float),
-        as_output((_x145*_x414 + _x169*_x407 + _x23*_x413 + _x38*_x414 + _x391*_x412 + _x397*_x407
-                   + _x413*_x54), _shape, float),
-        as_output(_x410*inertance + _x410*sprung_mass, _shape, float),
+    return (
+        (-_x100*_x101 - _x102*_x103 - _x107*_x26 - 629246703001052812500*_x108*_x128
+         - 303128021751291000000*_x109*_x46 - 2891583111840000000*_x109*_x9 - _x11*_x5 - _x110*_x111
+         - _x112*_x134 - _x113*_x135 - _x113*_x95 - _x114*_x61 - _x114*_x99
+         - 363594298748051250000*_x115*_x63 - _x117*_x22 - _x118*_x26
+         - 12632787961153222500*_x119*_x63 - _x12*_x55*_x66 - _x120*_x22 - _x121*_x61 - _x121*_x99
+         - _x122*_x123 - _x124*inherent_damping - _x126*_x127 - 371252162968582500000*_x128*_x96
+         - _x13*inherent_damping - _x130*_x67 - _x131*_x26 - _x133*_x26 - _x135*_x97 - _x136*_x137
+         - _x138*_x139 - _x140*_x26 - _x141*_x142 - _x15*_x5 - _x19*_x20 - _x20*_x42
+         - _x21*inherent_damping - _x22*_x25 - _x22*_x52 - _x22*_x57
+         + 2359795242482928624000*_x23*_x7*_x8*footprint*inherent_damping*road_roughness
+         *spring_constant*sprung_mass - _x26*_x27
+         + 12670393394201515500000*_x26*_x43*_x44*_x45*inertance*road_roughness*spring_constant
+         *sprung_mass - _x26*_x53 - _x26*_x69
+         + 455598636195225600000*_x26*_x7*_x8*footprint*inertance*road_roughness*spring_constant
+         *sprung_mass - _x26*_x70 - _x28*_x30 - _x28*_x80 - _x28*_x89 - _x30*_x40 - _x31*_x33
+         - _x33*_x90 - _x36*_x37 - _x38*_x39 - _x4*inherent_damping - _x40*_x80 - _x40*_x89
+         + 23181886568392200000000*_x43*_x44*_x45*_x54*inertance*inherent_damping*road_roughness
+         *spring_constant
+         + 569498295244032000000*_x43*_x44*_x45*_x59*inertance*inherent_damping*road_roughness
+         *sprung_mass - _x48*_x5 - _x49*_x5
+         + 10941750495202560000000*_x54*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         *spring_constant - 122991728963400000*_x56*_x63
+         + 14429294514165156000*_x59*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         *sprung_mass
+         + 15837991742751894375000*_x59*_x73*_x74*_x75*inertance*inherent_damping*road_roughness
+         *sprung_mass - _x61*_x62 - _x62*_x99 - _x64*inherent_damping - _x65*_x67
+         - _x78*inherent_damping - _x82*inherent_damping - _x85*inherent_damping
+         - _x87*inherent_damping - _x92*_x93 - _x94*inherent_damping - _x95*_x97),
+        (-_x100*_x51 - _x100*_x56 - 1205259262633510868520*_x101*spring_constant
+         - 73775589316808392728000*_x102 - 1779621767126874950400000*_x106*inherent_damping
+         - 16412625742803840000000*_x110 - _x112*_x159 - 629246703001052812500*_x115*_x59
+         - _x116*_x136 - 303128021751291000000*_x119*_x59 - _x12*_x50*_x54 - _x122*_x151
+         - _x122*_x163 - _x123*_x152 - _x124 - _x125*_x127 - 25877239921154054400000000*_x126
+         - 742504325937165000000*_x128*_x145 - 742504325937165000000*_x129*_x160 - _x13 - _x130*_x50
+         - 69257357776802872380000*_x137*spring_constant - 1685781821607739416000000*_x138
+         - 34772829852588300000000*_x141 - _x143*_x28 - _x143*_x40 - _x144*_x26 - _x146*_x147
+         - _x146*_x161 - _x147*_x155 - _x148*_x159 - _x149*_x150 - _x149*_x162 - _x150*_x156
+         - 9802066202280000000*_x153*spring_constant - _x155*_x161 - _x156*_x162 - _x157*_x28
+         - _x157*_x40 - 57954716420980500000000*_x158*_x79
+         - 1006794724801684500000*_x164*spring_constant - _x18*_x20 - 30593580572802428121600*_x19
+         - _x20*_x41 - _x21
+         + 2359795242482928624000*_x23*_x7*_x8*footprint*road_roughness*spring_constant*sprung_mass
+         - _x35*_x37 - 1779621767126874950400000*_x36 - _x39*sprung_mass - _x4
+         - 30593580572802428121600*_x42
+         + 23181886568392200000000*_x43*_x44*_x45*_x54*inertance*road_roughness*spring_constant
+         + 569498295244032000000*_x43*_x44*_x45*_x59*inertance*road_roughness*sprung_mass
+         + 25340786788403031000000*_x43*_x44*_x45*inertance*inherent_damping*road_roughness
+         *spring_constant*sprung_mass - _x50*_x65
+         + 10941750495202560000000*_x54*_x7*_x8*footprint*inertance*road_roughness*spring_constant
+         + 14429294514165156000*_x59*_x7*_x8*footprint*inertance*road_roughness*sprung_mass
+         + 15837991742751894375000*_x59*_x73*_x74*_x75*inertance*road_roughness*sprung_mass - _x64
+         - 1404818184673116180000000*_x67*_x79 - 16169968590276124800*_x68*inherent_damping
+         + 911197272390451200000*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         *spring_constant*sprung_mass - _x78 - _x82 - _x85 - _x87 - _x91*_x93
+         - 25877239921154054400000000*_x92 - _x94),
+        (-73775589316808392728000*_x101 - _x103*_x51 - _x107 - _x111*_x56 - _x112*_x167
+         - _x112*_x171 - _x116*_x139 - _x118 - _x119*_x142 - _x131 - _x133 - _x134*_x14 - _x134*_x6
+         - _x135*_x154 - _x135*_x168 - 1685781821607739416000000*_x137 - _x140
+         - _x144*inherent_damping - _x148*_x167 - _x148*_x171 - _x151*_x158
+         - 16412625742803840000000*_x153 - _x154*_x95 - _x158*_x163 - _x159*_x160 - _x159*_x165
+         - _x160*_x166 - _x160*_x170 - 34772829852588300000000*_x164 - _x165*_x166 - _x165*_x170
+         - _x168*_x95 - 28977358210490250000000*_x169*_x6*_x76 - _x27
+         + 12670393394201515500000*_x43*_x44*_x45*inertance*road_roughness*spring_constant
+         *sprung_mass - _x53 - _x69
+         + 455598636195225600000*_x7*_x8*footprint*inertance*road_roughness*spring_constant
+         *sprung_mass - _x70),
+        (-_x117 - _x120 - _x14*_x80 - _x143*_x160 - _x143*_x165 - _x157*_x160 - _x157*_x165
+         - _x172*_x29 - _x172*_x88 - _x173*_x31 - _x173*_x90 - _x174*_x29 - _x174*_x88 - _x25 - _x52
+         - _x57 - _x6*_x80),
+        -_x11 - _x15 - _x48 - _x49,
+        (-_x108*_x244 - _x108*_x304 - _x108*_x333 - _x108*_x342 - _x177*inherent_damping
+         - _x180*_x22 - _x182*inherent_damping - _x183*inherent_damping - _x184*inherent_damping
+         - _x185*_x22 - 118054507418780625000000*_x187*_x237 - _x189*_x5 - _x190*_x5
+         - _x192*inherent_damping - _x195*inherent_damping - _x197*_x96 - _x198*inherent_damping
+         - _x200*_x26 - _x202*inherent_damping - _x204*_x26 - _x205*inherent_damping - _x206*_x26
+         - _x207*_x26 - _x209*inherent_damping - _x210*_x212 - _x210*_x288 - _x210*_x296
+         - _x212*_x32 - _x213*_x214 - _x214*_x253 - _x214*_x289 - _x214*_x297 - _x215*_x217
+         - _x215*_x255 - _x215*_x291 - _x215*_x299 - _x217*_x218 - _x218*_x255 - _x218*_x291
+         - _x218*_x299 - _x219*inherent_damping - _x22*_x220 - _x22*_x224 - _x22*_x276 - _x22*_x280
+         - _x22*_x311 - _x22*_x315 - _x22*_x317 - _x22*_x321 - _x222*_x26 - _x223*_x26
+         - 270076356000000000*_x226*_x237 - _x228*inherent_damping - _x230*inherent_damping
+         - _x231*_x233 - _x231*_x282 - _x231*_x323 - _x231*_x326 - _x233*_x238 - _x234*_x236
+         - _x236*_x283 - _x236*_x324 - _x236*_x327 - 2849267112118700625000*_x237*_x260
+         - 39933871431300000000*_x237*_x268 - _x238*_x282 - _x238*_x323 - _x238*_x326 - _x240*_x250
+         - _x240*_x96 - _x242*_x26 - _x244*_x66 - _x245*_x247 - _x245*_x308 - _x245*_x336
+         - _x245*_x345 - _x247*_x249 - _x248*_x26 - _x249*_x308 - _x249*_x336 - _x249*_x345
+         - _x250*_x329 - _x250*_x339 - _x251*_x252 - _x252*_x286 - _x252*_x294
+         - _x257*inherent_damping - _x26*_x278 - _x26*_x279 - _x26*_x302 - _x26*_x309 - _x26*_x313
+         - _x26*_x314 - _x26*_x319 - _x26*_x320 - _x26*_x331 - _x26*_x337 - _x26*_x341 - _x26*_x346
+         - _x262*_x5 - _x264*inherent_damping - _x265*inherent_damping - _x266*_x5 - _x270*_x5
+         - _x272*inherent_damping - _x273*inherent_damping - _x274*_x5 - _x285*inherent_damping
+         - _x288*_x32 - _x292*inherent_damping - _x293*inherent_damping - _x296*_x32
+         - _x300*inherent_damping - _x304*_x66 - _x305*_x306 - _x306*_x334 - _x306*_x343
+         - _x329*_x96 - _x333*_x66 - _x339*_x96 - _x342*_x66),
+        (-_x104*_x233 - _x104*_x282 - _x104*_x323 - _x104*_x326 - _x108*_x196 - _x108*_x361
+         - _x108*_x372 - _x108*_x383 - _x108*_x388 - _x16*_x217 - _x177
+         - 4720618207150312500000000*_x178*_x235 - _x182 - _x183 - _x184 - _x192
+         - _x193*_x347*sprung_mass - _x194*_x347 - _x195 - _x196*_x66 - _x198 - _x202 - _x205
+         - _x209 - _x210*_x350 - _x210*_x373 - _x210*_x375 - _x215*_x351 - _x215*_x367 - _x215*_x374
+         - _x215*_x376 - _x217*_x58 - _x218*_x351 - _x218*_x367 - _x218*_x374 - _x218*_x376 - _x219
+         - _x228 - _x230 - _x231*_x355 - _x231*_x370 - _x231*_x380 - _x231*_x385 - _x232*_x245
+         - _x232*_x249 - _x233*_x98 - _x234*_x360 - 540152712000000000*_x235*_x281
+         - 5698534224237401250000*_x235*_x322 - 79867742862600000000*_x235*_x325
+         - 236109014837561250000000*_x235*_x352 - _x238*_x355 - _x238*_x370 - _x238*_x380
+         - _x238*_x385 - _x243*_x364 - _x243*_x365 - _x245*_x377 - _x245*_x389 - _x245*_x390
+         - _x249*_x377 - _x249*_x389 - _x249*_x390 - _x250*_x356 - _x250*_x381 - _x250*_x386
+         - _x251*_x366 - _x254*_x368 - _x254*_x369 - _x257 - _x26*_x349 - _x264 - _x265 - _x272
+         - _x273 - _x282*_x98 - _x283*_x360 - _x285 - _x286*_x366 - _x290*_x368 - _x290*_x369
+         - _x292 - _x293 - _x294*_x366 - _x295*_x364 - _x295*_x365 - _x298*_x368 - _x298*_x369
+         - _x300 - _x303*_x364 - _x303*_x365 - _x305*_x378 - _x32*_x350 - _x32*_x373 - _x32*_x375
+         - _x323*_x98 - _x324*_x360 - _x326*_x98 - _x327*_x360 - _x332*_x364 - _x332*_x365
+         - _x334*_x378 - _x343*_x378 - _x348*_x96 - _x353*_x354 - _x353*_x363 - _x354*_x379
+         - _x354*_x384 - _x356*_x96 - _x357*_x358 - _x357*_x371 - _x357*_x382 - _x357*_x387
+         - _x361*_x66 - _x363*_x379 - _x363*_x384 - _x372*_x66 - _x381*_x96 - _x383*_x66
+         - _x386*_x96 - _x388*_x66),
+        (-_x108*_x232 - _x108*_x377 - _x108*_x389 - _x108*_x390 - _x145*_x348 - _x145*_x356
+         - _x145*_x381 - _x145*_x386 - _x197*inertance - _x200 - _x204 - _x206 - _x207 - _x222
+         - _x223 - _x232*_x66 - _x235*_x358 - _x235*_x371 - _x235*_x382 - _x235*_x387 - _x239*_x359
+         - _x239*_x362 - _x242 - _x246*_x393 - _x246*_x394 - _x248 - _x250*_x392 - _x250*_x395
+         - _x250*_x396 - _x278 - _x279 - _x302 - _x307*_x393 - _x307*_x394 - _x309 - _x313 - _x314
+         - _x319 - _x320 - _x328*_x359 - _x328*_x362 - _x331 - _x335*_x393 - _x335*_x394 - _x337
+         - _x338*_x359 - _x338*_x362 - _x341 - _x344*_x393 - _x344*_x394 - _x346
+         - _x349*inherent_damping - _x356*_x38 - _x361*_x391 - _x372*_x391 - _x377*_x66 - _x38*_x381
+         - _x38*_x386 - _x383*_x391 - _x388*_x391 - _x389*_x66 - _x390*_x66 - _x392*_x96
+         - _x395*_x96 - _x396*_x96),
+        (-_x145*_x350 - _x145*_x373 - _x145*_x375 - _x169*_x211 - _x169*_x287 - _x169*_x295 - _x180
+         - _x185 - _x211*_x397 - _x213*_x391 - _x220 - _x224 - _x253*_x391 - _x276 - _x280
+         - _x287*_x397 - _x289*_x391 - _x295*_x397 - _x297*_x391 - _x311 - _x315 - _x317 - _x321
+         - _x350*_x38 - _x373*_x38 - _x375*_x38),
+        -_x189 - _x190 - _x262 - _x266 - _x270 - _x274,
+        0,
+        20*_x225*_x402*_x403 + 16*_x398*_x402*_x45,
+        (-5*_x258*_x403*_x404*footprint - _x398*_x405
+         + 16*_x399*_x400*_x44*_x45*_x54*back_emf_constant*road_roughness*torque_constant),
+        -_x405*_x44*_x55,
+        (_x108*_x413 + _x145*_x408 + _x235*_x412 + _x250*_x410 + _x38*_x408 + _x410*_x96
+         + _x413*_x66),
+        (_x145*_x414 + _x169*_x407 + _x23*_x413 + _x38*_x414 + _x391*_x412 + _x397*_x407
+         + _x413*_x54),
+        _x410*inertance + _x410*sprung_mass,
     )
+
+
+def comfort_power_rational_coefficients(
+    *,
+    spring_constant: ArrayLike,
+    sprung_mass: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    speed: ArrayLike,
+    road_roughness: ArrayLike,
+    footprint: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> ComfortPowerRationalCoefficientsResult:
+    """E[a²] and E_P as rational functions of the electrical damping c.
+
+    E[a²] = Σ a_num_i c^i / Σ a_den_i c^i (m²/s⁴), E_P = Σ p_num_i c^i / Σ p_den_i c^i
+    (W): a design grid over (k, c) is then a matrix product with the powers of c.
+
+    Parameters
+    ----------
+    spring_constant : array_like
+        spring constant k, N/m
+    sprung_mass : array_like
+        sprung mass m, kg
+    inherent_damping : array_like
+        inherent viscous damping c_f, N·s/m
+    inertance : array_like
+        inertance of the damper m', kg
+    speed : array_like
+        vehicle speed V, m/s
+    road_roughness : array_like
+        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
+    footprint : array_like
+        tire footprint length W, m
+    back_emf_constant : array_like
+        back-EMF coefficient k_e, V·s/rad
+    torque_constant : array_like
+        torque constant k_t, N·m/A
+    internal_resistance : array_like
+        internal resistance of the DC motor R_int, Ω
+    gear_ratio : array_like
+        gear ratio of the gearhead k_g, 1
+    gearhead_efficiency : array_like
+        efficiency of the gearhead η_g, 1
+    screw_lead : array_like
+        lead of the ball screw l, m/rev
+    screw_efficiency : array_like
+        efficiency of the ball screw η_b, 1
+
+    Returns
+    -------
+    ComfortPowerRationalCoefficientsResult
+        Named tuple of arrays:
+        ``a_num_0``: E[a²] numerator, c^0 coefficient
+        ``a_num_1``: E[a²] numerator, c^1 coefficient
+        ``a_num_2``: E[a²] numerator, c^2 coefficient
+        ``a_num_3``: E[a²] numerator, c^3 coefficient
+        ``a_num_4``: E[a²] numerator, c^4 coefficient
+        ``a_den_0``: E[a²] denominator, c^0 coefficient
+        ``a_den_1``: E[a²] denominator, c^1 coefficient
+        ``a_den_2``: E[a²] denominator, c^2 coefficient
+        ``a_den_3``: E[a²] denominator, c^3 coefficient
+        ``a_den_4``: E[a²] denominator, c^4 coefficient
+        ``p_num_0``: E_P numerator, c^0 coefficient
+        ``p_num_1``: E_P numerator, c^1 coefficient
+        ``p_num_2``: E_P numerator, c^2 coefficient
+        ``p_num_3``: E_P numerator, c^3 coefficient
+        ``p_den_0``: E_P denominator, c^0 coefficient
+        ``p_den_1``: E_P denominator, c^1 coefficient
+        ``p_den_2``: E_P denominator, c^2 coefficient
+    """
+    _args = (spring_constant, sprung_mass, inherent_damping, inertance, speed, road_roughness,
+             footprint, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency,)
+    return ComfortPowerRationalCoefficientsResult(*evaluate(
+        _comfort_power_rational_coefficients_block, _args, float, 17))
 
 
 comfort_power_rational_coefficients.arg_names = ("spring_constant", "sprung_mass",
@@ -1424,120 +1381,12 @@ class ComfortPowerBivariateCoefficientsResult(NamedTuple):
     p_den_2_0: numpy.ndarray
 
 
-def comfort_power_bivariate_coefficients(
-    *,
-    sprung_mass: ArrayLike,
-    inherent_damping: ArrayLike,
-    inertance: ArrayLike,
-    speed: ArrayLike,
-    road_roughness: ArrayLike,
-    footprint: ArrayLike,
-    back_emf_constant: ArrayLike,
-    torque_constant: ArrayLike,
-    internal_resistance: ArrayLike,
-    gear_ratio: ArrayLike,
-    gearhead_efficiency: ArrayLike,
-    screw_lead: ArrayLike,
-    screw_efficiency: ArrayLike,
-) -> ComfortPowerBivariateCoefficientsResult:
-    """E[a²] and E_P as rational functions of c with coefficients polynomial in k.
-
-    The coefficients of comfort_power_rational_coefficients expanded in powers of k
-    (BIVARIATE_DEGREES gives the k-degree of each c^i coefficient): a (k, c) grid is
-    then powers(k) · table · powers(c).
-
-    Parameters
-    ----------
-    sprung_mass : array_like
-        sprung mass m, kg
-    inherent_damping : array_like
-        inherent viscous damping c_f, N·s/m
-    inertance : array_like
-        inertance of the damper m', kg
-    speed : array_like
-        vehicle speed V, m/s
-    road_roughness : array_like
-        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
-    footprint : array_like
-        tire footprint length W, m
-    back_emf_constant : array_like
-        back-EMF coefficient k_e, V·s/rad
-    torque_constant : array_like
-        torque constant k_t, N·m/A
-    internal_resistance : array_like
-        internal resistance of the DC motor R_int, Ω
-    gear_ratio : array_like
-        gear ratio of the gearhead k_g, 1
-    gearhead_efficiency : array_like
-        efficiency of the gearhead η_g, 1
-    screw_lead : array_like
-        lead of the ball screw l, m/rev
-    screw_efficiency : array_like
-        efficiency of the ball screw η_b, 1
-
-    Returns
-    -------
-    ComfortPowerBivariateCoefficientsResult
-        Named tuple of arrays:
-        ``a_num_0_0``: a num: coefficient of c^0 k^0
-        ``a_num_0_1``: a num: coefficient of c^0 k^1
-        ``a_num_0_2``: a num: coefficient of c^0 k^2
-        ``a_num_0_3``: a num: coefficient of c^0 k^3
-        ``a_num_1_0``: a num: coefficient of c^1 k^0
-        ``a_num_1_1``: a num: coefficient of c^1 k^1
-        ``a_num_1_2``: a num: coefficient of c^1 k^2
-        ``a_num_1_3``: a num: coefficient of c^1 k^3
-        ``a_num_2_0``: a num: coefficient of c^2 k^0
-        ``a_num_2_1``: a num: coefficient of c^2 k^1
-        ``a_num_2_2``: a num: coefficient of c^2 k^2
-        ``a_num_3_0``: a num: coefficient of c^3 k^0
-        ``a_num_3_1``: a num: coefficient of c^3 k^1
-        ``a_num_4_0``: a num: coefficient of c^4 k^0
-        ``a_den_0_0``: a den: coefficient of c^0 k^0
-        ``a_den_0_1``: a den: coefficient of c^0 k^1
-        ``a_den_0_2``: a den: coefficient of c^0 k^2
-        ``a_den_0_3``: a den: coefficient of c^0 k^3
-        ``a_den_1_0``: a den: coefficient of c^1 k^0
-        ``a_den_1_1``: a den: coefficient of c^1 k^1
-        ``a_den_1_2``: a den: coefficient of c^1 k^2
-        ``a_den_1_3``: a den: coefficient of c^1 k^3
-        ``a_den_2_0``: a den: coefficient of c^2 k^0
-        ``a_den_2_1``: a den: coefficient of c^2 k^1
-        ``a_den_2_2``: a den: coefficient of c^2 k^2
-        ``a_den_3_0``: a den: coefficient of c^3 k^0
-        ``a_den_3_1``: a den: coefficient of c^3 k^1
-        ``a_den_4_0``: a den: coefficient of c^4 k^0
-        ``p_num_0_0``: p num: coefficient of c^0 k^0
-        ``p_num_1_0``: p num: coefficient of c^1 k^0
-        ``p_num_1_1``: p num: coefficient of c^1 k^1
-        ``p_num_2_0``: p num: coefficient of c^2 k^0
-        ``p_num_2_1``: p num: coefficient of c^2 k^1
-        ``p_num_3_0``: p num: coefficient of c^3 k^0
-        ``p_den_0_0``: p den: coefficient of c^0 k^0
-        ``p_den_0_1``: p den: coefficient of c^0 k^1
-        ``p_den_1_0``: p den: coefficient of c^1 k^0
-        ``p_den_1_1``: p den: coefficient of c^1 k^1
-        ``p_den_2_0``: p den: coefficient of c^2 k^0
-    """
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    road_roughness = numpy.asarray(road_roughness, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(sprung_mass.shape, inherent_damping.shape, inertance.shape,
-                                    speed.shape, road_roughness.shape, footprint.shape,
-                                    back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
+def _comfort_power_bivariate_coefficients_block(sprung_mass, inherent_damping, inertance, speed,
+                                                road_roughness, footprint, back_emf_constant,
+                                                torque_constant, internal_resistance, gear_ratio,
+                                                gearhead_efficiency, screw_lead, screw_efficiency):
+    """One block of :func:`comfort_power_bivariate_coefficients`: arrays that broadcast in, the
+    outputs out."""
     _x0 = inertance**4
     _x1 = _x0*road_roughness
     _x2 = numpy.pi**7*speed**6
@@ -1946,166 +1795,247 @@ def comfort_power_bivariate_coefficients(
     _x405 = _x397*_x404
     _x406 = 5000*_x397*_x398
     _x407 = _x397*inertance
-    return ComfortPowerBivariateCoefficientsResult(
-        as_output((-_x11*_x5 - _x12*inherent_damping - _x14*_x5 - _x18*inherent_damping - _x19*_x22
-                   - _x19*_x27 - _x19*_x42 - _x19*_x47 - _x19*_x52 - _x19*_x59 - _x19*_x63
-                   - _x23*_x24 - _x23*_x43 - _x23*_x51 - _x23*_x57 - _x23*_x61 - _x23*_x65
-                   - _x28*_x31 - _x38*_x5 - _x39*_x5 - _x4*inherent_damping - _x48*inherent_damping
-                   - _x53*_x54), _shape, float),
-        as_output((-_x19*_x68 - _x19*_x70 - _x19*_x78 - _x19*_x81 - _x19*_x83 - _x19*_x85
-                   + 2359795242482928624000*_x20*_x7*_x8*footprint*inherent_damping*road_roughness
-                   *sprung_mass
-                   + 12670393394201515500000*_x23*_x32*_x33*_x34*inertance*road_roughness
-                   *sprung_mass
-                   + 455598636195225600000*_x23*_x7*_x8*footprint*inertance*road_roughness
-                   *sprung_mass - _x23*_x72 - _x23*_x86 - _x23*_x88 - _x23*_x90 - _x23*_x94
-                   - _x23*_x96 - _x23*_x97 - _x23*_x99
-                   + 23181886568392200000000*_x32*_x33*_x34*_x44*inertance*inherent_damping
-                   *road_roughness
-                   + 10941750495202560000000*_x44*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness - _x66*inherent_damping - _x69*inherent_damping
-                   - _x71*inherent_damping - _x80*inherent_damping - _x84*inherent_damping
-                   - _x91*inherent_damping - _x92*inherent_damping), _shape, float),
-        as_output((-_x101*_x87 - _x101*_x95 - _x101*_x98 - _x102*inherent_damping - _x104*_x23
-                   - _x106*_x87 - _x106*_x95 - _x106*_x98 - _x107*inherent_damping
-                   - _x108*inherent_damping - _x109*_x23 - _x111*_x23 - _x112*inherent_damping
-                   - _x114*inherent_damping - _x115*_x23 - _x117*_x23 - _x118*inherent_damping
-                   - _x119*inherent_damping - _x120*_x23
-                   + 569498295244032000000*_x32*_x33*_x34*inertance*inherent_damping*road_roughness
-                   *sprung_mass
-                   + 14429294514165156000*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness*sprung_mass
-                   + 15837991742751894375000*_x73*_x74*_x75*inertance*inherent_damping
-                   *road_roughness*sprung_mass), _shape, float),
-        as_output((-363594298748051250000*_x113 - _x122*inherent_damping - _x123*inherent_damping
-                   - _x125*inherent_damping - _x126*inherent_damping - 122991728963400000*_x46
-                   - 12632787961153222500*_x62), _shape, float),
-        as_output((-_x12 - _x127*_x17 - _x127*_x50 - _x128*_x129 - _x128*_x134 - _x129*_x131
-                   - _x130*_x30 - _x130*_x56 - _x131*_x134 - _x132*_x23 - _x133*_x23 - _x135*_x60
-                   - _x135*_x64 - _x136*_x23 - _x137*_x23 - _x138*_x23 - _x139*_x23 - _x140*_x23
-                   - _x18 - _x20*_x54 - _x31*sprung_mass - _x4 - _x48), _shape, float),
-        as_output((-28977358210490250000000*_x113*inherent_damping - _x141*_x142 - _x141*_x144
-                   - _x141*_x145 - _x142*_x143 - _x143*_x144 - _x143*_x145
-                   + 2359795242482928624000*_x20*_x7*_x8*footprint*road_roughness*sprung_mass
-                   - 16169968590276124800*_x21*inherent_damping
-                   + 23181886568392200000000*_x32*_x33*_x34*_x44*inertance*road_roughness
-                   + 25340786788403031000000*_x32*_x33*_x34*inertance*inherent_damping
-                   *road_roughness*sprung_mass - 1205259262633510868520*_x41*inherent_damping
-                   + 10941750495202560000000*_x44*_x7*_x8*footprint*inertance*road_roughness
-                   - 9802066202280000000*_x46*inherent_damping
-                   - 69257357776802872380000*_x58*inherent_damping
-                   - 1006794724801684500000*_x62*inherent_damping - _x66 - _x69
-                   + 911197272390451200000*_x7*_x8*footprint*inertance*inherent_damping
-                   *road_roughness*sprung_mass - _x71 - _x80 - _x84
-                   - 57954716420980500000000*_x89*inherent_damping - _x91 - _x92
-                   - 1404818184673116180000000*_x93*inherent_damping), _shape, float),
-        as_output((-_x102 - _x107 - _x108 - _x112 - _x114 - _x118 - _x119 - _x146*_x147
-                   - _x146*_x149 - _x146*_x150 - _x147*_x148 - _x148*_x149 - _x148*_x150
-                   + 569498295244032000000*_x32*_x33*_x34*inertance*road_roughness*sprung_mass
-                   + 14429294514165156000*_x7*_x8*footprint*inertance*road_roughness*sprung_mass
-                   + 15837991742751894375000*_x73*_x74*_x75*inertance*road_roughness
-                   *sprung_mass), _shape, float),
-        as_output(-_x122 - _x123 - _x125 - _x126, _shape, float),
-        as_output((-_x132*inherent_damping - _x133*inherent_damping - _x136*inherent_damping
-                   - _x137*inherent_damping - _x138*inherent_damping - _x139*inherent_damping
-                   - _x140*inherent_damping - _x141*_x151 - _x141*_x152 - _x143*_x151 - _x143*_x152
-                   - _x24 - _x43 - _x51 - _x57 - _x61 - _x65), _shape, float),
-        as_output((-_x142*_x146 - _x142*_x148 - _x144*_x146 - _x144*_x148 - _x145*_x146
-                   - _x145*_x148
-                   + 12670393394201515500000*_x32*_x33*_x34*inertance*road_roughness*sprung_mass
-                   + 455598636195225600000*_x7*_x8*footprint*inertance*road_roughness*sprung_mass
-                   - _x72 - _x86 - _x88 - _x90 - _x94 - _x96 - _x97 - _x99), _shape, float),
-        as_output(-_x104 - _x109 - _x111 - _x115 - _x117 - _x120, _shape, float),
-        as_output((-_x129*_x146 - _x129*_x148 - _x134*_x146 - _x134*_x148 - _x22 - _x27 - _x42
-                   - _x47 - _x52 - _x59 - _x63), _shape, float),
-        as_output(-_x68 - _x70 - _x78 - _x81 - _x83 - _x85, _shape, float),
-        as_output(-_x11 - _x14 - _x38 - _x39, _shape, float),
-        as_output((-_x156*_x5 - _x157*_x5 - _x159*_x19 - _x161*_x19 - _x163*_x23 - _x164*_x23
-                   - _x165*_x19 - _x169*inherent_damping - _x171*inherent_damping - _x173*_x23
-                   - _x174*_x23 - _x177*inherent_damping - _x179*_x19 - _x181*inherent_damping
-                   - _x186*_x5 - _x188*inherent_damping - _x189*inherent_damping - _x19*_x200
-                   - _x19*_x204 - _x19*_x208 - _x19*_x213 - _x19*_x221 - _x19*_x225 - _x19*_x227
-                   - _x19*_x231 - _x190*_x5 - _x194*_x5 - _x196*inherent_damping
-                   - _x197*inherent_damping - _x198*_x5 - _x202*_x23 - _x203*_x23
-                   - _x206*inherent_damping - _x209*inherent_damping - _x211*inherent_damping
-                   - _x214*inherent_damping - _x216*_x23 - _x218*inherent_damping - _x219*_x23
-                   - _x223*_x23 - _x224*_x23 - _x229*_x23 - _x23*_x230 - _x23*_x233 - _x23*_x235
-                   - _x23*_x237 - _x23*_x239 - _x234*inherent_damping
-                   - _x238*inherent_damping), _shape, float),
-        as_output((-_x19*_x242 - _x19*_x246 - _x19*_x257 - _x19*_x260 - _x19*_x278 - _x19*_x282
-                   - _x19*_x284 - _x19*_x288 - _x23*_x251 - _x23*_x254 - _x23*_x255 - _x23*_x264
-                   - _x23*_x267 - _x23*_x268 - _x23*_x275 - _x23*_x290 - _x23*_x291 - _x23*_x295
-                   - _x23*_x300 - _x23*_x303 - _x23*_x304 - _x23*_x306 - _x23*_x307
-                   - _x244*inherent_damping - _x245*inherent_damping - _x248*inherent_damping
-                   - _x252*inherent_damping - _x258*inherent_damping - _x259*inherent_damping
-                   - _x262*inherent_damping - _x265*inherent_damping - _x270*inherent_damping
-                   - _x271*inherent_damping - _x273*inherent_damping - _x276*inherent_damping
-                   - _x280*inherent_damping - _x281*inherent_damping - _x286*inherent_damping
-                   - _x287*inherent_damping - _x293*inherent_damping - _x296*inherent_damping
-                   - _x298*inherent_damping - _x301*inherent_damping), _shape, float),
-        as_output((-_x23*_x311 - _x23*_x315 - _x23*_x318 - _x23*_x322 - _x23*_x330 - _x23*_x334
-                   - _x23*_x336 - _x23*_x339 - 45059360996112890625000*_x309
-                   - _x313*inherent_damping - _x314*inherent_damping - _x316*inherent_damping
-                   - _x320*inherent_damping - _x321*inherent_damping - _x323*inherent_damping
-                   - _x325*inherent_damping - _x326*inherent_damping - _x327*inherent_damping
-                   - _x328*inherent_damping - _x332*inherent_damping - _x333*inherent_damping
-                   - _x337*inherent_damping - _x338*inherent_damping), _shape, float),
-        as_output((-_x341*inherent_damping - _x342*inherent_damping - _x344*inherent_damping
-                   - _x345*inherent_damping - _x347*inherent_damping
-                   - _x348*inherent_damping), _shape, float),
-        as_output((-_x169 - _x171 - _x177 - _x181 - _x188 - _x189 - _x196 - _x197 - _x206 - _x209
-                   - _x211 - _x214 - _x218 - _x23*_x357 - _x23*_x363 - _x23*_x370 - _x23*_x372
-                   - _x234 - _x238 - _x261*_x359 - _x261*_x360 - _x349*_x350 - _x349*_x364
-                   - _x349*_x366 - _x350*_x354 - _x351*_x352 - _x351*_x361 - _x351*_x365
-                   - _x351*_x367 - _x352*_x353 - _x353*_x361 - _x353*_x365 - _x353*_x367
-                   - _x354*_x364 - _x354*_x366 - _x355*_x356 - _x355*_x362 - _x355*_x369
-                   - _x355*_x371 - _x356*_x358 - _x358*_x362 - _x358*_x369 - _x358*_x371
-                   - _x359*_x368 - _x359*_x373 - _x359*_x374 - _x360*_x368 - _x360*_x373
-                   - _x360*_x374), _shape, float),
-        as_output((-236109014837561250000000*_x158*inherent_damping
-                   - 540152712000000000*_x178*inherent_damping - _x20*_x376
-                   - 5698534224237401250000*_x207*inherent_damping
-                   - 79867742862600000000*_x212*inherent_damping - _x240*_x375*sprung_mass - _x244
-                   - _x245 - _x248 - _x249*_x375 - _x252 - _x258 - _x259 - _x262 - _x263*_x379
-                   - _x263*_x53 - _x265 - _x270 - _x271 - _x273 - _x274*_x379 - _x274*_x53 - _x276
-                   - _x280 - _x281 - _x286 - _x287 - _x293 - _x294*_x379 - _x294*_x53 - _x296
-                   - _x298 - _x299*_x379 - _x299*_x53 - _x301 - 4720618207150312500000000*_x309
-                   - _x376*_x44 - _x377*_x378 - _x377*_x381 - _x377*_x382 - _x378*_x380
-                   - _x380*_x381 - _x380*_x382), _shape, float),
-        as_output((-45059360996112890625000*_x250 - _x28*_x385 - _x28*_x386 - _x28*_x387 - _x313
-                   - _x314 - _x316 - _x320 - _x321 - _x323 - _x325 - _x326 - _x327 - _x328 - _x332
-                   - _x333 - _x337 - _x338 - _x383*inertance - _x383*sprung_mass - _x384*_x385
-                   - _x384*_x386 - _x384*_x387), _shape, float),
-        as_output(-_x341 - _x342 - _x344 - _x345 - _x347 - _x348, _shape, float),
-        as_output((-_x163 - _x164 - _x173 - _x174 - _x202 - _x203 - _x216 - _x219 - _x223 - _x224
-                   - _x229 - _x230 - _x233 - _x235 - _x237 - _x239 - _x261*_x379 - _x261*_x53
-                   - _x357*inherent_damping - _x363*inherent_damping - _x368*_x379 - _x368*_x53
-                   - _x370*inherent_damping - _x372*inherent_damping - _x373*_x379 - _x373*_x53
-                   - _x374*_x379 - _x374*_x53 - _x377*_x388 - _x377*_x389 - _x377*_x390
-                   - _x380*_x388 - _x380*_x389 - _x380*_x390), _shape, float),
-        as_output((-_x251 - _x254 - _x255 - _x264 - _x267 - _x268 - _x275 - _x28*_x378 - _x28*_x381
-                   - _x28*_x382 - _x290 - _x291 - _x295 - _x300 - _x303 - _x304 - _x306 - _x307
-                   - _x378*_x384 - _x381*_x384 - _x382*_x384 - _x391*inertance
-                   - _x391*sprung_mass), _shape, float),
-        as_output(-_x311 - _x315 - _x318 - _x322 - _x330 - _x334 - _x336 - _x339, _shape, float),
-        as_output((-_x159 - _x161 - _x165 - _x179 - _x200 - _x204 - _x208 - _x213 - _x221 - _x225
-                   - _x227 - _x231 - _x28*_x350 - _x28*_x364 - _x28*_x366 - _x350*_x384
-                   - _x364*_x384 - _x366*_x384), _shape, float),
-        as_output(-_x242 - _x246 - _x257 - _x260 - _x278 - _x282 - _x284 - _x288, _shape, float),
-        as_output(-_x156 - _x157 - _x186 - _x190 - _x194 - _x198, _shape, float),
-        as_output(0, _shape, float),
-        as_output(_x394*inherent_damping, _shape, float),
-        as_output(20*_x166*_x393*_x74, _shape, float),
-        as_output(_x394 - _x396*inherent_damping, _shape, float),
-        as_output(-5*_x182*_x395*_x74*footprint, _shape, float),
-        as_output(-_x396, _shape, float),
-        as_output((_x377*_x400 + _x379*_x403 + _x380*_x400 + _x402*inherent_damping
-                   + _x403*_x53), _shape, float),
-        as_output(_x28*_x405 + _x384*_x405, _shape, float),
-        as_output(_x20*_x403 + _x28*_x406 + _x384*_x406 + _x402 + _x403*_x44, _shape, float),
-        as_output(_x404*_x407 + _x405*sprung_mass, _shape, float),
-        as_output(_x399*_x407 + _x400*sprung_mass, _shape, float),
+    return (
+        (-_x11*_x5 - _x12*inherent_damping - _x14*_x5 - _x18*inherent_damping - _x19*_x22
+         - _x19*_x27 - _x19*_x42 - _x19*_x47 - _x19*_x52 - _x19*_x59 - _x19*_x63 - _x23*_x24
+         - _x23*_x43 - _x23*_x51 - _x23*_x57 - _x23*_x61 - _x23*_x65 - _x28*_x31 - _x38*_x5
+         - _x39*_x5 - _x4*inherent_damping - _x48*inherent_damping - _x53*_x54),
+        (-_x19*_x68 - _x19*_x70 - _x19*_x78 - _x19*_x81 - _x19*_x83 - _x19*_x85
+         + 2359795242482928624000*_x20*_x7*_x8*footprint*inherent_damping*road_roughness*sprung_mass
+         + 12670393394201515500000*_x23*_x32*_x33*_x34*inertance*road_roughness*sprung_mass
+         + 455598636195225600000*_x23*_x7*_x8*footprint*inertance*road_roughness*sprung_mass
+         - _x23*_x72 - _x23*_x86 - _x23*_x88 - _x23*_x90 - _x23*_x94 - _x23*_x96 - _x23*_x97
+         - _x23*_x99
+         + 23181886568392200000000*_x32*_x33*_x34*_x44*inertance*inherent_damping*road_roughness
+         + 10941750495202560000000*_x44*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         - _x66*inherent_damping - _x69*inherent_damping - _x71*inherent_damping
+         - _x80*inherent_damping - _x84*inherent_damping - _x91*inherent_damping
+         - _x92*inherent_damping),
+        (-_x101*_x87 - _x101*_x95 - _x101*_x98 - _x102*inherent_damping - _x104*_x23 - _x106*_x87
+         - _x106*_x95 - _x106*_x98 - _x107*inherent_damping - _x108*inherent_damping - _x109*_x23
+         - _x111*_x23 - _x112*inherent_damping - _x114*inherent_damping - _x115*_x23 - _x117*_x23
+         - _x118*inherent_damping - _x119*inherent_damping - _x120*_x23
+         + 569498295244032000000*_x32*_x33*_x34*inertance*inherent_damping*road_roughness
+         *sprung_mass
+         + 14429294514165156000*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         *sprung_mass
+         + 15837991742751894375000*_x73*_x74*_x75*inertance*inherent_damping*road_roughness
+         *sprung_mass),
+        (-363594298748051250000*_x113 - _x122*inherent_damping - _x123*inherent_damping
+         - _x125*inherent_damping - _x126*inherent_damping - 122991728963400000*_x46
+         - 12632787961153222500*_x62),
+        (-_x12 - _x127*_x17 - _x127*_x50 - _x128*_x129 - _x128*_x134 - _x129*_x131 - _x130*_x30
+         - _x130*_x56 - _x131*_x134 - _x132*_x23 - _x133*_x23 - _x135*_x60 - _x135*_x64 - _x136*_x23
+         - _x137*_x23 - _x138*_x23 - _x139*_x23 - _x140*_x23 - _x18 - _x20*_x54 - _x31*sprung_mass
+         - _x4 - _x48),
+        (-28977358210490250000000*_x113*inherent_damping - _x141*_x142 - _x141*_x144 - _x141*_x145
+         - _x142*_x143 - _x143*_x144 - _x143*_x145
+         + 2359795242482928624000*_x20*_x7*_x8*footprint*road_roughness*sprung_mass
+         - 16169968590276124800*_x21*inherent_damping
+         + 23181886568392200000000*_x32*_x33*_x34*_x44*inertance*road_roughness
+         + 25340786788403031000000*_x32*_x33*_x34*inertance*inherent_damping*road_roughness
+         *sprung_mass - 1205259262633510868520*_x41*inherent_damping
+         + 10941750495202560000000*_x44*_x7*_x8*footprint*inertance*road_roughness
+         - 9802066202280000000*_x46*inherent_damping - 69257357776802872380000*_x58*inherent_damping
+         - 1006794724801684500000*_x62*inherent_damping - _x66 - _x69
+         + 911197272390451200000*_x7*_x8*footprint*inertance*inherent_damping*road_roughness
+         *sprung_mass - _x71 - _x80 - _x84 - 57954716420980500000000*_x89*inherent_damping - _x91
+         - _x92 - 1404818184673116180000000*_x93*inherent_damping),
+        (-_x102 - _x107 - _x108 - _x112 - _x114 - _x118 - _x119 - _x146*_x147 - _x146*_x149
+         - _x146*_x150 - _x147*_x148 - _x148*_x149 - _x148*_x150
+         + 569498295244032000000*_x32*_x33*_x34*inertance*road_roughness*sprung_mass
+         + 14429294514165156000*_x7*_x8*footprint*inertance*road_roughness*sprung_mass
+         + 15837991742751894375000*_x73*_x74*_x75*inertance*road_roughness*sprung_mass),
+        -_x122 - _x123 - _x125 - _x126,
+        (-_x132*inherent_damping - _x133*inherent_damping - _x136*inherent_damping
+         - _x137*inherent_damping - _x138*inherent_damping - _x139*inherent_damping
+         - _x140*inherent_damping - _x141*_x151 - _x141*_x152 - _x143*_x151 - _x143*_x152 - _x24
+         - _x43 - _x51 - _x57 - _x61 - _x65),
+        (-_x142*_x146 - _x142*_x148 - _x144*_x146 - _x144*_x148 - _x145*_x146 - _x145*_x148
+         + 12670393394201515500000*_x32*_x33*_x34*inertance*road_roughness*sprung_mass
+         + 455598636195225600000*_x7*_x8*footprint*inertance*road_roughness*sprung_mass - _x72
+         - _x86 - _x88 - _x90 - _x94 - _x96 - _x97 - _x99),
+        -_x104 - _x109 - _x111 - _x115 - _x117 - _x120,
+        (-_x129*_x146 - _x129*_x148 - _x134*_x146 - _x134*_x148 - _x22 - _x27 - _x42 - _x47 - _x52
+         - _x59 - _x63),
+        -_x68 - _x70 - _x78 - _x81 - _x83 - _x85,
+        -_x11 - _x14 - _x38 - _x39,
+        (-_x156*_x5 - _x157*_x5 - _x159*_x19 - _x161*_x19 - _x163*_x23 - _x164*_x23 - _x165*_x19
+         - _x169*inherent_damping - _x171*inherent_damping - _x173*_x23 - _x174*_x23
+         - _x177*inherent_damping - _x179*_x19 - _x181*inherent_damping - _x186*_x5
+         - _x188*inherent_damping - _x189*inherent_damping - _x19*_x200 - _x19*_x204 - _x19*_x208
+         - _x19*_x213 - _x19*_x221 - _x19*_x225 - _x19*_x227 - _x19*_x231 - _x190*_x5 - _x194*_x5
+         - _x196*inherent_damping - _x197*inherent_damping - _x198*_x5 - _x202*_x23 - _x203*_x23
+         - _x206*inherent_damping - _x209*inherent_damping - _x211*inherent_damping
+         - _x214*inherent_damping - _x216*_x23 - _x218*inherent_damping - _x219*_x23 - _x223*_x23
+         - _x224*_x23 - _x229*_x23 - _x23*_x230 - _x23*_x233 - _x23*_x235 - _x23*_x237 - _x23*_x239
+         - _x234*inherent_damping - _x238*inherent_damping),
+        (-_x19*_x242 - _x19*_x246 - _x19*_x257 - _x19*_x260 - _x19*_x278 - _x19*_x282 - _x19*_x284
+         - _x19*_x288 - _x23*_x251 - _x23*_x254 - _x23*_x255 - _x23*_x264 - _x23*_x267 - _x23*_x268
+         - _x23*_x275 - _x23*_x290 - _x23*_x291 - _x23*_x295 - _x23*_x300 - _x23*_x303 - _x23*_x304
+         - _x23*_x306 - _x23*_x307 - _x244*inherent_damping - _x245*inherent_damping
+         - _x248*inherent_damping - _x252*inherent_damping - _x258*inherent_damping
+         - _x259*inherent_damping - _x262*inherent_damping - _x265*inherent_damping
+         - _x270*inherent_damping - _x271*inherent_damping - _x273*inherent_damping
+         - _x276*inherent_damping - _x280*inherent_damping - _x281*inherent_damping
+         - _x286*inherent_damping - _x287*inherent_damping - _x293*inherent_damping
+         - _x296*inherent_damping - _x298*inherent_damping - _x301*inherent_damping),
+        (-_x23*_x311 - _x23*_x315 - _x23*_x318 - _x23*_x322 - _x23*_x330 - _x23*_x334 - _x23*_x336
+         - _x23*_x339 - 45059360996112890625000*_x309 - _x313*inherent_damping
+         - _x314*inherent_damping - _x316*inherent_damping - _x320*inherent_damping
+         - _x321*inherent_damping - _x323*inherent_damping - _x325*inherent_damping
+         - _x326*inherent_damping - _x327*inherent_damping - _x328*inherent_damping
+         - _x332*inherent_damping - _x333*inherent_damping - _x337*inherent_damping
+         - _x338*inherent_damping),
+        (-_x341*inherent_damping - _x342*inherent_damping - _x344*inherent_damping
+         - _x345*inherent_damping - _x347*inherent_damping - _x348*inherent_damping),
+        (-_x169 - _x171 - _x177 - _x181 - _x188 - _x189 - _x196 - _x197 - _x206 - _x209 - _x211
+         - _x214 - _x218 - _x23*_x357 - _x23*_x363 - _x23*_x370 - _x23*_x372 - _x234 - _x238
+         - _x261*_x359 - _x261*_x360 - _x349*_x350 - _x349*_x364 - _x349*_x366 - _x350*_x354
+         - _x351*_x352 - _x351*_x361 - _x351*_x365 - _x351*_x367 - _x352*_x353 - _x353*_x361
+         - _x353*_x365 - _x353*_x367 - _x354*_x364 - _x354*_x366 - _x355*_x356 - _x355*_x362
+         - _x355*_x369 - _x355*_x371 - _x356*_x358 - _x358*_x362 - _x358*_x369 - _x358*_x371
+         - _x359*_x368 - _x359*_x373 - _x359*_x374 - _x360*_x368 - _x360*_x373 - _x360*_x374),
+        (-236109014837561250000000*_x158*inherent_damping
+         - 540152712000000000*_x178*inherent_damping - _x20*_x376
+         - 5698534224237401250000*_x207*inherent_damping
+         - 79867742862600000000*_x212*inherent_damping - _x240*_x375*sprung_mass - _x244 - _x245
+         - _x248 - _x249*_x375 - _x252 - _x258 - _x259 - _x262 - _x263*_x379 - _x263*_x53 - _x265
+         - _x270 - _x271 - _x273 - _x274*_x379 - _x274*_x53 - _x276 - _x280 - _x281 - _x286 - _x287
+         - _x293 - _x294*_x379 - _x294*_x53 - _x296 - _x298 - _x299*_x379 - _x299*_x53 - _x301
+         - 4720618207150312500000000*_x309 - _x376*_x44 - _x377*_x378 - _x377*_x381 - _x377*_x382
+         - _x378*_x380 - _x380*_x381 - _x380*_x382),
+        (-45059360996112890625000*_x250 - _x28*_x385 - _x28*_x386 - _x28*_x387 - _x313 - _x314
+         - _x316 - _x320 - _x321 - _x323 - _x325 - _x326 - _x327 - _x328 - _x332 - _x333 - _x337
+         - _x338 - _x383*inertance - _x383*sprung_mass - _x384*_x385 - _x384*_x386 - _x384*_x387),
+        -_x341 - _x342 - _x344 - _x345 - _x347 - _x348,
+        (-_x163 - _x164 - _x173 - _x174 - _x202 - _x203 - _x216 - _x219 - _x223 - _x224 - _x229
+         - _x230 - _x233 - _x235 - _x237 - _x239 - _x261*_x379 - _x261*_x53 - _x357*inherent_damping
+         - _x363*inherent_damping - _x368*_x379 - _x368*_x53 - _x370*inherent_damping
+         - _x372*inherent_damping - _x373*_x379 - _x373*_x53 - _x374*_x379 - _x374*_x53
+         - _x377*_x388 - _x377*_x389 - _x377*_x390 - _x380*_x388 - _x380*_x389 - _x380*_x390),
+        (-_x251 - _x254 - _x255 - _x264 - _x267 - _x268 - _x275 - _x28*_x378 - _x28*_x381
+         - _x28*_x382 - _x290 - _x291 - _x295 - _x300 - _x303 - _x304 - _x306 - _x307 - _x378*_x384
+         - _x381*_x384 - _x382*_x384 - _x391*inertance - _x391*sprung_mass),
+        -_x311 - _x315 - _x318 - _x322 - _x330 - _x334 - _x336 - _x339,
+        (-_x159 - _x161 - _x165 - _x179 - _x200 - _x204 - _x208 - _x213 - _x221 - _x225 - _x227
+         - _x231 - _x28*_x350 - _x28*_x364 - _x28*_x366 - _x350*_x384 - _x364*_x384 - _x366*_x384),
+        -_x242 - _x246 - _x257 - _x260 - _x278 - _x282 - _x284 - _x288,
+        -_x156 - _x157 - _x186 - _x190 - _x194 - _x198,
+        0,
+        _x394*inherent_damping,
+        20*_x166*_x393*_x74,
+        _x394 - _x396*inherent_damping,
+        -5*_x182*_x395*_x74*footprint,
+        -_x396,
+        _x377*_x400 + _x379*_x403 + _x380*_x400 + _x402*inherent_damping + _x403*_x53,
+        _x28*_x405 + _x384*_x405,
+        _x20*_x403 + _x28*_x406 + _x384*_x406 + _x402 + _x403*_x44,
+        _x404*_x407 + _x405*sprung_mass,
+        _x399*_x407 + _x400*sprung_mass,
     )
+
+
+def comfort_power_bivariate_coefficients(
+    *,
+    sprung_mass: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    speed: ArrayLike,
+    road_roughness: ArrayLike,
+    footprint: ArrayLike,
+    back_emf_constant: ArrayLike,
+    torque_constant: ArrayLike,
+    internal_resistance: ArrayLike,
+    gear_ratio: ArrayLike,
+    gearhead_efficiency: ArrayLike,
+    screw_lead: ArrayLike,
+    screw_efficiency: ArrayLike,
+) -> ComfortPowerBivariateCoefficientsResult:
+    """E[a²] and E_P as rational functions of c with coefficients polynomial in k.
+
+    The coefficients of comfort_power_rational_coefficients expanded in powers of k
+    (BIVARIATE_DEGREES gives the k-degree of each c^i coefficient): a (k, c) grid is
+    then powers(k) · table · powers(c).
+
+    Parameters
+    ----------
+    sprung_mass : array_like
+        sprung mass m, kg
+    inherent_damping : array_like
+        inherent viscous damping c_f, N·s/m
+    inertance : array_like
+        inertance of the damper m', kg
+    speed : array_like
+        vehicle speed V, m/s
+    road_roughness : array_like
+        road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
+    footprint : array_like
+        tire footprint length W, m
+    back_emf_constant : array_like
+        back-EMF coefficient k_e, V·s/rad
+    torque_constant : array_like
+        torque constant k_t, N·m/A
+    internal_resistance : array_like
+        internal resistance of the DC motor R_int, Ω
+    gear_ratio : array_like
+        gear ratio of the gearhead k_g, 1
+    gearhead_efficiency : array_like
+        efficiency of the gearhead η_g, 1
+    screw_lead : array_like
+        lead of the ball screw l, m/rev
+    screw_efficiency : array_like
+        efficiency of the ball screw η_b, 1
+
+    Returns
+    -------
+    ComfortPowerBivariateCoefficientsResult
+        Named tuple of arrays:
+        ``a_num_0_0``: a num: coefficient of c^0 k^0
+        ``a_num_0_1``: a num: coefficient of c^0 k^1
+        ``a_num_0_2``: a num: coefficient of c^0 k^2
+        ``a_num_0_3``: a num: coefficient of c^0 k^3
+        ``a_num_1_0``: a num: coefficient of c^1 k^0
+        ``a_num_1_1``: a num: coefficient of c^1 k^1
+        ``a_num_1_2``: a num: coefficient of c^1 k^2
+        ``a_num_1_3``: a num: coefficient of c^1 k^3
+        ``a_num_2_0``: a num: coefficient of c^2 k^0
+        ``a_num_2_1``: a num: coefficient of c^2 k^1
+        ``a_num_2_2``: a num: coefficient of c^2 k^2
+        ``a_num_3_0``: a num: coefficient of c^3 k^0
+        ``a_num_3_1``: a num: coefficient of c^3 k^1
+        ``a_num_4_0``: a num: coefficient of c^4 k^0
+        ``a_den_0_0``: a den: coefficient of c^0 k^0
+        ``a_den_0_1``: a den: coefficient of c^0 k^1
+        ``a_den_0_2``: a den: coefficient of c^0 k^2
+        ``a_den_0_3``: a den: coefficient of c^0 k^3
+        ``a_den_1_0``: a den: coefficient of c^1 k^0
+        ``a_den_1_1``: a den: coefficient of c^1 k^1
+        ``a_den_1_2``: a den: coefficient of c^1 k^2
+        ``a_den_1_3``: a den: coefficient of c^1 k^3
+        ``a_den_2_0``: a den: coefficient of c^2 k^0
+        ``a_den_2_1``: a den: coefficient of c^2 k^1
+        ``a_den_2_2``: a den: coefficient of c^2 k^2
+        ``a_den_3_0``: a den: coefficient of c^3 k^0
+        ``a_den_3_1``: a den: coefficient of c^3 k^1
+        ``a_den_4_0``: a den: coefficient of c^4 k^0
+        ``p_num_0_0``: p num: coefficient of c^0 k^0
+        ``p_num_1_0``: p num: coefficient of c^1 k^0
+        ``p_num_1_1``: p num: coefficient of c^1 k^1
+        ``p_num_2_0``: p num: coefficient of c^2 k^0
+        ``p_num_2_1``: p num: coefficient of c^2 k^1
+        ``p_num_3_0``: p num: coefficient of c^3 k^0
+        ``p_den_0_0``: p den: coefficient of c^0 k^0
+        ``p_den_0_1``: p den: coefficient of c^0 k^1
+        ``p_den_1_0``: p den: coefficient of c^1 k^0
+        ``p_den_1_1``: p den: coefficient of c^1 k^1
+        ``p_den_2_0``: p den: coefficient of c^2 k^0
+    """
+    _args = (sprung_mass, inherent_damping, inertance, speed, road_roughness, footprint,
+             back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency,)
+    return ComfortPowerBivariateCoefficientsResult(*evaluate(
+        _comfort_power_bivariate_coefficients_block, _args, float, 39))
 
 
 comfort_power_bivariate_coefficients.arg_names = ("sprung_mass", "inherent_damping", "inertance",
@@ -2138,6 +2068,50 @@ class PowerOptimumPolynomialResult(NamedTuple):
     p_2: numpy.ndarray
     p_3: numpy.ndarray
     p_4: numpy.ndarray
+
+
+def _power_optimum_polynomial_block(spring_constant, sprung_mass, inherent_damping, inertance,
+                                    speed, footprint, back_emf_constant, torque_constant,
+                                    internal_resistance, gear_ratio, gearhead_efficiency,
+                                    screw_lead, screw_efficiency):
+    """One block of :func:`power_optimum_polynomial`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.pi**2
+    _x1 = numpy.pi*speed
+    _x2 = _x1*inherent_damping
+    _x3 = _x2*footprint
+    _x4 = footprint**2*spring_constant
+    _x5 = speed**2
+    _x6 = _x0*_x5
+    _x7 = 16*_x6
+    _x8 = 25*_x4 + _x7*inertance + _x7*sprung_mass
+    _x9 = 20*_x3 + _x8
+    _x10 = footprint*spring_constant
+    _x11 = 5*_x10
+    _x12 = 4*inherent_damping
+    _x13 = _x1*_x12
+    _x14 = gear_ratio**2
+    _x15 = gearhead_efficiency**2
+    _x16 = _x14*_x15*back_emf_constant*torque_constant
+    _x17 = internal_resistance*screw_efficiency**2*screw_lead**2
+    _x18 = numpy.pi**3
+    _x19 = _x17*inertance
+    _x20 = speed**3
+    _x21 = 256*_x18*_x20*inherent_damping
+    _x22 = _x17*sprung_mass
+    _x23 = numpy.pi**5
+    _x24 = 80*_x10*_x6
+    _x25 = _x17*_x6*footprint
+    return (
+        _x0*_x12*_x16*_x9*(_x11 + _x13),
+        -2*_x9*inherent_damping*(_x11*_x17 + _x13*_x17 - 16*_x16*_x18*speed),
+        (256*_x14*_x15*_x20*_x23*back_emf_constant*inertance*torque_constant
+         + 256*_x14*_x15*_x20*_x23*back_emf_constant*sprung_mass*torque_constant
+         + 320*numpy.pi**4*_x14*_x15*_x5*back_emf_constant*footprint*inherent_damping
+         *torque_constant - 600*_x17*_x2*_x4 - 125*_x17*footprint**3*spring_constant**2 - _x19*_x21
+         - _x19*_x24 - _x21*_x22 - _x22*_x24 - 400*_x25*inherent_damping**2),
+        -8*_x1*_x17*(40*_x3 + _x8),
+        -80*_x25,
+    )
 
 
 def power_optimum_polynomial(
@@ -2197,64 +2171,10 @@ def power_optimum_polynomial(
         ``p_3``: coefficient of c^3, (N·s/m)^-3 × common unit
         ``p_4``: coefficient of c^4, (N·s/m)^-4 × common unit
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    back_emf_constant = numpy.asarray(back_emf_constant, dtype=float)
-    torque_constant = numpy.asarray(torque_constant, dtype=float)
-    internal_resistance = numpy.asarray(internal_resistance, dtype=float)
-    gear_ratio = numpy.asarray(gear_ratio, dtype=float)
-    gearhead_efficiency = numpy.asarray(gearhead_efficiency, dtype=float)
-    screw_lead = numpy.asarray(screw_lead, dtype=float)
-    screw_efficiency = numpy.asarray(screw_efficiency, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, sprung_mass.shape,
-                                    inherent_damping.shape, inertance.shape, speed.shape,
-                                    footprint.shape, back_emf_constant.shape, torque_constant.shape,
-                                    internal_resistance.shape, gear_ratio.shape,
-                                    gearhead_efficiency.shape, screw_lead.shape,
-                                    screw_efficiency.shape)
-    _x0 = numpy.pi**2
-    _x1 = numpy.pi*speed
-    _x2 = _x1*inherent_damping
-    _x3 = _x2*footprint
-    _x4 = footprint**2*spring_constant
-    _x5 = speed**2
-    _x6 = _x0*_x5
-    _x7 = 16*_x6
-    _x8 = 25*_x4 + _x7*inertance + _x7*sprung_mass
-    _x9 = 20*_x3 + _x8
-    _x10 = footprint*spring_constant
-    _x11 = 5*_x10
-    _x12 = 4*inherent_damping
-    _x13 = _x1*_x12
-    _x14 = gear_ratio**2
-    _x15 = gearhead_efficiency**2
-    _x16 = _x14*_x15*back_emf_constant*torque_constant
-    _x17 = internal_resistance*screw_efficiency**2*screw_lead**2
-    _x18 = numpy.pi**3
-    _x19 = _x17*inertance
-    _x20 = speed**3
-    _x21 = 256*_x18*_x20*inherent_damping
-    _x22 = _x17*sprung_mass
-    _x23 = numpy.pi**5
-    _x24 = 80*_x10*_x6
-    _x25 = _x17*_x6*footprint
-    return PowerOptimumPolynomialResult(
-        as_output(_x0*_x12*_x16*_x9*(_x11 + _x13), _shape, float),
-        as_output((-2*_x9*inherent_damping*(_x11*_x17 + _x13*_x17
-                   - 16*_x16*_x18*speed)), _shape, float),
-        as_output((256*_x14*_x15*_x20*_x23*back_emf_constant*inertance*torque_constant
-                   + 256*_x14*_x15*_x20*_x23*back_emf_constant*sprung_mass*torque_constant
-                   + 320*numpy.pi**4*_x14*_x15*_x5*back_emf_constant*footprint*inherent_damping
-                   *torque_constant - 600*_x17*_x2*_x4 - 125*_x17*footprint**3*spring_constant**2
-                   - _x19*_x21 - _x19*_x24 - _x21*_x22 - _x22*_x24
-                   - 400*_x25*inherent_damping**2), _shape, float),
-        as_output(-8*_x1*_x17*(40*_x3 + _x8), _shape, float),
-        as_output(-80*_x25, _shape, float),
-    )
+    _args = (spring_constant, sprung_mass, inherent_damping, inertance, speed, footprint,
+             back_emf_constant, torque_constant, internal_resistance, gear_ratio,
+             gearhead_efficiency, screw_lead, screw_efficiency,)
+    return PowerOptimumPolynomialResult(*evaluate(_power_optimum_polynomial_block, _args, float, 5))
 
 
 power_optimum_polynomial.arg_names = ("spring_constant", "sprung_mass", "inherent_damping",
@@ -2272,6 +2192,26 @@ class PowerOptimumMonicResult(NamedTuple):
     e_1: numpy.ndarray
     e_2: numpy.ndarray
     e_3: numpy.ndarray
+
+
+def _power_optimum_monic_block(spring_constant, equivalent_mass, inherent_damping, omega_c,
+                               maximum_damping):
+    """One block of :func:`power_optimum_monic`: arrays that broadcast in, the outputs out."""
+    _x0 = inherent_damping*omega_c
+    _x1 = _x0 + spring_constant
+    _x2 = omega_c**2
+    _x3 = _x2**(-1.0)
+    _x4 = _x2*equivalent_mass
+    _x5 = _x3*inherent_damping*(_x1 + _x4)/maximum_damping**3
+    _x6 = equivalent_mass*omega_c**3
+    return (
+        -_x1*_x5,
+        2*_x5*(_x1 - maximum_damping*omega_c),
+        (_x3*(6*_x0*spring_constant + 5*_x2*inherent_damping**2
+         - _x2*inherent_damping*maximum_damping + _x4*spring_constant + 4*_x6*inherent_damping
+         - _x6*maximum_damping + spring_constant**2)/maximum_damping**2),
+        2*(2*_x0 + _x4 + spring_constant)/(maximum_damping*omega_c),
+    )
 
 
 def power_optimum_monic(
@@ -2310,29 +2250,8 @@ def power_optimum_monic(
         ``e_2``: coefficient of x^2, 1
         ``e_3``: coefficient of x^3, 1
     """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    equivalent_mass = numpy.asarray(equivalent_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    omega_c = numpy.asarray(omega_c, dtype=float)
-    maximum_damping = numpy.asarray(maximum_damping, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, equivalent_mass.shape,
-                                    inherent_damping.shape, omega_c.shape, maximum_damping.shape)
-    _x0 = inherent_damping*omega_c
-    _x1 = _x0 + spring_constant
-    _x2 = omega_c**2
-    _x3 = _x2**(-1.0)
-    _x4 = _x2*equivalent_mass
-    _x5 = _x3*inherent_damping*(_x1 + _x4)/maximum_damping**3
-    _x6 = equivalent_mass*omega_c**3
-    return PowerOptimumMonicResult(
-        as_output(-_x1*_x5, _shape, float),
-        as_output(2*_x5*(_x1 - maximum_damping*omega_c), _shape, float),
-        as_output((_x3*(6*_x0*spring_constant + 5*_x2*inherent_damping**2
-                   - _x2*inherent_damping*maximum_damping + _x4*spring_constant
-                   + 4*_x6*inherent_damping - _x6*maximum_damping
-                   + spring_constant**2)/maximum_damping**2), _shape, float),
-        as_output(2*(2*_x0 + _x4 + spring_constant)/(maximum_damping*omega_c), _shape, float),
-    )
+    _args = (spring_constant, equivalent_mass, inherent_damping, omega_c, maximum_damping,)
+    return PowerOptimumMonicResult(*evaluate(_power_optimum_monic_block, _args, float, 4))
 
 
 power_optimum_monic.arg_names = ("spring_constant", "equivalent_mass", "inherent_damping",
@@ -2348,6 +2267,20 @@ class PowerOptimumReducedResult(NamedTuple):
     e_1: numpy.ndarray
     e_2: numpy.ndarray
     e_3: numpy.ndarray
+
+
+def _power_optimum_reduced_block(stiffness_number, mass_number, damping_ratio):
+    """One block of :func:`power_optimum_reduced`: arrays that broadcast in, the outputs out."""
+    _x0 = mass_number + stiffness_number
+    _x1 = damping_ratio*stiffness_number
+    _x2 = 2*damping_ratio
+    return (
+        -_x0*_x1,
+        _x0*_x2*(stiffness_number - 1),
+        (4*_x1 + 3*damping_ratio*mass_number - damping_ratio + mass_number*stiffness_number
+         - mass_number + stiffness_number**2),
+        _x2 + 2*mass_number + 2*stiffness_number,
+    )
 
 
 def power_optimum_reduced(
@@ -2380,21 +2313,8 @@ def power_optimum_reduced(
         ``e_2``: coefficient of x^2, 1
         ``e_3``: coefficient of x^3, 1
     """
-    stiffness_number = numpy.asarray(stiffness_number, dtype=float)
-    mass_number = numpy.asarray(mass_number, dtype=float)
-    damping_ratio = numpy.asarray(damping_ratio, dtype=float)
-    _shape = numpy.broadcast_shapes(stiffness_number.shape, mass_number.shape, damping_ratio.shape)
-    _x0 = mass_number + stiffness_number
-    _x1 = damping_ratio*stiffness_number
-    _x2 = 2*damping_ratio
-    return PowerOptimumReducedResult(
-        as_output(-_x0*_x1, _shape, float),
-        as_output(_x0*_x2*(stiffness_number - 1), _shape, float),
-        as_output((4*_x1 + 3*damping_ratio*mass_number - damping_ratio
-                   + mass_number*stiffness_number - mass_number
-                   + stiffness_number**2), _shape, float),
-        as_output(_x2 + 2*mass_number + 2*stiffness_number, _shape, float),
-    )
+    _args = (stiffness_number, mass_number, damping_ratio,)
+    return PowerOptimumReducedResult(*evaluate(_power_optimum_reduced_block, _args, float, 4))
 
 
 power_optimum_reduced.arg_names = ("stiffness_number", "mass_number", "damping_ratio",)
@@ -2430,6 +2350,56 @@ class PowerOptimumTableResult(NamedTuple):
     t_4_2: numpy.ndarray
     t_4_3: numpy.ndarray
     t_4_4: numpy.ndarray
+
+
+def _power_optimum_table_block(equivalent_mass, inherent_damping, maximum_damping):
+    """One block of :func:`power_optimum_table`: arrays that broadcast in, the outputs out."""
+    _x0 = numpy.pi**(-2.0)
+    _x1 = maximum_damping**(-3.0)
+    _x2 = _x1*inherent_damping
+    _x3 = _x0*_x2
+    _x4 = _x2*equivalent_mass
+    _x5 = numpy.pi**(-1.0)
+    _x6 = (5/2)*_x5
+    _x7 = inherent_damping**2
+    _x8 = _x1*_x7
+    _x9 = numpy.pi*equivalent_mass
+    _x10 = inherent_damping**3
+    _x11 = inherent_damping*maximum_damping
+    _x12 = 8*_x9
+    _x13 = 2*maximum_damping
+    _x14 = maximum_damping**(-2.0)
+    _x15 = _x0*_x14
+    _x16 = _x14*equivalent_mass
+    _x17 = maximum_damping**(-1.0)
+    _x18 = 4*inherent_damping
+    return (
+        -25/16*_x3,
+        -_x4,
+        -_x6*_x8,
+        -4/5*_x8*_x9,
+        -_x1*_x10,
+        (25/8)*_x3,
+        2*_x4,
+        (1/2)*_x1*_x5*(-5*_x11 + 10*_x7),
+        (1/5)*_x1*(-_x11*_x12 + _x12*_x7),
+        _x1*(2*_x10 - _x13*_x7),
+        (25/16)*_x15,
+        _x16,
+        (15/2)*_x14*_x5*inherent_damping,
+        (1/5)*_x14*(16*_x9*inherent_damping - 4*_x9*maximum_damping),
+        _x14*(-_x11 + 5*_x7),
+        0,
+        0,
+        _x17*_x6,
+        (8/5)*_x17*_x9,
+        _x17*_x18,
+        (25/96)*_x15,
+        (1/6)*_x16,
+        0,
+        (1/15)*_x14*(-_x13*_x9 - _x18*_x9),
+        (1/6)*_x14*(-_x11 - _x7),
+    )
 
 
 def power_optimum_table(
@@ -2486,57 +2456,8 @@ def power_optimum_table(
         ``t_4_3``: coefficient of λ^0 σ^1 in g, (N·s/m)^-0 s^1
         ``t_4_4``: coefficient of λ^0 σ^0 in g, (N·s/m)^-0 s^0
     """
-    equivalent_mass = numpy.asarray(equivalent_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    maximum_damping = numpy.asarray(maximum_damping, dtype=float)
-    _shape = numpy.broadcast_shapes(equivalent_mass.shape, inherent_damping.shape,
-                                    maximum_damping.shape)
-    _x0 = numpy.pi**(-2.0)
-    _x1 = maximum_damping**(-3.0)
-    _x2 = _x1*inherent_damping
-    _x3 = _x0*_x2
-    _x4 = _x2*equivalent_mass
-    _x5 = numpy.pi**(-1.0)
-    _x6 = (5/2)*_x5
-    _x7 = inherent_damping**2
-    _x8 = _x1*_x7
-    _x9 = numpy.pi*equivalent_mass
-    _x10 = inherent_damping**3
-    _x11 = inherent_damping*maximum_damping
-    _x12 = 8*_x9
-    _x13 = 2*maximum_damping
-    _x14 = maximum_damping**(-2.0)
-    _x15 = _x0*_x14
-    _x16 = _x14*equivalent_mass
-    _x17 = maximum_damping**(-1.0)
-    _x18 = 4*inherent_damping
-    return PowerOptimumTableResult(
-        as_output(-25/16*_x3, _shape, float),
-        as_output(-_x4, _shape, float),
-        as_output(-_x6*_x8, _shape, float),
-        as_output(-4/5*_x8*_x9, _shape, float),
-        as_output(-_x1*_x10, _shape, float),
-        as_output((25/8)*_x3, _shape, float),
-        as_output(2*_x4, _shape, float),
-        as_output((1/2)*_x1*_x5*(-5*_x11 + 10*_x7), _shape, float),
-        as_output((1/5)*_x1*(-_x11*_x12 + _x12*_x7), _shape, float),
-        as_output(_x1*(2*_x10 - _x13*_x7), _shape, float),
-        as_output((25/16)*_x15, _shape, float),
-        as_output(_x16, _shape, float),
-        as_output((15/2)*_x14*_x5*inherent_damping, _shape, float),
-        as_output((1/5)*_x14*(16*_x9*inherent_damping - 4*_x9*maximum_damping), _shape, float),
-        as_output(_x14*(-_x11 + 5*_x7), _shape, float),
-        as_output(0, _shape, float),
-        as_output(0, _shape, float),
-        as_output(_x17*_x6, _shape, float),
-        as_output((8/5)*_x17*_x9, _shape, float),
-        as_output(_x17*_x18, _shape, float),
-        as_output((25/96)*_x15, _shape, float),
-        as_output((1/6)*_x16, _shape, float),
-        as_output(0, _shape, float),
-        as_output((1/15)*_x14*(-_x13*_x9 - _x18*_x9), _shape, float),
-        as_output((1/6)*_x14*(-_x11 - _x7), _shape, float),
-    )
+    _args = (equivalent_mass, inherent_damping, maximum_damping,)
+    return PowerOptimumTableResult(*evaluate(_power_optimum_table_block, _args, float, 25))
 
 
 power_optimum_table.arg_names = ("equivalent_mass", "inherent_damping", "maximum_damping",)
@@ -2559,56 +2480,10 @@ class ComfortOptimumPolynomialResult(NamedTuple):
     q_6: numpy.ndarray
 
 
-def comfort_optimum_polynomial(
-    *,
-    spring_constant: ArrayLike,
-    sprung_mass: ArrayLike,
-    inherent_damping: ArrayLike,
-    inertance: ArrayLike,
-    speed: ArrayLike,
-    footprint: ArrayLike,
-) -> ComfortOptimumPolynomialResult:
-    """Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c.
-
-    The weighted E[a²] (thesis filter); interior minima are real positive roots where
-    the polynomial changes sign from - to +.
-
-    Parameters
-    ----------
-    spring_constant : array_like
-        spring constant k, N/m
-    sprung_mass : array_like
-        sprung mass m, kg
-    inherent_damping : array_like
-        inherent viscous damping c_f, N·s/m
-    inertance : array_like
-        inertance of the damper m', kg
-    speed : array_like
-        vehicle speed V, m/s
-    footprint : array_like
-        tire footprint length W, m
-
-    Returns
-    -------
-    ComfortOptimumPolynomialResult
-        Named tuple of arrays:
-        ``q_0``: coefficient of c^0, (N·s/m)^-0 × common unit
-        ``q_1``: coefficient of c^1, (N·s/m)^-1 × common unit
-        ``q_2``: coefficient of c^2, (N·s/m)^-2 × common unit
-        ``q_3``: coefficient of c^3, (N·s/m)^-3 × common unit
-        ``q_4``: coefficient of c^4, (N·s/m)^-4 × common unit
-        ``q_5``: coefficient of c^5, (N·s/m)^-5 × common unit
-        ``q_6``: coefficient of c^6, (N·s/m)^-6 × common unit
-    """
-    spring_constant = numpy.asarray(spring_constant, dtype=float)
-    sprung_mass = numpy.asarray(sprung_mass, dtype=float)
-    inherent_damping = numpy.asarray(inherent_damping, dtype=float)
-    inertance = numpy.asarray(inertance, dtype=float)
-    speed = numpy.asarray(speed, dtype=float)
-    footprint = numpy.asarray(footprint, dtype=float)
-    _shape = numpy.broadcast_shapes(spring_constant.shape, sprung_mass.shape,
-                                    inherent_damping.shape, inertance.shape, speed.shape,
-                                    footprint.shape)
+def _comfort_optimum_polynomial_block(spring_constant, sprung_mass, inherent_damping, inertance,
+                                      speed, footprint):
+    """One block of :func:`comfort_optimum_polynomial`: arrays that broadcast in, the outputs
+    out."""
     _x0 = spring_constant**6
     _x1 = footprint**4
     _x2 = _x1*sprung_mass
@@ -3189,292 +3064,301 @@ def comfort_optimum_polynomial(
     _x577 = 408126591927763321958400000000*_x175
     _x578 = 11869027377169326284800000000000*_x317
     _x579 = 5934513688584663142400000000000*_x323
-    return ComfortOptimumPolynomialResult(
-        as_output((-1863511044900000000*_x0*_x163 - 191405878199291250000*_x0*_x18
-                   - 5509004526485625000000*_x0*_x2 - _x100*_x74 + _x101*_x51
-                   - 170124138229907558400000000*_x102*_x22 - _x102*_x321
-                   - 17473875547939380092160000000*_x102*_x65 - _x103*_x198 - _x103*_x96
-                   - _x104*_x194 - _x104*_x98 + _x105*_x27 + _x107*_x30 + _x109*_x27 - _x11*_x43
-                   - _x11*_x8 + _x111*_x27 + _x112*_x27 + _x114*_x30 + _x116*_x27 + _x118*_x30
-                   - _x12*_x15 - 3017576901852985317120000000000*_x12*_x445 + _x121*_x33
-                   - 39911536941570005802156000000*_x122*_x161
-                   - 81908791630965844182000000000*_x123*inertance
-                   - 1415611327159987095409425000*_x124*inertance + _x127*_x33 - _x128*_x326
-                   - _x128*_x63 + _x130*_x30 - _x131*_x325 - _x131*_x61
-                   - 2011717934568656878080000000000*_x132*_x161 - _x134*inherent_damping
-                   - _x135*inherent_damping - _x136*inherent_damping - _x138*_x27 + _x140*_x30
-                   - _x142*_x30 + _x144*_x33 - 17473875547939380092160000000*_x145*_x169
-                   - _x145*_x321*_x93 - 170124138229907558400000000*_x145*_x94 + _x147*_x33
-                   + _x149*_x51 - _x15*_x41 - _x150*_x152 + _x151*_x51 - _x152*_x175
-                   - _x153*inherent_damping + _x155*_x51 - _x157*inherent_damping + _x159*_x33
-                   - 680496552919630233600000000*_x16*_x312
-                   - 69895502191757520368640000000*_x16*_x406
-                   - 2011717934568656878080000000000*_x16*_x447 - _x16*_x5 + _x162*_x21 + _x164*_x21
-                   + _x166*_x51 + _x168*_x33 + _x170*_x30 - _x171*_x177 + _x172*_x30 - _x173*_x178
-                   + _x174*_x33 + _x176*_x51 - _x177*_x275 - _x178*_x271 + _x180*_x27 + _x182*_x30
-                   + _x184*_x30 + _x186*_x33 + _x188*_x33
-                   - 680496552919630233600000000*_x189*inertance
-                   - 13230978450272241563520000*_x190*inertance
-                   - 7174386038652172300800*_x191*inertance + _x193*_x33 + _x195*_x33 + _x197*_x30
-                   + _x199*_x30 - _x20*inherent_damping + _x201*_x27 - _x202*inherent_damping
-                   - _x203*inherent_damping - _x204*inherent_damping + _x206*_x27 + _x207*_x27
-                   + _x209*_x30 + _x21*_x24 + _x21*_x26 + _x21*_x67 + _x21*_x69 + _x211*_x30
-                   + _x213*_x33 + _x215*_x33 + _x217*_x27 + _x218*_x219 - _x221*inherent_damping
-                   - 81908791630965844182000000000*_x222*_x40 - _x223*inherent_damping + _x225*_x27
-                   + _x227*_x30 + _x229*_x30 - _x231*inherent_damping + _x233*_x30
-                   - _x235*inherent_damping - _x236*inherent_damping + _x238*_x33 + _x239*_x27
-                   + _x241*_x30 + _x243*_x27 - _x244*_x27 - _x245*_x27 + _x247*_x30 + _x249*_x51
-                   - _x250*_x252 + _x251*_x51 - _x252*_x323 - _x253*inherent_damping + _x255*_x51
-                   + _x257*_x27 + _x259*_x30 + _x261*_x30 + _x263*_x33 + _x265*_x33
-                   - 69895502191757520368640000000*_x266*inertance
-                   - 1358986874073587611593048000*_x267*inertance
-                   - 736899125995061247445920*_x268*inertance + _x27*_x278 + _x27*_x283 - _x27*_x285
-                   + _x27*_x29 + _x27*_x302 + _x27*_x327 + _x27*_x332 - _x27*_x333 - _x27*_x334
-                   - _x27*_x338 + _x27*_x341 - _x27*_x354 + _x27*_x364 + _x27*_x366 + _x27*_x381
-                   + _x27*_x388 - _x27*_x390 + _x27*_x401 + _x27*_x407 - _x27*_x408 - _x27*_x409
-                   + _x27*_x413 + _x27*_x416 + _x27*_x418 - _x27*_x425 + _x27*_x435 + _x27*_x437
-                   + _x27*_x442 + _x27*_x444 + _x27*_x448 - _x27*_x450 - _x27*_x451 + _x27*_x455
-                   - _x27*_x46 + _x27*_x460 + _x27*_x80 + _x270*_x33 + _x272*_x33 + _x274*_x30
-                   + _x276*_x30 - _x279*inherent_damping - _x280*inherent_damping
-                   - _x281*inherent_damping + _x287*_x30 - _x289*_x30 + _x291*_x33 + _x293*_x33
-                   - 1020744829379445350400000000*_x294*_x40 - _x295*inherent_damping
-                   - 13230978450272241563520000*_x296*_x40 - _x297*inherent_damping + _x299*_x300
-                   + _x30*_x304 + _x30*_x311 + _x30*_x32 + _x30*_x329 + _x30*_x331 + _x30*_x336
-                   + _x30*_x356 + _x30*_x358 + _x30*_x361 + _x30*_x368 + _x30*_x379 + _x30*_x393
-                   - _x30*_x395 + _x30*_x403 + _x30*_x405 + _x30*_x411 + _x30*_x427 + _x30*_x432
-                   + _x30*_x446 + _x30*_x453 + _x30*_x48 + _x30*_x82 + _x30*_x95 + _x30*_x97
-                   + _x306*_x307 - _x309*inherent_damping - _x313*inherent_damping + _x315*_x316
-                   + _x318*_x51 + _x320*_x33 + _x322*_x33 + _x324*_x51 - _x325*_x60 - _x326*_x62
-                   + _x33*_x345 + _x33*_x37 + _x33*_x370 + _x33*_x372 + _x33*_x375 + _x33*_x377
-                   + _x33*_x397 + _x33*_x399 + _x33*_x50 + _x33*_x88 + _x33*_x92 + _x33*_x99
-                   - _x339*_x340 - _x339*_x438 - _x339*_x456 - _x342*inherent_damping
-                   - 104843253287636280552960000000*_x346*_x40 - _x347*inherent_damping
-                   - 1358986874073587611593048000*_x348*_x40 - _x349*inherent_damping + _x351*_x352
-                   - _x359*inherent_damping - _x362*inherent_damping
-                   - 34991547945799069326240000*_x373*inertance
-                   - 2357481954572644779000000000000*_x38*inertance - _x383*inherent_damping
-                   - _x385*inherent_damping - _x386*inherent_damping
-                   - 40743833378768035543912500000*_x39*inertance
-                   - 39911536941570005802156000000*_x40*_x420
-                   - 2357481954572644779000000000000*_x40*_x77 - _x414*inherent_damping
-                   - _x419*inherent_damping - _x421*inherent_damping + _x422*_x423 + _x428*_x429
-                   - _x430*inherent_damping - _x433*inherent_damping + _x439*_x440
-                   - _x44*inherent_damping - _x45*inherent_damping + _x457*_x458 - _x5*_x6
-                   + _x51*_x54 + _x51*_x59 + _x51*_x71 + _x51*_x73 + _x51*_x76 + _x51*_x90
-                   - _x55*_x56 - _x55*_x64 - _x57*inherent_damping - _x60*_x61 - _x62*_x63
-                   - _x7*inherent_damping - _x72*_x74 - _x78*inherent_damping
-                   - _x84*inherent_damping - _x85*inherent_damping), _shape, float),
-        as_output((3143309272763526372000000000000*_x108*inherent_damping
-                   + 1571654636381763186000000000000*_x110*inherent_damping
-                   + 2241791906625373398268500*_x115*inherent_damping
-                   + 54605861087310562788000000000*_x119*_x41*inherent_damping
-                   + 11869027377169326284800000000000*_x126*_x30 - _x134 - _x135 - _x136
-                   - 4688597257063556270865750*_x137*inherent_damping - _x153
-                   + 2385294137472000000*_x156*inherent_damping - _x157
-                   + 1005858967284328439040000000000*_x160*_x387*inherent_damping
-                   + 7041012770990299073280000000000*_x161*_x541
-                   + 5481349852627101705120000000*_x17*_x339*_x9
-                   + 4770588274944000000*_x179*inherent_damping
-                   - 51561947148246725680875000*_x19*inherent_damping - _x20
-                   + 1360993105839260467200000000*_x200*inherent_damping - _x202 - _x203 - _x204
-                   + 340248276459815116800000000*_x205*inherent_damping
-                   + 6286618545527052744000000000000*_x216*inherent_damping
-                   + 8345409874572182544000000000000*_x218*inertance
-                   - 163817583261931688364000000000*_x220*inherent_damping - _x221
-                   - 4341903979691512590840000000*_x222*inherent_damping - _x223
-                   + 1139445872935589114280000000*_x224*inherent_damping - _x231 - _x235 - _x236
-                   + 571934377653535442304000000000*_x240*_x27
-                   + 109211722174621125576000000000*_x242*inherent_damping - _x253
-                   + 489999048190185600000*_x256*inherent_damping + _x27*_x463 + _x27*_x466
-                   + _x27*_x477 + _x27*_x478 + _x27*_x481 + _x27*_x482 + _x27*_x483 + _x27*_x485
-                   - _x27*_x487 + _x27*_x500 + _x27*_x501 + _x27*_x504 + _x27*_x509 + _x27*_x512
-                   + _x27*_x513 + _x27*_x516 + _x27*_x520 + _x27*_x526 - _x27*_x527 + _x27*_x538
-                   + _x27*_x539 + _x27*_x540 + _x27*_x544 + _x27*_x546 - _x27*_x553 + _x27*_x556
-                   + _x27*_x557 + _x27*_x558 + _x27*_x559 + _x27*_x560 + _x27*_x561
-                   + 139791004383515040737280000000*_x277*inherent_damping - _x279
-                   + 64522792493233638638250000*_x28*inherent_damping - _x280 - _x281
-                   + 34947751095878760184320000000*_x282*inherent_damping
-                   - 734998572285278400000*_x284*inherent_damping
-                   + 524216266438181402764800000000*_x290*_x339
-                   - 437240218169396632320000*_x294*inherent_damping - _x295
-                   - 10972570332667123699200*_x296*inherent_damping - _x297
-                   + 5697133141041276616704000000000*_x298*inertance
-                   + 3049539977628184076636160000*_x299 + _x30*_x464 + _x30*_x467 + _x30*_x474
-                   + _x30*_x476 + _x30*_x479 + _x30*_x484 + _x30*_x488 + _x30*_x489 + _x30*_x499
-                   + _x30*_x502 + _x30*_x506 + _x30*_x507 + _x30*_x508 + _x30*_x510 + _x30*_x515
-                   + _x30*_x522 + _x30*_x523 + _x30*_x524 + _x30*_x528 + _x30*_x535 + _x30*_x536
-                   + _x30*_x542 + _x30*_x548 + _x30*_x549 + _x30*_x550 + _x30*_x554
-                   + 17344772466216765504000*_x301*inherent_damping + 50262483464218136601600*_x306
-                   + 28317342798883889203200*_x308*inherent_damping - _x309
-                   + 51795510813641266383360000*_x312*inherent_damping - _x313
-                   + 7975986397457787263385600000000*_x314*sprung_mass
-                   + 7303547849768265958072320000*_x315 + _x33*_x468 + _x33*_x471 + _x33*_x472
-                   + _x33*_x473 + _x33*_x475 + _x33*_x480 + _x33*_x490 + _x33*_x491 + _x33*_x492
-                   + _x33*_x498 + _x33*_x503 + _x33*_x517 + _x33*_x518 + _x33*_x519 + _x33*_x534
-                   + _x33*_x537 + 157763081434381106640000000000*_x33*_x58
-                   - 218423444349242251152000000000*_x337*inherent_damping
-                   + 15087884509264926585600000000000*_x339*_x396
-                   + 7858273181908815930000000000000*_x339*_x49
-                   + 100524966928436273203200*_x34*_x505 + 10325170665637010711383680*_x34*_x521
-                   + 1454272536115180734891840*_x34*_x529 + 680899578255793271284800000*_x34*_x547
-                   + 124738059779184520442400000*_x34*_x555 - _x340*_x40 - _x342
-                   - 118795344779503771437168000*_x346*inherent_damping - _x347
-                   - 3020227960395617773354080*_x348*inherent_damping - _x349
-                   + 12070307607411941268480000000000*_x350*inertance
-                   + 124439482377314354233209600000*_x351
-                   - 111682888165256303570400*_x353*inherent_damping - _x359 - _x362
-                   + 454320764246423882396160000000*_x363*inherent_damping
-                   + 35928943340271238440000*_x365*inherent_damping
-                   + 4023435869137313756160000000000*_x380*inherent_damping - _x383 - _x385 - _x386
-                   - 111048202134519657660000*_x389*inherent_damping - _x40*_x438 - _x40*_x456
-                   + 2908545072230361469783680*_x400*inherent_damping
-                   + 5320046404446128573400864000*_x406*inherent_damping
-                   + 50921030377302473118720000*_x412*inherent_damping - _x414
-                   + 5103724146897226752000000000*_x415*inherent_damping
-                   + 103153781409113136134400000*_x417*inherent_damping - _x419
-                   - 214676253751051823340720000*_x420*inherent_damping - _x421 + _x422*_x486
-                   - 77597161893604017083760000*_x424*inherent_damping - _x430 - _x433
-                   + 13076166574696269707520000000000*_x434*inherent_damping
-                   + 5082455714887121030526528000*_x436*inherent_damping
-                   + 21726553693341494283264000000000*_x439 - _x44
-                   + 10521297464112753375364560000*_x441*inherent_damping
-                   + 137079091857447806256960000*_x443*inherent_damping
-                   + 154183754706763915985808000000*_x447*inherent_damping
-                   - 8349898250384769377112000000*_x449*inherent_damping - _x45
-                   + 137483958205994377231584000000*_x454*inherent_damping
-                   + 14504940985822282243142400000000*_x457*inertance
-                   + 300017611163143062594504000000*_x459*inherent_damping + _x461*_x51 + _x462*_x51
-                   + _x465*_x83 + _x469*_x51 + _x470*_x51
-                   + 2381737935218705817600000000*_x493*inertance
-                   + 509306609625960437210726400*_x494*inertance
-                   + 4423227593977596518400000000*_x495*sprung_mass + _x496*_x51 + _x497*_x51
-                   + 15087884509264926585600000000000*_x511*inertance
-                   + 244634257671151321290240000000*_x514*inertance
-                   + 375144735443130625117939200000*_x525*spring_constant
-                   + 13402627805024634111344640000*_x530*inertance + _x531*_x532
-                   + 17656635677164715992780800000*_x533*sprung_mass
-                   + 624023700197759333584358400000*_x543*inertance
-                   + 874728953263575604469088000000*_x545*spring_constant
-                   + 7383524559520686472262400000000*_x551*spring_constant
-                   + 3560708213150797885440000000000*_x552*spring_constant - _x57 - _x7
-                   + 36118033283792394660000000000*_x77*inherent_damping - _x78
-                   + 193881114718173501300000000000*_x79*inherent_damping - _x84
-                   - _x85), _shape, float),
-        as_output((_x105 + _x109 + _x111 + _x112 + _x116
-                   + 571934377653535442304000000000*_x119*_x339
-                   + 31700218468829061188400000000*_x120*_x27 + _x126*_x570 - _x138 + _x139*_x423
-                   + 11145156521477429794200000000*_x146*_x27
-                   + 21726553693341494283264000000000*_x175*_x339 + _x180
-                   + 5697133141041276616704000000000*_x183*inherent_damping
-                   + 150787450392654409804800*_x185*_x27 + 779520077183787796758528000000*_x187*_x27
-                   + 974400096479734745948160000000*_x194*_x27 + _x196*_x316
-                   + 7975986397457787263385600000000*_x198*inherent_damping + _x201 + _x206 + _x207
-                   + _x208*_x300 + _x217 + 118322311075785829980000000000*_x218 + _x219*_x49 + _x225
-                   + 15087884509264926585600000000000*_x226*inherent_damping
-                   + 49134391207721241355084800000*_x237*_x27 + _x239 + _x243 - _x244 - _x245
-                   + _x257 + 12070307607411941268480000000000*_x260*inherent_damping
-                   + 15487755998455516067075520*_x262*_x27
-                   + 23207905577315651589027840000000*_x264*_x27
-                   + 36517739248841329790361600000*_x269*_x27 + 2181408804172771102337760*_x27*_x292
-                   + 1754463729402810484185600000000*_x27*_x344
-                   + 236644622151571659960000000000*_x27*_x36
-                   + 1021349367383689906927200000*_x27*_x369
-                   + 12070307607411941268480000000000*_x27*_x371
-                   + 1224379775783289965875200000000*_x27*_x374
-                   + 15087884509264926585600000000000*_x27*_x376
-                   + 187107089668776780663600000*_x27*_x398
-                   + 26705311598630984140800000000000*_x27*_x87
-                   + 375144735443130625117939200000*_x273*inherent_damping + _x278 + _x283 - _x285
-                   + _x286*_x352 + _x29 + 194880019295946949189632000000*_x298 + _x30*_x564
-                   + _x30*_x565 + _x30*_x568 + _x30*_x569 + _x30*_x571 + _x30*_x576 + _x30*_x577
-                   + _x30*_x578 + _x30*_x579 + _x302
-                   + 13402627805024634111344640000*_x303*inherent_damping
-                   + 21048383434088070547660800000*_x305*inertance
-                   + 17656635677164715992780800000*_x310*inherent_damping
-                   + 389760038591893898379264000000*_x314 + _x327 + _x33*_x562 + _x33*_x563
-                   + _x33*_x566 + _x33*_x567 + _x33*_x574 + _x33*_x575 + _x332 - _x333 - _x334
-                   - _x338 + _x341 + 5801976394328912897256960000000*_x350 - _x354
-                   + 624023700197759333584358400000*_x355*inherent_damping
-                   + 874728953263575604469088000000*_x360*inherent_damping + _x364 + _x366
-                   + 7383524559520686472262400000000*_x378*inherent_damping + _x381 + _x388 - _x390
-                   + 3560708213150797885440000000000*_x392*inherent_damping + _x396*_x458 + _x401
-                   + _x404*_x440 + _x407 - _x408 - _x409 + _x413 + _x416 + _x418 - _x425
-                   + 14504940985822282243142400000000*_x426*inherent_damping
-                   + 17803541065753989427200000000000*_x428 + _x435 + _x437 + _x442 + _x444 + _x448
-                   - _x450 - _x451 + _x455 + 530083953619520518310400000000*_x457 - _x46 + _x460
-                   + _x463*inherent_damping + _x466*inherent_damping + _x477*inherent_damping
-                   + _x478*inherent_damping + _x481*inherent_damping + _x482*inherent_damping
-                   + _x483*inherent_damping + _x485*inherent_damping + _x486*_x541
-                   - _x487*inherent_damping + 3049539977628184076636160000*_x493
-                   + 3708312796703324620800000*_x494 + 7303547849768265958072320000*_x495
-                   + _x500*inherent_damping + _x501*inherent_damping + _x504*inherent_damping
-                   + 7416625593406649241600000*_x505*spring_constant + _x509*inherent_damping
-                   + 8901770532876994713600000000000*_x511 + _x512*inherent_damping
-                   + _x513*inherent_damping + 124439482377314354233209600000*_x514
-                   + _x516*inherent_damping + _x520*inherent_damping
-                   + 761780156262780460227840000*_x521*spring_constant
-                   + 11603952788657825794513920000000*_x525 + _x526*inherent_damping
-                   - _x527*inherent_damping + 274158183714895612513920000*_x529*spring_constant
-                   + 237576201706341079789363200*_x530 + 75393725196327204902400*_x531 + _x532*_x572
-                   + 526383712732599576026726400*_x533 + _x538*inherent_damping
-                   + _x539*inherent_damping + _x540*inherent_damping
-                   + 12616651958879911564723200000*_x543 + _x544*inherent_damping
-                   + 29009881971644564486284800000000*_x545 + _x546*inherent_damping
-                   + 37577528537100679240960000000*_x547*spring_constant
-                   + 6035153803705970634240000000000*_x551 + 3017576901852985317120000000000*_x552
-                   - _x553*inherent_damping + 15652129126592272420480000000*_x555*spring_constant
-                   + _x556*inherent_damping + _x557*inherent_damping + _x558*inherent_damping
-                   + _x559*inherent_damping + _x560*inherent_damping + _x561*inherent_damping
-                   + 763959914438940655816089600*_x573*inertance + _x80
-                   + 8345409874572182544000000000000*_x81*inherent_damping), _shape, float),
-        as_output((_x107 + _x114 + _x118 + _x130 + _x140 - _x142
-                   + 761780156262780460227840000*_x148*_x27 + 274158183714895612513920000*_x154*_x27
-                   + 509306609625960437210726400*_x158*inherent_damping + _x170 + _x172 + _x182
-                   + _x184 + 100524966928436273203200*_x185*inherent_damping + _x197 + _x199 + _x209
-                   + _x211 + _x214*_x307 + _x227 + _x229 + _x233 + _x241 + _x247
-                   + 37577528537100679240960000000*_x248*_x27 + _x250*_x429 + _x250*_x570
-                   + 15652129126592272420480000000*_x254*_x27 + _x259 + _x261
-                   + 10325170665637010711383680*_x262*inherent_damping + _x27*_x564 + _x27*_x565
-                   + _x27*_x568 + _x27*_x569 + _x27*_x571 + _x27*_x576 + _x27*_x577 + _x27*_x578
-                   + _x27*_x579 + 7416625593406649241600000*_x27*_x70
-                   + 21048383434088070547660800000*_x27*_x72 + _x274 + _x276 + _x287 - _x289
-                   + 1454272536115180734891840*_x292*inherent_damping + _x304
-                   + 85385515533195694080000000*_x305 + _x311 + _x32 + _x329 + _x331 + _x336
-                   + 11869027377169326284800000000000*_x339*_x86 + _x356 + _x358 + _x361 + _x368
-                   + 680899578255793271284800000*_x369*inherent_damping + _x379 + _x393 - _x395
-                   + 124738059779184520442400000*_x398*inherent_damping + _x403 + _x405 + _x411
-                   + _x427 + _x432 + _x446 + _x453 + _x464*inherent_damping + _x467*inherent_damping
-                   + _x474*inherent_damping + _x476*inherent_damping + _x479*inherent_damping + _x48
-                   + _x484*inherent_damping + _x488*inherent_damping + _x489*inherent_damping
-                   + _x499*inherent_damping + _x502*inherent_damping
-                   + 170771031066391388160000000*_x505 + _x506*inherent_damping
-                   + _x507*inherent_damping + _x508*inherent_damping + _x510*inherent_damping
-                   + _x515*inherent_damping + 17540319528406725456384000000*_x521
-                   + _x522*inherent_damping + _x523*inherent_damping + _x524*inherent_damping
-                   + _x528*inherent_damping + 8770159764203362728192000000*_x529
-                   + _x535*inherent_damping + _x536*inherent_damping + _x542*inherent_damping
-                   + 504841860590019541248000000000*_x547 + _x548*inherent_damping
-                   + _x549*inherent_damping + _x550*inherent_damping + _x554*inherent_damping
-                   + 252420930295009770624000000000*_x555 + 50262483464218136601600*_x572
-                   + 3708312796703324620800000*_x573 + _x82 + _x95 + _x97), _shape, float),
-        as_output((_x121 + _x127 + _x144 + _x147 + _x159 + _x168 + _x174 + _x186 + _x188 + _x193
-                   + _x195 + _x213 + _x215 + _x238 + _x263 + _x265 + _x27*_x562 + _x27*_x563
-                   + _x27*_x566 + _x27*_x567 + _x27*_x574 + _x27*_x575 + _x270 + _x272 + _x291
-                   + _x293 + _x320 + _x322 + _x345 + _x37 + _x370 + _x372 + _x375 + _x377 + _x397
-                   + _x399 + _x465*_x58 + _x468*inherent_damping + _x471*inherent_damping
-                   + _x472*inherent_damping + _x473*inherent_damping + _x475*inherent_damping
-                   + _x480*inherent_damping + _x490*inherent_damping + _x491*inherent_damping
-                   + _x492*inherent_damping + _x498*inherent_damping + _x50 + _x503*inherent_damping
-                   + _x517*inherent_damping + _x518*inherent_damping + _x519*inherent_damping
-                   + _x534*inherent_damping + _x537*inherent_damping + _x88 + _x92
-                   + _x99), _shape, float),
-        as_output((_x101 + _x149 + _x151 + _x155 + _x166 + _x176 + _x249 + _x251 + _x255 + _x318
-                   + _x324 + _x461*inherent_damping + _x462*inherent_damping
-                   + _x469*inherent_damping + _x470*inherent_damping + _x496*inherent_damping
-                   + _x497*inherent_damping + _x54 + _x59 + _x71 + _x73 + _x76
-                   + _x90), _shape, float),
-        as_output(_x162 + _x164 + _x24 + _x26 + _x67 + _x69, _shape, float),
+    return (
+        (-1863511044900000000*_x0*_x163 - 191405878199291250000*_x0*_x18
+         - 5509004526485625000000*_x0*_x2 - _x100*_x74 + _x101*_x51
+         - 170124138229907558400000000*_x102*_x22 - _x102*_x321
+         - 17473875547939380092160000000*_x102*_x65 - _x103*_x198 - _x103*_x96 - _x104*_x194
+         - _x104*_x98 + _x105*_x27 + _x107*_x30 + _x109*_x27 - _x11*_x43 - _x11*_x8 + _x111*_x27
+         + _x112*_x27 + _x114*_x30 + _x116*_x27 + _x118*_x30 - _x12*_x15
+         - 3017576901852985317120000000000*_x12*_x445 + _x121*_x33
+         - 39911536941570005802156000000*_x122*_x161 - 81908791630965844182000000000*_x123*inertance
+         - 1415611327159987095409425000*_x124*inertance + _x127*_x33 - _x128*_x326 - _x128*_x63
+         + _x130*_x30 - _x131*_x325 - _x131*_x61 - 2011717934568656878080000000000*_x132*_x161
+         - _x134*inherent_damping - _x135*inherent_damping - _x136*inherent_damping - _x138*_x27
+         + _x140*_x30 - _x142*_x30 + _x144*_x33 - 17473875547939380092160000000*_x145*_x169
+         - _x145*_x321*_x93 - 170124138229907558400000000*_x145*_x94 + _x147*_x33 + _x149*_x51
+         - _x15*_x41 - _x150*_x152 + _x151*_x51 - _x152*_x175 - _x153*inherent_damping + _x155*_x51
+         - _x157*inherent_damping + _x159*_x33 - 680496552919630233600000000*_x16*_x312
+         - 69895502191757520368640000000*_x16*_x406 - 2011717934568656878080000000000*_x16*_x447
+         - _x16*_x5 + _x162*_x21 + _x164*_x21 + _x166*_x51 + _x168*_x33 + _x170*_x30 - _x171*_x177
+         + _x172*_x30 - _x173*_x178 + _x174*_x33 + _x176*_x51 - _x177*_x275 - _x178*_x271
+         + _x180*_x27 + _x182*_x30 + _x184*_x30 + _x186*_x33 + _x188*_x33
+         - 680496552919630233600000000*_x189*inertance - 13230978450272241563520000*_x190*inertance
+         - 7174386038652172300800*_x191*inertance + _x193*_x33 + _x195*_x33 + _x197*_x30
+         + _x199*_x30 - _x20*inherent_damping + _x201*_x27 - _x202*inherent_damping
+         - _x203*inherent_damping - _x204*inherent_damping + _x206*_x27 + _x207*_x27 + _x209*_x30
+         + _x21*_x24 + _x21*_x26 + _x21*_x67 + _x21*_x69 + _x211*_x30 + _x213*_x33 + _x215*_x33
+         + _x217*_x27 + _x218*_x219 - _x221*inherent_damping
+         - 81908791630965844182000000000*_x222*_x40 - _x223*inherent_damping + _x225*_x27
+         + _x227*_x30 + _x229*_x30 - _x231*inherent_damping + _x233*_x30 - _x235*inherent_damping
+         - _x236*inherent_damping + _x238*_x33 + _x239*_x27 + _x241*_x30 + _x243*_x27 - _x244*_x27
+         - _x245*_x27 + _x247*_x30 + _x249*_x51 - _x250*_x252 + _x251*_x51 - _x252*_x323
+         - _x253*inherent_damping + _x255*_x51 + _x257*_x27 + _x259*_x30 + _x261*_x30 + _x263*_x33
+         + _x265*_x33 - 69895502191757520368640000000*_x266*inertance
+         - 1358986874073587611593048000*_x267*inertance - 736899125995061247445920*_x268*inertance
+         + _x27*_x278 + _x27*_x283 - _x27*_x285 + _x27*_x29 + _x27*_x302 + _x27*_x327 + _x27*_x332
+         - _x27*_x333 - _x27*_x334 - _x27*_x338 + _x27*_x341 - _x27*_x354 + _x27*_x364 + _x27*_x366
+         + _x27*_x381 + _x27*_x388 - _x27*_x390 + _x27*_x401 + _x27*_x407 - _x27*_x408 - _x27*_x409
+         + _x27*_x413 + _x27*_x416 + _x27*_x418 - _x27*_x425 + _x27*_x435 + _x27*_x437 + _x27*_x442
+         + _x27*_x444 + _x27*_x448 - _x27*_x450 - _x27*_x451 + _x27*_x455 - _x27*_x46 + _x27*_x460
+         + _x27*_x80 + _x270*_x33 + _x272*_x33 + _x274*_x30 + _x276*_x30 - _x279*inherent_damping
+         - _x280*inherent_damping - _x281*inherent_damping + _x287*_x30 - _x289*_x30 + _x291*_x33
+         + _x293*_x33 - 1020744829379445350400000000*_x294*_x40 - _x295*inherent_damping
+         - 13230978450272241563520000*_x296*_x40 - _x297*inherent_damping + _x299*_x300 + _x30*_x304
+         + _x30*_x311 + _x30*_x32 + _x30*_x329 + _x30*_x331 + _x30*_x336 + _x30*_x356 + _x30*_x358
+         + _x30*_x361 + _x30*_x368 + _x30*_x379 + _x30*_x393 - _x30*_x395 + _x30*_x403 + _x30*_x405
+         + _x30*_x411 + _x30*_x427 + _x30*_x432 + _x30*_x446 + _x30*_x453 + _x30*_x48 + _x30*_x82
+         + _x30*_x95 + _x30*_x97 + _x306*_x307 - _x309*inherent_damping - _x313*inherent_damping
+         + _x315*_x316 + _x318*_x51 + _x320*_x33 + _x322*_x33 + _x324*_x51 - _x325*_x60 - _x326*_x62
+         + _x33*_x345 + _x33*_x37 + _x33*_x370 + _x33*_x372 + _x33*_x375 + _x33*_x377 + _x33*_x397
+         + _x33*_x399 + _x33*_x50 + _x33*_x88 + _x33*_x92 + _x33*_x99 - _x339*_x340 - _x339*_x438
+         - _x339*_x456 - _x342*inherent_damping - 104843253287636280552960000000*_x346*_x40
+         - _x347*inherent_damping - 1358986874073587611593048000*_x348*_x40 - _x349*inherent_damping
+         + _x351*_x352 - _x359*inherent_damping - _x362*inherent_damping
+         - 34991547945799069326240000*_x373*inertance
+         - 2357481954572644779000000000000*_x38*inertance - _x383*inherent_damping
+         - _x385*inherent_damping - _x386*inherent_damping
+         - 40743833378768035543912500000*_x39*inertance - 39911536941570005802156000000*_x40*_x420
+         - 2357481954572644779000000000000*_x40*_x77 - _x414*inherent_damping
+         - _x419*inherent_damping - _x421*inherent_damping + _x422*_x423 + _x428*_x429
+         - _x430*inherent_damping - _x433*inherent_damping + _x439*_x440 - _x44*inherent_damping
+         - _x45*inherent_damping + _x457*_x458 - _x5*_x6 + _x51*_x54 + _x51*_x59 + _x51*_x71
+         + _x51*_x73 + _x51*_x76 + _x51*_x90 - _x55*_x56 - _x55*_x64 - _x57*inherent_damping
+         - _x60*_x61 - _x62*_x63 - _x7*inherent_damping - _x72*_x74 - _x78*inherent_damping
+         - _x84*inherent_damping - _x85*inherent_damping),
+        (3143309272763526372000000000000*_x108*inherent_damping
+         + 1571654636381763186000000000000*_x110*inherent_damping
+         + 2241791906625373398268500*_x115*inherent_damping
+         + 54605861087310562788000000000*_x119*_x41*inherent_damping
+         + 11869027377169326284800000000000*_x126*_x30 - _x134 - _x135 - _x136
+         - 4688597257063556270865750*_x137*inherent_damping - _x153
+         + 2385294137472000000*_x156*inherent_damping - _x157
+         + 1005858967284328439040000000000*_x160*_x387*inherent_damping
+         + 7041012770990299073280000000000*_x161*_x541 + 5481349852627101705120000000*_x17*_x339*_x9
+         + 4770588274944000000*_x179*inherent_damping
+         - 51561947148246725680875000*_x19*inherent_damping - _x20
+         + 1360993105839260467200000000*_x200*inherent_damping - _x202 - _x203 - _x204
+         + 340248276459815116800000000*_x205*inherent_damping
+         + 6286618545527052744000000000000*_x216*inherent_damping
+         + 8345409874572182544000000000000*_x218*inertance
+         - 163817583261931688364000000000*_x220*inherent_damping - _x221
+         - 4341903979691512590840000000*_x222*inherent_damping - _x223
+         + 1139445872935589114280000000*_x224*inherent_damping - _x231 - _x235 - _x236
+         + 571934377653535442304000000000*_x240*_x27
+         + 109211722174621125576000000000*_x242*inherent_damping - _x253
+         + 489999048190185600000*_x256*inherent_damping + _x27*_x463 + _x27*_x466 + _x27*_x477
+         + _x27*_x478 + _x27*_x481 + _x27*_x482 + _x27*_x483 + _x27*_x485 - _x27*_x487 + _x27*_x500
+         + _x27*_x501 + _x27*_x504 + _x27*_x509 + _x27*_x512 + _x27*_x513 + _x27*_x516 + _x27*_x520
+         + _x27*_x526 - _x27*_x527 + _x27*_x538 + _x27*_x539 + _x27*_x540 + _x27*_x544 + _x27*_x546
+         - _x27*_x553 + _x27*_x556 + _x27*_x557 + _x27*_x558 + _x27*_x559 + _x27*_x560 + _x27*_x561
+         + 139791004383515040737280000000*_x277*inherent_damping - _x279
+         + 64522792493233638638250000*_x28*inherent_damping - _x280 - _x281
+         + 34947751095878760184320000000*_x282*inherent_damping
+         - 734998572285278400000*_x284*inherent_damping + 524216266438181402764800000000*_x290*_x339
+         - 437240218169396632320000*_x294*inherent_damping - _x295
+         - 10972570332667123699200*_x296*inherent_damping - _x297
+         + 5697133141041276616704000000000*_x298*inertance + 3049539977628184076636160000*_x299
+         + _x30*_x464 + _x30*_x467 + _x30*_x474 + _x30*_x476 + _x30*_x479 + _x30*_x484 + _x30*_x488
+         + _x30*_x489 + _x30*_x499 + _x30*_x502 + _x30*_x506 + _x30*_x507 + _x30*_x508 + _x30*_x510
+         + _x30*_x515 + _x30*_x522 + _x30*_x523 + _x30*_x524 + _x30*_x528 + _x30*_x535 + _x30*_x536
+         + _x30*_x542 + _x30*_x548 + _x30*_x549 + _x30*_x550 + _x30*_x554
+         + 17344772466216765504000*_x301*inherent_damping + 50262483464218136601600*_x306
+         + 28317342798883889203200*_x308*inherent_damping - _x309
+         + 51795510813641266383360000*_x312*inherent_damping - _x313
+         + 7975986397457787263385600000000*_x314*sprung_mass + 7303547849768265958072320000*_x315
+         + _x33*_x468 + _x33*_x471 + _x33*_x472 + _x33*_x473 + _x33*_x475 + _x33*_x480 + _x33*_x490
+         + _x33*_x491 + _x33*_x492 + _x33*_x498 + _x33*_x503 + _x33*_x517 + _x33*_x518 + _x33*_x519
+         + _x33*_x534 + _x33*_x537 + 157763081434381106640000000000*_x33*_x58
+         - 218423444349242251152000000000*_x337*inherent_damping
+         + 15087884509264926585600000000000*_x339*_x396 + 7858273181908815930000000000000*_x339*_x49
+         + 100524966928436273203200*_x34*_x505 + 10325170665637010711383680*_x34*_x521
+         + 1454272536115180734891840*_x34*_x529 + 680899578255793271284800000*_x34*_x547
+         + 124738059779184520442400000*_x34*_x555 - _x340*_x40 - _x342
+         - 118795344779503771437168000*_x346*inherent_damping - _x347
+         - 3020227960395617773354080*_x348*inherent_damping - _x349
+         + 12070307607411941268480000000000*_x350*inertance + 124439482377314354233209600000*_x351
+         - 111682888165256303570400*_x353*inherent_damping - _x359 - _x362
+         + 454320764246423882396160000000*_x363*inherent_damping
+         + 35928943340271238440000*_x365*inherent_damping
+         + 4023435869137313756160000000000*_x380*inherent_damping - _x383 - _x385 - _x386
+         - 111048202134519657660000*_x389*inherent_damping - _x40*_x438 - _x40*_x456
+         + 2908545072230361469783680*_x400*inherent_damping
+         + 5320046404446128573400864000*_x406*inherent_damping
+         + 50921030377302473118720000*_x412*inherent_damping - _x414
+         + 5103724146897226752000000000*_x415*inherent_damping
+         + 103153781409113136134400000*_x417*inherent_damping - _x419
+         - 214676253751051823340720000*_x420*inherent_damping - _x421 + _x422*_x486
+         - 77597161893604017083760000*_x424*inherent_damping - _x430 - _x433
+         + 13076166574696269707520000000000*_x434*inherent_damping
+         + 5082455714887121030526528000*_x436*inherent_damping
+         + 21726553693341494283264000000000*_x439 - _x44
+         + 10521297464112753375364560000*_x441*inherent_damping
+         + 137079091857447806256960000*_x443*inherent_damping
+         + 154183754706763915985808000000*_x447*inherent_damping
+         - 8349898250384769377112000000*_x449*inherent_damping - _x45
+         + 137483958205994377231584000000*_x454*inherent_damping
+         + 14504940985822282243142400000000*_x457*inertance
+         + 300017611163143062594504000000*_x459*inherent_damping + _x461*_x51 + _x462*_x51
+         + _x465*_x83 + _x469*_x51 + _x470*_x51 + 2381737935218705817600000000*_x493*inertance
+         + 509306609625960437210726400*_x494*inertance
+         + 4423227593977596518400000000*_x495*sprung_mass + _x496*_x51 + _x497*_x51
+         + 15087884509264926585600000000000*_x511*inertance
+         + 244634257671151321290240000000*_x514*inertance
+         + 375144735443130625117939200000*_x525*spring_constant
+         + 13402627805024634111344640000*_x530*inertance + _x531*_x532
+         + 17656635677164715992780800000*_x533*sprung_mass
+         + 624023700197759333584358400000*_x543*inertance
+         + 874728953263575604469088000000*_x545*spring_constant
+         + 7383524559520686472262400000000*_x551*spring_constant
+         + 3560708213150797885440000000000*_x552*spring_constant - _x57 - _x7
+         + 36118033283792394660000000000*_x77*inherent_damping - _x78
+         + 193881114718173501300000000000*_x79*inherent_damping - _x84 - _x85),
+        (_x105 + _x109 + _x111 + _x112 + _x116 + 571934377653535442304000000000*_x119*_x339
+         + 31700218468829061188400000000*_x120*_x27 + _x126*_x570 - _x138 + _x139*_x423
+         + 11145156521477429794200000000*_x146*_x27 + 21726553693341494283264000000000*_x175*_x339
+         + _x180 + 5697133141041276616704000000000*_x183*inherent_damping
+         + 150787450392654409804800*_x185*_x27 + 779520077183787796758528000000*_x187*_x27
+         + 974400096479734745948160000000*_x194*_x27 + _x196*_x316
+         + 7975986397457787263385600000000*_x198*inherent_damping + _x201 + _x206 + _x207
+         + _x208*_x300 + _x217 + 118322311075785829980000000000*_x218 + _x219*_x49 + _x225
+         + 15087884509264926585600000000000*_x226*inherent_damping
+         + 49134391207721241355084800000*_x237*_x27 + _x239 + _x243 - _x244 - _x245 + _x257
+         + 12070307607411941268480000000000*_x260*inherent_damping
+         + 15487755998455516067075520*_x262*_x27 + 23207905577315651589027840000000*_x264*_x27
+         + 36517739248841329790361600000*_x269*_x27 + 2181408804172771102337760*_x27*_x292
+         + 1754463729402810484185600000000*_x27*_x344 + 236644622151571659960000000000*_x27*_x36
+         + 1021349367383689906927200000*_x27*_x369 + 12070307607411941268480000000000*_x27*_x371
+         + 1224379775783289965875200000000*_x27*_x374 + 15087884509264926585600000000000*_x27*_x376
+         + 187107089668776780663600000*_x27*_x398 + 26705311598630984140800000000000*_x27*_x87
+         + 375144735443130625117939200000*_x273*inherent_damping + _x278 + _x283 - _x285
+         + _x286*_x352 + _x29 + 194880019295946949189632000000*_x298 + _x30*_x564 + _x30*_x565
+         + _x30*_x568 + _x30*_x569 + _x30*_x571 + _x30*_x576 + _x30*_x577 + _x30*_x578 + _x30*_x579
+         + _x302 + 13402627805024634111344640000*_x303*inherent_damping
+         + 21048383434088070547660800000*_x305*inertance
+         + 17656635677164715992780800000*_x310*inherent_damping
+         + 389760038591893898379264000000*_x314 + _x327 + _x33*_x562 + _x33*_x563 + _x33*_x566
+         + _x33*_x567 + _x33*_x574 + _x33*_x575 + _x332 - _x333 - _x334 - _x338 + _x341
+         + 5801976394328912897256960000000*_x350 - _x354
+         + 624023700197759333584358400000*_x355*inherent_damping
+         + 874728953263575604469088000000*_x360*inherent_damping + _x364 + _x366
+         + 7383524559520686472262400000000*_x378*inherent_damping + _x381 + _x388 - _x390
+         + 3560708213150797885440000000000*_x392*inherent_damping + _x396*_x458 + _x401
+         + _x404*_x440 + _x407 - _x408 - _x409 + _x413 + _x416 + _x418 - _x425
+         + 14504940985822282243142400000000*_x426*inherent_damping
+         + 17803541065753989427200000000000*_x428 + _x435 + _x437 + _x442 + _x444 + _x448 - _x450
+         - _x451 + _x455 + 530083953619520518310400000000*_x457 - _x46 + _x460
+         + _x463*inherent_damping + _x466*inherent_damping + _x477*inherent_damping
+         + _x478*inherent_damping + _x481*inherent_damping + _x482*inherent_damping
+         + _x483*inherent_damping + _x485*inherent_damping + _x486*_x541 - _x487*inherent_damping
+         + 3049539977628184076636160000*_x493 + 3708312796703324620800000*_x494
+         + 7303547849768265958072320000*_x495 + _x500*inherent_damping + _x501*inherent_damping
+         + _x504*inherent_damping + 7416625593406649241600000*_x505*spring_constant
+         + _x509*inherent_damping + 8901770532876994713600000000000*_x511 + _x512*inherent_damping
+         + _x513*inherent_damping + 124439482377314354233209600000*_x514 + _x516*inherent_damping
+         + _x520*inherent_damping + 761780156262780460227840000*_x521*spring_constant
+         + 11603952788657825794513920000000*_x525 + _x526*inherent_damping - _x527*inherent_damping
+         + 274158183714895612513920000*_x529*spring_constant + 237576201706341079789363200*_x530
+         + 75393725196327204902400*_x531 + _x532*_x572 + 526383712732599576026726400*_x533
+         + _x538*inherent_damping + _x539*inherent_damping + _x540*inherent_damping
+         + 12616651958879911564723200000*_x543 + _x544*inherent_damping
+         + 29009881971644564486284800000000*_x545 + _x546*inherent_damping
+         + 37577528537100679240960000000*_x547*spring_constant
+         + 6035153803705970634240000000000*_x551 + 3017576901852985317120000000000*_x552
+         - _x553*inherent_damping + 15652129126592272420480000000*_x555*spring_constant
+         + _x556*inherent_damping + _x557*inherent_damping + _x558*inherent_damping
+         + _x559*inherent_damping + _x560*inherent_damping + _x561*inherent_damping
+         + 763959914438940655816089600*_x573*inertance + _x80
+         + 8345409874572182544000000000000*_x81*inherent_damping),
+        (_x107 + _x114 + _x118 + _x130 + _x140 - _x142 + 761780156262780460227840000*_x148*_x27
+         + 274158183714895612513920000*_x154*_x27
+         + 509306609625960437210726400*_x158*inherent_damping + _x170 + _x172 + _x182 + _x184
+         + 100524966928436273203200*_x185*inherent_damping + _x197 + _x199 + _x209 + _x211
+         + _x214*_x307 + _x227 + _x229 + _x233 + _x241 + _x247
+         + 37577528537100679240960000000*_x248*_x27 + _x250*_x429 + _x250*_x570
+         + 15652129126592272420480000000*_x254*_x27 + _x259 + _x261
+         + 10325170665637010711383680*_x262*inherent_damping + _x27*_x564 + _x27*_x565 + _x27*_x568
+         + _x27*_x569 + _x27*_x571 + _x27*_x576 + _x27*_x577 + _x27*_x578 + _x27*_x579
+         + 7416625593406649241600000*_x27*_x70 + 21048383434088070547660800000*_x27*_x72 + _x274
+         + _x276 + _x287 - _x289 + 1454272536115180734891840*_x292*inherent_damping + _x304
+         + 85385515533195694080000000*_x305 + _x311 + _x32 + _x329 + _x331 + _x336
+         + 11869027377169326284800000000000*_x339*_x86 + _x356 + _x358 + _x361 + _x368
+         + 680899578255793271284800000*_x369*inherent_damping + _x379 + _x393 - _x395
+         + 124738059779184520442400000*_x398*inherent_damping + _x403 + _x405 + _x411 + _x427
+         + _x432 + _x446 + _x453 + _x464*inherent_damping + _x467*inherent_damping
+         + _x474*inherent_damping + _x476*inherent_damping + _x479*inherent_damping + _x48
+         + _x484*inherent_damping + _x488*inherent_damping + _x489*inherent_damping
+         + _x499*inherent_damping + _x502*inherent_damping + 170771031066391388160000000*_x505
+         + _x506*inherent_damping + _x507*inherent_damping + _x508*inherent_damping
+         + _x510*inherent_damping + _x515*inherent_damping + 17540319528406725456384000000*_x521
+         + _x522*inherent_damping + _x523*inherent_damping + _x524*inherent_damping
+         + _x528*inherent_damping + 8770159764203362728192000000*_x529 + _x535*inherent_damping
+         + _x536*inherent_damping + _x542*inherent_damping + 504841860590019541248000000000*_x547
+         + _x548*inherent_damping + _x549*inherent_damping + _x550*inherent_damping
+         + _x554*inherent_damping + 252420930295009770624000000000*_x555
+         + 50262483464218136601600*_x572 + 3708312796703324620800000*_x573 + _x82 + _x95 + _x97),
+        (_x121 + _x127 + _x144 + _x147 + _x159 + _x168 + _x174 + _x186 + _x188 + _x193 + _x195
+         + _x213 + _x215 + _x238 + _x263 + _x265 + _x27*_x562 + _x27*_x563 + _x27*_x566 + _x27*_x567
+         + _x27*_x574 + _x27*_x575 + _x270 + _x272 + _x291 + _x293 + _x320 + _x322 + _x345 + _x37
+         + _x370 + _x372 + _x375 + _x377 + _x397 + _x399 + _x465*_x58 + _x468*inherent_damping
+         + _x471*inherent_damping + _x472*inherent_damping + _x473*inherent_damping
+         + _x475*inherent_damping + _x480*inherent_damping + _x490*inherent_damping
+         + _x491*inherent_damping + _x492*inherent_damping + _x498*inherent_damping + _x50
+         + _x503*inherent_damping + _x517*inherent_damping + _x518*inherent_damping
+         + _x519*inherent_damping + _x534*inherent_damping + _x537*inherent_damping + _x88 + _x92
+         + _x99),
+        (_x101 + _x149 + _x151 + _x155 + _x166 + _x176 + _x249 + _x251 + _x255 + _x318 + _x324
+         + _x461*inherent_damping + _x462*inherent_damping + _x469*inherent_damping
+         + _x470*inherent_damping + _x496*inherent_damping + _x497*inherent_damping + _x54 + _x59
+         + _x71 + _x73 + _x76 + _x90),
+        _x162 + _x164 + _x24 + _x26 + _x67 + _x69,
     )
+
+
+def comfort_optimum_polynomial(
+    *,
+    spring_constant: ArrayLike,
+    sprung_mass: ArrayLike,
+    inherent_damping: ArrayLike,
+    inertance: ArrayLike,
+    speed: ArrayLike,
+    footprint: ArrayLike,
+) -> ComfortOptimumPolynomialResult:
+    """Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c.
+
+    The weighted E[a²] (thesis filter); interior minima are real positive roots where
+    the polynomial changes sign from - to +.
+
+    Parameters
+    ----------
+    spring_constant : array_like
+        spring constant k, N/m
+    sprung_mass : array_like
+        sprung mass m, kg
+    inherent_damping : array_like
+        inherent viscous damping c_f, N·s/m
+    inertance : array_like
+        inertance of the damper m', kg
+    speed : array_like
+        vehicle speed V, m/s
+    footprint : array_like
+        tire footprint length W, m
+
+    Returns
+    -------
+    ComfortOptimumPolynomialResult
+        Named tuple of arrays:
+        ``q_0``: coefficient of c^0, (N·s/m)^-0 × common unit
+        ``q_1``: coefficient of c^1, (N·s/m)^-1 × common unit
+        ``q_2``: coefficient of c^2, (N·s/m)^-2 × common unit
+        ``q_3``: coefficient of c^3, (N·s/m)^-3 × common unit
+        ``q_4``: coefficient of c^4, (N·s/m)^-4 × common unit
+        ``q_5``: coefficient of c^5, (N·s/m)^-5 × common unit
+        ``q_6``: coefficient of c^6, (N·s/m)^-6 × common unit
+    """
+    _args = (spring_constant, sprung_mass, inherent_damping, inertance, speed, footprint,)
+    return ComfortOptimumPolynomialResult(*evaluate(_comfort_optimum_polynomial_block, _args, float,
+                                                     7))
 
 
 comfort_optimum_polynomial.arg_names = ("spring_constant", "sprung_mass", "inherent_damping",

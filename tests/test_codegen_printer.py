@@ -42,7 +42,8 @@ def test_wrapped_assignment_is_the_same_code_and_fits(expr, width):
     rhs = KernelPrinter().doprint(expr)
     lines = wrap_expression("    _x0 = ", rhs, width=width)
     assert _same_code("_x0 = " + rhs, "\n".join(lines).strip())
-    assert all(len(line) <= width for line in lines), lines
+    # a line may only be longer when it is one token that cannot be broken
+    assert all(len(line) <= width or len(line.split()) == 1 for line in lines), lines
     assert lines == wrap_expression("    _x0 = ", rhs, width=width)      # deterministic
 
 
@@ -52,12 +53,16 @@ def test_wrapped_assignment_is_the_same_code_and_fits(expr, width):
      "    _shape = numpy.broadcast_shapes(argument_0"),    # a call keeps its brackets
     ("k.arg_names = ", "(" + ", ".join(f'"argument_{i}"' for i in range(12)) + ",)", "",
      'k.arg_names = ("argument_0"'),                        # so does a tuple
+    ("    y = ", " + ".join(f"numpy.sqrt(argument_{i})" for i in range(12)), "",
+     "    y = (numpy.sqrt("),                                 # a sum is put in parentheses
     ("    return _out(", " + ".join(f"numpy.sqrt(argument_{i})" for i in range(12)),
-     ", _shape, float)", "    return _out((numpy.sqrt("),   # a sum is put in parentheses
+     ", _shape, float)", "    return _out(numpy.sqrt("),    # not inside a call's brackets
+    ("    return Result(*evaluate(", "_long_kernel_name_block, _args, float, 5", "))",
+     "    return Result(*evaluate(_long_kernel_name_block,"),  # arguments stay arguments
 ])
 def test_calls_and_tuples_break_inside_their_own_brackets(prefix, expr, suffix, first):
-    lines = wrap_expression(prefix, expr, suffix, width=80)
-    assert len(lines) > 1 and all(len(line) <= 80 for line in lines)
+    lines = wrap_expression(prefix, expr, suffix, width=80 if "Result" not in prefix else 56)
+    assert len(lines) > 1 and all(len(line) <= 80 for line in lines), lines
     assert _same_code(prefix.strip() + expr + suffix, "\n".join(lines).strip())
     assert lines[0].startswith(first)
 
@@ -67,6 +72,14 @@ def test_breaks_prefer_plus_and_minus_and_never_split_dotted_names():
     lines = wrap_expression("    y = ", expr, width=72)
     assert all(line.lstrip().startswith(("y = (", "+ ")) for line in lines)
     assert not any(line.rstrip().endswith(("numpy", ".")) for line in lines)
+
+
+def test_long_call_head_gets_a_hanging_indent():
+    prefix = "    return ComfortPowerBivariateCoefficientsResult(*evaluate("
+    lines = wrap_expression(prefix, "_comfort_power_bivariate_coefficients_block, _args, "
+                            "float, 48", "))")
+    assert lines == [prefix, "        _comfort_power_bivariate_coefficients_block, _args, "
+                             "float, 48))"]
 
 
 def test_short_statement_is_left_alone():

@@ -78,6 +78,8 @@ def _break_rank(tokens, i: int) -> int:
     string, kind = tokens[i][0], tokens[i][1]
     if "." in (prev_str, string) or (string in "([" and prev_type == tokenize.NAME):
         return 3                                     # never inside numpy.sqrt or f(
+    if string in (",", ")", "]", ":"):
+        return 3                                     # nor before a comma or a closing bracket
     operand_before = prev_type in _OPERAND_END or prev_str in (")", "]")
     if (kind in (tokenize.PLUS, tokenize.MINUS) and operand_before) or prev_str == ",":
         return 0                                     # before a binary + or -, after a comma
@@ -100,12 +102,19 @@ def _bracketed(tokens) -> bool:
     return False
 
 
+def _open_brackets(code: str) -> bool:
+    """True if a line of code (no strings) ends inside an open bracket."""
+    return sum(code.count(o) - code.count(c) for o, c in ("()", "[]", "{}")) > 0
+
+
 def wrap_expression(prefix: str, expr: str, suffix: str = "",
                     width: int = LINE_WIDTH) -> list[str]:
     """Lines of ``prefix + expr + suffix``, wrapped inside brackets at ≤ ``width`` characters.
 
     ``expr`` is one line of Python source. If the statement does not fit, ``expr`` is put in
-    parentheses (which make every line break legal) and broken greedily: each line takes as
+    parentheses (which make every line break legal; not when it already is bracketed, or
+    when ``prefix`` ends inside an open bracket, e.g. a call's argument list, where extra
+    parentheses would make a tuple) and broken greedily: each line takes as
     many tokens as fit and breaks at the best-ranked boundary (before a binary ``+``/``-``
     or after a comma; else before ``*``, ``/``, ``**`` or after an opening bracket; never
     inside a dotted name or between a function and its call parenthesis). Continuation
@@ -118,6 +127,16 @@ def wrap_expression(prefix: str, expr: str, suffix: str = "",
     if _bracketed(tokens):                           # f(...), (...), [...]: break inside
         text = expr
         indent = " " * (len(prefix) + next(t[3] for t in tokens if t[0] in "([") - 1)
+    elif _open_brackets(prefix):                     # f(<expr>...: inside f's brackets
+        text = expr
+        indent = " " * len(prefix)
+        first = next((i for i in range(1, len(tokens)) if _break_rank(tokens, i) == 0),
+                     len(tokens))
+        head = expr if first == len(tokens) else expr[:tokens[first][2]].rstrip()
+        if prefix.endswith("(") and len(prefix) + len(head) > width:
+            # hanging indent: the arguments start on the next line, 4 columns in
+            margin = " " * (len(prefix) - len(prefix.lstrip()) + 4)
+            return [prefix] + wrap_expression(margin, expr, suffix, width)
     else:
         text = "(" + expr + ")"
         tokens = _tokens(text)

@@ -2,12 +2,35 @@
 
 The modules in ``symsusp.generated`` import this module instead of each carrying its own
 copy of the helpers, so a reviewer reads them once, here.
+
+Block evaluation
+----------------
+A generated kernel is a chain of CSE temporaries, each a full NumPy expression. Over a
+large broadcast shape every temporary would be a full-size array streamed through main
+memory; :func:`evaluate` instead runs the chain on blocks of about :data:`BLOCK_SIZE`
+elements, so the temporaries of one block stay in cache (and NumPy's allocator hands the
+same block-sized buffers back from block to block).
+
+The results are **bit-identical** to evaluating the whole array at once: every element
+goes through the same NumPy ufuncs, in the same order, on the same operand values, and
+each argument keeps its own broadcasting pattern in every block (an axis of length 1 is
+never sliced, so a broadcast argument still has stride 0 and a contiguous one stays
+contiguous). NumPy's arithmetic loops (+, −, ×, ÷, sqrt) are correctly rounded whatever
+the loop, and its transcendental loops are chosen by dtype and stride pattern, which the
+blocks preserve. ``tests/test_kernel_support.py`` checks the identity on every kernel.
 """
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable, Iterator, Sequence
+
 import numpy
 from numpy.typing import DTypeLike
+
+#: Elements per block: 8192 float64 values are 64 KiB per temporary, so the few dozen
+#: temporaries a kernel keeps alive fit in a 1-4 MiB L2 cache (bench/kernels.py).
+BLOCK_SIZE = 8192
 
 
 def as_output(value, shape: tuple[int, ...], dtype: DTypeLike) -> numpy.ndarray:
@@ -36,4 +59,70 @@ def as_output(value, shape: tuple[int, ...], dtype: DTypeLike) -> numpy.ndarray:
     return value
 
 
-__all__ = ["as_output"]
+def blocks(shape: tuple[int, ...], block_size: int | None = None) -> Iterator[tuple[slice, ...]]:
+    """Index tuples that tile ``shape`` in C order, each of at most ``block_size`` elements.
+
+    The last axes are kept whole as long as they fit in a block; the first axis that does
+    not fit is cut into runs, and the axes before it are taken one index at a time (as a
+    length-1 slice, so every block keeps the number of dimensions).
+    """
+    size = BLOCK_SIZE if block_size is None else block_size
+    inner = 1
+    axis = len(shape)
+    while axis > 0 and inner * shape[axis - 1] <= size:
+        axis -= 1
+        inner *= shape[axis]
+    if axis == 0:
+        yield tuple(slice(None) for _ in shape)
+        return
+    axis -= 1                                         # the axis cut into runs
+    run = max(1, size // inner)
+    rest = (slice(None),) * (len(shape) - axis - 1)
+    for lead in numpy.ndindex(*shape[:axis]):
+        head = tuple(slice(i, i + 1) for i in lead)
+        for start in range(0, shape[axis], run):
+            yield head + (slice(start, start + run),) + rest
+
+
+def _part(array: numpy.ndarray, index: tuple[slice, ...]) -> numpy.ndarray:
+    """The block ``index`` (of the broadcast shape) of ``array``, broadcasting kept."""
+    if array.ndim == 0:
+        return array
+    own = index[len(index) - array.ndim:]
+    return array[tuple(s if n != 1 else slice(None) for s, n in zip(own, array.shape))]
+
+
+def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
+             n_outputs: int) -> tuple[numpy.ndarray, ...]:
+    """Evaluate a generated kernel body over the broadcast shape of ``args``.
+
+    Parameters
+    ----------
+    block : callable
+        ``block(*arrays) -> tuple`` of the output expressions (the generated
+        ``_<kernel>_block``; elementwise NumPy only).
+    args : sequence of array_like
+        The kernel's arguments, in ``kernel.arg_names`` order.
+    dtype : data-type
+        ``float`` or ``complex``: arguments are converted to it, outputs have it.
+    n_outputs : int
+        Number of outputs ``block`` returns.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The outputs, each of the broadcast shape (see the module docstring: identical to
+        the whole-array evaluation to the last bit).
+    """
+    arrays = [numpy.asarray(a, dtype=dtype) for a in args]
+    shape = numpy.broadcast_shapes(*(a.shape for a in arrays))
+    if math.prod(shape) <= BLOCK_SIZE:
+        return tuple(as_output(v, shape, dtype) for v in block(*arrays))
+    outputs = tuple(numpy.empty(shape, dtype=dtype) for _ in range(n_outputs))
+    for index in blocks(shape):
+        for out, value in zip(outputs, block(*[_part(a, index) for a in arrays]), strict=True):
+            out[index] = value
+    return outputs
+
+
+__all__ = ["BLOCK_SIZE", "as_output", "blocks", "evaluate"]
