@@ -44,6 +44,17 @@ def module_names() -> list[str]:
     return sorted(topics + [f"model_{name}" for name in models()])
 
 
+def longest_first(names: list[str]) -> list[str]:
+    """``names`` ordered for the worker pool: the module whose committed source file
+    (``generated/<name>.json``) is largest first, a cheap stand-in for its derivation
+    time, so the longest derivation does not start last. The output does not depend on
+    the order (each module is derived in its own process)."""
+    def size(name):
+        path = GENERATED / f"{name}.json"
+        return path.stat().st_size if path.exists() else 0
+    return sorted(names, key=lambda name: (-size(name), name))
+
+
 def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]:
     """Derive ``names`` and write their files into ``outdir``.
 
@@ -55,7 +66,7 @@ def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]
     context = multiprocessing.get_context("spawn")
     workers = max(1, min(len(names), os.cpu_count() or 1))
     with ProcessPoolExecutor(workers, mp_context=context, max_tasks_per_child=1) as pool:
-        futures = [pool.submit(derive_one, name, outdir) for name in names]
+        futures = [pool.submit(derive_one, name, outdir) for name in longest_first(names)]
         for future in as_completed(futures):
             name, seconds, paths = future.result()
             written += paths

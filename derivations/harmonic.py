@@ -19,6 +19,8 @@ midpoint instead (a separate kernel; the numeric layer selects with ``numpy.wher
 
 from __future__ import annotations
 
+import functools
+
 import sympy
 from sympy import I, Rational, atan, integrate, pi, sqrt
 
@@ -76,6 +78,7 @@ def plant_args():
     return tuple(ARG[n] for n in PLANT)
 
 
+@functools.cache
 def frequency_responses():
     """Complex frequency responses at s = iω from the Laplace transfer functions.
 

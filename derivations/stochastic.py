@@ -25,6 +25,8 @@ polynomial is solved by a batched companion-matrix eigenvalue solve at run time.
 
 from __future__ import annotations
 
+import functools
+
 import sympy
 from sympy import Rational
 
@@ -56,6 +58,12 @@ MECH = args("spring_constant", "electrical_damping", "sprung_mass", "inherent_da
             "inertance")
 MECH_NO_C = args("spring_constant", "sprung_mass", "inherent_damping", "inertance")
 ARG_K, ARG_CF = args("spring_constant", "inherent_damping")
+
+
+@functools.cache
+def _damper_module():
+    """``damper.derive()`` once per process: the c(R_load) and c_h(c) laws used twice here."""
+    return damper.derive()
 
 
 def responses():
@@ -102,15 +110,21 @@ def _strip_positive_factors(expr, variable):
 
     Factors free of ``variable`` must be positive (checked with SymPy's assumptions);
     they, and the sign of the numeric coefficient, are removed.
+
+    As a polynomial in ``variable`` over the polynomials in the other symbols, ``expr``
+    is its content (free of ``variable``) times its primitive part (the product of the
+    factors that contain ``variable``, what ``factor_list(expr)`` would give). Only the
+    small content is factored to check its factors' signs; the primitive part, whose
+    irreducibility does not matter here, is never factored (that was most of the
+    derivation's run time).
     """
-    coeff, factors = sympy.factor_list(expr)
-    poly = sympy.Integer(1) if coeff > 0 else sympy.Integer(-1)
+    content, primitive = sympy.Poly(expr, variable).primitive()
+    coeff, factors = sympy.factor_list(primitive.domain.to_sympy(content))
     for f, mult in factors:
-        if f.has(variable):
-            poly *= f**mult
-        else:
-            require(f.is_positive or mult % 2 == 0, detail=f)
-    return sympy.Poly(sympy.expand(poly), variable)
+        require(not f.has(variable), detail=f)
+        require(f.is_positive or mult % 2 == 0, detail=f)
+    sign = sympy.Integer(1) if coeff > 0 else sympy.Integer(-1)
+    return sympy.Poly(sympy.expand(sign * primitive.as_expr()), variable)
 
 
 def optimum_polynomial(objective, variable):
@@ -143,7 +157,7 @@ def power_optimum_monic(c_h, E_v2):
     wc, cmax, meq_s = sympy.symbols("omega_c c_max m_eq", positive=True)
     x = sympy.Symbol("x", positive=True)
     from derivations.common import R_int, R_load
-    c_expr = damper.derive().kernel("electrical_damping").outputs[0].expr
+    c_expr = _damper_module().kernel("electrical_damping").outputs[0].expr
     r_int_of_cmax = sympy.solve(sympy.Eq(c_expr.subs(R_load, 0), cmax), R_int)[0]
     ep = (c_h * E_v2).subs(R_int, r_int_of_cmax).subs(V, 5 * wc * W / (4 * sympy.pi))
     ep = ep.subs(m, meq_s - m_i)      # E[ż²] carries m² as a positive factor only
@@ -255,7 +269,7 @@ def derive() -> Module:
     velocity_coefficients_agree = sympy.simplify(sympy.factor(H_pr_v + H_der_v)) == 0 or \
         sympy.simplify(H_pr_v - H_der_v) == 0
 
-    c_h = damper.derive().kernel("harvesting_coefficient").outputs[0].expr
+    c_h = _damper_module().kernel("harvesting_coefficient").outputs[0].expr
     E_P = c_h * E_v2
     a_num, a_den = rational_in(E_a2, c)
     p_num, p_den = rational_in(E_P, c)
