@@ -63,6 +63,10 @@ CASES = [
     ("optimize-R-range", "optimize stochastic --situation city --R-range 5 1e300",
      "--R-range HIGH = 1e300"),
     ("optimize-k-range", "optimize harmonic --k-range 1e4 1e300", "--k-range B = 1e300"),
+    ("bounce-infeasible", "optimize harmonic --bounce-limit 0.01",
+     "--bounce-limit = 0.01: no (k, c)"),
+    ("chart-bounce-infeasible", "chart harmonic --out {tmp}/c.png --bounce-limit 0.01",
+     "--bounce-limit = 0.01: no (k, c)"),
     # -- resource limits -------------------------------------------------------------------
     ("control-duration", "control --excitation bump --duration 1e5",
      "--duration = 1e5 s asks for 9e+08 member-steps"),

@@ -129,7 +129,7 @@ def _as_flag(message: str, sub) -> str:
     if " " in name or name.startswith("-"):
         return message
     for action in sub._actions:
-        if action.dest == name and action.option_strings:
+        if action.dest in (name, name.replace("-", "_")) and action.option_strings:
             return action.option_strings[-1] + message[len(name):]
     return message
 

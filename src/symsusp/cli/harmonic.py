@@ -170,12 +170,15 @@ def run_chart(args):
     _check_range_flags(args)
     rig = load_rig(args.rig)
     ranges = _ranges(args, rig)
-    progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
     kwargs = {}
     if args.figure.startswith("3."):
         kwargs["ranges"] = ranges
     if args.figure == "3.2":
+        from symsusp.harmonic.optimize import harmonic_global_optimum
+        # as `optimize harmonic`: refuse a bounce limit no design meets, before drawing
+        harmonic_global_optimum(rig, "comfort", ranges, args.bounce_limit)
         kwargs["bounce_limit"] = args.bounce_limit
+    progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         draw(args.figure, rig, tmp, **kwargs)
     emit({"out": str(args.out), "figure": args.figure}, args.json)
