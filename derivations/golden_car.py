@@ -29,6 +29,7 @@ import sympy
 from sympy import Rational
 
 from derivations import spectral
+from derivations.common import require
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 s = sympy.Symbol("s")
@@ -80,7 +81,8 @@ def coefficients(H):
     """Ascending numerator (4) and denominator (5) coefficients, denominator as solved."""
     num, den = sympy.fraction(sympy.cancel(H))
     num_p, den_p = sympy.Poly(num, s), sympy.Poly(den, s)
-    assert den_p.degree() == 4 and num_p.degree() <= 3
+    require(den_p.degree() == 4 and num_p.degree() <= 3, "H is strictly proper of degree 4",
+            detail=(num_p.degree(), den_p.degree()))
     sign = 1 if den_p.LC().is_positive else -1
     b = [sympy.factor(sign * num_p.coeff_monomial(s**i)) for i in range(4)]
     a = [sympy.factor(sign * den_p.coeff_monomial(s**i)) for i in range(5)]
@@ -96,13 +98,15 @@ def spectral_integral(b, a):
 
 def derive() -> Module:
     H = transfer_function()
-    assert sympy.simplify(H - transfer_function_state_space()) == 0
+    require(sympy.simplify(H - transfer_function_state_space()) == 0,
+            "the transfer function equals C (sI - A)^-1 B of the state form")
     b, a = coefficients(H)
     I4 = spectral_integral(b, a)
     g0 = G_d * N0**2
     iri_point = 1000 * sympy.sqrt(2 * g0 * I4 / V)
     roughness = sympy.factor(sympy.solve(sympy.Eq(IRI, iri_point), G_d)[0])
-    assert sympy.simplify(iri_point.subs(G_d, roughness) - IRI) == 0
+    require(sympy.simplify(iri_point.subs(G_d, roughness) - IRI) == 0,
+            "the inverse gives back the IRI")
     kernels = [
         Kernel("relative_displacement_coefficients",
                "Coefficients of (Z_s − Z_u)/Y of the Golden Car, ascending powers of s",
