@@ -6,7 +6,7 @@ PIP    := $(VENV)/bin/pip
 OUT    ?= report
 
 .DEFAULT_GOAL := help
-.PHONY: help install derive check-generated test bench report latex docs doctest clean
+.PHONY: help install derive check-generated test test-fast test-derivation bench report latex docs doctest clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-16s %s\n", $$1, $$2}'
@@ -25,8 +25,21 @@ derive: install  ## derive every result with SymPy and write generated/ (determi
 check-generated: install  ## fail if generated/ differs from a fresh derivation
 	$(PY) -m derivations --check
 
-test: install  ## run the test suite
-	$(PY) -m pytest
+# Two workers, one test file per worker at a time (module fixtures such as the report
+# build or a Dask cluster are then built once).
+XDIST := -n 2 --dist loadfile
+
+test: install  ## run the test suite on 2 workers (the re-derivation is check-generated's job)
+	$(PY) -m pytest $(XDIST) -m "not derivation"
+
+FAST_IGNORE ?= --ignore=tests/test_report.py --ignore=tests/test_report_rigs.py \
+	--ignore=tests/test_report_sections.py --ignore=tests/test_campaign.py \
+	--ignore=tests/test_docs.py
+test-fast: install  ## quick inner loop: stop at the first failure; no report, campaign, docs or derivation tests
+	$(PY) -m pytest $(XDIST) -x -m "not derivation" $(FAST_IGNORE)
+
+test-derivation: install  ## re-derive every module under a fixed hash seed (determinism test)
+	$(PY) -m pytest -m derivation
 
 bench: install  ## run the benchmarks and write bench/results.json
 	$(PY) -m bench

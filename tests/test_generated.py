@@ -114,10 +114,12 @@ def test_no_generated_line_is_longer_than_100_characters(module):
     assert long == [], f"generated/{module}.py: (line, length) over 100: {long[:5]}"
 
 
+@pytest.mark.derivation
 def test_generation_is_deterministic_under_another_hash_seed(tmp_path):
     """Every module derived under a fixed PYTHONHASHSEED writes byte-identical files.
 
-    (``make check-generated`` in CI runs under a random seed: two seeds per run.)
+    ``make check-generated`` (in CI) does the same under a random seed, so ``make test``
+    leaves this re-derivation out; ``make test-derivation`` runs it.
     """
     env = dict(os.environ, PYTHONHASHSEED="12345")
     subprocess.run([sys.executable, "-m", "derivations", "--quiet", "--out", str(tmp_path)],
