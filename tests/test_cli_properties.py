@@ -143,14 +143,15 @@ def command_lines(draw, name):
     return argv + ["--json", "--quiet"]
 
 
-OPTIONAL = re.compile(r"jump|^time_domain$")
-"""Outputs that are null when absent: no jump in the sweep, --no-time-domain."""
+OPTIONAL = re.compile(r"jump[^.]*$|\.time_domain$|\.local\[\d+\]\.(rms_a|avg_p)$")
+"""Outputs documented as null when absent: no jump in the sweep, --no-time-domain, the
+other goal's index of a local harmonic optimum."""
 
 
 def assert_finite(obj, where="output"):
     if isinstance(obj, dict):
         for key, value in obj.items():
-            if value is None and OPTIONAL.search(key):
+            if value is None and OPTIONAL.search(f"{where}.{key}"):
                 continue
             assert_finite(value, f"{where}.{key}")
     elif isinstance(obj, list):
@@ -215,6 +216,44 @@ def test_every_command_exits_0_with_finite_json_or_2_naming_the_flag(capsys, wor
     def prop(argv):
         check_run(capsys, workdir, argv)
     prop()
+
+
+GOOD = {   # one ordinary command line per command: the success path is always exercised
+    "damper": "damper --R-load 40",
+    "harmonic": "harmonic --R-load 40",
+    "optimize harmonic": "optimize harmonic --k-count 2",
+    "stochastic": "stochastic --class c --speed-kmh 50 --R-load 40",
+    "optimize stochastic": "optimize stochastic --situation city",
+    "road": "road --class C --speed-kmh 50 --duration 1 --out r.csv",
+    "road distance": "road --distance-based --class C --length-m 50 --out d.csv",
+    "road iri": "road iri --value 4",
+    "road analyze": "road analyze --profile profile.csv --speed-kmh 36",
+    "trip": "trip --speed-trace trace.csv --no-time-domain --class C",
+    "control": "control --excitation bump --strategy self-powered",
+    "duffing": "duffing --epsilon 0.1 --mu 1.51 --f 19.1 --kN 1.1 --sigma-range -5 25 "
+               "--points 5",
+    "piecewise": "piecewise",
+    "chart harmonic": "chart harmonic --out f.svg",
+    "chart stochastic": "chart stochastic --situation city --out f.png",
+    "chart control": "chart control --excitation bump --strategy passive --out f.pdf",
+    "chart duffing": "chart duffing --out f.svg",
+    "chart piecewise": "chart piecewise --out f.svg",
+}
+
+
+def test_good_lines_cover_every_command():
+    assert set(GOOD) == set(COMMANDS)
+
+
+@pytest.mark.parametrize("name", sorted(GOOD))
+def test_ordinary_command_line_succeeds_with_finite_json(capsys, workdir, name):
+    argv = GOOD[name].split() + ["--json", "--quiet"]
+    code = cli.main(argv)
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert_finite(json.loads(out))
+    for path in {argv[i + 1] for i, a in enumerate(argv[:-1]) if a == "--out"}:
+        assert (workdir / path).stat().st_size > 0
 
 
 # -- user rigs over the envelope ----------------------------------------------------------------

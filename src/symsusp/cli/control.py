@@ -137,6 +137,11 @@ def _setup(args):
     strategies = _check_flags(args)
     quarter_car = _vehicle.is_quarter_car(args)
     rig = _vehicle.vehicle_rig(args) if quarter_car else load_rig(args.rig)
+    c_max = args.c_max if args.c_max is not None else (
+        args.c_sky if args.c_sky is not None else float(rig.electrical_damping(args.R_load)))
+    require_range("--c-min", args.c_min, 0.0, c_max, low_open=False,
+                  unit=f"N·s/m (c_min must not exceed c_max = {c_max:.6g} N·s/m: --c-max, "
+                       "else --c-sky, else c(--R-load))")
     params = control.control_parameters(
         rig, load_resistance=args.R_load, skyhook_damping=args.c_sky,
         minimum_damping=args.c_min, maximum_damping=args.c_max,

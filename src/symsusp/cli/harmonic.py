@@ -129,7 +129,8 @@ def _check_range_flags(args):
     check("--bounce-limit", args.bounce_limit, BOUNCE_LIMIT)
     _check_band(args)
     _check_pair("--k-range", args.k_range, ENVELOPE["spring_constant"], "N/m")
-    _check_pair("--R-range", args.R_range, limits.LOAD_RESISTANCE, "Ω")
+    _check_pair("--R-range", args.R_range, limits.Interval(
+        0.0, limits.LOAD_RESISTANCE.high, "Ω", note="R_load > 0"), "Ω")
     _check_pair("--c-range", args.c_range, limits.DAMPING, "N·s/m")
 
 

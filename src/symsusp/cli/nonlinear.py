@@ -8,13 +8,16 @@ import numpy as np
 
 from symsusp.cli import check, common_options, flag_aliases, number
 from symsusp.core import limits
-from symsusp.core.errors import require_choice, require_integer, require_range
+from symsusp.core.errors import (InputError, format_number, require_choice, require_integer,
+                                 require_range)
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
 from symsusp.core.rig import ENVELOPE
 
 MU = limits.Interval(1e-3, 100.0, "1", low_open=False, note="scaled damping")
 FORCING = limits.Interval(1e-6, 1000.0, "1", low_open=False, note="scaled forcing")
 CUBIC = limits.Interval(-100.0, 100.0, "1", low_open=False, note="scaled cubic stiffness")
+CUBIC_MIN = 1e-6
+"""Smallest non-zero |k_N*| (a smaller one is a linear spring up to rounding), 1."""
 SIGMA_MAX = 100.0
 """Largest detuning σ, 1 (the thesis sweeps σ up to 25; ω* = 1 + εσ up to 100)."""
 GAP = limits.Interval(1e-6, 0.5, "m", low_open=False,
@@ -87,6 +90,11 @@ def _duffing_params(args):
     check("--mu", args.mu, MU)
     check("--f", args.f, FORCING)
     check("--kN", args.kN, CUBIC)
+    if 0 < abs(args.kN) < CUBIC_MIN:
+        raise InputError(parameter="--kN", value=args.kN,
+                         detail=f"is outside the allowed range: 0 (linear) or "
+                                f"{format_number(CUBIC_MIN)} ≤ |kN| ≤ "
+                                f"{format_number(CUBIC.high)}")
     return DuffingParameters(args.epsilon, args.mu, args.f, args.kN)
 
 
