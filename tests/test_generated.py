@@ -106,7 +106,7 @@ def test_kernels_are_keyword_only_and_typed(module):
             func(*[0.5 * (a[2] + a[3]) for a in spec["args"]])
 
 
-@pytest.mark.parametrize("module", MODULES)
+@pytest.mark.parametrize("module", MODULES + ["__init__"])
 def test_no_generated_line_is_longer_than_100_characters(module):
     """Issue 9: generated code a reviewer can read, wrapped deterministically at 100."""
     lines = (GENERATED / f"{module}.py").read_text(encoding="utf-8").splitlines()
