@@ -6,7 +6,7 @@ PIP    := $(VENV)/bin/pip
 OUT    ?= report
 
 .DEFAULT_GOAL := help
-.PHONY: help install derive check-generated test test-fast test-derivation bench report latex docs doctest clean
+.PHONY: help install derive check-generated test test-fast test-derivation lint bench report latex docs doctest clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-16s %s\n", $$1, $$2}'
@@ -67,6 +67,9 @@ docs: $(VENV)/.docs-installed  ## build the documentation site into docs/_build/
 
 doctest: install  ## run the docstring examples of src/symsusp
 	$(PY) -m pytest --doctest-modules src/symsusp -q -p no:cacheprovider
+
+lint: install  ## ruff check (pycodestyle + pyflakes, configured in pyproject.toml)
+	$(PY) -m ruff check .
 
 clean:  ## remove the virtual environment and outputs
 	rm -rf $(VENV) $(OUT) .pytest_cache docs/_build
