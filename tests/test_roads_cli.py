@@ -120,6 +120,9 @@ def test_analyze_side_by_side(cli, profile_csv):
       "lazy"], "--strategies"),
     (["road", "--class", "C", "--distance-based", "--out", "{tmp}/x.csv"], "--length-m"),
     (["trip", "--speed-trace", "{tmp}/missing.csv", "--class", "C"], "speed trace"),
+    (["road", "--class", "C", "--distance-based", "--length-m", "1e-300", "--out",
+      "{tmp}/x.csv"], "--length-m"),
+    (["road", "iri", "--value", "1e-300"], "--value"),
 ])
 def test_bad_input_one_line(cli, tmp_path, args, flag):
     proc = cli(*[a.format(tmp=tmp_path) for a in args])
@@ -147,3 +150,16 @@ def test_iri_per_wheel_path(cli, tmp_path):
     assert [p["iri"] for p in out["paths"]] == pytest.approx(values, rel=1e-12)
     assert out["iri"] == pytest.approx(sum(values) / 2, rel=1e-12)
     assert "RIGHT" in out["paths"][1]["notes"][0]
+
+
+def test_tiny_iri_and_short_profile_name_their_flags(cli, tmp_path, profile_csv):
+    trace = tmp_path / "trace.csv"
+    trace.write_text("time_s,speed_kmh\n0,0\n10,40\n")
+    proc = cli("trip", "--speed-trace", trace, "--iri", "1e-300")
+    assert proc.returncode == 2 and "--iri" in proc.stderr
+    short = tmp_path / "short.csv"
+    short.write_text("distance_m,elevation_m\n" + "".join(f"{0.05 * i:.2f},0.0\n"
+                                                         for i in range(400)))
+    proc = cli("road", "analyze", "--profile", short, "--speed-kmh", "100")
+    assert proc.returncode == 2 and "--profile" in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1

@@ -17,6 +17,10 @@ from symsusp.core.output import atomic_path, check_output_path, emit, progress
 
 CLASSES = "ABCDEFGH"
 
+IRI_RANGE = (0.01, 1000.0)
+"""Allowed IRI values, m/km: from below a new highway's (≈ 0.5) to far beyond a rough
+unpaved track's (≈ 20)."""
+
 
 def _generator_options(p):
     from symsusp.cli.stochastic import _road_options
@@ -210,6 +214,11 @@ def _run_profile_generator(args):
         raise InputError("--length-m = (none) is required with --distance-based")
     require_positive("--length-m", args.length_m, "m")
     require_range("--spacing-m", args.spacing_m, *SPACING_RANGE, low_open=False, unit="m")
+    if args.length_m / args.spacing_m < 16:
+        raise InputError(parameter="--length-m", value=args.length_m,
+                         detail=f"m is outside the allowed range [{16 * args.spacing_m:g}, "
+                                f"{5e7 * args.spacing_m:g}] m (16 to 5e7 samples of "
+                                f"--spacing-m {args.spacing_m:g} m)")
     if args.length_m / args.spacing_m > 5e7:
         raise InputError(f"--length-m / --spacing-m = {args.length_m / args.spacing_m:g} "
                          "samples is outside the allowed range [16, 5e7]")
@@ -264,7 +273,8 @@ def run_iri(args):
                 ("iri", out["iri"], "m/km"), ("iri_point", out["iri_point"], "m/km")]
         return emit(out, args.json, rows)
     if args.iri_value is not None:
-        require_range("--value", args.iri_value, 0.0, 1000.0, unit="m/km")
+        require_range("--value", args.iri_value, IRI_RANGE[0], IRI_RANGE[1], low_open=False,
+                      unit="m/km")
         roughness = iri.roughness_from_iri(args.iri_value)
         out = {"iri": args.iri_value, "roughness": roughness, "waviness": 2.0,
                "class": class_of(roughness)}
@@ -337,8 +347,15 @@ def run_analyze(args):
     require_positive("--speed-kmh", args.analyze_speed_kmh, "km/h")
     require_choice("--model", args.model, measured.MODELS)
     rig, k, c, footprint = _rig_point(args)
-    result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
-                              model=args.model)
+    try:
+        result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
+                                  model=args.model)
+    except InputError as exc:
+        if not str(exc).startswith("profile length"):
+            raise
+        raise InputError(parameter="--profile", value=args.profile,
+                         detail=f"is too short for --speed-kmh {args.analyze_speed_kmh:g}: "
+                                f"{exc}") from None
     if names:
         result["control"] = measured.control_strategies(
             rig, profile, args.analyze_speed_kmh / 3.6, names, args.R_load, footprint)
@@ -366,7 +383,8 @@ def run_trip(args):
     if args.trip_class is not None:
         road["road_class"] = _class_name("--class", args.trip_class)
     elif args.trip_iri is not None:
-        require_range("--iri", args.trip_iri, 0.0, 1000.0, unit="m/km")
+        require_range("--iri", args.trip_iri, IRI_RANGE[0], IRI_RANGE[1], low_open=False,
+                      unit="m/km")
         road["iri_value"] = args.trip_iri
     else:
         road["profile"] = _read_profile(args)
