@@ -1,7 +1,7 @@
 """The documentation site (make docs): API coverage, offline MathML math, gallery ran.
 
-These read the site that ``make docs`` built into docs/_build/html (CI builds it before
-the tests); without a build they are skipped.
+These read the site that ``make docs`` built into docs/_build/html (CI builds it right
+before the tests); without a build, or with one older than the sources, they are skipped.
 """
 
 import importlib
@@ -17,8 +17,20 @@ import symsusp
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "docs" / "_build" / "html"
 
-pytestmark = pytest.mark.skipif(not (HTML / "objects.inv").exists(),
-                                reason="docs not built: run `make docs`")
+def _build_state() -> str:
+    """"" when docs/_build/html is a build of the current sources, else why not."""
+    inventory = HTML / "objects.inv"
+    if not inventory.exists():
+        return "docs not built: run `make docs`"
+    built = inventory.stat().st_mtime
+    sources = [*(ROOT / "src" / "symsusp").rglob("*.py"), *(ROOT / "generated").glob("*.py"),
+               *(ROOT / "examples" / "gallery").glob("*.py"), *(ROOT / "docs").glob("*.rst")]
+    if any(p.stat().st_mtime > built for p in sources if p.name != "notes.rst"):
+        return "docs build is older than the sources: run `make docs` (CI builds it first)"
+    return ""
+
+
+pytestmark = pytest.mark.skipif(bool(_build_state()), reason=_build_state() or "built")
 
 
 def public_modules():
