@@ -31,7 +31,9 @@ math_number_all = False
 math_eqref_format = "({number})"
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
-exclude_patterns = ["_build", "sg_execution_times.rst", "gallery/sg_execution_times.rst", "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip"]
+# sg_execution_times pages load a table script from a CDN: the site must work offline
+exclude_patterns = ["_build", "sg_execution_times.rst", "gallery/sg_execution_times.rst",
+                    "gallery/*.ipynb", "gallery/*.py", "gallery/*.zip"]
 myst_heading_anchors = 3
 # docs/*.md link to files of the repository (README, sources) that are not pages here
 suppress_warnings = ["myst.xref_missing"]

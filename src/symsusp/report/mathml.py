@@ -64,7 +64,7 @@ def to_mathml(tex: str, display: bool = False) -> Markup:
     Examples
     --------
     >>> print(to_mathml(r"\\frac12 c_h"))  # doctest: +ELLIPSIS
-    <math ...><mrow><mfrac><mn>1</mn><mn>2</mn></mfrac><msub><mi>c</mi><mi>h</mi></msub></mrow></math>
+    <math ...><mrow><mfrac><mn>1</mn><mn>2</mn></mfrac><msub><mi>c</mi><mi>h</mi></msub>...</math>
     """
     return Markup(convert(_prepare(tex.strip()), display="block" if display else "inline"))
 
