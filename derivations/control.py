@@ -216,7 +216,6 @@ def derive() -> Module:
     d_sym = sympy.Symbol("d", positive=True)
     to_d = {lead: 2 * sympy.pi * d_sym}
     KE, KF = sympy.symbols("K_E K_F", positive=True)
-    Fm = sympy.Symbol("F_d^-")
     eqs = [
         Equation("control:eom_z", r"m_{eq}\ddot z + c_f\dot z + k z + F_d", r"-m\ddot y",
                  "42-43",

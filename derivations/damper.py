@@ -11,7 +11,7 @@ efficiency, and the inverse R_load(c).
 from __future__ import annotations
 
 import sympy
-from sympy import Eq, Function, Rational, solve, sqrt
+from sympy import Eq, Function, solve, sqrt
 
 from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args, c,
                                 c_eq, c_f, eta_b, eta_g, k, k_e, k_g, k_t, lead, m, m_eq,
@@ -69,7 +69,6 @@ def derive() -> Module:
     c_max = sympy.factor(c_expr.subs(R_load, 0))          # R_load → 0: most damping
     # Harvested power as a function of c (eq. 30): substitute R_load(c) into I² R_load.
     c_h_of_c = sympy.factor(sympy.simplify((p_inst / zd**2).subs(R_load, r_of_c)))
-    c_h_of_r = sympy.factor(p_inst / zd**2)
     eta_gen = sympy.factor(sympy.simplify(p_inst / (emf * current)))  # eq. 20
 
     # Equations of motion (eqs. 11-12, 40-43), with the derived c and m'.
@@ -115,7 +114,8 @@ def derive() -> Module:
                (ARG["electrical_damping"],) + mc,
                (Output("harvesting_coefficient", c_h_of_c, "c_h, N·s/m (P_inst = c_h ż²)"),),
                thesis="eq. 30"),
-        Kernel("electrical_response", "Current, back-EMF, terminal voltage and power at a stroke velocity",
+        Kernel("electrical_response",
+               "Current, back-EMF, terminal voltage and power at a stroke velocity",
                (ARG["load_resistance"],) + mc + (
                    Arg(zdot_arg, "stroke velocity ż, m/s", (-1.0, 1.0), "zdot"),),
                (Output("current", current.subs(zd, zdot_arg), "current I, A"),
@@ -155,7 +155,8 @@ def derive() -> Module:
         Equation("damper:Pc", sympy.Symbol("P_{inst}"),
                  (c_h_of_c * zd**2).subs(to_d), "30"),
         Equation("damper:cmax", sympy.Symbol("c_{max}"), c_max.subs(to_d), "",
-                 "Feasible damping range: $0 < c \\le c_{max}$ ($R_{load}$ from $\\infty$ down to 0)."),
+                 "Feasible damping range: $0 < c \\le c_{max}$ ($R_{load}$ from $\\infty$ "
+                 "down to 0)."),
         Equation("damper:etagen", r"\eta_{gen}", eta_gen, "20"),
     ]
     return Module(

@@ -214,7 +214,8 @@ def derive() -> Module:
 
     # Check: the magnitudes are the eq.-40/43 forms the thesis should have printed.
     den = (k - m_eq * omega**2)**2 + c_eq**2 * omega**2
-    require(sympy.simplify(a2 - omega**4 * ((k - m_i * omega**2)**2 + c_eq**2 * omega**2) / den) == 0)
+    require(sympy.simplify(a2 - omega**4 * ((k - m_i * omega**2)**2 + c_eq**2 * omega**2)
+                           / den) == 0)
     require(sympy.simplify(lam2 - m**2 * omega**4 / den) == 0)
     require(sympy.simplify(v2 - m**2 * omega**6 / den) == 0)
 
@@ -414,8 +415,6 @@ def derive() -> Module:
                thesis="eq. 19"),
     ]
 
-    J0, J1 = sympy.symbols("J_0 J_1")
-    to_J = {dd_F: J0 * D_lead, dd_H: J1 * D_lead}
     eqs = [
         Equation("harmonic:Delta", DELTA, delta_display(), "",
                  "Squared modulus of the characteristic polynomial $m_{eq}s^2+c_{eq}s+k$ at "
@@ -447,7 +446,8 @@ def derive() -> Module:
     for tag, name, (quot, rem1, rem0) in (("a", "a^2", parts_a2), ("p", "p", parts_p),
                                           ("lambda", "\\lambda^2", parts_lam2)):
         eqs += [
-            Equation(f"harmonic:Q{tag}", f"Q_{{{name}}}(\\sigma)", quot, "25, 34" if tag != "lambda" else ""),
+            Equation(f"harmonic:Q{tag}", f"Q_{{{name}}}(\\sigma)", quot,
+                     "25, 34" if tag != "lambda" else ""),
             Equation(f"harmonic:R1{tag}", f"R_{{{name},1}}", rem1, ""),
             Equation(f"harmonic:R0{tag}", f"R_{{{name},0}}", rem0, ""),
         ]

@@ -143,7 +143,8 @@ def kernels_and_equations():
                     "(unit of (b/a)² · rad/s)"),),
             thesis="eqs. 52-53, 56, 65" if n in (3, 5) else "eqs. 52-53",
             notes="The denominator must be Hurwitz (check with "
-                  "symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is meaningless.",
+                  "symsusp.stochastic.spectral.hurwitz_margin); otherwise the value is "
+                  "meaningless.",
         ))
         equations.append(Equation(
             f"spectral:I{n}", sympy.Symbol(f"I_{n}"), value, "53" if n in (3, 5) else "",

@@ -19,8 +19,9 @@ which is smaller by the factor π; see the errata of the report.)
 Optimal damping: ``E_P = c_h(c) E[ż²]`` with ``c_h`` from ``derivations.damper``;
 ``∂E_P/∂c = 0`` is cleared of its positive denominator and of positive factors, leaving
 a quartic in c whose coefficients are generated; its roots come from Ferrari's method in
-complex arithmetic at run time (``symsusp.core.polyroots``). The same is done for ``∂E[a²]/∂c = 0`` (comfort), whose
-polynomial is solved by a batched companion-matrix eigenvalue solve at run time.
+complex arithmetic at run time (``symsusp.core.polyroots``). The same is done for
+``∂E[a²]/∂c = 0`` (comfort), whose polynomial is solved by a batched companion-matrix
+eigenvalue solve at run time.
 """
 
 from __future__ import annotations

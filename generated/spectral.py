@@ -18,8 +18,6 @@ returns arrays of the broadcast shape, also for outputs that do not depend on ev
 argument.
 """
 
-from typing import NamedTuple
-
 import numpy
 from numpy.typing import ArrayLike
 

@@ -105,6 +105,7 @@ def render_python(module: Module) -> str:
         sympy_version=sympy.__version__,
         source_hash=source_hash(module),
         kernels=[_kernel_context(k) for k in module.kernels],
+        named_tuples=any(len(k.outputs) > 1 for k in module.kernels),
         constants=sorted(module.constants.items()),
     )
 
