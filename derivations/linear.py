@@ -347,12 +347,12 @@ def derive_model(model: LinearModel) -> Module:
         Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()), ""),
         Equation(f"{model.name}:Pd", sympy.Symbol(r"P_{damper}"),
                  sympy.pi * sympy.Symbol("G_0") * sympy.Symbol("V") * total, "",
-                 "Total power dissipated in the damper on an ISO 8608 road (w = 2, point "
-                 "contact, $G_0 = G_d(n_0) n_0^2$); it depends only on the symbols shown."),
+                 f"Total power dissipated in the damper on an ISO 8608 road (w = 2, {contact}, "
+                 "$G_0 = G_d(n_0) n_0^2$); it depends only on the symbols shown."),
     ]
     for resp in model.responses:
         equations.append(Equation(f"{model.name}:H:{resp.name}",
-                                  sympy.Symbol(f"H_{{{resp.name.replace('_', ' ')}}}"),
+                                  "H_{\\text{" + resp.name.replace("_", " ") + "}}",
                                   sympy.factor(road[resp.name].as_expr() / A.as_expr()), ""))
     meta = {
         "name": model.name, "title": model.title, "nodes": list(model.nodes),
