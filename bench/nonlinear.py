@@ -1,11 +1,12 @@
 """Benchmark: a 200-frequency up-and-down sweep of the piecewise-spring rig (Ch. 5.4).
 
-symsusp (best of three runs): harmonic-balance continuation (15 odd harmonics, AFT with 512 samples, Floquet
-stability on every branch point) once over 2-10 Hz, then one Newton solve per sweep
-frequency on the stable run the sweep is on.
+symsusp (best of three runs): harmonic-balance continuation (15 odd harmonics, AFT with
+512 samples, Floquet stability on every branch point) once over 2-10 Hz, then one Newton
+solve per sweep frequency on the stable run the sweep is on.
 Baseline: what a user would write — a per-frequency ``scipy.integrate.solve_ivp`` loop
-(RK45, rtol 1e-5, the loosest that meets 1e-3) continuing from the previous end state and integrating blocks of 10
-forcing periods until the amplitude changes by < 1e-4 between blocks (steady state).
+(RK45, rtol 1e-5, the loosest that meets 1e-3) continuing from the previous end state and
+integrating blocks of 10 forcing periods until the amplitude changes by < 1e-4 between
+blocks (steady state).
 The baseline is timed on a subsample (three contiguous blocks of frequencies, each
 started from the steady state of the frequency before it, which is not timed) and scaled
 per frequency to the 400 solves of the full sweep. Both are checked against a

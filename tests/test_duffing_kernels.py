@@ -67,7 +67,8 @@ def test_stability_determinant_vs_finite_differences(rng):
 
 def test_amplitude_cubic_roots_solve_eq_114(rng):
     for _ in range(30):
-        s, mu, f, k = rng.uniform(-5, 25), rng.uniform(0.1, 2), rng.uniform(1, 20), rng.uniform(0.1, 2)
+        s, mu = rng.uniform(-5, 25), rng.uniform(0.1, 2)
+        f, k = rng.uniform(1, 20), rng.uniform(0.1, 2)
         c = gen.amplitude_cubic(sigma=s, mu=mu, forcing=f, cubic_stiffness=k)
         for A2 in np.roots([float(c.c3), float(c.c2), float(c.c1), float(c.c0)]):
             if abs(A2.imag) > 1e-9 or A2.real <= 0:

@@ -110,8 +110,9 @@ def test_chart_errors_leave_no_file(cli, tmp_path, args):
 def test_runtime_modules_import_neither_sympy_nor_matplotlib():
     import subprocess
     import sys
-    code = ("import sys, symsusp.harmonic.analysis, symsusp.harmonic.optimize, symsusp.plotting.harmonic, "
-            "symsusp.cli.harmonic, symsusp.report.sections.ch3_harmonic; "
+    code = ("import sys, symsusp.harmonic.analysis, symsusp.harmonic.optimize, "
+            "symsusp.plotting.harmonic, symsusp.cli.harmonic, "
+            "symsusp.report.sections.ch3_harmonic; "
             "print('sympy' in sys.modules, 'matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr

@@ -114,10 +114,12 @@ def test_turning_points_vs_time_sweep_and_stability():
     assert len(folds) == 2
     assert not br.stable.all() and br.stable[0] and br.stable[-1]
     step = 0.01
-    f_up = np.r_[np.arange(8.0, folds[1] - 0.1, 0.2), np.arange(folds[1] - 0.1037, folds[1] + 0.06, step)]
+    f_up = np.r_[np.arange(8.0, folds[1] - 0.1, 0.2),
+                 np.arange(folds[1] - 0.1037, folds[1] + 0.06, step)]
     first, _ = P.time_sweep(pr, f_up)
     assert 0 < P.jump_frequency(f_up, first) - folds[1] <= step
-    f_dn = np.r_[np.arange(10.5, folds[0] + 0.1, -0.2), np.arange(folds[0] + 0.1037, folds[0] - 0.06, -step)]
+    f_dn = np.r_[np.arange(10.5, folds[0] + 0.1, -0.2),
+                 np.arange(folds[0] + 0.1037, folds[0] - 0.06, -step)]
     first_d, _ = P.time_sweep(pr, f_dn)
     assert 0 < folds[0] - P.jump_frequency(f_dn, first_d) <= step
     r = P.hb_sweeps(pr, f_up)

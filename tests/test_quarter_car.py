@@ -8,7 +8,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy import optimize
 
 from symsusp.cli import main
 from symsusp.core.rig import Rig

@@ -27,7 +27,7 @@ def random_points(rng, n):
 
 def quadrature(rig, road, k, c, weighting="thesis"):
     """Variances ∫_0^∞ |H(iω)|² G_d(ω) dω with H from Newton's law, evaluated pointwise."""
-    m, mi, meq = rig.sprung_mass, rig.inertance, rig.sprung_mass + rig.inertance
+    mi, meq = rig.inertance, rig.sprung_mass + rig.inertance
     ceq = rig.inherent_damping + c
     wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
     wnum, wden = road_mod.weighting(weighting)

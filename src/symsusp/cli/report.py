@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import sys
 
-from symsusp.cli import common_options
 from symsusp.core.errors import InputError
 from symsusp.core.output import check_output_path, progress
 from symsusp.core.rig import load_rig

@@ -14,10 +14,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.roads import iso8608 as _road
 
 KMH = 1 / 3.6  # m/s per km/h
-
-from symsusp.roads import iso8608 as _road
 
 ISO_8608_CLASSES = dict(_road.ROAD_CLASSES)
 """Geometric-mean displacement PSD G_d(n0) of each ISO 8608 class at n0 = 0.1 cycle/m, m³

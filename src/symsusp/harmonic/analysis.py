@@ -3,8 +3,9 @@
 Numeric layer over the kernels of :mod:`symsusp.generated.harmonic` (thesis Ch. 2.3.2-
 2.3.4 and Ch. 3). The band indices are closed-form integrals over ω (no quadrature),
 except far below resonance where the closed form cancels and a fixed Gauss-Legendre rule
-of machine accuracy takes over (:func:`band_means`); everything is vectorised: ``spring_constant`` and ``electrical_damping`` broadcast, so
-a 200×200 (k, c) grid is one call.
+of machine accuracy takes over (:func:`band_means`); everything is vectorised:
+``spring_constant`` and ``electrical_damping`` broadcast, so a 200×200 (k, c) grid is one
+call.
 
 Units: SI throughout (N/m, N·s/m, rad/s, m, W); frequencies given in Hz are converted
 once at the entry of each function.
@@ -621,5 +622,5 @@ def energy_balance(rig, frequency_hz, load_resistance=30.0, amplitude=0.01,
 __all__ = ["DEFAULT_BAND_HZ", "EnergyBalance", "FrequencySweep", "HarmonicIndices",
            "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_means", "band_rad",
            "divided_differences", "energy_balance", "frequency_response", "frequency_sweep",
-           "HarmonicSummary", "harmonic_summary", "max_stroke_transmissibility", "normalise", "stroke_ode",
-           "time_response", "transmissibilities"]
+           "HarmonicSummary", "harmonic_summary", "max_stroke_transmissibility", "normalise",
+           "stroke_ode", "time_response", "transmissibilities"]

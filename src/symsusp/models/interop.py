@@ -58,7 +58,6 @@ def state_space(model, **params):
     names = list(model.responses)
     C = np.stack([ss.C[name] for name in names])
     D = np.stack([ss.D[name] for name in names])
-    n = len(model._gen.MODEL["nodes"])
     states = [f"x_{node}" for node in model._gen.MODEL["nodes"]] + \
              [f"v_{node}" for node in model._gen.MODEL["nodes"]]
     return control.StateSpace(ss.A, ss.B, C, D, inputs=list(ss.inputs), outputs=names,

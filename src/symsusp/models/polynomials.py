@@ -140,9 +140,10 @@ def descending_root(coeffs, upper, iterations=40):
     of a function whose derivative has the sign of P, where it has only one.
 
     P is sampled on a fixed grid of (0, upper]; the first + → − sign change is refined by
-    Newton's method safeguarded by bisection inside the shrinking bracket. Two sign changes within one grid cell (a local
-    minimum and maximum closer than upper/24) are not seen; ``count`` tells the caller
-    how many falls the grid shows, so that it can settle the rest exactly.
+    Newton's method safeguarded by bisection inside the shrinking bracket. Two sign changes
+    within one grid cell (a local minimum and maximum closer than upper/24) are not seen;
+    ``count`` tells the caller how many falls the grid shows, so that it can settle the
+    rest exactly.
 
     Returns
     -------
@@ -250,5 +251,5 @@ def _quadrature(num, den, a, b):
     return (b - a) * np.sum(w * np.abs(h) ** 2, axis=-1)
 
 
-__all__ = ["band_mean_square", "descending_root", "orient_increasing", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
-           "trim_to_proper"]
+__all__ = ["band_mean_square", "descending_root", "orient_increasing", "polymul", "polyval",
+           "real_roots", "roots", "roots_any_degree", "trim_to_proper"]

@@ -191,7 +191,8 @@ def time_response_chart(rig, path, frequencies=(5.0, 8.0), amplitude=0.01,
         r = time_response(rig, f, amplitude, load_resistance, periods=8)
         for row, (ss, tr, label) in enumerate((
                 (r.stroke_steady * 1e3, r.stroke_transient * 1e3, "relative displacement z (mm)"),
-                (r.acceleration_steady, r.acceleration_transient, "absolute acceleration ẍ (m/s²)"))):
+                (r.acceleration_steady, r.acceleration_transient,
+                 "absolute acceleration ẍ (m/s²)"))):
             ax = axes[row, col]
             ax.plot(r.time, tr, color="tab:blue", lw=0.9, label="from rest (solve_ivp)")
             ax.plot(r.time, ss, color="tab:red", lw=0.9, ls="--", label="steady state (exact)")

@@ -1,1 +1,2 @@
-"""Independent numerical references used by tests and the validation report (quadrature, Lyapunov, time integration)."""
+"""Independent numerical references used by tests and the validation report (quadrature,
+Lyapunov, time integration)."""

@@ -417,5 +417,6 @@ def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class
 
 
 __all__ = ["MODELS", "GENERATED_BAND", "GENERATED_SPACING", "QUASI_STATIONARY_RATE", "STANDSTILL",
-           "BLOCK_SECONDS", "SPEED_STEP", "SpeedTrace", "quasi_stationary", "read_speed_trace", "road_for_trip",
-           "quarter_car_state_space", "simulate_varying_speed", "time_domain", "trip"]
+           "BLOCK_SECONDS", "SPEED_STEP", "SpeedTrace", "quasi_stationary", "read_speed_trace",
+           "road_for_trip", "quarter_car_state_space", "simulate_varying_speed", "time_domain",
+           "trip"]

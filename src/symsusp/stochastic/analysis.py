@@ -75,7 +75,8 @@ class Road:
         if self.waviness != 2.0:
             raise InputError(f"waviness = {self.waviness:g} is outside the closed-form range "
                              "[2, 2]: with w ≠ 2 the road spectrum is not rational; use the "
-                             "time-domain path (symsusp.roads.iso8608.harmonic_profile + simulation)")
+                             "time-domain path (symsusp.roads.iso8608.harmonic_profile + "
+                             "simulation)")
 
 
 @dataclass(frozen=True)
@@ -435,7 +436,8 @@ def _power_optimal_damping_general(rig, road: Road, spring_constant):
     e = list(np.broadcast_arrays(*e))
     d = [e[1], 2 * e[2], 3 * e[3], np.full_like(e[0], 4.0)]
     with np.errstate(invalid="ignore"):
-        slope = polyval_ascending(np.stack(d, axis=-1)[..., None, :], roots) * np.sign(lead)[..., None]
+        slope = (polyval_ascending(np.stack(d, axis=-1)[..., None, :], roots)
+                 * np.sign(lead)[..., None])
         candidate = (roots > 0) & (roots < 1) & (slope < 0)
     count = candidate.sum(axis=-1)
     x = np.where(candidate, roots, np.inf).min(axis=-1)

@@ -91,8 +91,10 @@ def build(outdir, rig, quiet=False) -> Section:
         Erratum("18", "agrees", r"\zeta_{eq} = c_{eq}/(2\sqrt{k m_{eq}})", "the same",
                 f"worst relative difference at 200 random rigs {worst['18']:.1e}"),
         Erratum("28", "differs",
-                r"P_{inst} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/(\ldots) = R_{load} c\,\dot z^2/(R_{int}+R_{load})",
-                r"P_{inst} = I^2 R_{load} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/((R_{int}+R_{load})^2 d^2\eta_b^2)",
+                (r"P_{inst} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/(\ldots) "
+                 r"= R_{load} c\,\dot z^2/(R_{int}+R_{load})"),
+                (r"P_{inst} = I^2 R_{load} "
+                 r"= k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/((R_{int}+R_{load})^2 d^2\eta_b^2)"),
                 "the second printed form contains k_e k_t, the first k_e²: they agree only "
                 "when k_e = k_t (true for Table 2.1 and for an ideal machine in SI units); "
                 "symsusp uses I² R_load."),

@@ -127,7 +127,8 @@ def _global_table(rig):
     note = (f"Bounce limit 2, k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, "
             f"c from R_load 490-10 Ω, 2-9 Hz. The power optimum agrees with the thesis "
             f"(hardest spring, moderate damping; max λ = {found['power'].max_lambda:.2f}, "
-            f"so the bounce limit is {'active' if found['power'].max_lambda > 1.999 else 'not active'}). For "
+            f"so the bounce limit is "
+            f"{'active' if found['power'].max_lambda > 1.999 else 'not active'}). For "
             f"comfort the softest damping is optimal as in the thesis, but the model's best "
             f"spring is k = {found['comfort'].k:.0f} N/m, slightly above k_low: at k_low "
             f"RMS_a is {soft:.1f} 1/s², {100 * (soft / found['comfort'].rms_a - 1):.2f} % "
@@ -151,7 +152,8 @@ def _efficiency_table(rig):
     f = np.linspace(5.0, 9.0, 41)
     e = H.energy_balance(rig, f, 30.0, AMPLITUDE)
     rows = [["η_mech = E_c/E_all (%)", "31-41",
-             f"{100 * e.mechanical_efficiency.min():.1f}-{100 * e.mechanical_efficiency.max():.1f}"],
+             f"{100 * e.mechanical_efficiency.min():.1f}-"
+             f"{100 * e.mechanical_efficiency.max():.1f}"],
             ["E_f/E_all (%)", "6-8",
              f"{100 * e.viscous_loss_ratio.min():.1f}-{100 * e.viscous_loss_ratio.max():.1f}"],
             ["E_k/E_all (%)", "51-63",
@@ -276,7 +278,8 @@ def _errata(rig):
                 "the same (damper derivation)",
                 f"vs the derived current on a rig with k_e = 1.3 k_t: {err_I:.1e}"),
         Erratum("28", "differs", r"P_{inst} = \ldots = \frac{R_{load}}{R_{int}+R_{load}} c\dot z^2",
-                r"P_{inst} = I^2R_{load} = \frac{k_e}{k_t}\frac{R_{load}}{R_{int}+R_{load}}c\dot z^2",
+                (r"P_{inst} = I^2R_{load} "
+                 r"= \frac{k_e}{k_t}\frac{R_{load}}{R_{int}+R_{load}}c\dot z^2"),
                 f"the second form needs k_e = k_t: on a rig with k_e = 1.3 k_t it is off by "
                 f"{err_P2:.3f} (relative) from I² R_load"),
         Erratum("29", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c d^2\eta_b^2) - R_{int}",
@@ -301,7 +304,8 @@ def _errata(rig):
                 f"of eq. 30"),
         Erratum("34", "agrees", r"AVG_p = \frac{1}{\omega_h-\omega_l}\int p\,d\omega",
                 "the same, integrated exactly", f"exact vs quad at 40 Ω: {err_avg:.1e}"),
-        Erratum("37", "agrees", r"\lambda = m\omega^2/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
+        Erratum("37", "agrees",
+                r"\lambda = m\omega^2/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
                 r"the same; its band maximum is at \omega^{*2} = 2k^2/(2km_{eq}-c_{eq}^2) "
                 r"(clipped to the band) or at \omega_{high} when c_{eq}^2 \ge 2km_{eq}",
                 f"vs the state-space |Z/Y|: {err_lam:.1e}"),

@@ -126,8 +126,8 @@ def _figures(outdir, rig, quiet):
         name = f"fig_{fig.replace('.', '_')}.svg"
         responses[key] = charts.time_responses(rig, key, outdir / name)
         figs.append(Figure(name, f"Weighted acceleration and power at the comfort and power "
-                           f"optima, {st.SITUATIONS[key].title} (first 2 s shown; statistics over 10 s, "
-                           f"seed 1).", f"Fig. {fig}"))
+                           f"optima, {st.SITUATIONS[key].title} (first 2 s shown; statistics "
+                           f"over 10 s, seed 1).", f"Fig. {fig}"))
     return figs, optima, local, responses
 
 
@@ -192,7 +192,8 @@ def _errata(rig, rng):
     errata.append(Erratum(
         "46, 51, 63, 72", "differs",
         r"$E[a^2] = \frac{1}{2\pi}\int_{-\infty}^{\infty} S_{aa}\,d\omega$ with "
-        r"$G_d(\omega) = 2\pi G_0 V/\omega^2$; road $G(s) = \sqrt{2\pi G_0 V}/s$ on unit white noise",
+        r"$G_d(\omega) = 2\pi G_0 V/\omega^2$; road $G(s) = \sqrt{2\pi G_0 V}/s$ on unit "
+        r"white noise",
         r"$G_d(\omega)$ of eq. 46 is one-sided (ISO 8608: $\int_0^\infty G_d\,d\omega$ is the "
         r"variance), so $E[a^2] = \int_0^\infty S_{aa}\,d\omega = \frac12\int_{-\infty}^{\infty}$, "
         r"$\pi$ times the printed value; the generator needs $\pi\sqrt{2G_0V}$ instead of "
@@ -257,7 +258,8 @@ def _errata(rig, rng):
     dev65 = np.abs(np.array(pv) / (m["E_zdot2"] * st.THESIS_NORMALISATION) - 1)
     dev67 = np.abs(np.array(pp) / (m["E_P"] * st.THESIS_NORMALISATION) - 1)
     errata.append(Erratum("65-66", "agrees" if dev65.max() < 1e-9 else "differs",
-                          r"$E[\dot z^2] = \pi G_0V\omega_c^2(-C_0C_1D_2^2)/(C_0C_3(C_0C_3 - C_1C_2))$",
+                          (r"$E[\dot z^2] = \pi G_0V\omega_c^2(-C_0C_1D_2^2)"
+                           r"/(C_0C_3(C_0C_3 - C_1C_2))$"),
                           r"$\pi G_0 V\omega_c^2 m^2(\omega_c c_{eq} + k)/(m_{eq}c_{eq}"
                           r"(\omega_c^2 m_{eq} + \omega_c c_{eq} + k))$ × π (ISO)",
                           f"printed / (symsusp ÷ π): max |ratio − 1| = {dev65.max():.2e}"))
@@ -285,7 +287,8 @@ def _errata(rig, rng):
     rel_alt = np.max(np.abs(alt / ours - 1))
     errata.append(Erratum(
         "70-71", "differs",
-        r"$c_{opt} = -\beta/(4\alpha) - \rho_6 + \tfrac12\sqrt{-4\rho_6^2 - 2\rho_3 + \rho_4/\rho_6}$ "
+        r"$c_{opt} = -\beta/(4\alpha) - \rho_6 "
+        r"+ \tfrac12\sqrt{-4\rho_6^2 - 2\rho_3 + \rho_4/\rho_6}$ "
         r"with $\tau = c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2)$",
         r"$\tau$ cannot contain $c^2$ (c_opt would depend on itself): read "
         r"$\tau = d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2) = 1/c_{max}$. symsusp solves the "

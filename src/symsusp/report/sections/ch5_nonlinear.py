@@ -82,13 +82,13 @@ def _city_road(outdir, pr, tables, duration=10.0, seed=1):
                          ["max |stroke| (mm)", float(np.max(np.abs(lin.stroke))) * 1e3,
                           float(np.max(np.abs(pw.stroke))) * 1e3]],
                         thesis="Figs. 5.24-5.26",
-                        note="Road from symsusp.roads.iso8608 (harmonic_profile, 1 kHz samples; the "
-                             "acceleration is the spectral derivative of its periodic, "
-                             "band-limited velocity record). Both rigs start at rest and are "
-                             "integrated together by DOP853 (rtol 1e-9) with the sampled "
-                             "acceleration interpolated by one cubic spline (see the check "
-                             "against the exact band-limited input). The second spring acts "
-                             "only while |z| > Δ = 4 mm."))
+                        note="Road from symsusp.roads.iso8608 (harmonic_profile, 1 kHz "
+                             "samples; the acceleration is the spectral derivative of its "
+                             "periodic, band-limited velocity record). Both rigs start at "
+                             "rest and are integrated together by DOP853 (rtol 1e-9) with the "
+                             "sampled acceleration interpolated by one cubic spline (see the "
+                             "check against the exact band-limited input). The second spring "
+                             "acts only while |z| > Δ = 4 mm."))
     return figures
 
 
@@ -219,13 +219,18 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
                 "the same quadratic (coefficients equal up to a common factor, checked "
                 "symbolically)", "averaging curve vs harmonic balance in the small-parameter "
                 f"regime: worst amplitude difference {e1:.1e} at ε = 0.01 (first order)."),
-        Erratum("163", "differs", r"\beta = \tan^{-1}(2\zeta_1 a\pi\omega_{01}/(a\pi\omega_{01}^2 - aH_1 - H_2))",
-                r"\beta = \operatorname{atan2}(-2\zeta_1 a \pi \omega_{01},\ -a\pi\omega_{01}^2 + aH_1 + H_2) \in (-\pi, 0)",
+        Erratum("163", "differs",
+                r"\beta = \tan^{-1}(2\zeta_1 a\pi\omega_{01}/(a\pi\omega_{01}^2 - aH_1 - H_2))",
+                (r"\beta = \operatorname{atan2}(-2\zeta_1 a \pi \omega_{01},"
+                 r"\ -a\pi\omega_{01}^2 + aH_1 + H_2) \in (-\pi, 0)"),
                 ev163),
         Erratum("164-167", "agrees", "J = [[−ζ1, a p], [−(p+q)/a, −ζ1]], det = ζ1² + p(p+q)",
                 "the same (differentiated with φ0 = asin(δ/a), checked symbolically)",
-                f"det J vs central differences: worst relative {RP.jacobian_fd_error(pr_low):.1e}"),
-        Erratum("168", "agrees", r"P_{avg} = \frac12(c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))\omega^2Y^2a^2",
+                f"det J vs central differences: worst relative "
+                f"{RP.jacobian_fd_error(pr_low):.1e}"),
+        Erratum("168", "agrees",
+                (r"P_{avg} = \frac12(c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))"
+                 r"\omega^2Y^2a^2"),
                 r"P_{avg} = \frac{k_e}{k_t}\cdot(\text{printed})",
                 "identical for k_e = k_t (Table 2.1); symsusp uses I²R_load."),
         Erratum("110-122", "agrees", "modulation equations, eqs. 114-115, Jacobian, eq. 122",
@@ -235,11 +240,15 @@ def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
         Erratum("100", "agrees", "forcing f cos ω*T0 at O(ε)",
                 "eq. 94 forces with εf(1+εσ)²; the (1+εσ)² factor is O(ε²) and drops out",
                 "harmonic balance keeps it; its effect is part of the O(ε) error above."),
-        Erratum("126", "differs", r"z = A\cos(\omega t-\gamma) + \frac{1}{32}\epsilon\beta\alpha_N A^3\cos(3\omega t - 3\gamma)",
+        Erratum("126", "differs",
+                (r"z = A\cos(\omega t-\gamma) "
+                 r"+ \frac{1}{32}\epsilon\beta\alpha_N A^3\cos(3\omega t - 3\gamma)"),
                 r"z = A\cos(\omega t-\gamma) + \frac{k_N A^3}{32 k}\cos(3\omega t - 3\gamma)",
                 "eq. 118 in SI units (u = z/z0, ε k* = k_N z0²/k); the printed 'constant β' "
                 "is not defined. The average powers of 5.3 use the first harmonic only."),
-        Erratum("77", "agrees", r"I = \frac{k_ek_g\eta_g}{R_{int}+R_{load}}\dot\theta + \frac{R_{load}\alpha_N k_e^3k_g^3\eta_g^3}{R_{int}+R_{load}}\theta^3",
+        Erratum("77", "agrees",
+                (r"I = \frac{k_ek_g\eta_g}{R_{int}+R_{load}}\dot\theta "
+                 r"+ \frac{R_{load}\alpha_N k_e^3k_g^3\eta_g^3}{R_{int}+R_{load}}\theta^3"),
                 "the same from Kirchhoff (V = E − I R_int, I = V/R_load + α_N φ³) with the flux "
                 "of the back-EMF φ = k_e k_g η_g θ",
                 "holds when the controller integrates E; with φ = ∫V dt the flux is "
@@ -385,11 +394,13 @@ def _table_5_2(outdir, rig, pr, figures, tables, notices):
               f"damping identified at 10 mm is not obviously smaller at 7 mm: a friction "
               f"(Coulomb) share would make the equivalent viscous c_f larger at the smaller "
               f"stroke (up to {sens['c_f_coulomb']:.1f} N·s/m if it were all friction), "
-              f"which moves the model further from a jump. The model's linear E_p is {lin_ep / th_lin[1]:.2f}× the measured one; "
+              f"which moves the model further from a jump. The model's linear E_p is "
+              f"{lin_ep / th_lin[1]:.2f}× the measured one; "
               f"half of it ({lin_ep / 2:.2f} W) is close to {th_lin[1]} W but half of the "
               f"piecewise E_p ({non_ep / 2:.2f} W) is not {th_non[1]} W, so no single "
               f"factor (such as an extra ½ from mixing amplitude and RMS, or p_U = ½ applied "
-              f"to the linear curve) explains both. The prototype's nonlinear behaviour between 4 and 8 Hz (text of Figs. "
+              f"to the linear curve) explains both. The prototype's nonlinear behaviour "
+              f"between 4 and 8 Hz (text of Figs. "
               f"5.18-5.20) points to a softer effective engaged stiffness (coupler "
               f"compliance) or a different mass than Table 2.1; symsusp tunes neither.")))
     tables.append(Table(
