@@ -36,7 +36,9 @@ def test_harmonic_by_damping_reports_load(cli):
 
 def test_harmonic_table_output(cli):
     r = cli("harmonic", "--R-load", "490")
-    assert r.returncode == 0 and "rms_a" in r.stdout and "max_lambda" in r.stdout
+    assert r.returncode == 0
+    assert "RMS acceleration transmissibility (per m of road)" in r.stdout
+    assert "largest stroke transmissibility λ = |Z/Y|" in r.stdout
 
 
 @pytest.mark.parametrize("args, word", [

@@ -48,6 +48,48 @@ def _finite_float(text: str) -> float:
 number = _finite_float
 """argparse ``type=`` for a finite float (NaN and inf are refused)."""
 
+DIMENSIONLESS = "(dimensionless)"
+"""Unit column of a table row whose number has no unit (a ratio, an index, a scaled value)."""
+COUNT = "(count)"
+"""Unit column of a table row that counts things (samples, segments, points)."""
+NO_VALUE = "none"
+"""What a table prints for a missing value (``null`` in ``--json``)."""
+
+
+def table_rows(data: dict, labels: dict, none: str = NO_VALUE) -> list:
+    """Rows ``(label, value, unit)`` for :func:`symsusp.core.output.emit` from ``data``.
+
+    Parameters
+    ----------
+    data : dict
+        A command's result (the ``--json`` contract); entries that are lists or dicts
+        are left out (print them as named rows yourself).
+    labels : dict
+        ``{key: (label, unit)}`` for every scalar key of ``data``: a readable name and
+        the SI unit, :data:`DIMENSIONLESS`, :data:`COUNT` or ``""`` for a text value.
+    none : str
+        Text shown for a missing (None or non-finite) value.
+
+    Raises
+    ------
+    KeyError
+        A scalar key without a label (every printed value must be named).
+    """
+    rows = []
+    for key, value in data.items():
+        if isinstance(value, (dict, list, tuple)):
+            continue
+        label, unit = labels[key]
+        rows.append(missing_as_text(label, value, unit, none))
+    return rows
+
+
+def missing_as_text(label: str, value, unit: str, none: str = NO_VALUE) -> tuple:
+    """One row; a missing (None, NaN, inf) value becomes the text ``none`` without unit."""
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return (label, none, "")
+    return (label, value, unit)
+
 
 def common_options(parser: argparse.ArgumentParser, rig: bool = True) -> None:
     """Add ``--json``, ``--quiet`` and (optionally) ``--rig`` to a subcommand."""

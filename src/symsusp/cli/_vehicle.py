@@ -6,7 +6,7 @@ default road contact is a point (``--footprint 0``).
 
 from __future__ import annotations
 
-from symsusp.cli import check
+from symsusp.cli import COUNT, DIMENSIONLESS, check, table_rows
 from symsusp.core import limits
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.output import emit
@@ -21,6 +21,22 @@ UNITS = {"rms_body_acceleration": "m/s²", "rms_suspension_travel": "m",
          "rms_tyre_deflection": "m", "rms_dynamic_tyre_load": "N", "tyre_load_ratio": "1",
          "E_zdot2": "m²/s²", "E_P": "W", "P_damper": "W", "c_opt": "N·s/m",
          "E_P_max": "W", "speed": "m/s", "footprint": "m", "k": "N/m", "c": "N·s/m"}
+LABELS = {"model": ("model", ""), "road_class": ("ISO 8608 road class", ""),
+          "speed": ("vehicle speed", "m/s"), "footprint": ("tyre footprint length W", "m"),
+          "k": ("spring constant k", "N/m"), "c": ("electrical damping c", "N·s/m"),
+          "rms_body_acceleration": ("RMS body acceleration", "m/s²"),
+          "rms_suspension_travel": ("RMS suspension travel", "m"),
+          "rms_tyre_deflection": ("RMS tyre deflection", "m"),
+          "rms_dynamic_tyre_load": ("RMS dynamic tyre load", "N"),
+          "tyre_load_ratio": ("RMS dynamic / static tyre load", DIMENSIONLESS),
+          "E_zdot2": ("mean-square stroke velocity E[ż²]", "m²/s²"),
+          "E_P": ("mean harvested power E_P", "W"),
+          "P_damper": ("mean power dissipated in the damper", "W"),
+          "c_opt": ("power-optimal damping c_opt at this k", "N·s/m"),
+          "E_P_max": ("mean harvested power at c_opt", "W"),
+          "travel_limit": ("RMS suspension travel limit", "m"),
+          "tyre_load_limit": ("RMS dynamic / static tyre load limit", DIMENSIONLESS)}
+"""Table labels and units of the quarter car's ``stochastic`` and ``optimize`` results."""
 
 
 def add_model_option(parser) -> None:
@@ -73,7 +89,7 @@ def run_stochastic(args) -> None:
     result = {"model": "quarter-car", "road_class": road_class_name(args),
               "speed": road.speed, "footprint": road.footprint, "k": k, "c": c}
     result.update(quarter_car.metrics(rig, road, k, c, weighting=args.weighting).to_dict())
-    emit(result, args.json, [(key, v, UNITS.get(key, "")) for key, v in result.items()])
+    emit(result, args.json, table_rows(result, LABELS))
 
 
 def road_class_name(args) -> str:
@@ -103,21 +119,19 @@ def run_optimize(args) -> None:
     result = {"model": "quarter-car", "road_class": road_class_name(args),
               "speed": road.speed, "footprint": road.footprint,
               "travel_limit": opt.travel_limit, "tyre_load_limit": opt.tyre_load_limit}
-    rows = []
+    rows = table_rows(result, LABELS)
     for goal in ("comfort", "power"):
         design = getattr(opt, goal)
         if design is None:
             result[goal] = None
-            rows.append((goal, "no design meets the limits", ""))
+            rows.append((f"{goal} optimum", "none (no design meets the limits)", ""))
             continue
         result[goal] = {"k": design.k, "c": design.c, **design.metrics.to_dict()}
-        rows += [(f"{goal} k", design.k, "N/m"), (f"{goal} c", design.c, "N·s/m"),
-                 (f"{goal} rms_body_acceleration", design.metrics.rms_body_acceleration,
-                  "m/s²"),
-                 (f"{goal} E_P", design.metrics.E_P, "W")]
+        rows += [(f"{goal} optimum: {LABELS[key][0]}", result[goal][key], LABELS[key][1])
+                 for key in ("k", "c", "rms_body_acceleration", "tyre_load_ratio", "E_P")]
     result["pareto"] = [dict(zip(("k", "c", "rms_body_acceleration", "tyre_load_ratio",
                                   "E_P"), row)) for row in opt.pareto]
-    rows.append(("pareto points", len(opt.pareto), ""))
+    rows.append(("Pareto-optimal designs", len(opt.pareto), COUNT))
     emit(result, args.json, rows)
 
 

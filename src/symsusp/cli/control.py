@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
+from symsusp.cli import DIMENSIONLESS, _vehicle, check, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
@@ -55,11 +55,11 @@ def _options(p):
                    help="vehicle speed, km/h (bump 12.6, road 36)")
     p.add_argument("--road-class", dest="road_class", default="C", metavar="A-H",
                    help="ISO 8608 road class (C)")
-    p.add_argument("--seed", type=int, default=8608, help="random-road seed (8608)")
+    p.add_argument("--seed", type=int, default=8608, metavar="N", help="random-road seed (8608)")
     p.add_argument("--c-gnd", dest="c_gnd", type=number, metavar="NS_PER_M",
                    help="groundhook damping c_gnd, N·s/m (--model quarter-car; default c_sky)")
     p.add_argument("--hybrid-weight", dest="hybrid_weight", type=number, default=0.5,
-                   metavar="ALPHA", help="hybrid law: α skyhook + (1 − α) groundhook (0.5)")
+                   metavar="NUMBER", help="hybrid law: α skyhook + (1 − α) groundhook (0.5)")
     _vehicle.add_model_option(p)
     common_options(p)
     flag_aliases(p, **_ALIASES)
@@ -212,13 +212,32 @@ def run(args):
         result = vehicle_result(rig, params, strategies, args.excitation, kw, args.time_step)
     else:
         result = control_result(rig, params, strategies, args.excitation, kw, args.time_step)
+    emit(result, args.json, control_rows(result))
+
+
+def control_rows(result: dict) -> list:
+    """Table rows of a ``control`` result: per strategy, the peak accelerations (bump
+    Points 1-3, or the largest), RMS acceleration, energies and the ledger error."""
     rows = []
+    body = "body " if result.get("model") == "quarter-car" else ""
     for s, v in result["strategies"].items():
-        peaks = ", ".join(f"{p:.3g}" for p in v["peak_acceleration"][:3])
-        rows.append((s, f"peak [{peaks}] rms {v['rms_acceleration']:.4g} m/s², generated "
-                     f"{v['energy_generated']:.4g} J, consumed {v['energy_consumed']:.4g} J, "
-                     f"ledger error {v['energy_balance_error']:.1e}", ""))
-    emit(result, args.json, rows)
+        peaks = v["peak_acceleration"]
+        if result["excitation"] == "harmonic":
+            rows.append((f"{s}: largest peak {body}acceleration (all frequencies)",
+                         max(peaks), "m/s²"))
+            rows.append((f"{s}: RMS acceleration transmissibility",
+                         v["rms_transmissibility"], DIMENSIONLESS))
+        elif len(peaks) > 1:
+            rows += [(f"{s}: peak {body}acceleration at point {i}", p, "m/s²")
+                     for i, p in enumerate(peaks, 1)]
+        else:
+            rows += [(f"{s}: peak {body}acceleration", p, "m/s²") for p in peaks]
+        rows += [(f"{s}: RMS {body}acceleration", v["rms_acceleration"], "m/s²"),
+                 (f"{s}: energy generated", v["energy_generated"], "J"),
+                 (f"{s}: energy consumed (active force)", v["energy_consumed"], "J"),
+                 (f"{s}: energy-ledger closure error", v["energy_balance_error"],
+                  DIMENSIONLESS)]
+    return rows
 
 
 def run_chart(args):
@@ -233,4 +252,5 @@ def run_chart(args):
     with atomic_path(args.out) as tmp:
         control_chart(args.excitation, rig, params, strategies, tmp, excitation_kwargs=kw,
                       time_step=args.time_step)
-    emit({"out": str(args.out), "excitation": args.excitation}, args.json)
+    emit({"out": str(args.out), "excitation": args.excitation}, args.json,
+         [("figure written to", str(args.out), ""), ("excitation", args.excitation, "")])

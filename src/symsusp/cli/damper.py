@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.cli import DIMENSIONLESS, check, common_options, flag_aliases, number, table_rows
 from symsusp.core import limits
 from symsusp.core.output import emit
 from symsusp.core.rig import load_rig
@@ -40,6 +40,15 @@ def run(args):
     check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
     rig = load_rig(args.rig)
     result = damper_summary(rig, args.R_load)
-    units = {"R_load": "Ω", "c": "N·s/m", "c_eq": "N·s/m", "zeta_eq": "", "m_eq": "kg",
-             "inertance": "kg", "c_max": "N·s/m", "f_n": "Hz"}
-    emit(result, args.json, [(k, v, units[k]) for k, v in result.items()])
+    emit(result, args.json, table_rows(result, LABELS))
+
+
+LABELS = {"R_load": ("load resistance R_load", "Ω"),
+          "c": ("electrical damping c", "N·s/m"),
+          "c_eq": ("total damping c_eq = c_f + c", "N·s/m"),
+          "zeta_eq": ("damping ratio ζ_eq", DIMENSIONLESS),
+          "m_eq": ("equivalent mass m_eq", "kg"),
+          "inertance": ("inertance of the damper", "kg"),
+          "c_max": ("largest electrical damping c_max (R_load = 0)", "N·s/m"),
+          "f_n": ("natural frequency f_n", "Hz")}
+"""Table labels and units of :func:`damper_summary`'s keys."""

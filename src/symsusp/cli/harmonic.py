@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
+from symsusp.cli import (DIMENSIONLESS, _vehicle, check, common_options, flag_aliases,
+                         number, table_rows)
 from symsusp.core import limits
 from symsusp.core.errors import require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
@@ -25,7 +26,7 @@ def _band_options(p):
 
 def _range_options(p):
     p.add_argument("--bounce-limit", dest="bounce_limit", type=number, default=2.0,
-                   help="largest allowed max λ = |Z/Y| over the band (default 2)")
+                   metavar="RATIO", help="largest allowed max λ = |Z/Y| over the band (default 2)")
     p.add_argument("--k-range", dest="k_range", type=number, nargs=2, metavar=("A", "B"),
                    help="spring constants, N/m (default: the rig's k_low, k_high)")
     g = p.add_mutually_exclusive_group()
@@ -57,7 +58,7 @@ def register(commands, optimize, chart):
     o = optimize.add_parser("harmonic", help="global (k, c) optima for comfort and power "
                             "under a bounce limit, and the local optimum c per k (eq. 36-39)")
     _range_options(o)
-    o.add_argument("--k-count", dest="k_count", type=int, default=8,
+    o.add_argument("--k-count", dest="k_count", type=int, default=8, metavar="N",
                    help="number of spring constants for the local optima (default 8, "
                         f"at most {limits.HARMONIC_K_COUNT})")
     common_options(o)
@@ -67,7 +68,7 @@ def register(commands, optimize, chart):
     c = chart.add_parser("harmonic", help="design chart (Fig. 3.2) or another harmonic "
                          "figure; format from the extension (png, svg, pdf)")
     c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
-    c.add_argument("--figure", default="3.2",
+    c.add_argument("--figure", default="3.2", metavar="NUMBER",
                    help="thesis figure: 3.2 (default), 3.3, 3.4, 3.5, 3.6, 2.7, 2.8, 2.9")
     _range_options(c)
     common_options(c)
@@ -108,12 +109,22 @@ def run_harmonic(args):
                                         args.amplitude)
     else:
         result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
-    units = {"k": "N/m", "c": "N·s/m", "R_load": "Ω", "f_low": "Hz", "f_high": "Hz",
-             "amplitude": "m", "rms_a": "1/s²", "avg_p": "W/m²", "rms_acceleration": "m/s²",
-             "avg_power": "W", "rms_relative_displacement": "m", "max_lambda": "",
-             "model": "", "rms_dynamic_tyre_load": "N"}
     data = result.to_dict()
-    emit(data, args.json, [(k, v, units[k]) for k, v in data.items()])
+    emit(data, args.json, table_rows(data, LABELS))
+
+
+LABELS = {"model": ("model", ""), "k": ("spring constant k", "N/m"),
+          "c": ("electrical damping c", "N·s/m"), "R_load": ("load resistance R_load", "Ω"),
+          "f_low": ("band from f_low", "Hz"), "f_high": ("band to f_high", "Hz"),
+          "amplitude": ("base amplitude Y", "m"),
+          "rms_a": ("RMS acceleration transmissibility (per m of road)", "1/s²"),
+          "avg_p": ("mean power transmissibility (per m² of road)", "W/m²"),
+          "rms_acceleration": ("RMS acceleration at amplitude Y", "m/s²"),
+          "avg_power": ("mean harvested power at amplitude Y", "W"),
+          "rms_relative_displacement": ("RMS stroke at amplitude Y", "m"),
+          "max_lambda": ("largest stroke transmissibility λ = |Z/Y|", DIMENSIONLESS),
+          "rms_dynamic_tyre_load": ("RMS dynamic tyre load at amplitude Y", "N")}
+"""Table labels and units of ``symsusp harmonic`` (the keys of its ``--json``)."""
 
 
 def _check_pair(flag, pair, interval, unit):
@@ -154,13 +165,11 @@ def run_optimize(args):
     rows = []
     for goal in ("comfort", "power"):
         b = getattr(result, goal)
-        rows += [(f"{goal}: k", b.k, "N/m"), (f"{goal}: c", b.c, "N·s/m"),
-                 (f"{goal}: R_load", b.R_load, "Ω"), (f"{goal}: rms_a", b.rms_a, "1/s²"),
-                 (f"{goal}: avg_p", b.avg_p, "W/m²"),
-                 (f"{goal}: max_lambda", b.max_lambda, "")]
+        rows += [(f"{goal} optimum: {LABELS[key][0]}", getattr(b, key), LABELS[key][1])
+                 for key in ("k", "c", "R_load", "rms_a", "avg_p", "max_lambda")]
     for e in result.comfort.local:
-        rows.append((f"local k = {e.k:.0f} N/m", f"comfort c = {e.comfort_c:.1f}, "
-                     f"power c = {e.power_c:.1f}", "N·s/m"))
+        rows += [(f"at k = {e.k:.0f} N/m: comfort-optimal c", e.comfort_c, "N·s/m"),
+                 (f"at k = {e.k:.0f} N/m: power-optimal c", e.power_c, "N·s/m")]
     emit(result.to_dict(), args.json, rows)
 
 
@@ -182,4 +191,5 @@ def run_chart(args):
     progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         draw(args.figure, rig, tmp, **kwargs)
-    emit({"out": str(args.out), "figure": args.figure}, args.json)
+    emit({"out": str(args.out), "figure": args.figure}, args.json,
+         [("figure written to", str(args.out), ""), ("thesis figure", f"Fig. {args.figure}", "")])

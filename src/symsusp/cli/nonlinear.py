@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from symsusp.cli import check, common_options, flag_aliases, number
+from symsusp.cli import DIMENSIONLESS, check, common_options, flag_aliases, missing_as_text, number
 from symsusp.core import limits
 from symsusp.core.errors import (InputError, format_number, require_choice, require_integer,
                                  require_range)
@@ -33,15 +33,18 @@ def register(commands, optimize, chart):
     subparsers ``commands`` and ``chart`` (``optimize`` is unused: no optimiser here)."""
     d = commands.add_parser("duffing", help="Duffing suspension: multiple scales vs harmonic "
                             "balance (thesis Ch. 5.2)")
-    d.add_argument("--epsilon", type=number, required=True, help="small parameter ε in (0, 1)")
-    d.add_argument("--mu", type=number, required=True, help="scaled damping μ > 0")
-    d.add_argument("--f", type=number, required=True, help="scaled forcing f > 0")
-    d.add_argument("--kN", type=number, required=True, help="scaled cubic stiffness k_N*")
+    d.add_argument("--epsilon", type=number, required=True, metavar="NUMBER",
+                   help="small parameter ε in (0, 1)")
+    d.add_argument("--mu", type=number, required=True, metavar="NUMBER",
+                   help="scaled damping μ > 0")
+    d.add_argument("--f", type=number, required=True, metavar="NUMBER", help="scaled forcing f > 0")
+    d.add_argument("--kN", type=number, required=True, metavar="NUMBER",
+                   help="scaled cubic stiffness k_N*")
     g = d.add_mutually_exclusive_group(required=True)
-    g.add_argument("--sigma", type=number, help="detuning σ")
+    g.add_argument("--sigma", type=number, metavar="NUMBER", help="detuning σ")
     g.add_argument("--sigma-range", type=number, nargs=2, metavar=("A", "B"),
                    help="sweep σ from A up to B and back")
-    d.add_argument("--points", type=int, default=301,
+    d.add_argument("--points", type=int, default=301, metavar="N",
                    help=f"σ points for --sigma-range (3 to {limits.DUFFING_POINTS})")
     common_options(d, rig=False)
     flag_aliases(d, **_ALIASES)
@@ -51,16 +54,21 @@ def register(commands, optimize, chart):
                             "FoM vs the linear rig (thesis Ch. 5.4, Table 5.2)")
     _piecewise_options(p)
     p.add_argument("--method", choices=("averaging", "numerical"), default="averaging",
+                   metavar="NAME",
                    help="averaging (eq. 155) or harmonic balance")
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_piecewise)
 
     c = chart.add_parser("duffing", help="Fig. 5.4/5.6: frequency response, sweeps, HB")
-    c.add_argument("--epsilon", type=number, default=0.1)
-    c.add_argument("--mu", type=number, default=1.51)
-    c.add_argument("--f", type=number, default=19.10)
-    c.add_argument("--kN", type=number, default=1.1)
+    c.add_argument("--epsilon", type=number, default=0.1, metavar="NUMBER",
+                   help="small parameter ε in (0, 1) (0.1)")
+    c.add_argument("--mu", type=number, default=1.51, metavar="NUMBER",
+                   help="scaled damping μ > 0 (1.51)")
+    c.add_argument("--f", type=number, default=19.10, metavar="NUMBER",
+                   help="scaled forcing f > 0 (19.1)")
+    c.add_argument("--kN", type=number, default=1.1, metavar="NUMBER",
+                   help="scaled cubic stiffness k_N* (1.1)")
     c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
     common_options(c, rig=False)
     flag_aliases(c, **_ALIASES)
@@ -74,14 +82,20 @@ def register(commands, optimize, chart):
 
 
 def _piecewise_options(p):
-    p.add_argument("--amplitude", type=number, default=0.007, help="base amplitude Y, m")
-    p.add_argument("--gap", type=number, default=0.004, help="clearance Δ, m")
-    p.add_argument("--R-load", dest="R_load", type=number, default=490.0, help="R_load, Ω")
-    p.add_argument("--k1", type=number, default=25288.0, help="first spring k1, N/m")
-    p.add_argument("--k2", type=number, default=116109.0, help="second spring k2, N/m")
-    p.add_argument("--f-low", dest="f_low", type=number, default=2.0, help="lowest frequency, Hz")
-    p.add_argument("--f-high", dest="f_high", type=number, default=10.0,
-                   help="highest frequency, Hz")
+    p.add_argument("--amplitude", type=number, default=0.007, metavar="M",
+                   help="base amplitude Y, m (0.007)")
+    p.add_argument("--gap", type=number, default=0.004, metavar="M",
+                   help="clearance Δ, m (0.004)")
+    p.add_argument("--R-load", dest="R_load", type=number, default=490.0, metavar="OHM",
+                   help="load resistance R_load, Ω (490)")
+    p.add_argument("--k1", type=number, default=25288.0, metavar="N_PER_M",
+                   help="first spring k1, N/m (25288)")
+    p.add_argument("--k2", type=number, default=116109.0, metavar="N_PER_M",
+                   help="second spring k2, N/m (116109)")
+    p.add_argument("--f-low", dest="f_low", type=number, default=2.0, metavar="HZ",
+                   help="lowest frequency, Hz (2)")
+    p.add_argument("--f-high", dest="f_high", type=number, default=10.0, metavar="HZ",
+                   help="highest frequency, Hz (10)")
 
 
 def _duffing_params(args):
@@ -154,17 +168,27 @@ def run_duffing(args):
         require_integer("--points", args.points, 3, limits.DUFFING_POINTS)
     if args.sigma is not None:
         res = duffing_result(p, sigma=args.sigma)
-        rows = [(f"MMS a (γ, {'stable' if b['stable'] else 'unstable'})",
-                 f"{b['a']:.6g} ({b['gamma']:.4g} rad)", "") for b in res["branches"]]
-        rows += [(f"HB a (γ, {'stable' if b['stable'] else 'unstable'})",
-                  f"{b['a']:.6g} ({b['gamma']:.4g} rad)", "") for b in res["numerical"]]
+        rows = [("detuning σ", args.sigma, DIMENSIONLESS)]
+        for method, states in (("multiple scales", res["branches"]),
+                               ("harmonic balance", res["numerical"])):
+            if not states:
+                rows.append((f"{method}: steady states", "none", ""))
+            for i, b in enumerate(states, 1):
+                name = f"{method}, state {i} ({'stable' if b['stable'] else 'unstable'})"
+                rows += [(f"{name}: amplitude a", b["a"], DIMENSIONLESS),
+                         (f"{name}: phase γ", b["gamma"], "rad")]
     else:
         res = duffing_result(p, sigma_range=args.sigma_range, points=args.points)
-        rows = [("jump σ sweeping up", res["jump_up"], ""),
-                ("jump σ sweeping down", res["jump_down"], ""),
-                ("turning points (MMS)", str(np.round(res["turning_points"], 4)), ""),
-                ("turning points (HB)", str(np.round(res["numerical"]["turning_points"], 4)),
-                 "")]
+        rows = [missing_as_text("jump σ sweeping up", res["jump_up"], DIMENSIONLESS,
+                                "none (no jump)"),
+                missing_as_text("jump σ sweeping down", res["jump_down"], DIMENSIONLESS,
+                                "none (no jump)")]
+        for method, folds in (("multiple scales", res["turning_points"]),
+                              ("harmonic balance", res["numerical"]["turning_points"])):
+            if len(folds) == 0:
+                rows.append((f"{method}: turning points", "none", ""))
+            rows += [(f"{method}: turning point {i} σ", float(v), DIMENSIONLESS)
+                     for i, v in enumerate(folds, 1)]
     emit(res, args.json, rows)
 
 
@@ -196,12 +220,18 @@ def run_piecewise(args):
     res = summary(pr, args.f_low, args.f_high, args.method).to_dict()
     res.pop("curves")
     lin, non = res["linear"], res["nonlinear"]
-    rows = [("linear bandwidth", lin["bandwidth_hz"], "Hz"), ("linear E_p", lin["E_p"], "W"),
-            ("linear FoM", lin["FoM"], "W·Hz"), ("linear f_peak", lin["f_peak"], "Hz"),
-            ("nonlinear bandwidth", non["bandwidth_hz"], "Hz"),
-            ("nonlinear E_p", non["E_p"], "W"), ("nonlinear FoM", non["FoM"], "W·Hz")]
+    names = {"f_peak": "peak frequency f_peak", "f_low": "band from f_low",
+             "f_high": "band to f_high", "f_jump": "jump frequency f_jump"}
+    rows = [("linear rig: bandwidth", lin["bandwidth_hz"], "Hz"),
+            ("linear rig: band-mean power E_p", lin["E_p"], "W"),
+            ("linear rig: figure of merit FoM = E_p·Δf", lin["FoM"], "W·Hz"),
+            ("linear rig: peak frequency f_peak", lin["f_peak"], "Hz"),
+            ("piecewise rig: bandwidth", non["bandwidth_hz"], "Hz"),
+            ("piecewise rig: band-mean power E_p", non["E_p"], "W"),
+            ("piecewise rig: figure of merit FoM = E_p·Δf", non["FoM"], "W·Hz")]
     for d in ("up", "down"):
-        rows += [(f"sweep {d} {k}", v, "Hz") for k, v in non[d].items()]
+        rows += [missing_as_text(f"piecewise rig, sweep {d}: {names.get(k, k)}", v, "Hz",
+                                 "none (no jump)") for k, v in non[d].items()]
     emit(res, args.json, rows)
 
 
@@ -213,7 +243,9 @@ def run_chart_duffing(args):
     progress(f"chart duffing -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         duffing_response(tmp, p)
-    emit({"out": str(args.out), "figure": "duffing frequency response"}, args.json)
+    emit({"out": str(args.out), "figure": "duffing frequency response"}, args.json,
+         [("figure written to", str(args.out), ""),
+          ("figure", "duffing frequency response", "")])
 
 
 def run_chart_piecewise(args):
@@ -224,4 +256,6 @@ def run_chart_piecewise(args):
     progress(f"chart piecewise -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         piecewise_response(tmp, pr, np.linspace(args.f_low, args.f_high, 801))
-    emit({"out": str(args.out), "figure": "piecewise frequency response"}, args.json)
+    emit({"out": str(args.out), "figure": "piecewise frequency response"}, args.json,
+         [("figure written to", str(args.out), ""),
+          ("figure", "piecewise frequency response", "")])

@@ -9,13 +9,21 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import common_options, flag_aliases, number
+from symsusp.cli import COUNT, DIMENSIONLESS, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import (InputError, require_choice, require_integer, require_positive,
                                  require_range)
 from symsusp.core.output import atomic_path, check_output_path, emit, progress
 
 CLASSES = "ABCDEFGH"
+METRIC_LABELS = {"rms_a": ("RMS acceleration (weighted)", "m/s²"),
+                 "E_P": ("mean harvested power E_P", "W"),
+                 "E_zdot2": ("mean-square stroke velocity E[ż²]", "m²/s²"),
+                 "rms_relative_displacement": ("RMS stroke", "m")}
+"""Table labels and units of the metrics of ``road analyze``."""
+PATH_LABELS = {"closed_form": "closed form on the fitted PSD",
+               "fitted_in_band": "fitted PSD within the measured band",
+               "measured_psd": "measured PSD", "time_domain": "time domain"}
 
 IRI_RANGE = (0.01, 1000.0)
 """Allowed IRI values, m/km: from below a new highway's (≈ 0.5) to far beyond a rough
@@ -30,10 +38,10 @@ def _generator_options(p):
     _road_options(p, need_class=False)
     p.add_argument("--duration", type=number, default=60.0, metavar="S",
                    help=f"seconds (> 0; duration × sample rate ≤ {limits.ROAD_SAMPLES:.0e})")
-    p.add_argument("--seed", type=int, default=1, help="random seed (≥ 0)")
+    p.add_argument("--seed", type=int, default=1, metavar="N", help="random seed (≥ 0)")
     p.add_argument("--sample-rate", dest="sample_rate", type=number, default=1000.0,
                    metavar="HZ", help="samples per second")
-    p.add_argument("--method", default="harmonic",
+    p.add_argument("--method", default="harmonic", metavar="NAME",
                    help="harmonic (random-phase superposition, any waviness) or white-noise "
                         "(eq. 72, w = 2)")
     p.add_argument("--distance-based", dest="distance_based", action="store_true",
@@ -42,13 +50,13 @@ def _generator_options(p):
                    help="profile length, m (with --distance-based)")
     p.add_argument("--spacing-m", dest="spacing_m", type=number, default=0.05, metavar="M",
                    help="profile sample spacing, m (with --distance-based; default 0.05)")
-    p.add_argument("--out", metavar="FILE.csv", help="output CSV file (required)")
+    p.add_argument("--out", metavar="FILE", help="output CSV file (required)")
 
 
 def _profile_options(p):
     p.add_argument("--profile", metavar="FILE",
                    help="profile: CSV (distance_m,elevation_m) or ERD text file")
-    p.add_argument("--channel", type=int, default=1,
+    p.add_argument("--channel", type=int, default=1, metavar="N",
                    help="ERD channel (wheel path), 1-based (default 1)")
     p.add_argument("--resample", action="store_true",
                    help="accept a non-uniform spacing by linear interpolation")
@@ -80,7 +88,7 @@ def register(commands, optimize, chart):
     g = i.add_mutually_exclusive_group()
     g.add_argument("--class", dest="iri_class", metavar="A-H",
                    help="expected IRI of an ISO 8608 class (w = 2)")
-    g.add_argument("--value", dest="iri_value", type=number, metavar="IRI",
+    g.add_argument("--value", dest="iri_value", type=number, metavar="M_PER_KM",
                    help="an IRI value, m/km: the G_d(n0) of the road (w = 2)")
     i.add_argument("--segment-m", dest="segment_m", type=number, default=100.0, metavar="M",
                    help="segment length for segment IRI values, m (default 100)")
@@ -111,13 +119,13 @@ def register(commands, optimize, chart):
                    help="CSV time_s,speed_kmh")
     g = t.add_mutually_exclusive_group(required=True)
     g.add_argument("--class", dest="trip_class", metavar="A-H", help="ISO 8608 class")
-    g.add_argument("--iri", dest="trip_iri", type=number, metavar="IRI",
+    g.add_argument("--iri", dest="trip_iri", type=number, metavar="M_PER_KM",
                    help="road IRI, m/km (w = 2)")
     g.add_argument("--profile", metavar="FILE", help="profile (CSV or ERD)")
-    t.add_argument("--channel", type=int, default=1, help="ERD channel (default 1)")
+    t.add_argument("--channel", type=int, default=1, metavar="N", help="ERD channel (default 1)")
     t.add_argument("--resample", action="store_true",
                    help="accept a non-uniform profile spacing by linear interpolation")
-    t.add_argument("--seed", type=int, default=1,
+    t.add_argument("--seed", type=int, default=1, metavar="N",
                    help="random seed of the road generated for the time domain")
     t.add_argument("--no-time-domain", dest="time_domain", action="store_false",
                    help="quasi-stationary closed forms only")
@@ -131,7 +139,7 @@ def register(commands, optimize, chart):
 
 
 def _rig_point_options(p):
-    p.add_argument("--k", type=number, default=None, metavar="N/M",
+    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
                    help="spring constant k, N/m (default: the rig's)")
     p.add_argument("--R-load", dest="R_load", type=number, default=40.0, metavar="OHM",
                    help="load resistance R_load, Ω (≥ 0; default 40)")
@@ -196,8 +204,12 @@ def run_road(args):
     with atomic_path(args.out) as tmp:
         np.savetxt(tmp, np.column_stack([t, y, v]), delimiter=",", fmt="%.9g",
                    header="time_s,displacement_m,velocity_m_per_s", comments="")
-    emit({"out": str(args.out), "samples": int(t.size), "rms_displacement": float(np.std(y)),
-          "rms_velocity": float(np.std(v))}, args.json)
+    out = {"out": str(args.out), "samples": int(t.size), "rms_displacement": float(np.std(y)),
+           "rms_velocity": float(np.std(v))}
+    emit(out, args.json, [("road written to", out["out"], ""),
+                          ("samples", out["samples"], COUNT),
+                          ("RMS road displacement", out["rms_displacement"], "m"),
+                          ("RMS road velocity", out["rms_velocity"], "m/s")])
 
 
 def _run_profile_generator(args):
@@ -225,9 +237,14 @@ def _run_profile_generator(args):
     profile = generate(iso8608.class_roughness(name, args.class_level), args.length_m,
                        args.spacing_m, args.seed, args.waviness)
     write_csv(args.out, profile)
-    emit({"out": str(args.out), "samples": int(profile.elevation.size),
-          "spacing_m": profile.spacing, "length_m": profile.length,
-          "rms_elevation": float(np.std(profile.elevation))}, args.json)
+    out = {"out": str(args.out), "samples": int(profile.elevation.size),
+           "spacing_m": profile.spacing, "length_m": profile.length,
+           "rms_elevation": float(np.std(profile.elevation))}
+    emit(out, args.json, [("profile written to", out["out"], ""),
+                          ("samples", out["samples"], COUNT),
+                          ("sample spacing", out["spacing_m"], "m"),
+                          ("profile length", out["length_m"], "m"),
+                          ("RMS elevation", out["rms_elevation"], "m")])
 
 
 def _check_plot(args):
@@ -251,9 +268,13 @@ def run_classify(args):
         with atomic_path(args.plot) as tmp:
             classification_plot(result, tmp, title=profile.source)
         out["plot"] = str(args.plot)
-    rows = [("class", out["class"], ""), ("roughness", out["roughness"], "m³"),
-            ("waviness", out["waviness"], ""),
-            ("band", f"{out['band'][0]:.4g}-{out['band'][1]:.4g}", "cycle/m")]
+    rows = [("ISO 8608 class", out["class"], ""),
+            ("roughness G_d(n0)", out["roughness"], "m³"),
+            ("waviness w", out["waviness"], DIMENSIONLESS),
+            ("fitted band from", out["band"][0], "cycle/m"),
+            ("fitted band to", out["band"][1], "cycle/m")]
+    if args.plot:
+        rows.append(("plot written to", out["plot"], ""))
     emit(out, args.json, rows)
 
 
@@ -269,8 +290,9 @@ def run_iri(args):
         roughness = iso8608.class_roughness(name)
         out = {"class": name, "roughness": roughness,
                "iri": iri.expected_iri(roughness), "iri_point": iri.expected_iri_point(roughness)}
-        rows = [("class", name, ""), ("roughness", roughness, "m³"),
-                ("iri", out["iri"], "m/km"), ("iri_point", out["iri_point"], "m/km")]
+        rows = [("ISO 8608 class", name, ""), ("roughness G_d(n0)", roughness, "m³"),
+                ("expected IRI (tyre footprint)", out["iri"], "m/km"),
+                ("expected IRI (point contact)", out["iri_point"], "m/km")]
         return emit(out, args.json, rows)
     if args.iri_value is not None:
         require_range("--value", args.iri_value, IRI_RANGE[0], IRI_RANGE[1], low_open=False,
@@ -278,8 +300,8 @@ def run_iri(args):
         roughness = iri.roughness_from_iri(args.iri_value)
         out = {"iri": args.iri_value, "roughness": roughness, "waviness": 2.0,
                "class": class_of(roughness)}
-        rows = [("iri", args.iri_value, "m/km"), ("roughness", roughness, "m³"),
-                ("class", out["class"], "")]
+        rows = [("IRI", args.iri_value, "m/km"), ("roughness G_d(n0) (w = 2)", roughness, "m³"),
+                ("ISO 8608 class", out["class"], "")]
         return emit(out, args.json, rows)
     _check_plot(args)
     require_positive("--segment-m", args.segment_m, "m")
@@ -295,7 +317,10 @@ def run_iri(args):
         with atomic_path(args.plot) as tmp:
             iri_plot(result, tmp, title=profile.source)
         out["plot"] = str(args.plot)
-    rows = [("iri", out["iri"], "m/km"), ("segments", len(out["segments"]), "")]
+    rows = [("IRI", out["iri"], "m/km"),
+            (f"segments of {args.segment_m:g} m", len(out["segments"]), COUNT)]
+    if args.plot:
+        rows.append(("plot written to", out["plot"], ""))
     emit(out, args.json, rows)
 
 
@@ -322,8 +347,8 @@ def _run_wheel_paths(args):
         with atomic_path(args.plot) as tmp:
             iri_plot(result, tmp, title=f"{args.profile} (channel 1)")
         out["plot"] = str(args.plot)
-    rows = [("iri (mean of paths)", out["iri"], "m/km")] + [
-        (f"iri channel {p['channel']}", p["iri"], "m/km") for p in paths]
+    rows = [("IRI (mean of the wheel paths)", out["iri"], "m/km")] + [
+        (f"IRI of channel {p['channel']}", p["iri"], "m/km") for p in paths]
     emit(out, args.json, rows)
 
 
@@ -364,10 +389,12 @@ def run_analyze(args):
            "notes": list(profile.notes)}
     rows = []
     for key in measured.METRICS:
+        label, unit = METRIC_LABELS[key]
         for path in ("closed_form", "fitted_in_band", "measured_psd", "time_domain"):
-            rows.append((f"{key} {path}", result[path][key], ""))
+            rows.append((f"{label}: {PATH_LABELS[path]}", result[path][key], unit))
     for name, values in result.get("control", {}).items():
-        rows.append((f"mean power {name}", values["mean_power"], "W"))
+        rows.append((f"mean harvested power, {name} control (time domain)",
+                     values["mean_power"], "W"))
     emit(out, args.json, rows)
 
 
@@ -390,11 +417,12 @@ def run_trip(args):
         road["profile"] = _read_profile(args)
     result = trip.trip(rig, trace, k, c, footprint=footprint, seed=args.seed,
                        time_domain_path=args.time_domain, model=args.model, **road)
-    rows = [("energy_wh", result["energy_wh"], "Wh"),
-            ("energy_wh_per_km", result["energy_wh_per_km"], "Wh/km"),
-            ("distance_km", result["distance_km"], "km"), ("rms_a", result["rms_a"], "m/s²")]
+    rows = [("harvested energy (closed forms)", result["energy_wh"], "W·h"),
+            ("harvested energy per km", result["energy_wh_per_km"], "W·h/km"),
+            ("distance", result["distance_km"], "km"),
+            ("RMS acceleration (weighted, over the trip)", result["rms_a"], "m/s²")]
     if result["time_domain"]:
         td = result["time_domain"]
-        rows += [("time-domain energy_wh", td["energy_wh"], "Wh"),
-                 ("time-domain rms_a", td["rms_a"], "m/s²")]
+        rows += [("harvested energy (time domain)", td["energy_wh"], "W·h"),
+                 ("RMS acceleration (time domain)", td["rms_a"], "m/s²")]
     emit(result, args.json, rows)

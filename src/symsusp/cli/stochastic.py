@@ -7,7 +7,8 @@ from __future__ import annotations
 
 import math
 
-from symsusp.cli import _vehicle, check, common_options, flag_aliases, number
+from symsusp.cli import (COUNT, _vehicle, check, common_options, flag_aliases,
+                         number, table_rows)
 from symsusp.core import limits
 from symsusp.core.errors import InputError, require_choice, require_integer, require_range
 from symsusp.core.output import (FIGURE_FORMATS, atomic_path, check_output_path, emit,
@@ -17,6 +18,18 @@ from symsusp.core.rig import ENVELOPE, load_rig
 UNITS = {"rms_a": "m/s²", "E_a2": "m²/s⁴", "E_zdot2": "m²/s²", "E_P": "W",
          "rms_relative_displacement": "m", "c_opt": "N·s/m", "R_load_opt": "Ω",
          "E_P_max": "W"}
+LABELS = {"road_class": ("ISO 8608 road class", ""), "speed": ("vehicle speed", "m/s"),
+          "footprint": ("tyre footprint length W", "m"), "k": ("spring constant k", "N/m"),
+          "c": ("electrical damping c", "N·s/m"),
+          "rms_a": ("RMS acceleration (weighted)", "m/s²"),
+          "E_a2": ("mean-square acceleration E[a²] (weighted)", "m²/s⁴"),
+          "E_zdot2": ("mean-square stroke velocity E[ż²]", "m²/s²"),
+          "E_P": ("mean harvested power E_P", "W"),
+          "rms_relative_displacement": ("RMS stroke (rattle space)", "m"),
+          "c_opt": ("power-optimal damping c_opt at this k", "N·s/m"),
+          "R_load_opt": ("load resistance realising c_opt", "Ω"),
+          "E_P_max": ("mean harvested power at c_opt", "W")}
+"""Table labels and units of ``symsusp stochastic`` (the keys of its ``--json``)."""
 CLASSES = "ABCDEFGH"
 KMH = 3.6    # km/h per m/s
 _ALIASES = dict(speed=("speed_kmh", KMH, "km/h"), footprint="footprint", waviness="waviness",
@@ -30,11 +43,11 @@ def _road_options(p, need_class=True):
                        help="ISO 8608 road class")
         p.add_argument("--speed-kmh", dest="speed_kmh", type=number, required=True,
                        metavar="KMH", help="vehicle speed, km/h (0 to 360)")
-    p.add_argument("--class-level", dest="class_level", default="mean",
+    p.add_argument("--class-level", dest="class_level", default="mean", metavar="NAME",
                    help="G_d(n0) of the class: mean (geometric, default), lower or upper")
     p.add_argument("--footprint", type=number, default=None, metavar="M",
                    help="tire footprint length W, m (default 0.1)")
-    p.add_argument("--waviness", type=number, default=2.0, metavar="W",
+    p.add_argument("--waviness", type=number, default=2.0, metavar="NUMBER",
                    help="ISO 8608 waviness (closed forms need 2)")
 
 
@@ -42,14 +55,14 @@ def register(commands, optimize, chart):
     p = commands.add_parser("stochastic", help="comfort, power and rattle space on an ISO 8608 "
                             "road (thesis Ch. 4, closed forms)")
     _road_options(p)
-    p.add_argument("--k", type=number, default=None, metavar="N/M",
+    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
                    help="spring constant k, N/m (default: the rig's)")
     g = p.add_mutually_exclusive_group(required=True)
     g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
                    help="load resistance R_load, Ω (≥ 0)")
-    g.add_argument("--c", dest="c", type=number, metavar="NS/M",
+    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
                    help="electrical damping c, N·s/m (c_eq = c_f + c)")
-    p.add_argument("--weighting", default="thesis",
+    p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="thesis (eq. 49), iso2631 (W_k) or none (quarter car)")
     _vehicle.add_model_option(p)
     common_options(p)
@@ -59,7 +72,8 @@ def register(commands, optimize, chart):
     o = optimize.add_parser("stochastic", help="global comfort/power optima and Pareto set "
                             "over (k, c) for a driving situation of Table 4.1")
     _situation_options(o, required=False)
-    o.add_argument("--weighting", default="thesis", help="thesis or iso2631 (none: quarter car)")
+    o.add_argument("--weighting", default="thesis", metavar="NAME",
+                   help="thesis or iso2631 (none: quarter car)")
     _vehicle.add_model_option(o)
     o.add_argument("--class", dest="road_class", default=None, metavar="A-H",
                    help="ISO 8608 road class (--model quarter-car)")
@@ -83,7 +97,7 @@ def register(commands, optimize, chart):
 
 
 def _situation_options(p, required=True):
-    p.add_argument("--situation", required=required,
+    p.add_argument("--situation", required=required, metavar="NAME",
                    help="highway-1, highway-2, city or off-road (Table 4.1)")
     p.add_argument("--footprint", type=number, default=None, metavar="M",
                    help="tire footprint length W, m (default 0.1)")
@@ -147,8 +161,7 @@ def run_stochastic(args):
     result = {"road_class": road_class("--class", args.road_class),
               "speed": road.speed, "footprint": road.footprint, "k": k, "c": c}
     result.update(summary(rig, road, k, c, weighting=args.weighting).to_dict())
-    units = dict(UNITS, speed="m/s", footprint="m", k="N/m", c="N·s/m")
-    emit(result, args.json, [(key, v, units.get(key, "")) for key, v in result.items()])
+    emit(result, args.json, table_rows(result, LABELS))
 
 
 def _situation_from_args(args):
@@ -196,12 +209,12 @@ def run_optimize(args):
     result = optimize(rig, road, k_range, c_range, weighting=args.weighting)
     result = {"situation": sit.key, "road_class": sit.road_class, "speed": road.speed,
               "footprint": road.footprint, **result.to_dict()}
-    rows = [("situation", sit.title, ""), ("comfort k", result["comfort"]["k"], "N/m"),
-            ("comfort c", result["comfort"]["c"], "N·s/m"),
-            ("comfort rms_a", result["comfort"]["rms_a"], "m/s²"),
-            ("power k", result["power"]["k"], "N/m"), ("power c", result["power"]["c"], "N·s/m"),
-            ("power E_P", result["power"]["E_P"], "W"),
-            ("pareto points", len(result["pareto"]), "")]
+    rows = [("driving situation (Table 4.1)", sit.title, "")]
+    rows += [(f"comfort optimum: {LABELS[key][0]}", result["comfort"][key], LABELS[key][1])
+             for key in ("k", "c", "rms_a")]
+    rows += [(f"power optimum: {LABELS[key][0]}", result["power"][key], LABELS[key][1])
+             for key in ("k", "c", "E_P")]
+    rows.append(("Pareto-optimal designs", len(result["pareto"]), COUNT))
     emit(result, args.json, rows)
 
 
@@ -214,7 +227,8 @@ def run_chart(args):
     progress(f"chart {sit.key} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         design_chart(rig, sit, road, tmp, k_range=k_range, c_range=c_range)
-    emit({"out": str(args.out), "situation": sit.key}, args.json)
+    emit({"out": str(args.out), "situation": sit.key}, args.json,
+         [("figure written to", str(args.out), ""), ("driving situation", sit.title, "")])
 
 
 def check_time_road_flags(args):
