@@ -168,3 +168,37 @@ def test_version(capsys):
     assert capsys.readouterr().out.strip() == f"symsusp {symsusp.__version__}"
     assert cli.main(["--version"]) == 0
     assert capsys.readouterr().out.strip() == f"symsusp {symsusp.__version__}"
+
+
+def _readme_examples():
+    """(command, shown lines) of the README's ``$ symsusp ...`` output examples."""
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    for block in re.findall(r"```text\n(\$ symsusp .*?)```", text, re.S):
+        first, *shown = block.rstrip("\n").splitlines()
+        yield first[len("$ symsusp "):], shown
+
+
+README_EXAMPLES = list(_readme_examples())
+
+
+def test_readme_has_output_examples():
+    assert len(README_EXAMPLES) >= 4
+
+
+@pytest.mark.parametrize("line, shown", README_EXAMPLES, ids=[e[0] for e in README_EXAMPLES])
+def test_readme_output_is_what_the_command_prints(recorded, capsys, line, shown):
+    """The README's example output appears, in order, in what the command prints now
+    (``...`` stands for rows left out)."""
+    capsys.readouterr()
+    assert cli.main(shlex.split(line) + ["--quiet"]) == 0
+    printed = capsys.readouterr().out.splitlines()
+    position = 0
+    for expected in shown:
+        if expected == "...":
+            continue
+        assert expected in printed[position:], f"README line not printed: {expected!r}"
+        position = printed.index(expected, position) + 1
+    if shown[-1] != "...":
+        assert position == len(printed), "README leaves out the last rows without '...'"
+    if shown[0] != "...":
+        assert printed[0] == shown[0]
