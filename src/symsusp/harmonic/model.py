@@ -18,56 +18,29 @@ import numpy as np
 from scipy import optimize as _optimize
 
 from symsusp.core.errors import require_positive
-from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
-from symsusp.harmonic.analysis import band_rad
+from symsusp.harmonic.analysis import HarmonicSummary, band_rad
 
 _GRID = 801
 """Points of the dense search for the band maximum of λ."""
 
 
 @dataclass(frozen=True)
-class ModelHarmonicSummary(Result):
-    """Band indices of one design of a model (the ``symsusp harmonic --model`` contract).
+class ModelHarmonicSummary(HarmonicSummary):
+    """Band indices of one design of a model (the ``symsusp harmonic --model`` contract):
+    the fields of :class:`symsusp.harmonic.analysis.HarmonicSummary`, with ``rms_a`` the
+    body-acceleration transmissibility, and
 
     Attributes
     ----------
     model : str
         Model name.
-    k, c : float
-        Spring constant (N/m) and electrical damping (N·s/m).
-    R_load : float
-        Load resistance realising ``c``, Ω.
-    f_low, f_high : float
-        Band, Hz.
-    amplitude : float
-        Base amplitude Y, m.
-    rms_a : float
-        RMS of the body-acceleration transmissibility over the band, 1/s².
-    avg_p : float
-        Band mean of the power transmissibility ½ c_h |Ż/Y|², W/m².
-    rms_acceleration, avg_power, rms_relative_displacement : float
-        rms_a·Y (m/s²), avg_p·Y² (W), RMS stroke amplitude λY (m).
-    max_lambda : float
-        Largest stroke transmissibility over the band, 1.
     rms_dynamic_tyre_load : float or None
         RMS dynamic tyre load amplitude over the band for amplitude Y, N (None: the model
         has no tyre).
     """
 
     model: str
-    k: float
-    c: float
-    R_load: float
-    f_low: float
-    f_high: float
-    amplitude: float
-    rms_a: float
-    avg_p: float
-    rms_acceleration: float
-    avg_power: float
-    rms_relative_displacement: float
-    max_lambda: float
     rms_dynamic_tyre_load: float | None
 
 
