@@ -288,6 +288,42 @@ def _coefficient_outputs(prefix, poly, unit):
                         f"coefficient of s^{i}, {unit}") for i in range(poly.degree() + 1))
 
 
+def _power_analyses(model, A, road):
+    """The power-stationarity polynomial and the damper power of a model with a damper."""
+    params = model.parameters
+    kernels = []
+    c_h = damper_laws().subs(damper_derivation.c, model.damper.electrical_damping)
+    variance, uses_footprint = stroke_velocity_variance(model, A, road)
+    stationarity = power_stationarity(model, variance, c_h)
+    c = model.damper.electrical_damping
+    road_args = (TIRE_CUTOFF,) if uses_footprint else ()
+    power_args = tuple(params) + road_args + (MAXIMUM_DAMPING,)
+    kernels.append(Kernel(
+        "power_stationarity",
+        "Polynomial in c whose roots are the stationary points of E_P(c)",
+        tuple(p for p in power_args if p.symbol != c),
+        tuple(Output(f"p_{i}", coeff, f"coefficient of c^{i}")
+              for i, coeff in enumerate(stationarity))))
+    total = sympy.factor(sympy.cancel((model.damper.inherent_damping + c) * variance))
+    contact = "the tire-footprint low-pass" if uses_footprint else "point contact"
+    kernels.append(Kernel(
+        "damper_power", "Expected power dissipated in the damper, per unit π G_d(n0) n0² V",
+        tuple(params) + road_args,
+        (Output("damper_power", total, "(c_f + c) E[ż²]/(π G_d n0² V), N·s/m·m²"),),
+        notes=f"With {contact}, ISO 8608 waviness 2. Multiply by π G_d(n0) n0² V for W."))
+
+    equations = [
+        Equation(f"{model.name}:Pd", sympy.Symbol(r"P_{damper}"),
+                 sympy.pi * sympy.Symbol("G_0") * sympy.Symbol("V") * total, "",
+                 f"Total power dissipated in the damper on an ISO 8608 road (w = 2, {contact}, "
+                 "$G_0 = G_d(n_0) n_0^2$); it depends only on the symbols shown."),
+    ]
+    meta = {"damper_power_depends_on": sorted(a.pyname for a in tuple(params) + road_args
+                                              if a.symbol in total.free_symbols),
+            "footprint": uses_footprint}
+    return kernels, equations, meta
+
+
 def derive_model(model: LinearModel) -> Module:
     """Everything :mod:`derivations.linear` derives for one model, as a codegen Module."""
     A, road, control = transfer_functions(model)
@@ -323,33 +359,13 @@ def derive_model(model: LinearModel) -> Module:
     kernels.append(Kernel("state_space", "State-space matrices (x = displacements, "
                           "velocities; w = y, ẏ, ÿ[, u])", params, tuple(ss_outputs)))
 
-    c_h = damper_laws().subs(damper_derivation.c, model.damper.electrical_damping)
-    variance, uses_footprint = stroke_velocity_variance(model, A, road)
-    stationarity = power_stationarity(model, variance, c_h)
-    c = model.damper.electrical_damping
-    road_args = (TIRE_CUTOFF,) if uses_footprint else ()
-    power_args = tuple(params) + road_args + (MAXIMUM_DAMPING,)
-    kernels.append(Kernel(
-        "power_stationarity",
-        "Polynomial in c whose roots are the stationary points of E_P(c)",
-        tuple(p for p in power_args if p.symbol != c),
-        tuple(Output(f"p_{i}", coeff, f"coefficient of c^{i}")
-              for i, coeff in enumerate(stationarity))))
-    total = sympy.factor(sympy.cancel((model.damper.inherent_damping + c) * variance))
-    contact = "the tire-footprint low-pass" if uses_footprint else "point contact"
-    kernels.append(Kernel(
-        "damper_power", "Expected power dissipated in the damper, per unit π G_d(n0) n0² V",
-        tuple(params) + road_args,
-        (Output("damper_power", total, "(c_f + c) E[ż²]/(π G_d n0² V), N·s/m·m²"),),
-        notes=f"With {contact}, ISO 8608 waviness 2. Multiply by π G_d(n0) n0² V for W."))
-
-    equations = [
-        Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()), ""),
-        Equation(f"{model.name}:Pd", sympy.Symbol(r"P_{damper}"),
-                 sympy.pi * sympy.Symbol("G_0") * sympy.Symbol("V") * total, "",
-                 f"Total power dissipated in the damper on an ISO 8608 road (w = 2, {contact}, "
-                 "$G_0 = G_d(n_0) n_0^2$); it depends only on the symbols shown."),
-    ]
+    equations = [Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()),
+                          "")]
+    power_meta = {}
+    if model.damper is not None:
+        power_kernels, power_equations, power_meta = _power_analyses(model, A, road)
+        kernels += power_kernels
+        equations += power_equations
     for resp in model.responses:
         equations.append(Equation(f"{model.name}:H:{resp.name}",
                                   "H_{\\text{" + resp.name.replace("_", " ") + "}}",
@@ -360,11 +376,11 @@ def derive_model(model: LinearModel) -> Module:
         "responses": {r.name: {"doc": r.doc, "unit": r.unit} for r in model.responses},
         "order": A.degree(), "stroke_velocity": model.stroke_velocity,
         "stroke": model.stroke,
-        "damping": next(a.pyname for a in params if a.symbol == c),
+        "damping": (None if model.damper is None else
+                    next(a.pyname for a in params if a.symbol == model.damper.electrical_damping)),
         "inputs": list(ROAD_INPUTS) + [f.name for f in model.controls()],
-        "damper_power_depends_on": sorted(a.pyname for a in tuple(params) + road_args
-                                          if a.symbol in total.free_symbols),
-        "footprint": uses_footprint,
+        "damper_power_depends_on": power_meta.get("damper_power_depends_on"),
+        "footprint": power_meta.get("footprint", False),
     }
     return Module(
         name=f"model_{model.name}", title=model.title,

@@ -18,6 +18,8 @@ CAR = dict(sprung_mass=320.0, unsprung_mass=45.0, spring_constant=2.2e4, inheren
 def _params(model):
     if model.name == "rig":
         return model.parameters(DEFAULT_RIG, electrical_damping=700.0)
+    if model.name == "golden_car":
+        return dict(k1=653.0, k2=63.3, c=6.0, mu=0.15)
     return CAR
 
 

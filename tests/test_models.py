@@ -70,6 +70,9 @@ def test_state_space_reproduces_transfer_functions():
         for _ in range(10):
             if model is QC:
                 p = random_vehicle(RNG)
+            elif model.name == "golden_car":
+                p = dict(k1=RNG.uniform(300, 1000), k2=RNG.uniform(30, 100),
+                         c=RNG.uniform(2, 12), mu=RNG.uniform(0.05, 0.3))
             else:
                 p = model.parameters(RIG, electrical_damping=RNG.uniform(50, 3000))
             ss = model.state_space(**p)
@@ -198,3 +201,19 @@ def test_bad_inputs_are_input_errors():
                                   **get_model("rig").parameters(RIG, electrical_damping=500.0))
     with pytest.raises(InputError, match="Hurwitz"):
         QC.variance("suspension_travel", road, **dict(random_vehicle(RNG), spring_constant=-1e4))
+
+
+def test_golden_car_model_agrees_with_the_iri_derivation():
+    """Two derivations of the ASTM Golden Car: the engine's (derivations/models/golden_car)
+    and the IRI module's own Laplace transform (derivations/golden_car): the expected
+    point-contact IRI 1000 √(2/π) σ_v / V (m/km) agrees."""
+    from symsusp.roads import iri
+    car = get_model("golden-car")
+    assert car.damping_name is None
+    for road_class in "ABCDE":
+        for speed in (iri.SPEED, 10.0, 30.0):
+            road = st.Road.from_class(road_class, speed, footprint=0.0)
+            sigma = math.sqrt(car.variance("relative_velocity", road, **iri.GOLDEN_CAR))
+            engine = 1000 * math.sqrt(2 / math.pi) * sigma / speed
+            assert engine == pytest.approx(iri.expected_iri_point(road.roughness, speed),
+                                           rel=1e-12)

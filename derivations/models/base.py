@@ -144,13 +144,12 @@ class LinearModel:
         The kernel arguments, in order: every symbol the elements use.
     responses : tuple of Response
         The outputs.
-    damper : RegenerativeDamper
-        The element whose electrical damping c is the design variable (power optimum).
-    stroke_velocity : str
-        Name of the response that is the damper's stroke velocity ż (harvested power
-        P = c_h(c) ż²).
-    stroke : str
-        Name of the response that is the damper's stroke z (bounce, rattle space).
+    damper : RegenerativeDamper or None
+        The element whose electrical damping c is the design variable (power optimum);
+        None for a model without one (the power kernels are then not derived).
+    stroke_velocity, stroke : str or None
+        Names of the responses that are the damper's stroke velocity ż (harvested power
+        P = c_h(c) ż²) and stroke z (bounce, rattle space); None without a damper.
     """
 
     name: str
@@ -159,9 +158,9 @@ class LinearModel:
     elements: tuple
     parameters: tuple[Arg, ...]
     responses: tuple[Response, ...]
-    damper: RegenerativeDamper
-    stroke_velocity: str
-    stroke: str
+    damper: RegenerativeDamper | None
+    stroke_velocity: str | None
+    stroke: str | None
     notes: str = ""
     symbols: dict = field(default_factory=dict, compare=False)
 
@@ -185,7 +184,7 @@ class LinearModel:
                              "used by elements but are not parameters")
         names = [r.name for r in self.responses]
         for role in ("stroke_velocity", "stroke"):
-            if getattr(self, role) not in names:
+            if self.damper is not None and getattr(self, role) not in names:
                 raise ModelError(f"model {self.name}: {role} {getattr(self, role)!r} is not "
                                  f"a response ({names})")
 

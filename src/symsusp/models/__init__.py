@@ -26,6 +26,7 @@ from types import ModuleType
 import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_finite
+from symsusp.generated import model_golden_car as _golden_car
 from symsusp.generated import model_quarter_car as _quarter_car
 from symsusp.generated import model_rig as _rig
 from symsusp.models import polynomials as P
@@ -295,12 +296,14 @@ class Model:
                           self.inputs)
 
 
-MODELS = {"rig": Model(_rig), "quarter-car": Model(_quarter_car)}
-"""The models by their command-line name."""
+MODELS = {"rig": Model(_rig), "quarter-car": Model(_quarter_car),
+          "golden-car": Model(_golden_car)}
+"""The models by their name (the CLI's ``--model`` takes rig and quarter-car; the Golden
+Car of ASTM E1926 has no regenerative damper)."""
 
 
 def get_model(name: str) -> Model:
-    """The model called ``name`` ("rig" or "quarter-car")."""
+    """The model called ``name`` ("rig", "quarter-car" or "golden-car")."""
     require_choice("model", name, tuple(MODELS))
     return MODELS[name]
 
