@@ -237,13 +237,13 @@ def _compute(client, spec, out, missing, task, bar, workers, failures) -> int:
     """
     from distributed import as_completed
     prefix = f"symsusp-campaign-{spec_hash(spec)[:12]}"
-    spec_future = client.scatter(spec, broadcast=True, hash=False)
+    # The spec (a few hundred bytes) travels with each task. A broadcast scatter would
+    # wait for every worker, and hangs while a killed worker is being restarted.
     pending = iter(missing)
     in_flight = {}
 
     def submit(batch):
-        future = client.submit(task, spec_future, batch, out, key=f"{prefix}-{batch}",
-                               pure=False)
+        future = client.submit(task, spec, batch, out, key=f"{prefix}-{batch}", pure=False)
         in_flight[future.key] = (batch, future)
         return future
 
