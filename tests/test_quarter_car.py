@@ -75,6 +75,14 @@ def test_optimum_respects_limits_and_beats_the_grid():
 
     cs = np.linspace(1.0, CAR.maximum_damping, 400)
     assert opt.comfort.metrics.rms_body_acceleration <= min(map(rms_a, cs)) * (1 + 1e-9)
+    k = opt.power.k
+
+    def power(c):
+        m = qc.metrics(CAR, ROAD, k, c)
+        feasible = m.rms_suspension_travel <= 0.012 and m.tyre_load_ratio <= 0.25
+        return m.E_P if feasible else -np.inf
+
+    assert opt.power.metrics.E_P >= max(map(power, cs)) * (1 - 1e-9)
     assert opt.pareto and all(len(row) == 5 for row in opt.pareto)
 
 
