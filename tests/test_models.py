@@ -183,7 +183,9 @@ def test_damper_power_is_independent_of_the_suspension_without_tyre_damping():
             "stroke_velocity", road, **p)
         assert closed == pytest.approx(expected, rel=1e-12)
         assert numeric == pytest.approx(expected, rel=1e-10)
-    assert QC._gen.MODEL["damper_power_depends_on"]
+    # with tyre damping the closed form involves every parameter; the invariance above is
+    # the c_t = 0 case
+    assert set(QC.damper_power_depends_on) == set(QC.parameter_names)
 
 
 def test_bad_inputs_are_input_errors():

@@ -81,6 +81,10 @@ class Model:
         self.stroke: str = meta["stroke"]
         self.uses_footprint: bool = meta["footprint"]
         self.inputs: tuple[str, ...] = tuple(meta["inputs"])
+        self.nodes: tuple[str, ...] = tuple(meta["nodes"])
+        self.damper_power_depends_on: tuple[str, ...] | None = (
+            None if meta["damper_power_depends_on"] is None
+            else tuple(meta["damper_power_depends_on"]))
 
     def __repr__(self) -> str:
         return f"<Model {self.name}: {self.title}>"
@@ -128,6 +132,15 @@ class Model:
         powers of s, shapes (..., m + 1) and (..., n + 1)."""
         self._response(response)
         num = np.stack(self._call(f"{response}_numerator", params), axis=-1)
+        return num, self.denominator(**params)
+
+    def control_transfer(self, response: str, **params) -> tuple[np.ndarray, np.ndarray]:
+        """(N_u, A): coefficients of the transfer function from the controlled damper force
+        u (N) to ``response``, ascending powers of s."""
+        self._response(response)
+        if len(self.inputs) <= 3:
+            raise InputError(f"the {self.title} has no controlled force")
+        num = np.stack(self._call(f"{response}_control_numerator", params), axis=-1)
         return num, self.denominator(**params)
 
     def frequency_response(self, response: str, omega, **params) -> np.ndarray:
@@ -283,7 +296,7 @@ class Model:
     def state_space(self, **params) -> StateSpace:
         """The state-space matrices (see :class:`StateSpace`)."""
         out = self._call("state_space", params)._asdict()
-        n2 = 2 * len(self._gen.MODEL["nodes"])
+        n2 = 2 * len(self.nodes)
         n_w = len(self.inputs)
         A = np.stack([out[f"A_{i}_{j}"] for i in range(n2) for j in range(n2)], axis=-1)
         B = np.stack([out[f"B_{i}_{j}"] for i in range(n2) for j in range(n_w)], axis=-1)

@@ -40,8 +40,7 @@ def transfer_function(model, response, source="road", **params):
     if source == "road":
         num, den = model.transfer(response, **params)
     elif source == "force":
-        num = np.stack(model._call(f"{response}_control_numerator", params), axis=-1)
-        den = model.denominator(**params)
+        num, den = model.control_transfer(response, **params)
     else:
         raise InputError(parameter="source", value=source, detail="is not one of road, force")
     num, den = np.trim_zeros(np.asarray(num, float)[::-1], "f"), np.asarray(den, float)[::-1]
@@ -58,8 +57,7 @@ def state_space(model, **params):
     names = list(model.responses)
     C = np.stack([ss.C[name] for name in names])
     D = np.stack([ss.D[name] for name in names])
-    states = [f"x_{node}" for node in model._gen.MODEL["nodes"]] + \
-             [f"v_{node}" for node in model._gen.MODEL["nodes"]]
+    states = [f"x_{node}" for node in model.nodes] + [f"v_{node}" for node in model.nodes]
     return control.StateSpace(ss.A, ss.B, C, D, inputs=list(ss.inputs), outputs=names,
                               states=states, name=model.name)
 
