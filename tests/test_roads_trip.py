@@ -57,9 +57,11 @@ def test_varying_speed_simulation_is_simulate_at_constant_speed(setting):
     dt = profile.spacing / speed
     ref = simulate(rig, k, c, speed, 0.1, v, dt)
     got = trip.simulate_varying_speed(rig, k, c, v, np.full(v.size, speed), dt)
-    for key in ("a_w", "zdot", "z", "xddot", "power"):
-        scale = np.max(np.abs(ref[key]))
-        np.testing.assert_allclose(got[key], ref[key], rtol=0, atol=1e-10 * scale)
+    for key, name in (("a_w", "weighted_acceleration"), ("zdot", "stroke_velocity"),
+                      ("z", "stroke"), ("xddot", "acceleration"), ("power", "power")):
+        want = getattr(ref, name)
+        scale = np.max(np.abs(want))
+        np.testing.assert_allclose(got[key], want, rtol=0, atol=1e-10 * scale)
 
 
 def test_block_speeds_carry_state(setting):

@@ -33,5 +33,28 @@ def test_simulation_on_harmonic_road_matches():
         t, y, v = harmonic_profile(road.speed, road.roughness, 200.0, 4000.0, seed=seed,
                                    spatial_band=(1e-3, 1e3))
         out = simulate(DEFAULT_RIG, k, c, road.speed, road.footprint, v, t[1] - t[0])
-        powers.append(np.mean(out["power"][20000:]))
+        powers.append(np.mean(out.power[20000:]))
     assert np.mean(powers) == pytest.approx(float(m["E_P"]), rel=0.04)
+
+
+def test_simulation_is_a_result():
+    """simulate returns a frozen Simulation: named series, time axis, to_dict, plot."""
+    import dataclasses
+    dt = 1e-4
+    v = 0.05 * np.sin(2 * np.pi * 2.0 * np.arange(5000) * dt)     # smooth road, 2 Hz
+    out = simulate(DEFAULT_RIG, 25220.0, 500.0, 15.0, 0.1, v, dt)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        out.power = None
+    assert out.time.shape == (5000,) and out.time[-1] == pytest.approx(0.4999, rel=1e-12)
+    data = out.to_dict()
+    assert list(data) == ["time_step", "weighted_acceleration", "stroke_velocity", "stroke",
+                          "acceleration", "power"]
+    c_h = float(DEFAULT_RIG.harvesting_coefficient(500.0))
+    np.testing.assert_allclose(out.power, c_h * out.stroke_velocity**2, rtol=1e-15)
+    # the stroke is the integral of the stroke velocity (trapezoid error O((ω dt)²))
+    dz = np.diff(out.stroke)
+    trap = 0.5 * (out.stroke_velocity[1:] + out.stroke_velocity[:-1]) * dt
+    assert np.max(np.abs(dz - trap)) < 1e-3 * np.max(np.abs(dz))
+    assert out.plot(quantity="power") is not None
+    with pytest.raises(ValueError, match="quantity"):
+        out.plot(quantity="speed")

@@ -169,8 +169,8 @@ def _stochastic(spec, rig, runs_):
         _, _, velocity = white_noise_profile(road.speed, road.roughness,
                                              s["duration"] + s["settle"], rate, seed=run.seed)
         out = simulate(rig, k, c, road.speed, road.footprint, velocity, 1.0 / rate)
-        a_w, xdd, z = (np.asarray(field(out, n))[skip:] for n in ("a_w", "xddot", "z"))
-        power = np.asarray(field(out, "power"))[skip:]
+        a_w, xdd, z, power = (getattr(out, n)[skip:] for n in (
+            "weighted_acceleration", "acceleration", "stroke", "power"))
         expected = analysis.metrics(rig, road, k, c)
         rows.append({
             "rms_weighted_acceleration": float(np.sqrt(np.mean(a_w**2))),

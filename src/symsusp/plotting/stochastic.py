@@ -190,7 +190,7 @@ def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0,
     for col, which in enumerate(("comfort", "power")):
         p = getattr(opt, which)
         out = simulate(rig, p.k, p.c, road.speed, road.footprint, v, 1 / sample_rate)
-        a, pw = out["a_w"][skip:], out["power"][skip:]
+        a, pw = out.weighted_acceleration[skip:], out.power[skip:]
         stats[which] = {"k": p.k, "c": p.c, "rms_a": float(np.sqrt(np.mean(a**2))),
                         "mean_power": float(np.mean(pw))}
         axes[0, col].plot(t[shown], a[shown], lw=0.6)
@@ -206,5 +206,24 @@ def time_responses(rig, key, path, duration=10.0, seed=1, sample_rate=2000.0,
     return stats
 
 
+_SIMULATION_LABELS = {"weighted_acceleration": "a_w, m/s²", "stroke_velocity": "ż, m/s",
+                      "stroke": "z, m", "acceleration": "ẍ, m/s²", "power": "P, W"}
+
+
+def simulation_axes(simulation, ax=None, quantity="weighted_acceleration"):
+    """One series of a :class:`symsusp.stochastic.simulate.Simulation` against time (s),
+    in its SI unit; returns ax."""
+    if quantity not in _SIMULATION_LABELS:
+        raise ValueError(f"quantity = {quantity!r} is not one of "
+                         f"{', '.join(_SIMULATION_LABELS)}")
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(7, 3))
+    ax.plot(simulation.time, getattr(simulation, quantity), lw=0.6)
+    ax.set_xlabel("time, s")
+    ax.set_ylabel(_SIMULATION_LABELS[quantity])
+    ax.grid(alpha=0.3)
+    return ax
+
+
 __all__ = ["design_chart", "design_charts", "local_optimisation", "pareto_fronts",
-           "pareto_plot", "road_profiles", "road_psds", "time_responses"]
+           "pareto_plot", "road_profiles", "road_psds", "simulation_axes", "time_responses"]

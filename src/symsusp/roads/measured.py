@@ -131,7 +131,9 @@ def time_domain(rig, profile: Profile, speed, spring_constant, electrical_dampin
         out = {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2],
                "power": c_h * outputs[1] ** 2}
     else:
-        out = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
+        sim = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
+        out = {"a_w": sim.weighted_acceleration, "zdot": sim.stroke_velocity, "z": sim.stroke,
+               "power": sim.power}
     return {"rms_a": float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
             "E_P": float(np.mean(out["power"][skip:])),
             "E_zdot2": float(np.mean(out["zdot"][skip:] ** 2)),

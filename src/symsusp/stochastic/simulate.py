@@ -67,20 +67,77 @@ def state_space(rig, spring_constant, electrical_damping, speed, footprint,
     return A, B, C, D
 
 
+@dataclass(frozen=True)
+class Simulation(Result):
+    """Outputs of the rig driven by a sampled road velocity (:func:`simulate`).
+
+    Every series has one value per input sample (the state after that step's input
+    started, zero-order hold, from rest).
+
+    Attributes
+    ----------
+    time_step : float
+        Sample spacing Δt, s.
+    weighted_acceleration : numpy.ndarray
+        Comfort-weighted absolute acceleration a_w, m/s².
+    stroke_velocity : numpy.ndarray
+        Stroke velocity ż, m/s.
+    stroke : numpy.ndarray
+        Stroke (relative displacement) z, m.
+    acceleration : numpy.ndarray
+        Absolute (unweighted) acceleration ẍ, m/s².
+    power : numpy.ndarray
+        Harvested power c_h ż², W.
+    """
+
+    time_step: float
+    weighted_acceleration: np.ndarray
+    stroke_velocity: np.ndarray
+    stroke: np.ndarray
+    acceleration: np.ndarray
+    power: np.ndarray
+
+    @property
+    def time(self) -> np.ndarray:
+        """Sample times k Δt, s."""
+        return np.arange(self.power.size) * self.time_step
+
+    def plot(self, ax=None, quantity="weighted_acceleration"):
+        """``quantity`` (a series name) against time
+        (:func:`symsusp.plotting.stochastic.simulation_axes`); returns ax."""
+        from symsusp.plotting.stochastic import simulation_axes
+        return simulation_axes(self, ax=ax, quantity=quantity)
+
+
 def simulate(rig, spring_constant, electrical_damping, speed, footprint, velocity, dt,
-             weighting="thesis"):
+             weighting="thesis") -> Simulation:
     """Outputs for a piecewise-constant road velocity record (zero-order hold).
 
     Parameters
     ----------
+    rig : symsusp.core.rig.Rig
+        The rig (sprung mass, inertance, inherent damping, damper constants).
+    spring_constant : float
+        k, N/m.
+    electrical_damping : float
+        c, N·s/m.
+    speed : float
+        Vehicle speed V, m/s.
+    footprint : float
+        Tyre footprint length W, m (footprint low-pass ω_c = 0.8πV/W,
+        :func:`symsusp.roads.iso8608.tire_cutoff`).
     velocity : numpy.ndarray
         Road velocity v, m/s, one value per step of length ``dt`` (s).
+    dt : float
+        Step, s.
+    weighting : str
+        Comfort filter of :func:`symsusp.roads.iso8608.weighting`.
 
     Returns
     -------
-    dict of numpy.ndarray
-        ``a_w`` (m/s², weighted), ``zdot`` (m/s), ``z`` (m), ``xddot`` (m/s²), ``power``
-        (W, c_h ż²).
+    Simulation
+        ``weighted_acceleration`` (m/s²), ``stroke_velocity`` (m/s), ``stroke`` (m),
+        ``acceleration`` (m/s²) and ``power`` (W, c_h ż²) per sample.
     """
     from scipy.linalg import expm
     from scipy.signal import lfilter
@@ -101,8 +158,9 @@ def simulate(rig, spring_constant, electrical_damping, speed, footprint, velocit
         outputs += np.real(CV[:, i:i + 1] * xi[None, :])
     outputs += D * v[None, :]
     c_h = float(rig.harvesting_coefficient(electrical_damping))
-    return {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2], "xddot": outputs[3],
-            "power": c_h * outputs[1] ** 2}
+    return Simulation(time_step=float(dt), weighted_acceleration=outputs[0],
+                      stroke_velocity=outputs[1], stroke=outputs[2], acceleration=outputs[3],
+                      power=c_h * outputs[1] ** 2)
 
 
 @dataclass(frozen=True)
@@ -151,12 +209,12 @@ def monte_carlo(rig, road, spring_constant, electrical_damping, duration=200.0, 
                                             sample_rate, seed=seed)
         out = simulate(rig, spring_constant, electrical_damping, road.speed, road.footprint,
                        v, 1.0 / sample_rate, weighting)
-        per["E_a2"].append(float(np.mean(out["a_w"][skip:] ** 2)))
-        per["E_zdot2"].append(float(np.mean(out["zdot"][skip:] ** 2)))
-        per["E_P"].append(float(np.mean(out["power"][skip:])))
-        per["E_z2"].append(float(np.mean(out["z"][skip:] ** 2)))
+        per["E_a2"].append(float(np.mean(out.weighted_acceleration[skip:] ** 2)))
+        per["E_zdot2"].append(float(np.mean(out.stroke_velocity[skip:] ** 2)))
+        per["E_P"].append(float(np.mean(out.power[skip:])))
+        per["E_z2"].append(float(np.mean(out.stroke[skip:] ** 2)))
     return MonteCarloEstimate(**{key: float(np.mean(vals)) for key, vals in per.items()},
                               per_seed=per, seconds=float(duration * seeds))
 
 
-__all__ = ["monte_carlo", "simulate", "state_space"]
+__all__ = ["MonteCarloEstimate", "Simulation", "monte_carlo", "simulate", "state_space"]
