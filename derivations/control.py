@@ -2,12 +2,14 @@
 
 The damper of Ch. 2 is a rotating mass (the inertance m', always present) plus an
 electrical force F_d set by the current through the machine. The controller (passive
-resistor, skyhook, Rakheja-Sankar, SMR converter) sets only F_d. From the component laws
-of :mod:`derivations.damper` SymPy derives
+resistor, skyhook, Rakheja-Sankar, SMR converter) sets only F_d: it is the controlled
+force of the rig model (:mod:`derivations.models.rig`, u = −F_d). From that model and
+the component laws of :mod:`derivations.damper` SymPy derives
 
-* the equations of motion with a general F_d (z and absolute x forms) and their
-  first-order form for a damper force that is linear in the state within one control
-  mode, F_d = α z + β ż + γ ẏ;
+* the equations of motion with a general F_d (z and absolute x forms), taken from the
+  model's dynamic stiffness and proved equal to Newton's law of Ch. 2 with c ż → F_d,
+  and their first-order form for a damper force that is linear in the state within one
+  control mode, F_d = α z + β ż + γ ẏ, taken from the model's state space;
 * the absolute acceleration a = ẍ;
 * the electrical side for a general F_d: current (= SMR reference current, eq. 184),
   back-EMF, power delivered at the machine terminals, loss in R_int and the conversion
@@ -21,10 +23,12 @@ from __future__ import annotations
 import sympy
 from sympy import Eq, Rational, solve
 
-from derivations import damper
+from derivations import damper, linear
 from derivations.common import (ARG, MOTOR_CHAIN, R_int, R_load, args, c, c_f, eta_b,
                                 eta_g, k, k_e, k_g, k_t, lead, m, m_i)
 from derivations.common import require
+from derivations.models import rig as rig_model
+from derivations.models.base import s
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 t, x, y, z = damper.t, damper.x, damper.y, damper.z
@@ -75,14 +79,46 @@ def _electrical():
     return emf_constant, force_constant, c_expr, sol
 
 
-def controlled_eom():
-    """Equations of motion with the electrical force c ż replaced by a general F_d.
+def _to_time(expr, fn):
+    """The Laplace-domain polynomial ``expr`` (in s) acting on ``fn``: Σ a_k fn^(k)(t)."""
+    poly = sympy.Poly(sympy.expand(expr), s)
+    return sympy.Add(*(coeff * fn.diff(t, power) if power else coeff * fn
+                       for (power,), coeff in poly.terms()))
+
+
+def model_eom():
+    """Equations of motion of the rig model (:mod:`derivations.models.rig`) under control.
+
+    The model states Newton's law through its elements: the dynamic stiffness D(s), the
+    road forcing F(s) and the controlled force's column G with D X = F Y + G U
+    (:func:`derivations.linear.dynamic_stiffness`). A controller sets only the electrical
+    force, so the electrical damping c is removed (c = 0: inherent damping c_f and
+    inertance m' stay) and the command u, which pushes the mass and the road apart, is
+    u = −F_d: F_d resists the stroke (passive: F_d = c ż).
 
     Returns
     -------
     eom_z, eom_x : sympy.Expr
         ``= 0`` forms in z(t), y(t) and in x(t), y(t); F_d appears as a plain symbol.
     """
+    model = rig_model.MODEL
+    require(model.nodes == ("body",) and len(model.controls()) == 1,
+            "the rig model has one free node and one controlled force")
+    D, F, G = linear.dynamic_stiffness(model)
+    command = -F_d
+    newton = (_to_time(D[0, 0], x) - _to_time(F[0], y) - G[0] * command)
+    passive = sympy.expand(newton.subs(F_d, 0))
+    eom_x = sympy.expand(newton.subs(c, 0))
+    # The electrical damping c of the model is the passive law F_d = c ż of the controller.
+    require(sympy.expand(passive - eom_x.subs(F_d, c * (x - y).diff(t))) == 0,
+            "the model's electrical damping c is the control force F_d = c ż")
+    eom_z = sympy.expand(eom_x.subs(x, z + y).doit())
+    return eom_z, eom_x
+
+
+def _hand_built_eom():
+    """The controlled EOM built from Newton's law of Ch. 2 (:func:`damper.equations_of_motion`)
+    with the electrical force c ż replaced by F_d: the independent check of :func:`model_eom`."""
     eom_z, eom_x = damper.equations_of_motion()
     zt = z.diff(t)
     passive_z = sympy.expand(c * zt)
@@ -92,6 +128,69 @@ def controlled_eom():
     require(sympy.expand(eom_x - eom_x.subs(c, 0)) == passive_x)
     eom_x_ctrl = eom_x.subs(c, 0) + F_d
     return eom_z_ctrl, eom_x_ctrl
+
+
+def controlled_eom():
+    """Equations of motion with the electrical force c ż replaced by a general F_d.
+
+    Taken from the rig model (:func:`model_eom`) and proved equal, term by term, to
+    Newton's law of Ch. 2 with c ż → F_d (:func:`_hand_built_eom`).
+
+    Returns
+    -------
+    eom_z, eom_x : sympy.Expr
+        ``= 0`` forms in z(t), y(t) and in x(t), y(t); F_d appears as a plain symbol.
+    """
+    eom_z, eom_x = model_eom()
+    for ours, theirs in zip((eom_z, eom_x), _hand_built_eom()):
+        require(sympy.expand(ours - theirs) == 0,
+                "the rig model's controlled EOM equals Newton's law of Ch. 2 with F_d",
+                detail=(ours, theirs))
+    return eom_z, eom_x
+
+
+def model_mode_state_space():
+    """z̈ = a21 z + a22 ż + b1 ẏ + b2 ÿ from the rig model's state space, one control mode.
+
+    :func:`derivations.linear.state_space` gives ẋ_ss = A x_ss + B w with the model state
+    x_ss = (x, ẋ) and input w = (y, ẏ, ÿ, u), and the stroke velocity as a response
+    ż = C x_ss + D w. With c = 0, u = −F_d, F_d = α z + β ż + γ ẏ and x_ss written in
+    (z, ż, y, ẏ) through the stroke and stroke-velocity rows, the derivative of the
+    stroke-velocity row is z̈.
+
+    Returns
+    -------
+    coefficients : tuple of sympy.Expr
+        (a21 in 1/s², a22 in 1/s, b1 in 1/s, b2 dimensionless), factored.
+    absolute_acceleration : sympy.Expr
+        ẍ from the model's body-acceleration row, in z, ż, ÿ and F_d.
+    """
+    model = rig_model.MODEL
+    A_ss, B_ss, outs = linear.state_space(model)
+    require(linear.ROAD_INPUTS == ("y", "ydot", "yddot"), "model input order y, ẏ, ÿ, u")
+    ys = sympy.Symbol("y_road", real=True)
+    yddd = sympy.Symbol("y_dddot", real=True)
+    u = sympy.Symbol("u", real=True)
+    xs, xds = sympy.symbols("x_body xdot_body", real=True)
+    state = sympy.Matrix([xs, xds])
+    w = sympy.Matrix([ys, yds, ydds, u])
+    w_dot = sympy.Matrix([yds, ydds, yddd, sympy.Symbol("u_dot", real=True)])
+    row = lambda name, vec: (outs[name][0] * state + outs[name][1] * vec)[0]  # noqa: E731
+    to_stroke = solve([Eq(zs, row(model.stroke, w)), Eq(zds, row(model.stroke_velocity, w))],
+                      [xs, xds], dict=True)[0]
+    state_dot = A_ss * state + B_ss * w
+    sv_C, sv_D = outs[model.stroke_velocity]
+    require(sv_D[0, 2] == 0 and sv_D[0, 3] == 0, "ż has no ÿ or u feedthrough")
+    stroke_acc = (sv_C * state_dot + sv_D * w_dot)[0]
+    mode = {c: 0, u: -(alpha * zs + beta * zds + gamma * yds)}
+    zdd_mode = sympy.expand(sympy.cancel(stroke_acc.subs(mode).subs(to_stroke)))
+    require(zdd_mode.coeff(ys) == 0, "the stroke acceleration does not depend on y itself")
+    coefficients = tuple(sympy.factor(zdd_mode.coeff(v)) for v in (zs, zds, yds, ydds))
+    require(sympy.expand(zdd_mode - sum(a * v for a, v in zip(coefficients,
+                                                            (zs, zds, yds, ydds)))) == 0,
+            "z̈ is linear in z, ż, ẏ, ÿ within a mode")
+    accel = row("body_acceleration", w).subs({c: 0, u: -F_d}).subs(to_stroke)
+    return coefficients, sympy.cancel(accel)
 
 
 def derive() -> Module:
@@ -111,11 +210,11 @@ def derive() -> Module:
     # First-order form for one control mode: F_d = α z + β ż + γ ẏ.
     mode_force = alpha * zs + beta * zds + gamma * yds
     zdd_mode = sympy.expand(zdd_sol.subs(F_d, mode_force))
-    a21 = sympy.factor(zdd_mode.coeff(zs))
-    a22 = sympy.factor(zdd_mode.coeff(zds))
-    b_yd = sympy.factor(zdd_mode.coeff(yds))
-    b_ydd = sympy.factor(zdd_mode.coeff(ydds))
-    require(sympy.simplify(zdd_mode - (a21 * zs + a22 * zds + b_yd * yds + b_ydd * ydds)) == 0)
+    (a21, a22, b_yd, b_ydd), model_accel = model_mode_state_space()
+    require(sympy.simplify(zdd_mode - (a21 * zs + a22 * zds + b_yd * yds + b_ydd * ydds)) == 0,
+            "the rig model's state space gives the mode form of the solved EOM")
+    require(sympy.simplify(model_accel - accel) == 0,
+            "the rig model's body-acceleration row is ẍ = z̈ + ÿ")
 
     # Electrical side for a general F_d: I = F_d / K_F, E_m = K_E ż.
     current = F_d / force_constant
