@@ -167,7 +167,7 @@ def _setup(args):
     return rig, params, strategies, kw
 
 
-def control_result(rig, params, strategies, excitation_name, kw, time_step) -> dict:
+def _control_json(rig, params, strategies, excitation_name, kw, time_step) -> dict:
     """The ``symsusp control --json`` contract (SI units)."""
     from symsusp.control import runs as control
     out = {"excitation": excitation_name, "parameters": {
@@ -204,14 +204,60 @@ def control_result(rig, params, strategies, excitation_name, kw, time_step) -> d
     return out
 
 
+def _vehicle_control_json(rig, params, strategies, excitation_name, kw, time_step) -> dict:
+    """The ``symsusp control --model quarter-car --json`` contract: the keys of the 1-DOF
+    form (:func:`_control_json`) plus ``model``, ``c_gnd``, ``hybrid_weight`` and the
+    quarter car's metrics per strategy (SI units).
+
+    ``excitation_name`` bump | harmonic | chirp | road, ``kw`` its keyword arguments
+    (harmonic: only ``duration``), ``time_step`` s.
+    """
+    from symsusp.control.runs import excitation
+    from symsusp.control.vehicle import frequency_response, simulate_strategies
+    b = params.base
+    out = {"model": "quarter-car", "excitation": excitation_name, "parameters": {
+        "c": b.passive_damping, "c_sky": b.skyhook_damping, "c_min": b.minimum_damping,
+        "c_max": b.maximum_damping, "battery_capacity_j": b.battery_capacity,
+        "initial_energy_j": b.initial_energy, "time_step": time_step,
+        "c_gnd": params.groundhook_damping, "hybrid_weight": params.hybrid_weight},
+        "strategies": {}}
+    if excitation_name == "harmonic":
+        resp = frequency_response(rig, strategies, params, time_step=time_step,
+                                  **({"duration": kw["duration"]} if "duration" in kw else {}))
+        F = resp.frequencies.size
+        out["frequencies"] = resp.frequencies
+        for i, s in enumerate(strategies):
+            members = resp.results[i * F:(i + 1) * F]
+            summ = [m.metrics for m in members]
+            out["strategies"][s] = {
+                "peak_acceleration": [float(v) for v in resp.peak[i]],
+                "rms_acceleration": math.sqrt(sum(m.mean_square["body_acceleration"]
+                                                  for m in members) / F),
+                "energy_generated": sum(x.energy_generated for x in summ),
+                "energy_consumed": sum(x.energy_consumed for x in summ),
+                "energy_stored_min": min(x.energy_stored_min for x in summ),
+                "energy_balance_error": max(x.energy_balance_error for x in summ),
+                "transmissibility": [float(v) for v in resp.transmissibility[i]],
+                "rms_transmissibility": float(resp.rms_transmissibility[i]),
+                "peak_suspension_travel": max(x.peak_suspension_travel for x in summ),
+                "rms_dynamic_tyre_load": [x.rms_dynamic_tyre_load for x in summ],
+            }
+        return out
+    exc = excitation(excitation_name, **kw)
+    out["excitation_parameters"] = exc.describe()
+    for r in simulate_strategies(rig, strategies, [exc], params, time_step=time_step):
+        out["strategies"][r.strategy] = r.metrics.to_dict()
+    return out
+
+
 def run(args):
     rig, params, strategies, kw = _setup(args)
     progress(f"control: {args.excitation}, {len(strategies)} strategies", args.quiet)
     if _vehicle.is_quarter_car(args):
-        from symsusp.control.vehicle import control_result as vehicle_result
-        result = vehicle_result(rig, params, strategies, args.excitation, kw, args.time_step)
+        result = _vehicle_control_json(rig, params, strategies, args.excitation, kw,
+                                       args.time_step)
     else:
-        result = control_result(rig, params, strategies, args.excitation, kw, args.time_step)
+        result = _control_json(rig, params, strategies, args.excitation, kw, args.time_step)
     emit(result, args.json, control_rows(result))
 
 

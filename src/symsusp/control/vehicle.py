@@ -776,51 +776,6 @@ def frequency_response(rig, strategies, params, frequencies=None, amplitude=0.02
                                     np.sqrt(np.mean(tr**2, axis=1)), peak, results)
 
 
-def control_result(rig, params, strategies, excitation_name, kw, time_step) -> dict:
-    """The ``symsusp control --model quarter-car --json`` contract: the keys of the 1-DOF
-    form (:func:`symsusp.cli.control.control_result`) plus ``model``, ``c_gnd``,
-    ``hybrid_weight`` and the quarter car's metrics per strategy (SI units).
-
-    ``excitation_name`` bump | harmonic | chirp | road, ``kw`` its keyword arguments
-    (harmonic: only ``duration``), ``time_step`` s.
-    """
-    from symsusp.control.runs import excitation
-    b = params.base
-    out = {"model": "quarter-car", "excitation": excitation_name, "parameters": {
-        "c": b.passive_damping, "c_sky": b.skyhook_damping, "c_min": b.minimum_damping,
-        "c_max": b.maximum_damping, "battery_capacity_j": b.battery_capacity,
-        "initial_energy_j": b.initial_energy, "time_step": time_step,
-        "c_gnd": params.groundhook_damping, "hybrid_weight": params.hybrid_weight},
-        "strategies": {}}
-    if excitation_name == "harmonic":
-        resp = frequency_response(rig, strategies, params, time_step=time_step,
-                                  **({"duration": kw["duration"]} if "duration" in kw else {}))
-        F = resp.frequencies.size
-        out["frequencies"] = resp.frequencies
-        for i, s in enumerate(strategies):
-            members = resp.results[i * F:(i + 1) * F]
-            summ = [m.metrics for m in members]
-            out["strategies"][s] = {
-                "peak_acceleration": [float(v) for v in resp.peak[i]],
-                "rms_acceleration": math.sqrt(sum(m.mean_square["body_acceleration"]
-                                                  for m in members) / F),
-                "energy_generated": sum(x.energy_generated for x in summ),
-                "energy_consumed": sum(x.energy_consumed for x in summ),
-                "energy_stored_min": min(x.energy_stored_min for x in summ),
-                "energy_balance_error": max(x.energy_balance_error for x in summ),
-                "transmissibility": [float(v) for v in resp.transmissibility[i]],
-                "rms_transmissibility": float(resp.rms_transmissibility[i]),
-                "peak_suspension_travel": max(x.peak_suspension_travel for x in summ),
-                "rms_dynamic_tyre_load": [x.rms_dynamic_tyre_load for x in summ],
-            }
-        return out
-    exc = excitation(excitation_name, **kw)
-    out["excitation_parameters"] = exc.describe()
-    for r in simulate_strategies(rig, strategies, [exc], params, time_step=time_step):
-        out["strategies"][r.strategy] = r.metrics.to_dict()
-    return out
-
-
 __all__ = [
     "VEHICLE_STRATEGIES",
     "VehicleControlParameters",
@@ -828,7 +783,6 @@ __all__ = [
     "VehicleFrequencyResponse",
     "VehicleLaw",
     "VehicleMemberResult",
-    "control_result",
     "frequency_response",
     "integrate",
     "post_process",
