@@ -19,7 +19,11 @@ from sympy import Function, I, Rational, cos, exp, sin, sqrt
 
 from derivations.common import (ARG, MOTOR_CHAIN, J_b, J_g, J_m, R_int, R_load, args,
                                 eta_b, eta_g, k, k_e, k_g, k_t, lead, m)
-from derivations.common import require
+from derivations.common import c, c_f, m_i, require
+from derivations.models import rig
+from derivations.models._nonlinear import (DEFLECTION, NonlinearSpring, equations_of_motion,
+                                           time_scaled, with_springs)
+from derivations.models.base import ROAD, Spring
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 t = sympy.Symbol("t", real=True)
@@ -51,6 +55,7 @@ ARGS = {
     "a": Arg(a, "amplitude a of the first harmonic (nondimensional), 1", (0.1, 1.0),
              "amplitude"),
     "gamma": Arg(gamma, "phase γ = σT1 − β, rad", (0.1, 3.0), "gamma"),
+    "kN": Arg(kN, "cubic stiffness k_N, N/m³", (1e5, 1e9), "cubic_stiffness_si"),
 }
 
 
@@ -173,15 +178,52 @@ def cubic_stiffness(circ, F_b, zdd):
     return k_N
 
 
+def cubic_spring_rig():
+    """The thesis rig (:mod:`derivations.models.rig`) with its spring k replaced by the cubic
+    spring f(z) = k z + k_N z³ of the stroke z (eq. 81: physical, or the synthesised
+    inductor's k_N of Table 5.1 beside the mechanical k)."""
+    spring = NonlinearSpring("body", ROAD, k * DEFLECTION + kN * DEFLECTION**3)
+    return with_springs(rig.MODEL, spring, replacing=(Spring("body", ROAD, k),),
+                        parameters=(ARGS["kN"],), name="rig_cubic_spring")
+
+
+def stroke_equation():
+    """The rig's equation of motion with the cubic spring, in the stroke z(t) = x(t) − y(t).
+
+    Newton's law of the model's mass (:func:`derivations.models._nonlinear.
+    equations_of_motion`) without control force, with m_eq = m + m' and c_eq = c_f + c
+    (eq. 82): m_eq z̈ + c_eq ż + k z + k_N z³ + m ÿ = 0 (eq. 81), N.
+
+    Returns
+    -------
+    residual : sympy.Expr
+        The left-hand side, N.
+    stroke, road : sympy.Expr
+        z(t) and y(t), m.
+    """
+    eom = equations_of_motion(cubic_spring_rig())
+    stroke = Function("z")(t)
+    residual = eom.relative("body", ROAD, stroke)[0]
+    residual = residual.subs({u: 0 for u in eom.controls.values()})
+    residual = sympy.expand(residual.subs({m_i: m_eq - m, c: c_eq - c_f}))
+    return residual, stroke, eom.road
+
+
 def nondimensional_motion():
-    """ω0 (rad/s), ζ, μ, k_N*, f of eqs. 84, 89-91 from the SI equation of motion (81-82)."""
+    """ω0 (rad/s), ζ, μ, k_N*, f of eqs. 84, 89-91 from the rig model's equation of motion
+    with the cubic spring (81-82), and the check that it is eq. 94 in those parameters."""
     tstar = sympy.Symbol("t^*", positive=True)
     omega0 = sqrt(k / m_eq)
     uf = Function("u")(tstar)
+    residual, stroke, road = stroke_equation()
+    # y = Y cos ωt, and z(t) = z0 u(ω0 t): d/dt = ω0 d/dt*
+    eom = time_scaled(residual.subs(road, Yb * cos(om * t)).doit(), stroke, z0, omega0,
+                      Function("u"), tstar)
     zt = z0 * uf
-    # z(t) = z0 u(ω0 t): d/dt = ω0 d/dt*
-    eom = (m_eq * omega0**2 * zt.diff(tstar, 2) + c_eq * omega0 * zt.diff(tstar) + k * zt
-           + kN * zt**3 - m * Yb * om**2 * cos(om / omega0 * tstar))
+    by_hand = (m_eq * omega0**2 * zt.diff(tstar, 2) + c_eq * omega0 * zt.diff(tstar) + k * zt
+               + kN * zt**3 - m * Yb * om**2 * cos(om / omega0 * tstar))
+    require(sympy.expand(eom - by_hand) == 0,
+            "the rig model with the cubic spring gives the equation of motion 81-82")
     nd = sympy.expand(eom / (m_eq * omega0**2 * z0))
     zeta = sympy.simplify(nd.coeff(uf.diff(tstar)) / 2)                       # eq. 84
     cubic = sympy.simplify(nd.coeff(uf**3))
@@ -193,6 +235,14 @@ def nondimensional_motion():
     require(sympy.simplify(zeta - c_eq / (2 * sqrt(m_eq * k))) == 0)
     require(sympy.simplify(kstar_expr - kN / k * z0**2 / eps) == 0)
     require(sympy.simplify(forcing_amp - m * Yb / (m_eq * z0)) == 0)
+    # In ζ = εμ, k_N z0²/k = ε k_N*, F* = ε f and ω* = ω/ω0 it is eq. 94, the equation the
+    # multiple scales start from (with ω* = 1 + εσ there).
+    w_star = sympy.Symbol("omega^*", positive=True)
+    scaled = {c_eq: 2 * eps * mu * sqrt(m_eq * k), kN: eps * kstar * k / z0**2,
+              Yb: eps * f * m_eq * z0 / m, om: w_star * omega0}
+    eq94 = (uf.diff(tstar, 2) + 2 * eps * mu * uf.diff(tstar) + uf + eps * kstar * uf**3
+            - eps * f * w_star**2 * cos(w_star * tstar))
+    require(sympy.simplify(nd.subs(scaled) - eq94) == 0, "eq. 94 is the rig's equation")
     return {"omega0": omega0, "zeta": zeta, "mu": mu_expr, "kstar": kstar_expr,
             "f": f_expr}
 
@@ -328,7 +378,7 @@ def _kernels(k_N, nd, st, discriminant, u_first, pw):
                   "stroke_amplitude")
     m_eq_a = Arg(m_eq, "equivalent mass m_eq, kg", (10.0, 100.0), "equivalent_mass")
     c_eq_a = Arg(c_eq, "total damping c_eq, N·s/m", (50.0, 3000.0), "total_damping")
-    kN_a = Arg(kN, "cubic stiffness k_N, N/m³", (1e5, 1e9), "cubic_stiffness_si")
+    kN_a = ARGS["kN"]
     Y_a = Arg(Yb, "base displacement amplitude Y, m", (0.001, 0.02), "base_amplitude")
     z0_a = Arg(z0, "displacement scale z0, m", (0.001, 0.05), "displacement_scale")
     A_ = ARGS

@@ -16,7 +16,11 @@ from sympy import asin, cos, pi, sin, sqrt
 
 from derivations.common import (ARG, R_int, R_load, args, c, eta_b, eta_g,
                                 k_e, k_g, k_t, lead, m, omega)
-from derivations.common import require
+from derivations.common import c_f, k, m_i, require
+from derivations.models import rig
+from derivations.models._nonlinear import (DEFLECTION, NonlinearSpring, equations_of_motion, t,
+                                           time_scaled, with_springs)
+from derivations.models.base import ROAD, Spring
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 _p = {"positive": True}
@@ -213,25 +217,79 @@ def free_response(r):
     return {"amplitude": a_lin, "phase": beta_lin.subs(a, a_lin)}
 
 
+def piecewise_spring_rig():
+    """The thesis rig (:mod:`derivations.models.rig`) with its spring k replaced by the
+    piecewise-linear spring g(z) of eq. 132 (k1, and k2 beyond the clearance ±Δ)."""
+    spring = NonlinearSpring("body", ROAD, piecewise_force(DEFLECTION, k1, k2, Dl))
+    return with_springs(rig.MODEL, spring, replacing=(Spring("body", ROAD, k),),
+                        parameters=(ARGS["k1"], ARGS["k2"], ARGS["Delta"]),
+                        name="rig_piecewise_spring")
+
+
+def _branch(force, deflection, at):
+    """The branch of the Piecewise ``force`` that holds at the deflection ``at``."""
+    for expr, cond in force.args:
+        if cond.subs(deflection, at) == sympy.true:
+            return expr
+    raise ValueError(f"no branch of {force} holds at {at}")
+
+
+def stroke_equation():
+    """The rig's equation of motion with the piecewise spring, in the stroke z(t) = x − y.
+
+    Newton's law of the model's mass without control force, with m_eq = m + m' and
+    c_eq = c_f + c: m_eq z̈ + c_eq ż + g(z) + m ÿ = 0 (eq. 131), N.
+
+    Returns
+    -------
+    residual : sympy.Expr
+        The left-hand side, N.
+    stroke, road : sympy.Expr
+        z(t) and y(t), m.
+    spring : NonlinearSpring
+        The model's piecewise spring (force g(z), N).
+    """
+    model = piecewise_spring_rig()
+    eom = equations_of_motion(model)
+    stroke = sympy.Function("z")(t)
+    residual = eom.relative("body", ROAD, stroke)[0]
+    residual = residual.subs({u: 0 for u in eom.controls.values()})
+    residual = sympy.expand(residual.subs({m_i: m_eq - m, c: c_eq - c_f}))
+    return residual, stroke, eom.road, model.springs[0]
+
+
 def nondimensional_motion():
-    """ω1, ζ1, ρ of eqs. 131-137 from the equation of motion, and the middle branch of g1."""
+    """ω1, ζ1, ρ of eqs. 131-137 from the rig model's equation of motion with the piecewise
+    spring, and the middle branch of g1."""
     om = sympy.Symbol("omega", positive=True)
     tau = sympy.Symbol("tau", positive=True)
     uf = sympy.Function("u")(tau)
     w1 = sqrt(k1 / m_eq)
-    zt = Yb * uf                                            # z = Y u(ω1 t)
-    eom_free = (m_eq * w1**2 * zt.diff(tau, 2) + c_eq * w1 * zt.diff(tau) + k1 * zt
-                - m * Yb * om**2 * sin(om / w1 * tau))     # −m ÿ with y = Y sin ωt
+    residual, stroke, road, spring = stroke_equation()
+    g = sympy.expand(spring.force_at(stroke))
+    require(not sympy.expand(residual - g).has(sympy.Piecewise),
+            "the spring force enters the equation of motion once, additively")
+    # The free range |z| < Δ (the middle branch of g), y = Y sin ωt and z = Y u(ω1 t)
+    free = residual - g + _branch(g, stroke, 0)
+    eom_free = time_scaled(free.subs(road, Yb * sin(om * t)).doit(), stroke, Yb, w1,
+                           sympy.Function("u"), tau)
+    zt = Yb * uf
+    by_hand = (m_eq * w1**2 * zt.diff(tau, 2) + c_eq * w1 * zt.diff(tau) + k1 * zt
+               - m * Yb * om**2 * sin(om / w1 * tau))      # −m ÿ with y = Y sin ωt
+    require(sympy.expand(eom_free - by_hand) == 0,
+            "the rig model with the piecewise spring gives eq. 131 in the free range")
     nd = sympy.expand(eom_free / (m_eq * w1**2 * Yb))
     zeta1_expr = sympy.simplify(nd.coeff(uf.diff(tau)) / 2)
     rho_expr = sympy.simplify(nd.coeff(sin(om / w1 * tau)) / -(om / w1)**2)
     require(sympy.simplify(zeta1_expr - c_eq / (2 * sqrt(m_eq * k1))) == 0)
     require(sympy.simplify(rho_expr - m / m_eq) == 0)
-    # Second spring: k2 (z − Δ)/ (m_eq ω1² Y) = ω21² (u − δ): eq. 137
-    g2_nd = sympy.simplify(k2 * (Yb * uf - Dl) / (m_eq * w1**2 * Yb))
-    require(sympy.simplify(g2_nd - (k2 / k1) * (uf - Dl / Yb)) == 0)
+    # Second spring (engaged branch minus the free one): k2 (z − Δ)/(m_eq ω1² Y) = ω21² (u − δ)
+    z = spring.deflection
+    g2 = _branch(spring.force, z, 2 * Dl) - _branch(spring.force, z, 0)
+    g2_nd = sympy.simplify(g2.subs(z, Yb * uf) / (m_eq * w1**2 * Yb))
+    require(sympy.simplify(g2_nd - (k2 / k1) * (uf - Dl / Yb)) == 0)                # eq. 137
     # middle branch of g1 (eq. 134): g(z)/m_eq for |z| < Δ is k1 z/m_eq = ω1² z
-    g1_mid = sympy.simplify(piecewise_force(sympy.Symbol("z"), k1, k2, Dl).args[1][0] / m_eq)
+    g1_mid = sympy.simplify(_branch(spring.force, z, 0) / m_eq)
     return {"w1": w1, "zeta1": zeta1_expr, "rho": rho_expr, "g1_mid": g1_mid}
 
 
