@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from symsusp.core.output import progress
-from symsusp.reference.damper import solve_component_laws
+from symsusp.reference.errata.damper import damper_errata
 from symsusp.plotting.damper import damping_ratio_chart
 from symsusp.report.sections import Check, Erratum, Figure, Section, Table, is_thesis_rig
 
@@ -17,28 +15,6 @@ THESIS_TABLE_2_2 = [
     (80, 620.6, 0.33), (60, 730.7, 0.38), (50, 813.1, 0.43), (40, 928.4, 0.49),
     (30, 1101.0, 0.58), (20, 1387.9, 0.73), (10, 1959.0, 1.03),
 ]
-
-
-def _printed(rig, R_load):
-    """The thesis' printed eqs. 14, 16 and 18 evaluated as printed (for the errata check)."""
-    d = rig.screw_lead / (2 * math.pi)
-    num = rig.back_emf_constant * rig.torque_constant * rig.gear_ratio**2 \
-        * rig.gearhead_efficiency**2
-    c = num / ((rig.internal_resistance + R_load) * d**2 * rig.screw_efficiency**2)
-    m_prime = (rig.motor_inertia * rig.gear_ratio**2 * rig.gearhead_efficiency**2
-               + rig.gearhead_inertia + rig.screw_inertia) / (d**2 * rig.screw_efficiency**2)
-    zeta = (rig.inherent_damping + c) / (2 * np.sqrt(rig.spring_constant
-                                                     * (rig.sprung_mass + m_prime)))
-    return c, m_prime, zeta
-
-
-def _random_rigs(rig, n, rng):
-    scale = lambda: rng.uniform(0.5, 2.0)  # noqa: E731
-    return [rig.replace(**{f: getattr(rig, f) * scale() for f in (
-        "sprung_mass", "spring_constant", "motor_inertia", "torque_constant",
-        "back_emf_constant", "internal_resistance", "gear_ratio", "screw_lead")},
-        gearhead_efficiency=rng.uniform(0.5, 1.0), screw_efficiency=rng.uniform(0.5, 1.0))
-        for _ in range(n)]
 
 
 def build(outdir, rig, quiet=False) -> Section:
@@ -60,36 +36,24 @@ def build(outdir, rig, quiet=False) -> Section:
              "eq. 18) give 0.16-1.03 — the text is in error.")
 
     # Errata: printed eqs. 14, 16, 18 vs the derived kernels at random rigs.
-    rigs = _random_rigs(rig, 200, rng)
-    worst = {"14": 0.0, "16": 0.0, "18": 0.0, "10": 0.0}
-    worst_law = 0.0
-    for r in rigs:
-        R = rng.uniform(0, 1000)
-        c_p, m_p, z_p = _printed(r, R)
-        c = float(r.electrical_damping(R))
-        eq = r.equivalent(c)
-        worst["14"] = max(worst["14"], abs(c / c_p - 1))
-        worst["16"] = max(worst["16"], abs(r.inertance / m_p - 1))
-        worst["18"] = max(worst["18"], abs(eq.damping_ratio / z_p - 1))
-        zd, zdd = rng.uniform(-1, 1), rng.uniform(-50, 50)
-        f_solve = solve_component_laws(r, R, zd, zdd)[4]
-        f_kernel = c * zd + r.inertance * zdd
-        worst_law = max(worst_law, abs(f_kernel - f_solve) / max(abs(f_solve), 1e-300))
-    worst["10"] = worst_law
+    ev = damper_errata(rig, rng, 200)
     errata = [
         Erratum("10", "agrees", r"F_b = c\,\dot z + m'\ddot z with c, m' as eqs. 14, 16",
                 "the same (SymPy elimination of θ, I, τ_i, τ_b from eqs. 1, 2, 4, 5, 7, 9)",
-                f"derived force vs a numerical linear solve of the component laws at 200 "
-                f"random rigs: worst relative difference {worst['10']:.1e}"),
+                f"derived force vs a numerical linear solve of the component laws at {ev.points} "
+                f"random rigs: worst relative difference {ev.force:.1e}"),
         Erratum("12", "agrees", r"m_{eq}\ddot z + (c_f + c)\dot z + kz = m\omega^2 Y\sin\omega t",
                 r"m_{eq}\ddot z + (c_f+c)\dot z + kz = -m\ddot y (the same for y = Y sin ωt)",
                 "coefficients checked symbolically in the derivation"),
         Erratum("14", "agrees", r"c = k_e k_t k_g^2\eta_g^2 / ((R_{int}+R_{load}) d^2\eta_b^2)",
-                "the same", f"worst relative difference at 200 random rigs {worst['14']:.1e}"),
+                "the same",
+                f"worst relative difference at {ev.points} random rigs "
+                f"{ev.electrical_damping:.1e}"),
         Erratum("16", "agrees", r"m_{eq} = m + (J_m k_g^2\eta_g^2 + J_g + J_b)/(d^2\eta_b^2)",
-                "the same", f"worst relative difference at 200 random rigs {worst['16']:.1e}"),
+                "the same",
+                f"worst relative difference at {ev.points} random rigs {ev.inertance:.1e}"),
         Erratum("18", "agrees", r"\zeta_{eq} = c_{eq}/(2\sqrt{k m_{eq}})", "the same",
-                f"worst relative difference at 200 random rigs {worst['18']:.1e}"),
+                f"worst relative difference at {ev.points} random rigs {ev.damping_ratio:.1e}"),
         Erratum("28", "differs",
                 (r"P_{inst} = k_e^2 k_g^2\eta_g^2 R_{load}\dot z^2/(\ldots) "
                  r"= R_{load} c\,\dot z^2/(R_{int}+R_{load})"),
@@ -110,7 +74,7 @@ def build(outdir, rig, quiet=False) -> Section:
             "at its two ends: nearly one factor, as from different machine constants in the "
             "Ch. 4 set-up (the thesis does not give them); Table 2.2 (Ch. 2) agrees with eq. 14."))
     checks = [Check("damper force F_b (eq. 10)", "numerical linear solve of eqs. 1-9",
-                    len(rigs), worst_law, 1e-10)]
+                    ev.points, ev.force, 1e-10)]
     thesis_rig = is_thesis_rig(rig)
     fig = Figure("fig_2_6.svg", "Damping ratio vs load resistance: symsusp curve" + (
         " and the points of Table 2.2." if thesis_rig else "."), "Fig. 2.6")

@@ -13,11 +13,11 @@ import numpy as np
 
 from symsusp.harmonic import analysis as H
 from symsusp.plotting import harmonic as charts
-from symsusp.generated import damper as _damper
 from symsusp.harmonic.optimize import (harmonic_global_optimum, harmonic_local_optimum,
                               harmonic_ranges)
 from symsusp.core.output import progress
 from symsusp.reference import harmonic as ref
+from symsusp.reference.errata.harmonic import harmonic_errata
 from symsusp.core.errors import InputError
 from symsusp.report.sections import Check, Erratum, Figure, Section, Table, not_applicable
 
@@ -195,69 +195,7 @@ def _checks(rig, rng):
 
 
 def _errata(rig):
-    c = float(rig.electrical_damping(40.0))
-    m, mi, k, c_eq = ref.plant(rig, rig.spring_constant, c)
-    m_eq = m + mi
-    w = np.linspace(4 * math.pi, 18 * math.pi, 200)
-    ss = ref.frequency_response(m, mi, k, c_eq, w)
-    den = np.sqrt((k - m_eq * w**2)**2 + c_eq**2 * w**2)
-    a_true = np.abs(ss["acceleration"])
-    a_printed = (m / m_eq) * w**2 * np.sqrt(k**2 + c_eq**2 * w**2) / den
-    a_derived = H.transmissibilities(rig, w, c).acceleration
-    err_printed = float(np.max(np.abs(a_printed / a_true - 1)))
-    err_derived = float(np.max(np.abs(a_derived / a_true - 1)))
-    rms_printed = math.sqrt(np.trapezoid(a_printed**2, w) / (w[-1] - w[0]))
-    rms_true = float(H.band_indices(rig, None, c).rms_a)
-    v_printed = m * w**3 / den
-    lam_printed = m * w**2 / den
-    err_v = float(np.max(np.abs(v_printed / np.abs(ss["stroke_velocity"]) - 1)))
-    err_lam = float(np.max(np.abs(lam_printed / np.abs(ss["stroke"]) - 1)))
-
-    # eqs. 27-30, 33 on a rig with k_e ≠ k_t (the printed forms assume k_e = k_t)
-    odd = rig.replace(back_emf_constant=1.3 * rig.torque_constant)
-    R = 40.0
-    d = odd.screw_lead / (2 * math.pi)
-    zdot = 0.3
-    er = odd.call(_damper.electrical_response, load_resistance=R, zdot=zdot)
-    I_printed = odd.back_emf_constant * odd.gear_ratio * odd.gearhead_efficiency * zdot / (
-        (odd.internal_resistance + R) * d * odd.screw_efficiency)
-    c_odd = float(odd.electrical_damping(R))
-    P_second = R / (odd.internal_resistance + R) * c_odd * zdot**2
-    K = (odd.back_emf_constant * odd.torque_constant * odd.gear_ratio**2
-         * odd.gearhead_efficiency**2 / (d**2 * odd.screw_efficiency**2))
-    P30 = (c_odd - c_odd**2 * odd.internal_resistance / K) * zdot**2
-    R29 = K / c_odd - odd.internal_resistance
-    err_I = abs(I_printed / float(er.current) - 1)
-    err_P2 = abs(P_second / float(er.power) - 1)
-    err_P30 = abs(P30 / float(er.power) - 1)
-    err_R29 = abs(R29 / R - 1)
-    c_h_default = float(rig.harvesting_coefficient(c))
-    err_default = abs(c_h_default / (c - c**2 * rig.internal_resistance * (rig.screw_lead / (
-        2 * math.pi))**2 * rig.screw_efficiency**2 / (rig.back_emf_constant * rig.torque_constant
-        * rig.gear_ratio**2 * rig.gearhead_efficiency**2)) - 1)
-    c_h = float(rig.harvesting_coefficient(c))
-    q = ref.band_indices_quad(m, mi, k, c_eq, c_h, 4 * math.pi, 18 * math.pi)
-    ind = H.band_indices(rig, None, c)
-    err_rms = abs(float(ind.rms_a)**2 / q["mean_a2"] - 1)
-    err_avg = abs(float(ind.avg_p) / q["avg_p"] - 1)
-    ranges = harmonic_ranges(rig)
-    grid = H.band_indices(rig, np.linspace(*ranges.k_range, 120)[:, None],
-                          np.linspace(*ranges.c_range, 120)[None, :])
-    norm = H.normalise(grid.rms_a)
-    norm_lo, norm_hi = float(norm.min()), float(norm.max())
-    w5 = 2 * math.pi * 5.0
-    cyc = ref.cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, w5, AMPLITUDE)
-    p_avg_ivp = c_h / c * cyc["electrical"] / (2 * math.pi / w5)
-    v5 = abs(ref.frequency_response(m, mi, k, c_eq, w5)["stroke_velocity"][0]) * AMPLITUDE
-    err_pavg = abs(0.5 * c_h * v5**2 / p_avg_ivp - 1)
-    # printed eq. 33 vs ½ (I² R_load/ż²) |Ż/Y|² (I from the component laws, state-space Ż)
-    d_def = rig.screw_lead / (2 * math.pi)
-    K_def = (rig.back_emf_constant * rig.torque_constant * rig.gear_ratio**2
-             * rig.gearhead_efficiency**2 / (d_def**2 * rig.screw_efficiency**2))
-    p_printed = (c - c**2 * rig.internal_resistance / K_def) * m**2 * w**6 / (2 * den**2)
-    er40 = rig.call(_damper.electrical_response, load_resistance=40.0, zdot=1.0)
-    p_true = 0.5 * float(er40.power) * np.abs(ss["stroke_velocity"])**2
-    err_p33 = float(np.max(np.abs(p_printed / p_true - 1)))
+    e = harmonic_errata(rig, amplitude=AMPLITUDE)
     return [
         Erratum("24", "differs",
                 r"a = \frac{(m/m_{eq})\,\omega^2\sqrt{k^2 + c_{eq}^2\omega^2}}"
@@ -265,50 +203,51 @@ def _errata(rig):
                 r"a = \frac{\omega^2\sqrt{(k-m'\omega^2)^2 + c_{eq}^2\omega^2}}"
                 r"{\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}} (from X/Y of eq. 42)",
                 f"vs the state-space |Ẍ/Y| at 40 Ω, 2-9 Hz: derived worst relative error "
-                f"{err_derived:.1e}, printed {err_printed:.2f}; the printed form gives "
-                f"RMS_a = {rms_printed:.0f} 1/s² instead of {rms_true:.0f} 1/s². (The two "
-                f"coincide only for m' = 0.)"),
+                f"{e.acceleration_derived:.1e}, printed {e.acceleration_printed:.2f}; the "
+                f"printed form gives RMS_a = {e.rms_acceleration_printed:.0f} 1/s² instead of "
+                f"{e.rms_acceleration:.0f} 1/s². (The two coincide only for m' = 0.)"),
         Erratum("25", "agrees", r"RMS_a = \sqrt{\frac{1}{\omega_h-\omega_l}\int a^2 d\omega}",
                 "the same, integrated exactly (polynomial part + divided differences of F over "
-                "the roots of D)", f"exact vs quad at 40 Ω: {err_rms:.1e}"),
+                "the roots of D)", f"exact vs quad at 40 Ω: {e.band_mean_square:.1e}"),
         Erratum("26, 35", "agrees", r"\overline{X}(i) = (X(i) - \min X)/(\max X - \min X)",
                 "the same (symsusp.harmonic.analysis.normalise)",
-                f"on the 120×120 design grid: min {norm_lo:g}, max {norm_hi:g}"),
+                f"on the 120×120 design grid: min {e.normalised_min:g}, max {e.normalised_max:g}"),
         Erratum("27", "agrees", r"I = k_e k_g\eta_g\dot z/((R_{int}+R_{load}) d\eta_b)",
                 "the same (damper derivation)",
-                f"vs the derived current on a rig with k_e = 1.3 k_t: {err_I:.1e}"),
+                f"vs the derived current on a rig with k_e = 1.3 k_t: {e.current:.1e}"),
         Erratum("28", "differs", r"P_{inst} = \ldots = \frac{R_{load}}{R_{int}+R_{load}} c\dot z^2",
                 (r"P_{inst} = I^2R_{load} "
                  r"= \frac{k_e}{k_t}\frac{R_{load}}{R_{int}+R_{load}}c\dot z^2"),
                 f"the second form needs k_e = k_t: on a rig with k_e = 1.3 k_t it is off by "
-                f"{err_P2:.3f} (relative) from I² R_load"),
+                f"{e.power_second_form:.3f} (relative) from I² R_load"),
         Erratum("29", "agrees", r"R_{load} = k_e k_t k_g^2\eta_g^2/(c d^2\eta_b^2) - R_{int}",
-                "the same", f"round trip R_load → c → R_load: {err_R29:.1e}"),
+                "the same", f"round trip R_load → c → R_load: {e.load_round_trip:.1e}"),
         Erratum("30", "differs",
                 r"P_{inst} = (c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))\dot z^2",
                 r"P_{inst} = \frac{k_e}{k_t}(c - c^2 d^2\eta_b^2 R_{int}/(k_e k_t k_g^2\eta_g^2))"
                 r"\dot z^2 = c_h \dot z^2",
-                f"inherits eq. 28's k_e = k_t: off by {err_P30:.3f} on the k_e = 1.3 k_t rig; "
-                f"on Table 2.1 (k_e = k_t) the printed c_h agrees to {err_default:.1e}"),
+                f"inherits eq. 28's k_e = k_t: off by {e.power_eq30:.3f} on the k_e = 1.3 k_t "
+                f"rig; on Table 2.1 (k_e = k_t) the printed c_h agrees to "
+                f"{e.harvesting_coefficient:.1e}"),
         Erratum("31", "agrees", r"P_{avg} = \frac{1}{T}\int_0^T P_{inst}dt = \frac12 c_h|\dot Z|^2",
                 "the same (with c_h of eq. 30 as derived)",
                 f"vs the time average of c_h ż² over a steady cycle (solve_ivp, 5 Hz, 40 Ω): "
-                f"{err_pavg:.1e}"),
+                f"{e.average_power:.1e}"),
         Erratum("32", "agrees", r"\nu = m\omega^3/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
-                "the same", f"vs the state-space |Ż/Y|: {err_v:.1e}"),
+                "the same", f"vs the state-space |Ż/Y|: {e.stroke_velocity:.1e}"),
         Erratum("33", "differs", r"p = \frac{(c - c^2 d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2))"
                 r"m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
                 r"p = \frac{c_h m^2\omega^6}{2[(k-\omega^2m_{eq})^2 + c_{eq}^2\omega^2]}",
                 f"printed form vs ½(I²R_load/ż²)|Ż/Y|² (state space), 40 Ω, 2-9 Hz: "
-                f"{err_p33:.1e} on Table 2.1 (k_e = k_t); otherwise off by the factor k_e/k_t "
+                f"{e.power_eq33:.1e} on Table 2.1 (k_e = k_t); otherwise off by the factor k_e/k_t "
                 f"of eq. 30"),
         Erratum("34", "agrees", r"AVG_p = \frac{1}{\omega_h-\omega_l}\int p\,d\omega",
-                "the same, integrated exactly", f"exact vs quad at 40 Ω: {err_avg:.1e}"),
+                "the same, integrated exactly", f"exact vs quad at 40 Ω: {e.band_power:.1e}"),
         Erratum("37", "agrees",
                 r"\lambda = m\omega^2/\sqrt{(k-m_{eq}\omega^2)^2 + c_{eq}^2\omega^2}",
                 r"the same; its band maximum is at \omega^{*2} = 2k^2/(2km_{eq}-c_{eq}^2) "
                 r"(clipped to the band) or at \omega_{high} when c_{eq}^2 \ge 2km_{eq}",
-                f"vs the state-space |Z/Y|: {err_lam:.1e}"),
+                f"vs the state-space |Z/Y|: {e.stroke:.1e}"),
     ]
 
 
