@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from symsusp.control.laws import CLIP as CLIP_
+from symsusp.control.ledger import motor_constants
 from symsusp.control.laws import OFF, law_columns, select_modes
 from symsusp.control.laws import ON as ON_
 from symsusp.control.laws import UNFUNDED as UNFUNDED_
@@ -586,14 +587,6 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
                       list(excitations), list(laws))
 
 
-def _motor(rig):
-    kc = _ctl.motor_constants(back_emf_constant=rig.back_emf_constant,
-                              torque_constant=rig.torque_constant, gear_ratio=rig.gear_ratio,
-                              gearhead_efficiency=rig.gearhead_efficiency,
-                              screw_lead=rig.screw_lead, screw_efficiency=rig.screw_efficiency)
-    return float(kc.emf_constant), float(kc.force_constant)
-
-
 def node_states(pl, mode_idx, members, excitations, h, t0, s0):
     """States at the Gauss nodes t0 + hξ_q of periods starting at ``t0`` in state ``s0``.
 
@@ -638,7 +631,7 @@ def _energy_forms(rig, pl, gains, excitations, h, times, yd_q, ydd_q, grid=None)
     points), so q = uᵀ M and r = uᵀ R u with small per-mode matrices: no per-node arrays.
     Returns Q (B, J, 2, 2), q (B, J, N, 2), r (B, J, N) in J (per member and mode).
     """
-    ke, kf = _motor(rig)
+    ke, kf = motor_constants(rig)
     kappa = ke / kf
     rho = rig.internal_resistance / kf**2
     B, J = pl.a21.shape

@@ -29,10 +29,13 @@ from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.control.excitations import Chirp, Harmonic, RandomRoad, SpeedHump
 from symsusp.generated import control as _ctl
 from symsusp.control.engine import WEIGHTS, integrate, node_states
+from symsusp.control.ledger import ControlSummary, close_ledger, machine_outputs, summary_fields
 
 DEFAULT_LOAD_RESISTANCE = 40.0   # Ω, thesis 6.1.5
 DEFAULT_TIME_STEP = 1e-3         # s, controller period
 BLOCK = 8192                     # periods per post-processing block (memory bound)
+RIG_DISSIPATION = ("dissipated_inherent", "dissipated_internal", "conversion_loss")
+"""The rig's ledger dissipations, in the order :func:`close_ledger` sums them."""
 
 
 def control_parameters(rig, load_resistance=DEFAULT_LOAD_RESISTANCE, skyhook_damping=None,
@@ -167,11 +170,7 @@ def post_process(rig, traj, members=None):
                                  base_acceleration=ydd_l, damper_force=F_l).absolute_acceleration
         a_r[-1] = a_l[-1]
         a_l[0] = a_r[0]
-        el = rig.call(_ctl.electrical_power, damper_force=F_r, stroke_velocity=zd)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            r_syn = rig.call(_ctl.synthesised_load_resistance, damper_force=F_r,
-                             stroke_velocity=zd)
-            r_syn = np.where(F_r != 0, r_syn, np.inf)
+        el, r_syn = machine_outputs(rig, F_r, zd)
         pe = {n: per[n][row] for n in names}
         e_mech = _ctl.mechanical_energy(sprung_mass=m, spring_constant=k, inertance=mi,
                                         stroke=z[[0, -1]], stroke_velocity=zd[[0, -1]],
@@ -192,17 +191,7 @@ def post_process(rig, traj, members=None):
             "spilled": spilled,
             "stored_change": float(stored[-1] - stored[0]),
         }
-        terms = (ledger["mechanical_energy_change"], ledger["dissipated_inherent"],
-                 ledger["dissipated_internal"], ledger["conversion_loss"],
-                 ledger["harvested"], -ledger["spent_active"])
-        residual = ledger["work_input"] - sum(terms)
-        scale = abs(ledger["work_input"]) + sum(abs(t) for t in terms)
-        ledger["balance_error"] = abs(residual) / scale if scale > 0 else 0.0
-        # the store itself must account for harvested - spent - spilled
-        store_res = ledger["stored_change"] - (ledger["harvested"] - ledger["spent_active"]
-                                               - spilled)
-        st_scale = ledger["harvested"] + ledger["spent_active"] + spilled
-        ledger["store_error"] = abs(store_res) / st_scale if st_scale > 0 else 0.0
+        close_ledger(ledger, RIG_DISSIPATION)
         T = times[-1]
         results.append(MemberResult(
             strategy=law.strategy, excitation=e, times=times, acceleration=a_r,
@@ -277,44 +266,6 @@ def transmissibility(result, cycles=None):
 
 
 @dataclass(frozen=True)
-class ControlSummary(Result):
-    """The CLI contract for one simulated member (strategy × excitation; SI units).
-
-    Attributes
-    ----------
-    peak_acceleration : list of float
-        |ẍ| at the bump's Points 1-3 (speed hump), else the largest |ẍ|, m/s².
-    rms_acceleration : float
-        RMS absolute acceleration over the run, m/s².
-    energy_generated, energy_consumed : float
-        Energy harvested, and spent on active force, J.
-    energy_stored_min : float
-        Lowest stored energy, J.
-    energy_balance_error : float
-        Relative closure error of the energy ledger, 1.
-    ledger : dict of float
-        Every ledger entry (J; see :func:`post_process`).
-    reference_current_max : float
-        Largest |I_ref| (eq. 184), A.
-    load_resistance_min : float
-        Smallest load resistance asked for (eq. 183; negative: motoring), Ω.
-    motoring_fraction : float
-        Fraction of periods with R_load < 0, 1.
-    """
-
-    peak_acceleration: list
-    rms_acceleration: float
-    energy_generated: float
-    energy_consumed: float
-    energy_stored_min: float
-    energy_balance_error: float
-    ledger: dict
-    reference_current_max: float
-    load_resistance_min: float
-    motoring_fraction: float
-
-
-@dataclass(frozen=True)
 class FrequencyResponse(Result):
     """Steady-state acceleration transmissibility per strategy and frequency (Figs. 6.5-6.6).
 
@@ -356,20 +307,10 @@ def summarise(result) -> ControlSummary:
     else:
         peaks = [float(max(np.abs(result.acceleration).max(),
                            np.abs(result.acceleration_left).max()))]
-    L = result.ledger
-    return ControlSummary(
-        peak_acceleration=peaks,
-        rms_acceleration=math.sqrt(result.mean_square_acceleration),
-        energy_generated=L["harvested"],
-        energy_consumed=L["spent_active"],
-        energy_stored_min=float(result.stored_energy.min()),
-        energy_balance_error=L["balance_error"],
-        ledger={k: v for k, v in L.items() if k not in ("balance_error",)},
-        # SMR outputs (full series in MemberResult): eq. 184 current, eq. 183 resistance
-        reference_current_max=float(np.abs(result.reference_current).max()),
-        load_resistance_min=float(np.min(result.load_resistance)),
-        motoring_fraction=float(np.mean(result.load_resistance < 0)),
-    )
+    # SMR outputs (full series in MemberResult): eq. 184 current, eq. 183 resistance
+    return ControlSummary(**summary_fields(
+        peaks, result.mean_square_acceleration, result.ledger, result.stored_energy,
+        result.reference_current, result.load_resistance))
 
 
 def simulate_strategies(rig, strategies, excitations, params, time_step=DEFAULT_TIME_STEP):
