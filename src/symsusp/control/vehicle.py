@@ -56,6 +56,8 @@ from symsusp.control import laws as _laws
 from symsusp.control.engine import _tall_matmul, time_grid
 from symsusp.control.excitations import Harmonic
 from symsusp.control.laws import CLIP, OFF, ON, UNFUNDED, ControlParameters
+from symsusp.control.ledger import (ControlSummary, close_ledger, machine_outputs,
+                                    motor_constants, summary_fields)
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
 from symsusp.core.result import NOT_IN_DICT, Result
@@ -72,6 +74,9 @@ XI = 0.5 * (_xi + 1.0)            # nodes on [0, 1]
 WEIGHTS = 0.5 * _w                # weights, sum 1
 STROKE = np.array([1.0, -1.0, 0.0, 0.0])            # z = x_s − x_u
 STROKE_VELOCITY = np.array([0.0, 0.0, 1.0, -1.0])   # ż
+VEHICLE_DISSIPATION = ("dissipated_inherent", "dissipated_tyre", "dissipated_internal",
+                       "conversion_loss")
+"""The quarter car's ledger dissipations, in the order :func:`close_ledger` sums them."""
 
 
 @dataclass(frozen=True)
@@ -297,14 +302,6 @@ def _excitation_inputs(excitation, times, h):
                    _road_inputs(excitation, node_t), _road_inputs(excitation, inner_t))
 
 
-def _motor(rig):
-    kc = _ctl.motor_constants(back_emf_constant=rig.back_emf_constant,
-                              torque_constant=rig.torque_constant, gear_ratio=rig.gear_ratio,
-                              gearhead_efficiency=rig.gearhead_efficiency,
-                              screw_lead=rig.screw_lead, screw_efficiency=rig.screw_efficiency)
-    return float(kc.emf_constant), float(kc.force_constant)
-
-
 def _node_particular(maps, inp, j, periods):
     """Particular state at the Gauss nodes of ``periods`` in mode j: (P, Q, 4)."""
     w = inp.inner[periods]                                           # (P, Q, R, 3)
@@ -323,7 +320,7 @@ def _period_input(maps, inp, j):
 
 def _energy_form(rig, maps, inp, gains, j, h):
     """Terminal energy of one period in mode j: ΔE = xᵀQx + q_n·x + r_n (J)."""
-    ke, kf = _motor(rig)
+    ke, kf = motor_constants(rig)
     kappa, rho = ke / kf, rig.internal_resistance / kf**2
     K = gains[j]
     f = np.einsum("i,qij->qj", K, maps.phi_nodes[j])                 # (Q, 4)
@@ -550,22 +547,13 @@ def post_process(rig, plant, traj, inputs=None) -> VehicleMemberResult:
     }
     e_mech = _energy_terms(plant, x[[0, -1]], np.stack([inp.grid_right[0], inp.grid_left[-1]]))
     ledger["mechanical_energy_change"] = float(e_mech[1] - e_mech[0])
-    terms = (ledger["mechanical_energy_change"], ledger["dissipated_inherent"],
-             ledger["dissipated_tyre"], ledger["dissipated_internal"],
-             ledger["conversion_loss"], ledger["harvested"], -ledger["spent_active"])
-    residual = ledger["work_input"] - sum(terms)
-    scale = abs(ledger["work_input"]) + sum(abs(t) for t in terms)
-    ledger["balance_error"] = abs(residual) / scale if scale > 0 else 0.0
     terminal_per = np.einsum("q,pq->p", wq, el.terminal_power)
     if law.self_powered:
         stored = traj.stored_energy
     else:
         stored = law.initial_energy + np.concatenate([[0.0], np.cumsum(terminal_per)])
     ledger["stored_change"] = float(stored[-1] - stored[0])
-    store_res = ledger["stored_change"] - (ledger["harvested"] - ledger["spent_active"]
-                                           - ledger["spilled"])
-    st_scale = ledger["harvested"] + ledger["spent_active"] + ledger["spilled"]
-    ledger["store_error"] = abs(store_res) / st_scale if st_scale > 0 else 0.0
+    close_ledger(ledger, VEHICLE_DISSIPATION)
     # boundary values: right limits use the period's mode, left limits the previous one
     mode_r = np.append(md, md[-1]) if N else np.zeros(1, dtype=int)
     mode_l = np.insert(md, 0, md[0]) if N else np.zeros(1, dtype=int)
@@ -576,10 +564,7 @@ def post_process(rig, plant, traj, inputs=None) -> VehicleMemberResult:
     a_r[-1], a_l[0] = a_l[-1], a_r[0]
     tyre = _response(plant, "dynamic_tyre_load", x, inp.grid_right, F_r)
     zd = x @ STROKE_VELOCITY
-    el_r = rig.call(_ctl.electrical_power, damper_force=F_r, stroke_velocity=zd)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        r_syn = rig.call(_ctl.synthesised_load_resistance, damper_force=F_r, stroke_velocity=zd)
-        r_syn = np.where(F_r != 0, r_syn, np.inf)
+    el_r, r_syn = machine_outputs(rig, F_r, zd)
     T = times[-1]
     period_square = {name: np.einsum("q,pq->p", wq, v * v) for name, v in
                      (("body_acceleration", acc_n), ("dynamic_tyre_load", tyre_n),
@@ -594,30 +579,14 @@ def post_process(rig, plant, traj, inputs=None) -> VehicleMemberResult:
 
 
 @dataclass(frozen=True)
-class VehicleControlSummary(Result):
-    """The CLI contract for one quarter-car member (the keys of the 1-DOF
-    :class:`symsusp.control.runs.ControlSummary` plus the quarter car's; SI units).
+class VehicleControlSummary(ControlSummary):
+    """The CLI contract for one quarter-car member: the fields of the 1-DOF
+    :class:`symsusp.control.ledger.ControlSummary` (``peak_acceleration`` is
+    [largest |ẍ_s|] over the period boundaries, both one-sided limits, m/s²) plus the
+    quarter car's (SI units).
 
     Attributes
     ----------
-    peak_acceleration : list of float
-        [largest |ẍ_s|] over the period boundaries (both one-sided limits), m/s².
-    rms_acceleration : float
-        RMS body acceleration over the run, m/s².
-    energy_generated, energy_consumed : float
-        Energy harvested, and spent on active force, J.
-    energy_stored_min : float
-        Lowest stored energy, J.
-    energy_balance_error : float
-        Relative closure error of the energy ledger, 1.
-    ledger : dict of float
-        Every ledger entry, J (see :func:`post_process`).
-    reference_current_max : float
-        Largest |I_ref| (eq. 184), A.
-    load_resistance_min : float
-        Smallest load resistance asked for (eq. 183; negative: motoring), Ω.
-    motoring_fraction : float
-        Fraction of periods with R_load < 0, 1.
     peak_body_acceleration : float
         Same as ``peak_acceleration[0]``, m/s².
     peak_suspension_travel : float
@@ -630,16 +599,6 @@ class VehicleControlSummary(Result):
         Largest |dynamic tyre load| at the period boundaries, N.
     """
 
-    peak_acceleration: list
-    rms_acceleration: float
-    energy_generated: float
-    energy_consumed: float
-    energy_stored_min: float
-    energy_balance_error: float
-    ledger: dict
-    reference_current_max: float
-    load_resistance_min: float
-    motoring_fraction: float
     peak_body_acceleration: float
     peak_suspension_travel: float
     rms_suspension_travel: float
@@ -650,17 +609,9 @@ class VehicleControlSummary(Result):
 def summarise(r: VehicleMemberResult) -> VehicleControlSummary:
     """The CLI contract for one member (see :class:`VehicleControlSummary`)."""
     peak = float(max(np.abs(r.body_acceleration).max(), np.abs(r.body_acceleration_left).max()))
-    L = r.ledger
     return VehicleControlSummary(
-        peak_acceleration=[peak],
-        rms_acceleration=math.sqrt(r.mean_square["body_acceleration"]),
-        energy_generated=L["harvested"], energy_consumed=L["spent_active"],
-        energy_stored_min=float(r.stored_energy.min()),
-        energy_balance_error=L["balance_error"],
-        ledger={k: v for k, v in L.items() if k != "balance_error"},
-        reference_current_max=float(np.abs(r.reference_current).max()),
-        load_resistance_min=float(np.min(r.load_resistance)),
-        motoring_fraction=float(np.mean(r.load_resistance < 0)),
+        **summary_fields([peak], r.mean_square["body_acceleration"], r.ledger,
+                         r.stored_energy, r.reference_current, r.load_resistance),
         peak_body_acceleration=peak,
         peak_suspension_travel=float(np.abs(r.suspension_travel).max()),
         rms_suspension_travel=math.sqrt(r.mean_square["suspension_travel"]),
