@@ -77,13 +77,100 @@ def _objective(ind, goal):
     return ind.rms_a if goal == "comfort" else -ind.avg_p
 
 
-def _best_on_grid(rig, ranges, k, c, goal, bounce_limit):
-    ind = band_indices(rig, k[:, None], c[None, :], ranges.f_low, ranges.f_high)
-    score = np.where(ind.max_lambda <= bounce_limit, _objective(ind, goal), np.inf)
-    if not np.isfinite(score).any():
+def _best_on_grid(score, k, c):
+    """(i, j) of the least finite ``score(k[:, None], c[None, :])``; None if none is."""
+    values = score(k[:, None], c[None, :])
+    if not np.isfinite(values).any():
         return None
-    i, j = np.unravel_index(np.argmin(score), score.shape)
-    return i, j, float(score[i, j])
+    i, j = np.unravel_index(np.argmin(values), values.shape)
+    return i, j
+
+
+def zoom_search(score, k_range, c_range, grid=201, refinements=8):
+    """The (k, c) of least ``score`` in the box: the search of eq. 36, for any model.
+
+    A dense ``grid`` × ``grid`` (k, c) grid locates the best feasible point; zooming
+    41 × 41 grids around it (shrinking 10× per step) then pin it down to about 1e-8 of
+    the box, also where the optimum lies on a constraint.
+
+    Parameters
+    ----------
+    score : callable
+        ``score(k, c)`` for k (N/m) and c (N·s/m) arrays that broadcast: the objective
+        to minimise, ``inf`` where a constraint is broken.
+    k_range, c_range : (float, float)
+        The box, N/m and N·s/m.
+
+    Returns
+    -------
+    (float, float) or None
+        k (N/m) and c (N·s/m); None if ``score`` is infinite on the whole first grid.
+    """
+    (k_lo, k_hi), (c_lo, c_hi) = k_range, c_range
+    k = np.linspace(k_lo, k_hi, grid)
+    c = np.linspace(c_lo, c_hi, grid)
+    best = _best_on_grid(score, k, c)
+    if best is None:
+        return None
+    i, j = best
+    dk, dc = k[1] - k[0], c[1] - c[0]
+    k0, c0 = k[i], c[j]
+    for _ in range(refinements):
+        k = np.clip(np.linspace(k0 - 2 * dk, k0 + 2 * dk, 41), k_lo, k_hi)
+        c = np.clip(np.linspace(c0 - 2 * dc, c0 + 2 * dc, 41), c_lo, c_hi)
+        found = _best_on_grid(score, k, c)
+        if found is None:
+            break
+        i, j = found
+        k0, c0 = k[i], c[j]
+        dk, dc = dk / 10, dc / 10
+    return float(k0), float(c0)
+
+
+def bracketed_minimum(objective, c_range, grid=401):
+    """The c of least ``objective(c)`` on [c_low, c_high]: the local search of eqs. 38-39.
+
+    A dense grid brackets the minimum, a bounded Brent search
+    (``scipy.optimize.minimize_scalar``) refines it. On a boundary the optimum is the
+    boundary (∂/∂c ≠ 0 there) unless Brent finds a lower value next to it.
+
+    Parameters
+    ----------
+    objective : callable
+        ``objective(c)`` for an array (or float) c in N·s/m, vectorised.
+    c_range : (float, float)
+        Damping range, N·s/m.
+
+    Returns
+    -------
+    c_best : float
+        N·s/m.
+    on_boundary : bool
+        ``c_best`` lies on the boundary of the range (within 1e-6 of its width).
+    """
+    from scipy.optimize import minimize_scalar
+
+    c_lo, c_hi = c_range
+    c = np.linspace(c_lo, c_hi, grid)
+    j = int(np.argmin(objective(c)))
+
+    def f(cc):
+        return float(objective(cc))
+
+    if j in (0, grid - 1):
+        # Monotone near the edge: is the boundary itself the optimum?
+        c_best = c[j]
+        lo, hi = (c[0], c[1]) if j == 0 else (c[-2], c[-1])
+        res = minimize_scalar(f, bounds=(lo, hi), method="bounded",
+                              options={"xatol": 1e-10 * (c_hi - c_lo)})
+        if res.fun < f(c_best):
+            c_best = float(res.x)
+    else:
+        res = minimize_scalar(f, bounds=(c[j - 1], c[j + 1]), method="bounded",
+                              options={"xatol": 1e-10 * (c_hi - c_lo)})
+        c_best = float(res.x)
+    on_edge = bool(min(c_best - c_lo, c_hi - c_best) < 1e-6 * (c_hi - c_lo))
+    return float(c_best), on_edge
 
 
 @dataclass(frozen=True)
@@ -201,7 +288,8 @@ def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
 
     A dense (k, c) grid locates the best feasible point (max λ ≤ ``bounce_limit``);
     zooming grids around it (shrinking 10× per step) then pin it down to about
-    1e-8 of the box, also where the optimum lies on the bounce constraint.
+    1e-8 of the box, also where the optimum lies on the bounce constraint
+    (:func:`zoom_search`).
 
     Returns
     -------
@@ -217,24 +305,16 @@ def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
     require_positive("bounce-limit", bounce_limit)
     ranges = ranges or harmonic_ranges(rig)
     (k_lo, k_hi), (c_lo, c_hi) = ranges.k_range, ranges.c_range
-    k = np.linspace(k_lo, k_hi, grid)
-    c = np.linspace(c_lo, c_hi, grid)
-    best = _best_on_grid(rig, ranges, k, c, goal, bounce_limit)
+
+    def score(k, c):
+        ind = band_indices(rig, k, c, ranges.f_low, ranges.f_high)
+        return np.where(ind.max_lambda <= bounce_limit, _objective(ind, goal), np.inf)
+
+    best = zoom_search(score, ranges.k_range, ranges.c_range, grid, refinements)
     if best is None:
         raise InputError(f"bounce-limit = {bounce_limit:g}: no (k, c) in k ∈ [{k_lo:g}, "
                          f"{k_hi:g}] N/m, c ∈ [{c_lo:g}, {c_hi:g}] N·s/m meets it")
-    i, j, _ = best
-    dk, dc = k[1] - k[0], c[1] - c[0]
-    k0, c0 = k[i], c[j]
-    for _ in range(refinements):
-        k = np.clip(np.linspace(k0 - 2 * dk, k0 + 2 * dk, 41), k_lo, k_hi)
-        c = np.clip(np.linspace(c0 - 2 * dc, c0 + 2 * dc, 41), c_lo, c_hi)
-        found = _best_on_grid(rig, ranges, k, c, goal, bounce_limit)
-        if found is None:
-            break
-        i, j, _ = found
-        k0, c0 = k[i], c[j]
-        dk, dc = dk / 10, dc / 10
+    k0, c0 = best
     ind = band_indices(rig, k0, c0, ranges.f_low, ranges.f_high)
     return HarmonicOptimum(k=float(k0), c=float(c0), R_load=float(rig.load_resistance(c0)),
                            rms_a=float(ind.rms_a), avg_p=float(ind.avg_p),
@@ -246,44 +326,23 @@ def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
 
     The comfort optimum minimises RMS_a(k, c) and the power optimum maximises
     AVG_p(k, c) over c in the damping range: a dense grid brackets each, a bounded
-    Brent search (``scipy.optimize.minimize_scalar``) refines it. On a boundary the
-    optimum is the boundary (∂/∂c ≠ 0 there; ``*_on_boundary`` says so).
+    Brent search refines it (:func:`bracketed_minimum`). On a boundary the optimum is
+    the boundary (∂/∂c ≠ 0 there; ``*_on_boundary`` says so).
 
     Returns
     -------
     LocalOptimum
     """
-    from scipy.optimize import minimize_scalar
-
     ranges = ranges or harmonic_ranges(rig)
     require_positive("spring_constant", spring_constant, "N/m")
     k = float(spring_constant)
-    c_lo, c_hi = ranges.c_range
-    c = np.linspace(c_lo, c_hi, grid)
-    ind = band_indices(rig, k, c, ranges.f_low, ranges.f_high)
     out = {"k": k}
     for goal in ("comfort", "power"):
-        values = _objective(ind, goal)
-        j = int(np.argmin(values))
+        def objective(cc, goal=goal):
+            return _objective(band_indices(rig, k, cc, ranges.f_low, ranges.f_high), goal)
 
-        def f(cc, goal=goal):
-            return float(_objective(band_indices(rig, k, cc, ranges.f_low, ranges.f_high),
-                                    goal))
-
-        if j in (0, grid - 1):
-            # Monotone near the edge: is the boundary itself the optimum?
-            c_best = c[j]
-            lo, hi = (c[0], c[1]) if j == 0 else (c[-2], c[-1])
-            res = minimize_scalar(f, bounds=(lo, hi), method="bounded",
-                                  options={"xatol": 1e-10 * (c_hi - c_lo)})
-            if res.fun < f(c_best):
-                c_best = float(res.x)
-        else:
-            res = minimize_scalar(f, bounds=(c[j - 1], c[j + 1]), method="bounded",
-                                  options={"xatol": 1e-10 * (c_hi - c_lo)})
-            c_best = float(res.x)
+        c_best, on_edge = bracketed_minimum(objective, ranges.c_range, grid)
         best = band_indices(rig, k, c_best, ranges.f_low, ranges.f_high)
-        on_edge = bool(min(c_best - c_lo, c_hi - c_best) < 1e-6 * (c_hi - c_lo))
         if goal == "comfort":
             out.update(comfort_c=float(c_best), comfort_rms_a=float(best.rms_a),
                        comfort_max_lambda=float(best.max_lambda), comfort_on_boundary=on_edge)
@@ -331,6 +390,6 @@ def harmonic_optimize(rig, ranges=None, bounce_limit=2.0, k_count=8):
 
 
 __all__ = ["DEFAULT_LOAD_RANGE", "DesignRanges", "GoalOptimum", "HarmonicOptimization",
-           "HarmonicOptimum", "LocalChoice", "LocalOptimum", "harmonic_global_optimum",
-           "harmonic_local_optimum", "harmonic_optimize", "harmonic_ranges",
-           "harmonic_spring_constants"]
+           "HarmonicOptimum", "LocalChoice", "LocalOptimum", "bracketed_minimum",
+           "harmonic_global_optimum", "harmonic_local_optimum", "harmonic_optimize",
+           "harmonic_ranges", "harmonic_spring_constants", "zoom_search"]

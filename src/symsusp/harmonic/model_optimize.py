@@ -1,0 +1,273 @@
+"""The Ch. 3 design optimisation (eq. 36, eqs. 38-39) for any model of :mod:`symsusp.models`.
+
+The same searches as the rig's :mod:`symsusp.harmonic.optimize` (a dense (k, c) grid
+zoomed in 10× per step for the global optima, a dense c grid and a bounded Brent search
+for the local optima), over the model's band indices of
+:func:`symsusp.harmonic.model.band_indices`. Besides the bounce limit
+max |Z/Y| ≤ limit, a model with a tyre may take a road-holding limit on the band
+maximum of the tyre-deflection transmissibility |(x_u − y)/Y|.
+
+Units: k in N/m, c in N·s/m, R_load in Ω, frequencies in Hz.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from symsusp.core.errors import InputError, require_positive
+from symsusp.harmonic import model as HM
+from symsusp.harmonic.analysis import band_rad
+from symsusp.harmonic.optimize import (HarmonicOptimization, HarmonicOptimum, LocalChoice,
+                                       LocalOptimum, bracketed_minimum, harmonic_ranges,
+                                       harmonic_spring_constants, zoom_search)
+
+GOALS = ("comfort", "power")
+
+
+@dataclass(frozen=True)
+class ModelHarmonicOptimum(HarmonicOptimum):
+    """A global optimum of eq. 36 for a model: the fields of
+    :class:`symsusp.harmonic.optimize.HarmonicOptimum` (``rms_a`` of the body
+    acceleration) and
+
+    Attributes
+    ----------
+    rms_tyre_deflection, max_tyre_deflection : float or None
+        RMS and band maximum of the tyre-deflection transmissibility there, 1 (None: the
+        model has no tyre).
+    """
+
+    rms_tyre_deflection: float | None
+    max_tyre_deflection: float | None
+
+
+@dataclass(frozen=True)
+class ModelGoalOptimum(ModelHarmonicOptimum):
+    """:class:`ModelHarmonicOptimum` of one goal with ``local``: a
+    :class:`symsusp.harmonic.optimize.LocalChoice` per spring constant."""
+
+    local: tuple[LocalChoice, ...] = ()
+
+
+@dataclass(frozen=True)
+class ModelHarmonicOptimization(HarmonicOptimization):
+    """The ``symsusp optimize harmonic --model`` contract: the fields of
+    :class:`symsusp.harmonic.optimize.HarmonicOptimization` (``comfort`` and ``power``
+    are :class:`ModelGoalOptimum`) and
+
+    Attributes
+    ----------
+    model : str
+        Model name.
+    tyre_deflection_limit : float or None
+        Largest admitted band maximum of |(x_u − y)/Y|, 1 (None: not imposed).
+    """
+
+    model: str
+    tyre_deflection_limit: float | None
+
+
+def _check_limits(model, bounce_limit, tyre_limit):
+    require_positive("bounce-limit", bounce_limit)
+    if tyre_limit is None:
+        return
+    if HM.TYRE_RESPONSE not in model.responses:
+        raise InputError(parameter="tyre-limit", value=tyre_limit,
+                         detail=f"needs a model with a tyre; the {model.title} has none")
+    require_positive("tyre-limit", tyre_limit)
+
+
+def feasible(indices, bounce_limit, tyre_limit=None):
+    """Where the designs meet the bounce limit (and the road-holding limit, if given)."""
+    ok = indices.max_lambda <= bounce_limit
+    if tyre_limit is not None:
+        ok = ok & (indices.max_tyre_deflection <= tyre_limit)
+    return ok
+
+
+class _Scores:
+    """The objectives and limits of eq. 36 over (k, c) grids, each computed only when a
+    search needs it and remembered for the grids already seen (both goals start on the
+    same dense grid)."""
+
+    def __init__(self, model, rig, ranges, bounce_limit, tyre_limit):
+        self.model, self.rig = model, rig
+        self.band = band_rad(ranges.f_low, ranges.f_high)
+        self.bounce_limit, self.tyre_limit = bounce_limit, tyre_limit
+        self._cache = {}
+
+    def _get(self, what, k, c, compute):
+        key = (what, k.shape, k.tobytes(), c.shape, c.tobytes())
+        if key not in self._cache:
+            if len(self._cache) > 16:
+                self._cache.clear()
+            self._cache[key] = compute()
+        return self._cache[key]
+
+    def feasible(self, k, c):
+        """Designs within the bounce (and road-holding) limit, bool."""
+        def compute():
+            p = HM.design_parameters(self.model, self.rig, k, c)
+            ok = HM.band_maximum(self.model, self.model.stroke, *self.band,
+                                 **p) <= self.bounce_limit
+            if self.tyre_limit is not None:
+                ok &= HM.band_maximum(self.model, HM.TYRE_RESPONSE, *self.band,
+                                      **p) <= self.tyre_limit
+            return ok
+        return self._get("feasible", k, c, compute)
+
+    def objective(self, goal, k, c):
+        """RMS_a (comfort, 1/s²) or −AVG_p (power, W/m²)."""
+        def compute():
+            p = HM.design_parameters(self.model, self.rig, k, c)
+            return _objective(self.model, self.rig, goal, self.band, p)
+        return self._get(goal, k, c, compute)
+
+    def score(self, goal):
+        """``score(k, c)`` for :func:`symsusp.harmonic.optimize.zoom_search`."""
+        def score(k, c):
+            k, c = np.broadcast_arrays(np.asarray(k, dtype=float), np.asarray(c, dtype=float))
+            return np.where(self.feasible(k, c), self.objective(goal, k, c), np.inf)
+        return score
+
+
+def _objective(model, rig, goal, band, params):
+    """RMS_a (1/s²) for comfort, −AVG_p (W/m²) for power, at the model's ``params``."""
+    if goal == "comfort":
+        return np.sqrt(model.band_mean_square("body_acceleration", *band, **params))
+    c_h = rig.harvesting_coefficient(params[model.damping_name])
+    return -0.5 * c_h * model.band_mean_square(model.stroke_velocity, *band, **params)
+
+
+def _optimum(model, rig, ranges, k, c):
+    ind = HM.band_indices(model, rig, k, c, ranges.f_low, ranges.f_high)
+    tyre = ind.rms_tyre_deflection is not None
+    return ModelHarmonicOptimum(
+        k=float(k), c=float(c), R_load=float(rig.load_resistance(c)), rms_a=float(ind.rms_a),
+        avg_p=float(ind.avg_p), max_lambda=float(ind.max_lambda),
+        rms_tyre_deflection=float(ind.rms_tyre_deflection) if tyre else None,
+        max_tyre_deflection=float(ind.max_tyre_deflection) if tyre else None)
+
+
+def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_limit=None,
+                         grid=201, refinements=8, scores=None) -> ModelHarmonicOptimum:
+    """Global optimum of eq. 36 for ``goal`` "comfort" (min RMS_a) or "power" (max AVG_p).
+
+    The search of :func:`symsusp.harmonic.optimize.zoom_search` over the designs with
+    max λ ≤ ``bounce_limit`` and, if given, max |(x_u − y)/Y| ≤ ``tyre_limit``.
+
+    Parameters
+    ----------
+    model : symsusp.models.Model
+    rig : symsusp.core.rig.Rig
+        The vehicle (masses, tyre, machine constants).
+    goal : {"comfort", "power"}
+    ranges : symsusp.harmonic.optimize.DesignRanges, optional
+        Design box and band (default :func:`symsusp.harmonic.optimize.harmonic_ranges`).
+    bounce_limit : float
+        Largest admitted max |Z/Y| over the band, 1.
+    tyre_limit : float, optional
+        Largest admitted max |(x_u − y)/Y| over the band, 1.
+    grid, refinements : int
+        Points per axis of the first search grid; zoom steps.
+    scores : optional
+        Internal: the evaluated grids of another goal's search (same ranges and limits).
+
+    Returns
+    -------
+    ModelHarmonicOptimum
+
+    Raises
+    ------
+    InputError
+        If no design of the box meets the limits.
+    """
+    if goal not in GOALS:
+        raise InputError(f"goal = {goal!r} is not one of comfort, power")
+    _check_limits(model, bounce_limit, tyre_limit)
+    ranges = ranges or harmonic_ranges(rig)
+    scores = scores or _Scores(model, rig, ranges, bounce_limit, tyre_limit)
+    best = zoom_search(scores.score(goal), ranges.k_range, ranges.c_range, grid, refinements)
+    if best is None:
+        (k_lo, k_hi), (c_lo, c_hi) = ranges.k_range, ranges.c_range
+        limits = f"bounce-limit = {bounce_limit:g}" + (
+            "" if tyre_limit is None else f" with tyre-limit = {tyre_limit:g}")
+        raise InputError(f"{limits}: no (k, c) in k ∈ [{k_lo:g}, {k_hi:g}] N/m, "
+                         f"c ∈ [{c_lo:g}, {c_hi:g}] N·s/m meets it")
+    return _optimum(model, rig, ranges, *best)
+
+
+def model_local_optimum(model, rig, spring_constant, ranges=None, grid=401) -> LocalOptimum:
+    """Comfort- and power-optimal damping for one spring constant (eqs. 38-39).
+
+    The search of :func:`symsusp.harmonic.optimize.bracketed_minimum` on the band means
+    of the model's body acceleration and harvested power (no limits, as for the rig).
+
+    Returns
+    -------
+    symsusp.harmonic.optimize.LocalOptimum
+    """
+    ranges = ranges or harmonic_ranges(rig)
+    require_positive("spring_constant", spring_constant, "N/m")
+    k = float(spring_constant)
+    band = band_rad(ranges.f_low, ranges.f_high)
+    out = {"k": k}
+    for goal in GOALS:
+        def objective(c, goal=goal):
+            return _objective(model, rig, goal, band,
+                              HM.design_parameters(model, rig, k, c))
+
+        c_best, on_edge = bracketed_minimum(objective, ranges.c_range, grid)
+        p = HM.design_parameters(model, rig, k, c_best)
+        max_lambda = float(HM.band_maximum(model, model.stroke, *band, **p))
+        if goal == "comfort":
+            out.update(comfort_c=c_best, comfort_rms_a=float(objective(c_best)),
+                       comfort_max_lambda=max_lambda, comfort_on_boundary=on_edge)
+        else:
+            out.update(power_c=c_best, power_avg_p=-float(objective(c_best)),
+                       power_max_lambda=max_lambda, power_on_boundary=on_edge)
+    return LocalOptimum(**out)
+
+
+def model_optimize(model, rig, ranges=None, bounce_limit=2.0, k_count=8, tyre_limit=None,
+                   grid=201) -> ModelHarmonicOptimization:
+    """The ``symsusp optimize harmonic --model`` contract.
+
+    Returns
+    -------
+    ModelHarmonicOptimization
+        ``comfort`` and ``power``: the global optima (:func:`model_global_optimum`), each
+        with ``local``: the comfort- and power-optimal c per spring constant
+        (:func:`model_local_optimum`, ``k_count`` values over the k range); plus the
+        ranges and limits used. ``.to_dict()`` gives the CLI's JSON (the keys of the
+        rig's ``optimize harmonic`` and the tyre's).
+    """
+    _check_limits(model, bounce_limit, tyre_limit)
+    ranges = ranges or harmonic_ranges(rig)
+    local = [model_local_optimum(model, rig, k, ranges)
+             for k in harmonic_spring_constants(ranges, k_count)]
+    scores = _Scores(model, rig, ranges, bounce_limit, tyre_limit)
+    goals = {}
+    for goal in GOALS:
+        best = model_global_optimum(model, rig, goal, ranges, bounce_limit, tyre_limit, grid,
+                                    scores=scores)
+        choices = tuple(LocalChoice(
+            k=e.k, c=getattr(e, f"{goal}_c"), comfort_c=e.comfort_c, power_c=e.power_c,
+            rms_a=e.comfort_rms_a if goal == "comfort" else None,
+            avg_p=e.power_avg_p if goal == "power" else None,
+            max_lambda=getattr(e, f"{goal}_max_lambda"),
+            on_boundary=getattr(e, f"{goal}_on_boundary")) for e in local)
+        goals[goal] = ModelGoalOptimum(**{f: getattr(best, f) for f in
+                                          best.__dataclass_fields__}, local=choices)
+    return ModelHarmonicOptimization(
+        comfort=goals["comfort"], power=goals["power"], bounce_limit=float(bounce_limit),
+        k_range=tuple(ranges.k_range), c_range=tuple(ranges.c_range), f_low=ranges.f_low,
+        f_high=ranges.f_high, model=model.name,
+        tyre_deflection_limit=None if tyre_limit is None else float(tyre_limit))
+
+
+__all__ = ["GOALS", "ModelGoalOptimum", "ModelHarmonicOptimization", "ModelHarmonicOptimum",
+           "feasible", "model_global_optimum", "model_local_optimum",
+           "model_optimize"]
