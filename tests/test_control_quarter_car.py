@@ -199,6 +199,10 @@ def test_passive_transmissibility_matches_frequency_response():
     H = np.abs(get_model("quarter-car").frequency_response("body_acceleration", omega, **p))
     np.testing.assert_allclose(resp.transmissibility[0], H / omega**2, rtol=1e-6)  # 4e-8
     assert resp.to_dict()["strategies"] == ["passive"]
+    import matplotlib
+    matplotlib.use("Agg")
+    ax = resp.plot()                     # the 1-DOF FrequencyResponse's Fig. 6.5 axes
+    np.testing.assert_array_equal(ax.lines[0].get_ydata(), resp.transmissibility[0])
 
 
 def test_input_errors():

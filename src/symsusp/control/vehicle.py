@@ -48,7 +48,7 @@ goes below zero.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -56,11 +56,11 @@ from symsusp.control import laws as _laws
 from symsusp.control.engine import _tall_matmul, time_grid
 from symsusp.control.excitations import Harmonic
 from symsusp.control.laws import CLIP, OFF, ON, UNFUNDED, ControlParameters
+from symsusp.control.runs import FrequencyResponse
 from symsusp.control.ledger import (ControlSummary, close_ledger, machine_outputs,
                                     motor_constants, summary_fields)
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
-from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.generated import control as _ctl
 
 VEHICLE_STRATEGIES = _laws.STRATEGIES + ("groundhook-active", "groundhook", "hybrid")
@@ -664,30 +664,12 @@ def simulate_strategies(rig, strategies, excitations, params, time_step=DEFAULT_
 
 
 @dataclass(frozen=True)
-class VehicleFrequencyResponse(Result):
-    """Steady-state body-acceleration transmissibility per strategy and frequency.
-
-    Attributes
-    ----------
-    strategies : tuple of str
-    frequencies : numpy.ndarray, shape (F,)
-        Hz.
-    transmissibility : numpy.ndarray, shape (S, F)
-        RMS(ẍ_s)/RMS(ÿ) over the whole cycles of the last 2 s, 1.
-    rms_transmissibility : numpy.ndarray, shape (S,)
-        RMS of ``transmissibility`` over the frequencies, 1.
-    peak : numpy.ndarray, shape (S, F)
-        Largest |ẍ_s| over the last 2 s, m/s².
-    results : list of VehicleMemberResult
-        Strategy-major (not in ``to_dict()``).
-    """
-
-    strategies: tuple
-    frequencies: np.ndarray
-    transmissibility: np.ndarray
-    rms_transmissibility: np.ndarray
-    peak: np.ndarray
-    results: list = field(default_factory=list, metadata=NOT_IN_DICT)
+class VehicleFrequencyResponse(FrequencyResponse):
+    """Steady-state body-acceleration transmissibility per strategy and frequency: the
+    fields (and ``.plot``) of :class:`symsusp.control.runs.FrequencyResponse`, with the
+    body acceleration ẍ_s for ẍ (RMS(ẍ_s)/RMS(ÿ) over the whole cycles of the last 2 s,
+    1; ``peak`` the largest |ẍ_s| there, m/s²) and ``results`` a strategy-major list of
+    :class:`VehicleMemberResult` (not in ``to_dict()``)."""
 
 
 def _tail_transmissibility(r, span=2.0):
