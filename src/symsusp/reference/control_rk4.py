@@ -8,9 +8,13 @@ makes the local error O(h²) instead of O(h⁵), so the global error is first or
 
 from __future__ import annotations
 
+import time
+from dataclasses import dataclass
+
 import numpy as np
 
 from symsusp.control.laws import law_columns, select_modes
+from symsusp.core.result import Result
 from symsusp.generated import control as _ctl
 
 
@@ -49,3 +53,66 @@ def rk4(rig, laws, excitation, step):
         s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         out[:, n + 1] = s
     return h * np.arange(N + 1), out
+
+
+@dataclass(frozen=True)
+class MethodComparison(Result):
+    """RK4 with the switching law in every stage vs symsusp's exact per-period engine.
+
+    Attributes
+    ----------
+    strategies : tuple of str
+        The laws of the batch.
+    rk4_error : float
+        Worst over the batch of max |z(h) − z(h/2)| / max |z(h/2)| at h = 4e-5 s
+        (dimensionless).
+    rk4_step_cost : float
+        Wall time per RK4 step of the batch at h = 2e-5 s, s.
+    engine_seconds : float
+        Wall time of the engine for the same batch and excitation, s.
+    """
+
+    strategies: tuple
+    rk4_error: float
+    rk4_step_cost: float
+    engine_seconds: float
+
+
+def method_comparison(rig, params, excitation,
+                      strategies=("skyhook-onoff", "rakheja-sankar-onoff", "passive"),
+                      steps=(4e-5, 2e-5)) -> MethodComparison:
+    """Measure RK4's step-halving error and cost against the engine (method choice).
+
+    Parameters
+    ----------
+    rig : symsusp.core.rig.Rig
+        The rig.
+    params : symsusp.control.laws.ControlParameters
+        Control parameters of the laws.
+    excitation : symsusp.control.excitations.SpeedHump
+        The excitation of every member (a short bump).
+    strategies : tuple of str
+        Laws of the batch.
+    steps : (float, float)
+        RK4 step h and h/2, s.
+
+    Returns
+    -------
+    MethodComparison
+    """
+    from symsusp.control import runs
+    from symsusp.control.laws import law_table
+    laws = [law_table(s, params) for s in strategies]
+    coarse, fine = steps
+    rk = {}
+    for h in steps:
+        t0 = time.perf_counter()
+        _, states = rk4(rig, laws, excitation, h)
+        rk[h] = (states[:, ::int(round(coarse / h)), 0], time.perf_counter() - t0,
+                 states.shape[1] - 1)
+    err = np.abs(rk[coarse][0] - rk[fine][0]).max(axis=1) / np.abs(rk[fine][0]).max(axis=1)
+    t0 = time.perf_counter()
+    runs.simulate_strategies(rig, strategies, [excitation], params)
+    return MethodComparison(strategies=tuple(strategies), rk4_error=float(err.max()),
+                            rk4_step_cost=rk[fine][1] / rk[fine][2],
+                            engine_seconds=time.perf_counter() - t0)

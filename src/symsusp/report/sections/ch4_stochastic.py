@@ -15,11 +15,10 @@ import numpy as np
 from symsusp.roads import iso8608 as road_mod
 from symsusp.stochastic import analysis as st
 from symsusp.plotting import stochastic as charts
-from symsusp.generated import stochastic as gen
 from symsusp.core.output import progress
 from symsusp.reference import stochastic as ref
+from symsusp.reference.errata.stochastic import stochastic_errata
 from symsusp.report.sections import Check, Erratum, Figure, Section, Table
-from symsusp.stochastic.simulate import state_space
 
 #: Thesis Table 4.2 (experimental): RMS of absolute acceleration (m/s²) and average
 #: generated power (W) at the comfort and power optima, Highway I and City.
@@ -29,68 +28,6 @@ THESIS_TABLE_4_2 = {("highway-1", "comfort"): (7.0889, 0.4496),
                     ("city", "power"): (10.3372, 14.5139)}
 #: Thesis Sec. 4.3.2: electrical damping range of the experiments, N·s/m (640 Ω … 5 Ω).
 THESIS_DAMPING_RANGE = (70.2, 3042.5)
-
-
-# -- printed thesis equations, transcribed only to compare with the derivation ---------
-
-def _printed_coefficients(rig, road, k, c):
-    """Eq. 55 (A_0…A_5, B_1…B_4) and eq. 66 (C_0…C_3, D_2) as printed."""
-    wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
-    meq, ceq, mi = rig.sprung_mass + rig.inertance, rig.inherent_damping + c, rig.inertance
-    A = [1892 * wc * k, 1892 * wc * ceq + (82.17 * wc + 1892) * k,
-         1892 * wc * meq + (82.17 * wc + 1892) * ceq + (wc + 82.17) * k,
-         (82.17 * wc + 1892) * meq + (wc + 82.17) * ceq + k, (wc + 82.17) * meq + ceq, meq]
-    B = [0 * k, 546.1 * k, 546.1 * ceq + 86.51 * k, 546.1 * mi + 86.51 * ceq, 86.51 * mi]
-    C = [wc * k, wc * ceq + k, wc * meq + ceq, meq]
-    return wc, A, B, C, rig.sprung_mass
-
-
-def _printed_eq56(rig, road, k, c):
-    wc, A, B, _, _ = _printed_coefficients(rig, road, k, c)
-    A0, A1, A2, A3, A4, A5 = A
-    _, B1, B2, B3, B4 = B
-    g0 = road.roughness * 0.01
-    num = (A0 * B4**2 * (A0 * A3**2 + A1**2 * A4 - A0 * A1 * A5 - A1 * A2 * A3)
-           + A0 * A5 * (2 * B2 * B4 - B3**2) * (A1 * A2 - A0 * A3)
-           + A0 * A5 * (-2 * B1 * B3 + B2**2) * (A0 * A5 - A1 * A4)
-           + A0 * A5 * (-B1**2) * (A3 * A4 - A2 * A5))
-    den = A0 * A5 * (A0**2 * A5**2 - 2 * A0 * A1 * A4 * A5 - A0 * A2 * A3 * A5
-                     + A1 * A2**2 * A5 + A1**2 * A4**2 + A0 * A3**2 * A4 - A1 * A2 * A3 * A4)
-    return math.pi * g0 * road.speed * wc**2 * num / den
-
-
-def _printed_eq65_67(rig, road, k, c):
-    wc, _, _, C, D2 = _printed_coefficients(rig, road, k, c)
-    C0, C1, C2, C3 = C
-    g0 = road.roughness * 0.01
-    e_v2 = math.pi * g0 * road.speed * wc**2 * (-C0 * C1 * D2**2) / (C0 * C3 * (C0 * C3 - C1 * C2))
-    tau_c2 = c**2 / rig.maximum_damping          # c² d² η_b² R_int / (k_e k_t k_g² η_g²)
-    e_p = (math.pi * g0 * road.speed * wc**2 * C0 * C1 * D2**2 * (tau_c2 - c)
-           / (C0 * C3 * (C0 * C3 - C1 * C2)))
-    return e_v2, e_p
-
-
-def _printed_eq70(rig, road, k, tau):
-    """Eq. 70-71 as printed, with τ given (complex arithmetic)."""
-    wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
-    meq, cf = rig.sprung_mass + rig.inertance, rig.inherent_damping
-    g = wc**2 * meq + wc * cf + k
-    alpha = wc**2 * tau
-    beta = 2 * wc * tau * (wc**2 * meq + 2 * wc * cf + k)
-    gamma = g * (4 * wc * cf * tau - wc + k * tau) + wc * (wc * cf**2 * tau + cf * k * tau + k)
-    delta = -2 * cf * g * (wc - wc * cf * tau - k * tau)
-    phi = -cf * g * (wc * cf + k)
-    r1 = gamma**2 - 3 * beta * delta + 12 * alpha * phi
-    r2 = (2 * gamma**3 - 9 * beta * gamma * delta + 27 * beta**2 * phi + 27 * alpha * delta**2
-          - 72 * alpha * gamma * phi)
-    r3 = (8 * alpha * gamma - 3 * beta**2) / (8 * alpha**2)
-    r4 = (beta**3 - 4 * alpha * beta * gamma + 8 * alpha**2 * delta) / (8 * alpha**3)
-    r5 = ((r2 + np.sqrt(complex(r2**2 - 4 * r1**3))) / 2) ** (1 / 3)
-    r6 = 0.5 * np.sqrt(-2 / 3 * r3 + (r5 + r1 / r5) / (3 * alpha))
-    c_opt = -beta / (4 * alpha) - r6 + 0.5 * np.sqrt(-4 * r6**2 - 2 * r3 + r4 / r6)
-    # the same Ferrari root with the other sign of ρ6 (another branch of the cube root ρ5)
-    c_alt = -beta / (4 * alpha) + r6 + 0.5 * np.sqrt(-4 * r6**2 - 2 * r3 - r4 / r6)
-    return c_opt, (alpha, beta, gamma, delta, phi), c_alt
 
 
 # -- figures and tables --------------------------------------------------------------
@@ -176,19 +113,7 @@ def _table_4_2(rig, optima, responses):
 
 def _errata(rig, rng):
     errata = []
-    road = st.situation("city").road()
-    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, 20)
-    c = np.exp(rng.uniform(np.log(50.0), np.log(3000.0), 20))
-    m = st.metrics(rig, road, k, c)
-
-    # eqs. 46, 51, 63, 72: normalisation
-    g0 = road.roughness * 0.01
-    fs, T = 200.0, 600.0
-    thesis_v = math.sqrt(2 * math.pi * g0 * road.speed * fs) * \
-        np.random.default_rng(1).standard_normal(int(T * fs))
-    f, p = road_mod.welch_psd(thesis_v, fs)
-    band = (f > 1) & (f < 50)
-    ratio = float(np.mean(p[band]) / (4 * math.pi**2 * g0 * road.speed))
+    e = stochastic_errata(rig, rng)
     errata.append(Erratum(
         "46, 51, 63, 72", "differs",
         r"$E[a^2] = \frac{1}{2\pi}\int_{-\infty}^{\infty} S_{aa}\,d\omega$ with "
@@ -198,93 +123,51 @@ def _errata(rig, rng):
         r"variance), so $E[a^2] = \int_0^\infty S_{aa}\,d\omega = \frac12\int_{-\infty}^{\infty}$, "
         r"$\pi$ times the printed value; the generator needs $\pi\sqrt{2G_0V}$ instead of "
         r"$\sqrt{2\pi G_0V}$",
-        f"Welch PSD of √(2πG0V)·(unit white noise), City, 600 s: {ratio:.4f} of the ISO "
-        f"one-sided target 4π²G0V (1/π = {1 / math.pi:.4f}). symsusp's closed forms use the ISO "
-        "normalisation and agree with a Lyapunov solve and the time-domain simulation on an "
-        "ISO-scaled road (checks below)."))
+        f"Welch PSD of √(2πG0V)·(unit white noise), City, 600 s: "
+        f"{e.generator_psd_ratio:.4f} of the ISO one-sided target 4π²G0V "
+        f"(1/π = {1 / math.pi:.4f}). symsusp's closed forms use the ISO normalisation and "
+        "agree with a Lyapunov solve and the time-domain simulation on an ISO-scaled road "
+        "(checks below)."))
 
-    # eqs. 48 and 61
-    A, B, C, D = state_space(rig, 25220.0, 500.0, road.speed, road.footprint)
-    w = rng.uniform(1, 300, 10)
-    meq, ceq, mi, mm = rig.sprung_mass + rig.inertance, rig.inherent_damping + 500.0, \
-        rig.inertance, rig.sprung_mass
-    err48 = err61 = 0.0
-    wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
-    for wi in w:
-        s = 1j * wi
-        G = (C @ np.linalg.solve(s * np.eye(A.shape[0]) - A, B) + D)[:, 0]
-        tire = wc / (s + wc)
-        Ha = (mi * s**4 + ceq * s**3 + 25220.0 * s**2) / (meq * s**2 + ceq * s + 25220.0)
-        Hv = -mm * s**3 / (meq * s**2 + ceq * s + 25220.0)
-        err48 = max(err48, abs(G[3] / (Ha / s * tire) - 1))
-        err61 = max(err61, abs(G[1] / (Hv / s * tire) - 1))
     errata.append(Erratum("48", "agrees", r"$H_a = \frac{m' s^4 + (c_f+c)s^3 + ks^2}"
                           r"{m_{eq}s^2 + (c_f+c)s + k}$", "same (Laplace transform of eq. 42)",
                           f"against the state-space model of the rig at 10 frequencies: "
-                          f"max rel. diff. {err48:.1e}"))
+                          f"max rel. diff. {e.transfer_acceleration:.1e}"))
     errata.append(Erratum("61", "agrees", r"$H_v = \frac{-m s^3}{m_{eq}s^2 + (c_f+c)s + k}$",
                           "same (Laplace transform of eq. 43)",
-                          f"state-space model, 10 frequencies: max rel. diff. {err61:.1e}"))
+                          f"state-space model, 10 frequencies: max rel. diff. "
+                          f"{e.transfer_stroke_velocity:.1e}"))
 
-    # eq. 55 coefficients and eq. 56
-    co = gen.acceleration_spectrum_coefficients(spring_constant=k, electrical_damping=c,
-                                                sprung_mass=rig.sprung_mass,
-                                                inherent_damping=rig.inherent_damping,
-                                                inertance=rig.inertance, speed=road.speed,
-                                                footprint=road.footprint)
-    wc, Ap, Bp, Cp, D2 = _printed_coefficients(rig, road, k, c)
-    worst55 = 0.0
-    for i in range(6):
-        worst55 = max(worst55, np.max(np.abs(co[i] / (Ap[i] / Ap[5]) - 1)))
-    for i in range(1, 5):
-        worst55 = max(worst55, np.max(np.abs(co[6 + i] / (wc * Bp[i] / Ap[5]) - 1)))
     errata.append(Erratum(
         "54-55", "agrees", "A_0…A_5, B_1…B_4 as printed (with ω_c² factored out of S_aa)",
         "same rational function (generated acceleration_spectrum_coefficients, monic)",
-        f"20 random (k, c), City: max rel. diff. of A_i/A_5 and ω_c B_i/A_5: {worst55:.1e}; "
+        f"20 random (k, c), City: max rel. diff. of A_i/A_5 and ω_c B_i/A_5: {e.coefficients:.1e}; "
         f"derivation constant ACCELERATION_COEFFICIENTS_AGREE_WITH_EQ55 = "
-        f"{gen.ACCELERATION_COEFFICIENTS_AGREE_WITH_EQ55}"))
-    printed56 = np.array([_printed_eq56(rig, road, ki, ci) for ki, ci in zip(k, c)])
-    dev56 = np.abs(printed56 / (m["E_a2"] * st.THESIS_NORMALISATION) - 1)
+        f"{e.derivation_agrees_with_eq55}"))
     errata.append(Erratum(
-        "56", "agrees" if dev56.max() < 1e-9 else "differs",
+        "56", "agrees" if e.acceleration_variance < 1e-9 else "differs",
         "E[a²] = πG0Vω_c² {A_0B_4²(…) + A_0A_5(2B_2B_4 − B_3²)(…) + …}/{A_0A_5(…)}",
         "I_5 of the derived spectral integral (generated spectral_integral_5) with the "
         "coefficients of eq. 55",
         f"printed eq. 56 / (symsusp E[a²] ÷ π), 20 random (k, c): max |ratio − 1| = "
-        f"{dev56.max():.2e} (the printed form is the thesis normalisation; the factor π is "
-        "the erratum above)"))
-    pv, pp = zip(*[_printed_eq65_67(rig, road, ki, ci) for ki, ci in zip(k, c)])
-    dev65 = np.abs(np.array(pv) / (m["E_zdot2"] * st.THESIS_NORMALISATION) - 1)
-    dev67 = np.abs(np.array(pp) / (m["E_P"] * st.THESIS_NORMALISATION) - 1)
-    errata.append(Erratum("65-66", "agrees" if dev65.max() < 1e-9 else "differs",
+        f"{e.acceleration_variance:.2e} (the printed form is the thesis normalisation; the "
+        "factor π is the erratum above)"))
+    errata.append(Erratum("65-66", "agrees" if e.stroke_velocity_variance < 1e-9 else "differs",
                           (r"$E[\dot z^2] = \pi G_0V\omega_c^2(-C_0C_1D_2^2)"
                            r"/(C_0C_3(C_0C_3 - C_1C_2))$"),
                           r"$\pi G_0 V\omega_c^2 m^2(\omega_c c_{eq} + k)/(m_{eq}c_{eq}"
                           r"(\omega_c^2 m_{eq} + \omega_c c_{eq} + k))$ × π (ISO)",
-                          f"printed / (symsusp ÷ π): max |ratio − 1| = {dev65.max():.2e}"))
+                          f"printed / (symsusp ÷ π): max |ratio − 1| = "
+                          f"{e.stroke_velocity_variance:.2e}"))
     errata.append(Erratum(
-        "59-60, 67", "agrees" if dev67.max() < 1e-9 else "differs",
+        "59-60, 67", "agrees" if e.power < 1e-9 else "differs",
         r"$E_P = \pi G_0V\omega_c^2 C_0C_1D_2^2(\tau c^2 - c)/(C_0C_3(C_0C_3 - C_1C_2))$",
         r"$E_P = c_h E[\dot z^2]$, $c_h = (k_e/k_t)\,c(1 - c/c_{max})$ (damper derivation); "
         "both printed factors are negative, so the sign is right; the printed "
         r"$c - c^2d^2\eta_b^2R_{int}/(k_ek_tk_g^2\eta_g^2)$ assumes $k_e = k_t$",
         f"printed eq. 67 / (symsusp E_P ÷ π), k_e = k_t (Table 2.1): max |ratio − 1| = "
-        f"{dev67.max():.2e}"))
+        f"{e.power:.2e}"))
 
-    # eqs. 70-71
-    ks = np.linspace(rig.spring_constant_low, rig.spring_constant_high, 8)
-    ours = st.power_optimal_damping(rig, road, ks)
-    printed = np.array([_printed_eq70(rig, road, kk, 1 / rig.maximum_damping)[0] for kk in ks])
-    # does the printed quartic have our root?
-    quartic_res = []
-    for kk, co_ in zip(ks, ours):
-        _, (a4, a3, a2, a1, a0), _ = _printed_eq70(rig, road, kk, 1 / rig.maximum_damping)
-        scale = max(abs(a4 * co_**4), abs(a3 * co_**3), abs(a2 * co_**2), abs(a1 * co_), abs(a0))
-        quartic_res.append(abs(a4 * co_**4 + a3 * co_**3 + a2 * co_**2 + a1 * co_ + a0) / scale)
-    alt = np.array([_printed_eq70(rig, road, kk, 1 / rig.maximum_damping)[2] for kk in ks])
-    printed_real = np.where(np.abs(printed.imag) < 1e-6 * np.abs(printed), printed.real, np.nan)
-    rel_alt = np.max(np.abs(alt / ours - 1))
     errata.append(Erratum(
         "70-71", "differs",
         r"$c_{opt} = -\beta/(4\alpha) - \rho_6 "
@@ -296,13 +179,14 @@ def _errata(rig, rng):
         r"power_optimum_polynomial) by Ferrari's method and keeps the real root in "
         r"$(0, c_{max})$ where the sign goes + → −",
         f"City, 8 springs k_low…k_high: the quartic of eq. 71 (α…φ, τ = 1/c_max) is right: "
-        f"its residual at symsusp's c_opt is ≤ {max(quartic_res):.1e} of its largest term. "
+        f"its residual at symsusp's c_opt is ≤ {e.quartic_residual:.1e} of its largest term. "
         f"Eq. 70 with the principal cube root ρ5 gives "
-        f"{sum(~np.isfinite(printed_real))} complex value(s) out of {ks.size} "
-        f"(e.g. {printed[0].real:.1f}{printed[0].imag:+.1f}i N·s/m vs symsusp {ours[0]:.1f}); "
+        f"{e.printed_complex} complex value(s) out of {e.spring_constants.size} "
+        f"(e.g. {e.printed_optimum_real[0]:.1f}{e.printed_optimum_imag[0]:+.1f}i N·s/m vs "
+        f"symsusp {e.power_optimum[0]:.1f}); "
         f"with ρ6 → −ρ6 (c = −β/4α + ρ6 + ½√(−4ρ6² − 2ρ3 − ρ4/ρ6), i.e. another cube-root "
-        f"branch) it gives symsusp's root to {rel_alt:.1e}; symsusp c_opt = "
-        f"{', '.join(f'{x:.1f}' for x in ours)} N·s/m; "
+        f"branch) it gives symsusp's root to {e.alternate_branch:.1e}; symsusp c_opt = "
+        f"{', '.join(f'{x:.1f}' for x in e.power_optimum)} N·s/m; "
         "the thesis' τ with c² is a typo"))
     return errata
 

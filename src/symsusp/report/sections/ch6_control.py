@@ -12,6 +12,8 @@ from symsusp.control.laws import STRATEGIES
 from symsusp.control.excitations import Chirp, SpeedHump
 from symsusp.core.output import progress
 from symsusp.reference import control_ivp
+from symsusp.reference.control_rk4 import method_comparison
+from symsusp.reference.errata import control as evidence
 from symsusp.report.sections import (Check, Erratum, Figure, Section, Table, is_thesis_rig,
                                      not_applicable)
 
@@ -34,72 +36,8 @@ def _ratio_text(value) -> str:
     return "—" if not np.isfinite(value) else f"{value:.3f}"
 
 
-def _run_laws(rig, laws, excitations, time_step=1e-3):
-    """Post-processed members of one batched run of explicit law tables."""
-    from symsusp.control.engine import integrate
-    traj = integrate(rig, laws, excitations, time_step=time_step)
-    return C.post_process(rig, traj)
-
-
-def _active_off_law(params):
-    """Eq. 182 read with the full skyhook force c_sky ẋ where ẋ(ẋ-ẏ) < 0 (not the default)."""
-    import dataclasses
-    from symsusp.control.laws import OFF, UNFUNDED, law_table
-    base = law_table("modified-skyhook", params)
-    gains = base.gains.copy()
-    gains[OFF] = gains[UNFUNDED] = (0.0, params.skyhook_damping, params.skyhook_damping)
-    return dataclasses.replace(base, gains=gains, strategy="modified-skyhook (c_sky ẋ)")
-
-
-def _averaged_transmissibility(result, tail=2.0, window=1e-3):
-    """RMS of the window-averaged ẍ over the last ``tail`` s / RMS(ÿ) (harmonic input)."""
-    tm, acc = C.window_averaged_acceleration(result, window)
-    e = result.excitation
-    sel = tm >= result.times[-1] - tail
-    return float(np.sqrt(np.mean(acc[sel] ** 2))
-                 / (e.amplitude * (2 * math.pi * e.frequency) ** 2 / math.sqrt(2)))
-
-
-def _modified_skyhook_readings(rig, params, bump, fine, by, f_n):
-    """Computed evidence on the modified skyhook's bump Point 2 and its low band."""
-    from symsusp.control.laws import law_table
-    from symsusp.control.excitations import Harmonic
-    out = {}
-    msk = "modified-skyhook"
-    avg = lambda r: np.array(C.averaged_bump_peaks(r))  # noqa: E731
-    out["p_avg"] = C.percent_change(avg(fine[msk]), avg(fine["passive"]))
-    finest = {r.strategy: r for r in C.simulate_strategies(rig, ("passive", msk), [bump],
-                                                           params, time_step=1e-5)}
-    out["p_avg_100k"] = C.percent_change(avg(finest[msk]), avg(finest["passive"]))
-    short = lambda r: np.array(C.averaged_bump_peaks(r, 2e-4))  # noqa: E731
-    out["p_avg_short"] = C.percent_change(short(finest[msk]), short(finest["passive"]))
-    passive = np.array(C.bump_peaks(by["passive"]))
-    variant = _run_laws(rig, [_active_off_law(params)], [bump])[0]
-    out["p_variant"] = C.percent_change(C.bump_peaks(variant), passive)
-    out["p_active"] = C.percent_change(C.bump_peaks(by["skyhook-active"]), passive)
-    tiny = 1e-15     # kg·m²: the rig needs positive inertias; m' ≈ 1e-9 kg
-    rig0 = rig.replace(motor_inertia=tiny, gearhead_inertia=tiny, screw_inertia=tiny)
-    p0 = C.control_parameters(rig0)
-    r0 = {r.strategy: r for r in C.simulate_strategies(rig0, ("passive", msk), [bump], p0)}
-    out["p_no_inertance"] = C.percent_change(C.bump_peaks(r0[msk]),
-                                             C.bump_peaks(r0["passive"]))
-    out["passive_no_inertance"] = C.bump_peaks(r0["passive"])
-    # low band at a 10 kHz controller, chatter averaged over 1 ms (continuous-time limit)
-    freqs = [float(f) for f in C.THESIS_FREQUENCIES if f < f_n]
-    excs = [Harmonic(frequency=f, amplitude=0.02, duration=6.0) for f in freqs]
-    laws = [law_table("passive", params), law_table(msk, params), _active_off_law(params)]
-    members = [(law, e) for law in laws for e in excs]
-    res = _run_laws(rig, [m[0] for m in members], [m[1] for m in members], time_step=1e-4)
-    tr = np.array([_averaged_transmissibility(r) for r in res]).reshape(3, len(freqs))
-    out["low_freqs"] = freqs
-    out["low_ratio"] = tr[1] / tr[0]
-    out["low_ratio_variant"] = tr[2] / tr[0]
-    return out
-
-
 def build(outdir, rig, quiet=False) -> Section:
     """Figs. 6.3-6.6, 6.9-6.11, the bump percentages, the energy ledger and checks."""
-    from symsusp.generated import control as gen
     progress("ch6: control strategies (bump, frequency response, chirp)", quiet)
     params = C.control_parameters(rig)
     bump = SpeedHump()
@@ -128,7 +66,7 @@ def build(outdir, rig, quiet=False) -> Section:
     thesis_rig = is_thesis_rig(rig)
     if thesis_rig:
         progress("ch6: readings of eq. 182 (variants, 10 kHz, averaged acceleration)", quiet)
-        ev = _modified_skyhook_readings(rig, params, bump, fine, by, f_n)
+        ev = evidence.modified_skyhook_readings(rig, params, bump, fine, by, f_n)
     else:
         ev = None
         notices.append(not_applicable(
@@ -166,18 +104,18 @@ def build(outdir, rig, quiet=False) -> Section:
              "controller latency; (ii) the modified skyhook switches between +c_sky ż and "
              "-c_sky ż every period on the trough (a sampled sliding mode on ẋ = 0, "
              f"visible in Fig. 6.4): its Point 2 is {msk_fine[1]:+.1f} % at 10 kHz, and "
-             f"{ev['p_avg'][1]:+.1f} % (Point 1 {ev['p_avg'][0]:+.1f} %) with ẍ averaged "
-             f"over 1 ms ({ev['p_avg_100k'][1]:+.1f} % at 100 kHz: converged; "
-             f"{ev['p_avg_short'][1]:+.1f} % averaged over 0.2 ms), which "
+             f"{ev.averaged[1]:+.1f} % (Point 1 {ev.averaged[0]:+.1f} %) with ẍ averaged "
+             f"over 1 ms ({ev.averaged_100k[1]:+.1f} % at 100 kHz: converged; "
+             f"{ev.averaged_short[1]:+.1f} % averaged over 0.2 ms), which "
              "removes the chatter and approximates a continuous-time (sliding, Filippov) "
              "controller - closer to, but not, the thesis' -56.8 %. The other "
              "readings do not reproduce it either: c_min = 0 and c_max = c_sky = c(40 Ω) as "
              "the thesis states (6.1.5); with the full skyhook force c_sky ẋ where "
              "ẋ(ẋ-ẏ) < 0 (the text's 'active Skyhook control') Point 2 is "
-             f"{ev['p_variant'][1]:+.1f} %; without the inertance (m' → 0) the passive "
-             f"peaks become {', '.join(f'{v:.1f}' for v in ev['passive_no_inertance'])} "
-             f"m/s² and Point 2 {ev['p_no_inertance'][1]:+.1f} %; even the fully active "
-             f"skyhook (eq. 174, same c_sky) reaches only {ev['p_active'][1]:+.1f} %. "
+             f"{ev.full_skyhook_force[1]:+.1f} %; without the inertance (m' → 0) the passive "
+             f"peaks become {', '.join(f'{v:.1f}' for v in ev.passive_no_inertance)} "
+             f"m/s² and Point 2 {ev.no_inertance[1]:+.1f} %; even the fully active "
+             f"skyhook (eq. 174, same c_sky) reaches only {ev.active[1]:+.1f} %. "
              "Thesis ambiguous: it gives neither its solver nor its controller rate, nor how "
              "it read a point on a chattering curve; (iii) the thesis reads the values off "
              "its own curves."))
@@ -228,10 +166,10 @@ def build(outdir, rig, quiet=False) -> Section:
              f"{', '.join(f'{f:g}' for f in mod_worse) or 'no'} Hz. Not reproduced, and not "
              "a controller artefact: with a 10 kHz controller and ẍ averaged over 1 ms "
              "(continuous-time limit) its ratio to passive at "
-             f"{', '.join(f'{f:g}' for f in ev['low_freqs'])} Hz is "
-             f"{', '.join(f'{v:.3f}' for v in ev['low_ratio'])}; reading eq. 182's "
+             f"{', '.join(f'{f:g}' for f in ev.low_frequencies)} Hz is "
+             f"{', '.join(f'{v:.3f}' for v in ev.low_ratio)}; reading eq. 182's "
              "negative branch as the full skyhook force c_sky ẋ gives "
-             f"{', '.join(f'{v:.3f}' for v in ev['low_ratio_variant'])}. Below f_n the "
+             f"{', '.join(f'{v:.3f}' for v in ev.low_ratio_full_skyhook_force)}. Below f_n the "
              "stroke velocity is small (the mass follows the base), so the law's force "
              "c_sky|ż| sgn(ẋ) cannot supply the skyhook force c_sky ẋ; only the fully active "
              "skyhook (eq. 174) is below passive over the whole band, as the thesis "
@@ -255,9 +193,7 @@ def build(outdir, rig, quiet=False) -> Section:
     figures += [f69, f610, f611]
 
     ledger_rows = []
-    worst_ledger = 0.0
-    for r in chirp_res + bump_res:
-        worst_ledger = max(worst_ledger, r.ledger["balance_error"], r.ledger["store_error"])
+    worst_ledger = evidence.ledger_closure_error(chirp_res + bump_res)
     for r in chirp_res:
         L = r.ledger
         ledger_rows.append([r.strategy, f"{L['work_input']:.1f}", f"{L['harvested']:.1f}",
@@ -298,33 +234,18 @@ def build(outdir, rig, quiet=False) -> Section:
 
     # -- method choice (measured) -----------------------------------------------------------
     progress("ch6: RK4 alternative (measured, for the method choice)", quiet)
-    import time as _time
-    from symsusp.control.laws import law_table
-    from symsusp.reference.control_rk4 import rk4
-    rk_strats = ("skyhook-onoff", "rakheja-sankar-onoff", "passive")
-    rk_laws = [law_table(s, params) for s in rk_strats]
-    short = SpeedHump(duration=0.3)
-    rk = {}
-    for h_rk in (4e-5, 2e-5):
-        t0 = _time.perf_counter()
-        _, st = rk4(rig, rk_laws, short, h_rk)
-        rk[h_rk] = (st[:, ::int(round(4e-5 / h_rk)), 0], _time.perf_counter() - t0,
-                    st.shape[1] - 1)
-    rk_err = np.abs(rk[4e-5][0] - rk[2e-5][0]).max(axis=1) / np.abs(rk[2e-5][0]).max(axis=1)
-    us_step = 1e6 * rk[2e-5][1] / rk[2e-5][2]
-    t0 = _time.perf_counter()
-    C.simulate_strategies(rig, rk_strats, [short], params)
-    t_engine = _time.perf_counter() - t0
+    method = method_comparison(rig, params, SpeedHump(duration=0.3))
+    us_step = 1e6 * method.rk4_step_cost
     tables.append(Table(
         "Integration method (measured at build time)", thesis="",
         columns=["method", "step (s)", "error", "cost", "70 s chirp, 3 strategies"],
         rows=[["RK4, law re-selected in every stage (continuous-time law)", "4e-5",
-               f"{rk_err.max():.1e} (vs h/2, max |z| relative)",
+               f"{method.rk4_error:.1e} (vs h/2, max |z| relative)",
                f"{us_step:.0f} µs per step (batch of 3)",
                f"≈ {us_step * 1e-6 * 70 / 2e-5:.0f} s at 2e-5 s"],
               ["symsusp: exact per-period propagation, 1 kHz sampled law", "1e-3",
                f"{worst_engine:.1e} (vs per-period solve_ivp)",
-               f"{1e3 * t_engine:.0f} ms for the 0.3 s bump", "see bench/control.py"]],
+               f"{1e3 * method.engine_seconds:.0f} ms for the 0.3 s bump", "see bench/control.py"]],
         note="A switch (or the hump's ÿ jump) inside an RK4 step makes its local error "
              "O(h²), so RK4 converges only to first order here (the error falls about "
              "linearly with h); reaching 1e-4 needs h ≈ 1e-5 s, i.e. 100 RK4 steps (400 "
@@ -333,20 +254,13 @@ def build(outdir, rig, quiet=False) -> Section:
              "accuracy choice."))
 
     # -- errata ------------------------------------------------------------------------------
-    neg = sp.modes == 1
-    zd0 = sp.stroke_velocity[:-1][neg]
-    cs = params.skyhook_damping
-    el = rig.call(gen.electrical_power, damper_force=-cs * zd0, stroke_velocity=zd0)
-    draw = float(np.sum(-el.terminal_power))
-    p_d = float(np.sum(cs * zd0**2))
-    t_b = bump.crossing_time
-    y_print = 0.05 * np.sin(10 * np.pi * np.linspace(0, t_b, 11))**2
-    y_ours = bump.evaluate(np.linspace(0, t_b, 11))[0]
+    draw_ratio = evidence.battery_draw_ratio(rig, params, sp)
+    hump = evidence.bump_profile_erratum(bump)
     errata = [
         Erratum("185", "agrees", r"y = 0.05\,[\sin(10\pi t)]^2",
                 r"y = h\sin^2(\pi V t/w),\ 0 \le t \le w/V (0 elsewhere)",
-                f"350 mm, 50 mm, 12.6 km/h give πV/w = {math.pi * bump.speed / bump.width:.6f}"
-                f" rad/s = 10π; max difference on the hump {np.abs(y_print - y_ours).max():.1e}"
+                f"350 mm, 50 mm, 12.6 km/h give πV/w = {hump.angular_rate:.6f}"
+                f" rad/s = 10π; max difference on the hump {hump.worst_difference:.1e}"
                 " m. The printed form omits that y = 0 after t = w/V = 0.1 s."),
         Erratum("183", "agrees",
                 r"R_{load} = k_e k_t k_g^2\eta_g^2/(c_{sky} d^2\eta_b^2) - R_{int}",
@@ -362,7 +276,7 @@ def build(outdir, rig, quiet=False) -> Section:
         Erratum("189", "differs", r"P_d = -c_{sky}(\dot x - \dot y)^2",
                 r"battery draw = c_{sky}\dot z^2 k_e/k_t + I^2 R_{int} (I = c_{sky}\dot z/K_F)",
                 f"P_d is the mechanical power only; on the 70 s chirp the battery pays "
-                f"{draw / p_d:.3f}× |P_d| at the negative-force decisions (the R_int loss). "
+                f"{draw_ratio:.3f}× |P_d| at the negative-force decisions (the R_int loss). "
                 "symsusp decides with the exact energy of the coming period."),
         Erratum("180", "agrees", r"F_d = -k(x-y)\ \text{if}\ (x-y)(\dot x-\dot y) \le 0",
                 r"F_d = -kz cancels the spring force (F_d enters as "
