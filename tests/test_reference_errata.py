@@ -148,3 +148,44 @@ def test_averaged_transmissibility_is_the_filtered_closed_form():
     law = control.active_off_law(params)
     assert law.strategy.startswith("modified-skyhook") and law.gains.shape == \
         law_table("modified-skyhook", params).gains.shape
+
+
+@pytest.fixture(scope="module")
+def piecewise_rig():
+    from symsusp.nonlinear import piecewise as P
+    return P.PiecewiseRig(DEFAULT_RIG)
+
+
+def test_printed_piecewise_spring_is_off_by_the_second_spring(piecewise_rig):
+    """Eq. 130's third branch at −x_d/2 adds k2 x_d/2; eq. 134's g1 adds k2 Δ/(2 m_eq)
+    inside the gap and jumps by k2 Δ/m_eq at z = Δ."""
+    from symsusp.reference.errata import nonlinear
+    pr = piecewise_rig
+    e = nonlinear.piecewise_printed_forms(pr, clearance=0.004)
+    k2, m_eq = pr.second_stiffness, pr.equivalent_mass
+    assert e.force_printed - e.force_derived == pytest.approx(k2 * 0.004 / 2, rel=1e-12)
+    assert e.restoring_printed - e.restoring_derived == pytest.approx(k2 * pr.gap / (2 * m_eq),
+                                                                      rel=1e-12)
+    assert e.restoring_jump == pytest.approx(k2 * pr.gap / m_eq, rel=1e-12)
+    assert e.restoring_derived == pytest.approx(1.4047897446569892, rel=1e-12)
+
+
+def test_printed_phase_loses_the_quadrant(piecewise_rig):
+    """Eq. 163's arctangent is the derived phase shifted by π where cos β < 0; the derived
+    phase is the harmonic-balance one to the averaging method's accuracy."""
+    from symsusp.reference.errata import nonlinear
+    e = nonlinear.phase_163_erratum(piecewise_rig)
+    assert e is not None
+    assert e.printed - e.derived == pytest.approx(np.pi, abs=1e-9)
+    assert abs(e.derived - e.harmonic_balance) < 1e-2
+    assert e.frequency == pytest.approx(9.2, abs=1e-12)
+    assert e.harmonic_balance == pytest.approx(-1.6324701477607702, rel=1e-6)
+
+
+def test_spring_harvests_at_least_the_inductor():
+    from symsusp.reference.errata import nonlinear
+    order = nonlinear.spring_inductor_order(DEFAULT_RIG)
+    assert len(order.comparisons) == len(nonlinear.POWER_CASES)
+    assert order.worst_order == 0.0
+    assert all(r.spring >= r.inductor for r in order.comparisons)
+    assert order.comparisons[0].spring == pytest.approx(0.7386040220948822, rel=1e-8)

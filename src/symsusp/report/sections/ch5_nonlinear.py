@@ -21,6 +21,7 @@ from symsusp.nonlinear import sensitivity
 from symsusp.core.output import progress
 from symsusp.reference import duffing as RD
 from symsusp.reference import piecewise as RP
+from symsusp.reference.errata import nonlinear as evidence
 from symsusp.report.sections import (Check, Erratum, Figure, Section, Table, is_thesis_rig,
                                      not_applicable)
 
@@ -36,15 +37,11 @@ def _fig(outdir, name, caption, thesis, draw, *args):
 
 
 def _power_cases(rig):
-    rows = []
-    worst_order = -np.inf
-    for alpha, Y, f in ((0.05, 0.004, 4.0), (0.3, 0.004, 4.5), (1.0, 0.006, 5.0),
-                        (0.3, 0.002, 3.0)):
-        r = D.power_comparison(rig, alpha, 490.0, Y, f)
-        rows.append([alpha, Y * 1e3, f, r.k_N, r.amplitude * 1e3, r.spring, r.inductor,
-                     r.spring_formula, r.inductor_formula])
-        worst_order = max(worst_order, (r.inductor - r.spring) / r.spring)
-    return rows, RD.average_power_formula_error(rig), max(worst_order, 0.0)
+    order = evidence.spring_inductor_order(rig)
+    rows = [[alpha, Y * 1e3, f, r.k_N, r.amplitude * 1e3, r.spring, r.inductor,
+             r.spring_formula, r.inductor_formula]
+            for (alpha, Y, f), r in zip(evidence.POWER_CASES, order.comparisons)]
+    return rows, RD.average_power_formula_error(rig), order.worst_order
 
 
 def _city_road(outdir, pr, tables, duration=10.0, seed=1):
@@ -145,72 +142,37 @@ def _table_5_2_sensitivity(rig, base):
 
 
 def _phase_163_evidence(pr):
-    """Evidence for the eq. 163 erratum: printed vs derived vs harmonic-balance phase (rad)
-    at the first engaged averaging state (4-10 Hz) where the printed form loses the quadrant."""
-    # a steady state above resonance (cos β < 0) where the printed arctangent
-    # and the quadrant-correct phase differ; the HB phase is the independent reference
-    f_e = np.linspace(4.0, 10.0, 121)
-    sw = P.hb_sweeps(pr, f_e)
-    z1, rho, w21, dl = pr.ratios()
-    amp_e, _ = P.averaging_sweeps(pr, f_e)
-    w_e = pr.frequency_ratio(f_e)
-    pick = None
-    for j in range(len(f_e)):
-        a_j, w_j = amp_e[j], w_e[j]
-        if not a_j > dl * 1.01:
-            continue
-        phi0 = math.asin(dl / a_j)
-        H1 = math.pi * w21**2 + math.pi - 2 * w21**2 * phi0
-        H2 = -2 * dl * w21**2 * math.cos(phi0)
-        printed = math.atan(2 * z1 * a_j * math.pi * w_j
-                            / (a_j * math.pi * w_j**2 - a_j * H1 - H2))
-        derived = float(gp.steady_phase(amplitude=a_j, frequency_ratio=w_j, clearance_ratio=dl,
-                                        damping_ratio=z1, mass_ratio=rho,
-                                        stiffness_frequency_ratio=w21))
-        if abs(printed - derived) > 1.0:
-            pick = (f_e[j], w_j, a_j, printed, derived, j)
-            break
-    if pick is not None:
-        hbq = sw.hb
-        guess = sw.branch.coefficients[int(np.argmin(np.abs(sw.branch.parameter
-                                                                - pick[1])))]
-        Xq, _ = hbq.solve(pick[1], guess)
-        beta_hb = math.atan2(Xq[0], Xq[1])     # u ≈ a sin(θ + β): a1 = a sinβ, b1 = a cosβ
-        ev163 = (f"at f = {pick[0]:.2f} Hz (ω01 = {pick[1]:.3f}, a = {pick[2]:.3f}): printed "
-                 f"{pick[3]:.4f} rad, derived {pick[4]:.4f} rad, harmonic balance "
-                 f"{beta_hb:.4f} rad — the printed arctangent loses the quadrant where "
-                 "cos β < 0 (sin β < 0 by eq. 153).")
-    else:
-        ev163 = "no engaged steady state with cos β < 0 in 4-10 Hz on this rig"
-    return ev163
+    """Evidence text for the eq. 163 erratum (:func:`evidence.phase_163_erratum`)."""
+    e = evidence.phase_163_erratum(pr)
+    if e is None:
+        return "no engaged steady state with cos β < 0 in 4-10 Hz on this rig"
+    return (f"at f = {e.frequency:.2f} Hz (ω01 = {e.frequency_ratio:.3f}, a = {e.amplitude:.3f}): "
+            f"printed {e.printed:.4f} rad, derived {e.derived:.4f} rad, harmonic balance "
+            f"{e.harmonic_balance:.4f} rad — the printed arctangent loses the quadrant where "
+            "cos β < 0 (sin β < 0 by eq. 153).")
 
 
 def _errata(pr, pr_low, rig, fit, worst_fit, e1, worst_fs, worst_small):
     """Errata of eqs. 77-168 with numerical evidence computed now (``pr``: default rig,
     ``pr_low``: c_f = 50 N·s/m; the other arguments are results of the checks)."""
-    z_half = pr.gap / 2
-    k1, k2, m_eq = pr.first_stiffness, pr.second_stiffness, pr.equivalent_mass
-    g_printed_134 = (k1 + k2) / m_eq * z_half
-    g_derived = k1 / m_eq * z_half
-    jump_134 = (k1 + k2) / m_eq * pr.gap - ((k1 + k2) / m_eq * pr.gap - k2 / m_eq * pr.gap)
-    xd = 0.004
-    F_printed_130 = (k1 + k2) * (-xd / 2) + k2 * xd
+    printed = evidence.piecewise_printed_forms(pr, clearance=0.004)
     ev163 = _phase_163_evidence(pr)
     return [
         Erratum("130", "differs", r"F_{est} = (k_1+k_2)x + k_2x_d \text{ for } x \le x_d",
                 r"\ldots \text{ for } x \le -x_d",
                 f"as printed the third branch overlaps the middle one: at x = −x_d/2 it gives "
-                f"{F_printed_130:.1f} N instead of k1·x = {k1 * -xd / 2:.1f} N (k1, k2 of "
-                "Table 5.2 test, x_d = 4 mm)."),
+                f"{printed.force_printed:.1f} N instead of k1·x = {printed.force_derived:.1f} N "
+                "(k1, k2 of Table 5.2 test, x_d = 4 mm)."),
         Erratum("130", "agrees", "least-squares fit on [0, x_max], no closed form printed",
                 f"x_d/x_max = (√17 − 3)/2 = {gp.OPTIMAL_CLEARANCE_RATIO:.6f}; "
                 f"k1 = {float(fit.first_stiffness) / 1e6:.6g}·k_N x_max², "
                 f"k2 = {float(fit.second_stiffness) / 1e6:.6g}·k_N x_max²",
                 f"Nelder-Mead on the quadrature MSE agrees to {worst_fit:.1e} (relative)."),
         Erratum("134", "differs", r"g_1(z) = \omega_{12}^2 z \text{ for } |z| < \Delta",
-                r"g_1(z) = \omega_1^2 z", f"g/m_eq at z = Δ/2: derived {g_derived:.1f} m/s², "
-                f"printed {g_printed_134:.1f} m/s²; the printed g1 would also jump by "
-                f"{jump_134:.1f} m/s² at z = Δ (g of eq. 132 is continuous)."),
+                r"g_1(z) = \omega_1^2 z",
+                f"g/m_eq at z = Δ/2: derived {printed.restoring_derived:.1f} m/s², printed "
+                f"{printed.restoring_printed:.1f} m/s²; the printed g1 would also jump by "
+                f"{printed.restoring_jump:.1f} m/s² at z = Δ (g of eq. 132 is continuous)."),
         Erratum("151-154", "agrees", "a' = −(ζ1a + ½ρω01 sinβ), aβ' as printed, 153-154",
                 "the same (SymPy averaging with g3 integrated on five split ranges)",
                 f"vs adaptive quadrature of eqs. 147-148 at 20 random points: worst "
