@@ -151,3 +151,24 @@ def test_chapter_6_engine_check():
     assert members == 9
     _roundoff(worst, 3.552713678800501e-15)
     _roundoff(ch2, 1.3322676295501878e-15)
+
+
+def _evidence(section, equation):
+    return next(e.evidence for e in section.errata if e.equation == equation)
+
+
+def test_errata_evidence_from_reference(built):
+    """The errata evidence computed by symsusp.reference.errata shows the numbers the
+    sections printed before the move (non-round-off values, as formatted)."""
+    ch3, ch4 = built["ch3_harmonic"], built["ch4_stochastic"]
+    assert "printed 0.45; the printed form gives RMS_a = 707 1/s² instead of 1114 1/s²" \
+        in _evidence(ch3, "24")
+    assert "off by 0.231 (relative)" in _evidence(ch3, "28")
+    assert "off by 0.231 on the k_e = 1.3 k_t rig" in _evidence(ch3, "30")
+    assert "on the 120×120 design grid: min 0, max 1" == _evidence(ch3, "26, 35")
+    assert "600 s: 0.3138 of the ISO one-sided target" in _evidence(ch4, "46, 51, 63, 72")
+    assert ("8 complex value(s) out of 8 (e.g. -236.7+82.1i N·s/m vs symsusp 1593.8)"
+            in _evidence(ch4, "70-71"))
+    assert "at 200 random rigs" in _evidence(built["ch2_damper"], "14")
+    for section in built.values():
+        assert section.errata and all(e.evidence for e in section.errata)
