@@ -117,37 +117,27 @@ def duffing_time(path, p=None):
     _save(fig, path)
 
 
-def duffing_error(path, sigma=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
-    """MMS vs harmonic balance: worst amplitude error vs ε (μ=0.5, f=2, k*=1)."""
-    plt = _plt()
-    errs = epsilon_error(sigma, epsilons)
-    fig, ax = plt.subplots(figsize=(5, 3.6))
-    ax.loglog(epsilons, errs, "o-", label="max |a_MMS − a_HB| / a_HB")
-    ax.loglog(epsilons, np.array(epsilons) * errs[0] / epsilons[0], "k:", label="∝ ε")
+def epsilon_error_axes(errors, ax=None):
+    """A :class:`symsusp.reference.duffing.EpsilonErrors` against ε (log-log) with an
+    ∝ ε guide; returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(5, 3.6))
+    eps, worst = errors.epsilons, errors.worst
+    ax.loglog(eps, worst, "o-", label="max |a_MMS − a_HB| / a_HB")
+    ax.loglog(eps, eps * worst[0] / eps[0], "k:", label="∝ ε")
     ax.set_xlabel("ε")
     ax.set_ylabel("relative error")
     ax.legend(fontsize=7)
+    return ax
+
+
+def duffing_error(path, errors):
+    """MMS vs harmonic balance: worst amplitude error vs ε (an ``EpsilonErrors``), saved
+    to ``path``."""
+    fig, ax = _plt().subplots(figsize=(5, 3.6))
+    epsilon_error_axes(errors, ax=ax)
     fig.tight_layout()
     _save(fig, path)
-    return errs
-
-
-def epsilon_error(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
-    """Worst relative first-harmonic amplitude error of multiple scales vs HB."""
-    out = []
-    for e in epsilons:
-        p = D.DuffingParameters(e, 0.5, 2.0, 1.0)
-        hb, br = D.hb_branch(p, -6, 8)
-        worst = 0.0
-        for s in sigmas:
-            amp, _, _ = D.mms_steady_states(p, [s])
-            num = D.hb_states_at(p, s, hb, br)
-            mms = amp[0][~np.isnan(amp[0])]
-            for n in num:           # each exact state against the nearest MMS state
-                a_m = mms[np.argmin(np.abs(mms - n["a"]))]
-                worst = max(worst, abs(a_m - n["a"]) / n["a"])
-        out.append(worst)
-    return np.array(out)
 
 
 # ---------------------------------------------------------------------- piecewise

@@ -6,9 +6,12 @@ The tests and the report's validation table call these functions.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.optimize import fsolve
 
+from symsusp.core.result import Result
 from symsusp.generated import duffing as gd
 from symsusp.nonlinear import duffing as D
 
@@ -72,3 +75,60 @@ def average_power_formula_error(rig, n=20, seed=5):
         worst_formula = max(worst_formula, abs(ps - fo.spring) / fo.spring,
                             abs(pi - fo.inductor) / max(abs(fo.spring), abs(fo.inductor)))
     return worst_formula
+
+
+@dataclass(frozen=True)
+class EpsilonErrors(Result):
+    """Multiple scales vs harmonic balance as ε grows (μ = 0.5, f = 2, k* = 1).
+
+    Attributes
+    ----------
+    epsilons : numpy.ndarray
+        ε values (dimensionless).
+    sigmas : numpy.ndarray
+        Detunings σ at which every harmonic-balance steady state is compared.
+    worst : numpy.ndarray
+        Per ε, the worst relative first-harmonic amplitude error of the nearest
+        multiple-scales state (dimensionless; first order in ε).
+    """
+
+    epsilons: np.ndarray
+    sigmas: np.ndarray
+    worst: np.ndarray
+
+    def plot(self, ax=None):
+        """The errors against ε on log axes with an ∝ ε guide
+        (:func:`symsusp.plotting.nonlinear.epsilon_error_axes`)."""
+        from symsusp.plotting.nonlinear import epsilon_error_axes
+        return epsilon_error_axes(self, ax=ax)
+
+
+def epsilon_errors(sigmas=(1.0, 3.0), epsilons=(0.005, 0.01, 0.02, 0.05, 0.1)):
+    """Worst relative first-harmonic amplitude error of multiple scales vs harmonic balance.
+
+    Parameters
+    ----------
+    sigmas : sequence of float
+        Detunings σ (dimensionless).
+    epsilons : sequence of float
+        Small parameters ε.
+
+    Returns
+    -------
+    EpsilonErrors
+    """
+    out = []
+    for e in epsilons:
+        p = D.DuffingParameters(e, 0.5, 2.0, 1.0)
+        hb, br = D.hb_branch(p, -6, 8)
+        worst = 0.0
+        for s in sigmas:
+            amp, _, _ = D.mms_steady_states(p, [s])
+            num = D.hb_states_at(p, s, hb, br)
+            mms = amp[0][~np.isnan(amp[0])]
+            for n in num:           # each exact state against the nearest MMS state
+                a_m = mms[np.argmin(np.abs(mms - n["a"]))]
+                worst = max(worst, abs(a_m - n["a"]) / n["a"])
+        out.append(worst)
+    return EpsilonErrors(epsilons=np.array(epsilons, dtype=float),
+                         sigmas=np.array(sigmas, dtype=float), worst=np.array(out))

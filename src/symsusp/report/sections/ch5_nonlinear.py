@@ -245,7 +245,9 @@ def _duffing_part(outdir, figures, tables, checks):
                         "σ = −2 and σ = 5: first-order multiple scales (slow flow + eq. 118) vs "
                         "integration of eq. 94.", "Fig. 5.7", NF.duffing_time, p))
     eps_list = (0.005, 0.01, 0.02, 0.05, 0.1)
-    errs = NF.duffing_error(outdir / "fig_5_eps.svg", (1.0, 3.0), eps_list)
+    eps_errors = RD.epsilon_errors((1.0, 3.0), eps_list)
+    errs = eps_errors.worst
+    NF.duffing_error(outdir / "fig_5_eps.svg", eps_errors)
     figures.append(Figure("fig_5_eps.svg", "Worst relative error of the multiple-scales "
                           "amplitude against harmonic balance at σ = 1 and 3 (μ = 0.5, f = 2, "
                           "k* = 1) as ε grows: first order in ε.", ""))
