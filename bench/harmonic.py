@@ -82,7 +82,7 @@ def run(quiet: bool = False) -> dict:
     for (pl, c_h), q in zip(points[:10], results[:10]):
         r = ref.band_indices_quad(*pl, c_h, w_lo, w_hi, epsrel=1e-10)
         worst_state_space = max(worst_state_space,
-                                *(abs(q[key] / r[key] - 1) for key in r))
+                                *(abs(q[key] / getattr(r, key) - 1) for key in q))
     for p, q in zip(picks, results):
         i, j = divmod(int(p), N)
         for got, want in ((ind.rms_a[i, j]**2, q["mean_a2"]), (ind.avg_p[i, j], q["avg_p"]),

@@ -57,12 +57,12 @@ def test_frequency_response_matches_state_space(rng):
         tr = gen.transmissibilities(omega=w, sprung_mass=m, spring_constant=k, inherent_damping=cf,
                                     electrical_damping=c, inertance=mi, harvesting_coefficient=ch)
         for name in ("displacement", "stroke", "acceleration", "stroke_velocity"):
-            g, r = getattr(got, name), want[name]
+            g, r = getattr(got, name), getattr(want, name)
             worst = max(worst, np.max(np.abs(g - r) / np.abs(r)))
         for name in ("acceleration", "stroke_velocity", "stroke"):
-            g, r = getattr(tr, name), np.abs(want[name])
+            g, r = getattr(tr, name), np.abs(getattr(want, name))
             worst = max(worst, np.max(np.abs(g / r - 1)))
-        p_ref = 0.5 * ch * np.abs(want["stroke_velocity"])**2
+        p_ref = 0.5 * ch * np.abs(want.stroke_velocity)**2
         worst = max(worst, np.max(np.abs(tr.power / p_ref - 1)))
     assert worst < 1e-10, worst
 
@@ -79,11 +79,11 @@ def test_band_means_match_quadrature(rng, near_critical):
         n += 1
         means, lam = _exact_means(m, mi, k, cf, c, ch, w_lo, w_hi)
         q = ref.band_indices_quad(m, mi, k, cf + c, ch, w_lo, w_hi)
-        for got, want in ((means.mean_acceleration_squared, q["mean_a2"]),
-                          (means.mean_power, q["avg_p"]),
-                          (means.mean_stroke_squared, q["mean_lambda2"])):
+        for got, want in ((means.mean_acceleration_squared, q.mean_a2),
+                          (means.mean_power, q.avg_p),
+                          (means.mean_stroke_squared, q.mean_lambda2)):
             worst = max(worst, abs(float(got) / want - 1))
-        assert abs(lam / q["max_lambda"] - 1) < 1e-9, (lam, q["max_lambda"])
+        assert abs(lam / q.max_lambda - 1) < 1e-9, (lam, q.max_lambda)
     assert worst < 1e-9, worst
 
 
@@ -124,7 +124,7 @@ def test_band_means_over_a_wide_domain(rng):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # quad's own round-off notes on tiny integrands
             q = ref.band_indices_quad(m, mi, k, cf + c, 0.5 * c, w_lo, w_hi)
-        for g, want in zip(got, (q["mean_a2"], q["avg_p"], q["mean_lambda2"])):
+        for g, want in zip(got, (q.mean_a2, q.avg_p, q.mean_lambda2)):
             worst = max(worst, abs(float(g) / want - 1))
     assert worst < 1e-9, worst
 
@@ -136,8 +136,8 @@ def test_exactly_critical_damping_is_finite():
     ind = H.band_indices(rig, k, c)
     q = ref.band_indices_quad(*ref.plant(rig, k, c), float(rig.harvesting_coefficient(c)),
                               4 * np.pi, 18 * np.pi)
-    assert abs(ind.rms_a**2 / q["mean_a2"] - 1) < 1e-9
-    assert abs(ind.avg_p / q["avg_p"] - 1) < 1e-9
+    assert abs(ind.rms_a**2 / q.mean_a2 - 1) < 1e-9
+    assert abs(ind.avg_p / q.avg_p - 1) < 1e-9
 
 
 def test_bounce_stationary_point_is_the_maximum(rng):
@@ -150,7 +150,7 @@ def test_bounce_stationary_point_is_the_maximum(rng):
         if w2 <= 0:
             continue
         res = minimize_scalar(lambda w: -abs(ref.frequency_response(m, mi, k, cf + c, w)
-                                             ["stroke"][0]),
+                                             .stroke[0]),
                               bounds=(1e-3, 50 * np.sqrt(w2)), method="bounded",
                               options={"xatol": 1e-12})
         lam_peak = np.sqrt(float(gen.bounce_peak_frequency(sprung_mass=m, spring_constant=k,
@@ -199,7 +199,7 @@ def test_printed_eq_24_differs_and_derived_agrees():
     c = float(rig.electrical_damping(40.0))
     m, mi, k, c_eq = ref.plant(rig, rig.spring_constant, c)
     w = np.linspace(4 * np.pi, 18 * np.pi, 50)
-    true = np.abs(ref.frequency_response(m, mi, k, c_eq, w)["acceleration"])
+    true = np.abs(ref.frequency_response(m, mi, k, c_eq, w).acceleration)
     m_eq = m + mi
     den = np.sqrt((k - m_eq * w**2)**2 + c_eq**2 * w**2)
     printed = (m / m_eq) * w**2 * np.sqrt(k**2 + c_eq**2 * w**2) / den

@@ -30,11 +30,11 @@ def test_cycle_energies_match_time_integration(rng):
         c = float(rig.electrical_damping(R))
         m, mi, k, _ = ref.plant(rig, rig.spring_constant, c)
         r = ref.cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, 2 * math.pi * f, Y)
-        assert r["closure"] < 1e-9 * Y        # started on the steady orbit: it closes
+        assert r.closure < 1e-9 * Y        # started on the steady orbit: it closes
         got = {"electrical": e.electrical, "viscous": e.viscous,
                "input_work": e.electrical + e.viscous, "oscillation": e.oscillation}
         for key in worst:
-            worst[key] = max(worst[key], abs(float(got[key]) / r[key] - 1))
+            worst[key] = max(worst[key], abs(float(got[key]) / getattr(r, key) - 1))
     assert worst["electrical"] < 1e-9 and worst["viscous"] < 1e-9, worst
     assert worst["input_work"] < 1e-9, worst          # energy balance E_c + E_f = W_in
     assert worst["oscillation"] < 1e-7, worst         # peaks sampled at 20001 points
@@ -79,7 +79,7 @@ def test_frequency_sweep_shapes_and_values():
     assert s.relative_displacement.shape == (2, 3)
     c = float(rig.electrical_damping(10.0))
     m, mi, k, c_eq = ref.plant(rig, rig.spring_constant, c)
-    want = np.abs(ref.frequency_response(m, mi, k, c_eq, 2 * np.pi * 5.0)["stroke"][0]) * 0.01
+    want = np.abs(ref.frequency_response(m, mi, k, c_eq, 2 * np.pi * 5.0).stroke[0]) * 0.01
     assert s.relative_displacement[1, 1] == pytest.approx(want, rel=1e-12)
 
 

@@ -9,8 +9,11 @@ energies from ``scipy.integrate.solve_ivp``. SI units throughout.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, fields
 
 import numpy as np
+
+from symsusp.core.result import Result
 
 
 def plant(rig, spring_constant, electrical_damping):
@@ -41,12 +44,56 @@ def state_space(m, inertance, k, c_eq):
     return A, B, C, D
 
 
-def frequency_response(m, inertance, k, c_eq, omega):
+@dataclass(frozen=True)
+class PhasorResponse(Result):
+    """Complex responses per unit base displacement y = e^{iωt} (state-space model).
+
+    Attributes
+    ----------
+    omega : numpy.ndarray
+        Angular frequencies ω, rad/s.
+    displacement : numpy.ndarray
+        X/Y (dimensionless, complex).
+    stroke : numpy.ndarray
+        Z/Y (dimensionless, complex).
+    acceleration : numpy.ndarray
+        Ẍ/Y, 1/s² (complex).
+    stroke_velocity : numpy.ndarray
+        Ż/Y, 1/s (complex).
+    """
+
+    omega: np.ndarray
+    displacement: np.ndarray
+    stroke: np.ndarray
+    acceleration: np.ndarray
+    stroke_velocity: np.ndarray
+
+    def to_dict(self) -> dict:
+        """JSON-ready data: ``omega`` and each response as ``{"real": [...], "imag": [...]}``."""
+        out = {"omega": self.omega.tolist()}
+        for f in fields(self)[1:]:
+            value = getattr(self, f.name)
+            out[f.name] = {"real": value.real.tolist(), "imag": value.imag.tolist()}
+        return out
+
+
+def frequency_response(m, inertance, k, c_eq, omega) -> PhasorResponse:
     """Complex responses per unit base displacement from the state-space model.
+
+    Parameters
+    ----------
+    m, inertance : float
+        Sprung mass m and inertance m', kg.
+    k : float
+        Spring constant, N/m.
+    c_eq : float
+        Total damping c_f + c, N·s/m.
+    omega : float or numpy.ndarray
+        Angular frequencies, rad/s.
 
     Returns
     -------
-    dict
+    PhasorResponse
         ``displacement`` X/Y, ``stroke`` Z/Y, ``acceleration`` Ẍ/Y (1/s²),
         ``stroke_velocity`` Ż/Y (1/s), arrays over ``omega`` (rad/s).
     """
@@ -58,23 +105,60 @@ def frequency_response(m, inertance, k, c_eq, omega):
     out = q @ C.T + u @ D.T
     x, xdd = out[:, 0], out[:, 1]
     z = x - 1.0
-    return {"displacement": x, "stroke": z, "acceleration": xdd,
-            "stroke_velocity": 1j * omega * z}
+    return PhasorResponse(omega=omega, displacement=x, stroke=z, acceleration=xdd,
+                          stroke_velocity=1j * omega * z)
 
 
-def band_indices_quad(m, inertance, k, c_eq, c_h, omega_low, omega_high, epsrel=1e-12):
+@dataclass(frozen=True)
+class BandQuadrature(Result):
+    """Band means and the band maximum by quadrature and bounded maximisation.
+
+    Attributes
+    ----------
+    mean_a2 : float
+        Band mean of a² = |Ẍ/Y|², 1/s⁴.
+    avg_p : float
+        Band mean of p = ½ c_h |Ż/Y|², W/m².
+    mean_lambda2 : float
+        Band mean of λ² = |Z/Y|² (dimensionless).
+    max_lambda : float
+        Band maximum of λ (dimensionless).
+    """
+
+    mean_a2: float
+    avg_p: float
+    mean_lambda2: float
+    max_lambda: float
+
+
+def band_indices_quad(m, inertance, k, c_eq, c_h, omega_low, omega_high,
+                      epsrel=1e-12) -> BandQuadrature:
     """Band means of a², p, λ² and the maximum of λ by quadrature / optimisation.
+
+    Parameters
+    ----------
+    m, inertance : float
+        Sprung mass and inertance, kg.
+    k : float
+        Spring constant, N/m.
+    c_eq : float
+        Total damping, N·s/m.
+    c_h : float
+        Harvesting coefficient (P = c_h ż²), N·s/m.
+    omega_low, omega_high : float
+        Band, rad/s.
+    epsrel : float
+        Relative tolerance of ``scipy.integrate.quad``.
 
     Returns
     -------
-    dict
-        ``mean_a2`` (1/s⁴), ``avg_p`` (W/m²), ``mean_lambda2`` (1), ``max_lambda`` (1).
+    BandQuadrature
     """
     from scipy.integrate import quad
     from scipy.optimize import minimize_scalar
 
     def resp(w, key):
-        return frequency_response(m, inertance, k, c_eq, w)[key][0]
+        return getattr(frequency_response(m, inertance, k, c_eq, w), key)[0]
 
     width = omega_high - omega_low
     opts = {"epsabs": 0.0, "epsrel": epsrel, "limit": 400}
@@ -88,25 +172,64 @@ def band_indices_quad(m, inertance, k, c_eq, c_h, omega_low, omega_high, epsrel=
     res = minimize_scalar(lambda w: -lam(w), bounds=(omega_low, omega_high), method="bounded",
                           options={"xatol": 1e-9 * omega_high})
     max_l = max(-res.fun, lam(omega_low), lam(omega_high))
-    return {"mean_a2": mean_a2, "avg_p": avg_p, "mean_lambda2": mean_l2, "max_lambda": max_l}
+    return BandQuadrature(mean_a2=mean_a2, avg_p=avg_p, mean_lambda2=mean_l2, max_lambda=max_l)
 
 
-def cycle_energies_ivp(m, inertance, k, c, c_f, omega, amplitude, samples=20001):
+@dataclass(frozen=True)
+class CycleEnergies(Result):
+    """Energies of one steady-state cycle by time integration.
+
+    Attributes
+    ----------
+    electrical : float
+        ∮ c ż² dt, J.
+    viscous : float
+        ∮ c_f ż² dt, J.
+    input_work : float
+        ∮ m ω² Y sin ωt ż dt, J.
+    oscillation : float
+        max ½ m_eq ż² + max ½ k z² (sampled densely), J.
+    closure : float
+        How far the orbit is from closing after one period: max(|Δz|, |Δż|/ω), m.
+    """
+
+    electrical: float
+    viscous: float
+    input_work: float
+    oscillation: float
+    closure: float
+
+
+def cycle_energies_ivp(m, inertance, k, c, c_f, omega, amplitude,
+                       samples=20001) -> CycleEnergies:
     """Energies of one steady-state cycle by time integration of the z equation of motion.
 
     The state is started on the steady orbit (from the state-space phasor) and
     integrated over one period with the energy integrals as extra states.
 
+    Parameters
+    ----------
+    m, inertance : float
+        Sprung mass and inertance, kg.
+    k : float
+        Spring constant, N/m.
+    c, c_f : float
+        Electrical and inherent damping, N·s/m.
+    omega : float
+        Excitation frequency, rad/s.
+    amplitude : float
+        Base amplitude Y, m.
+    samples : int
+        Samples of the period for the oscillation peaks.
+
     Returns
     -------
-    dict
-        ``electrical`` ∮ c ż² dt, ``viscous`` ∮ c_f ż² dt, ``input_work`` ∮ m ω²Y sin ωt ż dt,
-        ``oscillation`` max ½ m_eq ż² + max ½ k z² (sampled densely), all in J.
+    CycleEnergies
     """
     from scipy.integrate import solve_ivp
 
     m_eq, c_eq = m + inertance, c + c_f
-    zc = frequency_response(m, inertance, k, c_eq, omega)["stroke"][0] * amplitude
+    zc = frequency_response(m, inertance, k, c_eq, omega).stroke[0] * amplitude
     z0, zd0 = zc.imag, (1j * omega * zc).imag      # y = Y sin ωt = Im(Y e^{iωt})
 
     def rhs(t, s):
@@ -120,9 +243,10 @@ def cycle_energies_ivp(m, inertance, k, c, c_f, omega, amplitude, samples=20001)
     sol = solve_ivp(rhs, (0.0, period), [z0, zd0, 0.0, 0.0, 0.0], method="DOP853",
                     rtol=1e-12, atol=1e-16, t_eval=t)
     z, zd = sol.y[0], sol.y[1]
-    return {"electrical": sol.y[2, -1], "viscous": sol.y[3, -1], "input_work": sol.y[4, -1],
-            "oscillation": 0.5 * m_eq * np.max(zd**2) + 0.5 * k * np.max(z**2),
-            "closure": max(abs(z[-1] - z0), abs(zd[-1] - zd0) / omega)}
+    return CycleEnergies(electrical=float(sol.y[2, -1]), viscous=float(sol.y[3, -1]),
+                         input_work=float(sol.y[4, -1]),
+                         oscillation=float(0.5 * m_eq * np.max(zd**2) + 0.5 * k * np.max(z**2)),
+                         closure=float(max(abs(z[-1] - z0), abs(zd[-1] - zd0) / omega)))
 
 
 # -- comparisons used by the tests and the report's validation table ------------------
@@ -164,11 +288,11 @@ def band_mean_errors(points):
                                dd_F=dd_F, dd_H=dd_H)
         lam, _ = H.max_stroke_transmissibility(w_lo, w_hi, m, k, cf, c, mi)
         q = band_indices_quad(m, mi, k, cf + c, ch, w_lo, w_hi)
-        for got, want in ((means.mean_acceleration_squared, q["mean_a2"]),
-                          (means.mean_power, q["avg_p"]),
-                          (means.mean_stroke_squared, q["mean_lambda2"])):
+        for got, want in ((means.mean_acceleration_squared, q.mean_a2),
+                          (means.mean_power, q.avg_p),
+                          (means.mean_stroke_squared, q.mean_lambda2)):
             worst_band = max(worst_band, abs(float(got) / want - 1))
-        worst_max = max(worst_max, abs(float(lam) / q["max_lambda"] - 1))
+        worst_max = max(worst_max, abs(float(lam) / q.max_lambda - 1))
     return worst_band, worst_max
 
 
@@ -185,11 +309,12 @@ def transmissibility_errors(points):
                                     electrical_damping=c, inertance=mi, harvesting_coefficient=ch)
         ss = frequency_response(m, mi, k, cf + c, w)
         for name in ("displacement", "stroke", "acceleration", "stroke_velocity"):
-            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(fr, name) - ss[name])
-                                                  / np.abs(ss[name]))))
+            want = getattr(ss, name)
+            worst_tr = max(worst_tr, float(np.max(np.abs(getattr(fr, name) - want)
+                                                  / np.abs(want))))
         for name in ("acceleration", "stroke_velocity", "stroke"):
             worst_tr = max(worst_tr, float(np.max(np.abs(getattr(tr, name)
-                                                         / np.abs(ss[name]) - 1))))
+                                                         / np.abs(getattr(ss, name)) - 1))))
     return worst_tr
 
 
@@ -206,10 +331,10 @@ def cycle_energy_errors(rig, cases=((5.0, 30.0), (8.0, 30.0), (3.0, 490.0), (7.0
         m, mi, k, _ = plant(rig, rig.spring_constant, c)
         r = cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, 2 * math.pi * f,
                                    amplitude)
-        for got, want in ((e.electrical, r["electrical"]), (e.viscous, r["viscous"]),
-                          (e.electrical + e.viscous, r["input_work"])):
+        for got, want in ((e.electrical, r.electrical), (e.viscous, r.viscous),
+                          (e.electrical + e.viscous, r.input_work)):
             if want == 0.0:   # E_f with c_f = 0: compare with the input work instead
-                worst_e = max(worst_e, abs(float(got)) / abs(r["input_work"]))
+                worst_e = max(worst_e, abs(float(got)) / abs(r.input_work))
             else:
                 worst_e = max(worst_e, abs(float(got) / want - 1))
     return worst_e

@@ -105,7 +105,7 @@ def harmonic_errata(rig, amplitude=0.01) -> HarmonicErrata:
     w = np.linspace(4 * math.pi, 18 * math.pi, 200)
     ss = ref.frequency_response(m, mi, k, c_eq, w)
     den = np.sqrt((k - m_eq * w**2)**2 + c_eq**2 * w**2)
-    a_true = np.abs(ss["acceleration"])
+    a_true = np.abs(ss.acceleration)
     a_printed = (m / m_eq) * w**2 * np.sqrt(k**2 + c_eq**2 * w**2) / den
     a_derived = H.transmissibilities(rig, w, c).acceleration
     v_printed = m * w**3 / den
@@ -138,26 +138,26 @@ def harmonic_errata(rig, amplitude=0.01) -> HarmonicErrata:
     norm = H.normalise(grid.rms_a)
     w5 = 2 * math.pi * 5.0
     cyc = ref.cycle_energies_ivp(m, mi, k, c, rig.inherent_damping, w5, amplitude)
-    p_avg_ivp = c_h / c * cyc["electrical"] / (2 * math.pi / w5)
-    v5 = abs(ref.frequency_response(m, mi, k, c_eq, w5)["stroke_velocity"][0]) * amplitude
+    p_avg_ivp = c_h / c * cyc.electrical / (2 * math.pi / w5)
+    v5 = abs(ref.frequency_response(m, mi, k, c_eq, w5).stroke_velocity[0]) * amplitude
     # printed eq. 33 vs ½ (I² R_load/ż²) |Ż/Y|² (I from the component laws, state-space Ż)
     p_printed = (c - c**2 * rig.internal_resistance / K_def) * m**2 * w**6 / (2 * den**2)
     er40 = rig.call(_damper.electrical_response, load_resistance=LOAD_RESISTANCE, zdot=1.0)
-    p_true = 0.5 * float(er40.power) * np.abs(ss["stroke_velocity"])**2
+    p_true = 0.5 * float(er40.power) * np.abs(ss.stroke_velocity)**2
     return HarmonicErrata(
         acceleration_derived=float(np.max(np.abs(a_derived / a_true - 1))),
         acceleration_printed=float(np.max(np.abs(a_printed / a_true - 1))),
         rms_acceleration_printed=math.sqrt(np.trapezoid(a_printed**2, w) / (w[-1] - w[0])),
         rms_acceleration=float(ind.rms_a),
-        stroke_velocity=float(np.max(np.abs(v_printed / np.abs(ss["stroke_velocity"]) - 1))),
-        stroke=float(np.max(np.abs(lam_printed / np.abs(ss["stroke"]) - 1))),
+        stroke_velocity=float(np.max(np.abs(v_printed / np.abs(ss.stroke_velocity) - 1))),
+        stroke=float(np.max(np.abs(lam_printed / np.abs(ss.stroke) - 1))),
         current=abs(I_printed / float(er.current) - 1),
         power_second_form=abs(P_second / float(er.power) - 1),
         power_eq30=abs(P30 / float(er.power) - 1),
         load_round_trip=abs(R29 / R - 1),
         harvesting_coefficient=err_default,
-        band_mean_square=abs(float(ind.rms_a)**2 / q["mean_a2"] - 1),
-        band_power=abs(float(ind.avg_p) / q["avg_p"] - 1),
+        band_mean_square=abs(float(ind.rms_a)**2 / q.mean_a2 - 1),
+        band_power=abs(float(ind.avg_p) / q.avg_p - 1),
         normalised_min=float(norm.min()), normalised_max=float(norm.max()),
         average_power=abs(0.5 * c_h * v5**2 / p_avg_ivp - 1),
         power_eq33=float(np.max(np.abs(p_printed / p_true - 1))))
