@@ -7,12 +7,14 @@ import math
 from symsusp.cli import (DIMENSIONLESS, _vehicle, check, common_options, flag_aliases,
                          number, table_rows)
 from symsusp.core import limits
-from symsusp.core.errors import require_choice, require_integer, require_range
+from symsusp.core.errors import InputError, require_choice, require_integer, require_range
 from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path, emit, progress
 from symsusp.core.rig import ENVELOPE, load_rig
 
 BOUNCE_LIMIT = limits.Interval(0.0, 1000.0, "1", note="largest max |Z/Y| over the band")
 """Allowed bounce limits (max stroke transmissibility), 1."""
+TYRE_LIMIT = limits.Interval(0.0, 1000.0, "1", note="largest max |(x_u − y)/Y| over the band")
+"""Allowed road-holding limits (max tyre-deflection transmissibility), 1."""
 _ALIASES = dict(spring_constant="k", electrical_damping="c", load_resistance="R_load",
                 f_low="f_low", f_high="f_high", amplitude="amplitude")
 
@@ -35,6 +37,15 @@ def _range_options(p):
     g.add_argument("--R-range", dest="R_range", type=number, nargs=2, metavar=("A", "B"),
                    help="load resistances, Ω (alternative to --c-range)")
     _band_options(p)
+
+
+def _model_options(p):
+    _vehicle.add_model_option(p)
+    p.add_argument("--tyre-limit", dest="tyre_limit", type=number, metavar="RATIO",
+                   help="largest allowed max |(x_u − y)/Y| over the band (road holding; "
+                        "--model quarter-car only; default: none). The wheel keeps contact "
+                        "at amplitude Y while Y times it stays below the static tyre "
+                        "deflection")
 
 
 def register(commands, optimize, chart):
@@ -61,6 +72,7 @@ def register(commands, optimize, chart):
     o.add_argument("--k-count", dest="k_count", type=int, default=8, metavar="N",
                    help="number of spring constants for the local optima (default 8, "
                         f"at most {limits.HARMONIC_K_COUNT})")
+    _model_options(o)
     common_options(o)
     flag_aliases(o, **_ALIASES)
     o.set_defaults(func=run_optimize)
@@ -69,8 +81,10 @@ def register(commands, optimize, chart):
                          "figure; format from the extension (png, svg, pdf)")
     c.add_argument("--out", required=True, metavar="FILE", help="output file (.png/.svg/.pdf)")
     c.add_argument("--figure", default="3.2", metavar="NUMBER",
-                   help="thesis figure: 3.2 (default), 3.3, 3.4, 3.5, 3.6, 2.7, 2.8, 2.9")
+                   help="thesis figure: 3.2 (default), 3.3, 3.4, 3.5, 3.6, 2.7, 2.8, 2.9 "
+                        "(--model quarter-car: 3.2, its design chart)")
     _range_options(c)
+    _model_options(c)
     common_options(c)
     flag_aliases(c, **_ALIASES)
     c.set_defaults(func=run_chart)
@@ -123,7 +137,11 @@ LABELS = {"model": ("model", ""), "k": ("spring constant k", "N/m"),
           "avg_power": ("mean harvested power at amplitude Y", "W"),
           "rms_relative_displacement": ("RMS stroke at amplitude Y", "m"),
           "max_lambda": ("largest stroke transmissibility λ = |Z/Y|", DIMENSIONLESS),
-          "rms_dynamic_tyre_load": ("RMS dynamic tyre load at amplitude Y", "N")}
+          "rms_dynamic_tyre_load": ("RMS dynamic tyre load at amplitude Y", "N"),
+          "rms_tyre_deflection": ("RMS tyre-deflection transmissibility |(x_u − y)/Y|",
+                                  DIMENSIONLESS),
+          "max_tyre_deflection": ("largest tyre-deflection transmissibility |(x_u − y)/Y|",
+                                  DIMENSIONLESS)}
 """Table labels and units of ``symsusp harmonic`` (the keys of its ``--json``)."""
 
 
@@ -155,18 +173,38 @@ def _ranges(args, rig):
                            args.f_high)
 
 
+def _model_rig(args):
+    """(model or None for the thesis' rig, rig); --tyre-limit checked for the model."""
+    if not _vehicle.is_quarter_car(args):
+        if args.tyre_limit is not None:
+            raise InputError(parameter="--tyre-limit", value=args.tyre_limit,
+                             detail="needs --model quarter-car (the 1-DOF rig has no tyre)")
+        return None, load_rig(args.rig)
+    if args.tyre_limit is not None:
+        check("--tyre-limit", args.tyre_limit, TYRE_LIMIT)
+    from symsusp.models import get_model
+    return get_model("quarter-car"), _vehicle.vehicle_rig(args)
+
+
 def run_optimize(args):
     from symsusp.harmonic.optimize import harmonic_optimize
     _check_range_flags(args)
     require_integer("--k-count", args.k_count, 2, limits.HARMONIC_K_COUNT)
-    rig = load_rig(args.rig)
+    model, rig = _model_rig(args)
     ranges = _ranges(args, rig)
-    result = harmonic_optimize(rig, ranges, args.bounce_limit, args.k_count)
+    keys = ("k", "c", "R_load", "rms_a", "avg_p", "max_lambda")
+    if model is None:
+        result = harmonic_optimize(rig, ranges, args.bounce_limit, args.k_count)
+    else:
+        from symsusp.harmonic.model_optimize import model_optimize
+        result = model_optimize(model, rig, ranges, args.bounce_limit, args.k_count,
+                                args.tyre_limit)
+        keys += ("rms_tyre_deflection", "max_tyre_deflection")
     rows = []
     for goal in ("comfort", "power"):
         b = getattr(result, goal)
         rows += [(f"{goal} optimum: {LABELS[key][0]}", getattr(b, key), LABELS[key][1])
-                 for key in ("k", "c", "R_load", "rms_a", "avg_p", "max_lambda")]
+                 for key in keys]
     for e in result.comfort.local:
         rows += [(f"at k = {e.k:.0f} N/m: comfort-optimal c", e.comfort_c, "N·s/m"),
                  (f"at k = {e.k:.0f} N/m: power-optimal c", e.power_c, "N·s/m")]
@@ -178,8 +216,10 @@ def run_chart(args):
     check_output_path(args.out, "--out", FIGURE_FORMATS)
     require_choice("--figure", args.figure, FIGURES)
     _check_range_flags(args)
-    rig = load_rig(args.rig)
+    model, rig = _model_rig(args)
     ranges = _ranges(args, rig)
+    if model is not None:
+        return _model_chart(args, model, rig, ranges)
     kwargs = {}
     if args.figure.startswith("3."):
         kwargs["ranges"] = ranges
@@ -191,5 +231,19 @@ def run_chart(args):
     progress(f"chart harmonic: Fig. {args.figure} -> {args.out}", args.quiet)
     with atomic_path(args.out) as tmp:
         draw(args.figure, rig, tmp, **kwargs)
+    emit({"out": str(args.out), "figure": args.figure}, args.json,
+         [("figure written to", str(args.out), ""), ("thesis figure", f"Fig. {args.figure}", "")])
+
+
+def _model_chart(args, model, rig, ranges):
+    """``chart harmonic --model quarter-car``: the model's Ch. 3 design chart (Fig. 3.2)."""
+    from symsusp.harmonic.model_chart import design_chart
+    if args.figure != "3.2":
+        raise InputError(parameter="--figure", value=args.figure,
+                         detail=f"is not one of 3.2 (the {model.title} has the design chart)")
+    progress(f"chart harmonic --model {args.model}: design chart -> {args.out}", args.quiet)
+    chart = design_chart(model, rig, ranges, args.bounce_limit, args.tyre_limit)
+    with atomic_path(args.out) as tmp:
+        chart.plot(path=tmp)
     emit({"out": str(args.out), "figure": args.figure}, args.json,
          [("figure written to", str(args.out), ""), ("thesis figure", f"Fig. {args.figure}", "")])

@@ -139,6 +139,17 @@ def band_maximum(model, response, omega_low, omega_high, **params):
     numpy.ndarray
         The band maximum of |H| (unit of the response per m of road), broadcast shape.
     """
+    edges, inner, _, _ = _band_candidates(model, response, omega_low, omega_high, params)
+    return np.maximum(np.max(edges, axis=-1), np.max(inner, axis=-1, initial=0.0))
+
+
+NEAR_REAL = 1e-6
+"""|Im t| (t = ω²/ω_high²) below which a stationary point of |H|² counts as real."""
+
+
+def _band_candidates(model, response, omega_low, omega_high, params):
+    """|H| at the band edges (..., 2) and at the real part of every root of R′Q − RQ′
+    inside the band (..., n; 0 elsewhere), and which roots are real (..., n)."""
     num, den = model.transfer(response, **params)
     scale = float(omega_high) ** 2
     r = _square_in_sigma(num)
@@ -147,16 +158,33 @@ def band_maximum(model, response, omega_low, omega_high, **params):
     q = q * scale ** np.arange(q.shape[-1])
     r = r / np.max(np.abs(r), axis=-1, keepdims=True)
     q = q / np.max(np.abs(q), axis=-1, keepdims=True)
-    stationary = _stationarity(r, q)
-    roots = P.roots_any_degree(stationary)
+    roots = P.roots_any_degree(_stationarity(r, q))
     t_low = (float(omega_low) / float(omega_high)) ** 2
     t = np.real(roots)
     inside = np.isfinite(t) & (t >= t_low) & (t <= 1.0)
-    t = np.concatenate([np.where(inside, t, 1.0),
-                        np.broadcast_to([t_low, 1.0], t.shape[:-1] + (2,))], axis=-1)
+    real = inside & (np.abs(np.imag(roots)) <= NEAR_REAL)
+    t = np.concatenate([np.broadcast_to([t_low, 1.0], t.shape[:-1] + (2,)),
+                        np.where(inside, t, 1.0)], axis=-1)
     s = 1j * float(omega_high) * np.sqrt(t)
-    h = P.polyval(num[..., None, :], s) / P.polyval(den[..., None, :], s)
-    return np.max(np.abs(h), axis=-1)
+    h = np.abs(P.polyval(num[..., None, :], s) / P.polyval(den[..., None, :], s))
+    return h[..., :2], np.where(inside, h[..., 2:], 0.0), real, t[..., 2:]
+
+
+def band_peaks(model, response, omega_low, omega_high, **params):
+    """|H| at the band edges and at the stationary points inside the band, each a smooth
+    function of the parameters (their maximum, :func:`band_maximum`, has kinks where two
+    of them are equal).
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2 + n)
+        |H(iω_low)|, |H(iω_high)|, then |H| at the real stationary points of |H|² inside
+        the band in order of frequency, NaN-padded (n: the degree of R′Q − RQ′).
+    """
+    edges, inner, real, t = _band_candidates(model, response, omega_low, omega_high, params)
+    order = np.argsort(np.where(real, t, np.inf), axis=-1)
+    inner = np.take_along_axis(np.where(real, inner, np.nan), order, axis=-1)
+    return np.concatenate([edges, inner], axis=-1)
 
 
 @dataclass(frozen=True)
@@ -257,4 +285,4 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
 
 
 __all__ = ["ModelBandIndices", "ModelHarmonicSummary", "TYRE_RESPONSE", "band_indices",
-           "band_maximum", "design_parameters", "max_transmissibility", "summary"]
+           "band_maximum", "band_peaks", "design_parameters", "max_transmissibility", "summary"]

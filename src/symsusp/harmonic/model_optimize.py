@@ -125,12 +125,98 @@ class _Scores:
             return _objective(self.model, self.rig, goal, self.band, p)
         return self._get(goal, k, c, compute)
 
+    def margins(self, k, c):
+        """1 − |H|/limit at the band edges and at each stationary point of the bounce (and
+        road-holding) transmissibility inside the band, at one design, 1: all ≥ 0 where
+        the limits are met (smooth pieces of 1 − max/limit; 1 where there is no point)."""
+        p = HM.design_parameters(self.model, self.rig, k, c)
+        limits = [(self.model.stroke, self.bounce_limit)]
+        if self.tyre_limit is not None:
+            limits.append((HM.TYRE_RESPONSE, self.tyre_limit))
+        out = [1 - HM.band_peaks(self.model, response, *self.band, **p) / limit
+               for response, limit in limits]
+        return np.nan_to_num(np.concatenate(out), nan=1.0)
+
     def score(self, goal):
         """``score(k, c)`` for :func:`symsusp.harmonic.optimize.zoom_search`."""
         def score(k, c):
             k, c = np.broadcast_arrays(np.asarray(k, dtype=float), np.asarray(c, dtype=float))
             return np.where(self.feasible(k, c), self.objective(goal, k, c), np.inf)
         return score
+
+
+POLISH_STEPS = 60
+"""Bisection steps back to the feasible side after the constrained polish."""
+
+
+def polish(scores, goal, ranges, start):
+    """Refine a zoom-search optimum with SLSQP under the limits (eq. 36, smooth form).
+
+    Where the optimum lies on a limit along which the objective is nearly flat (the
+    quarter car's power optimum on the road-holding limit), the best grid point of the
+    first search grid can sit far from the constrained optimum, outside the zoom window.
+    From the zoom result, SLSQP (``scipy.optimize.minimize``; the box scaled to the unit
+    square, the objective to its start value, the limits as 1 − max/limit ≥ 0) follows
+    the limit to the optimum (the limits given as their smooth pieces: the transmissibility
+    at the band edges and at each stationary point, :func:`symsusp.harmonic.model.band_peaks`,
+    so that a corner where two of them meet is a regular constrained optimum); a result
+    that breaks a limit (by rounding) is moved up the gradient of the broken margins to
+    the nearest design that meets them (bisection). The polished design is kept only if
+    it is better than the start.
+
+    Returns
+    -------
+    (float, float)
+        k (N/m) and c (N·s/m).
+    """
+    from scipy.optimize import minimize
+
+    (k_lo, k_hi), (c_lo, c_hi) = ranges.k_range, ranges.c_range
+    span = np.array([k_hi - k_lo, c_hi - c_lo])
+    low = np.array([k_lo, c_lo])
+    x0 = (np.asarray(start, dtype=float) - low) / np.where(span > 0, span, 1.0)
+    cache = {}
+
+    def at(x):
+        x = np.clip(np.asarray(x, dtype=float), 0.0, 1.0)
+        key = x.tobytes()
+        if key not in cache:
+            k, c = low + x * span
+            cache[key] = (float(scores.objective(goal, np.asarray(k), np.asarray(c))),
+                          scores.margins(k, c))
+        return cache[key]
+
+    f0 = at(x0)[0]
+    norm = abs(f0) if f0 != 0 else 1.0
+    res = minimize(lambda x: at(x)[0] / norm, x0, method="SLSQP", bounds=[(0, 1), (0, 1)],
+                   constraints=[{"type": "ineq", "fun": lambda x: at(x)[1]}],
+                   options={"ftol": 1e-13, "maxiter": 200})
+    x = np.clip(res.x, 0.0, 1.0)
+
+    def meets(y):
+        return bool(np.all(at(y)[1] >= 0))
+
+    if not meets(x):
+        # SLSQP stops on the limit, up to rounding: step up the gradient of the broken
+        # margins to the first design that meets them, then bisect back towards x
+        broken = at(x)[1] < 0
+        grad = np.array([(np.sum(at(x + h)[1][broken]) - np.sum(at(x)[1][broken])) / 1e-7
+                         for h in (np.array([1e-7, 0.0]), np.array([0.0, 1e-7]))])
+        size = np.linalg.norm(grad)
+        steps = (np.clip(x + tau * grad / size, 0.0, 1.0) for tau in 10.0 ** np.arange(-15, -2))
+        good = next((y for y in steps if meets(y)), None) if size > 0 else None
+        if good is None:
+            x = x0
+        else:
+            bad = x
+            for _ in range(POLISH_STEPS):
+                mid = 0.5 * (good + bad)
+                good, bad = (mid, bad) if meets(mid) else (good, mid)
+            x = good
+    if not at(x)[0] < f0:
+        x = x0
+    k, c = low + x * span
+    return float(np.clip(k, k_lo, k_hi)), float(np.clip(c, c_lo, c_hi))
 
 
 def _objective(model, rig, goal, band, params):
@@ -156,7 +242,8 @@ def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_l
     """Global optimum of eq. 36 for ``goal`` "comfort" (min RMS_a) or "power" (max AVG_p).
 
     The search of :func:`symsusp.harmonic.optimize.zoom_search` over the designs with
-    max λ ≤ ``bounce_limit`` and, if given, max |(x_u − y)/Y| ≤ ``tyre_limit``.
+    max λ ≤ ``bounce_limit`` and, if given, max |(x_u − y)/Y| ≤ ``tyre_limit``, then
+    :func:`polish` (a constrained local refinement, kept only where it improves).
 
     Parameters
     ----------
@@ -192,11 +279,11 @@ def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_l
     best = zoom_search(scores.score(goal), ranges.k_range, ranges.c_range, grid, refinements)
     if best is None:
         (k_lo, k_hi), (c_lo, c_hi) = ranges.k_range, ranges.c_range
-        limits = f"bounce-limit = {bounce_limit:g}" + (
-            "" if tyre_limit is None else f" with tyre-limit = {tyre_limit:g}")
+        limits = (f"bounce-limit = {bounce_limit:g}" if tyre_limit is None else
+                  f"tyre-limit = {tyre_limit:g} (with bounce-limit = {bounce_limit:g})")
         raise InputError(f"{limits}: no (k, c) in k ∈ [{k_lo:g}, {k_hi:g}] N/m, "
                          f"c ∈ [{c_lo:g}, {c_hi:g}] N·s/m meets it")
-    return _optimum(model, rig, ranges, *best)
+    return _optimum(model, rig, ranges, *polish(scores, goal, ranges, best))
 
 
 def model_local_optimum(model, rig, spring_constant, ranges=None, grid=401) -> LocalOptimum:
@@ -269,5 +356,5 @@ def model_optimize(model, rig, ranges=None, bounce_limit=2.0, k_count=8, tyre_li
 
 
 __all__ = ["GOALS", "ModelGoalOptimum", "ModelHarmonicOptimization", "ModelHarmonicOptimum",
-           "feasible", "model_global_optimum", "model_local_optimum",
+           "feasible", "model_global_optimum", "polish", "model_local_optimum",
            "model_optimize"]

@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from symsusp.core.output import progress
+from symsusp.harmonic.model_chart import design_chart as harmonic_design_chart
+from symsusp.harmonic.optimize import harmonic_ranges
 from symsusp.models import get_model
 from symsusp.plotting.quarter_car import design_chart, inertance_chart
 from symsusp.reference.quarter_car import random_vehicles, worst_variance_error
@@ -14,6 +16,10 @@ from symsusp.stochastic.analysis import SITUATIONS, Road
 
 TRAVEL_LIMIT = 0.02        # m, RMS suspension travel
 TYRE_LOAD_LIMIT = 0.3      # RMS dynamic / static tyre load
+HARMONIC_BAND_HZ = (2.0, 9.0)    # the band of Ch. 3: a 3 m wavelength at 20-100 km/h
+HARMONIC_AMPLITUDE = 0.01  # m, the thesis' base amplitude (Table 3.1)
+BOUNCE_LIMIT = 2.0         # max |Z/Y| over the band, as in Fig. 3.2
+HARMONIC_GRID = 61         # first search grid of the global optima (then zoomed 8 times)
 
 
 def _vehicle(rig):
@@ -22,6 +28,54 @@ def _vehicle(rig):
         return rig, "the report's rig"
     return qc.example_car(), ("the example passenger-car corner (examples/rigs/"
                               "passenger_car.toml: the thesis' damper on a car corner)")
+
+
+def _harmonic_chart(car, outdir):
+    """The Ch. 3 design chart of the quarter car (harmonic base excitation): figure, table
+    of the optima and a sentence for the text."""
+    model = get_model("quarter-car")
+    ranges = harmonic_ranges(car, f_low=HARMONIC_BAND_HZ[0], f_high=HARMONIC_BAND_HZ[1])
+    static_deflection = qc.static_tyre_load(car) / car.tyre_stiffness
+    tyre_limit = static_deflection / HARMONIC_AMPLITUDE
+    chart = harmonic_design_chart(model, car, ranges, BOUNCE_LIMIT, tyre_limit,
+                                  grid=HARMONIC_GRID)
+    chart.plot(path=outdir / "fig_qc_harmonic_chart.svg")
+    band = f"{ranges.f_low:g}-{ranges.f_high:g} Hz"
+    limits = (f"max |Z/Y| ≤ {BOUNCE_LIMIT:g}, max |(x_u − y)/Y| ≤ {tyre_limit:.3g} (the static "
+              f"tyre deflection {static_deflection * 1e3:.1f} mm over Y = "
+              f"{HARMONIC_AMPLITUDE * 1e3:g} mm: the wheel keeps contact)")
+    figure = Figure("fig_qc_harmonic_chart.svg", f"The design chart of Ch. 3 (Fig. 3.2) for the "
+                    f"quarter car, {band}: normalised RMS_a against normalised AVG_p (left) "
+                    "and against the normalised RMS tyre-deflection transmissibility (road "
+                    "holding, right); solid: constant k, dashed: constant c; contours: bounce "
+                    "and tyre-deflection maxima; grey: " + limits + "; red: global optima of "
+                    "eq. 36; triangles: local optima of eqs. 38-39 per k.")
+    rows = [[goal, o.k, o.c, o.R_load, o.rms_a, o.avg_p, o.max_lambda, o.rms_tyre_deflection,
+             o.max_tyre_deflection]
+            for goal, o in (("comfort", chart.optimum.comfort), ("power", chart.optimum.power))]
+    table = Table(f"Ch. 3 global optima of the quarter car ({band}, {limits})",
+                  ["goal", "k (N/m)", "c (N·s/m)", "R_load (Ω)", "RMS_a (1/s²)",
+                   "AVG_p (W/m²)", "max |Z/Y|", "RMS |(x_u − y)/Y|", "max |(x_u − y)/Y|"],
+                  rows, note=f"k ∈ [{ranges.k_range[0]:.0f}, {ranges.k_range[1]:.0f}] N/m, c "
+                             "from R_load 490-10 Ω; the search of the rig's Ch. 3 optimum "
+                             "(a dense grid zoomed 8 times) over the model's exact band "
+                             "integrals and band maxima.")
+    soft = sum(e.on_boundary and e.c == ranges.c_range[0]
+               for e in chart.optimum.comfort.local)
+
+    def active(o):
+        on = [name for name, value, limit in (
+            ("bounce", o.max_lambda, BOUNCE_LIMIT), ("road-holding", o.max_tyre_deflection,
+                                                      tyre_limit)) if value >= limit * (1 - 1e-6)]
+        return f"on the {' and '.join(on)} limit" if on else "inside the limits"
+
+    comfort, power = chart.optimum.comfort, chart.optimum.power
+    text = (f"Under harmonic base excitation ({band}, the band of Ch. 3) the local comfort "
+            f"optimum is the softest damping for {soft} of the {len(comfort.local)} spring "
+            f"constants; the global comfort optimum (k = {comfort.k:.0f} N/m, "
+            f"c = {comfort.c:.0f} N·s/m) lies {active(comfort)}, the power optimum "
+            f"(k = {power.k:.0f} N/m, c = {power.c:.0f} N·s/m) {active(power)}.")
+    return figure, table, text
 
 
 def build(outdir, rig, quiet=False) -> Section:
@@ -61,6 +115,7 @@ def build(outdir, rig, quiet=False) -> Section:
                        "tyre load ratio", "E_P (W)"], opt_rows,
                       note=f"{len(optimum.pareto)} designs form the comfort – road holding – "
                            "power Pareto set on the grid.")
+    harmonic_figure, harmonic_table, harmonic_text = _harmonic_chart(car, outdir)
     rng = np.random.default_rng(11)
     lyap = Road.from_class("C", 50 / 3.6, footprint=0.0)
     model = get_model("quarter-car")
@@ -73,7 +128,7 @@ def build(outdir, rig, quiet=False) -> Section:
             f"On the City road, raising the inertance from 0 to 60 kg at c(40 Ω) changes the "
             f"RMS body acceleration from {a0:.3f} to {a60:.3f} m/s² and the tyre load ratio "
             f"from {r0:.3f} to {r60:.3f}: the inerter couples the wheel's motion into the "
-            "body above the wheel-hop frequency.")
+            "body above the wheel-hop frequency. " + harmonic_text)
     return Section(
         key="quarter_car", title="Beyond the thesis: the quarter car", chapter="7",
         text=text,
@@ -81,8 +136,9 @@ def build(outdir, rig, quiet=False) -> Section:
                         "acceleration and E_P over (k, c); grey: travel or road-holding "
                         "limit broken"),
                  Figure("fig_qc_inertance.svg", "What the damper's inertance does to comfort, "
-                        "road holding and power (City road, R_load = 40 Ω)")],
-        tables=[table, opt_table],
+                        "road holding and power (City road, R_load = 40 Ω)"),
+                 harmonic_figure],
+        tables=[table, opt_table, harmonic_table],
         checks=[Check("quarter-car variances (travel, stroke velocity, tyre deflection, body "
                       "acceleration)", "Lyapunov solve of Newton's law written by hand",
                       120, worst, 1e-9)])
