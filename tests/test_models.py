@@ -123,8 +123,8 @@ def test_rig_model_reproduces_thesis_closed_forms():
         w1, w2 = 2 * math.pi * 2.0, 2 * math.pi * 9.0
         rms_a = math.sqrt(rig.band_mean_square("body_acceleration", w1, w2, **p))
         assert abs(rms_a / float(ind.rms_a) - 1) < 1e-11
-        legacy = st.metrics(RIG, road, k, c)      # a dict of arrays
-        get = legacy.__getitem__
+        legacy = st.metrics(RIG, road, k, c)
+        get = legacy.arrays().__getitem__
         assert abs(rig.variance("stroke_velocity", road, **p) / get("E_zdot2") - 1) < 1e-12
         e_a2 = rig.variance("body_acceleration", road, weighting="thesis", **p)
         assert abs(e_a2 / get("E_a2") - 1) < 1e-12

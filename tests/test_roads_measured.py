@@ -69,7 +69,7 @@ def test_paths_agree(setting, wide_profile):
         assert closed[key] >= fitted[key] * 0.99, key
     # the closed form equals the generated kernels on the fitted roughness
     m = metrics(rig, Road(closed["roughness"], speed), k, c)
-    assert closed["E_P"] == pytest.approx(float(m["E_P"]), rel=1e-12)
+    assert closed["E_P"] == pytest.approx(float(m.E_P), rel=1e-12)
     assert closed["roughness"] == pytest.approx(iso8608.class_roughness("C"), rel=0.15)
 
 

@@ -82,8 +82,8 @@ def test_quasi_stationary_constant_speed_is_closed_form(setting):
     tr = trip.SpeedTrace(np.array([0.0, 100.0]), np.array([15.0, 15.0]))
     qs = trip.quasi_stationary(rig, 256e-6, tr, k, c)
     m = metrics(rig, Road(256e-6, 15.0), k, c)
-    assert qs["energy"] == pytest.approx(100.0 * float(m["E_P"]), rel=1e-12)
-    assert qs["rms_a"] == pytest.approx(float(m["rms_a"]), rel=1e-12)
+    assert qs["energy"] == pytest.approx(100.0 * float(m.E_P), rel=1e-12)
+    assert qs["rms_a"] == pytest.approx(float(m.rms_a), rel=1e-12)
 
 
 def test_standstill_harvests_nothing(setting):

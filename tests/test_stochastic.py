@@ -72,14 +72,14 @@ def test_closed_forms_match_quadrature_and_lyapunov(rng):
         m = st.metrics(DEFAULT_RIG, road, p["k"], p["c"])
         q = quadrature(DEFAULT_RIG, road, p["k"], p["c"])
         ly = lyapunov(DEFAULT_RIG, road, p["k"], p["c"])
-        closed = {"E_a2": m["E_a2"], "E_zdot2": m["E_zdot2"],
-                  "E_z2": m["rms_relative_displacement"] ** 2}
+        closed = {"E_a2": m.E_a2, "E_zdot2": m.E_zdot2,
+                  "E_z2": m.rms_relative_displacement ** 2}
         for key, val in closed.items():
             worst["quad"] = max(worst["quad"], abs(val / q[key] - 1))
             worst["lyap"] = max(worst["lyap"], abs(val / ly[key] - 1))
         c_h = DEFAULT_RIG.harvesting_coefficient(p["c"])
-        assert m["E_P"] == pytest.approx(c_h * q["E_zdot2"], rel=1e-9)
-        assert m["rms_a"] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
+        assert m.E_P == pytest.approx(c_h * q["E_zdot2"], rel=1e-9)
+        assert m.rms_a == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
         seen.add(p["cls"])
     assert seen == set(CLASSES)
     assert worst["quad"] < 1e-9, worst
@@ -89,7 +89,7 @@ def test_closed_forms_match_quadrature_and_lyapunov(rng):
 def test_iso2631_weighting_matches_quadrature(rng):
     for p in random_points(rng, 15):
         road = st.Road.from_class(p["cls"], p["kmh"] / 3.6, p["W"])
-        got = st.metrics(DEFAULT_RIG, road, p["k"], p["c"], weighting="iso2631")["E_a2"]
+        got = st.metrics(DEFAULT_RIG, road, p["k"], p["c"], weighting="iso2631").E_a2
         ref = quadrature(DEFAULT_RIG, road, p["k"], p["c"], weighting="iso2631")["E_a2"]
         assert got == pytest.approx(ref, rel=1e-9)
 
@@ -99,10 +99,10 @@ def test_metrics_broadcast_over_k_and_c():
     k = np.linspace(1e4, 7e4, 5)[:, None]
     c = np.geomspace(50, 3000, 7)[None, :]
     m = st.metrics(DEFAULT_RIG, road, k, c)
-    for v in m.values():
+    for v in m.arrays().values():
         assert v.shape == (5, 7)
     one = st.metrics(DEFAULT_RIG, road, float(k[2, 0]), float(c[0, 3]))
-    assert m["E_P"][2, 3] == pytest.approx(float(one["E_P"]), rel=1e-14)
+    assert m.E_P[2, 3] == pytest.approx(float(one.E_P), rel=1e-14)
 
 
 def _rigs():
@@ -173,7 +173,7 @@ def test_comfort_optimum_matches_numerical_minimisation(rng):
         road = st.Road(1e-4, V[sl], W[sl])
         c_an = st.comfort_optimal_damping(rig, road, k[sl])
         road_col = st.Road(1e-4, V[sl, None], W[sl, None])
-        f = lambda c: st.metrics(rig, road_col, k[sl, None], c, check=False)["E_a2"]  # noqa: E731
+        f = lambda c: st.metrics(rig, road_col, k[sl, None], c, check=False).E_a2  # noqa: E731
         c_num, j = _numerical_extremum(f, rig.maximum_damping, 500, -1)
         at_edge = (j == 0) | (j == 1499)
         # NaN exactly where the minimum is on the boundary of (0, c_max)
@@ -214,11 +214,11 @@ def test_optimize_and_pareto():
     cs = np.geomspace(*res["c_range"], 41)[None, :]
     m = st.metrics(DEFAULT_RIG, road, ks, cs)
     for p in front:
-        dominated = (m["rms_a"] <= p["rms_a"]) & (m["E_P"] >= p["E_P"]) & (
-            (m["rms_a"] < p["rms_a"]) | (m["E_P"] > p["E_P"]))
+        dominated = (m.rms_a <= p["rms_a"]) & (m.E_P >= p["E_P"]) & (
+            (m.rms_a < p["rms_a"]) | (m.E_P > p["E_P"]))
         assert not dominated.any()
-    assert res["comfort"]["rms_a"] <= m["rms_a"].min() + 1e-12
-    assert res["power"]["E_P"] >= m["E_P"].max() - 1e-12
+    assert res["comfort"]["rms_a"] <= m.rms_a.min() + 1e-12
+    assert res["power"]["E_P"] >= m.E_P.max() - 1e-12
 
 
 @pytest.mark.parametrize("make, match", [
@@ -271,7 +271,7 @@ def test_cli_stochastic_contract(cli):
     road = st.Road.from_class("C", 50 / 3.6)
     c = float(DEFAULT_RIG.electrical_damping(100.0))
     m = st.metrics(DEFAULT_RIG, road, DEFAULT_RIG.spring_constant, c)
-    assert out["E_P"] == pytest.approx(float(m["E_P"]), rel=1e-12)
+    assert out["E_P"] == pytest.approx(float(m.E_P), rel=1e-12)
     assert out["rms_a"] ** 2 == pytest.approx(out["E_a2"], rel=1e-12)
     r2 = cli("stochastic", "--class", "c", "--speed-kmh", "50", "--c", str(c), "--k", "25220",
              "--weighting", "iso2631", "--footprint", "0.2", "--json")
@@ -324,8 +324,8 @@ def test_grid_metrics_matches_kernels_and_quadrature(rng):
     cs = np.geomspace(20.0, 3000.0, 50)
     rms_a, e_p = st.grid_metrics(DEFAULT_RIG, road, ks, cs)
     m = st.metrics(DEFAULT_RIG, road, ks[:, None], cs[None, :])
-    np.testing.assert_allclose(rms_a, m["rms_a"], rtol=1e-12)
-    np.testing.assert_allclose(e_p, m["E_P"], rtol=1e-12)
+    np.testing.assert_allclose(rms_a, m.rms_a, rtol=1e-12)
+    np.testing.assert_allclose(e_p, m.E_P, rtol=1e-12)
     for i, j in zip(rng.integers(0, 40, 5), rng.integers(0, 50, 5)):
         q = quadrature(DEFAULT_RIG, road, ks[i], cs[j])
         assert rms_a[i, j] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)

@@ -17,9 +17,9 @@ def test_monte_carlo_reproduces_closed_forms(key, k, c):
     road = st.situation(key).road()
     m = st.metrics(DEFAULT_RIG, road, k, c)
     mc = monte_carlo(DEFAULT_RIG, road, k, c, duration=150.0, seeds=4, sample_rate=4000.0)
-    assert mc.E_P == pytest.approx(float(m["E_P"]), rel=0.03)
-    assert np.sqrt(mc.E_a2) == pytest.approx(float(m["rms_a"]), rel=0.03)
-    assert np.sqrt(mc.E_z2) == pytest.approx(float(m["rms_relative_displacement"]), rel=0.05)
+    assert mc.E_P == pytest.approx(float(m.E_P), rel=0.03)
+    assert np.sqrt(mc.E_a2) == pytest.approx(float(m.rms_a), rel=0.03)
+    assert np.sqrt(mc.E_z2) == pytest.approx(float(m.rms_relative_displacement), rel=0.05)
 
 
 def test_simulation_on_harmonic_road_matches():
@@ -34,7 +34,7 @@ def test_simulation_on_harmonic_road_matches():
                                    spatial_band=(1e-3, 1e3))
         out = simulate(DEFAULT_RIG, k, c, road.speed, road.footprint, v, t[1] - t[0])
         powers.append(np.mean(out.power[20000:]))
-    assert np.mean(powers) == pytest.approx(float(m["E_P"]), rel=0.04)
+    assert np.mean(powers) == pytest.approx(float(m.E_P), rel=0.04)
 
 
 def test_simulation_is_a_result():

@@ -63,11 +63,11 @@ def design_chart(rig, sit, road, path, k_range=None, c_range=None, n_lines=8, ax
         fig, ax = plt.subplots(figsize=(6.4, 4.8))
     m = _st.metrics(rig, road, ks[:, None], dense_c[None, :])
     for i, k in enumerate(ks):
-        ax.plot(m["rms_a"][i], m["E_P"][i], "b-", lw=0.9,
+        ax.plot(m.rms_a[i], m.E_P[i], "b-", lw=0.9,
                 label="constant k" if i == 0 else None)
     m = _st.metrics(rig, road, dense_k[:, None], cs[None, :])
     for j in range(cs.size):
-        ax.plot(m["rms_a"][:, j], m["E_P"][:, j], "k--", lw=0.7,
+        ax.plot(m.rms_a[:, j], m.E_P[:, j], "k--", lw=0.7,
                 label="constant c" if j == 0 else None)
     opt = _st.optimize(rig, road, (k_lo, k_hi), (c_lo, c_hi), n_k=81, n_c=161)
     front = np.array([[p.rms_a, p.E_P] for p in opt.pareto])

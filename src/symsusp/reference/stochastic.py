@@ -42,8 +42,8 @@ def variance_errors(rig, rng, n_points=12):
         g0 = road.roughness * 0.01
         P = solve_continuous_lyapunov(A, -2 * math.pi**2 * g0 * road.speed * B @ B.T)
         var = np.diag(C @ P @ C.T)
-        worst_l = max(worst_l, abs(m["E_a2"] / var[0] - 1), abs(m["E_zdot2"] / var[1] - 1),
-                      abs(m["rms_relative_displacement"]**2 / var[2] - 1))
+        worst_l = max(worst_l, abs(m.E_a2 / var[0] - 1), abs(m.E_zdot2 / var[1] - 1),
+                      abs(m.rms_relative_displacement**2 / var[2] - 1))
         cz = C[1]
 
         def sv(w, row=cz):
@@ -53,7 +53,7 @@ def variance_errors(rig, rng, n_points=12):
         wn = math.sqrt(k / (rig.sprung_mass + rig.inertance))
         q = sum(quad(sv, lo, hi, epsabs=0, epsrel=1e-12, limit=400)[0]
                 for lo, hi in ((0, wn), (wn, 10 * wn), (10 * wn, np.inf)))
-        worst_q = max(worst_q, abs(m["E_zdot2"] / q - 1))
+        worst_q = max(worst_q, abs(m.E_zdot2 / q - 1))
     return worst_l, worst_q
 
 
@@ -123,8 +123,8 @@ def time_domain_error(rig, points=(("highway-1", 73320.0, 1500.0), ("city", 2522
         road = st.situation(key).road()
         m = st.metrics(rig, road, k, c)
         mc = monte_carlo(rig, road, k, c, duration=duration, seeds=seeds)
-        worst_t = max(worst_t, abs(mc.E_P / float(m["E_P"]) - 1),
-                      abs(math.sqrt(mc.E_a2) / float(m["rms_a"]) - 1))
+        worst_t = max(worst_t, abs(mc.E_P / float(m.E_P) - 1),
+                      abs(math.sqrt(mc.E_a2) / float(m.rms_a) - 1))
     return worst_t
 
 

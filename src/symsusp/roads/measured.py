@@ -54,8 +54,8 @@ def closed_form(rig, profile: Profile, speed, spring_constant, electrical_dampin
         return {"rms_a": q.rms_body_acceleration, "E_P": q.E_P, "E_zdot2": q.E_zdot2,
                 "rms_relative_displacement": q.rms_suspension_travel, "roughness": float(g)}
     m = metrics(rig, Road(g, speed, footprint), spring_constant, electrical_damping)
-    return {"rms_a": float(m["rms_a"]), "E_P": float(m["E_P"]), "E_zdot2": float(m["E_zdot2"]),
-            "rms_relative_displacement": float(m["rms_relative_displacement"]),
+    return {"rms_a": float(m.rms_a), "E_P": float(m.E_P), "E_zdot2": float(m.E_zdot2),
+            "rms_relative_displacement": float(m.rms_relative_displacement),
             "roughness": float(g)}
 
 

@@ -136,7 +136,7 @@ def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_dampi
     if model == "rig":
         m = metrics(rig, Road(roughness, speed, footprint), spring_constant,
                     electrical_damping)
-        return m["E_P"], m["E_a2"]
+        return m.E_P, m.E_a2
     from symsusp.stochastic import quarter_car
     road = Road(roughness, speed, 0.0)
     p = quarter_car.vehicle_parameters(rig, spring_constant, electrical_damping)

@@ -12,6 +12,7 @@ normalisation ``(1/2π)∫_{-∞}^{∞}`` is smaller by π; :data:`THESIS_NORMAL
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -19,6 +20,7 @@ import numpy as np
 
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
+from symsusp.core.factored import FactoredForms
 from symsusp.core.errors import InputError, require_choice, require_finite, require_range
 from symsusp.core.result import Result
 from symsusp.core.rig import ENVELOPE
@@ -112,10 +114,12 @@ def _mech(rig, spring_constant, electrical_damping):
                 inertance=rig.inertance)
 
 
+_CHAIN = ("back_emf_constant", "torque_constant", "internal_resistance", "gear_ratio",
+          "gearhead_efficiency", "screw_lead", "screw_efficiency")
+
+
 def _chain(rig):
-    return {name: getattr(rig, name) for name in (
-        "back_emf_constant", "torque_constant", "internal_resistance", "gear_ratio",
-        "gearhead_efficiency", "screw_lead", "screw_efficiency")}
+    return {name: getattr(rig, name) for name in _CHAIN}
 
 
 def check_hurwitz(rig, road: Road, spring_constant, electrical_damping):
@@ -160,9 +164,70 @@ def _polymul(a, b):
     return out
 
 
+@dataclass(frozen=True)
+class StochasticMetrics(Result):
+    """Closed-form expectations on an ISO 8608 road, arrays of the points' broadcast shape.
+
+    Attributes
+    ----------
+    rms_a : numpy.ndarray
+        RMS of the weighted sprung-mass acceleration, m/s².
+    E_a2 : numpy.ndarray
+        E[a²] (weighted), m²/s⁴.
+    E_zdot2 : numpy.ndarray
+        E[ż²] of the stroke velocity, m²/s².
+    E_P : numpy.ndarray
+        Expected harvested electrical power, W.
+    rms_relative_displacement : numpy.ndarray
+        RMS stroke (rattle space), m.
+    """
+
+    rms_a: np.ndarray
+    E_a2: np.ndarray
+    E_zdot2: np.ndarray
+    E_P: np.ndarray
+    rms_relative_displacement: np.ndarray
+
+    def arrays(self) -> dict:
+        """{field: array}, the arrays themselves (not copied, not converted)."""
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+
+_METRIC_FIELDS = tuple(StochasticMetrics.__dataclass_fields__)
+
+
+@functools.lru_cache(maxsize=64)
+def _design_forms_cached(key):
+    (m, c_f, m_i, speed, roughness, footprint, *chain) = key
+    co = _gen.design_factor_coefficients(
+        sprung_mass=m, inherent_damping=c_f, inertance=m_i, speed=speed,
+        road_roughness=roughness, footprint=footprint, **dict(zip(_CHAIN, chain)))
+    tables = {f: [[float(getattr(co, f"{f}_{i}_{j}")) for j in range(length)]
+                  for i, length in enumerate(lengths)]
+              for f, lengths in _gen.DESIGN_FACTORS.items()}
+    plans = {name: (float(getattr(co, f"gain_{name}")), [tuple(x) for x in plan])
+             for name, plan in _gen.DESIGN_PLANS.items()}
+    return FactoredForms(tables, plans)
+
+
+def _design_forms(rig, road: Road) -> FactoredForms:
+    """The responses as products of small polynomials in (k, c_eq) for this rig and road
+    (generated ``design_factor_coefficients``; cached per rig and road)."""
+    key = (rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed,
+           road.roughness, road.footprint) + tuple(getattr(rig, n) for n in _CHAIN)
+    return _design_forms_cached(tuple(float(v) for v in key))
+
+
 def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str = "thesis",
-            check: bool = True) -> dict:
+            check: bool = True, out: StochasticMetrics | None = None) -> StochasticMetrics:
     """Closed-form expectations on a random road (arrays broadcast).
+
+    With one road (scalar speed, roughness and footprint) every response is evaluated as
+    gain × Π f_j(k, c)^e_j from its shared polynomial factors (generated
+    ``design_factor_coefficients``), block by block in cache; the checks are fused into
+    the same loop: each block is stable exactly when k > 0 and c_eq = c_f + c > 0 (proved
+    in the derivation from the Hurwitz determinant of the common denominator) and its
+    outputs are finite. Arrays of roads take the general generated kernels.
 
     Parameters
     ----------
@@ -177,16 +242,86 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
     weighting : str
         "thesis" (eq. 49, closed form) or "iso2631" (full W_k, Åström recursion).
     check : bool
-        Check the Hurwitz condition (default).
+        Check the Hurwitz condition and that the inputs are finite (default).
+    out : StochasticMetrics, optional
+        A result of the same shape whose (C-contiguous float64) arrays are overwritten
+        and returned, for repeated calls without fresh allocations.
 
     Returns
     -------
-    dict of numpy.ndarray
-        ``rms_a`` (m/s², weighted), ``E_a2`` (m²/s⁴), ``E_zdot2`` (m²/s²), ``E_P`` (W),
-        ``rms_relative_displacement`` (m).
+    StochasticMetrics
     """
     road.require_closed_form()
     require_choice("weighting", weighting, _road.WEIGHTINGS)
+    if any(np.ndim(v) for v in (road.speed, road.roughness, road.footprint)):
+        return _metrics_general(rig, road, spring_constant, electrical_damping, weighting,
+                                check)
+    k_in = np.asarray(spring_constant, dtype=float)
+    c_in = np.asarray(electrical_damping, dtype=float)
+    shape = np.broadcast_shapes(k_in.shape, c_in.shape)
+    k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
+    c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
+    arrays = _output_arrays(out, shape)
+    flat = {name: a.reshape(-1) for name, a in arrays.items()}
+    names = ("E_zdot2", "E_P", "E_z2") + (("E_a2",) if weighting == "thesis" else ())
+    targets = {"E_zdot2": flat["E_zdot2"], "E_P": flat["E_P"],
+               "E_z2": flat["rms_relative_displacement"], "E_a2": flat["E_a2"]}
+
+    # NaN or ±inf in an input makes E[a²] NaN (or E[z²] zero): one sum per block finds it
+    sentinel = targets["E_a2"] if weighting == "thesis" else None
+
+    def finish(sl):
+        z = targets["E_z2"][sl]
+        if check and not (np.isfinite(np.add.reduce(sentinel[sl])) if sentinel is not None
+                          else z.min() > 0):
+            _raise_for_block(rig, road, k[sl], c[sl])
+        np.sqrt(z, out=z)
+        if sentinel is not None:
+            np.sqrt(sentinel[sl], out=flat["rms_a"][sl])
+
+    minimum_c = -rig.inherent_damping
+
+    def check_block(kb, cb, sl):
+        if not (kb.min() > 0 and cb.min() > minimum_c):
+            _raise_for_block(rig, road, kb, cb)
+
+    with np.errstate(all="ignore"):
+        _design_forms(rig, road).evaluate(k, c, names, targets,
+                                          check=check_block if check else None, finish=finish)
+    if weighting != "thesis":
+        e_a2 = _weighted_acceleration_iso(rig, road, k, c)
+        np.copyto(flat["E_a2"], e_a2)
+        np.sqrt(flat["E_a2"], out=flat["rms_a"])
+    return out if out is not None else StochasticMetrics(**arrays)
+
+
+def _output_arrays(out, shape):
+    if out is None:
+        block = np.empty((len(_METRIC_FIELDS),) + shape)     # one allocation, five views
+        return {name: block[i:i + 1].reshape(shape) for i, name in enumerate(_METRIC_FIELDS)}
+    if not isinstance(out, StochasticMetrics):
+        raise InputError(f"out = {type(out).__name__} is outside the allowed range: a "
+                         "StochasticMetrics of the points' shape")
+    arrays = out.arrays()
+    for name, a in arrays.items():
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
+                and a.flags.c_contiguous and a.flags.writeable):
+            raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} is "
+                             "outside the allowed range: a writeable C-contiguous float64 "
+                             f"array of shape {shape}")
+    return arrays
+
+
+def _raise_for_block(rig, road, k, c):
+    """The error for a block that failed the fused check (the full checks, on the block)."""
+    check_hurwitz(rig, road, k, c)                 # raises for non-finite or unstable points
+    raise InputError(f"spring_constant in [{k.min():g}, {k.max():g}] N/m, electrical_damping "
+                     f"in [{c.min():g}, {c.max():g}] N·s/m: the closed forms overflow "
+                     "float64 there; allowed: the rig envelope (symsusp.core.rig.ENVELOPE)")
+
+
+def _metrics_general(rig, road, spring_constant, electrical_damping, weighting, check):
+    """:func:`metrics` for arrays of roads: the general generated kernels."""
     if check:
         check_hurwitz(rig, road, spring_constant, electrical_damping)
     mech = _mech(rig, spring_constant, electrical_damping)
@@ -196,8 +331,8 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
                                 footprint=road.footprint, **_chain(rig))
     e_a2 = resp.E_a2 if weighting == "thesis" else _weighted_acceleration_iso(
         rig, road, spring_constant, electrical_damping)
-    return {"rms_a": np.sqrt(e_a2), "E_a2": e_a2, "E_zdot2": resp.E_zdot2, "E_P": power,
-            "rms_relative_displacement": np.sqrt(resp.E_z2)}
+    return StochasticMetrics(rms_a=np.sqrt(e_a2), E_a2=e_a2, E_zdot2=resp.E_zdot2, E_P=power,
+                             rms_relative_displacement=np.sqrt(resp.E_z2))
 
 
 _GRID_BLOCK = 1 << 15
@@ -657,8 +792,8 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
     K = np.concatenate([np.repeat(ks[:, None], n_c, 1), ks[:, None], ks[:, None]], axis=1)
     C = np.concatenate([np.broadcast_to(cs, (n_k, n_c)), c_pow[:, None], c_com[:, None]], axis=1)
     m = metrics(rig, road, K, C, weighting=weighting)
-    i_com = np.unravel_index(np.argmin(m["rms_a"]), K.shape)
-    i_pow = np.unravel_index(np.argmax(m["E_P"]), K.shape)
+    i_com = np.unravel_index(np.argmin(m.rms_a), K.shape)
+    i_pow = np.unravel_index(np.argmax(m.E_P), K.shape)
 
     def point(i):
         return _point(rig, road, float(K[i]), float(C[i]), weighting)
@@ -669,10 +804,10 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
         power = _refine(rig, road, ks, i_pow[0], (c_lo, c_hi), "power", power)
 
     grid_k, grid_c = K[:, :n_c], C[:, :n_c]
-    front = pareto_front(m["rms_a"][:, :n_c], m["E_P"][:, :n_c])
+    front = pareto_front(m.rms_a[:, :n_c], m.E_P[:, :n_c])
     pareto = tuple(ParetoPoint(k=float(grid_k.flat[j]), c=float(grid_c.flat[j]),
-                               rms_a=float(m["rms_a"][:, :n_c].flat[j]),
-                               E_P=float(m["E_P"][:, :n_c].flat[j])) for j in front)
+                               rms_a=float(m.rms_a[:, :n_c].flat[j]),
+                               E_P=float(m.E_P[:, :n_c].flat[j])) for j in front)
     return StochasticOptimum(comfort=comfort, power=power, pareto=pareto,
                              k_range=(float(k_lo), float(k_hi)),
                              c_range=(float(c_lo), float(c_hi)))
@@ -681,7 +816,7 @@ def optimize(rig, road: Road, k_range=None, c_range=None, n_k=161, n_c=321,
 def _point(rig, road, k, c, weighting="thesis"):
     m = metrics(rig, road, k, c, weighting=weighting)
     return DesignPoint(k=k, c=c, R_load=_nan_none(float(load_resistance_for(rig, c))),
-                       rms_a=float(m["rms_a"]), E_P=float(m["E_P"]))
+                       rms_a=float(m.rms_a), E_P=float(m.E_P))
 
 
 def _best_damping(rig, road, k, c_range, goal):
@@ -695,7 +830,7 @@ def _best_damping(rig, road, k, c_range, goal):
         return cands[j], -vals[j]
     c_opt = float(comfort_optimal_damping(rig, road, k, upper=c_hi))
     cands = [c_lo, c_hi] + ([min(max(c_opt, c_lo), c_hi)] if np.isfinite(c_opt) else [])
-    vals = [float(metrics(rig, road, k, c, check=False)["rms_a"]) for c in cands]
+    vals = [float(metrics(rig, road, k, c, check=False).rms_a) for c in cands]
     j = int(np.argmin(vals))
     return cands[j], vals[j]
 
@@ -735,12 +870,13 @@ def summary(rig, road: Road, spring_constant: float, electrical_damping: float,
     c_opt = float(power_optimal_damping(rig, road, spring_constant))
     r_opt = float(load_resistance_for(rig, c_opt))
     e_p_max = float(expected_power(rig, road, spring_constant, c_opt))
-    return StochasticSummary(**{key: float(v) for key, v in m.items()},
+    return StochasticSummary(**{key: float(v) for key, v in m.arrays().items()},
                              c_opt=_nan_none(c_opt), R_load_opt=_nan_none(r_opt),
                              E_P_max=_nan_none(e_p_max))
 
 
-__all__ = ["DEFAULT_LOAD_RANGE", "DesignPoint", "ParetoPoint", "Road", "StochasticOptimum",
+__all__ = ["DEFAULT_LOAD_RANGE", "DesignPoint", "ParetoPoint", "Road", "StochasticMetrics",
+           "StochasticOptimum",
            "StochasticSummary", "SITUATIONS", "Situation", "THESIS_NORMALISATION",
            "check_hurwitz", "comfort_optimal_damping", "damping_range", "expected_power",
            "grid_metrics",

@@ -1,0 +1,292 @@
+"""Closed forms at scattered design points: shared polynomial factors, Horner, in place.
+
+A derivation (``derivations/factored.py``) writes each response of a model as
+gain × Π f_j(x, y)^e_j, with x, y the design variables (spring constant k and total
+damping c_eq) and small polynomial factors f_j that the responses share (their common
+poles). The generated module gives the factors' coefficient tables as one kernel of the
+fixed parameters, evaluated once per call. :class:`FactoredForms` compiles, for the
+responses asked for, a short straight-line program of in-place ufunc calls:
+
+* every factor once, by Horner's rule in x over rows that are polynomials in y (a factor
+  equal to y is y itself; a gain is folded into a factor's table when that factor serves
+  one response only);
+* one reciprocal per distinct denominator, a denominator that extends another by one
+  factor being that reciprocal divided once more;
+* each response as its numerator factors times the reciprocal, or as another response
+  times the factors it has in addition (E_P = E[ż²] × c_h(c), say).
+
+The program runs on blocks of points that fit in cache, into preallocated buffers: no
+temporary array is allocated per block.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable, Mapping, Sequence
+
+import numpy as np
+
+#: Points per block: the few dozen buffers of 32768 float64 values fit a 4 MiB L2 cache
+#: (bench/stochastic.py, ``stochastic_scattered_1e6``).
+BLOCK_POINTS = 32768
+
+_MUL, _ADD, _DIV, _FILL, _COPY = "mul", "add", "div", "fill", "copy"
+
+
+class FactoredForms:
+    """Responses gain × Π f_j(x, y)^e_j from coefficient tables.
+
+    Parameters
+    ----------
+    tables : mapping of str -> sequence of sequence of float
+        ``tables[f][i][j]``: the coefficient of x^i y^j of factor ``f``.
+    plans : mapping of str -> (float, sequence of (str, int))
+        Each response's gain and factors with exponents (positive: numerator, negative:
+        denominator).
+    """
+
+    def __init__(self, tables: Mapping[str, Sequence[Sequence[float]]],
+                 plans: Mapping[str, tuple[float, Sequence[tuple[str, int]]]]):
+        self.tables = {name: [[float(v) for v in row] for row in rows]
+                       for name, rows in tables.items()}
+        self.plans = {}
+        for name, (gain, factors) in plans.items():
+            exponents = Counter()
+            for f, e in factors:                # a factor listed twice: exponents add
+                exponents[f] += int(e)
+            self.plans[name] = (float(gain), Counter({f: e for f, e in exponents.items() if e}))
+        self._programs: dict = {}
+
+    # -- compiling --------------------------------------------------------------------------
+    def _compile(self, names: tuple[str, ...]):
+        """(program, number of buffers) for the responses ``names``.
+
+        Operands are ``("x",)``, ``("y",)``, ``("buf", i)``, ``("out", name)`` or floats.
+        """
+        numerators = {n: Counter({f: e for f, e in self.plans[n][1].items() if e > 0})
+                      for n in names}
+        denominators = {n: frozenset((f, -e) for f, e in self.plans[n][1].items() if e < 0)
+                        for n in names}
+        gains = {n: self.plans[n][0] for n in names}
+        # responses that are another response times extra numerator factors
+        base = {}
+        for n in names:
+            for other in names:
+                if other == n or other in base or denominators[other] != denominators[n]:
+                    continue
+                extra = numerators[n] - numerators[other]
+                if numerators[other] and not (numerators[other] - numerators[n]) and extra:
+                    base[n] = (other, extra)
+                    break
+        order = [n for n in names if n not in base] + [n for n in names if n in base]
+        uses = Counter()                          # responses that read each factor
+        for n in names:
+            own = base[n][1] if n in base else numerators[n]
+            uses.update({f: 1 for f in set(own) | {f for f, _ in denominators[n]}})
+        tables = dict(self.tables)
+        folded = {}
+        for n in order:                           # fold the gain into a single-use factor
+            own = base[n][1] if n in base else numerators[n]
+            scale = (self.plans[n][0] / self.plans[base[n][0]][0] if n in base
+                     else self.plans[n][0])
+            single = [f for f in sorted(own) if uses[f] == 1 and own[f] == 1 and f not in folded]
+            if single and scale != 1.0:
+                f = single[0]
+                tables[f] = [[v * scale for v in row] for row in tables[f]]
+                folded[f] = n
+                scale = 1.0
+            gains[n] = scale
+        program = []
+        buffers = [0]
+
+        def new_buffer():
+            buffers[0] += 1
+            return ("buf", buffers[0] - 1)
+
+        y = ("y",)
+        where = {}
+        needed = sorted({f for n in names for f in (base[n][1] if n in base else numerators[n])}
+                        | {f for n in names for f, _ in denominators[n]})
+        spare = None
+        for f in needed:
+            rows = tables[f]
+            if rows == [[0.0, 1.0]]:
+                where[f] = y
+                continue
+            if spare is None and any(len(r) > 1 for r in rows[:-1]):
+                spare = new_buffer()
+            where[f] = new_buffer()
+            program += _horner(rows, ("x",), y, where[f], spare)
+        # reciprocals of the denominators, smallest first, extending one another
+        recips = {}
+        for den in sorted({denominators[n] for n in names if denominators[n]},
+                          key=lambda d: (sum(p for _, p in d), sorted(d))):
+            factors = [f for f, p in sorted(den) for _ in range(p)]
+            parent = max((d for d in recips if d < den), key=len, default=None)
+            target = new_buffer()
+            if parent is not None:
+                rest = Counter(dict(den)) - Counter(dict(parent))
+                src = recips[parent]
+                for f in sorted(rest.elements()):
+                    program.append((_DIV, src, where[f], target))
+                    src = target
+            elif len(factors) == 1:
+                program.append((_DIV, 1.0, where[factors[0]], target))
+            else:
+                program.append((_MUL, where[factors[0]], where[factors[1]], target))
+                for f in factors[2:]:
+                    program.append((_MUL, target, where[f], target))
+                program.append((_DIV, 1.0, target, target))
+            recips[den] = target
+        for n in order:
+            out = ("out", n)
+            inv = recips.get(denominators[n])
+            if n in base:
+                terms = [("out", base[n][0])] + [where[f] for f in sorted(base[n][1].elements())]
+            else:
+                terms = [where[f] for f in sorted(numerators[n].elements())]
+            if inv is not None and n not in base:     # a base response has it already
+                terms.append(inv)
+            if gains[n] != 1.0:
+                terms.append(gains[n])
+            if not terms:
+                program.append((_FILL, 1.0, None, out))
+            elif len(terms) == 1:
+                program.append((_COPY, terms[0], None, out))
+            else:
+                program.append((_MUL, terms[0], terms[1], out))
+                for t in terms[2:]:
+                    program.append((_MUL, out, t, out))
+        return program, buffers[0]
+
+    # -- running ----------------------------------------------------------------------------
+    def evaluate(self, x, y, names: Sequence[str], outputs: Mapping[str, np.ndarray],
+                 y_shift: float = 0.0,
+                 check: Callable[[np.ndarray, np.ndarray, slice], None] | None = None,
+                 finish: Callable[[slice], None] | None = None,
+                 block: int = BLOCK_POINTS) -> None:
+        """Write the responses ``names`` at the points (x, y) into ``outputs``.
+
+        Parameters
+        ----------
+        x, y : numpy.ndarray, shape (n,)
+            Contiguous float64 arrays of the design variables (y before ``y_shift``).
+        names : sequence of str
+            Responses to evaluate (keys of ``plans``).
+        outputs : mapping of str -> numpy.ndarray, shape (n,)
+            Where each response is written.
+        y_shift : float
+            Added to y block by block (e.g. c_f, to turn c into c_eq = c_f + c).
+        check : callable, optional
+            ``check(x_block, y_block, sl)`` called on every block before its arithmetic
+            (the validation fused into the loop: it raises on a bad block).
+        finish : callable, optional
+            ``finish(sl)`` called on every block after its outputs are written (while
+            they are in cache).
+        block : int
+            Points per block.
+        """
+        names = tuple(names)
+        if names not in self._programs:
+            self._programs[names] = self._link(*self._compile(names), names)
+        program, n_buffers, constants = self._programs[names]
+        n = x.shape[0]
+        size = max(1, min(block, n))
+        work = np.empty((n_buffers + 1, size))
+        for start in range(0, n, size):
+            sl = slice(start, min(start + size, n))
+            m = sl.stop - sl.start
+            xb, yb = x[sl], y[sl]
+            if y_shift:
+                yb = np.add(yb, y_shift, work[n_buffers, :m])
+            if check is not None:
+                check(xb, yb, sl)
+            # operand table: x, y, the outputs, the buffers, then the constants
+            ops = [xb, yb, *(outputs[name][sl] for name in names),
+                   *(work[i, :m] for i in range(n_buffers)), *constants]
+            for fn, a, b, out in program:
+                if fn is None:
+                    ops[out].fill(ops[a])
+                else:
+                    fn(ops[a], ops[b], ops[out])
+            if finish is not None:
+                finish(sl)
+
+    @staticmethod
+    def _link(program, n_buffers, names):
+        """The program with operands as indices into one table per block (positional
+        ufunc calls, no lookups): x, y, outputs, buffers, constants."""
+        index = {("x",): 0, ("y",): 1}
+        index.update({("out", name): 2 + i for i, name in enumerate(names)})
+        index.update({("buf", i): 2 + len(names) + i for i in range(n_buffers)})
+        constants = []
+
+        def ref(a):
+            if isinstance(a, float):
+                constants.append(a)
+                return 2 + len(names) + n_buffers + len(constants) - 1
+            return index[a]
+
+        ufuncs = {_MUL: np.multiply, _ADD: np.add, _DIV: np.divide}
+        linked = []
+        for op, a, b, out in program:
+            if op == _FILL:
+                linked.append((None, ref(a), None, index[out]))
+            elif op == _COPY:                          # x × 1.0 is x, exactly
+                linked.append((np.multiply, ref(a), ref(1.0), index[out]))
+            else:
+                linked.append((ufuncs[op], ref(a), ref(b), index[out]))
+        return linked, n_buffers, constants
+
+
+def _horner(rows, x, y, out, spare):
+    """Program for out = Σ_i x^i row_i(y) (Horner in x, each row Horner in y)."""
+    program = []
+    top = len(rows) - 1
+    first = True
+    for i in range(top, -1, -1):
+        row = rows[i]
+        if first:
+            program += _row(row, y, out, x_factor=x if top > 0 else None)
+            first = False
+        elif len(_trim(row)) == 1:
+            if row[0] != 0.0:
+                program.append((_ADD, out, row[0], out))
+        else:
+            program += _row(row, y, spare)
+            program.append((_ADD, out, spare, out))
+        if i and not (i == top and len(_trim(row)) == 1 and top > 0):
+            program.append((_MUL, out, x, out))
+    return program
+
+
+def _trim(row):
+    top = len(row) - 1
+    while top > 0 and row[top] == 0.0:
+        top -= 1
+    return row[:top + 1]
+
+
+def _row(row, y, out, x_factor=None):
+    """Program for out = Σ_j row[j] y^j; a constant row with ``x_factor`` gives
+    out = row[0] x directly (the first Horner step in x)."""
+    row = _trim(row)
+    if len(row) == 1:
+        if x_factor is not None:
+            return [(_MUL, x_factor, row[0], out)]
+        return [(_FILL, row[0], None, out)]
+    program = []
+    top = len(row) - 1
+    if row[top] == 1.0 and top == 1:
+        return [(_ADD, y, row[0], out)] if row[0] != 0.0 else [(_COPY, y, None, out)]
+    program.append((_MUL, y, row[top], out))
+    for j in range(top - 1, 0, -1):
+        if row[j] != 0.0:
+            program.append((_ADD, out, row[j], out))
+        program.append((_MUL, out, y, out))
+    if row[0] != 0.0:
+        program.append((_ADD, out, row[0], out))
+    return program
+
+
+__all__ = ["BLOCK_POINTS", "FactoredForms"]
