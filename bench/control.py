@@ -60,7 +60,7 @@ def run(quiet: bool = False) -> dict:
                              initial_energy=float(traj.stored_energy[b, start]))
             t_ref += time.perf_counter() - t0
             scale = np.abs(traj.states[b, start:start + 1001, 0]).max()
-            worst = max(worst, float(np.abs(ref["stroke"] - traj.states[b, start:start + 1001,
+            worst = max(worst, float(np.abs(ref.stroke - traj.states[b, start:start + 1001,
                                                                            0]).max() / scale))
     t_loop = t_ref * N / (1000 * len(windows))
     entries = {

@@ -32,9 +32,9 @@ def _ref_member(ref, excitation):
         pass
     r = _M()
     r.excitation = excitation
-    r.times = ref["times"]
-    r.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
-    r.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
+    r.times = ref.times
+    r.acceleration = np.append(ref.acceleration, ref.acceleration_left[-1])
+    r.acceleration_left = np.insert(ref.acceleration_left, 0, ref.acceleration[0])
     return r
 
 
@@ -64,19 +64,19 @@ def test_engine_matches_solve_ivp(excitation, strategies):
     for res in results:
         ref = R.simulate(rig, res.strategy, params, excitation, res.times[1] - res.times[0],
                          n_periods=res.times.size - 1)
-        assert res.times.size == ref["times"].size
+        assert res.times.size == ref.times.size
         np.testing.assert_allclose(_peaks(res), _peaks(_ref_member(ref, excitation)),
                                    rtol=RTOL_ENGINE, err_msg=res.strategy)
         np.testing.assert_allclose(res.mean_square_acceleration,
-                                   ref["mean_square_acceleration"], rtol=2 * RTOL_ENGINE,
+                                   ref.mean_square_acceleration, rtol=2 * RTOL_ENGINE,
                                    err_msg=res.strategy)
-        scale = np.abs(ref["stroke"]).max()
-        assert np.abs(res.stroke - ref["stroke"]).max() <= RTOL_ENGINE * scale, res.strategy
+        scale = np.abs(ref.stroke).max()
+        assert np.abs(res.stroke - ref.stroke).max() <= RTOL_ENGINE * scale, res.strategy
         net = res.ledger["harvested"] - res.ledger["spent_active"]
-        assert abs(net - ref["terminal_energy"]) <= 1e-7 * (abs(ref["terminal_energy"])
+        assert abs(net - ref.terminal_energy) <= 1e-7 * (abs(ref.terminal_energy)
                                                              + res.ledger["harvested"])
         if res.strategy == "self-powered":
-            np.testing.assert_allclose(res.stored_energy, ref["stored_energy"], rtol=1e-7,
+            np.testing.assert_allclose(res.stored_energy, ref.stored_energy, rtol=1e-7,
                                        atol=1e-9)
 
 
@@ -138,7 +138,7 @@ def test_passive_harvest_equals_ch2_integral(seed):
     res = C.simulate_strategies(rig, ["passive"], [bump], params)[0]
     ref = R.simulate(rig, "passive", params, bump, res.times[1] - res.times[0],
                      n_periods=res.times.size - 1)
-    assert res.ledger["harvested"] == pytest.approx(ref["passive_harvested_ch2"], rel=1e-9)
+    assert res.ledger["harvested"] == pytest.approx(ref.passive_harvested_ch2, rel=1e-9)
     # outputs of every run: I_ref (eq. 184) and the synthesised load resistance (eq. 183)
     moving = np.abs(res.stroke_velocity) > 1e-9
     np.testing.assert_allclose(res.load_resistance[moving], r_load, rtol=1e-9)

@@ -65,20 +65,20 @@ def test_bump_against_solve_ivp(strategy):
     h = r.times[1] - r.times[0]
     ref = vehicle_ivp.simulate(RIG, strategy, PARAMS, exc, h, n_periods=r.times.size - 1)
     tol = 1e-9                                 # observed 1e-14 .. 7e-13
-    assert _rel(r.states, ref["states"]) < tol
-    assert _rel(r.body_acceleration[:-1], ref["body_acceleration"]) < tol
-    peak_ref = np.abs(ref["body_acceleration"]).max()
+    assert _rel(r.states, ref.states) < tol
+    assert _rel(r.body_acceleration[:-1], ref.body_acceleration) < tol
+    peak_ref = np.abs(ref.body_acceleration).max()
     assert abs(np.abs(r.body_acceleration[:-1]).max() / peak_ref - 1) < tol
-    assert abs(r.mean_square["body_acceleration"] / ref["mean_square_acceleration"] - 1) < tol
-    assert abs(r.mean_square["dynamic_tyre_load"] / ref["mean_square_tyre_load"] - 1) < tol
-    assert abs(r.mean_square["suspension_travel"] / ref["mean_square_travel"] - 1) < tol
-    travel_ref = np.abs(ref["states"][:, 0] - ref["states"][:, 1]).max()
+    assert abs(r.mean_square["body_acceleration"] / ref.mean_square_acceleration - 1) < tol
+    assert abs(r.mean_square["dynamic_tyre_load"] / ref.mean_square_tyre_load - 1) < tol
+    assert abs(r.mean_square["suspension_travel"] / ref.mean_square_travel - 1) < tol
+    travel_ref = np.abs(ref.states[:, 0] - ref.states[:, 1]).max()
     assert abs(r.metrics.peak_suspension_travel / travel_ref - 1) < tol
-    assert abs(r.ledger["work_input"] / ref["work_input"] - 1) < tol
+    assert abs(r.ledger["work_input"] / ref.work_input - 1) < tol
     flow = r.ledger["harvested"] + r.ledger["spent_active"]
     terminal = r.ledger["harvested"] - r.ledger["spent_active"]
-    assert abs(terminal - ref["terminal_energy"]) < tol * flow
-    assert np.abs(r.stored_energy - ref["stored_energy"]).max() < tol * max(flow, 1.0)
+    assert abs(terminal - ref.terminal_energy) < tol * flow
+    assert np.abs(r.stored_energy - ref.stored_energy).max() < tol * max(flow, 1.0)
     if strategy not in LINEAR:
         assert np.count_nonzero(np.diff(r.modes)) > 3      # the law really switches
 
@@ -92,10 +92,10 @@ def test_road_and_chirp_against_solve_ivp(strategy):
         (r,) = V.simulate_strategies(RIG, [strategy], [exc], PARAMS, time_step=2e-3)
         h = r.times[1] - r.times[0]
         ref = vehicle_ivp.simulate(RIG, strategy, PARAMS, exc, h, n_periods=r.times.size - 1)
-        assert _rel(r.states, ref["states"]) < 1e-9
-        assert abs(r.mean_square["body_acceleration"] / ref["mean_square_acceleration"]
+        assert _rel(r.states, ref.states) < 1e-9
+        assert abs(r.mean_square["body_acceleration"] / ref.mean_square_acceleration
                    - 1) < 1e-9
-        assert abs(r.mean_square["dynamic_tyre_load"] / ref["mean_square_tyre_load"]
+        assert abs(r.mean_square["dynamic_tyre_load"] / ref.mean_square_tyre_load
                    - 1) < 1e-9
 
 

@@ -11,10 +11,12 @@ RMS and energies are independent of the engine's quadrature.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
 
 
@@ -64,9 +66,47 @@ def _force_rule(strategy, p, z, zd, yd, stored, draw_if_negative):
     raise ValueError(strategy)
 
 
+@dataclass(frozen=True)
+class ReferenceRun(Result):
+    """A per-period solve_ivp run of one strategy on the period grid.
+
+    Attributes
+    ----------
+    times : numpy.ndarray
+        Period boundaries t_n, s (N + 1).
+    acceleration : numpy.ndarray
+        ẍ just after each period start (right limits), m/s² (N).
+    acceleration_left : numpy.ndarray
+        ẍ just before each period end (left limits), m/s² (N).
+    stroke : numpy.ndarray
+        z at the period boundaries, m (N + 1).
+    stroke_velocity : numpy.ndarray
+        ż at the period boundaries, m/s (N + 1).
+    stored_energy : numpy.ndarray
+        Battery energy at the period boundaries, J (N + 1).
+    mean_square_acceleration : float
+        Time mean of ẍ², m²/s⁴.
+    terminal_energy : float
+        ∫ terminal power dt (positive: harvested), J.
+    passive_harvested_ch2 : float
+        ∫ Ch. 2 harvested power of the passive resistor dt, J.
+    """
+
+    times: np.ndarray
+    acceleration: np.ndarray
+    acceleration_left: np.ndarray
+    stroke: np.ndarray
+    stroke_velocity: np.ndarray
+    stored_energy: np.ndarray
+    mean_square_acceleration: float
+    terminal_energy: float
+    passive_harvested_ch2: float
+
+
 def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=1e-12,
-             atol=1e-14, start_period=0, initial_state=(0.0, 0.0), initial_energy=None):
-    """Reference run. Returns dict of grid arrays (a⁺, a⁻, z, ż, stored) and integrals.
+             atol=1e-14, start_period=0, initial_state=(0.0, 0.0),
+             initial_energy=None) -> ReferenceRun:
+    """Reference run: grid arrays (a⁺, a⁻, z, ż, stored) and integrals (a ReferenceRun).
 
     ``time_step`` (s) and ``n_periods`` must be the engine's grid for a like-for-like
     comparison (default: ``round(duration / time_step)`` periods of ``time_step``).
@@ -127,12 +167,12 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         zs.append(w[0])
         zds.append(w[1])
         store.append(stored)
-    return {"times": h * np.arange(start_period, start_period + N + 1),
-            "acceleration": np.array(a_plus),
-            "acceleration_left": np.array(a_minus), "stroke": np.array(zs),
-            "stroke_velocity": np.array(zds), "stored_energy": np.array(store),
-            "mean_square_acceleration": w[2] / (N * h),
-            "terminal_energy": w[3], "passive_harvested_ch2": w[4]}
+    return ReferenceRun(times=h * np.arange(start_period, start_period + N + 1),
+                        acceleration=np.array(a_plus), acceleration_left=np.array(a_minus),
+                        stroke=np.array(zs), stroke_velocity=np.array(zds),
+                        stored_energy=np.array(store),
+                        mean_square_acceleration=float(w[2] / (N * h)),
+                        terminal_energy=float(w[3]), passive_harvested_ch2=float(w[4]))
 
 
 def engine_errors(rig, params, bump):
@@ -150,12 +190,12 @@ def engine_errors(rig, params, bump):
         class _M:
             pass
         m = _M()
-        m.excitation, m.times = bump, ref["times"]
-        m.acceleration = np.append(ref["acceleration"], ref["acceleration_left"][-1])
-        m.acceleration_left = np.insert(ref["acceleration_left"], 0, ref["acceleration"][0])
+        m.excitation, m.times = bump, ref.times
+        m.acceleration = np.append(ref.acceleration, ref.acceleration_left[-1])
+        m.acceleration_left = np.insert(ref.acceleration_left, 0, ref.acceleration[0])
         pk = np.array(C.bump_peaks(m))
         worst = max(worst, float(np.max(np.abs(np.array(C.bump_peaks(r)) / pk - 1))),
-                    abs(r.mean_square_acceleration / ref["mean_square_acceleration"] - 1))
+                    abs(r.mean_square_acceleration / ref.mean_square_acceleration - 1))
         if r.strategy == "passive":
-            ch2 = abs(r.ledger["harvested"] / ref["passive_harvested_ch2"] - 1)
+            ch2 = abs(r.ledger["harvested"] / ref.passive_harvested_ch2 - 1)
     return worst, ch2, len(res)

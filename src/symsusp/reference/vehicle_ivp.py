@@ -17,9 +17,12 @@ independent of the engine's quadrature.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.integrate import solve_ivp
+
+from symsusp.core.result import Result
 
 
 def _force_rule(strategy, p, z, zd, vs, vu, stored, draw_if_negative):
@@ -90,15 +93,49 @@ def _machine(rig):
     return rig.back_emf_constant * transmission, rig.torque_constant * transmission
 
 
+@dataclass(frozen=True)
+class VehicleReferenceRun(Result):
+    """A per-period solve_ivp run of one strategy on the quarter car.
+
+    Attributes
+    ----------
+    times : numpy.ndarray
+        Period boundaries, s (N + 1).
+    states : numpy.ndarray
+        (x_s, x_u, ẋ_s, ẋ_u) at the boundaries, m and m/s, shape (N + 1, 4).
+    body_acceleration : numpy.ndarray
+        ẍ_s just after each period start (right limits), m/s² (N).
+    stored_energy : numpy.ndarray
+        Battery energy at the boundaries, J (N + 1).
+    mean_square_acceleration : float
+        Time mean of ẍ_s², m²/s⁴.
+    mean_square_tyre_load : float
+        Time mean of the dynamic tyre load F_t², N².
+    mean_square_travel : float
+        Time mean of z², m².
+    terminal_energy : float
+        ∫ terminal power dt, J.
+    work_input : float
+        Road work ∫ −F_t ẏ dt, J.
+    """
+
+    times: np.ndarray
+    states: np.ndarray
+    body_acceleration: np.ndarray
+    stored_energy: np.ndarray
+    mean_square_acceleration: float
+    mean_square_tyre_load: float
+    mean_square_travel: float
+    terminal_energy: float
+    work_input: float
+
+
 def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=1e-12,
-             atol=1e-14):
-    """Reference run of one strategy. Returns a dict of grid arrays and integrals.
+             atol=1e-14) -> VehicleReferenceRun:
+    """Reference run of one strategy (a :class:`VehicleReferenceRun`).
 
     ``params`` a :class:`symsusp.control.vehicle.VehicleControlParameters`; ``time_step``
     (s) and ``n_periods`` must be the engine's grid (default ``round(duration / h)``).
-    Keys: ``states`` (N+1, 4), ``body_acceleration`` (right limits, N), ``stored_energy``,
-    ``mean_square_acceleration``, ``mean_square_tyre_load``, ``mean_square_travel``,
-    ``terminal_energy``, ``work_input`` (J).
     """
     ms, mu, k, cf = rig.sprung_mass, rig.unsprung_mass, rig.spring_constant, \
         rig.inherent_damping
@@ -155,7 +192,8 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
         states.append(w[:4].copy())
         store.append(stored)
     T = N * h
-    return {"times": h * np.arange(N + 1), "states": np.array(states),
-            "body_acceleration": np.array(acc), "stored_energy": np.array(store),
-            "mean_square_acceleration": w[4] / T, "mean_square_tyre_load": w[5] / T,
-            "mean_square_travel": w[6] / T, "terminal_energy": w[7], "work_input": w[8]}
+    return VehicleReferenceRun(
+        times=h * np.arange(N + 1), states=np.array(states), body_acceleration=np.array(acc),
+        stored_energy=np.array(store), mean_square_acceleration=float(w[4] / T),
+        mean_square_tyre_load=float(w[5] / T), mean_square_travel=float(w[6] / T),
+        terminal_energy=float(w[7]), work_input=float(w[8]))
