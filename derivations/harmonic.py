@@ -30,6 +30,8 @@ from derivations.common import m_eq as m_total
 from derivations.damper import s
 from derivations.models.rig import transfer_functions
 from derivations.common import require
+from derivations import _harmonic_band as band
+from derivations import damper
 from symsusp.codegen import Arg, Equation, Kernel, Module, Output
 
 _pos = {"positive": True, "real": True}
@@ -331,6 +333,14 @@ def derive() -> Module:
     E_all = energies["E_c"] + energies["E_f"] + energies["E_k"]
     eta_mech = sympy.factor(sympy.simplify(energies["E_c"] / E_all))
 
+    # -- band indices in one arctangent and one logarithm per point (issue 13) ---------------
+    band.prove_antiderivatives()
+    c_h_of_c = damper.derive().kernel("harvesting_coefficient").outputs[0].expr
+    program = band.record(omega_low, omega_high, c_h_of_c)
+    band.prove_program(program, (mean_a2, mean_p, mean_lam2), lam2, w_star_sq, c_h_of_c,
+                       (omega_low, omega_high, c_total, dd_F, dd_H, c_h))
+    program_steps, program_registers = program.emit()
+
     plant = plant_args()
     args_total = (ARG["sprung_mass"], ARG["spring_constant"], ARG["total_damping"],
                   ARG["inertance"])
@@ -413,6 +423,7 @@ def derive() -> Module:
                 Output("mechanical_efficiency", eta_mech, "η_mech = E_c / E_all, 1"),
                 Output("input_work", W_in, "∮ m ω² Y sin(ωt) ż dt (= E_c + E_f), J")),
                thesis="eq. 19"),
+        band.program_kernel(program, A_LOW, A_HIGH),
     ]
 
     eqs = [
@@ -473,4 +484,18 @@ def derive() -> Module:
             "the energy per cycle (eq. 19).",
         kernels=kernels,
         equations=eqs,
+        constants={
+            "BAND_INDEX_PROGRAM": (
+                program_steps,
+                "Band indices RMS_a (1/s²), AVG_p (W/m²), RMS λ and max λ (1) at points "
+                "(spring_constant N/m, electrical_damping N·s/m): steps (ufunc, out, "
+                "operands...) on work registers r<i>, the inputs, the coefficients of "
+                "band_index_coefficients and float literals (derivations/_harmonic_band.py; "
+                "run by symsusp.harmonic.program.BlockRunner). Valid where the band is not far "
+                "below resonance (see symsusp.harmonic.analysis.LOW_BAND)."),
+            "BAND_INDEX_REGISTERS": (program_registers,
+                                     "Work registers BAND_INDEX_PROGRAM uses."),
+            "BAND_INDEX_OUTPUTS": (tuple(program.outputs),
+                                   "Outputs BAND_INDEX_PROGRAM writes, in the order computed."),
+        },
     )

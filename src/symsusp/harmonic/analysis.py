@@ -13,6 +13,7 @@ once at the entry of each function.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -24,6 +25,7 @@ from symsusp.core.rig import ENVELOPE
 from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
+from symsusp.harmonic.program import BlockRunner
 
 #: Root separation |δ|, relative to the distance from the root midpoint s̄ to the cut
 #: [ω_low², ω_high²] of F, below which the Taylor form of the divided differences is used
@@ -218,6 +220,12 @@ def _low_band_rule(omega_low, omega_high):
     return nodes, weights
 
 
+def _low_band(omega_high, m, k, m_i, s_bar, d2):
+    """Where ω_high² < ``LOW_BAND``·|s_far| (the band lies far below resonance)."""
+    far = np.where(d2 < 0, k / (m + m_i), np.abs(s_bar) + np.sqrt(np.maximum(d2, 0.0)))
+    return omega_high**2 < LOW_BAND * far
+
+
 def band_means(omega_low, omega_high, sprung_mass, spring_constant, inherent_damping,
                electrical_damping, inertance, harvesting_coefficient):
     """Band means of a² (1/s⁴), p (W/m²) and λ² (1) over [ω_low, ω_high] (rad/s).
@@ -249,8 +257,7 @@ def band_means(omega_low, omega_high, sprung_mass, spring_constant, inherent_dam
     out = [means.mean_acceleration_squared, means.mean_power, means.mean_stroke_squared]
     # |s| of the root farther from 0 is at most |s̄| + |δ| (k/m_eq when complex)
     if np.any(omega_high**2 < LOW_BAND * (np.abs(s_bar) + np.sqrt(np.abs(d2)))):
-        far = np.where(d2 < 0, k / (m + m_i), np.abs(s_bar) + np.sqrt(np.maximum(d2, 0.0)))
-        low = omega_high**2 < LOW_BAND * far
+        low = _low_band(omega_high, m, k, m_i, s_bar, d2)
         nodes, weights = _low_band_rule(omega_low, omega_high)
         shape = low.shape
         sub = [np.broadcast_to(v, shape)[low][:, None] for v in (m, k, c_f, c, m_i, c_h)]
@@ -286,6 +293,12 @@ def max_stroke_transmissibility(omega_low, omega_high, sprung_mass, spring_const
 def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, f_high=9.0):
     """RMS_a (eq. 25), AVG_p (eq. 34), RMS and maximum of λ over a band, vectorised.
 
+    Evaluated by the derived program :data:`symsusp.generated.harmonic.BAND_INDEX_PROGRAM`
+    (one arctangent and one inverse hyperbolic tangent per point, for under- and
+    over-damped plants alike) in blocks of ``BLOCK_SIZE`` points, with the input checks
+    fused into the block loop (the block's extremes of k and c); points whose band lies far
+    below resonance (``LOW_BAND``) take the general path of :func:`band_means`.
+
     Parameters
     ----------
     rig : symsusp.core.rig.Rig
@@ -305,8 +318,102 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
         raise InputError("electrical_damping is required (N·s/m)")
     w_lo, w_hi = band_rad(f_low, f_high)
     k = rig.spring_constant if spring_constant is None else spring_constant
-    _check_plant(rig, k, electrical_damping)
-    plant = _plant(rig, k, electrical_damping)
+    try:
+        k_b, c_b = np.broadcast_arrays(np.asarray(k, dtype=float),
+                                       np.asarray(electrical_damping, dtype=float))
+    except (TypeError, ValueError):
+        _check_plant(rig, k, electrical_damping)      # not numbers: the check says which
+        raise
+    shape = k_b.shape
+    out = _band_indices_blocked(rig, w_lo, w_hi, np.ascontiguousarray(k_b).reshape(-1),
+                                np.ascontiguousarray(c_b).reshape(-1))
+    return HarmonicIndices(
+        rms_a=out["rms_a"].reshape(shape),
+        avg_p=out["avg_p"].reshape(shape),
+        rms_lambda=out["rms_lambda"].reshape(shape),
+        max_lambda=out["max_lambda"].reshape(shape),
+        spring_constant=k_b,
+        electrical_damping=c_b,
+    )
+
+
+#: Points per block of :func:`band_indices`: the program's 8 work registers, the two
+#: inputs and the four outputs of one block (14 × 128 KiB) stay in a 2 MiB L2 cache.
+BLOCK_SIZE = 16384
+
+_PROGRAM_INPUTS = ("spring_constant", "electrical_damping")
+
+
+@functools.lru_cache(maxsize=64)
+def _program_coefficients(rig, omega_low, omega_high):
+    """The scalar coefficients of the band-index program for ``rig`` and the band."""
+    values = rig.call(_h.band_index_coefficients, omega_low=omega_low, omega_high=omega_high)
+    return dict(zip(_h.band_index_coefficients.output_names, map(float, values), strict=True))
+
+
+def _plant_holds(rig, k_low, k_high, c_low, c_high):
+    """Whether k in [k_low, k_high] and c in [c_low, c_high] pass :func:`_check_plant`
+    (False for NaN extremes)."""
+    env = ENVELOPE["spring_constant"]
+    k_ok = (k_low > 0 and (k_low > env.low if env.low_open else k_low >= env.low)
+            and (k_high < env.high if env.high_open else k_high <= env.high))
+    return bool(k_ok and k_high < math.inf and c_low > 0 and c_high <= rig.maximum_damping)
+
+
+def _band_indices_blocked(rig, omega_low, omega_high, k, c):
+    """:func:`band_indices` on flat arrays k (N/m) and c (N·s/m): dict of flat outputs."""
+    size = k.size
+    out = {name: np.empty(size) for name in _h.BAND_INDEX_OUTPUTS}
+    if size == 0:
+        _check_plant(rig, k, c)
+        return out
+    runner = BlockRunner(_h.BAND_INDEX_PROGRAM, _h.BAND_INDEX_REGISTERS,
+                         _program_coefficients(rig, omega_low, omega_high), _PROGRAM_INPUTS,
+                         _h.BAND_INDEX_OUTPUTS, min(size, BLOCK_SIZE))
+    m_eq, c_f = rig.equivalent_mass, rig.inherent_damping
+    # The larger root modulus of D is at most max(k/m_eq, (c_eq/m_eq)²): below
+    # far_bound no point of a block can be in the low band.
+    far_bound = omega_high**2 / LOW_BAND
+    blocks = {}
+    with np.errstate(all="ignore"):
+        for start in range(0, size, runner.block_size):
+            stop = min(start + runner.block_size, size)
+            kb, cb = k[start:stop], c[start:stop]
+            k_low, k_high, c_low, c_high = kb.min(), kb.max(), cb.min(), cb.max()
+            if not _plant_holds(rig, k_low, k_high, c_low, c_high):
+                _check_plant(rig, k, c)              # raises today's message
+            blocks["spring_constant"], blocks["electrical_damping"] = kb, cb
+            for name, array in out.items():
+                blocks[name] = array[start:stop]
+            runner.run(blocks)
+            if max(k_high / m_eq, ((c_high + c_f) / m_eq)**2) > far_bound:
+                _low_band_points(rig, omega_low, omega_high, kb, cb, blocks)
+    return out
+
+
+def _low_band_points(rig, omega_low, omega_high, k, c, out):
+    """Overwrite the band means of the block's low-band points by :func:`band_means`."""
+    m, m_i, c_f = rig.sprung_mass, rig.inertance, rig.inherent_damping
+    roots = _h.characteristic_roots(sprung_mass=m, spring_constant=k, inherent_damping=c_f,
+                                    electrical_damping=c, inertance=m_i)
+    low = _low_band(omega_high, m, k, m_i, roots.root_mean, roots.root_half_difference_squared)
+    if not np.any(low):
+        return
+    kl, cl = k[low], c[low]
+    mean_a2, mean_p, mean_l2 = band_means(omega_low, omega_high, m, kl, c_f, cl, m_i,
+                                          rig.harvesting_coefficient(cl))
+    out["rms_a"][low] = np.sqrt(mean_a2)
+    out["avg_p"][low] = mean_p
+    out["rms_lambda"][low] = np.sqrt(mean_l2)
+
+
+def band_indices_general(rig, spring_constant, electrical_damping, f_low=2.0, f_high=9.0):
+    """:func:`band_indices` by the general path (roots of D, divided differences,
+    :func:`band_means`, :func:`max_stroke_transmissibility`): the reference the program
+    is tested and benchmarked against. Same arguments and result."""
+    w_lo, w_hi = band_rad(f_low, f_high)
+    _check_plant(rig, spring_constant, electrical_damping)
+    plant = _plant(rig, spring_constant, electrical_damping)
     k_b, c_b = np.broadcast_arrays(plant[1], plant[3])
     plant = (plant[0], k_b, plant[2], c_b, plant[4])
     c_h = rig.harvesting_coefficient(c_b)
@@ -620,7 +727,8 @@ def energy_balance(rig, frequency_hz, load_resistance=30.0, amplitude=0.01,
 
 
 __all__ = ["DEFAULT_BAND_HZ", "EnergyBalance", "FrequencySweep", "HarmonicIndices",
-           "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_means", "band_rad",
+           "TABLE_2_2_LOADS", "TimeResponse", "band_indices", "band_indices_general",
+           "band_means", "band_rad",
            "divided_differences", "energy_balance", "frequency_response", "frequency_sweep",
            "HarmonicSummary", "harmonic_summary", "max_stroke_transmissibility", "normalise",
            "stroke_ode", "time_response", "transmissibilities"]

@@ -1,0 +1,141 @@
+"""The band-index program (symsusp.harmonic.program + BAND_INDEX_PROGRAM) vs independent numerics.
+
+References: scipy.integrate.quad of the state-space transmissibilities and bounded scalar
+maximisation (symsusp.reference.harmonic.band_indices_quad), and the general path of the
+roots of D and their divided differences (band_indices_general, today's closed form).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import warnings
+
+import numpy as np
+import pytest
+
+from symsusp.core.errors import InputError
+from symsusp.core.rig import DEFAULT_RIG
+from symsusp.generated import harmonic as gen
+from symsusp.harmonic import analysis as H
+from symsusp.harmonic.program import BlockRunner
+from symsusp.reference import harmonic as ref
+
+FIELDS = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
+
+
+def _random_rig(rng):
+    """A rig with random sprung mass, inherent damping and motor chain (inside ENVELOPE)."""
+    return dataclasses.replace(
+        DEFAULT_RIG, sprung_mass=rng.uniform(5, 60), inherent_damping=rng.uniform(10, 300),
+        gear_ratio=rng.uniform(4, 20), screw_lead=rng.uniform(0.02, 0.08),
+        internal_resistance=rng.uniform(2, 20))
+
+
+def _quad(rig, k, c, f_low, f_high):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")           # quad's round-off notes on tiny integrands
+        return ref.band_indices_quad(*ref.plant(rig, k, c), float(rig.harvesting_coefficient(c)),
+                                     2 * np.pi * f_low, 2 * np.pi * f_high)
+
+
+def _worst_vs_quad(rig, k, c, f_low, f_high):
+    ind = H.band_indices(rig, k, c, f_low, f_high)
+    q = _quad(rig, k, c, f_low, f_high)
+    return max(abs(float(ind.rms_a)**2 / q.mean_a2 - 1), abs(float(ind.avg_p) / q.avg_p - 1),
+               abs(float(ind.rms_lambda)**2 / q.mean_lambda2 - 1),
+               abs(float(ind.max_lambda) / q.max_lambda - 1))
+
+
+@pytest.mark.parametrize("regime", ["under", "over", "near_critical"])
+def test_program_matches_quadrature(rng, regime):
+    """40 random rigs, points and bands per damping regime, relative 1e-9."""
+    worst = 0.0
+    for _ in range(40):
+        rig = _random_rig(rng)
+        k = float(np.exp(rng.uniform(np.log(5e3), np.log(1e5))))
+        crit = 2 * np.sqrt(k * rig.equivalent_mass)
+        zeta = {"under": rng.uniform(0.02, 0.95), "over": rng.uniform(1.05, 3.0),
+                "near_critical": 1 + rng.choice([-1, 1]) * 10**rng.uniform(-12, -4)}[regime]
+        c = zeta * crit - rig.inherent_damping
+        if not 0 < c <= rig.maximum_damping:
+            continue
+        f_low = rng.uniform(0.3, 5)
+        f_high = f_low + rng.uniform(0.5, 20)
+        worst = max(worst, _worst_vs_quad(rig, k, c, f_low, f_high))
+    assert worst < 1e-9, worst
+
+
+def test_program_at_exactly_critical_damping():
+    rig = DEFAULT_RIG
+    k = rig.spring_constant
+    c = 2 * np.sqrt(k * rig.equivalent_mass) - rig.inherent_damping
+    assert _worst_vs_quad(rig, k, c, 2.0, 9.0) < 1e-9
+
+
+def test_program_equals_general_path_on_scattered_points(rng):
+    """10⁵ scattered (k, c) on the default rig: the program and the divided differences
+    agree to 1e-10 (AVG_p: c_h = h₁c − h₂c² cancels towards c_max in both forms)."""
+    rig = DEFAULT_RIG
+    n = 100_000
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, n)
+    c = rng.uniform(0.01, 0.99, n) * rig.maximum_damping
+    new, old = H.band_indices(rig, k, c), H.band_indices_general(rig, k, c)
+    for name in FIELDS:
+        assert np.max(np.abs(getattr(new, name) / getattr(old, name) - 1)) < 1e-10, name
+
+
+def test_low_band_points_take_the_general_path(rng):
+    """A band far below resonance for some points: those are exactly today's values."""
+    rig = DEFAULT_RIG
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, 3000)
+    c = rng.uniform(0.01, 0.99, 3000) * rig.maximum_damping
+    new, old = H.band_indices(rig, k, c, 0.2, 1.5), H.band_indices_general(rig, k, c, 0.2, 1.5)
+    roots = gen.characteristic_roots(sprung_mass=rig.sprung_mass, spring_constant=k,
+                                     inherent_damping=rig.inherent_damping, electrical_damping=c,
+                                     inertance=rig.inertance)
+    low = H._low_band(2 * np.pi * 1.5, rig.sprung_mass, k, rig.inertance, roots.root_mean,
+                      roots.root_half_difference_squared)
+    assert 0 < low.sum() < low.size
+    for name in ("rms_a", "avg_p", "rms_lambda"):
+        np.testing.assert_array_equal(getattr(new, name)[low], getattr(old, name)[low])
+        assert np.max(np.abs(getattr(new, name) / getattr(old, name) - 1)) < 1e-9
+    for i in np.flatnonzero(low)[:5]:
+        assert _worst_vs_quad(rig, k[i], c[i], 0.2, 1.5) < 1e-9
+
+
+def test_blocks_broadcasting_and_shapes():
+    """A grid across several blocks (and a partial one) equals point-by-point calls."""
+    rig = DEFAULT_RIG
+    k = np.linspace(rig.spring_constant_low, rig.spring_constant_high, 70)[:, None]
+    c = np.linspace(50, rig.maximum_damping, 3 * H.BLOCK_SIZE // 70 + 3)[None, :]
+    grid = H.band_indices(rig, k, c)
+    assert grid.rms_a.shape == (70, c.shape[1]) and grid.spring_constant.shape == grid.rms_a.shape
+    for i, j in ((0, 0), (69, c.shape[1] - 1), (35, 300), (12, c.shape[1] // 2)):
+        one = H.band_indices(rig, float(k[i, 0]), float(c[0, j]))
+        for name in FIELDS:
+            assert getattr(one, name).shape == ()
+            assert float(getattr(one, name)) == getattr(grid, name)[i, j]
+    empty = H.band_indices(rig, np.zeros((0, 3)) + 2e4, 500.0)
+    assert empty.rms_a.shape == (0, 3)
+
+
+@pytest.mark.parametrize("k, c, word", [
+    (-1.0, 500.0, "spring_constant"), (np.nan, 500.0, "spring_constant"),
+    (np.inf, 500.0, "spring_constant"), (25220.0, 0.0, "electrical_damping"),
+    (25220.0, np.nan, "electrical_damping"), (25220.0, 1e5, "electrical_damping"),
+])
+def test_fused_checks_raise_todays_message(k, c, word):
+    """A bad value in the last (partial) block raises the whole-array check's message."""
+    n = H.BLOCK_SIZE + 17
+    kk, cc = np.full(n, 25220.0), np.full(n, 500.0)
+    kk[-1], cc[-1] = k, c
+    with pytest.raises(InputError, match=word) as fast:
+        H.band_indices(DEFAULT_RIG, kk, cc)
+    with pytest.raises(InputError) as general:
+        H.band_indices_general(DEFAULT_RIG, kk, cc)
+    assert str(fast.value) == str(general.value)
+
+
+def test_block_runner_refuses_an_unknown_operand():
+    with pytest.raises(KeyError, match="nonsense"):
+        BlockRunner((("add", "r0", "x", "nonsense"),), 1, {}, ("x",), (), 4)
