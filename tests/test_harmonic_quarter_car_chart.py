@@ -192,6 +192,16 @@ def test_chart_fields_optima_and_figure(tmp_path):
         n = chart.normalised(name)
         assert n.min() == 0.0 and n.max() == 1.0
     assert chart.scale("rms_a", chart.rms_a.max()) == 1.0
+    w1, w2 = 2 * math.pi * chart.f_low, 2 * math.pi * chart.f_high
+    for i, j in ((0, 4), (3, 1)):            # chart values against quadrature
+        p = _plain(HM.design_parameters(QC, CAR, chart.k[i], chart.c[j]))
+        c_h = float(CAR.harvesting_coefficient(chart.c[j]))
+        assert chart.rms_a[i, j] == pytest.approx(
+            math.sqrt(_quad_mean(p, "body_acceleration", w1, w2)), rel=1e-10)
+        assert chart.avg_p[i, j] == pytest.approx(
+            0.5 * c_h * _quad_mean(p, "suspension_travel", w1, w2, velocity=True), rel=1e-10)
+        assert chart.rms_tyre_deflection[i, j] == pytest.approx(
+            math.sqrt(_quad_mean(p, "tyre_deflection", w1, w2)), rel=1e-10)
     np.testing.assert_array_equal(
         chart.feasible, (chart.max_lambda <= 2.0) & (chart.max_tyre_deflection <= TYRE_LIMIT))
     assert [e.k for e in chart.optimum.comfort.local] == pytest.approx(chart.k[chart.k_lines])
