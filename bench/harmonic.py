@@ -17,7 +17,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from symsusp.harmonic.analysis import band_indices
+from symsusp.harmonic.analysis import band_indices, band_indices_general
 from symsusp.harmonic.optimize import harmonic_ranges
 from symsusp.reference import harmonic as ref
 from symsusp.core.rig import DEFAULT_RIG
@@ -49,6 +49,103 @@ def _quad_point(m, inertance, k, c_eq, c_h, w_lo, w_hi):
             "avg_p": quad(p, w_lo, w_hi, **opts)[0] / width,
             "mean_lambda2": quad(lam2, w_lo, w_hi, **opts)[0] / width,
             "max_lambda": max(-res.fun, lam2(w_lo), lam2(w_hi)) ** 0.5}
+
+
+SCATTERED = 1_000_000
+SCATTERED_REPEATS = 15
+
+
+def _alternating(fns, repeats=SCATTERED_REPEATS):
+    """Best wall time of each function, measured in alternation (same machine state)."""
+    best = [np.inf] * len(fns)
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t0)
+    return best
+
+
+def _hand_written(rig, k, c, w_lo, w_hi):
+    """The same closed forms as whole-array NumPy expressions (what a user writes): the
+    phase difference T by arctan2, G = atanh(√y)/√y or atan(√−y)/√−y by np.where, the
+    moments i₂, i₃, i₄ and the clipped bounce stationary point."""
+    m, mi = rig.sprung_mass, rig.inertance
+    M = m + mi
+    a, b = w_lo, w_hi
+    w = b - a
+    n = k / M
+    q = ((c + rig.inherent_damping) / M)**2
+    alpha = np.sqrt(q) / 2
+    X = (n - a**2) * (n - b**2) + 4 * alpha**2 * a * b
+    Y = 2 * alpha * w * (n + a * b)
+    T = np.arctan2(Y, X)
+    P = (n + a**2) * (n + b**2) - 4 * a * b * (n - q / 4)
+    Q = 2 * w * (n - a * b) / P
+    y = (n - q / 4) * Q**2
+    r = np.sqrt(np.abs(y))
+    with np.errstate(all="ignore"):
+        G = np.where(y > 0, np.arctanh(r), np.arctan(r)) / r
+    G = np.where(r == 0, 1.0, G)
+    U = T / alpha / (4 * w)
+    V = Q * G / (4 * w)
+    i2 = 1 - (q - n) * U - (3 * n - q) * V
+    i3 = (b**3 - a**3) / (3 * w) - (q - 2 * n) * i2 - n**2 * (U - V)
+    i4 = (b**5 - a**5) / (5 * w) - (q - 2 * n) * i3 - n**2 * i2
+    c_h = rig.harvesting_coefficient(c)
+    rms_a = np.sqrt((mi / M)**2 * i4 + (q - 2 * (mi / M) * n) * i3 + n**2 * i2)
+    avg_p = 0.5 * c_h * (m / M)**2 * i3
+    rms_lambda = np.sqrt((m / M)**2 * i2)
+    x = np.clip((n - q / 2) / n**2, 1 / b**2, 1 / a**2)
+    max_lambda = (m / M) / np.sqrt((1 - n * x)**2 + q * x)
+    return {"rms_a": rms_a, "avg_p": avg_p, "rms_lambda": rms_lambda, "max_lambda": max_lambda}
+
+
+def scattered_entry(rig):
+    """``harmonic_scattered_1e6``: band_indices at 10⁶ random (k, c) of the thesis rig,
+    2-9 Hz, checks on, vs a streaming pass and the hand-written NumPy closed form."""
+    rng = np.random.default_rng(1)
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, SCATTERED)
+    c = rng.uniform(0.05, 1.0, SCATTERED) * rig.maximum_damping
+    w_lo, w_hi = 4 * np.pi, 18 * np.pi
+    result = band_indices(rig, k, c)                           # warm-up, and the out= target
+    stream_out = np.empty(SCATTERED)
+    t_sym, t_alloc, t_stream, t_hand = _alternating([
+        lambda: band_indices(rig, k, c, out=result),
+        lambda: band_indices(rig, k, c),
+        lambda: np.add(k, c, out=stream_out),
+        lambda: _hand_written(rig, k, c, w_lo, w_hi),
+    ])
+    fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
+    general = band_indices_general(rig, k, c)
+    deviation = {f: float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
+                 for f in fields}
+    hand = _hand_written(rig, k, c, w_lo, w_hi)
+    hand_deviation = max(float(np.max(np.abs(hand[f] / getattr(result, f) - 1)))
+                         for f in fields)
+    ns = lambda t: 1e9 * t / SCATTERED                        # noqa: E731
+    return {
+        "what": "band_indices(rig, k, c, out=result): RMS_a, AVG_p, RMS λ and max λ over "
+                "2-9 Hz at 10⁶ random (k, c), thesis rig (39% of the points over-damped), "
+                "checks on (block extremes of k and c)",
+        "ns_per_point": ns(t_sym),
+        "allocating_ns_per_point": ns(t_alloc),
+        "streaming_ns_per_point": ns(t_stream),
+        "ratio_to_streaming_pass": t_sym / t_stream,
+        "target_ratio_to_streaming_pass": 30.0,
+        "baseline": "hand-written NumPy: the same closed forms (arctan2 phase difference, "
+                    "np.where of arctanh/arctan, moment recursion, clipped bounce point) as "
+                    "whole-array expressions, no checks",
+        "baseline_ns_per_point": ns(t_hand),
+        "ratio": t_hand / t_sym,
+        "max_relative_deviation_from_general_path": deviation,
+        "max_relative_deviation_hand_written": hand_deviation,
+        "per_point_work": "72 ufunc passes over 16384-point blocks in L2: 1 arctan2, 1 arctan, "
+                          "1 arctanh, 4 square roots, 5 divisions, 61 additions/multiplications",
+        "points": SCATTERED,
+        "timing": f"best of {SCATTERED_REPEATS}, all four timed in alternation; "
+                  "time.perf_counter",
+    }
 
 
 def run(quiet: bool = False) -> dict:
@@ -102,4 +199,4 @@ def run(quiet: bool = False) -> dict:
         "timing": f"best of {REPEATS} passes (symsusp) and of 3 passes (baseline)",
         "baseline_vs_state_space_reference": worst_state_space,
         "band_hz": [ranges.f_low, ranges.f_high],
-    }}
+    }, "harmonic_scattered_1e6": scattered_entry(rig)}

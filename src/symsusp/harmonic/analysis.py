@@ -290,7 +290,8 @@ def max_stroke_transmissibility(omega_low, omega_high, sprung_mass, spring_const
     return lam, w
 
 
-def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, f_high=9.0):
+def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, f_high=9.0,
+                 out=None):
     """RMS_a (eq. 25), AVG_p (eq. 34), RMS and maximum of λ over a band, vectorised.
 
     Evaluated by the derived program :data:`symsusp.generated.harmonic.BAND_INDEX_PROGRAM`
@@ -309,6 +310,9 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
         Electrical damping(s) c, N·s/m, in (0, c_max]; broadcasts against k.
     f_low, f_high : float
         Band edges, Hz (0 < f_low < f_high).
+    out : HarmonicIndices, optional
+        A result of the same shape (from an earlier call) whose index arrays are
+        overwritten and returned with the new k and c (no output allocation).
 
     Returns
     -------
@@ -325,16 +329,18 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
         _check_plant(rig, k, electrical_damping)      # not numbers: the check says which
         raise
     shape = k_b.shape
-    out = _band_indices_blocked(rig, w_lo, w_hi, np.ascontiguousarray(k_b).reshape(-1),
-                                np.ascontiguousarray(c_b).reshape(-1))
-    return HarmonicIndices(
-        rms_a=out["rms_a"].reshape(shape),
-        avg_p=out["avg_p"].reshape(shape),
-        rms_lambda=out["rms_lambda"].reshape(shape),
-        max_lambda=out["max_lambda"].reshape(shape),
-        spring_constant=k_b,
-        electrical_damping=c_b,
-    )
+    if out is None:
+        arrays = {name: np.empty(shape) for name in _h.BAND_INDEX_OUTPUTS}
+    else:
+        arrays = {name: getattr(out, name) for name in _h.BAND_INDEX_OUTPUTS}
+        for name, array in arrays.items():
+            if array.shape != shape or array.dtype != float or not array.flags.c_contiguous:
+                raise ValueError(f"out.{name} must be a C-contiguous float array of shape "
+                                 f"{shape}")
+    _band_indices_blocked(rig, w_lo, w_hi, np.ascontiguousarray(k_b).reshape(-1),
+                          np.ascontiguousarray(c_b).reshape(-1),
+                          {name: a.reshape(-1) for name, a in arrays.items()})
+    return HarmonicIndices(spring_constant=k_b, electrical_damping=c_b, **arrays)
 
 
 #: Points per block of :func:`band_indices`: the program's 8 work registers, the two
@@ -345,32 +351,34 @@ _PROGRAM_INPUTS = ("spring_constant", "electrical_damping")
 
 
 @functools.lru_cache(maxsize=64)
-def _program_coefficients(rig, omega_low, omega_high):
-    """The scalar coefficients of the band-index program for ``rig`` and the band."""
+def _program_setup(rig, omega_low, omega_high):
+    """The scalar coefficients of the band-index program for ``rig`` and the band, and the
+    rig's m_eq (kg), c_f and c_max (N·s/m)."""
     values = rig.call(_h.band_index_coefficients, omega_low=omega_low, omega_high=omega_high)
-    return dict(zip(_h.band_index_coefficients.output_names, map(float, values), strict=True))
+    coefficients = dict(zip(_h.band_index_coefficients.output_names, map(float, values),
+                            strict=True))
+    return coefficients, rig.equivalent_mass, rig.inherent_damping, rig.maximum_damping
 
 
-def _plant_holds(rig, k_low, k_high, c_low, c_high):
+def _plant_holds(k_low, k_high, c_low, c_high, c_max):
     """Whether k in [k_low, k_high] and c in [c_low, c_high] pass :func:`_check_plant`
     (False for NaN extremes)."""
     env = ENVELOPE["spring_constant"]
     k_ok = (k_low > 0 and (k_low > env.low if env.low_open else k_low >= env.low)
             and (k_high < env.high if env.high_open else k_high <= env.high))
-    return bool(k_ok and k_high < math.inf and c_low > 0 and c_high <= rig.maximum_damping)
+    return bool(k_ok and k_high < math.inf and c_low > 0 and c_high <= c_max)
 
 
-def _band_indices_blocked(rig, omega_low, omega_high, k, c):
-    """:func:`band_indices` on flat arrays k (N/m) and c (N·s/m): dict of flat outputs."""
+def _band_indices_blocked(rig, omega_low, omega_high, k, c, out):
+    """:func:`band_indices` on flat arrays k (N/m) and c (N·s/m) into the flat arrays of
+    ``out`` (a dict by output name)."""
     size = k.size
-    out = {name: np.empty(size) for name in _h.BAND_INDEX_OUTPUTS}
     if size == 0:
         _check_plant(rig, k, c)
         return out
-    runner = BlockRunner(_h.BAND_INDEX_PROGRAM, _h.BAND_INDEX_REGISTERS,
-                         _program_coefficients(rig, omega_low, omega_high), _PROGRAM_INPUTS,
-                         _h.BAND_INDEX_OUTPUTS, min(size, BLOCK_SIZE))
-    m_eq, c_f = rig.equivalent_mass, rig.inherent_damping
+    coefficients, m_eq, c_f, c_max = _program_setup(rig, omega_low, omega_high)
+    runner = BlockRunner(_h.BAND_INDEX_PROGRAM, _h.BAND_INDEX_REGISTERS, coefficients,
+                         _PROGRAM_INPUTS, _h.BAND_INDEX_OUTPUTS, min(size, BLOCK_SIZE))
     # The larger root modulus of D is at most max(k/m_eq, (c_eq/m_eq)²): below
     # far_bound no point of a block can be in the low band.
     far_bound = omega_high**2 / LOW_BAND
@@ -380,7 +388,7 @@ def _band_indices_blocked(rig, omega_low, omega_high, k, c):
             stop = min(start + runner.block_size, size)
             kb, cb = k[start:stop], c[start:stop]
             k_low, k_high, c_low, c_high = kb.min(), kb.max(), cb.min(), cb.max()
-            if not _plant_holds(rig, k_low, k_high, c_low, c_high):
+            if not _plant_holds(k_low, k_high, c_low, c_high, c_max):
                 _check_plant(rig, k, c)              # raises today's message
             blocks["spring_constant"], blocks["electrical_damping"] = kb, cb
             for name, array in out.items():

@@ -11,11 +11,26 @@ from block to block.
 
 from __future__ import annotations
 
+import functools
 import re
 
 import numpy as np
 
 _REGISTER = re.compile(r"r(\d+)\Z")
+
+
+@functools.lru_cache(maxsize=16)
+def _parse(steps):
+    """Each step as (ufunc, operands, out) with every name classified once:
+    ``("r", i)`` a register, ``("v", x)`` a literal, ``("n", name)`` any other name."""
+    def spec(name):
+        if isinstance(name, float):
+            return ("v", name)
+        reg = _REGISTER.match(name)
+        return ("r", int(reg.group(1))) if reg else ("n", name)
+
+    return tuple((getattr(np, ufunc), tuple(spec(x) for x in operands), spec(out))
+                 for ufunc, out, *operands in steps)
 
 
 class BlockRunner:
@@ -44,33 +59,28 @@ class BlockRunner:
         self._bound = self._bind(self.block_size)
         self._bound_size = self.block_size
 
-    def _operand(self, name, size):
-        if isinstance(name, float):
-            return name
-        reg = _REGISTER.match(name)
-        if reg:
-            return self._registers[int(reg.group(1))][:size]
-        if name in self._coefficients:
-            return self._coefficients[name]
-        if name in self.inputs or name in self.outputs:
-            return None                                   # bound per block
-        raise KeyError(f"program operand {name!r} is not a register, input or coefficient")
-
     def _bind(self, size):
         """(calls, slots): calls[i] = (ufunc, [*operands], {"out": out}); slots: (call,
         position or "out", name) of every operand that is an input or output block."""
+        registers = [r[:size] for r in self._registers]
         calls, slots = [], []
-        for i, (ufunc, out, *operands) in enumerate(self._steps):
-            values = []
-            for j, name in enumerate(operands):
-                value = self._operand(name, size)
-                if value is None:
-                    slots.append((i, j, name))
-                values.append(value)
-            target = self._operand(out, size)
-            if target is None:
-                slots.append((i, "out", out))
-            calls.append((getattr(np, ufunc), values, {"out": target}))
+
+        def value(i, j, spec):
+            kind, x = spec
+            if kind == "r":
+                return registers[x]
+            if kind == "v":
+                return x
+            if x in self._coefficients:
+                return self._coefficients[x]
+            if x in self.inputs or x in self.outputs:
+                slots.append((i, j, x))                   # bound per block
+                return None
+            raise KeyError(f"program operand {x!r} is not a register, input or coefficient")
+
+        for i, (ufunc, operands, out) in enumerate(_parse(self._steps)):
+            values = [value(i, j, spec) for j, spec in enumerate(operands)]
+            calls.append((ufunc, values, {"out": value(i, "out", out)}))
         return calls, slots
 
     def run(self, arrays: dict) -> None:
