@@ -139,3 +139,17 @@ def test_fused_checks_raise_todays_message(k, c, word):
 def test_block_runner_refuses_an_unknown_operand():
     with pytest.raises(KeyError, match="nonsense"):
         BlockRunner((("add", "r0", "x", "nonsense"),), 1, {}, ("x",), (), 4)
+
+
+def test_out_overwrites_an_earlier_result(rng):
+    rig = DEFAULT_RIG
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, 1000)
+    c = rng.uniform(0.05, 1.0, 1000) * rig.maximum_damping
+    first = H.band_indices(rig, k, c)
+    again = H.band_indices(rig, k[::-1].copy(), c[::-1].copy(), out=first)
+    assert again.rms_a is first.rms_a
+    fresh = H.band_indices(rig, k[::-1].copy(), c[::-1].copy())
+    for name in FIELDS:
+        np.testing.assert_array_equal(getattr(again, name), getattr(fresh, name))
+    with pytest.raises(ValueError, match="shape"):
+        H.band_indices(rig, k[:10], c[:10], out=first)
