@@ -119,11 +119,13 @@ class _Scores:
         return self._get("feasible", k, c, compute)
 
     def objective(self, goal, k, c):
-        """RMS_a (comfort, 1/s²) or −AVG_p (power, W/m²)."""
-        def compute():
-            p = HM.design_parameters(self.model, self.rig, k, c)
-            return _objective(self.model, self.rig, goal, self.band, p)
-        return self._get(goal, k, c, compute)
+        """RMS_a (comfort, 1/s²) or −AVG_p (power, W/m²) over a grid (remembered)."""
+        return self._get(goal, k, c, lambda: self.objective_at(goal, k, c))
+
+    def objective_at(self, goal, k, c):
+        """RMS_a (comfort, 1/s²) or −AVG_p (power, W/m²), not remembered."""
+        p = HM.design_parameters(self.model, self.rig, k, c)
+        return _objective(self.model, self.rig, goal, self.band, p)
 
     def margins(self, k, c):
         """1 − |H|/limit at the band edges and at each stationary point of the bounce (and
@@ -182,8 +184,7 @@ def polish(scores, goal, ranges, start):
         key = x.tobytes()
         if key not in cache:
             k, c = low + x * span
-            cache[key] = (float(scores.objective(goal, np.asarray(k), np.asarray(c))),
-                          scores.margins(k, c))
+            cache[key] = (float(scores.objective_at(goal, k, c)), scores.margins(k, c))
         return cache[key]
 
     f0 = at(x0)[0]
