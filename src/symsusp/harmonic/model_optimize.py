@@ -107,16 +107,18 @@ class _Scores:
         return self._cache[key]
 
     def feasible(self, k, c):
-        """Designs within the bounce (and road-holding) limit, bool."""
-        def compute():
-            p = HM.design_parameters(self.model, self.rig, k, c)
-            ok = HM.band_maximum(self.model, self.model.stroke, *self.band,
-                                 **p) <= self.bounce_limit
-            if self.tyre_limit is not None:
-                ok &= HM.band_maximum(self.model, HM.TYRE_RESPONSE, *self.band,
-                                      **p) <= self.tyre_limit
-            return ok
-        return self._get("feasible", k, c, compute)
+        """Designs within the bounce (and road-holding) limit over a grid (remembered)."""
+        return self._get("feasible", k, c, lambda: self.feasible_at(k, c))
+
+    def feasible_at(self, k, c):
+        """Designs within the bounce (and road-holding) limit, bool, not remembered."""
+        p = HM.design_parameters(self.model, self.rig, k, c)
+        ok = HM.band_maximum(self.model, self.model.stroke, *self.band,
+                             **p) <= self.bounce_limit
+        if self.tyre_limit is not None:
+            ok &= HM.band_maximum(self.model, HM.TYRE_RESPONSE, *self.band,
+                                  **p) <= self.tyre_limit
+        return ok
 
     def objective(self, goal, k, c):
         """RMS_a (comfort, 1/s²) or −AVG_p (power, W/m²) over a grid (remembered)."""
@@ -195,7 +197,8 @@ def polish(scores, goal, ranges, start):
     x = np.clip(res.x, 0.0, 1.0)
 
     def meets(y):
-        return bool(np.all(at(y)[1] >= 0))
+        k, c = low + np.clip(y, 0.0, 1.0) * span
+        return bool(np.all(at(y)[1] >= 0)) and bool(scores.feasible_at(k, c))
 
     if not meets(x):
         # SLSQP stops on the limit, up to rounding: step up the gradient of the broken
