@@ -1,15 +1,15 @@
 """Model-engine benchmarks: the quarter car's closed forms and power optimum at 10⁶ points.
 
-* ``quarter_car_closed_form_1e6``: E[a²] (thesis weighting) and E_P of the quarter car
-  on a 1000 × 1000 (k, c) design grid on the City road (point contact) with
-  :meth:`symsusp.models.Model.variance` (the generic engine: generated transfer-function
-  coefficients and Åström's recursion, Hurwitz check included), against a per-point loop
+* ``quarter_car_closed_form_1e6``: the quarter car's metrics on a 1000 × 1000 (k, c)
+  design grid on the City road (point contact) with
+  :func:`symsusp.stochastic.quarter_car.design_metrics` (the model's factored closed forms,
+  checks included), against a per-point loop
   of adaptive ``scipy.integrate.quad`` of the two spectral densities. The reference is
   ``mpmath.quad`` (30 digits, of the double-precision density) on random grid points;
   quad's ``epsrel`` is the loosest of a
   ladder whose worst error there is ≤ the engine's (equal accuracy).
 * ``quarter_car_c_opt_1e6``: :meth:`symsusp.models.Model.power_optimal_damping` for 10⁶
-  random vehicles (m_s, m_u, k, k_t) against a per-point bounded
+  random vehicles (m_s, m_u, k, k_t, c_f) against a per-point bounded
   ``scipy.optimize.minimize_scalar`` of E_P (``xatol`` 1e-8 c_max).
 
 Both baselines are timed on a subsample and reported per point.
@@ -60,6 +60,15 @@ def _densities(p, road):
     return accel, stroke_velocity
 
 
+REPEATS = 5
+
+
+def _timed(fn):
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
 def _quad(f, epsrel):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", IntegrationWarning)
@@ -76,20 +85,21 @@ def _mp(f):
 
 def closed_form_entry(car, road) -> dict:
     ks = np.geomspace(car.spring_constant_low, car.spring_constant_high, N_SIDE)[:, None]
-    cs = np.linspace(50.0, car.maximum_damping, N_SIDE)[None, :]
+    # up to 0.999 c_max: at c_max itself E_P is exactly 0 (R_load = 0), where a relative
+    # error means nothing
+    cs = np.linspace(50.0, 0.999 * car.maximum_damping, N_SIDE)[None, :]
     p = qc.vehicle_parameters(car)
     p.update(spring_constant=ks, electrical_damping=cs)
     c_h = car.call(qc._damper.harvesting_coefficient, electrical_damping=cs)
+    result = qc.design_metrics(car, road, ks, cs)          # warm-up and the out= target
 
     def engine():
-        e_a2 = MODEL.variance("body_acceleration", road, weighting="thesis", **p)
-        e_p = c_h * MODEL.variance("stroke_velocity", road, **p)
-        return e_a2, e_p
+        return qc.design_metrics(car, road, ks, cs, out=result)
 
-    engine()
-    t0 = time.perf_counter()
-    e_a2, e_p = engine()
-    t_engine = (time.perf_counter() - t0) / ks.size / cs.size
+    t_engine = min(_timed(engine) for _ in range(REPEATS)) / ks.size / cs.size
+    t_alloc = min(_timed(lambda: qc.design_metrics(car, road, ks, cs))
+                  for _ in range(REPEATS)) / ks.size / cs.size
+    e_a2, e_p = result.rms_body_acceleration**2, result.E_P
     rng = np.random.default_rng(5)
     points = [(int(i), int(j)) for i, j in zip(rng.integers(0, N_SIDE, SUBSAMPLE),
                                                 rng.integers(0, N_SIDE, SUBSAMPLE))]
@@ -116,6 +126,12 @@ def closed_form_entry(car, road) -> dict:
         _quad(fa, chosen), chj * _quad(fv, chosen)
     t_quad = (time.perf_counter() - t0) / len(dens)
     return {"ratio": t_quad / t_engine, "ns_per_point": t_engine * 1e9,
+            "symsusp": "design_metrics(car, road, ks, cs, out=result): all seven metrics "
+                       "(thesis-weighted body acceleration, travel, tyre deflection and load, "
+                       "E[ż²], E_P, P_damper) from the factored closed forms, checks on, into "
+                       "preallocated result arrays; best of 5",
+            "allocating_ns_per_point": t_alloc * 1e9,
+            "ratio_allocating": t_quad / t_alloc,
             "baseline": f"per-point scipy quad of both densities, epsrel {chosen:g}",
             "baseline_us_per_point": t_quad * 1e6, "engine_worst_error": worst_cf,
             "quad_worst_error": worst_quad, "points": int(ks.size * cs.size),
@@ -131,9 +147,14 @@ def c_opt_entry(car, road) -> dict:
              inherent_damping=rng.uniform(20, 500, n))
     p.pop("electrical_damping")
     c_max = car.maximum_damping
-    t0 = time.perf_counter()
     c_opt = MODEL.power_optimal_damping(road, c_max, **p)
-    t_engine = (time.perf_counter() - t0) / n
+    t_engine = min(_timed(lambda: MODEL.power_optimal_damping(road, c_max, **p))
+                   for _ in range(REPEATS)) / n
+    # the general path (stationarity polynomial, real roots), as taken with tyre damping
+    general = {key: (v[:20_000] if np.ndim(v) else v) for key, v in p.items()}
+    general["tyre_damping"] = rng.uniform(50.0, 500.0, 20_000)
+    t_general = min(_timed(lambda: MODEL.power_optimal_damping(road, c_max, **general))
+                    for _ in range(2)) / 20_000
     idx = rng.integers(0, n, SUBSAMPLE)
     t0 = time.perf_counter()
     worst = 0.0
@@ -149,6 +170,13 @@ def c_opt_entry(car, road) -> dict:
         worst = max(worst, abs(res.x - c_opt[i]) / c_max)
     t_base = (time.perf_counter() - t0) / len(idx)
     return {"ratio": t_base / t_engine, "ns_per_point": t_engine * 1e9,
+            "symsusp": "Model.power_optimal_damping: with c_t = 0 (the example car) the "
+                       "derived closed form c_opt = √(c_f (c_f + c_max)) − c_f per vehicle; "
+                       "best of 5",
+            "general_path_ns_per_point": t_general * 1e9,
+            "ratio_general_path": t_base / t_general,
+            "general_path": "the same call for 2·10⁴ vehicles with tyre damping c_t in "
+                            "50-500 N·s/m (stationarity polynomial and its real roots)",
             "baseline": "per-point bounded minimize_scalar of E_P (xatol 1e-8 c_max)",
             "baseline_us_per_point": t_base * 1e6, "worst_c_difference_over_c_max": worst,
             "points": n, "target": 1e4}

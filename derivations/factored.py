@@ -51,11 +51,9 @@ def factor_in_design_variables(named: dict, variables: tuple, check_symbols=()):
     plans: dict = {}
     for name, expr in named.items():
         top, bottom = sympy.fraction(sympy.factor(expr))
-        coeff_top, factors_top = sympy.factor_list(top)
-        coeff_bottom, factors_bottom = sympy.factor_list(bottom)
-        gain = sympy.sympify(coeff_top) / sympy.sympify(coeff_bottom)
+        gain = sympy.Integer(1)
         plan = []
-        for f, mult in factors_top + [(f, -mult) for f, mult in factors_bottom]:
+        for f, mult in _factors(top) + [(f, -mult) for f, mult in _factors(bottom)]:
             if not f.has(*variables):
                 gain *= f**mult
                 continue
@@ -81,6 +79,19 @@ def factor_in_design_variables(named: dict, variables: tuple, check_symbols=()):
             require(sympy.cancel(expr.xreplace(point) - product) == 0,
                     "factored form differs from the expression", detail=name)
     return plans, polys
+
+
+def _factors(product) -> list[tuple]:
+    """(base, multiplicity) of each factor of a product that ``sympy.factor`` returned
+    (its numeric coefficient included as a base of multiplicity 1)."""
+    out = []
+    for arg in sympy.Mul.make_args(product):
+        base, exp = arg.as_base_exp()
+        if exp.is_Integer and exp > 0:
+            out.append((base, int(exp)))
+        else:
+            out.append((arg, 1))
+    return out
 
 
 def coefficient_table(poly: sympy.Poly) -> list[list]:

@@ -31,10 +31,12 @@ from __future__ import annotations
 
 import importlib
 import pkgutil
+import random
 
 import sympy
 
 from derivations import damper as damper_derivation
+from derivations import factored
 from derivations import spectral as spectral_derivation
 from derivations.models import base
 from derivations.models.base import (GROUND, ROAD, ROAD_DISPLACEMENT, ControlForce,
@@ -282,6 +284,164 @@ def power_stationarity(model: LinearModel, variance, c_h):
             for i in range(max(terms) + 1)]
 
 
+# -- closed forms at scattered design points -------------------------------------------
+THESIS_WEIGHTING = (sympy.Rational("546.1") + sympy.Rational("86.51") * s) / (
+    1892 + sympy.Rational("82.17") * s + s**2)
+"""Thesis eq. 49 (the comfort filter of Ch. 4), the same exact rationals as
+derivations/stochastic.py."""
+
+
+def design_specialisation(model: LinearModel) -> dict:
+    """{parameter name: value} the model fixes for its design tables (``DESIGN_SPECIALISATION``
+    of the model module, e.g. c_t = 0 for the quarter car: with tyre damping the
+    factorisation takes minutes)."""
+    module = importlib.import_module(f"derivations.models.{model.name}")
+    return dict(getattr(module, "DESIGN_SPECIALISATION", {}))
+
+
+def _hurwitz_minors(coefficients):
+    """a_i and the leading principal minors H_1 … H_{n−1} of the Hurwitz matrix of
+    a_0 + a_1 s + … + a_n s^n."""
+    n = len(coefficients) - 1
+    a = lambda i: coefficients[i] if 0 <= i <= n else 0          # noqa: E731
+    H = sympy.Matrix(n, n, lambda i, j: a(n - (2 * j - i) - 1))
+    return [H[:r, :r].det(method="berkowitz") for r in range(1, n)]
+
+
+def _design_analyses(model: LinearModel, A, road, uses_footprint):
+    """Every finite variance on an ISO 8608 road (per unit π G_d n0² V) as
+    gain × Π f_j(k, c)^e_j, for scattered (k, c) at fixed other parameters.
+
+    Responses vanishing at s = 0 whose H/s is strictly proper (after the footprint low-pass
+    where the model needs it), unweighted and, for accelerations, with the thesis
+    weighting. Also proved: with the specialisation, every coefficient of A(s) and every
+    Hurwitz minor is a polynomial in (k, c_eq = c_f + c) with positive coefficients, so the
+    model is stable wherever k > 0 and c_eq > 0 (the run time's fused check).
+    """
+    params = {a.pyname: a for a in model.parameters}
+    k = params["spring_constant"].symbol
+    c = model.damper.electrical_damping
+    c_f = model.damper.inherent_damping
+    fixed_values = {params[name].symbol: value
+                    for name, value in design_specialisation(model).items()}
+    special = lambda p: sympy.Poly(p.as_expr().xreplace(fixed_values), s)    # noqa: E731
+    den = special(A)
+    if uses_footprint:
+        den = den * sympy.Poly(s + TIRE_CUTOFF.symbol, s)
+    c_eq = sympy.Dummy("c_eq", positive=True)
+    for q in [den.coeff_monomial(s**i) for i in range(den.degree() + 1)] + \
+            _hurwitz_minors([den.coeff_monomial(s**i) for i in range(den.degree() + 1)]):
+        poly = sympy.Poly(sympy.expand(q.xreplace({c: c_eq - c_f})), k, c_eq)
+        require_positive = all(t.is_positive for t in poly.coeffs())
+        if not require_positive:
+            raise ModelError(f"{model.name}: a Hurwitz minor is not positive for k, c_eq > 0")
+    weight_num, weight_den = sympy.fraction(THESIS_WEIGHTING)
+    named, units = {}, {}
+    for resp in model.responses:
+        quotient, remainder = sympy.div(special(road[resp.name]), sympy.Poly(s, s))
+        if not remainder.is_zero:
+            continue                                   # infinite variance on a white ẏ
+        if uses_footprint:
+            quotient = quotient * sympy.Poly(TIRE_CUTOFF.symbol, s)
+        variants = [(resp.name, quotient, den)]
+        if resp.unit == "m/s²":
+            variants.append((f"{resp.name}_thesis", quotient * sympy.Poly(weight_num, s),
+                             den * sympy.Poly(weight_den, s)))
+        for name, num, dd in variants:
+            n = dd.degree()
+            if num.degree() >= n or n > spectral_derivation.MAX_ORDER:
+                continue
+            value, _, _ = spectral_derivation.integral_by_partial_fractions(n)
+            a_sym, b_sym = spectral_derivation.coefficient_symbols(n)
+            subs = {a_sym[i]: dd.coeff_monomial(s**i) for i in range(n + 1)}
+            subs.update({b_sym[i]: num.coeff_monomial(s**i) for i in range(n)})
+            named[name] = value.xreplace(subs)        # per unit π G_d n0² V
+            units[name] = resp.unit
+    optimum = _closed_form_power_optimum(model, named.get(model.stroke_velocity), c)
+    if model.stroke_velocity in named:
+        stroke = named[model.stroke_velocity]
+        # E_P·(k_t/k_e) = c (1 − c/c_max) E[ż²] and (c_f + c) E[ż²], per unit π G_d n0² V
+        named["harvested_power"] = damper_laws().subs(damper_derivation.c, c) * stroke
+        named["damper_power"] = (c_f + c) * stroke
+        units["harvested_power"] = units["damper_power"] = "W"
+    others = sorted(set().union(*(e.free_symbols for e in named.values())) - {k, c},
+                    key=sympy.default_sort_key)
+    plans, polys = factored.factor_in_design_variables(named, (k, c), others)
+    tables = {name: factored.coefficient_table(p) for name, p in polys.items()}
+    args = tuple(a for a in model.parameters if a.symbol not in (k, c)
+                 and a.symbol not in fixed_values) + ((TIRE_CUTOFF,) if uses_footprint else ())
+    if "harvested_power" in named:
+        args += (MAXIMUM_DAMPING,)
+    kernel = Kernel(
+        "design_factor_coefficients",
+        "Variances on an ISO 8608 road as products of small polynomials in (k, c)",
+        args,
+        tuple(Output(f"{f}_{i}_{j}", table[i][j], f"factor {f}: coefficient of k^{i} c^{j}")
+              for f, table in tables.items()
+              for i in range(len(table)) for j in range(len(table[i]))) +
+        tuple(Output(f"gain_{name}", gain, f"constant factor of {name}, per unit "
+                     "π G_d(n0) n0² V" + (" and k_e/k_t" if name == "harvested_power" else ""))
+              for name, (gain, _) in plans.items()),
+        notes="E[r²] = π G_d(n0) n0² V × gain_<r> × Π f_j(k, c)^e_j (MODEL['design'] gives "
+              "the factors, exponents and the parameters fixed for these tables); "
+              "harvested_power is E_P k_t/k_e = c (1 − c/c_max) E[ż²] and damper_power "
+              "(c_f + c) E[ż²]. symsusp.core.factored evaluates them at scattered points.")
+    kernels = [kernel]
+    if optimum is not None:
+        kernels.append(Kernel(
+            "power_optimum_design", "The power-optimal electrical damping in closed form",
+            tuple(a for a in args if a.symbol in optimum.free_symbols
+                  and a is not MAXIMUM_DAMPING) + (MAXIMUM_DAMPING,),
+            (Output("c_opt", optimum, "c maximising E_P, N·s/m"),),
+            notes="With the parameters MODEL['design']['fixed'] fixes, ∂E_P/∂c = 0 is a "
+                  "quadratic in c; this is its root in (0, c_max) where E_P has its "
+                  "maximum."))
+    meta = {"plans": {name: [list(item) for item in plan] for name, (_, plan) in plans.items()},
+            "factors": {name: [len(row) for row in table] for name, table in tables.items()},
+            "fixed": design_specialisation(model),
+            "variables": ["spring_constant", next(a.pyname for a in model.parameters
+                                                  if a.symbol == c)],
+            "units": units, "closed_form_optimum": optimum is not None}
+    return kernels, meta
+
+
+def _closed_form_power_optimum(model, variance, c):
+    """The maximiser of E_P = c_h(c)·variance in closed form where ∂E_P/∂c = 0 is at most
+    quadratic in c (e.g. the quarter car without tyre damping, whose E[ż²] ∝ 1/(c_f + c)),
+    else None. The root is chosen, and proved to be the interior maximum, at random
+    rational parameter points (40 digits)."""
+    if variance is None:
+        return None
+    c_h = damper_laws().subs(damper_derivation.c, c)
+    coefficients = power_stationarity(model, variance, c_h)
+    poly = sympy.Poly(sum(co * c**i for i, co in enumerate(coefficients)), c)
+    if poly.degree() != 2:
+        return None
+    roots = sympy.solve(poly.as_expr(), c)
+    c_max = MAXIMUM_DAMPING.symbol
+    objective = c_h * variance
+    slope = sympy.diff(objective, c)
+    symbols = sorted((poly.free_symbols | objective.free_symbols) - {c}, key=sympy.default_sort_key)
+    rng = random.Random(model.name)
+    chosen = None
+    for _ in range(5):
+        point = {x: sympy.Rational(rng.randint(1, 500), rng.randint(1, 50)) for x in symbols}
+        point[c_max] = point.get(c_max, 1) + sum(point.values())     # c_max above c_f
+        inside = []
+        for i, r in enumerate(roots):
+            value = sympy.N(r.xreplace(point), 40)
+            if value.is_real and 0 < value < point[c_max]:
+                step = value * sympy.Rational(1, 10**6)
+                rising = sympy.N(slope.xreplace(point).subs(c, value - step), 40) > 0
+                falling = sympy.N(slope.xreplace(point).subs(c, value + step), 40) < 0
+                if rising and falling:
+                    inside.append(i)
+        if len(inside) != 1 or chosen not in (None, inside[0]):
+            raise ModelError(f"{model.name}: no single interior power maximum")
+        chosen = inside[0]
+    return sympy.simplify(roots[chosen])
+
+
 # -- module assembly --------------------------------------------------------------------
 def _coefficient_outputs(prefix, poly, unit):
     return tuple(Output(f"{prefix}_{i}", sympy.factor(poly.coeff_monomial(s**i)),
@@ -361,11 +521,15 @@ def derive_model(model: LinearModel) -> Module:
 
     equations = [Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()),
                           "")]
-    power_meta = {}
+    power_meta, design_meta = {}, None
     if model.damper is not None:
         power_kernels, power_equations, power_meta = _power_analyses(model, A, road)
         kernels += power_kernels
         equations += power_equations
+        if "spring_constant" in {a.pyname for a in params}:
+            design_kernels, design_meta = _design_analyses(model, A, road,
+                                                           power_meta["footprint"])
+            kernels += design_kernels
     for resp in model.responses:
         equations.append(Equation(f"{model.name}:H:{resp.name}",
                                   "H_{\\text{" + resp.name.replace("_", " ") + "}}",
@@ -381,6 +545,7 @@ def derive_model(model: LinearModel) -> Module:
         "inputs": list(ROAD_INPUTS) + [f.name for f in model.controls()],
         "damper_power_depends_on": power_meta.get("damper_power_depends_on"),
         "footprint": power_meta.get("footprint", False),
+        "design": design_meta,
     }
     return Module(
         name=f"model_{model.name}", title=model.title,

@@ -56,3 +56,9 @@ MODEL = LinearModel(
     stroke_velocity="stroke_velocity",
     stroke="suspension_travel",
 )
+
+
+DESIGN_SPECIALISATION = {"tyre_damping": 0}
+"""The design tables (closed forms at scattered (k, c)) are derived for c_t = 0, the
+usual point-contact tyre: the factorisation with a tyre dashpot takes minutes. With
+c_t > 0 the run time uses the general path (Åström's recursion)."""

@@ -74,8 +74,8 @@ class FactoredForms:
             for other in names:
                 if other == n or other in base or denominators[other] != denominators[n]:
                     continue
-                extra = numerators[n] - numerators[other]
-                if numerators[other] and not (numerators[other] - numerators[n]) and extra:
+                extra = numerators[n] - numerators[other]    # empty: a multiple of other
+                if numerators[other] and not (numerators[other] - numerators[n]):
                     base[n] = (other, extra)
                     break
         order = [n for n in names if n not in base] + [n for n in names if n in base]

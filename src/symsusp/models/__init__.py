@@ -19,6 +19,8 @@ model's parameters as keyword arrays that broadcast:
 
 from __future__ import annotations
 
+import functools
+import inspect
 import math
 from dataclasses import dataclass
 from types import ModuleType
@@ -26,6 +28,7 @@ from types import ModuleType
 import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_finite
+from symsusp.core.factored import FactoredForms
 from symsusp.generated import model_golden_car as _golden_car
 from symsusp.generated import model_quarter_car as _quarter_car
 from symsusp.generated import model_rig as _rig
@@ -85,6 +88,7 @@ class Model:
         self.damper_power_depends_on: tuple[str, ...] | None = (
             None if meta["damper_power_depends_on"] is None
             else tuple(meta["damper_power_depends_on"]))
+        self.design: dict | None = meta.get("design")
 
     def __repr__(self) -> str:
         return f"<Model {self.name}: {self.title}>"
@@ -200,6 +204,10 @@ class Model:
         """
         require_choice("weighting", weighting, ROAD_WEIGHTINGS)
         road.require_closed_form(point_contact=True)
+        self._response(response)
+        key = response if weighting == "none" else f"{response}_{weighting}"
+        if self._design_applies(road, params, (key,)):
+            return self._design_variances((key,), road, params)[key]
         num, den = self.transfer(response, **params)
         if np.any(num[..., 0] != 0):
             raise InputError(f"response {response} does not vanish at zero frequency: its "
@@ -213,6 +221,85 @@ class Model:
                                                name=f"{self.title} denominator")
         g0 = road.roughness * _road.REFERENCE_SPATIAL_FREQUENCY**2
         return math.pi * g0 * road.speed * integral
+
+    # -- closed forms at scattered design points ------------------------------------------
+    def _design_applies(self, road, params, keys) -> bool:
+        """Whether the design tables cover this call: every parameter but (k, c) and the
+        road scalar, the parameters the tables fix at their value, the responses in them,
+        the footprint as derived."""
+        design = self.design
+        if design is None or any(key not in design["plans"] for key in keys):
+            return False
+        spring, damping = design["variables"]
+        if spring not in params or damping not in params:
+            return False
+        if any(np.ndim(v) for n, v in params.items() if n not in (spring, damping)) or \
+                any(np.ndim(v) for v in (road.speed, road.roughness, road.footprint)):
+            return False
+        if any(float(params.get(n, math.nan)) != v for n, v in design["fixed"].items()):
+            return False
+        return (road.footprint > 0) == self.uses_footprint
+
+    def _design_forms(self, road, params, maximum_damping=None, scales=()) -> FactoredForms:
+        design = self.design
+        spring, damping = design["variables"]
+        fixed = tuple(sorted((n, float(v)) for n, v in params.items()
+                             if n not in (spring, damping) and n not in design["fixed"]))
+        if maximum_damping is not None:
+            fixed += (("maximum_damping", float(maximum_damping)),)
+        cutoff = 0.8 * math.pi * road.speed / road.footprint if self.uses_footprint else None
+        scale = math.pi * road.roughness * _road.REFERENCE_SPATIAL_FREQUENCY**2 * road.speed
+        return _design_forms_cached(self._gen, fixed, cutoff, float(scale), tuple(scales))
+
+    def _design_variances(self, keys, road, params, check: bool = True, out=None,
+                          maximum_damping=None, scales=(), after=None) -> dict:
+        """{key: E[r²]} at the points (k, c) of ``params`` from the factored closed forms,
+        block by block with the stability and finiteness checks fused into the loop.
+
+        ``keys`` are response names, with ``_thesis`` for the thesis weighting, and
+        ``harvested_power`` (E_P k_t/k_e, W: needs ``maximum_damping``) and
+        ``damper_power`` (W); ``out`` maps keys to preallocated C-contiguous float64
+        arrays of the points' shape; ``scales`` are (key, factor) pairs multiplying a
+        result (folded into its gain); ``after(flat, sl)`` runs on every block once its
+        results are written (``flat``: key → flat output array).
+        """
+        spring, damping = self.design["variables"]
+        if "harvested_power" in keys and maximum_damping is None:
+            raise InputError("maximum_damping is missing: harvested_power needs c_max")
+        k_in = np.asarray(params[spring], dtype=float)
+        c_in = np.asarray(params[damping], dtype=float)
+        shape = np.broadcast_shapes(k_in.shape, c_in.shape)
+        k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
+        c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
+        if out is None:
+            block = np.empty((len(keys),) + shape)
+            out = {key: block[i:i + 1].reshape(shape) for i, key in enumerate(keys)}
+        flat = {key: out[key].reshape(-1) for key in keys}
+        minimum_c = -float(params["inherent_damping"])
+        sentinel = flat[keys[0]]
+
+        def check_block(kb, cb, sl):
+            # k > 0 and c_f + c > 0 make every Hurwitz minor positive (proved in the
+            # derivation); elsewhere the exact test decides
+            if not (kb.min() > 0 and cb.min() > minimum_c):
+                block_params = dict(params, **{spring: kb, damping: cb})
+                _spectral._require_hurwitz(self.denominator(**block_params),
+                                           f"{self.title} denominator")
+
+        def finish(sl):
+            if check and not np.isfinite(np.add.reduce(sentinel[sl])):
+                require_finite(spring, k[sl])
+                require_finite(damping, c[sl])
+                raise InputError(f"{spring} in [{k[sl].min():g}, {k[sl].max():g}], {damping} "
+                                 f"in [{c[sl].min():g}, {c[sl].max():g}]: the closed forms "
+                                 "overflow float64 there")
+            if after is not None:
+                after(flat, sl)
+
+        with np.errstate(all="ignore"):
+            self._design_forms(road, params, maximum_damping, scales).evaluate(
+                k, c, keys, flat, check=check_block if check else None, finish=finish)
+        return out
 
     def harvested_power(self, road, rig, **params):
         """Expected harvested electrical power E_P = c_h(c) E[ż²], W.
@@ -261,6 +348,13 @@ class Model:
         """
         self._check_footprint(road)
         params = {k: v for k, v in params.items() if k != self.damping_name}
+        if self._closed_form_optimum_applies(params):
+            args = {name: params[name] for name in self._optimum_arguments
+                    if name not in ("maximum_damping", "tire_cutoff")}
+            c_opt = self._call("power_optimum_design", args, maximum_damping=maximum_damping,
+                               **({"tire_cutoff": self._road_extra(road)["tire_cutoff"]}
+                                  if "tire_cutoff" in self._optimum_arguments else {}))
+            return np.minimum(c_opt, maximum_damping)
         coeffs = np.stack(self._call("power_stationarity", params,
                                      maximum_damping=maximum_damping,
                                      **self._road_extra(road)), axis=-1)
@@ -277,6 +371,19 @@ class Model:
             best[unsure] = self._compare_stationary_points(road, coeffs[unsure], c_max[unsure],
                                                            sub)
         return best
+
+    @functools.cached_property
+    def _optimum_arguments(self) -> tuple[str, ...]:
+        return tuple(inspect.signature(self._gen.power_optimum_design).parameters)
+
+    def _closed_form_optimum_applies(self, params) -> bool:
+        """Whether the closed-form optimum of the design tables covers these parameters
+        (the fixed parameters, e.g. c_t = 0, at their value at every point)."""
+        design = self.design
+        if design is None or not design.get("closed_form_optimum"):
+            return False
+        return all(name in params and np.all(np.asarray(params[name]) == value)
+                   for name, value in design["fixed"].items())
 
     def _compare_stationary_points(self, road, coeffs, c_max, params):
         """The E_P-best of every real root in (0, c_max] and c_max (exact, slower)."""
@@ -307,6 +414,27 @@ class Model:
              for r in self.responses}
         return StateSpace(A.reshape(shape + (n2, n2)), B.reshape(shape + (n2, n_w)), C, D,
                           self.inputs)
+
+
+@functools.lru_cache(maxsize=64)
+def _design_forms_cached(module, fixed, cutoff, scale, scales=()) -> FactoredForms:
+    """The model's design tables for one set of fixed parameters and road, gains in SI
+    units (× π G_d n0² V)."""
+    design = module.MODEL["design"]
+    extra = {} if cutoff is None else {"tire_cutoff": cutoff}
+    fixed = dict(fixed)
+    if "maximum_damping" in inspect.signature(module.design_factor_coefficients).parameters:
+        # only harvested_power's factor uses c_max; without it that factor is NaN, unused
+        fixed.setdefault("maximum_damping", math.nan)
+    co = module.design_factor_coefficients(**fixed, **extra)
+    tables = {f: [[float(getattr(co, f"{f}_{i}_{j}")) for j in range(length)]
+                  for i, length in enumerate(lengths)]
+              for f, lengths in design["factors"].items()}
+    extra_scale = dict(scales)
+    plans = {name: (scale * extra_scale.get(name, 1.0) * float(getattr(co, f"gain_{name}")),
+                    [tuple(x) for x in plan])
+             for name, plan in design["plans"].items()}
+    return FactoredForms(tables, plans)
 
 
 MODELS = {"rig": Model(_rig), "quarter-car": Model(_quarter_car),

@@ -145,6 +145,125 @@ def metrics(rig, road, spring_constant=None, electrical_damping=0.0,
         E_P_max=float(e_p_max))
 
 
+@dataclass(frozen=True)
+class QuarterCarDesignMetrics(Result):
+    """The metrics of :class:`QuarterCarMetrics` at many designs (k, c): arrays of the
+    points' broadcast shape.
+
+    Attributes
+    ----------
+    rms_body_acceleration : numpy.ndarray
+        RMS body acceleration, m/s², weighted as asked.
+    rms_suspension_travel : numpy.ndarray
+        RMS suspension travel, m.
+    rms_tyre_deflection : numpy.ndarray
+        RMS tyre deflection, m.
+    rms_dynamic_tyre_load : numpy.ndarray
+        RMS dynamic tyre load, N.
+    E_zdot2 : numpy.ndarray
+        Mean square stroke velocity, m²/s².
+    E_P : numpy.ndarray
+        Expected harvested electrical power, W.
+    P_damper : numpy.ndarray
+        Expected power dissipated in the damper, W.
+    """
+
+    rms_body_acceleration: np.ndarray
+    rms_suspension_travel: np.ndarray
+    rms_tyre_deflection: np.ndarray
+    rms_dynamic_tyre_load: np.ndarray
+    E_zdot2: np.ndarray
+    E_P: np.ndarray
+    P_damper: np.ndarray
+
+    def arrays(self) -> dict:
+        """{field: array}, the arrays themselves."""
+        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+
+
+_DESIGN_KEYS = {"rms_suspension_travel": "suspension_travel",
+                "rms_tyre_deflection": "tyre_deflection",
+                "rms_dynamic_tyre_load": "dynamic_tyre_load", "E_zdot2": "stroke_velocity",
+                "E_P": "harvested_power", "P_damper": "damper_power"}
+
+
+def design_metrics(rig, road, spring_constant, electrical_damping, weighting: str = "thesis",
+                   check: bool = True, out: QuarterCarDesignMetrics | None = None
+                   ) -> QuarterCarDesignMetrics:
+    """The quarter car's metrics at scattered designs (k, c) (arrays broadcast).
+
+    With c_t = 0 and point contact (what the model's design tables are derived for) every
+    metric comes from the shared polynomial factors in (k, c) (generated
+    ``design_factor_coefficients``), block by block in cache with the stability and
+    finiteness checks fused into the loop; otherwise each variance takes the general path
+    (Åström's recursion).
+
+    Parameters
+    ----------
+    rig : symsusp.core.rig.Rig
+        Vehicle corner and damper.
+    road : symsusp.stochastic.analysis.Road
+        One road (scalar roughness, speed, footprint).
+    spring_constant, electrical_damping : array_like
+        k in N/m and c in N·s/m.
+    weighting : {"none", "thesis", "iso2631"}
+        Comfort weighting of the body acceleration.
+    check : bool
+        Check stability and finiteness (default).
+    out : QuarterCarDesignMetrics, optional
+        A result of the points' shape whose arrays are overwritten and returned.
+    """
+    p = vehicle_parameters(rig)          # the fixed parameters, validated once; (k, c) are
+    p.update(spring_constant=spring_constant,       # checked in the fused block loop
+             electrical_damping=electrical_damping)
+    body = "body_acceleration" if weighting == "none" else f"body_acceleration_{weighting}"
+    keys = (body,) + tuple(_DESIGN_KEYS.values())
+    if not MODEL._design_applies(road, p, keys):
+        p = vehicle_parameters(rig, spring_constant, electrical_damping)
+        return _design_metrics_general(rig, road, p, weighting)
+    fields = ("rms_body_acceleration",) + tuple(_DESIGN_KEYS)
+    shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(electrical_damping))
+    if out is None:
+        block = np.empty((len(fields),) + shape)
+        arrays = {f: block[i:i + 1].reshape(shape) for i, f in enumerate(fields)}
+    else:
+        arrays = out.arrays()
+        for name, a in arrays.items():
+            if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
+                    and a.flags.c_contiguous and a.flags.writeable):
+                raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} "
+                                 "is outside the allowed range: a writeable C-contiguous "
+                                 f"float64 array of shape {shape}")
+    targets = {body: arrays["rms_body_acceleration"]}
+    targets.update({key: arrays[f] for f, key in _DESIGN_KEYS.items()})
+    rms = (body, "suspension_travel", "tyre_deflection", "dynamic_tyre_load")
+
+    def roots(flat, sl):
+        for key in rms:
+            np.sqrt(flat[key][sl], out=flat[key][sl])
+
+    kappa = rig.back_emf_constant / rig.torque_constant          # c_h = κ c (1 − c/c_max)
+    MODEL._design_variances(keys, road, p, check=check, out=targets,
+                            maximum_damping=rig.maximum_damping,
+                            scales=(("harvested_power", kappa),), after=roots)
+    return out if out is not None else QuarterCarDesignMetrics(**arrays)
+
+
+def _design_metrics_general(rig, road, p, weighting):
+    e_v2 = MODEL.variance("stroke_velocity", road, **p)
+    c = np.asarray(p["electrical_damping"], dtype=float)
+    shape = np.broadcast_shapes(np.shape(p["spring_constant"]), c.shape)
+    full = lambda x: np.broadcast_to(np.asarray(x, dtype=float), shape).copy()  # noqa: E731
+    return QuarterCarDesignMetrics(
+        rms_body_acceleration=full(np.sqrt(MODEL.variance("body_acceleration", road,
+                                                          weighting=weighting, **p))),
+        rms_suspension_travel=full(np.sqrt(MODEL.variance("suspension_travel", road, **p))),
+        rms_tyre_deflection=full(np.sqrt(MODEL.variance("tyre_deflection", road, **p))),
+        rms_dynamic_tyre_load=full(np.sqrt(MODEL.variance("dynamic_tyre_load", road, **p))),
+        E_zdot2=full(e_v2), E_P=full(_harvesting_coefficient(rig, c) * e_v2),
+        P_damper=full((rig.inherent_damping + c) * e_v2))
+
+
 def expected_power(rig, road, spring_constant, electrical_damping):
     """E_P = c_h(c) E[ż²], W (arrays broadcast)."""
     p = vehicle_parameters(rig, spring_constant, electrical_damping)
