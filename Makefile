@@ -25,18 +25,16 @@ derive: install  ## derive every result with SymPy and write generated/ (determi
 check-generated: install  ## fail if generated/ differs from a fresh derivation
 	$(PY) -m derivations --check
 
-# Two workers, one test file per worker at a time (module fixtures such as the report
-# build or a Dask cluster are then built once).
-XDIST := -n 2 --dist loadfile
+# Two workers; tests/conftest.py groups the tests into units (a file, so that module
+# fixtures such as a Dask cluster are built once; the two report files, which share one
+# report build; or single slow tests) and hands them out longest first.
+XDIST := -n 2 --dist loadgroup --no-loadscope-reorder
 
-test: install  ## run the test suite on 2 workers (the re-derivation is check-generated's job)
+test: install  ## run the test suite on 2 workers, ≤ 2 min (the re-derivation is check-generated's job)
 	$(PY) -m pytest $(XDIST) -m "not derivation"
 
-FAST_IGNORE ?= --ignore=tests/test_report.py --ignore=tests/test_report_rigs.py \
-	--ignore=tests/test_report_sections.py --ignore=tests/test_campaign.py \
-	--ignore=tests/test_docs.py
-test-fast: install  ## quick inner loop: stop at the first failure; no report, campaign, docs or derivation tests
-	$(PY) -m pytest $(XDIST) -x -m "not derivation" $(FAST_IGNORE)
+test-fast: install  ## quick inner loop (≤ 45 s): stop at the first failure; no slow (report, campaign, reference-heavy) or derivation tests
+	$(PY) -m pytest $(XDIST) -x -m "not derivation and not slow" --ignore=tests/test_docs.py
 
 test-derivation: install  ## re-derive every module under a fixed hash seed (determinism test)
 	$(PY) -m pytest -m derivation

@@ -29,3 +29,116 @@ def run_cli(*args, cwd=None):
 @pytest.fixture
 def cli():
     return run_cli
+
+
+# --- scheduling on pytest-xdist workers (`make test`: --dist loadgroup --no-loadscope-reorder)
+#
+# A work unit is a test file (module fixtures such as a Dask cluster or the wheel's venv are
+# then built once), except the files in SPLIT, whose slow tests share no fixture and run as
+# one unit each, and GROUPS, files that share a session fixture and run as one unit. Units
+# are handed out longest first (longest-processing-time scheduling), so that no long unit
+# starts last and keeps one worker busy while the other idles. SLOW holds the CPU seconds
+# a slow test (or a whole file, for a slow module fixture) takes on this 2-core machine,
+# measured with `pytest --durations` and `getrusage`; the same tests get the `slow` mark,
+# which `make test-fast` leaves out. A wrong estimate only changes the order, never what
+# runs.
+
+SLOW = {
+    "tests/test_report.py": 30.0,            # the thesis report (every section), shared
+    "tests/test_report_sections.py::test_chapter_6_engine_check": 4.4,
+    "tests/test_report_sections.py::test_chapter_5_validators": 2.4,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[heavy": 12.8,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[readme": 12.1,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 9.4,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 3.7,
+    "tests/test_wheel.py": 12.0,              # only where CI or SYMSUSP_WHEEL_TEST is set
+    "tests/test_campaign.py": 13.0,           # a Dask cluster per module
+    "tests/test_stochastic.py::test_cli_optimize_and_chart": 2.1,
+    "tests/test_control.py::test_engine_matches_solve_ivp": 3.4,
+    "tests/test_control.py::test_ledger_closes_every_strategy_and_excitation": 1.3,
+    "tests/test_control_quarter_car.py::test_cli_contract": 2.5,
+    "tests/test_control_quarter_car.py::test_road_and_chirp_against_solve_ivp": 1.6,
+    "tests/test_harmonic_optimize.py::test_global_optimum_vs_differential_evolution": 2.0,
+    "tests/test_harmonic_optimize.py::test_local_optima_satisfy_eqs_38_39": 2.1,
+    "tests/test_piecewise.py::test_turning_points_vs_time_sweep_and_stability": 6.3,
+    "tests/test_duffing.py::test_turning_points_vs_time_sweep_jumps": 3.6,
+    "tests/test_quarter_car.py::test_optimum_respects_limits_and_beats_the_grid": 2.8,
+    "tests/test_piecewise_road.py::test_piecewise_rig_matches_adaptive_integration": 2.4,
+    "tests/test_harmonic_report.py::test_section_builds": 2.4,
+}
+SPLIT = ("tests/test_report_rigs.py", "tests/test_stochastic.py", "tests/test_control.py",
+         "tests/test_harmonic_optimize.py", "tests/test_piecewise.py")
+GROUPS = {"tests/test_report.py": "thesis-report", "tests/test_report_sections.py": "thesis-report"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Mark the slow tests; on xdist workers, group the tests into units, longest first."""
+    for item in items:
+        if "thesis_report" in item.fixturenames or any(item.nodeid.startswith(key)
+                                                        for key in SLOW):
+            item.add_marker(pytest.mark.slow)
+    if not os.environ.get("PYTEST_XDIST_WORKER"):
+        return                     # a plain run keeps the file order (quick files first)
+    units, cost = {}, {}
+    for item in items:
+        file = item.nodeid.split("::")[0]
+        if item.get_closest_marker("xdist_group"):
+            unit = None            # a group the test file chose itself
+        elif file in SPLIT:
+            unit = item.nodeid
+        else:
+            unit = GROUPS.get(file, file)
+            item.add_marker(pytest.mark.xdist_group(unit))
+        if unit is None:
+            mark = item.get_closest_marker("xdist_group")
+            unit = mark.args[0] if mark.args else mark.kwargs.get("name", "default")
+        units[item.nodeid] = unit
+        cost.setdefault(unit, set()).update(k for k in SLOW if item.nodeid.startswith(k))
+    first = {}
+    for i, item in enumerate(items):
+        first.setdefault(units[item.nodeid], i)
+    seconds = {unit: sum(SLOW[k] for k in keys) for unit, keys in cost.items()}
+    items.sort(key=lambda item: (-seconds[units[item.nodeid]], first[units[item.nodeid]]))
+
+
+class ThesisReport:
+    """One ``reproduce`` run on the thesis rig (Table 2.1), shared by the report tests.
+
+    Attributes
+    ----------
+    path : Path
+        The HTML report.
+    failures : list of str
+        The sections that raised (one line each).
+    sections : dict
+        Section module name -> the Section its ``build`` returned inside that run (before
+        ``for_rig``), so the section tests check the numbers of the report itself instead
+        of building the chapters a second time.
+    """
+
+    def __init__(self, path, failures, sections):
+        self.path, self.failures, self.sections = path, failures, sections
+
+
+@pytest.fixture(scope="session")
+def thesis_report(tmp_path_factory):
+    """Build the whole report once per test session (both users run in the group
+    ``thesis-report``, on one xdist worker)."""
+    import symsusp.report as report
+    from symsusp.core.rig import DEFAULT_RIG
+    sections, load = {}, report.load
+
+    class Recording:
+        def __init__(self, name):
+            self.name, self.module = name, load(name)
+
+        def build(self, *args, **kwargs):
+            section = self.module.build(*args, **kwargs)
+            sections[self.name] = section
+            return section
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(report, "load", Recording)
+        path, failures = report.reproduce(tmp_path_factory.mktemp("report"), DEFAULT_RIG,
+                                          quiet=True)
+    return ThesisReport(path, failures, sections)

@@ -59,14 +59,11 @@ class _Report(HTMLParser):
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    from symsusp.report import reproduce
-    from symsusp.core.rig import DEFAULT_RIG
-    out = tmp_path_factory.mktemp("report")
-    path, failures = reproduce(out, DEFAULT_RIG, quiet=True)
+def report(thesis_report):
+    """The report on the default rig (built once per session, see tests/conftest.py)."""
     parser = _Report()
-    parser.feed(path.read_text(encoding="utf-8"))
-    return path, failures, parser
+    parser.feed(thesis_report.path.read_text(encoding="utf-8"))
+    return thesis_report.path, thesis_report.failures, parser
 
 
 def test_every_section_builds(report):

@@ -25,24 +25,46 @@ def random_points(rng, n):
                  c=np.exp(rng.uniform(np.log(10.0), np.log(3000.0)))) for _ in range(n)]
 
 
+def _horner(coefficients, s):
+    """Σ coefficients[i] s^i (ascending powers) in Python complex arithmetic."""
+    value = 0j
+    for a in reversed(coefficients):
+        value = value * s + a
+    return value
+
+
 def quadrature(rig, road, k, c, weighting="thesis"):
-    """Variances ∫_0^∞ |H(iω)|² G_d(ω) dω with H from Newton's law, evaluated pointwise."""
+    """Variances ∫_0^∞ |H(iω)|² G_d(ω) dω with H from Newton's law, evaluated pointwise.
+
+    The integrand is plain Python scalar arithmetic (QUADPACK calls it ~2500 times per
+    variance): the road PSD is g/ω² (ISO 8608, waviness 2) with g and the shape taken
+    from ``road_mod.temporal_psd_angular``, the weighting is the polynomial ratio of
+    ``road_mod.weighting`` (checked against ``road_mod.frequency_response``).
+    """
     mi, meq = rig.inertance, rig.sprung_mass + rig.inertance
-    ceq = rig.inherent_damping + c
+    ceq, k = float(rig.inherent_damping + c), float(k)
     wc = float(road_mod.tire_cutoff(road.speed, road.footprint))
     wnum, wden = road_mod.weighting(weighting)
+    num, den = [float(a) for a in wnum], [float(a) for a in wden]
+    g = float(road_mod.temporal_psd_angular(1.0, road.speed, road.roughness))
+    probe = np.array([0.3, 7.0, 2e3])
+    np.testing.assert_allclose(road_mod.temporal_psd_angular(probe, road.speed,
+                                                             road.roughness),
+                               g / probe**2, rtol=1e-14, atol=0)
+    np.testing.assert_allclose([_horner(num, 1j * w) / _horner(den, 1j * w) for w in probe],
+                               road_mod.frequency_response(wnum, wden, probe),
+                               rtol=1e-14, atol=0)
 
-    def transfer(w):
+    def transfer(w, key):
         s = 1j * w
-        x_over_y = (mi * s**2 + ceq * s + k) / (meq * s**2 + ceq * s + k)
+        x_over_y = (mi * s * s + ceq * s + k) / (meq * s * s + ceq * s + k)
         tire = wc / (s + wc)
-        weight = road_mod.frequency_response(wnum, wden, w)
-        return {"a": s**2 * x_over_y * tire * weight, "zdot": s * (x_over_y - 1) * tire,
-                "z": (x_over_y - 1) * tire}
+        if key == "a":
+            return s * s * x_over_y * tire * (_horner(num, s) / _horner(den, s))
+        return (s if key == "zdot" else 1.0) * (x_over_y - 1) * tire
 
     def variance(key):
-        f = lambda w: abs(transfer(w)[key]) ** 2 * road_mod.temporal_psd_angular(  # noqa: E731
-            w, road.speed, road.roughness)
+        f = lambda w: abs(transfer(w, key)) ** 2 * g / (w * w)  # noqa: E731
         wn = np.sqrt(k / meq)
         pts = sorted({wn / 3, wn, 3 * wn, wc, 2 * np.pi * 12.5, 2 * np.pi * 100})
         total, lo = 0.0, 1e-300

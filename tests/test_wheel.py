@@ -40,7 +40,9 @@ def installed(tmp_path_factory):
     wheel = next((base / "dist").glob("symsusp-*.whl"))
     venv.create(base / "venv", with_pip=True)
     bindir = base / "venv" / "bin"
-    _run([bindir / "python", "-m", "pip", "install", "-q", wheel], cwd=base)
+    # --no-compile: byte-compiling NumPy, SciPy and Matplotlib was two thirds of the
+    # fixture's CPU time; the package and its dependencies import the same without it
+    _run([bindir / "python", "-m", "pip", "install", "-q", "--no-compile", wheel], cwd=base)
     # the folder that holds a clone named "symsusp": it must not shadow the installed package
     work = base / "parent"
     (work / "symsusp" / "src" / "symsusp").mkdir(parents=True)
