@@ -153,3 +153,49 @@ def test_out_overwrites_an_earlier_result(rng):
         np.testing.assert_array_equal(getattr(again, name), getattr(fresh, name))
     with pytest.raises(ValueError, match="shape"):
         H.band_indices(rig, k[:10], c[:10], out=first)
+
+
+def _program_at(m, mi, k, cf, c, w_lo, w_hi):
+    """BAND_INDEX_PROGRAM at one plant (motor chain of the default rig for c_h)."""
+    names = gen.band_index_coefficients.arg_names
+    chain = {n: getattr(DEFAULT_RIG, n) for n in names
+             if n not in ("omega_low", "omega_high", "sprung_mass", "inertance",
+                          "inherent_damping")}
+    values = gen.band_index_coefficients(omega_low=w_lo, omega_high=w_hi, sprung_mass=m,
+                                         inertance=mi, inherent_damping=cf, **chain)
+    runner = BlockRunner(gen.BAND_INDEX_PROGRAM, gen.BAND_INDEX_REGISTERS,
+                         dict(zip(gen.band_index_coefficients.output_names, values)),
+                         ("spring_constant", "electrical_damping"), gen.BAND_INDEX_OUTPUTS, 1)
+    out = {name: np.empty(1) for name in gen.BAND_INDEX_OUTPUTS}
+    with np.errstate(all="ignore"):
+        runner.run(dict(spring_constant=np.array([k]), electrical_damping=np.array([c]), **out))
+    return {name: float(v[0]) for name, v in out.items()}
+
+
+def test_program_over_a_wide_domain(rng):
+    """Masses 1-500 kg, k 1e2-1e7 N/m, damping ratios 1e-3 to ~100, bands from far above
+    to just above resonance (the low band takes the general path): quadrature, 1e-9."""
+    rig = DEFAULT_RIG
+    worst, n = 0.0, 0
+    while n < 60:
+        m, mi = rng.uniform(1, 500), rng.uniform(0.01, 100)
+        k = 10 ** rng.uniform(2, 7)
+        cf, c = 10 ** rng.uniform(-1, 3), 10 ** rng.uniform(0, 4.5)
+        w_lo = 10 ** rng.uniform(-1.5, 2.5)
+        w_hi = w_lo * 10 ** rng.uniform(0.01, 2.5)
+        roots = gen.characteristic_roots(sprung_mass=m, spring_constant=k, inherent_damping=cf,
+                                         electrical_damping=c, inertance=mi)
+        zeta = (cf + c) / (2 * np.sqrt(k * (m + mi)))
+        if zeta < 1e-3 or H._low_band(w_hi, m, k, mi, roots.root_mean,
+                                      roots.root_half_difference_squared):
+            continue
+        n += 1
+        got = _program_at(m, mi, k, cf, c, w_lo, w_hi)
+        c_h = float(rig.harvesting_coefficient(c))       # the program's c_h (< 0 above c_max)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            q = ref.band_indices_quad(m, mi, k, cf + c, c_h, w_lo, w_hi)
+        worst = max(worst, abs(got["rms_a"]**2 / q.mean_a2 - 1), abs(got["avg_p"] / q.avg_p - 1),
+                    abs(got["rms_lambda"]**2 / q.mean_lambda2 - 1),
+                    abs(got["max_lambda"] / q.max_lambda - 1))
+    assert worst < 1e-9, worst
