@@ -12,12 +12,14 @@ on the same subsample. The ratio is per point.
 from __future__ import annotations
 
 import time
+from collections import Counter
 
 import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from symsusp.harmonic.analysis import band_indices, band_indices_general
+from symsusp.generated import harmonic as _h
+from symsusp.harmonic.analysis import BLOCK_SIZE, band_indices, band_indices_general
 from symsusp.harmonic.optimize import harmonic_ranges
 from symsusp.reference import harmonic as ref
 from symsusp.core.rig import DEFAULT_RIG
@@ -101,6 +103,18 @@ def _hand_written(rig, k, c, w_lo, w_hi):
     return {"rms_a": rms_a, "avg_p": avg_p, "rms_lambda": rms_lambda, "max_lambda": max_lambda}
 
 
+def _program_work():
+    """What bounds the per-point cost: the ufunc passes of BAND_INDEX_PROGRAM per block."""
+    counts = Counter(step[0] for step in _h.BAND_INDEX_PROGRAM)
+    cheap = sum(v for f, v in counts.items()
+                if f not in ("arctan2", "arctan", "arctanh", "sqrt", "divide"))
+    return (f"{len(_h.BAND_INDEX_PROGRAM)} ufunc passes over blocks of {BLOCK_SIZE} points "
+            f"(L2-resident, {_h.BAND_INDEX_REGISTERS} work registers): "
+            f"{counts['arctan2']} arctan2, {counts['arctan']} arctan, {counts['arctanh']} "
+            f"arctanh, {counts['sqrt']} square roots, {counts['divide']} divisions, {cheap} "
+            f"additions, multiplications and selections; plus 4 reductions (the checks)")
+
+
 def scattered_entry(rig):
     """``harmonic_scattered_1e6``: band_indices at 10⁶ random (k, c) of the thesis rig,
     2-9 Hz, checks on, vs a streaming pass and the hand-written NumPy closed form."""
@@ -140,8 +154,7 @@ def scattered_entry(rig):
         "ratio": t_hand / t_sym,
         "max_relative_deviation_from_general_path": deviation,
         "max_relative_deviation_hand_written": hand_deviation,
-        "per_point_work": "72 ufunc passes over 16384-point blocks in L2: 1 arctan2, 1 arctan, "
-                          "1 arctanh, 4 square roots, 5 divisions, 61 additions/multiplications",
+        "per_point_work": _program_work(),
         "points": SCATTERED,
         "timing": f"best of {SCATTERED_REPEATS}, all four timed in alternation; "
                   "time.perf_counter",
