@@ -24,6 +24,11 @@ Entries:
 * ``stochastic_c_opt_scattered_1e6``: :func:`symsusp.stochastic.analysis.power_optimal_damping`
   at 10⁶ random (k, V, W); the hand-written version is NumPy's batched companion-matrix
   roots of the generated quartic (``np.linalg.eigvals``) on a 10⁴-point subsample.
+* ``quarter_car_metrics_scattered_1e6``: :func:`symsusp.stochastic.quarter_car.design_metrics`
+  (seven metrics) of the example car at 10⁶ random (k, c); accuracy against the general
+  path (Åström's recursion) on 2·10⁴ of the points.
+* ``quarter_car_c_opt_scattered_1e6``: :meth:`symsusp.models.Model.power_optimal_damping`
+  for 10⁶ random variants of the example car (c_t = 0: the derived closed form).
 """
 
 from __future__ import annotations
@@ -36,6 +41,7 @@ import numpy as np
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.generated import stochastic as gen
 from symsusp.stochastic import analysis as st
+from symsusp.stochastic import quarter_car as qc
 
 N = 1_000_000
 REPEATS = 15
@@ -52,7 +58,7 @@ def _alternating(fns, repeats=REPEATS):
     return best
 
 
-def _hand_written_metrics(forms, k, c):
+def _hand_written(forms, names, k, c):
     """The factored closed forms as whole-array NumPy expressions (what a user writes)."""
     def poly(name):
         rows = forms.tables[name]
@@ -61,13 +67,20 @@ def _hand_written_metrics(forms, k, c):
             total = total + k**i * sum(a * c**j for j, a in enumerate(row))
         return total
 
-    values = {name: poly(name) for name in forms.tables}
+    used = {f for name in names for f in forms.plans[name][1]}
+    values = {name: poly(name) for name in used}
     out = {}
-    for name, (gain, factors) in forms.plans.items():
+    for name in names:
+        gain, factors = forms.plans[name]
         v = gain
         for f, e in factors.items():
             v = v * values[f] ** e
         out[name] = v
+    return out
+
+
+def _hand_written_metrics(forms, k, c):
+    out = _hand_written(forms, ("E_a2", "E_zdot2", "E_P", "E_z2"), k, c)
     return np.sqrt(out["E_a2"]), out["E_a2"], out["E_zdot2"], out["E_P"], np.sqrt(out["E_z2"])
 
 
@@ -167,10 +180,116 @@ def c_opt_entry(rig):
     }
 
 
+QUARTER_CAR_FIELDS = {"rms_body_acceleration": "body_acceleration_thesis",
+                      "rms_suspension_travel": "suspension_travel",
+                      "rms_tyre_deflection": "tyre_deflection",
+                      "rms_dynamic_tyre_load": "dynamic_tyre_load",
+                      "E_zdot2": "stroke_velocity", "E_P": "harvested_power",
+                      "P_damper": "damper_power"}
+
+
+def quarter_car_metrics_entry():
+    car = qc.example_car()
+    road = st.Road.from_class("C", 50 / 3.6, footprint=0.0)
+    rng = np.random.default_rng(15)
+    k = rng.uniform(car.spring_constant_low, car.spring_constant_high, N)
+    c = rng.uniform(0.02, 0.99, N) * car.maximum_damping
+    result = qc.design_metrics(car, road, k, c)
+    p = qc.vehicle_parameters(car)
+    p.update(spring_constant=k, electrical_damping=c)
+    kappa = car.back_emf_constant / car.torque_constant
+    forms = qc.MODEL._design_forms(road, p, car.maximum_damping,
+                                   (("harvested_power", kappa),))
+    names = tuple(QUARTER_CAR_FIELDS.values())
+    stream_out = np.empty(N)
+
+    def hand_written():
+        out = _hand_written(forms, names, k, c)
+        for key in names[:4]:
+            out[key] = np.sqrt(out[key])
+        return out
+
+    t_sym, t_alloc, t_stream, t_hand = _alternating([
+        lambda: qc.design_metrics(car, road, k, c, out=result),
+        lambda: qc.design_metrics(car, road, k, c),
+        lambda: np.add(k, c, out=stream_out),
+        hand_written,
+    ])
+    sub = slice(0, 20_000)
+    saved = qc.MODEL.design
+    qc.MODEL.design = None
+    try:
+        general = qc.design_metrics(car, road, k[sub], c[sub])
+    finally:
+        qc.MODEL.design = saved
+    deviation = max(float(np.max(np.abs(getattr(result, f)[sub] / getattr(general, f) - 1)))
+                    for f in QUARTER_CAR_FIELDS)
+    hand = hand_written()
+    hand_deviation = max(float(np.max(np.abs(hand[key] / getattr(result, f) - 1)))
+                         for f, key in QUARTER_CAR_FIELDS.items())
+    ns = lambda t: 1e9 * t / N                                   # noqa: E731
+    return {
+        "what": "quarter_car.design_metrics(car, road, k, c, out=result): the seven metrics "
+                "(thesis-weighted body acceleration, travel, tyre deflection and load, E[ż²], "
+                "E_P, P_damper) of the example car at 10⁶ random (k, c), City road, point "
+                "contact, checks on",
+        "ns_per_point": ns(t_sym),
+        "allocating_ns_per_point": ns(t_alloc),
+        "streaming_ns_per_point": ns(t_stream),
+        "ratio_to_streaming_pass": t_sym / t_stream,
+        "target_ratio_to_streaming_pass": 30.0,
+        "baseline": "hand-written NumPy: the same factored closed forms as whole-array "
+                    "polynomial expressions (no checks)",
+        "baseline_ns_per_point": ns(t_hand),
+        "ratio": t_hand / t_sym,
+        "max_relative_deviation_from_general_path": deviation,
+        "general_path": "Model.variance by Åström's recursion on the generated transfer "
+                        "functions, 2·10⁴ of the points",
+        "max_relative_deviation_hand_written": hand_deviation,
+        "points": N,
+        "timing": f"best of {REPEATS}, timed in alternation; time.perf_counter",
+    }
+
+
+def quarter_car_c_opt_entry():
+    car = qc.example_car()
+    road = st.Road.from_class("C", 50 / 3.6, footprint=0.0)
+    rng = np.random.default_rng(16)
+    p = qc.vehicle_parameters(car)
+    p.pop("electrical_damping")
+    p.update(sprung_mass=rng.uniform(200, 600, N), unsprung_mass=rng.uniform(20, 70, N),
+             spring_constant=rng.uniform(1.2e4, 5e4, N),
+             tyre_stiffness=rng.uniform(1.5e5, 3e5, N), inherent_damping=rng.uniform(20, 500, N))
+    c_max = car.maximum_damping
+    stream_out = np.empty(N)
+    c_f = p["inherent_damping"]
+    t_sym, t_stream, t_hand = _alternating([
+        lambda: qc.MODEL.power_optimal_damping(road, c_max, **p),
+        lambda: np.add(p["spring_constant"], c_f, out=stream_out),
+        lambda: np.minimum(np.sqrt(c_f * (c_f + c_max)) - c_f, c_max),
+    ])
+    ns = lambda t: 1e9 * t / N                                   # noqa: E731
+    return {
+        "what": "Model.power_optimal_damping for 10⁶ random example-car variants (m_s, m_u, k, "
+                "k_t, c_f), c_t = 0: the derived closed form",
+        "ns_per_point": ns(t_sym),
+        "streaming_ns_per_point": ns(t_stream),
+        "ratio_to_streaming_pass": t_sym / t_stream,
+        "target_ratio_to_streaming_pass": 40.0,
+        "baseline": "hand-written NumPy of the same closed form √(c_f (c_f + c_max)) − c_f",
+        "baseline_ns_per_point": ns(t_hand),
+        "ratio": t_hand / t_sym,
+        "points": N,
+        "timing": f"best of {REPEATS}, timed in alternation; time.perf_counter",
+    }
+
+
 def run(quiet: bool = False) -> dict:
     rig = DEFAULT_RIG
     return {"stochastic_metrics_scattered_1e6": metrics_entry(rig),
-            "stochastic_c_opt_scattered_1e6": c_opt_entry(rig)}
+            "stochastic_c_opt_scattered_1e6": c_opt_entry(rig),
+            "quarter_car_metrics_scattered_1e6": quarter_car_metrics_entry(),
+            "quarter_car_c_opt_scattered_1e6": quarter_car_c_opt_entry()}
 
 
 if __name__ == "__main__":

@@ -439,7 +439,27 @@ def _closed_form_power_optimum(model, variance, c):
         if len(inside) != 1 or chosen not in (None, inside[0]):
             raise ModelError(f"{model.name}: no single interior power maximum")
         chosen = inside[0]
-    return sympy.simplify(roots[chosen])
+    return _merge_square_roots(sympy.simplify(roots[chosen]))
+
+
+def _merge_square_roots(expr):
+    """√a·√b·… → √(expand(a·b·…)): one square root per point instead of several (SymPy
+    splits the root of a product of positive symbols; of the expanded sum it cannot)."""
+    half = sympy.Rational(1, 2)
+
+    def is_product_of_roots(e):
+        return e.is_Mul and sum(1 for f in e.args if f.is_Pow and f.exp == half) > 1
+
+    def merge(e):
+        roots = [f for f in e.args if f.is_Pow and f.exp == half]
+        rest = [f for f in e.args if f not in roots]
+        merged = sympy.sqrt(sympy.expand(sympy.Mul(*(f.base for f in roots))))
+        require_same = sympy.simplify(merged**2 - sympy.Mul(*(f.base for f in roots))) == 0
+        if not require_same:
+            raise ModelError("square roots do not merge")
+        return sympy.Mul(*rest) * merged
+
+    return expr.replace(is_product_of_roots, merge)
 
 
 # -- module assembly --------------------------------------------------------------------
