@@ -59,6 +59,9 @@ def main(argv=None) -> int:
     tmp.write_text(json.dumps(results, indent=2, sort_keys=True) + "\n")
     tmp.replace(RESULTS)
     print(f"wrote {RESULTS}", file=sys.stderr)
+    from bench import table
+    table.update_readme(results)
+    print(f"updated the benchmark table of {table.README}", file=sys.stderr)
     return 0
 
 

@@ -122,6 +122,8 @@ def metrics_entry(rig):
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
         "max_relative_deviation_from_general_kernels": deviation,
+        "per_point_work": dict(forms.work(("E_zdot2", "E_P", "E_z2", "E_a2")),
+                               square_roots=2, check_reductions=3),
         "max_relative_deviation_hand_written": hand_deviation,
         "points": N,
         "timing": f"best of {REPEATS}, all five timed in alternation; time.perf_counter",
@@ -243,6 +245,7 @@ def quarter_car_metrics_entry():
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
         "max_relative_deviation_from_general_path": deviation,
+        "per_point_work": dict(forms.work(names), square_roots=4, check_reductions=3),
         "general_path": "Model.variance by Åström's recursion on the generated transfer "
                         "functions, 2·10⁴ of the points",
         "max_relative_deviation_hand_written": hand_deviation,

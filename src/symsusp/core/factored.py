@@ -159,6 +159,14 @@ class FactoredForms:
                     program.append((_MUL, out, t, out))
         return program, buffers[0]
 
+    def work(self, names: Sequence[str]) -> dict:
+        """Ufunc calls per point of the program for ``names``, by kind (what bounds its
+        speed: each call is one pass over a block in cache)."""
+        program, buffers = self._compile(tuple(names))
+        kinds = Counter({_MUL: "multiplications", _ADD: "additions", _DIV: "divisions",
+                         _FILL: "fills", _COPY: "copies"}[op] for op, *_ in program)
+        return {**kinds, "buffers": buffers}
+
     # -- running ----------------------------------------------------------------------------
     def evaluate(self, x, y, names: Sequence[str], outputs: Mapping[str, np.ndarray],
                  y_shift: float = 0.0,
