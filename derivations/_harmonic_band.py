@@ -29,7 +29,7 @@ The bounce maximum is λ at ω² = 1/x, x = (n − q/2)/n² (the stationary poin
 eq. 37) clipped to [1/b², 1/a²] (x ≤ 1/b², also where there is no interior maximum,
 means λ rises through the band): λ = (m/m_eq)/√((1 − nx)² + qx).
 
-The program below evaluates these with 73 ufunc calls per block (1 arctan2, 1 arctan,
+The program below evaluates these with 72 ufunc calls per block (1 arctan2, 1 arctan,
 1 arctanh, 4 square roots); :func:`program` proves each step symbolically where it is
 an identity and the whole program numerically (50 digits, both damping regimes, near
 critical damping) against the divided-difference closed form of ``band_means``, with
@@ -167,8 +167,7 @@ def record(omega_low, omega_high, c_h_of_c) -> Program:
     # bounce: x = 1/ω*² = (n − q/2)/n² = E/(−2n²), clipped; λ² = μ²/((1 − nx)² + qx)
     # (not 1 + x(n²x + E), which cancels to O(ζ²) near a light-damping peak)
     x = op("divide", E, op("multiply", n2, -2.0))
-    x = op("minimum", op("maximum", x, K("band_high_inverse_squared", 1 / b**2,
-                                         "1/ω_high², s²/rad²")),
+    x = op("clip", x, K("band_high_inverse_squared", 1 / b**2, "1/ω_high², s²/rad²"),
            K("band_low_inverse_squared", 1 / a**2, "1/ω_low², s²/rad²"))
     one_nx = op("subtract", 1.0, op("multiply", n, x))
     f = op("add", op("multiply", one_nx, one_nx), op("multiply", q, x))

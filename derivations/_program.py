@@ -33,6 +33,7 @@ UFUNCS = {
     "copysign": lambda x, y: abs(x) if y >= 0 else -abs(x),
     "maximum": max,
     "minimum": min,
+    "clip": lambda x, low, high: min(max(x, low), high),
     "arctan": mpmath.atan,
     "arctanh": mpmath.atanh,
     "arctan2": mpmath.atan2,
