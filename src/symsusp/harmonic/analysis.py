@@ -3,7 +3,9 @@
 Numeric layer over the kernels of :mod:`symsusp.generated.harmonic` (thesis Ch. 2.3.2-
 2.3.4 and Ch. 3). The band indices are closed-form integrals over ω (no quadrature),
 except far below resonance where the closed form cancels and a fixed Gauss-Legendre rule
-of machine accuracy takes over (:func:`band_means`); everything is vectorised:
+of machine accuracy takes over (:func:`band_means`); :func:`band_indices` evaluates them by
+the derived in-place program ``BAND_INDEX_PROGRAM`` (one arctangent and one inverse
+hyperbolic tangent per point, :mod:`symsusp.harmonic.program`); everything is vectorised:
 ``spring_constant`` and ``electrical_damping`` broadcast, so a 200×200 (k, c) grid is one
 call.
 
