@@ -291,6 +291,11 @@ THESIS_WEIGHTING = (sympy.Rational("546.1") + sympy.Rational("86.51") * s) / (
 derivations/stochastic.py."""
 
 
+COMFORT_RESPONSES = ("body_acceleration",)
+"""Responses whose variance is also derived with the thesis comfort weighting (the body's
+acceleration is what the passengers feel)."""
+
+
 def design_specialisation(model: LinearModel) -> dict:
     """{parameter name: value} the model fixes for its design tables (``DESIGN_SPECIALISATION``
     of the model module, e.g. c_t = 0 for the quarter car: with tyre damping the
@@ -313,7 +318,7 @@ def _design_analyses(model: LinearModel, A, road, uses_footprint):
     gain × Π f_j(k, c)^e_j, for scattered (k, c) at fixed other parameters.
 
     Responses vanishing at s = 0 whose H/s is strictly proper (after the footprint low-pass
-    where the model needs it), unweighted and, for accelerations, with the thesis
+    where the model needs it), unweighted and, for the body acceleration, with the thesis
     weighting. Also proved: with the specialisation, every coefficient of A(s) and every
     Hurwitz minor is a polynomial in (k, c_eq = c_f + c) with positive coefficients, so the
     model is stable wherever k > 0 and c_eq > 0 (the run time's fused check).
@@ -344,7 +349,7 @@ def _design_analyses(model: LinearModel, A, road, uses_footprint):
         if uses_footprint:
             quotient = quotient * sympy.Poly(TIRE_CUTOFF.symbol, s)
         variants = [(resp.name, quotient, den)]
-        if resp.unit == "m/s²":
+        if resp.name in COMFORT_RESPONSES:
             variants.append((f"{resp.name}_thesis", quotient * sympy.Poly(weight_num, s),
                              den * sympy.Poly(weight_den, s)))
         for name, num, dd in variants:
