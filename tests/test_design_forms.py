@@ -35,7 +35,7 @@ def test_variances_match_lyapunov_at_random_vehicles():
     worst = 0.0
     for p in random_vehicles(rng, 120, tyre_damping=False):
         assert MODEL._design_applies(ROAD, p, KEYS)
-        for name, value in lyapunov_variances(p, ROAD).items():
+        for name, value in lyapunov_variances(p, ROAD).finite():
             worst = max(worst, abs(float(MODEL.variance(name, ROAD, **p)) / value - 1))
     assert worst < 1e-9, worst
 

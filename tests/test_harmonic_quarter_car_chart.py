@@ -59,7 +59,7 @@ def rig_k(rig):
 def _quad_mean(p, response, w1, w2, velocity=False):
     """Band mean of |H|² by adaptive quadrature of the hand-built direct solve."""
     def f(w):
-        h = frequency_responses(p, w)[response]
+        h = getattr(frequency_responses(p, w), response)
         return abs(1j * w * h if velocity else h) ** 2
     peaks = [w for w in np.sqrt(np.abs(np.linalg.eigvals(
         np.linalg.solve(newton_matrices(p)[0], newton_matrices(p)[2])))) if w1 < w < w2]

@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import fields
 
 import numpy as np
 import pytest
@@ -41,7 +42,7 @@ def test_quarter_car_variances_match_lyapunov(seed):
     for _ in range(30):
         p = random_vehicle(rng, tyre_damping=bool(seed % 2))
         ref = lyapunov_variances(p, road)
-        for name, value in ref.items():
+        for name, value in ref.finite():
             mine = QC.variance(name, road, **p)
             worst = max(worst, abs(mine / value - 1))
     assert worst < 1e-9, worst
@@ -59,7 +60,8 @@ def test_quarter_car_frequency_response_matches_direct_solve():
     for _ in range(20):
         p = random_vehicle(RNG)
         for w in RNG.uniform(0.5, 300, 5):
-            for name, value in frequency_responses(p, w).items():
+            ref = frequency_responses(p, w)
+            for name, value in ((f.name, getattr(ref, f.name)) for f in fields(ref)):
                 h = QC.frequency_response(name, w, **p)
                 assert abs(h - value) <= 1e-11 * abs(value), (name, h, value)
 

@@ -54,23 +54,23 @@ def test_fitted_spectrum_in_band_equals_closed_form_quadrature(setting, wide_pro
 
     edges = np.geomspace(1e-4, n_hi, 60)
     ref = sum(quad(integrand, a, b, epsrel=1e-10)[0] for a, b in zip(edges[:-1], edges[1:]))
-    assert band["E_zdot2"] == pytest.approx(ref, rel=0.01)
+    assert band.E_zdot2 == pytest.approx(ref, rel=0.01)
 
 
 def test_paths_agree(setting, wide_profile):
     rig, k, c, speed = setting
     result = measured.compare(rig, wide_profile, speed, k, c)
-    closed, fitted, psd, td = (result[key] for key in
-                               ("closed_form", "fitted_in_band", "measured_psd", "time_domain"))
+    closed, fitted, psd, td = (result.closed_form, result.fitted_in_band, result.measured_psd,
+                               result.time_domain)
     for key in measured.METRICS:
-        assert psd[key] == pytest.approx(fitted[key], rel=0.03), key
+        assert getattr(psd, key) == pytest.approx(getattr(fitted, key), rel=0.03), key
         # the time domain holds the road velocity over each 0.05 m sample
-        assert td[key] == pytest.approx(psd[key], rel=0.05), key
-        assert closed[key] >= fitted[key] * 0.99, key
+        assert getattr(td, key) == pytest.approx(getattr(psd, key), rel=0.05), key
+        assert getattr(closed, key) >= getattr(fitted, key) * 0.99, key
     # the closed form equals the generated kernels on the fitted roughness
-    m = metrics(rig, Road(closed["roughness"], speed), k, c)
-    assert closed["E_P"] == pytest.approx(float(m.E_P), rel=1e-12)
-    assert closed["roughness"] == pytest.approx(iso8608.class_roughness("C"), rel=0.15)
+    m = metrics(rig, Road(closed.roughness, speed), k, c)
+    assert closed.E_P == pytest.approx(float(m.E_P), rel=1e-12)
+    assert closed.roughness == pytest.approx(iso8608.class_roughness("C"), rel=0.15)
 
 
 def test_short_profile_refused(setting):
@@ -89,10 +89,10 @@ def test_quarter_car_paths_agree(wide_profile):
     result = measured.compare(rig, wide_profile, 50 / 3.6, rig.spring_constant, c,
                               model="quarter-car")
     for key in measured.METRICS:
-        closed = result["closed_form"][key]
-        assert result["fitted_in_band"][key] == pytest.approx(closed, rel=1e-3), key
-        assert result["measured_psd"][key] == pytest.approx(closed, rel=0.03), key
-        assert result["time_domain"][key] == pytest.approx(closed, rel=0.03), key
+        closed = getattr(result.closed_form, key)
+        assert getattr(result.fitted_in_band, key) == pytest.approx(closed, rel=1e-3), key
+        assert getattr(result.measured_psd, key) == pytest.approx(closed, rel=0.03), key
+        assert getattr(result.time_domain, key) == pytest.approx(closed, rel=0.03), key
 
 
 def test_control_engine_passive_matches_time_domain(setting):
@@ -103,6 +103,47 @@ def test_control_engine_passive_matches_time_domain(setting):
     c = float(rig.electrical_damping(40.0))
     control = measured.control_strategies(rig, profile, speed, ("passive",), 40.0)
     td = measured.time_domain(rig, profile, speed, k, c, settle=0.0)
-    assert control["passive"]["mean_power"] == pytest.approx(td["E_P"], rel=0.05)
-    assert control["passive"]["energy_consumed"] == 0.0
+    assert control["passive"].mean_power == pytest.approx(td.E_P, rel=0.05)
+    assert control["passive"].energy_consumed == 0.0
 
+
+
+def _frozen_with_keys(result, keys):
+    """``result`` is a frozen :class:`~symsusp.core.result.Result` whose ``to_dict()`` has
+    ``keys`` (the keys of the dict it replaced, the CLI's JSON keys), JSON-ready."""
+    import dataclasses
+    import json
+
+    from symsusp.core.result import Result
+    assert isinstance(result, Result)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setattr(result, dataclasses.fields(result)[0].name, 0.0)
+    data = result.to_dict()
+    assert list(data) == keys
+    json.dumps(data, allow_nan=False)
+    return data
+
+
+def test_results_are_frozen_with_the_cli_keys(setting):
+    import matplotlib
+    matplotlib.use("Agg")
+    rig, k, c, speed = setting
+    profile = pr.generate("C", 400.0, 0.05, 2)
+    result = measured.compare(rig, profile, speed, k, c)
+    data = _frozen_with_keys(result, ["closed_form", "fitted_in_band", "measured_psd",
+                                      "time_domain"])
+    assert list(data["closed_form"]) == list(measured.METRICS) + ["roughness"]
+    for path in ("fitted_in_band", "measured_psd", "time_domain"):
+        assert list(data[path]) == list(measured.METRICS), path
+        assert data[path]["E_P"] == getattr(result, path).E_P
+    assert isinstance(result.closed_form, measured.ClosedFormMetrics)
+    assert result.plot() is not None
+    control = measured.control_strategies(rig, profile, speed, ("passive", "skyhook-active"),
+                                          40.0, duration=0.5)
+    assert control.strategies == ("passive", "skyhook-active")
+    data = _frozen_with_keys(control, ["passive", "skyhook-active"])
+    assert list(data["passive"]) == ["mean_power", "rms_acceleration", "energy_generated",
+                                     "energy_consumed", "duration"]
+    assert data["passive"]["duration"] == control["passive"].duration == 0.5
+    with pytest.raises(KeyError):
+        control["groundhook"]

@@ -57,11 +57,11 @@ def test_varying_speed_simulation_is_simulate_at_constant_speed(setting):
     dt = profile.spacing / speed
     ref = simulate(rig, k, c, speed, 0.1, v, dt)
     got = trip.simulate_varying_speed(rig, k, c, v, np.full(v.size, speed), dt)
-    for key, name in (("a_w", "weighted_acceleration"), ("zdot", "stroke_velocity"),
-                      ("z", "stroke"), ("xddot", "acceleration"), ("power", "power")):
+    assert got.time_step == ref.time_step
+    for name in ("weighted_acceleration", "stroke_velocity", "stroke", "acceleration", "power"):
         want = getattr(ref, name)
         scale = np.max(np.abs(want))
-        np.testing.assert_allclose(got[key], want, rtol=0, atol=1e-10 * scale)
+        np.testing.assert_allclose(getattr(got, name), want, rtol=0, atol=1e-10 * scale)
 
 
 def test_block_speeds_carry_state(setting):
@@ -73,8 +73,8 @@ def test_block_speeds_carry_state(setting):
     speed = np.r_[np.full(2000, 10.0), np.full(2000, 20.0)]
     out = trip.simulate_varying_speed(rig, k, c, v, speed, 1e-3)
     head = trip.simulate_varying_speed(rig, k, c, v[:2000], speed[:2000], 1e-3)
-    np.testing.assert_allclose(out["z"][:2000], head["z"], rtol=1e-12, atol=1e-15)
-    assert abs(out["z"][2000] - out["z"][1999]) < 5 * np.std(np.diff(out["z"]))
+    np.testing.assert_allclose(out.stroke[:2000], head.stroke, rtol=1e-12, atol=1e-15)
+    assert abs(out.stroke[2000] - out.stroke[1999]) < 5 * np.std(np.diff(out.stroke))
 
 
 def test_quasi_stationary_constant_speed_is_closed_form(setting):
@@ -82,8 +82,8 @@ def test_quasi_stationary_constant_speed_is_closed_form(setting):
     tr = trip.SpeedTrace(np.array([0.0, 100.0]), np.array([15.0, 15.0]))
     qs = trip.quasi_stationary(rig, 256e-6, tr, k, c)
     m = metrics(rig, Road(256e-6, 15.0), k, c)
-    assert qs["energy"] == pytest.approx(100.0 * float(m.E_P), rel=1e-12)
-    assert qs["rms_a"] == pytest.approx(float(m.rms_a), rel=1e-12)
+    assert qs.energy == pytest.approx(100.0 * float(m.E_P), rel=1e-12)
+    assert qs.rms_a == pytest.approx(float(m.rms_a), rel=1e-12)
 
 
 def test_standstill_harvests_nothing(setting):
@@ -95,7 +95,7 @@ def test_standstill_harvests_nothing(setting):
     full = trip.quasi_stationary(rig, 256e-6, tr, k, c)
     moving = trip.quasi_stationary(rig, 256e-6, trip.SpeedTrace(tr.time[1:] - 10.0,
                                                                  tr.speed[1:]), k, c)
-    assert full["energy"] == pytest.approx(moving["energy"], rel=1e-3)
+    assert full.energy == pytest.approx(moving.energy, rel=1e-3)
 
 
 def test_trip_time_domain_beside_quasi_stationary(setting):
@@ -106,20 +106,20 @@ def test_trip_time_domain_beside_quasi_stationary(setting):
     tr = trip.SpeedTrace(np.array([0.0, 10.0, 70.0, 80.0, 90.0]),
                          np.array([0.0, 50.0, 50.0, 0.0, 0.0]) / 3.6)
     result = trip.trip(rig, tr, k, c, road_class="C", seed=2)
-    td = result["time_domain"]
-    assert result["distance_km"] == pytest.approx(tr.distance() / 1000.0)
-    assert result["energy_wh_per_km"] == pytest.approx(result["energy_wh"]
-                                                       / result["distance_km"])
-    assert 0.85 < td["energy_wh"] / result["energy_wh"] < 1.0
-    assert 0.9 < td["rms_a"] / result["rms_a"] < 1.0
+    td = result.time_domain
+    assert result.distance_km == pytest.approx(tr.distance() / 1000.0)
+    assert result.energy_wh_per_km == pytest.approx(result.energy_wh / result.distance_km)
+    assert 0.85 < td.energy_wh / result.energy_wh < 1.0
+    assert 0.9 < td.rms_a / result.rms_a < 1.0
 
 
 def test_trip_from_iri_uses_the_inverse(setting):
     rig, k, c = setting
     tr = trip.SpeedTrace(np.array([0.0, 60.0]), np.array([15.0, 15.0]))
     result = trip.trip(rig, tr, k, c, iri_value=4.0, time_domain_path=False)
-    assert result["roughness"] == pytest.approx(iri.roughness_from_iri(4.0))
-    assert result["time_domain"] is None
+    assert result.roughness == pytest.approx(iri.roughness_from_iri(4.0))
+    assert result.time_domain is None
+    assert result.to_dict()["time_domain"] is None
 
 
 def test_short_profile_repeated(setting):
@@ -127,8 +127,8 @@ def test_short_profile_repeated(setting):
     profile = pr.generate("B", 200.0, 0.05, 1)
     tr = trip.SpeedTrace(np.array([0.0, 60.0]), np.array([10.0, 10.0]))
     result = trip.trip(rig, tr, k, c, profile=profile)
-    assert "repeated 3.00 times" in result["time_domain"]["notes"][0]
-    assert result["roughness"] == pytest.approx(iso8608.class_roughness("B"), rel=0.3)
+    assert "repeated 3.00 times" in result.time_domain.notes[0]
+    assert result.roughness == pytest.approx(iso8608.class_roughness("B"), rel=0.3)
 
 
 @pytest.fixture(scope="module")
@@ -163,6 +163,52 @@ def test_quarter_car_trip_time_domain_matches_closed_forms(car):
     rig, k, c = car
     tr = trip.SpeedTrace(np.array([0.0, 120.0]), np.array([15.0, 15.0]))
     result = trip.trip(rig, tr, k, c, road_class="C", seed=3, model="quarter-car")
-    td = result["time_domain"]
-    assert td["energy_wh"] == pytest.approx(result["energy_wh"], rel=0.03)
-    assert td["rms_a"] == pytest.approx(result["rms_a"], rel=0.03)
+    td = result.time_domain
+    assert td.energy_wh == pytest.approx(result.energy_wh, rel=0.03)
+    assert td.rms_a == pytest.approx(result.rms_a, rel=0.03)
+
+
+def _frozen_with_keys(result, keys):
+    """``result`` is a frozen :class:`~symsusp.core.result.Result` whose ``to_dict()`` has
+    ``keys`` (the keys of the dict it replaced, the CLI's JSON keys), JSON-ready."""
+    import dataclasses
+    import json
+
+    from symsusp.core.result import Result
+    assert isinstance(result, Result)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setattr(result, dataclasses.fields(result)[0].name, 0.0)
+    data = result.to_dict()
+    assert list(data) == keys
+    json.dumps(data, allow_nan=False)
+    return data
+
+
+def test_trip_results_are_frozen_with_the_cli_keys(setting):
+    rig, k, c = setting
+    tr = trip.SpeedTrace(np.array([0.0, 5.0, 20.0]), np.array([0.0, 10.0, 10.0]))
+    qs = trip.quasi_stationary(rig, 256e-6, tr, k, c)
+    assert _frozen_with_keys(qs, ["energy", "mean_power", "rms_a"])["energy"] == qs.energy
+    profile = pr.generate("C", 300.0, 0.05, 4)
+    td = trip.time_domain(rig, profile, tr, k, c)
+    assert isinstance(td, trip.TripEnergy)
+    assert _frozen_with_keys(td, ["energy", "mean_power", "rms_a", "notes"])["notes"] == []
+    result = trip.trip(rig, tr, k, c, road_class="C", seed=2)
+    data = _frozen_with_keys(result, ["energy_wh", "energy_wh_per_km", "distance_km", "rms_a",
+                                      "mean_power", "duration_s", "roughness", "model",
+                                      "time_domain"])
+    assert list(data["time_domain"]) == ["energy_wh", "energy_wh_per_km", "rms_a",
+                                         "mean_power", "notes"]
+    assert data["time_domain"]["energy_wh"] == result.time_domain.energy_wh
+    assert data["energy_wh"] == result.energy_wh and data["model"] == "rig"
+
+
+def test_varying_speed_simulation_is_a_simulation(setting):
+    from symsusp.stochastic.simulate import Simulation
+    rig, k, c = setting
+    v = np.random.default_rng(2).normal(0.0, 0.1, 300)
+    sim = trip.simulate_varying_speed(rig, k, c, v, np.full(v.size, 12.0), 1e-3)
+    assert isinstance(sim, Simulation) and sim.time_step == 1e-3
+    assert sim.power.shape == v.shape
+    np.testing.assert_allclose(sim.power, rig.harvesting_coefficient(c) * sim.stroke_velocity**2,
+                               rtol=1e-12)

@@ -374,7 +374,7 @@ def run_analyze(args):
     rig, k, c, footprint = _rig_point(args)
     try:
         result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
-                                  model=args.model)
+                                  model=args.model).to_dict()
     except InputError as exc:
         if not str(exc).startswith("profile length"):
             raise
@@ -383,7 +383,7 @@ def run_analyze(args):
                                 f"{exc}") from None
     if names:
         result["control"] = measured.control_strategies(
-            rig, profile, args.analyze_speed_kmh / 3.6, names, args.R_load, footprint)
+            rig, profile, args.analyze_speed_kmh / 3.6, names, args.R_load, footprint).to_dict()
     out = {"model": args.model, "speed": args.analyze_speed_kmh / 3.6, "k": k, "c": c,
            **result,
            "notes": list(profile.notes)}
@@ -416,7 +416,7 @@ def run_trip(args):
     else:
         road["profile"] = _read_profile(args)
     result = trip.trip(rig, trace, k, c, footprint=footprint, seed=args.seed,
-                       time_domain_path=args.time_domain, model=args.model, **road)
+                       time_domain_path=args.time_domain, model=args.model, **road).to_dict()
     rows = [("harvested energy (closed forms)", result["energy_wh"], "W·h"),
             ("harvested energy per km", result["energy_wh_per_km"], "W·h/km"),
             ("distance", result["distance_km"], "km"),

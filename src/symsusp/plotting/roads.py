@@ -99,4 +99,30 @@ def iri_plot(result, path, title: str = ""):
     _save(fig, path)
 
 
-__all__ = ["classification_plot", "iri_plot"]
+_PATH_LABELS = {"fitted_in_band": "fitted PSD in band", "measured_psd": "measured PSD",
+                "time_domain": "time domain"}
+_METRIC_LABELS = {"rms_a": "RMS a_w", "E_P": "E_P", "E_zdot2": "E[ż²]",
+                  "rms_relative_displacement": "RMS z"}
+
+
+def comparison_axes(comparison, ax=None):
+    """The band-limited paths of a :class:`symsusp.roads.measured.PathComparison` over
+    the closed form's value (1), metric by metric, as grouped bars; returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(7, 4))
+    x = np.arange(len(_METRIC_LABELS))
+    width = 0.8 / len(_PATH_LABELS)
+    closed = comparison.closed_form
+    for i, (path, label) in enumerate(_PATH_LABELS.items()):
+        metrics = getattr(comparison, path)
+        ratios = [getattr(metrics, m) / getattr(closed, m) for m in _METRIC_LABELS]
+        ax.bar(x + (i - (len(_PATH_LABELS) - 1) / 2) * width, ratios, width, label=label)
+    ax.axhline(1.0, color="k", lw=0.8, label="closed form (fitted w = 2 PSD)")
+    ax.set_xticks(x, list(_METRIC_LABELS.values()))
+    ax.set_ylabel("ratio to the closed form, 1")
+    ax.grid(alpha=0.3, axis="y")
+    ax.legend(fontsize=8)
+    return ax
+
+
+__all__ = ["classification_plot", "comparison_axes", "iri_plot"]

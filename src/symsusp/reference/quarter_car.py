@@ -7,10 +7,12 @@ Shared by the tests (``tests/test_models.py``) and the report's validation check
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy import linalg
 
+from symsusp.core.result import Result
 from symsusp.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY as N0
 
 
@@ -29,18 +31,75 @@ def newton_matrices(p):
     return M, C, K, np.array([0.0, kt]), np.array([0.0, ct])
 
 
-def frequency_responses(p, omega):
+@dataclass(frozen=True)
+class QuarterCarResponses(Result):
+    """Complex responses of the quarter car per unit road displacement Y at one ω.
+
+    Attributes
+    ----------
+    body_acceleration : complex
+        Ẍ_s/Y, 1/s².
+    suspension_travel : complex
+        (X_s − X_u)/Y, 1.
+    tyre_deflection : complex
+        (X_u − Y)/Y, 1.
+    dynamic_tyre_load : complex
+        (k_t + iω c_t)(X_u − Y)/Y, N/m.
+    """
+
+    body_acceleration: complex
+    suspension_travel: complex
+    tyre_deflection: complex
+    dynamic_tyre_load: complex
+
+    def to_dict(self) -> dict:
+        """JSON-ready data: each response as ``{"real": ..., "imag": ...}``."""
+        return {f.name: {"real": float(getattr(self, f.name).real),
+                         "imag": float(getattr(self, f.name).imag)} for f in fields(self)}
+
+
+def frequency_responses(p, omega) -> QuarterCarResponses:
     """Body acceleration, suspension travel, tyre deflection and dynamic tyre load per
-    unit road displacement at ω (rad/s), by a direct complex solve."""
+    unit road displacement at ω (rad/s, a scalar), by a direct complex solve."""
     M, C, K, Ky, Cy = newton_matrices(p)
     X = np.linalg.solve(-(omega**2) * M + 1j * omega * C + K, Ky + 1j * omega * Cy)
-    return {"body_acceleration": -(omega**2) * X[0], "suspension_travel": X[0] - X[1],
-            "tyre_deflection": X[1] - 1,
-            "dynamic_tyre_load": (p["tyre_stiffness"] + 1j * omega * p["tyre_damping"])
-            * (X[1] - 1)}
+    return QuarterCarResponses(
+        body_acceleration=complex(-(omega**2) * X[0]),
+        suspension_travel=complex(X[0] - X[1]),
+        tyre_deflection=complex(X[1] - 1),
+        dynamic_tyre_load=complex((p["tyre_stiffness"] + 1j * omega * p["tyre_damping"])
+                                  * (X[1] - 1)))
 
 
-def lyapunov_variances(p, road):
+@dataclass(frozen=True)
+class LyapunovVariances(Result):
+    """Stationary variances of the quarter car on a white road velocity (Lyapunov solve).
+
+    Attributes
+    ----------
+    suspension_travel : float
+        E[(x_s − x_u)²], m².
+    stroke_velocity : float
+        E[(ẋ_s − ẋ_u)²], m²/s².
+    tyre_deflection : float
+        E[(x_u − y)²], m².
+    body_acceleration : float or None
+        E[ẍ_s²], m²/s⁴; None where it is infinite (feed-through of ẏ: c_t > 0 and
+        m' > 0).
+    """
+
+    suspension_travel: float
+    stroke_velocity: float
+    tyre_deflection: float
+    body_acceleration: float | None = None
+
+    def finite(self) -> tuple:
+        """``(name, variance)`` pairs of the finite variances, in field order."""
+        return tuple((f.name, getattr(self, f.name)) for f in fields(self)
+                     if getattr(self, f.name) is not None)
+
+
+def lyapunov_variances(p, road) -> LyapunovVariances:
     """E[r²] on an ISO 8608 road (waviness 2, point contact), by a Lyapunov solve.
 
     The road velocity ẏ is white (one-sided PSD 2π G_d(n0) n0² V). States: deflections
@@ -49,9 +108,10 @@ def lyapunov_variances(p, road):
 
     Returns
     -------
-    dict
+    LyapunovVariances
         suspension_travel (m²), stroke_velocity (m²/s²), tyre_deflection (m²) and, where
-        finite (no feed-through of ẏ: c_t = 0 or m' = 0), body_acceleration (m²/s⁴).
+        finite (no feed-through of ẏ: c_t = 0 or m' = 0), body_acceleration (m²/s⁴;
+        else None).
     """
     M, C, K, Ky, Cy = newton_matrices(p)
     Minv = np.linalg.inv(M)
@@ -69,14 +129,14 @@ def lyapunov_variances(p, road):
     }
     if B[2, 0] == 0:
         outputs["body_acceleration"] = A[2]
-    return {name: float(row @ P @ row) for name, row in outputs.items()}
+    return LyapunovVariances(**{name: float(row @ P @ row) for name, row in outputs.items()})
 
 
 def worst_variance_error(model, vehicles, road) -> float:
     """Largest relative difference between ``model.variance`` and the Lyapunov solve."""
     worst = 0.0
     for p in vehicles:
-        for name, value in lyapunov_variances(p, road).items():
+        for name, value in lyapunov_variances(p, road).finite():
             worst = max(worst, abs(float(model.variance(name, road, **p)) / value - 1))
     return worst
 
@@ -91,5 +151,6 @@ def random_vehicles(rng, n, tyre_damping=True):
             for _ in range(n)]
 
 
-__all__ = ["frequency_responses", "lyapunov_variances", "newton_matrices", "random_vehicles",
+__all__ = ["LyapunovVariances", "QuarterCarResponses", "frequency_responses",
+           "lyapunov_variances", "newton_matrices", "random_vehicles",
            "worst_variance_error"]

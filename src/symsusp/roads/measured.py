@@ -24,9 +24,12 @@ instead (point contact; ``rms_a`` is the body acceleration with the thesis weigh
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive
+from symsusp.core.result import NOT_IN_DICT, Result
 from symsusp.roads import iso8608
 from symsusp.roads.classify import classify, spatial_psd_estimate
 from symsusp.roads.profile import Profile
@@ -43,20 +46,87 @@ def fitted_roughness(profile: Profile) -> float:
 MODELS = ("rig", "quarter-car")
 
 
+@dataclass(frozen=True)
+class PathMetrics(Result):
+    """Comfort, power and stroke of the rig on a measured road by one path (SI units).
+
+    Attributes
+    ----------
+    rms_a : float
+        RMS comfort-weighted acceleration, m/s² (the quarter car: body acceleration,
+        thesis weighting).
+    E_P : float
+        Mean harvested power, W.
+    E_zdot2 : float
+        Mean-square stroke velocity, m²/s².
+    rms_relative_displacement : float
+        RMS stroke (the quarter car: suspension travel), m.
+    """
+
+    rms_a: float
+    E_P: float
+    E_zdot2: float
+    rms_relative_displacement: float
+
+
+@dataclass(frozen=True)
+class ClosedFormMetrics(PathMetrics):
+    """:class:`PathMetrics` of the closed forms (path 1) and the spectrum they used.
+
+    Attributes
+    ----------
+    roughness : float
+        G_d(n0) of the w = 2 spectrum, m³.
+    """
+
+    roughness: float
+
+
+@dataclass(frozen=True)
+class PathComparison(Result):
+    """The paths of :func:`compare` side by side (each a :class:`PathMetrics`).
+
+    Attributes
+    ----------
+    closed_form : ClosedFormMetrics
+        Fitted w = 2 PSD over 0 < n < ∞ (closed forms).
+    fitted_in_band : PathMetrics
+        The same PSD summed over the Welch bins, 0 < n < 1/(2Δx).
+    measured_psd : PathMetrics
+        The profile's own Welch PSD over the same bins.
+    time_domain : PathMetrics
+        The profile driven at constant speed.
+    """
+
+    closed_form: ClosedFormMetrics
+    fitted_in_band: PathMetrics
+    measured_psd: PathMetrics
+    time_domain: PathMetrics
+
+    def plot(self, ax=None):
+        """Each metric of each path over the closed form's, as grouped bars
+        (:func:`symsusp.plotting.roads.comparison_axes`); returns ax."""
+        from symsusp.plotting.roads import comparison_axes
+        return comparison_axes(self, ax=ax)
+
+
 def closed_form(rig, profile: Profile, speed, spring_constant, electrical_damping,
-                footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None, model="rig") -> dict:
-    """Metrics from the closed forms on the fitted w = 2 spectrum (path 1)."""
+                footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None,
+                model="rig") -> ClosedFormMetrics:
+    """Metrics from the closed forms on the fitted w = 2 spectrum (path 1).
+
+    ``roughness`` (m³) replaces the fit of ``profile``; ``speed`` m/s.
+    """
     from symsusp.stochastic.analysis import Road, metrics
     g = fitted_roughness(profile) if roughness is None else roughness
     if model == "quarter-car":
         from symsusp.stochastic import quarter_car
         q = quarter_car.metrics(rig, Road(g, speed, 0.0), spring_constant, electrical_damping)
-        return {"rms_a": q.rms_body_acceleration, "E_P": q.E_P, "E_zdot2": q.E_zdot2,
-                "rms_relative_displacement": q.rms_suspension_travel, "roughness": float(g)}
+        return ClosedFormMetrics(float(q.rms_body_acceleration), float(q.E_P),
+                                 float(q.E_zdot2), float(q.rms_suspension_travel), float(g))
     m = metrics(rig, Road(g, speed, footprint), spring_constant, electrical_damping)
-    return {"rms_a": float(m.rms_a), "E_P": float(m.E_P), "E_zdot2": float(m.E_zdot2),
-            "rms_relative_displacement": float(m.rms_relative_displacement),
-            "roughness": float(g)}
+    return ClosedFormMetrics(float(m.rms_a), float(m.E_P), float(m.E_zdot2),
+                             float(m.rms_relative_displacement), float(g))
 
 
 def _system(rig, spring_constant, electrical_damping, speed, footprint, model):
@@ -82,7 +152,7 @@ def frequency_response(rig, spring_constant, electrical_damping, speed, footprin
 
 def measured_psd(rig, profile: Profile, speed, spring_constant, electrical_damping,
                  footprint=iso8608.DEFAULT_FOOTPRINT, segment_length=None,
-                 roughness=None, model="rig") -> dict:
+                 roughness=None, model="rig") -> PathMetrics:
     """Metrics from the profile's own Welch PSD by numerical spectral integration (path 2).
 
     With ``roughness`` (m³) the fitted w = 2 spectrum G_d(n0)(n/n0)⁻² replaces the
@@ -102,8 +172,7 @@ def measured_psd(rig, profile: Profile, speed, spring_constant, electrical_dampi
     weight = omega**2 * g * dn
     e_aw2, e_zd2, e_z2 = (float(np.sum(np.abs(h[i]) ** 2 * weight)) for i in (0, 1, 2))
     c_h = float(rig.harvesting_coefficient(electrical_damping))
-    return {"rms_a": float(np.sqrt(e_aw2)), "E_P": c_h * e_zd2, "E_zdot2": e_zd2,
-            "rms_relative_displacement": float(np.sqrt(e_z2))}
+    return PathMetrics(float(np.sqrt(e_aw2)), c_h * e_zd2, e_zd2, float(np.sqrt(e_z2)))
 
 
 def road_velocity(profile: Profile, speed):
@@ -113,8 +182,10 @@ def road_velocity(profile: Profile, speed):
 
 
 def time_domain(rig, profile: Profile, speed, spring_constant, electrical_damping,
-                footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0, model="rig") -> dict:
-    """Metrics from driving the rig over the profile at constant speed (path 3)."""
+                footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0,
+                model="rig") -> PathMetrics:
+    """Metrics from driving the rig over the profile at constant speed (path 3); the
+    first ``settle`` seconds are discarded."""
     from symsusp.stochastic.simulate import simulate
     v, dt = road_velocity(profile, speed)
     skip = int(round(settle / dt))
@@ -134,36 +205,36 @@ def time_domain(rig, profile: Profile, speed, spring_constant, electrical_dampin
         sim = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
         out = {"a_w": sim.weighted_acceleration, "zdot": sim.stroke_velocity, "z": sim.stroke,
                "power": sim.power}
-    return {"rms_a": float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
-            "E_P": float(np.mean(out["power"][skip:])),
-            "E_zdot2": float(np.mean(out["zdot"][skip:] ** 2)),
-            "rms_relative_displacement": float(np.sqrt(np.mean(out["z"][skip:] ** 2)))}
+    return PathMetrics(rms_a=float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
+                       E_P=float(np.mean(out["power"][skip:])),
+                       E_zdot2=float(np.mean(out["zdot"][skip:] ** 2)),
+                       rms_relative_displacement=float(np.sqrt(np.mean(out["z"][skip:] ** 2))))
 
 
 def compare(rig, profile: Profile, speed, spring_constant, electrical_damping,
-            footprint=iso8608.DEFAULT_FOOTPRINT, model="rig") -> dict:
+            footprint=iso8608.DEFAULT_FOOTPRINT, model="rig") -> PathComparison:
     """The three paths side by side, and the fitted spectrum on the measured band.
 
     Returns
     -------
-    dict
+    PathComparison
         ``closed_form`` (fitted w = 2 PSD over 0 < n < ∞), ``fitted_in_band`` (the same
         PSD summed over the Welch bins, 0 < n < 1/(2Δx)), ``measured_psd`` and
-        ``time_domain``; each a dict of :data:`METRICS`. The closed form exceeds the
+        ``time_domain``; each with the fields of :data:`METRICS`. The closed form exceeds the
         band-limited paths by what the spectrum holds above the profile's Nyquist
         frequency: with the first-order footprint filter, ż and the weighted acceleration
         of the rig still see road content well above 2.83 cycle/m.
     """
     closed = closed_form(rig, profile, speed, spring_constant, electrical_damping, footprint,
                          model=model)
-    return {"closed_form": closed,
-            "fitted_in_band": measured_psd(rig, profile, speed, spring_constant,
-                                           electrical_damping, footprint,
-                                           roughness=closed["roughness"], model=model),
-            "measured_psd": measured_psd(rig, profile, speed, spring_constant,
-                                         electrical_damping, footprint, model=model),
-            "time_domain": time_domain(rig, profile, speed, spring_constant,
-                                       electrical_damping, footprint, model=model)}
+    return PathComparison(
+        closed_form=closed,
+        fitted_in_band=measured_psd(rig, profile, speed, spring_constant, electrical_damping,
+                                    footprint, roughness=closed.roughness, model=model),
+        measured_psd=measured_psd(rig, profile, speed, spring_constant, electrical_damping,
+                                  footprint, model=model),
+        time_domain=time_domain(rig, profile, speed, spring_constant, electrical_damping,
+                                footprint, model=model))
 
 
 def footprint_filtered(profile: Profile, footprint=iso8608.DEFAULT_FOOTPRINT) -> Profile:
@@ -221,35 +292,97 @@ class ProfileExcitation:
                 "duration": self.duration}
 
 
+@dataclass(frozen=True)
+class StrategyOnProfile(Result):
+    """One control strategy driven over a profile (:func:`control_strategies`; SI units).
+
+    Attributes
+    ----------
+    strategy : str
+        The strategy's name (the key of :meth:`ProfileControl.to_dict`, not in this
+        result's own ``to_dict()``).
+    mean_power : float
+        Energy harvested over the duration, W.
+    rms_acceleration : float
+        RMS absolute (unweighted) acceleration, m/s².
+    energy_generated, energy_consumed : float
+        Energy harvested, and spent on active force, J.
+    duration : float
+        Time driven, s.
+    """
+
+    strategy: str = field(metadata=NOT_IN_DICT)
+    mean_power: float
+    rms_acceleration: float
+    energy_generated: float
+    energy_consumed: float
+    duration: float
+
+
+@dataclass(frozen=True)
+class ProfileControl(Result):
+    """The strategies of :func:`control_strategies`, in the order asked for.
+
+    ``result[name]`` is the :class:`StrategyOnProfile` of strategy ``name``;
+    ``to_dict()`` is ``{name: run.to_dict()}`` (the CLI contract).
+
+    Attributes
+    ----------
+    runs : tuple of StrategyOnProfile
+        One run per strategy.
+    """
+
+    runs: tuple
+
+    @property
+    def strategies(self) -> tuple:
+        """The strategies' names, in order."""
+        return tuple(run.strategy for run in self.runs)
+
+    def __getitem__(self, strategy: str) -> StrategyOnProfile:
+        for run in self.runs:
+            if run.strategy == strategy:
+                return run
+        raise KeyError(strategy)
+
+    def to_dict(self) -> dict:
+        """``{strategy: {mean_power, rms_acceleration, energy_generated, energy_consumed,
+        duration}}`` (W, m/s², J, J, s)."""
+        return {run.strategy: run.to_dict() for run in self.runs}
+
+
 def control_strategies(rig, profile: Profile, speed, strategies=("passive",),
                        load_resistance=40.0, footprint=iso8608.DEFAULT_FOOTPRINT,
-                       time_step=1e-3, duration=None) -> dict:
+                       time_step=1e-3, duration=None) -> ProfileControl:
     """Drive the control engine's strategies over the profile at constant speed.
 
     The profile is footprint-filtered along the distance (:func:`footprint_filtered`,
     the same filter as the other paths) and driven as a :class:`ProfileExcitation`.
 
+    ``speed`` m/s, ``load_resistance`` Ω, ``time_step`` and ``duration`` s.
+
     Returns
     -------
-    dict
-        ``{strategy: {"mean_power": W harvested, "rms_acceleration": m/s² (absolute,
-        unweighted), "energy_generated": J, "energy_consumed": J, "duration": s}}``.
+    ProfileControl
+        One :class:`StrategyOnProfile` per strategy: mean harvested power (W), RMS
+        absolute acceleration (m/s², unweighted), energy generated and consumed (J),
+        duration (s).
     """
     from symsusp.control.runs import control_parameters, simulate_strategies
     excitation = ProfileExcitation(footprint_filtered(profile, footprint), speed, duration)
     params = control_parameters(rig, load_resistance)
     results = simulate_strategies(rig, strategies, [excitation], params, time_step)
-    out = {}
-    for r in results:
-        m = r.metrics
-        out[r.strategy] = {"mean_power": m.energy_generated / excitation.duration,
-                           "rms_acceleration": m.rms_acceleration,
-                           "energy_generated": m.energy_generated,
-                           "energy_consumed": m.energy_consumed,
-                           "duration": excitation.duration}
-    return out
+    return ProfileControl(tuple(
+        StrategyOnProfile(strategy=r.strategy,
+                          mean_power=r.metrics.energy_generated / excitation.duration,
+                          rms_acceleration=r.metrics.rms_acceleration,
+                          energy_generated=r.metrics.energy_generated,
+                          energy_consumed=r.metrics.energy_consumed,
+                          duration=excitation.duration)
+        for r in results))
 
 
-__all__ = ["METRICS", "MODELS", "closed_form", "compare", "fitted_roughness", "frequency_response",
-           "measured_psd", "road_velocity", "time_domain", "ProfileExcitation",
-           "control_strategies", "footprint_filtered"]
+__all__ = ["METRICS", "MODELS", "ClosedFormMetrics", "PathComparison", "PathMetrics",
+           "ProfileControl", "StrategyOnProfile", "closed_form", "compare", "fitted_roughness",
+           "frequency_response", "measured_psd", "road_velocity", "time_domain",
+           "ProfileExcitation", "control_strategies", "footprint_filtered"]

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive
+from symsusp.core.result import Result
 from symsusp.roads import iso8608
 from symsusp.roads.profile import Profile
 
@@ -144,9 +145,43 @@ def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_dampi
     return quarter_car.expected_power(rig, road, spring_constant, electrical_damping), e_a2
 
 
+@dataclass(frozen=True)
+class TripEnergy(Result):
+    """Harvested energy and comfort over a trip by one path (SI units).
+
+    Attributes
+    ----------
+    energy : float
+        Energy harvested, J.
+    mean_power : float
+        Energy over the duration, W.
+    rms_a : float
+        RMS comfort-weighted acceleration over the trip, m/s².
+    """
+
+    energy: float
+    mean_power: float
+    rms_a: float
+
+
+@dataclass(frozen=True)
+class SimulatedTripEnergy(TripEnergy):
+    """:class:`TripEnergy` from the time domain (:func:`time_domain`).
+
+    Attributes
+    ----------
+    notes : tuple of str
+        How the road was laid along the trip (a repeated profile).
+    """
+
+    notes: tuple = ()
+
+
 def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electrical_damping,
-                     footprint=iso8608.DEFAULT_FOOTPRINT, model: str = "rig") -> dict:
+                     footprint=iso8608.DEFAULT_FOOTPRINT, model: str = "rig") -> TripEnergy:
     """Energy (J), mean power (W) and RMS weighted acceleration (m/s²) from the closed forms.
+
+    ``roughness`` G_d(n0) m³, ``footprint`` m.
 
     ``model`` "rig" (the footprint filter of width ``footprint``) or "quarter-car" (point
     contact; body acceleration with the thesis weighting).
@@ -163,8 +198,8 @@ def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electri
         e_p[moving], e_a2[moving] = _stationary_metrics(
             rig, roughness, v[moving], spring_constant, electrical_damping, footprint, model)
     energy = float(np.trapezoid(e_p, t))
-    return {"energy": energy, "mean_power": energy / trace.duration,
-            "rms_a": float(np.sqrt(np.trapezoid(e_a2, t) / trace.duration))}
+    return TripEnergy(energy=energy, mean_power=energy / trace.duration,
+                      rms_a=float(np.sqrt(np.trapezoid(e_a2, t) / trace.duration)))
 
 
 BLOCK_SECONDS = 0.1
@@ -288,10 +323,11 @@ def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, s
 
     Returns
     -------
-    dict of numpy.ndarray
-        ``a_w`` (m/s²), ``zdot`` (m/s), ``z`` (m), ``xddot`` (m/s²), ``power`` (W).
+    symsusp.stochastic.simulate.Simulation
+        ``weighted_acceleration`` a_w (m/s²), ``stroke_velocity`` ż (m/s), ``stroke`` z
+        (m), ``acceleration`` ẍ (m/s²), ``power`` (W), one value per step ``dt``.
     """
-    from symsusp.stochastic.simulate import state_space
+    from symsusp.stochastic.simulate import Simulation, state_space
     v = np.asarray(velocity, dtype=float)
     per = max(1, int(round(block / dt)))
     outputs = np.empty((4, v.size))
@@ -307,13 +343,14 @@ def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, s
             state = np.zeros(cache[key][0].size)
         outputs[:, sl], state = _propagate(cache[key], state, v[sl])
     c_h = float(rig.harvesting_coefficient(electrical_damping))
-    return {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2], "xddot": outputs[3],
-            "power": c_h * outputs[1] ** 2}
+    return Simulation(time_step=float(dt), weighted_acceleration=outputs[0],
+                      stroke_velocity=outputs[1], stroke=outputs[2], acceleration=outputs[3],
+                      power=c_h * outputs[1] ** 2)
 
 
 def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, electrical_damping,
                 footprint=iso8608.DEFAULT_FOOTPRINT, sample_rate=None,
-                model: str = "rig") -> dict:
+                model: str = "rig") -> SimulatedTripEnergy:
     """Energy (J), mean power (W), RMS weighted acceleration (m/s²) from a simulation.
 
     The road velocity is v_j = (y(x_{j+1}) − y(x_j))/Δt with y linear between the
@@ -352,18 +389,19 @@ def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, elect
     dt = 1.0 / sample_rate
     velocity = np.diff(road) / dt
     if model == "rig":
-        out = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity,
+        sim = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity,
                                      v[:-1], dt, footprint)
+        a_w, power = sim.weighted_acceleration, sim.power
     else:
         modal = _discretise_expm(quarter_car_state_space(rig, spring_constant,
                                                          electrical_damping), dt)
         outputs, _ = _propagate(modal, np.zeros(modal[0].size), velocity)
         c_h = float(rig.harvesting_coefficient(electrical_damping))
-        out = {"a_w": outputs[0], "power": c_h * outputs[1] ** 2}
-    energy = float(np.sum(out["power"]) * dt)
+        a_w, power = outputs[0], c_h * outputs[1] ** 2
+    energy = float(np.sum(power) * dt)
     duration = velocity.size * dt
-    return {"energy": energy, "mean_power": energy / duration,
-            "rms_a": float(np.sqrt(np.mean(out["a_w"] ** 2))), "notes": notes}
+    return SimulatedTripEnergy(energy=energy, mean_power=energy / duration,
+                               rms_a=float(np.sqrt(np.mean(a_w ** 2))), notes=tuple(notes))
 
 
 def road_for_trip(road_class=None, iri_value=None, profile=None, length=None, seed=1):
@@ -383,14 +421,79 @@ def road_for_trip(road_class=None, iri_value=None, profile=None, length=None, se
                                spatial_band=GENERATED_BAND)
 
 
+@dataclass(frozen=True)
+class TripTimeDomain(Result):
+    """The time-domain path of :func:`trip`.
+
+    Attributes
+    ----------
+    energy_wh : float
+        Energy harvested, W·h.
+    energy_wh_per_km : float
+        Energy over the distance driven, W·h/km.
+    rms_a : float
+        RMS comfort-weighted acceleration, m/s².
+    mean_power : float
+        Energy over the duration, W.
+    notes : tuple of str
+        How the road was laid along the trip.
+    """
+
+    energy_wh: float
+    energy_wh_per_km: float
+    rms_a: float
+    mean_power: float
+    notes: tuple
+
+
+@dataclass(frozen=True)
+class Trip(Result):
+    """Harvested energy and comfort over a trip (:func:`trip`), quasi-stationary.
+
+    Attributes
+    ----------
+    energy_wh : float
+        Energy harvested, W·h (the CLI's unit; :class:`TripEnergy` holds J).
+    energy_wh_per_km : float
+        Energy over the distance driven, W·h/km.
+    distance_km : float
+        Distance driven, km.
+    rms_a : float
+        RMS comfort-weighted acceleration over the trip, m/s².
+    mean_power : float
+        Energy over the duration, W.
+    duration_s : float
+        Duration of the trace, s.
+    roughness : float
+        G_d(n0) of the road (w = 2), m³.
+    model : str
+        "rig" or "quarter-car".
+    time_domain : TripTimeDomain or None
+        The same from the simulation (None without it).
+    """
+
+    energy_wh: float
+    energy_wh_per_km: float
+    distance_km: float
+    rms_a: float
+    mean_power: float
+    duration_s: float
+    roughness: float
+    model: str
+    time_domain: TripTimeDomain | None
+
+
 def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class=None,
          iri_value=None, profile=None, footprint=iso8608.DEFAULT_FOOTPRINT, seed=1,
-         time_domain_path=True, model: str = "rig") -> dict:
+         time_domain_path=True, model: str = "rig") -> Trip:
     """Harvested energy and comfort over a trip (both paths).
+
+    The road: one of ``road_class`` (ISO 8608 letter), ``iri_value`` (m/km) or
+    ``profile``; ``footprint`` m; ``seed`` of a generated road.
 
     Returns
     -------
-    dict
+    Trip
         ``energy_wh``, ``energy_wh_per_km``, ``distance_km``, ``rms_a`` (m/s², weighted)
         and ``mean_power`` (W), quasi-stationary; ``roughness`` (m³); ``time_domain``:
         the same from the simulation (or None).
@@ -402,21 +505,21 @@ def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class
     qs = quasi_stationary(rig, roughness, trace, spring_constant, electrical_damping,
                           footprint, model)
     km = distance / 1000.0
-    result = {"energy_wh": qs["energy"] / 3600.0, "energy_wh_per_km": qs["energy"] / 3600.0 / km,
-              "distance_km": km, "rms_a": qs["rms_a"], "mean_power": qs["mean_power"],
-              "duration_s": trace.duration, "roughness": roughness, "model": model,
-              "time_domain": None}
+    simulated = None
     if time_domain_path:
         td = time_domain(rig, road, trace, spring_constant, electrical_damping, footprint,
                          model=model)
-        result["time_domain"] = {"energy_wh": td["energy"] / 3600.0,
-                                 "energy_wh_per_km": td["energy"] / 3600.0 / km,
-                                 "rms_a": td["rms_a"], "mean_power": td["mean_power"],
-                                 "notes": td["notes"]}
-    return result
+        simulated = TripTimeDomain(energy_wh=td.energy / 3600.0,
+                                   energy_wh_per_km=td.energy / 3600.0 / km,
+                                   rms_a=td.rms_a, mean_power=td.mean_power, notes=td.notes)
+    return Trip(energy_wh=qs.energy / 3600.0, energy_wh_per_km=qs.energy / 3600.0 / km,
+                distance_km=km, rms_a=qs.rms_a, mean_power=qs.mean_power,
+                duration_s=trace.duration, roughness=float(roughness), model=model,
+                time_domain=simulated)
 
 
 __all__ = ["MODELS", "GENERATED_BAND", "GENERATED_SPACING", "QUASI_STATIONARY_RATE", "STANDSTILL",
-           "BLOCK_SECONDS", "SPEED_STEP", "SpeedTrace", "quasi_stationary", "read_speed_trace",
+           "BLOCK_SECONDS", "SPEED_STEP", "SimulatedTripEnergy", "SpeedTrace", "Trip",
+           "TripEnergy", "TripTimeDomain", "quasi_stationary", "read_speed_trace",
            "road_for_trip", "quarter_car_state_space", "simulate_varying_speed", "time_domain",
            "trip"]
