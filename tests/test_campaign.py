@@ -61,8 +61,8 @@ def reference(spec, tmp_path_factory):
     """The dataset computed by a 1-worker LocalCluster (the default code path)."""
     out = tmp_path_factory.mktemp("reference")
     result = run_campaign(spec, out, workers=1, quiet=True)
-    assert (result["runs"], result["computed"], result["skipped"]) == (RUNS, RUNS, 0)
-    assert result["workers"] == 1
+    assert (result.runs, result.computed, result.skipped) == (RUNS, RUNS, 0)
+    assert result.workers == 1
     return out
 
 
@@ -101,10 +101,27 @@ def test_reference_is_a_parquet_dataset(reference, spec):
     assert stored["hash"] == S.spec_hash(spec)
 
 
+def test_run_result_is_frozen_with_the_cli_keys(spec, reference):
+    """A complete folder: nothing to compute, no cluster; the result's ``to_dict()`` has
+    the keys ``campaign run --json`` printed when it was a dict."""
+    import dataclasses
+    result = run_campaign(spec, reference, quiet=True)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.computed = 1
+    data = result.to_dict()
+    assert list(data) == ["runs", "computed", "skipped", "batches", "workers",
+                          "compute_seconds", "task_cpu_seconds", "failed", "errors",
+                          "spec_hash", "out", "seconds"]
+    assert (data["computed"], data["skipped"], data["workers"], data["errors"]) == \
+        (0, RUNS, 0, [])
+    assert data["spec_hash"] == S.spec_hash(spec) and data["out"] == str(reference)
+    json.dumps(data, allow_nan=False)
+
+
 def test_two_workers_give_identical_parquet(spec, reference, client, tmp_path):
     assert len(client.scheduler_info()["workers"]) == 2
     result = run_campaign(spec, tmp_path, client=client, quiet=True)
-    assert result["computed"] == RUNS and result["workers"] == 2
+    assert result.computed == RUNS and result.workers == 2
     _assert_same(tmp_path, reference)
 
 
@@ -126,7 +143,7 @@ def test_interrupted_run_resumes_to_the_same_dataset(spec_file, spec, reference,
     done = dataset.completed(tmp_path)
     assert 0 < len(done) < RUNS, done          # interrupted mid-campaign
     result = run_campaign(spec, tmp_path, client=client, quiet=True)
-    assert (result["computed"], result["skipped"]) == (RUNS - len(done), len(done))
+    assert (result.computed, result.skipped) == (RUNS - len(done), len(done))
     _assert_same(tmp_path, reference)
     assert not list((tmp_path / "results.parquet").glob(".*"))   # no temporaries left
 
@@ -143,7 +160,7 @@ def _die_once(spec, batch, out):
 def test_killed_worker_loses_and_duplicates_nothing(spec, reference, client, tmp_path):
     result = run_campaign(spec, tmp_path, client=client, quiet=True, task=_die_once)
     assert (tmp_path / "killed-once").exists()                 # a worker did die
-    assert result["computed"] == RUNS
+    assert result.computed == RUNS
     _assert_same(tmp_path, reference)
 
 
@@ -159,11 +176,12 @@ def test_failed_task_is_reported_and_retried(spec, reference, client, tmp_path, 
     monkeypatch.setattr(execute, "MIN_IN_FLIGHT", 2)       # a window of 2 futures
     monkeypatch.setattr(execute, "IN_FLIGHT_PER_WORKER", 1)
     first = run_campaign(spec, tmp_path, client=client, quiet=True, task=_fail_batch_2)
-    assert (first["computed"], first["failed"]) == (RUNS - 1, 1)
-    assert first["errors"] == ["batch 2: FloatingPointError: injected failure"]
+    assert (first.computed, first.failed) == (RUNS - 1, 1)
+    assert first.errors == ("batch 2: FloatingPointError: injected failure",)
+    assert first.to_dict()["errors"] == ["batch 2: FloatingPointError: injected failure"]
     assert dataset.completed(tmp_path) == set(range(RUNS)) - {2}
     again = run_campaign(spec, tmp_path, client=client, quiet=True)
-    assert (again["computed"], again["skipped"], again["failed"]) == (1, RUNS - 1, 0)
+    assert (again.computed, again.skipped, again.failed) == (1, RUNS - 1, 0)
     _assert_same(tmp_path, reference)
 
 
@@ -175,7 +193,7 @@ def test_changed_spec_is_refused_unless_forced(spec_file, spec, reference, clien
         run_campaign(changed, out, client=client, quiet=True)
     assert dataset.completed(out) == set(range(RUNS))          # nothing discarded
     result = run_campaign(changed, out, client=client, quiet=True, force=True)
-    assert (result["runs"], result["computed"], result["skipped"]) == (4, 4, 0)
+    assert (result.runs, result.computed, result.skipped) == (4, 4, 0)
     table = _table(out)
     assert table.num_rows == 4 and set(table.column("replicate").to_pylist()) == {0}
     # the runs of replicate 0 are those of the bigger campaign: same seeds, same metrics

@@ -18,12 +18,14 @@ import itertools
 import os
 import sys
 import time
+from dataclasses import dataclass
 
 from symsusp.campaign import dataset
 from symsusp.campaign.grid import batch_count
 from symsusp.campaign.spec import run_count, spec_hash
 from symsusp.campaign.tasks import compute_batch
 from symsusp.core.errors import InputError
+from symsusp.core.result import Result
 
 
 def batch_task(spec: dict, batch: int, out: str) -> tuple[int, int, float]:
@@ -132,9 +134,54 @@ def worker_environment() -> dict:
     return env
 
 
+@dataclass(frozen=True)
+class CampaignRun(Result):
+    """What one :func:`run_campaign` call did (``to_dict()``: the JSON of ``symsusp
+    campaign run``).
+
+    Attributes
+    ----------
+    runs : int
+        Runs of the spec in total.
+    computed, skipped : int
+        Runs computed by this call, and already in ``out``.
+    batches : int
+        Tasks (batches) of the spec.
+    workers : int
+        Workers of the cluster (0 when nothing was left to compute).
+    compute_seconds : float
+        From the cluster being ready to the last task, s.
+    task_cpu_seconds : float
+        CPU time the tasks report, summed, s.
+    failed : int
+        Tasks that raised (their runs stay missing).
+    errors : tuple of str
+        The first ten failures, ``"batch B: message"``.
+    spec_hash : str
+        Hash of the canonical spec.
+    out : str
+        The campaign folder.
+    seconds : float
+        Wall clock of the call, s.
+    """
+
+    runs: int
+    computed: int
+    skipped: int
+    batches: int
+    workers: int
+    compute_seconds: float
+    task_cpu_seconds: float
+    failed: int
+    errors: tuple
+    spec_hash: str
+    out: str
+    seconds: float
+
+
 def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | None = None,
                  force: bool = False, quiet: bool = False, stream=None,
-                 task=batch_task, client=None) -> dict:
+                 task=batch_task, client=None) -> CampaignRun:
     """Compute the runs of ``spec`` that ``out`` does not hold yet.
 
     Parameters
@@ -161,7 +208,7 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
 
     Returns
     -------
-    dict
+    CampaignRun
         ``runs`` (total), ``computed`` and ``skipped`` (runs), ``seconds`` (wall clock),
         ``compute_seconds`` (from the cluster being ready to the last task),
         ``task_cpu_seconds`` (CPU time the tasks report, summed), ``failed`` (tasks
@@ -185,7 +232,7 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
     skipped = sum(_runs_in(spec, b) for b in done if b < total)
     result = {"runs": run_count(spec), "computed": 0, "skipped": skipped,
               "batches": total, "workers": 0, "compute_seconds": 0.0,
-              "task_cpu_seconds": 0.0, "failed": 0, "errors": [],
+              "task_cpu_seconds": 0.0, "failed": 0, "errors": (),
               "spec_hash": spec_hash(spec), "out": out}
     if missing:
         own = client is None
@@ -203,7 +250,7 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
             result["computed"] = _compute(client, spec, out, missing, task, bar,
                                           result["workers"], failures)
             result["failed"] = len(failures)
-            result["errors"] = [f"batch {b}: {m}" for b, m in sorted(failures)[:10]]
+            result["errors"] = tuple(f"batch {b}: {m}" for b, m in sorted(failures)[:10])
             result["compute_seconds"] = time.perf_counter() - bar.started
             result["task_cpu_seconds"] = bar.cpu_seconds
         finally:
@@ -213,7 +260,7 @@ def run_campaign(spec: dict, out, workers: int | None = None, scheduler: str | N
                     cluster.close()
         bar.update(final=True)
     result["seconds"] = time.perf_counter() - started
-    return result
+    return CampaignRun(**result)
 
 
 def _worker_count(client) -> int:
@@ -276,4 +323,4 @@ def _unpack(done):
     return done[1], (done[2] if len(done) > 2 else 0.0)
 
 
-__all__ = ["ProgressBar", "batch_task", "run_campaign"]
+__all__ = ["CampaignRun", "ProgressBar", "batch_task", "run_campaign"]

@@ -68,7 +68,8 @@ def run(args):
              f"-> {args.out}", args.quiet)
     try:
         result = run_campaign(spec, args.out, workers=args.workers,
-                              scheduler=args.scheduler, force=args.force, quiet=args.quiet)
+                              scheduler=args.scheduler, force=args.force,
+                              quiet=args.quiet).to_dict()
     except KeyboardInterrupt:
         progress("campaign: interrupted; finished batches are kept in "
                  f"{args.out}/results.parquet; rerun the same command to resume", False)
