@@ -18,7 +18,7 @@ Entries:
 * ``stochastic_metrics_scattered_1e6``: :func:`symsusp.stochastic.analysis.metrics` (RMS_a
   thesis-weighted, E[a²], E[ż²], E_P, RMS stroke) of the thesis rig on the City road at
   10⁶ random (k, c). The hand-written version evaluates the same factored forms (the
-  tables of ``design_factor_coefficients``) as whole-array NumPy polynomials. Accuracy:
+  rig model's ``design_factor_coefficients``) as whole-array NumPy polynomials. Accuracy:
   worst relative deviation from the general generated kernels (``stochastic_response``,
   ``expected_power``) over all points.
 * ``stochastic_c_opt_scattered_1e6``: :func:`symsusp.stochastic.analysis.power_optimal_damping`
@@ -79,9 +79,14 @@ def _hand_written(forms, names, k, c):
     return out
 
 
+RIG_KEYS = ("body_acceleration_thesis", "stroke_velocity", "harvested_power", "stroke")
+
+
 def _hand_written_metrics(forms, k, c):
-    out = _hand_written(forms, ("E_a2", "E_zdot2", "E_P", "E_z2"), k, c)
-    return np.sqrt(out["E_a2"]), out["E_a2"], out["E_zdot2"], out["E_P"], np.sqrt(out["E_z2"])
+    out = _hand_written(forms, RIG_KEYS, k, c)
+    e_a2 = out["body_acceleration_thesis"]
+    return (np.sqrt(e_a2), e_a2, out["stroke_velocity"], out["harvested_power"],
+            np.sqrt(out["stroke"]))
 
 
 def metrics_entry(rig):
@@ -90,7 +95,10 @@ def metrics_entry(rig):
     k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, N)
     c = rng.uniform(0.02, 1.0, N) * rig.maximum_damping
     result = st.metrics(rig, road, k, c)                     # warm-up, and the out= target
-    forms = st._design_forms(rig, road)
+    params = {"sprung_mass": rig.sprung_mass, "inherent_damping": rig.inherent_damping,
+              "inertance": rig.inertance, "spring_constant": k, "electrical_damping": c}
+    forms = st._RIG_MODEL._design_forms(road, params, rig.maximum_damping, (
+        ("harvested_power", rig.back_emf_constant / rig.torque_constant),))
     stream_out = np.empty(N)
     t_sym, t_alloc, t_nocheck, t_stream, t_hand = _alternating([
         lambda: st.metrics(rig, road, k, c, out=result),
@@ -122,7 +130,7 @@ def metrics_entry(rig):
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
         "max_relative_deviation_from_general_kernels": deviation,
-        "per_point_work": dict(forms.work(("E_zdot2", "E_P", "E_z2", "E_a2")),
+        "per_point_work": dict(forms.work(RIG_KEYS),
                                square_roots=2, check_reductions=3),
         "max_relative_deviation_hand_written": hand_deviation,
         "points": N,

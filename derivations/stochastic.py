@@ -31,7 +31,7 @@ import functools
 import sympy
 from sympy import Rational
 
-from derivations import damper, factored, spectral
+from derivations import damper, spectral
 from derivations.models import rig as rig_model
 from derivations.common import MOTOR_CHAIN, args, c, c_f, k, m, m_i
 from derivations.common import require
@@ -227,33 +227,6 @@ def bivariate_coefficients(coeffs_in_c):
     return table
 
 
-def design_factors(named, den_v):
-    """The responses as gain × Π f_j(k, c)^e_j for scattered points.
-
-    Also proves the stability condition the run time checks per block from the same
-    inputs: the relative-velocity denominator a₃s³ + a₂s² + a₁s + a₀ (the poles of every
-    response) has coefficients that are positive polynomials in k, c_eq for positive
-    parameters, a₀ ∝ k, and Hurwitz determinant a₁a₂ − a₀a₃ = c_eq (a₁ + m_eq ω_c²); so it
-    is Hurwitz exactly when k > 0 and c_eq > 0.
-    """
-    c_eq = sympy.Symbol("c_eq", positive=True)
-    to_ceq = {c: c_eq - c_f}
-    a = [sympy.expand(sympy.cancel(co.subs(to_ceq) * (m + m_i)))   # den_v is monic
-         for co in den_v]
-    require(len(a) == 4 and sympy.expand(a[3] - (m + m_i)) == 0, detail=a)
-    for co in a:
-        require(all(t.is_positive for t in sympy.Poly(co, k, c_eq).coeffs()), detail=co)
-    require(sympy.expand(a[0] - k * omega_c) == 0, detail=a[0])
-    require(sympy.expand(a[1] * a[2] - a[0] * a[3]
-                         - c_eq * (a[1] + (m + m_i) * omega_c**2)) == 0)
-    # Factored in (k, c), not (k, c_eq): c_eq = c + c_f is a factor of its own, c_h's
-    # factor c stays exact at small c, and every factor of the variances keeps positive
-    # coefficients (no cancellation in Horner's rule for k, c > 0).
-    others = sorted(set().union(*(e.free_symbols for e in named.values())) - {k, c}, key=str)
-    plans, polys = factored.factor_in_design_variables(named, (k, c), others)
-    return plans, {name: factored.coefficient_table(p) for name, p in polys.items()}
-
-
 def printed_coefficients():
     """Thesis eq. 55 (A_i, B_i) and eq. 66 (C_i, D_2), transcribed for comparison only."""
     wc, ceq, meq = omega_c, c_f + c, m + m_i
@@ -318,8 +291,6 @@ def derive() -> Module:
     bivariate = {name: bivariate_coefficients(co) for name, co in
                  (("a_num", a_num), ("a_den", a_den), ("p_num", p_num), ("p_den", p_den))}
     comfort_poly = optimum_polynomial(E_a2, c)
-    design_plans, design_tables = design_factors(
-        {"E_a2": E_a2, "E_zdot2": E_v2, "E_z2": E_z2, "E_P": E_P}, den_v)
 
     mc = args(*MOTOR_CHAIN)
     road = (ARGS_SPEED, ARGS_ROUGH, ARGS_FOOT)
@@ -454,20 +425,6 @@ def derive() -> Module:
                      for i in range(len(comfort_coeffs))),
                notes="The weighted E[a²] (thesis filter); interior minima are real positive "
                      "roots where the polynomial changes sign from - to +."),
-        Kernel("design_factor_coefficients",
-               "E[a²], E[ż²], E[z²] and E_P as products of small polynomials in (k, c)",
-               args("sprung_mass", "inherent_damping", "inertance") + road + mc,
-               tuple(Output(f"{name}_{i}_{j}", table[i][j] + 0 * V,
-                            f"factor {name}: coefficient of k^{i} c^{j}")
-                     for name, table in design_tables.items()
-                     for i in range(len(table)) for j in range(len(table[i]))) +
-               tuple(Output(f"gain_{name}", gain + 0 * V, f"constant factor of {name}")
-                     for name, (gain, _) in design_plans.items()),
-               notes="Each response is gain_<name> × Π f_j(k, c)^e_j "
-                     "(DESIGN_PLANS gives the factors and exponents, DESIGN_FACTORS the "
-                     "length of each row of a factor's table over the powers of k); the "
-                     "denominators are shared, so a scattered point costs a few Horner "
-                     "steps (symsusp.core.factored)."),
     ]
 
     eqs = [
@@ -509,14 +466,6 @@ def derive() -> Module:
                                         "power_optimum_table"),
             "COMFORT_POLYNOMIAL_DEGREE": (comfort_poly.degree(),
                                           "Degree in c of the comfort-optimum polynomial"),
-            "DESIGN_PLANS": ({name: [list(item) for item in plan]
-                              for name, (_, plan) in design_plans.items()},
-                             "Factors and exponents of each response in "
-                             "design_factor_coefficients"),
-            "DESIGN_FACTORS": ({name: [len(row) for row in table]
-                                for name, table in design_tables.items()},
-                               "Row lengths (powers of c + 1) of each factor's table, "
-                               "rows over the powers of k"),
             "COMFORT_FILTER_NUMERATOR": ([float(x) for x in FILTER_NUM],
                                          "eq. 49 numerator, ascending powers of s"),
             "COMFORT_FILTER_DENOMINATOR": ([float(x) for x in FILTER_DEN],

@@ -29,6 +29,7 @@ SOURCE_HASH = "b9e61a3037400a46f14eba10f1f95603e2c3a424deab360b73dd2f6d0b20065f"
 #: model description
 MODEL = {'damper_power_depends_on': None,
  'damping': None,
+ 'design': None,
  'footprint': False,
  'inputs': ['y', 'ydot', 'yddot'],
  'name': 'golden_car',

@@ -252,7 +252,8 @@ class Model:
         return _design_forms_cached(self._gen, fixed, cutoff, float(scale), tuple(scales))
 
     def _design_variances(self, keys, road, params, check: bool = True, out=None,
-                          maximum_damping=None, scales=(), after=None) -> dict:
+                          maximum_damping=None, scales=(), after=None,
+                          on_failed_check=None) -> dict:
         """{key: E[r²]} at the points (k, c) of ``params`` from the factored closed forms,
         block by block with the stability and finiteness checks fused into the loop.
 
@@ -261,7 +262,9 @@ class Model:
         ``damper_power`` (W); ``out`` maps keys to preallocated C-contiguous float64
         arrays of the points' shape; ``scales`` are (key, factor) pairs multiplying a
         result (folded into its gain); ``after(flat, sl)`` runs on every block once its
-        results are written (``flat``: key → flat output array).
+        results are written (``flat``: key → flat output array);
+        ``on_failed_check(k_block, c_block)`` replaces the exact stability and finiteness
+        tests of a block that failed the fused check (it must raise).
         """
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
@@ -282,12 +285,16 @@ class Model:
             # k > 0 and c_f + c > 0 make every Hurwitz minor positive (proved in the
             # derivation); elsewhere the exact test decides
             if not (kb.min() > 0 and cb.min() > minimum_c):
+                if on_failed_check is not None:
+                    on_failed_check(kb, cb)
                 block_params = dict(params, **{spring: kb, damping: cb})
                 _spectral._require_hurwitz(self.denominator(**block_params),
                                            f"{self.title} denominator")
 
         def finish(sl):
             if check and not np.isfinite(np.add.reduce(sentinel[sl])):
+                if on_failed_check is not None:
+                    on_failed_check(k[sl], c[sl])
                 require_finite(spring, k[sl])
                 require_finite(damping, c[sl])
                 raise InputError(f"{spring} in [{k[sl].min():g}, {k[sl].max():g}], {damping} "

@@ -12,7 +12,6 @@ normalisation ``(1/2π)∫_{-∞}^{∞}`` is smaller by π; :data:`THESIS_NORMAL
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
 
@@ -20,12 +19,12 @@ import numpy as np
 
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
-from symsusp.core.factored import FactoredForms
 from symsusp.core.errors import InputError, require_choice, require_finite, require_range
 from symsusp.core.result import Result
 from symsusp.core.rig import ENVELOPE
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
+from symsusp.models import get_model as _get_model
 from symsusp.core.polyroots import (QuarticWorkspace, companion_roots, monic_quartic_real_roots,
                                newton_polish, polyval_ascending, upper_root_two_real)
 
@@ -194,28 +193,7 @@ class StochasticMetrics(Result):
 
 
 _METRIC_FIELDS = tuple(StochasticMetrics.__dataclass_fields__)
-
-
-@functools.lru_cache(maxsize=64)
-def _design_forms_cached(key):
-    (m, c_f, m_i, speed, roughness, footprint, *chain) = key
-    co = _gen.design_factor_coefficients(
-        sprung_mass=m, inherent_damping=c_f, inertance=m_i, speed=speed,
-        road_roughness=roughness, footprint=footprint, **dict(zip(_CHAIN, chain)))
-    tables = {f: [[float(getattr(co, f"{f}_{i}_{j}")) for j in range(length)]
-                  for i, length in enumerate(lengths)]
-              for f, lengths in _gen.DESIGN_FACTORS.items()}
-    plans = {name: (float(getattr(co, f"gain_{name}")), [tuple(x) for x in plan])
-             for name, plan in _gen.DESIGN_PLANS.items()}
-    return FactoredForms(tables, plans)
-
-
-def _design_forms(rig, road: Road) -> FactoredForms:
-    """The responses as products of small polynomials in (k, c_eq) for this rig and road
-    (generated ``design_factor_coefficients``; cached per rig and road)."""
-    key = (rig.sprung_mass, rig.inherent_damping, rig.inertance, road.speed,
-           road.roughness, road.footprint) + tuple(getattr(rig, n) for n in _CHAIN)
-    return _design_forms_cached(tuple(float(v) for v in key))
+_RIG_MODEL = _get_model("rig")
 
 
 def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str = "thesis",
@@ -223,11 +201,12 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
     """Closed-form expectations on a random road (arrays broadcast).
 
     With one road (scalar speed, roughness and footprint) every response is evaluated as
-    gain × Π f_j(k, c)^e_j from its shared polynomial factors (generated
-    ``design_factor_coefficients``), block by block in cache; the checks are fused into
-    the same loop: each block is stable exactly when k > 0 and c_eq = c_f + c > 0 (proved
-    in the derivation from the Hurwitz determinant of the common denominator) and its
-    outputs are finite. Arrays of roads take the general generated kernels.
+    gain × Π f_j(k, c)^e_j from the shared polynomial factors of the rig model's design
+    tables (:mod:`symsusp.models`, derived by ``derivations/linear.py``), block by block
+    in cache; the checks are fused into the same loop: a block is stable where k > 0 and
+    c_eq = c_f + c > 0 (the derivation proves every Hurwitz minor positive there; this
+    rig is unstable elsewhere) and its outputs are finite. Arrays of roads take the
+    general generated kernels.
 
     Parameters
     ----------
@@ -256,42 +235,34 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
     if any(np.ndim(v) for v in (road.speed, road.roughness, road.footprint)):
         return _metrics_general(rig, road, spring_constant, electrical_damping, weighting,
                                 check)
-    k_in = np.asarray(spring_constant, dtype=float)
-    c_in = np.asarray(electrical_damping, dtype=float)
-    shape = np.broadcast_shapes(k_in.shape, c_in.shape)
-    k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
-    c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
+    shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(electrical_damping))
     arrays = _output_arrays(out, shape)
-    flat = {name: a.reshape(-1) for name, a in arrays.items()}
-    names = ("E_zdot2", "E_P", "E_z2") + (("E_a2",) if weighting == "thesis" else ())
-    targets = {"E_zdot2": flat["E_zdot2"], "E_P": flat["E_P"],
-               "E_z2": flat["rms_relative_displacement"], "E_a2": flat["E_a2"]}
+    keys = {"E_zdot2": "stroke_velocity", "E_P": "harvested_power",
+            "rms_relative_displacement": "stroke"}
+    if weighting == "thesis":
+        keys["E_a2"] = "body_acceleration_thesis"
+    targets = {key: arrays[name] for name, key in keys.items()}
+    params = {"sprung_mass": rig.sprung_mass, "inherent_damping": rig.inherent_damping,
+              "inertance": rig.inertance, "spring_constant": spring_constant,
+              "electrical_damping": electrical_damping}
 
-    # NaN or ±inf in an input makes E[a²] NaN (or E[z²] zero): one sum per block finds it
-    sentinel = targets["E_a2"] if weighting == "thesis" else None
-
-    def finish(sl):
-        z = targets["E_z2"][sl]
-        if check and not (np.isfinite(np.add.reduce(sentinel[sl])) if sentinel is not None
-                          else z.min() > 0):
-            _raise_for_block(rig, road, k[sl], c[sl])
+    def roots(flat, sl):
+        z = flat["stroke"][sl]
         np.sqrt(z, out=z)
-        if sentinel is not None:
-            np.sqrt(sentinel[sl], out=flat["rms_a"][sl])
+        if weighting == "thesis":
+            np.sqrt(flat["body_acceleration_thesis"][sl], out=arrays["rms_a"].reshape(-1)[sl])
 
-    minimum_c = -rig.inherent_damping
-
-    def check_block(kb, cb, sl):
-        if not (kb.min() > 0 and cb.min() > minimum_c):
-            _raise_for_block(rig, road, kb, cb)
-
-    with np.errstate(all="ignore"):
-        _design_forms(rig, road).evaluate(k, c, names, targets,
-                                          check=check_block if check else None, finish=finish)
+    # the sentinel (first key, E[a²] with the thesis weighting) is NaN for a NaN or ±inf
+    order = tuple(sorted(targets, key=lambda key: key != "body_acceleration_thesis"))
+    _RIG_MODEL._design_variances(
+        order, road, params, check=check, out=targets,
+        maximum_damping=rig.maximum_damping,
+        scales=(("harvested_power", rig.back_emf_constant / rig.torque_constant),),
+        after=roots, on_failed_check=lambda kb, cb: _raise_for_block(rig, road, kb, cb))
     if weighting != "thesis":
-        e_a2 = _weighted_acceleration_iso(rig, road, k, c)
-        np.copyto(flat["E_a2"], e_a2)
-        np.sqrt(flat["E_a2"], out=flat["rms_a"])
+        e_a2 = _weighted_acceleration_iso(rig, road, spring_constant, electrical_damping)
+        np.copyto(arrays["E_a2"], e_a2)
+        np.sqrt(arrays["E_a2"], out=arrays["rms_a"])
     return out if out is not None else StochasticMetrics(**arrays)
 
 
