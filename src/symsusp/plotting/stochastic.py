@@ -6,8 +6,11 @@ pyplot is imported lazily with the Agg backend (``import symsusp`` stays fast).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
+from symsusp.core.result import Result
 from symsusp.plotting import save_figure
 
 from symsusp.roads import iso8608 as _road
@@ -95,8 +98,25 @@ def design_charts(rig, path, footprint=_road.DEFAULT_FOOTPRINT):
     return optima
 
 
-def local_optimisation(rig, sit, road, path, n_springs=8):
-    """Fig. 4.2: E_P against c for k_2, k_4, k_6, k_8 with the analytic c_opt marked."""
+@dataclass(frozen=True)
+class LocalPowerOptima(Result):
+    """The analytic power optima that :func:`local_optimisation` marks.
+
+    Attributes
+    ----------
+    spring_constants : numpy.ndarray
+        The springs k drawn, N/m.
+    optimal_damping : numpy.ndarray
+        c_opt at each k (the root of ∂E_P/∂c = 0), N·s/m.
+    """
+
+    spring_constants: np.ndarray
+    optimal_damping: np.ndarray
+
+
+def local_optimisation(rig, sit, road, path, n_springs=8) -> LocalPowerOptima:
+    """Fig. 4.2: E_P against c for k_2, k_4, k_6, k_8 with the analytic c_opt marked;
+    returns the optima marked."""
     plt = _plt()
     ks = np.linspace(rig.spring_constant_low, rig.spring_constant_high, n_springs)[1::2]
     c = np.geomspace(10.0, rig.maximum_damping, 400)
@@ -112,7 +132,7 @@ def local_optimisation(rig, sit, road, path, n_springs=8):
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     _save(fig, path)
-    return dict(zip(ks.tolist(), c_opt.tolist()))
+    return LocalPowerOptima(spring_constants=ks, optimal_damping=np.asarray(c_opt, dtype=float))
 
 
 def pareto_fronts(rig, path, footprint=_road.DEFAULT_FOOTPRINT):
@@ -225,5 +245,6 @@ def simulation_axes(simulation, ax=None, quantity="weighted_acceleration"):
     return ax
 
 
-__all__ = ["design_chart", "design_charts", "local_optimisation", "pareto_fronts",
-           "pareto_plot", "road_profiles", "road_psds", "simulation_axes", "time_responses"]
+__all__ = ["LocalPowerOptima", "design_chart", "design_charts", "local_optimisation",
+           "pareto_fronts", "pareto_plot", "road_profiles", "road_psds", "simulation_axes",
+           "time_responses"]

@@ -232,7 +232,8 @@ def build(outdir, rig, quiet=False) -> Section:
     tables = [_table_4_1(), _table_4_2(rig, optima, responses),
               Table("Analytic local power optima, City (Fig. 4.2)",
                     ["k, N/m", "c_opt, N·s/m", "R_load, Ω"],
-                    [[k, c, float(st.load_resistance_for(rig, c))] for k, c in local.items()],
+                    [[k, c, float(st.load_resistance_for(rig, c))] for k, c in
+                     zip(local.spring_constants.tolist(), local.optimal_damping.tolist())],
                     thesis="Fig. 4.2",
                     note="c_opt barely depends on k, as the thesis observes (Sec. 4.2.1 (4)).",
                     user_note="c_opt: the root of the quartic ∂E_P/∂c = 0 at each k.")]
