@@ -62,3 +62,21 @@ def test_fixed_waviness_fit():
 def test_too_short_profile_refused():
     with pytest.raises(InputError, match="third-octave band"):
         cl.classify(pr.Profile(np.zeros(64), 0.05))
+
+
+def test_classification_is_a_frozen_result_with_the_cli_keys():
+    import dataclasses
+    import json
+
+    import matplotlib
+    matplotlib.use("Agg")
+    result = cl.classify(pr.generate("C", 800.0, 0.05, 1))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.roughness = 0.0
+    data = result.to_dict()
+    assert list(data) == ["class", "roughness", "waviness", "band", "class_bounds",
+                          "bands_fitted"]
+    assert data["class"] == result.road_class and data["band"] == list(result.band)
+    assert data["bands_fitted"] == result.band_centres.size
+    json.dumps(data, allow_nan=False)
+    assert result.plot().get_xscale() == "log"

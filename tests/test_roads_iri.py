@@ -137,3 +137,20 @@ def test_bad_profiles_refused(spacing, length):
     profile = pr.Profile(np.zeros(n), spacing)
     with pytest.raises(InputError, match="profile"):
         iri.iri(profile)
+
+
+def test_iri_result_is_a_frozen_result_with_the_cli_keys():
+    import dataclasses
+    import json
+
+    import matplotlib
+    matplotlib.use("Agg")
+    result = iri.iri(pr.generate("B", 300.0, 0.05, seed=2), segment_length=100.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.iri = 0.0
+    data = result.to_dict()
+    assert list(data) == ["iri", "segments"] and data["iri"] == result.iri
+    assert [list(s) for s in data["segments"]] == [["start_m", "end_m", "iri"]] * 3
+    json.dumps(data, allow_nan=False)
+    ax = result.plot()
+    assert ax.get_ylabel() == "IRI, m/km" and len(ax.lines) == 3 + 3   # RS, 3 steps, mean, key

@@ -260,7 +260,7 @@ def run_classify(args):
     if args.segment_length is not None:
         require_positive("--segment-length", args.segment_length, "m")
     result = classify(profile, args.segment_length)
-    out = result.as_dict()
+    out = result.to_dict()
     out["notes"] = list(profile.notes)
     if args.plot:
         from symsusp.plotting.roads import classification_plot
@@ -309,7 +309,7 @@ def run_iri(args):
         return _run_wheel_paths(args)
     profile = _read_profile(args)
     result = iri.iri(profile, args.segment_m)
-    out = result.as_dict()
+    out = result.to_dict()
     out["notes"] = list(profile.notes)
     if args.plot:
         from symsusp.plotting.roads import iri_plot
@@ -334,7 +334,7 @@ def _run_wheel_paths(args):
     for channel in range(1, channel_count(args.profile) + 1):
         profile = read_profile(args.profile, channel, args.resample)
         result = iri.iri(profile, args.segment_m)
-        paths.append({"channel": channel, "notes": list(profile.notes), **result.as_dict()})
+        paths.append({"channel": channel, "notes": list(profile.notes), **result.to_dict()})
     segments = [{"start_m": seg["start_m"], "end_m": seg["end_m"],
                  "iri": sum(p["segments"][j]["iri"] for p in paths) / len(paths)}
                 for j, seg in enumerate(paths[0]["segments"])]

@@ -35,8 +35,15 @@ def classification_plot(result, path, title: str = ""):
     title : str
         Figure title (e.g. the file name).
     """
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(7, 5))
+    fig, ax = _plt().subplots(figsize=(7, 5))
+    classification_axes(result, ax, title)
+    _save(fig, path)
+
+
+def classification_axes(result, ax=None, title: str = ""):
+    """:func:`classification_plot` on ``ax`` (a new figure if None); returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(7, 5))
     n_lo, n_hi = iso8608.VALID_SPATIAL_BAND
     n = np.geomspace(n_lo, n_hi, 100)
     names = list(iso8608.ROAD_CLASSES)
@@ -66,7 +73,7 @@ def classification_plot(result, path, title: str = ""):
                           float(iso8608.spatial_psd(n_lo, 2 * iso8608.ROAD_CLASSES["H"]))) * 10)
     ax.set_title(title or "ISO 8608 classification")
     ax.legend(fontsize=8, loc="lower left")
-    _save(fig, path)
+    return ax
 
 
 def iri_plot(result, path, title: str = ""):
@@ -80,8 +87,15 @@ def iri_plot(result, path, title: str = ""):
     title : str
         Figure title.
     """
-    plt = _plt()
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = _plt().subplots(figsize=(8, 4))
+    iri_axes(result, ax, title)
+    _save(fig, path)
+
+
+def iri_axes(result, ax=None, title: str = ""):
+    """:func:`iri_plot` on ``ax`` (a new figure if None); returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(8, 4))
     window = max(1, int(round(result.position.size / 2000)))
     rs = 1000.0 * result.rectified_slope
     kernel = np.ones(window) / window
@@ -96,7 +110,7 @@ def iri_plot(result, path, title: str = ""):
     ax.set_ylabel("IRI, m/km")
     ax.set_title(title or "International Roughness Index (ASTM E1926)")
     ax.legend(fontsize=8)
-    _save(fig, path)
+    return ax
 
 
 _PATH_LABELS = {"fitted_in_band": "fitted PSD in band", "measured_psd": "measured PSD",
@@ -125,4 +139,5 @@ def comparison_axes(comparison, ax=None):
     return ax
 
 
-__all__ = ["classification_plot", "comparison_axes", "iri_plot"]
+__all__ = ["classification_axes", "classification_plot", "comparison_axes", "iri_axes",
+           "iri_plot"]

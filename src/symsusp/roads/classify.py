@@ -24,6 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from symsusp.core.errors import InputError
+from symsusp.core.output import to_jsonable
+from symsusp.core.result import Result
 from symsusp.roads import iso8608
 from symsusp.roads.profile import Profile
 
@@ -37,7 +39,7 @@ BANDS_PER_OCTAVE = 3
 
 
 @dataclass(frozen=True)
-class Classification:
+class Classification(Result):
     """Result of :func:`classify` (SI units).
 
     Attributes
@@ -65,12 +67,19 @@ class Classification:
     band_centres: np.ndarray
     band_psd: np.ndarray
 
-    def as_dict(self) -> dict:
-        """The CLI contract: class, roughness (m³), waviness, band (cycle/m)."""
-        return {"class": self.road_class, "roughness": self.roughness,
-                "waviness": self.waviness, "band": list(self.band),
-                "class_bounds": list(class_bounds(self.road_class)),
-                "bands_fitted": int(self.band_centres.size)}
+    def to_dict(self) -> dict:
+        """The CLI contract: class, roughness (m³), waviness, band (cycle/m), the class's
+        bounds (m³) and the number of third-octave bands fitted."""
+        return to_jsonable({"class": self.road_class, "roughness": self.roughness,
+                            "waviness": self.waviness, "band": list(self.band),
+                            "class_bounds": list(class_bounds(self.road_class)),
+                            "bands_fitted": int(self.band_centres.size)})
+
+    def plot(self, ax=None, title: str = ""):
+        """The PSD against the class bands
+        (:func:`symsusp.plotting.roads.classification_axes`); returns ax."""
+        from symsusp.plotting.roads import classification_axes
+        return classification_axes(self, ax, title)
 
 
 def class_bounds(road_class: str) -> tuple[float, float]:

@@ -31,6 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.output import to_jsonable
+from symsusp.core.result import Result
 from symsusp.roads.profile import Profile
 
 GOLDEN_CAR = {"k1": 653.0, "k2": 63.3, "c": 6.0, "mu": 0.15}
@@ -121,7 +123,7 @@ def run(slope, dt, x0, **car):
 
 
 @dataclass(frozen=True)
-class IRIResult:
+class IRIResult(Result):
     """IRI of a profile.
 
     Attributes
@@ -141,8 +143,14 @@ class IRIResult:
     position: np.ndarray
     rectified_slope: np.ndarray
 
-    def as_dict(self) -> dict:
-        return {"iri": self.iri, "segments": self.segments}
+    def to_dict(self) -> dict:
+        """The CLI contract: ``iri`` (m/km) and ``segments``."""
+        return to_jsonable({"iri": self.iri, "segments": self.segments})
+
+    def plot(self, ax=None, title: str = ""):
+        """IRI along the distance (:func:`symsusp.plotting.roads.iri_axes`); returns ax."""
+        from symsusp.plotting.roads import iri_axes
+        return iri_axes(self, ax, title)
 
 
 def check_profile(profile: Profile):
