@@ -54,15 +54,15 @@ def test_programs_match_term_by_term_evaluation(tables, seed, block):
         np.testing.assert_allclose(outputs[name], expected[name], rtol=1e-12, err_msg=name)
 
 
-def test_y_shift_check_and_finish_hooks():
+def test_check_and_finish_hooks():
     forms = FactoredForms({"f": [[1.0, 2.0], [3.0]]}, {"r": (1.0, [("f", -1)])})
     x, y = np.array([1.0, 2.0, 3.0]), np.array([0.5, 0.25, 0.0])
     out = {"r": np.empty(3)}
     seen = []
-    forms.evaluate(x, y, ["r"], out, y_shift=1.0, check=lambda xb, yb, sl: seen.append(yb.copy()),
+    forms.evaluate(x, y, ["r"], out, check=lambda xb, yb, sl: seen.append(yb.copy()),
                    finish=lambda sl: seen.append(sl), block=2)
-    np.testing.assert_allclose(out["r"], 1 / (1 + 2 * (y + 1) + 3 * x), rtol=1e-15)
-    np.testing.assert_array_equal(seen[0], y[:2] + 1)
+    np.testing.assert_allclose(out["r"], 1 / (1 + 2 * y + 3 * x), rtol=1e-15)
+    np.testing.assert_array_equal(seen[0], y[:2])
     assert seen[1] == slice(0, 2) and seen[3] == slice(2, 3)
 
 
@@ -94,7 +94,7 @@ def test_block_size_does_not_change_a_bit(monkeypatch):
     road = st.situation("city").road()
     k, c = _points(70_001)
     reference = st.metrics(DEFAULT_RIG, road, k, c)
-    monkeypatch.setattr(factored.FactoredForms.evaluate, "__defaults__", (0.0, None, None, 999))
+    monkeypatch.setattr(factored.FactoredForms.evaluate, "__defaults__", (None, None, 999))
     other = st.metrics(DEFAULT_RIG, road, k, c)
     for name, value in reference.arrays().items():
         np.testing.assert_array_equal(value, getattr(other, name))

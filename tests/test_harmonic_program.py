@@ -1,4 +1,4 @@
-"""The band-index program (symsusp.harmonic.program + BAND_INDEX_PROGRAM) vs independent numerics.
+"""The band-index program (symsusp.core.program + BAND_INDEX_PROGRAM) vs independent numerics.
 
 References: scipy.integrate.quad of the state-space transmissibilities and bounded scalar
 maximisation (symsusp.reference.harmonic.band_indices_quad), and the general path of the
@@ -17,7 +17,7 @@ from symsusp.core.errors import InputError
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.generated import harmonic as gen
 from symsusp.harmonic import analysis as H
-from symsusp.harmonic.program import BlockRunner
+from symsusp.core.program import BlockRunner
 from symsusp.reference import harmonic as ref
 
 FIELDS = ("rms_a", "avg_p", "rms_lambda", "max_lambda")

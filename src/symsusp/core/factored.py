@@ -15,8 +15,9 @@ responses asked for, a short straight-line program of in-place ufunc calls:
 * each response as its numerator factors times the reciprocal, or as another response
   times the factors it has in addition (E_P = E[ż²] × c_h(c), say).
 
-The program runs on blocks of points that fit in cache, into preallocated buffers: no
-temporary array is allocated per block.
+The program runs on blocks of points that fit in cache in
+:class:`symsusp.core.program.BlockRunner` (the runner of the derived band-index program
+too), into preallocated registers: no temporary array is allocated per block.
 """
 
 from __future__ import annotations
@@ -25,6 +26,8 @@ from collections import Counter
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
+
+from symsusp.core.program import BlockRunner
 
 #: Points per block: the few dozen buffers of 32768 float64 values fit a 4 MiB L2 cache
 #: (bench/stochastic.py, ``stochastic_scattered_1e6``).
@@ -69,14 +72,17 @@ class FactoredForms:
                         for n in names}
         gains = {n: self.plans[n][0] for n in names}
         # responses that are another response times extra numerator factors
-        base = {}
+        base, bases = {}, set()                   # no chains: a base is computed directly
         for n in names:
+            if n in bases:
+                continue
             for other in names:
                 if other == n or other in base or denominators[other] != denominators[n]:
                     continue
                 extra = numerators[n] - numerators[other]    # empty: a multiple of other
                 if numerators[other] and not (numerators[other] - numerators[n]):
                     base[n] = (other, extra)
+                    bases.add(other)
                     break
         order = [n for n in names if n not in base] + [n for n in names if n in base]
         uses = Counter()                          # responses that read each factor
@@ -168,8 +174,36 @@ class FactoredForms:
         return {**kinds, "buffers": buffers}
 
     # -- running ----------------------------------------------------------------------------
+    def program(self, names: Sequence[str]):
+        """(steps, registers) of the responses ``names`` in the step format of
+        :class:`symsusp.core.program.BlockRunner`: inputs ``x`` and ``y``, outputs
+        ``out_<i>`` (the i-th of ``names``), registers ``r<i>``."""
+        names = tuple(names)
+        if names not in self._programs:
+            program, n_buffers = self._compile(names)
+            ufuncs = {_MUL: "multiply", _ADD: "add", _DIV: "divide"}
+
+            def ref(a):
+                if isinstance(a, float):
+                    return a
+                if a[0] == "buf":
+                    return f"r{a[1]}"
+                if a[0] == "out":
+                    return f"out_{names.index(a[1])}"
+                return a[0]                                # "x" or "y"
+
+            steps = []
+            for op, a, b, out in program:
+                if op == _FILL:                            # c × 1.0 broadcast into out
+                    steps.append(("multiply", ref(out), a, 1.0))
+                elif op == _COPY:                          # a × 1.0 is a, exactly
+                    steps.append(("multiply", ref(out), ref(a), 1.0))
+                else:
+                    steps.append((ufuncs[op], ref(out), ref(a), ref(b)))
+            self._programs[names] = (tuple(steps), n_buffers)
+        return self._programs[names]
+
     def evaluate(self, x, y, names: Sequence[str], outputs: Mapping[str, np.ndarray],
-                 y_shift: float = 0.0,
                  check: Callable[[np.ndarray, np.ndarray, slice], None] | None = None,
                  finish: Callable[[slice], None] | None = None,
                  block: int = BLOCK_POINTS) -> None:
@@ -178,13 +212,11 @@ class FactoredForms:
         Parameters
         ----------
         x, y : numpy.ndarray, shape (n,)
-            Contiguous float64 arrays of the design variables (y before ``y_shift``).
+            Contiguous float64 arrays of the design variables.
         names : sequence of str
             Responses to evaluate (keys of ``plans``).
         outputs : mapping of str -> numpy.ndarray, shape (n,)
             Where each response is written.
-        y_shift : float
-            Added to y block by block (e.g. c_f, to turn c into c_eq = c_f + c).
         check : callable, optional
             ``check(x_block, y_block, sl)`` called on every block before its arithmetic
             (the validation fused into the loop: it raises on a bad block).
@@ -195,56 +227,20 @@ class FactoredForms:
             Points per block.
         """
         names = tuple(names)
-        if names not in self._programs:
-            self._programs[names] = self._link(*self._compile(names), names)
-        program, n_buffers, constants = self._programs[names]
+        steps, registers = self.program(names)
         n = x.shape[0]
         size = max(1, min(block, n))
-        work = np.empty((n_buffers + 1, size))
+        aliases = [f"out_{i}" for i in range(len(names))]
+        runner = BlockRunner(steps, registers, {}, ("x", "y"), aliases, size)
         for start in range(0, n, size):
             sl = slice(start, min(start + size, n))
-            m = sl.stop - sl.start
             xb, yb = x[sl], y[sl]
-            if y_shift:
-                yb = np.add(yb, y_shift, work[n_buffers, :m])
             if check is not None:
                 check(xb, yb, sl)
-            # operand table: x, y, the outputs, the buffers, then the constants
-            ops = [xb, yb, *(outputs[name][sl] for name in names),
-                   *(work[i, :m] for i in range(n_buffers)), *constants]
-            for fn, a, b, out in program:
-                if fn is None:
-                    ops[out].fill(ops[a])
-                else:
-                    fn(ops[a], ops[b], ops[out])
+            runner.run({"x": xb, "y": yb,
+                        **{alias: outputs[name][sl] for alias, name in zip(aliases, names)}})
             if finish is not None:
                 finish(sl)
-
-    @staticmethod
-    def _link(program, n_buffers, names):
-        """The program with operands as indices into one table per block (positional
-        ufunc calls, no lookups): x, y, outputs, buffers, constants."""
-        index = {("x",): 0, ("y",): 1}
-        index.update({("out", name): 2 + i for i, name in enumerate(names)})
-        index.update({("buf", i): 2 + len(names) + i for i in range(n_buffers)})
-        constants = []
-
-        def ref(a):
-            if isinstance(a, float):
-                constants.append(a)
-                return 2 + len(names) + n_buffers + len(constants) - 1
-            return index[a]
-
-        ufuncs = {_MUL: np.multiply, _ADD: np.add, _DIV: np.divide}
-        linked = []
-        for op, a, b, out in program:
-            if op == _FILL:
-                linked.append((None, ref(a), None, index[out]))
-            elif op == _COPY:                          # x × 1.0 is x, exactly
-                linked.append((np.multiply, ref(a), ref(1.0), index[out]))
-            else:
-                linked.append((ufuncs[op], ref(a), ref(b), index[out]))
-        return linked, n_buffers, constants
 
 
 def _horner(rows, x, y, out, spare):

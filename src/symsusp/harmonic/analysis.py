@@ -5,7 +5,7 @@ Numeric layer over the kernels of :mod:`symsusp.generated.harmonic` (thesis Ch. 
 except far below resonance where the closed form cancels and a fixed Gauss-Legendre rule
 of machine accuracy takes over (:func:`band_means`); :func:`band_indices` evaluates them by
 the derived in-place program ``BAND_INDEX_PROGRAM`` (one arctangent and one inverse
-hyperbolic tangent per point, :mod:`symsusp.harmonic.program`); everything is vectorised:
+hyperbolic tangent per point, :mod:`symsusp.core.program`); everything is vectorised:
 ``spring_constant`` and ``electrical_damping`` broadcast, so a 200×200 (k, c) grid is one
 call.
 
@@ -27,7 +27,7 @@ from symsusp.core.rig import ENVELOPE
 from symsusp.core.result import Result
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
-from symsusp.harmonic.program import BlockRunner
+from symsusp.core.program import BlockRunner
 
 #: Root separation |δ|, relative to the distance from the root midpoint s̄ to the cut
 #: [ω_low², ω_high²] of F, below which the Taylor form of the divided differences is used

@@ -17,6 +17,7 @@ import re
 import numpy as np
 
 _REGISTER = re.compile(r"r(\d+)\Z")
+_OUT_BY_KEYWORD = (np.maximum, np.minimum)     # NumPy ≥ 2.4 deprecates their positional out
 
 
 @functools.lru_cache(maxsize=16)
@@ -60,8 +61,10 @@ class BlockRunner:
         self._bound_size = self.block_size
 
     def _bind(self, size):
-        """(calls, slots): calls[i] = (ufunc, [*operands], {"out": out}); slots: (call,
-        position or "out", name) of every operand that is an input or output block."""
+        """(calls, slots): calls[i] = (ufunc, [*operands, out], keyword) (the output
+        passed positionally, as a keyword costs more per call, except where NumPy wants
+        the keyword); slots: (call, position, name) of every operand that is an input or
+        output block."""
         registers = [r[:size] for r in self._registers]
         calls, slots = [], []
 
@@ -80,7 +83,8 @@ class BlockRunner:
 
         for i, (ufunc, operands, out) in enumerate(_parse(self._steps)):
             values = [value(i, j, spec) for j, spec in enumerate(operands)]
-            calls.append((ufunc, values, {"out": value(i, "out", out)}))
+            values.append(value(i, len(operands), out))
+            calls.append((ufunc, values, ufunc in _OUT_BY_KEYWORD))
         return calls, slots
 
     def run(self, arrays: dict) -> None:
@@ -92,9 +96,9 @@ class BlockRunner:
             self._bound_size = size
         calls, slots = self._bound
         for i, j, name in slots:
-            if j == "out":
-                calls[i][2]["out"] = arrays[name]
+            calls[i][1][j] = arrays[name]
+        for ufunc, values, keyword in calls:
+            if keyword:
+                ufunc(*values[:-1], out=values[-1])
             else:
-                calls[i][1][j] = arrays[name]
-        for ufunc, values, out in calls:
-            ufunc(*values, **out)
+                ufunc(*values)
