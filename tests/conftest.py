@@ -38,36 +38,49 @@ def cli():
 # one unit each, and GROUPS, files that share a session fixture and run as one unit. Units
 # are handed out longest first (longest-processing-time scheduling), so that no long unit
 # starts last and keeps one worker busy while the other idles. SLOW holds the CPU seconds
-# a slow test (or a whole file, for a slow module fixture) takes on this 2-core machine,
+# a slow test (per test; a file's entry: its module fixture, once) takes on this machine,
 # measured with `pytest --durations` and `getrusage`; the same tests get the `slow` mark,
 # which `make test-fast` leaves out. A wrong estimate only changes the order, never what
 # runs.
 
 SLOW = {
-    "tests/test_report.py": 30.0,            # the thesis report (every section), shared
-    "tests/test_report_sections.py::test_chapter_6_engine_check": 4.4,
-    "tests/test_report_sections.py::test_chapter_5_validators": 2.4,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[heavy": 12.8,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[readme": 12.1,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 9.4,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 3.7,
-    "tests/test_wheel.py": 12.0,              # only where CI or SYMSUSP_WHEEL_TEST is set
-    "tests/test_campaign.py": 13.0,           # a Dask cluster per module
-    "tests/test_stochastic.py::test_cli_optimize_and_chart": 2.1,
-    "tests/test_control.py::test_engine_matches_solve_ivp": 3.4,
-    "tests/test_control.py::test_ledger_closes_every_strategy_and_excitation": 1.3,
-    "tests/test_control_quarter_car.py::test_cli_contract": 2.5,
-    "tests/test_control_quarter_car.py::test_road_and_chirp_against_solve_ivp": 1.6,
-    "tests/test_harmonic_optimize.py::test_global_optimum_vs_differential_evolution": 2.0,
-    "tests/test_harmonic_optimize.py::test_local_optima_satisfy_eqs_38_39": 2.1,
+    # the report, built once for test_report.py and test_report_sections.py
+    "tests/test_report.py": 45.0,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[heavy": 15.0,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[readme": 13.2,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 9.6,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 3.9,
+    "tests/test_report_sections.py::test_chapter_5_validators": 2.3,
+    "tests/test_wheel.py": 11.0,              # only where CI or SYMSUSP_WHEEL_TEST is set
+    "tests/test_campaign.py": 11.5,           # a Dask cluster per module
+    "tests/test_readme.py::test_readme_cli_line_runs": 0.8,    # 20 CLI subprocesses
+    "tests/test_cli_properties.py": 8.2,      # Hypothesis over every CLI command
+    "tests/test_control.py::test_engine_matches_solve_ivp": 3.6,
+    "tests/test_control.py::test_ledger_closes_every_strategy_and_excitation": 1.2,
+    "tests/test_control_quarter_car.py::test_bump_against_solve_ivp": 0.45,
+    "tests/test_control_quarter_car.py::test_cli_contract": 2.3,
+    "tests/test_control_quarter_car.py::test_road_and_chirp_against_solve_ivp": 1.1,
     "tests/test_piecewise.py::test_turning_points_vs_time_sweep_and_stability": 6.3,
-    "tests/test_duffing.py::test_turning_points_vs_time_sweep_jumps": 3.6,
-    "tests/test_quarter_car.py::test_optimum_respects_limits_and_beats_the_grid": 2.8,
+    "tests/test_piecewise.py::test_averaging_sweep_matches_slow_flow_integration": 1.1,
     "tests/test_piecewise_road.py::test_piecewise_rig_matches_adaptive_integration": 2.4,
-    "tests/test_harmonic_report.py::test_section_builds": 2.4,
+    "tests/test_duffing.py::test_turning_points_vs_time_sweep_jumps": 3.3,
+    "tests/test_quarter_car.py::test_report_section": 3.6,
+    "tests/test_quarter_car.py::test_optimum_respects_limits_and_beats_the_grid": 0.8,
+    "tests/test_harmonic_report.py::test_section_builds": 2.1,
+    "tests/test_harmonic_optimize.py::test_global_optimum_vs_differential_evolution": 1.4,
+    "tests/test_harmonic_optimize.py::test_local_optima_satisfy_eqs_38_39": 1.2,
+    "tests/test_harmonic_quarter_car_chart.py::test_cli_optimize_harmonic_quarter_car": 1.6,
+    "tests/test_harmonic_quarter_car_chart.py::test_cli_chart_harmonic_quarter_car": 1.7,
+    "tests/test_harmonic_cli.py::test_chart_formats": 1.3,
+    "tests/test_stochastic.py::test_cli_optimize_and_chart": 2.0,
+    "tests/test_model_nonlinear.py::test_piecewise_rig_conserves_energy_by_integration": 1.5,
+    "tests/test_model_nonlinear.py::test_cubic_quarter_car_energy_balance_by_integration": 1.0,
+    "tests/test_models.py::test_band_mean_square_matches_quadrature": 1.0,
+    "tests/test_harmonic_program.py::test_program_over_a_wide_domain": 1.0,
 }
 SPLIT = ("tests/test_report_rigs.py", "tests/test_stochastic.py", "tests/test_control.py",
-         "tests/test_harmonic_optimize.py", "tests/test_piecewise.py")
+         "tests/test_harmonic_optimize.py", "tests/test_piecewise.py", "tests/test_readme.py",
+         "tests/test_harmonic_cli.py")
 GROUPS = {"tests/test_report.py": "thesis-report", "tests/test_report_sections.py": "thesis-report"}
 
 
@@ -79,7 +92,7 @@ def pytest_collection_modifyitems(config, items):
             item.add_marker(pytest.mark.slow)
     if not os.environ.get("PYTEST_XDIST_WORKER"):
         return                     # a plain run keeps the file order (quick files first)
-    units, cost = {}, {}
+    units, seconds, fixtures = {}, {}, {}
     for item in items:
         file = item.nodeid.split("::")[0]
         if item.get_closest_marker("xdist_group"):
@@ -93,11 +106,15 @@ def pytest_collection_modifyitems(config, items):
             mark = item.get_closest_marker("xdist_group")
             unit = mark.args[0] if mark.args else mark.kwargs.get("name", "default")
         units[item.nodeid] = unit
-        cost.setdefault(unit, set()).update(k for k in SLOW if item.nodeid.startswith(k))
+        keys = [k for k in SLOW if item.nodeid.startswith(k)]
+        # a file's entry (its module fixture) counts once per unit, a test's once per test
+        fixtures.setdefault(unit, set()).update(k for k in keys if "::" not in k)
+        seconds[unit] = seconds.get(unit, 0.0) + sum(SLOW[k] for k in keys if "::" in k)
+    for unit, keys in fixtures.items():
+        seconds[unit] += sum(SLOW[k] for k in keys)
     first = {}
     for i, item in enumerate(items):
         first.setdefault(units[item.nodeid], i)
-    seconds = {unit: sum(SLOW[k] for k in keys) for unit, keys in cost.items()}
     items.sort(key=lambda item: (-seconds[units[item.nodeid]], first[units[item.nodeid]]))
 
 

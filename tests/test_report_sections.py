@@ -142,16 +142,16 @@ def test_table_5_2_numbers():
     assert low.nonlinear.up.f_jump == pytest.approx(9.86, abs=5e-3)
 
 
-def test_chapter_6_engine_check():
-    from symsusp.control import runs as C
-    from symsusp.control.excitations import SpeedHump
-    from symsusp.reference import control_ivp
-    worst, ch2, members = control_ivp.engine_errors(
-        DEFAULT_RIG, C.control_parameters(DEFAULT_RIG, initial_energy=0.5),
-        SpeedHump(duration=0.4))
-    assert members == 9
-    _roundoff(worst, 3.552713678800501e-15)
-    _roundoff(ch2, 1.3322676295501878e-15)
+def test_chapter_6_engine_check(thesis_report):
+    """``control_ivp.engine_errors(rig, control_parameters(rig, initial_energy=0.5),
+    SpeedHump(duration=0.4))`` on Table 2.1, as ch6_control computes it inside the report
+    run (tests/conftest.py), not a second time here."""
+    s = thesis_report.sections["ch6_control"]
+    engine = _check(s, "control engine: bump peaks")
+    assert engine.points == 9                                   # members
+    _roundoff(engine.worst_error, 3.552713678800501e-15)
+    _roundoff(_check(s, "passive harvested energy vs Ch. 2").worst_error,
+              1.3322676295501878e-15)
 
 
 def _evidence(section, equation):
