@@ -78,6 +78,9 @@ SLOW = {
     "tests/test_models.py::test_band_mean_square_matches_quadrature": 1.0,
     "tests/test_harmonic_program.py::test_program_over_a_wide_domain": 1.0,
 }
+# Files of quick tests that still add up (CPU s): ordering only, no `slow` mark.
+QUICK_FILES = {"tests/test_generated.py": 9.8, "tests/test_harmonic_quarter_car_chart.py": 5.2,
+               "tests/test_control_cli.py": 4.5, "tests/test_stochastic_sim.py": 3.2}
 SPLIT = ("tests/test_report_rigs.py", "tests/test_stochastic.py", "tests/test_control.py",
          "tests/test_harmonic_optimize.py", "tests/test_piecewise.py", "tests/test_readme.py",
          "tests/test_harmonic_cli.py")
@@ -111,7 +114,7 @@ def pytest_collection_modifyitems(config, items):
         fixtures.setdefault(unit, set()).update(k for k in keys if "::" not in k)
         seconds[unit] = seconds.get(unit, 0.0) + sum(SLOW[k] for k in keys if "::" in k)
     for unit, keys in fixtures.items():
-        seconds[unit] += sum(SLOW[k] for k in keys)
+        seconds[unit] += sum(SLOW[k] for k in keys) + QUICK_FILES.get(unit, 0.0)
     first = {}
     for i, item in enumerate(items):
         first.setdefault(units[item.nodeid], i)
