@@ -51,7 +51,7 @@ SLOW = {
     "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 9.6,
     "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 3.9,
     "tests/test_report_sections.py::test_chapter_5_validators": 2.3,
-    "tests/test_wheel.py": 11.0,              # only where CI or SYMSUSP_WHEEL_TEST is set
+    "tests/test_wheel.py": 6.0,               # only where CI or SYMSUSP_WHEEL_TEST is set
     "tests/test_campaign.py": 11.5,           # a Dask cluster per module
     "tests/test_readme.py::test_readme_cli_line_runs": 0.8,    # 20 CLI subprocesses
     "tests/test_cli_properties.py": 8.2,      # Hypothesis over every CLI command

@@ -1,7 +1,8 @@
 """Install as users do: build the wheel, install it into a fresh venv outside the clone.
 
-The wheel tests are slow (a venv and a wheel build, ~1 min) and need the package index
-for the build backend and the dependencies, so they run only where ``CI`` or
+The wheel tests are slow (a wheel build and an install into a fresh venv, ~8 s of CPU)
+and need the package index for the build backend and the dependencies, so they run only
+where ``CI`` or
 ``SYMSUSP_WHEEL_TEST`` is set (``.ci/run`` runs with ``CI=true``); locally:
 ``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``. The shadowing check of the running
 install is fast and always runs.
@@ -38,11 +39,14 @@ def installed(tmp_path_factory):
     _run([sys.executable, "-m", "pip", "wheel", ROOT, "-w", base / "dist", "--no-deps", "-q"],
          cwd=base)
     wheel = next((base / "dist").glob("symsusp-*.whl"))
-    venv.create(base / "venv", with_pip=True)
+    # A fresh venv without its own pip (ensurepip took 3 s of CPU): this pip installs the
+    # wheel and its dependencies into it (--python, the venv's interpreter and
+    # site-packages). --no-compile: byte-compiling NumPy, SciPy and Matplotlib was two
+    # thirds of the install's CPU time; they import the same without it.
+    venv.create(base / "venv", with_pip=False)
     bindir = base / "venv" / "bin"
-    # --no-compile: byte-compiling NumPy, SciPy and Matplotlib was two thirds of the
-    # fixture's CPU time; the package and its dependencies import the same without it
-    _run([bindir / "python", "-m", "pip", "install", "-q", "--no-compile", wheel], cwd=base)
+    _run([sys.executable, "-m", "pip", "--python", bindir / "python", "install", "-q",
+          "--no-compile", wheel], cwd=base)
     # the folder that holds a clone named "symsusp": it must not shadow the installed package
     work = base / "parent"
     (work / "symsusp" / "src" / "symsusp").mkdir(parents=True)
