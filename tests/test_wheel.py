@@ -2,10 +2,9 @@
 
 The wheel tests are slow (a wheel build and an install into a fresh venv, ~8 s of CPU)
 and need the package index for the build backend and the dependencies, so they run only
-where ``CI`` or
-``SYMSUSP_WHEEL_TEST`` is set (``.ci/run`` runs with ``CI=true``); locally:
-``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``. The shadowing check of the running
-install is fast and always runs.
+where ``CI`` or ``SYMSUSP_WHEEL_TEST`` is set (``.ci/run`` runs with ``CI=true``);
+locally: ``SYMSUSP_WHEEL_TEST=1 pytest tests/test_wheel.py``. The shadowing check of the
+running install is fast and always runs.
 """
 
 import json
