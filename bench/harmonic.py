@@ -11,6 +11,7 @@ on the same subsample. The ratio is per point.
 
 from __future__ import annotations
 
+import math
 import time
 from collections import Counter
 
@@ -55,6 +56,17 @@ def _quad_point(m, inertance, k, c_eq, c_h, w_lo, w_hi):
 
 SCATTERED = 1_000_000
 SCATTERED_REPEATS = 15
+
+
+def _stream_alone(x, y, out, repeats=45):
+    """Best time of the streaming pass run on its own, back to back (its floor: the
+    arrays stay hot). The ratios use the faster of this and the alternating time."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.add(x, y, out=out)
+        best = min(best, time.perf_counter() - t0)
+    return best
 
 
 def _alternating(fns, repeats=SCATTERED_REPEATS):
@@ -130,6 +142,8 @@ def scattered_entry(rig):
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written(rig, k, c, w_lo, w_hi),
     ])
+    t_stream_alternating = t_stream
+    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
     fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
     general = band_indices_general(rig, k, c)
     deviation = {f: float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
@@ -145,6 +159,7 @@ def scattered_entry(rig):
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
         "streaming_ns_per_point": ns(t_stream),
+        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 30.0,
         "baseline": "hand-written NumPy: the same closed forms (arctan2 phase difference, "

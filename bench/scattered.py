@@ -8,7 +8,8 @@ alternation on the same input arrays (best of ``REPEATS``):
   as the streaming pass writes into a preallocated array; the allocating call is timed
   too);
 * a streaming pass ``np.add(x, y, out=out)`` over the same 10⁶-element inputs (the
-  memory-bound floor): ``ratio_to_streaming_pass`` = symsusp / streaming, to meet
+  memory-bound floor), in the alternation and on its own, back to back (faster: its arrays
+  stay hot): ``ratio_to_streaming_pass`` = symsusp / the faster of the two, to meet
   ``target_ratio_to_streaming_pass``;
 * a hand-written NumPy version of the same closed forms (whole-array expressions, no
   checks): ``ratio`` = hand-written / symsusp (symsusp must beat it, ratio > 1).
@@ -45,6 +46,17 @@ from symsusp.stochastic import quarter_car as qc
 
 N = 1_000_000
 REPEATS = 15
+
+
+def _stream_alone(x, y, out, repeats=45):
+    """Best time of the streaming pass run on its own, back to back (its floor: the
+    arrays stay hot). The ratios use the faster of this and the alternating time."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.add(x, y, out=out)
+        best = min(best, time.perf_counter() - t0)
+    return best
 
 
 def _alternating(fns, repeats=REPEATS):
@@ -107,6 +119,8 @@ def metrics_entry(rig):
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written_metrics(forms, k, c),
     ])
+    t_stream_alternating = t_stream
+    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
     general = st._metrics_general(rig, road, k, c, "thesis", check=False)
     hand = _hand_written_metrics(forms, k, c)
     deviation = max(float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
@@ -123,6 +137,7 @@ def metrics_entry(rig):
         "allocating_ns_per_point": ns(t_alloc),
         "checks_off_ns_per_point": ns(t_nocheck),
         "streaming_ns_per_point": ns(t_stream),
+        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 30.0,
         "baseline": "hand-written NumPy: the same factored closed forms as whole-array "
@@ -168,6 +183,8 @@ def c_opt_entry(rig):
         lambda: np.add(k, V, out=stream_out),
         hand_written,
     ])
+    t_stream_alternating = t_stream
+    t_stream = min(t_stream, _stream_alone(k, V, stream_out))
     t_hand *= N / 10_000
     hand = hand_written()
     deviation = float(np.nanmax(np.abs(hand / c_opt[sub] - 1)))
@@ -177,6 +194,7 @@ def c_opt_entry(rig):
                 "thesis rig, 10-150 km/h, W 0.05-0.5 m",
         "ns_per_point": ns(t_sym),
         "streaming_ns_per_point": ns(t_stream),
+        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 40.0,
         "baseline": "hand-written NumPy: batched companion-matrix eigenvalues of the generated "
@@ -225,6 +243,8 @@ def quarter_car_metrics_entry():
         lambda: np.add(k, c, out=stream_out),
         hand_written,
     ])
+    t_stream_alternating = t_stream
+    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
     sub = slice(0, 20_000)
     saved = qc.MODEL.design
     qc.MODEL.design = None
@@ -246,6 +266,7 @@ def quarter_car_metrics_entry():
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
         "streaming_ns_per_point": ns(t_stream),
+        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 30.0,
         "baseline": "hand-written NumPy: the same factored closed forms as whole-array "
@@ -279,12 +300,15 @@ def quarter_car_c_opt_entry():
         lambda: np.add(p["spring_constant"], c_f, out=stream_out),
         lambda: np.minimum(np.sqrt(c_f * (c_f + c_max)) - c_f, c_max),
     ])
+    t_stream_alternating = t_stream
+    t_stream = min(t_stream, _stream_alone(p["spring_constant"], c_f, stream_out))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
         "what": "Model.power_optimal_damping for 10⁶ random example-car variants (m_s, m_u, k, "
                 "k_t, c_f), c_t = 0: the derived closed form",
         "ns_per_point": ns(t_sym),
         "streaming_ns_per_point": ns(t_stream),
+        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 40.0,
         "baseline": "hand-written NumPy of the same closed form √(c_f (c_f + c_max)) − c_f",

@@ -29,9 +29,9 @@ import numpy as np
 
 from symsusp.core.program import BlockRunner
 
-#: Points per block: the few dozen buffers of 32768 float64 values fit a 4 MiB L2 cache
-#: (bench/stochastic.py, ``stochastic_scattered_1e6``).
-BLOCK_POINTS = 32768
+#: Points per block: a dozen registers plus the inputs and outputs of 16384 float64 values
+#: (2 MiB) stay in a 4 MiB L2 cache (bench/scattered.py; 8192 and 32768 measured slower).
+BLOCK_POINTS = 16384
 
 _MUL, _ADD, _DIV, _FILL, _COPY = "mul", "add", "div", "fill", "copy"
 
@@ -163,7 +163,7 @@ class FactoredForms:
                 program.append((_MUL, terms[0], terms[1], out))
                 for t in terms[2:]:
                     program.append((_MUL, out, t, out))
-        return program, buffers[0]
+        return _drop_unit_multiplies(program), buffers[0]
 
     def work(self, names: Sequence[str]) -> dict:
         """Ufunc calls per point of the program for ``names``, by kind (what bounds its
@@ -241,6 +241,26 @@ class FactoredForms:
                         **{alias: outputs[name][sl] for alias, name in zip(aliases, names)}})
             if finish is not None:
                 finish(sl)
+
+
+def _drop_unit_multiplies(program):
+    """Remove t = a × 1.0 where the next instruction touching t is t = t ∘ b (∘ = + or ×)
+    by rewriting it to t = a ∘ b: one pass fewer (a leading coefficient of 1)."""
+    program = list(program)
+    i = 0
+    while i < len(program):
+        op, a, b, out = program[i]
+        if op == _MUL and b == 1.0 and not isinstance(a, float) and a != out:
+            for j in range(i + 1, len(program)):
+                op2, a2, b2, out2 = program[j]
+                if out in (a2, b2) or out2 == out:
+                    if op2 in (_ADD, _MUL) and a2 == out and out2 == out and b2 != out:
+                        program[j] = (op2, a, b2, out)
+                        del program[i]
+                        i -= 1
+                    break
+        i += 1
+    return program
 
 
 def _horner(rows, x, y, out, spare):
