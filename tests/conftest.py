@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+import io
 import os
+import runpy
+import signal
 import subprocess
 import sys
+import tempfile
+import threading
+import traceback
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -19,11 +26,82 @@ def rng():
     return np.random.default_rng(20261214)
 
 
+_WARNING_FILTERS = warnings.filters[:]     # the interpreter's, before any test changes them
+
+
 def run_cli(*args, cwd=None):
-    """Run ``python -m symsusp ARGS`` in a subprocess; return CompletedProcess."""
+    """Run ``python -m symsusp ARGS`` in a child process; return CompletedProcess.
+
+    The child is a fork of this (single-threaded, already warm) test process that runs
+    ``symsusp/__main__.py`` as ``python -m`` does (``runpy``), with its own working
+    folder, environment, standard streams (files, read back as text) and exit status:
+    what a fresh interpreter would give, without its ~0.3-0.5 s of start-up and imports
+    per call (117 calls in the suite, 41 s of CPU as subprocesses). A fresh interpreter is used
+    instead when this process runs other threads (a fork copies only the caller), for
+    ``campaign`` (Dask starts worker processes and closes them at exit), and when
+    ``SYMSUSP_TEST_SUBPROCESS`` is set. Cold starts stay tested elsewhere (the entry point
+    in test_roads_cli, the installed wheel in test_wheel).
+    """
+    args = [str(a) for a in args]
     env = dict(os.environ, MPLBACKEND="Agg")
-    return subprocess.run([sys.executable, "-m", "symsusp", *map(str, args)],
-                          capture_output=True, text=True, cwd=cwd, env=env, timeout=600)
+    if (threading.active_count() > 1 or (args and args[0] == "campaign")
+            or os.environ.get("SYMSUSP_TEST_SUBPROCESS")):
+        return subprocess.run([sys.executable, "-m", "symsusp", *args], capture_output=True,
+                              text=True, cwd=cwd, env=env, timeout=600)
+    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
+        pid = os.fork()
+        if pid == 0:                                   # the child: never returns
+            _run_cli_child(args, cwd, env, out.fileno(), err.fileno())
+        try:
+            _, status = os.waitpid(pid, 0)
+        except BaseException:                          # a timeout or Ctrl-C in the test
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+            raise
+        streams = []
+        for f in (out, err):
+            f.seek(0)
+            streams.append(io.TextIOWrapper(f, encoding="utf-8").read())  # universal newlines
+    return subprocess.CompletedProcess(["symsusp", *args], os.waitstatus_to_exitcode(status),
+                                       *streams)
+
+
+def _run_cli_child(args, cwd, env, out_fd, err_fd):
+    """In the forked child: set up the process like a fresh ``python -m symsusp``, run it,
+    leave with its exit status (an uncaught exception: traceback on stderr, status 1)."""
+    code = 1
+    try:
+        os.dup2(os.open(os.devnull, os.O_RDONLY), 0)
+        os.dup2(out_fd, 1)
+        os.dup2(err_fd, 2)
+        sys.stdin = io.TextIOWrapper(io.BufferedReader(io.FileIO(0, "r", closefd=False)))
+        sys.stdout = io.TextIOWrapper(io.BufferedWriter(io.FileIO(1, "w", closefd=False)),
+                                      encoding="utf-8")
+        sys.stderr = io.TextIOWrapper(io.BufferedWriter(io.FileIO(2, "w", closefd=False)),
+                                      encoding="utf-8", errors="backslashreplace",
+                                      line_buffering=True)
+        sys.__stdin__, sys.__stdout__, sys.__stderr__ = sys.stdin, sys.stdout, sys.stderr
+        warnings.filters[:] = _WARNING_FILTERS
+        os.environ.clear()
+        os.environ.update(env)
+        if cwd is not None:
+            os.chdir(cwd)
+        sys.argv = ["symsusp", *args]
+        runpy.run_module("symsusp", run_name="__main__", alter_sys=True)
+        code = 0
+    except SystemExit as exc:
+        if exc.code is None or isinstance(exc.code, int):
+            code = exc.code or 0
+        else:
+            print(exc.code, file=sys.stderr)
+    except BaseException:
+        traceback.print_exc()
+    finally:
+        try:
+            sys.stdout.flush()
+            sys.stderr.flush()
+        finally:
+            os._exit(code & 0xFF)
 
 
 @pytest.fixture
