@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib
 import io
+import json
 import os
 import runpy
 import signal
@@ -32,38 +34,143 @@ _WARNING_FILTERS = warnings.filters[:]     # the interpreter's, before any test 
 def run_cli(*args, cwd=None):
     """Run ``python -m symsusp ARGS`` in a child process; return CompletedProcess.
 
-    The child is a fork of this (single-threaded, already warm) test process that runs
-    ``symsusp/__main__.py`` as ``python -m`` does (``runpy``), with its own working
-    folder, environment, standard streams (files, read back as text) and exit status:
-    what a fresh interpreter would give, without its ~0.3-0.5 s of start-up and imports
-    per call (117 calls in the suite, 41 s of CPU as subprocesses). A fresh interpreter is used
-    instead when this process runs other threads (a fork copies only the caller), for
-    ``campaign`` (Dask starts worker processes and closes them at exit), and when
-    ``SYMSUSP_TEST_SUBPROCESS`` is set. Cold starts stay tested elsewhere (the entry point
-    in test_roads_cli, the installed wheel in test_wheel).
+    The child is forked from a zygote: a process forked from this one at start-up (small,
+    single-threaded, before any test ran), which never runs a test and imports the CLI's
+    modules once, at the first call. Each child runs ``symsusp/__main__.py`` as ``python -m``
+    does (``runpy``) with its own working folder, environment, standard streams (files,
+    read back as text) and exit status: what a fresh interpreter gives, without its
+    0.3-1 s of start-up and imports per call (117 calls in the suite took 41 s of CPU as
+    fresh interpreters). A fresh interpreter is used instead for ``campaign`` (Dask
+    starts worker processes and closes them at exit), when the zygote cannot be forked
+    safely (this process already runs other threads) and when ``SYMSUSP_TEST_SUBPROCESS``
+    is set. Cold starts stay tested elsewhere (the entry point in test_roads_cli, the
+    installed wheel in test_wheel).
     """
     args = [str(a) for a in args]
     env = dict(os.environ, MPLBACKEND="Agg")
-    if (threading.active_count() > 1 or (args and args[0] == "campaign")
-            or os.environ.get("SYMSUSP_TEST_SUBPROCESS")):
+    zygote = None
+    if not (args and args[0] == "campaign") and not os.environ.get("SYMSUSP_TEST_SUBPROCESS"):
+        zygote = _Zygote.get()
+    if zygote is None:
         return subprocess.run([sys.executable, "-m", "symsusp", *args], capture_output=True,
                               text=True, cwd=cwd, env=env, timeout=600)
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        pid = os.fork()
-        if pid == 0:                                   # the child: never returns
-            _run_cli_child(args, cwd, env, out.fileno(), err.fileno())
-        try:
-            _, status = os.waitpid(pid, 0)
-        except BaseException:                          # a timeout or Ctrl-C in the test
-            os.kill(pid, signal.SIGKILL)
-            os.waitpid(pid, 0)
-            raise
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = [os.path.join(tmp, "stdout"), os.path.join(tmp, "stderr")]
+        code = zygote.run(args, cwd, env, paths)
         streams = []
-        for f in (out, err):
-            f.seek(0)
-            streams.append(io.TextIOWrapper(f, encoding="utf-8").read())  # universal newlines
-    return subprocess.CompletedProcess(["symsusp", *args], os.waitstatus_to_exitcode(status),
-                                       *streams)
+        for path in paths:
+            with open(path, encoding="utf-8") as f:      # universal newlines, as text=True
+                streams.append(f.read())
+    return subprocess.CompletedProcess(["symsusp", *args], code, *streams)
+
+
+class _Zygote:
+    """A single-threaded process that forks one child per CLI call (see ``run_cli``)."""
+
+    _instance = None
+
+    @classmethod
+    def start(cls):
+        """Fork the zygote, if this process runs no other thread (a fork copies only the
+        calling one); ``get`` returns None otherwise."""
+        if cls._instance is None and threading.active_count() == 1:
+            cls._instance = cls()
+
+    @classmethod
+    def get(cls):
+        return cls._instance
+
+    @classmethod
+    def stop(cls):
+        """Close the request pipe (the zygote leaves) and reap it."""
+        if cls._instance is not None:
+            cls._instance.requests.close()
+            os.waitpid(cls._instance.pid, 0)
+            cls._instance = None
+
+    def __init__(self):
+        requests_r, requests_w = os.pipe()
+        replies_r, replies_w = os.pipe()
+        pid = os.fork()
+        if pid == 0:
+            os.close(requests_w)
+            os.close(replies_r)
+            _zygote_loop(requests_r, replies_w)         # never returns
+        os.close(requests_r)
+        os.close(replies_w)
+        self.pid = pid
+        self.requests = os.fdopen(requests_w, "w", encoding="utf-8")
+        self.replies = os.fdopen(replies_r, "r", encoding="utf-8")
+
+    def run(self, args, cwd, env, paths):
+        """Exit status of one CLI run whose stdout and stderr go to ``paths``."""
+        self.requests.write(json.dumps([args, None if cwd is None else str(cwd), env,
+                                        paths]) + "\n")
+        self.requests.flush()
+        child = int(self.replies.readline())
+        try:
+            return int(self.replies.readline())
+        except BaseException:                           # a timeout or Ctrl-C in the test
+            os.kill(child, signal.SIGKILL)
+            self.replies.readline()
+            raise
+
+
+def _zygote_loop(requests_fd, replies_fd):
+    """The zygote: fork a child per request line, reply its pid, then its exit status."""
+    code = 0
+    try:
+        signal.signal(signal.SIGALRM, signal.SIG_DFL)   # pytest-timeout's is the test's
+        signal.signal(signal.SIGINT, signal.SIG_IGN)    # Ctrl-C stops the tests, not this
+        replies = os.fdopen(replies_fd, "w", encoding="utf-8")
+        for i, line in enumerate(os.fdopen(requests_fd, encoding="utf-8")):
+            args, cwd, env, (out, err) = json.loads(line)
+            if i == 0:
+                _warm_up()
+            pid = os.fork()
+            if pid == 0:
+                signal.signal(signal.SIGINT, signal.default_int_handler)
+                out_fd = os.open(out, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+                err_fd = os.open(err, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o600)
+                _run_cli_child(args, cwd, env, out_fd, err_fd)
+            replies.write(f"{pid}\n")
+            replies.flush()
+            _, status = os.waitpid(pid, 0)
+            replies.write(f"{os.waitstatus_to_exitcode(status)}\n")
+            replies.flush()
+    except BaseException:
+        code = 1
+    finally:
+        os._exit(code)                                  # the test process closed the pipe
+
+
+def _warm_up():
+    """Import what the CLI commands import (in the zygote, once)."""
+    os.environ["MPLBACKEND"] = "Agg"
+    import pkgutil
+
+    import symsusp.cli
+    for module in pkgutil.iter_modules(symsusp.cli.__path__):
+        importlib.import_module(f"symsusp.cli.{module.name}")
+    for name in ("matplotlib.pyplot", "scipy.integrate", "scipy.optimize", "scipy.linalg",
+                 "scipy.interpolate", "scipy.signal", "symsusp.report", "symsusp.harmonic",
+                 "symsusp.stochastic", "symsusp.control", "symsusp.nonlinear", "symsusp.roads",
+                 "symsusp.models"):
+        try:
+            importlib.import_module(name)
+        except ImportError:
+            pass                            # the child then imports (or fails) as usual
+
+
+def pytest_configure(config):
+    """Start the CLI zygote in each process that runs tests (not in an xdist controller)."""
+    if os.environ.get("PYTEST_XDIST_WORKER") or not getattr(config.option, "numprocesses",
+                                                            None):
+        _Zygote.start()
+
+
+def pytest_unconfigure(config):
+    _Zygote.stop()
 
 
 def _run_cli_child(args, cwd, env, out_fd, err_fd):
