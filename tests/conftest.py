@@ -31,7 +31,7 @@ def rng():
 _WARNING_FILTERS = warnings.filters[:]     # the interpreter's, before any test changes them
 
 
-def run_cli(*args, cwd=None):
+def run_cli(*args, cwd=None, fresh=False):
     """Run ``python -m symsusp ARGS`` in a child process; return CompletedProcess.
 
     The child is forked from a zygote: a process forked from this one at start-up (small,
@@ -40,16 +40,16 @@ def run_cli(*args, cwd=None):
     does (``runpy``) with its own working folder, environment, standard streams (files,
     read back as text) and exit status: what a fresh interpreter gives, without its
     0.3-1 s of start-up and imports per call (117 calls in the suite took 41 s of CPU as
-    fresh interpreters). A fresh interpreter is used instead for ``campaign`` (Dask
-    starts worker processes and closes them at exit), when the zygote cannot be forked
-    safely (this process already runs other threads) and when ``SYMSUSP_TEST_SUBPROCESS``
-    is set. Cold starts stay tested elsewhere (the entry point in test_roads_cli, the
-    installed wheel in test_wheel).
+    fresh interpreters). A fresh interpreter is used instead with ``fresh=True`` (a cold
+    start of the entry point: test_roads_cli), for ``campaign`` (Dask starts worker
+    processes and closes them at exit), when the zygote could not be forked safely (the
+    process already ran other threads) and when ``SYMSUSP_TEST_SUBPROCESS`` is set.
     """
     args = [str(a) for a in args]
     env = dict(os.environ, MPLBACKEND="Agg")
     zygote = None
-    if not (args and args[0] == "campaign") and not os.environ.get("SYMSUSP_TEST_SUBPROCESS"):
+    if not (fresh or (args and args[0] == "campaign")
+            or os.environ.get("SYMSUSP_TEST_SUBPROCESS")):
         zygote = _Zygote.get()
     if zygote is None:
         return subprocess.run([sys.executable, "-m", "symsusp", *args], capture_output=True,

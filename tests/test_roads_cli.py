@@ -46,9 +46,9 @@ def _json(proc):
 
 def test_entry_point_subprocess(tmp_path):
     from conftest import run_cli
-    proc = run_cli("road", "iri", "--value", "3.5", "--json")
+    proc = run_cli("road", "iri", "--value", "3.5", "--json", fresh=True)  # a new interpreter
     assert proc.returncode == 0 and json.loads(proc.stdout)["class"] == "B"
-    proc = run_cli("road", "iri", "--class", "Q")
+    proc = run_cli("road", "iri", "--class", "Q", fresh=True)
     assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
 
 
