@@ -60,12 +60,16 @@ def longest_first(names: list[str]) -> list[str]:
 def write_all(outdir: Path, names: list[str], quiet: bool = False) -> list[Path]:
     """Derive ``names`` and write their files into ``outdir``.
 
-    Every module is derived in a fresh interpreter: SymPy's caches make the printed form
-    of a result depend on what else the process derived before, so a module must give
-    the same bytes whether it is derived alone or with all the others.
+    Every module is derived in a fresh worker process: SymPy's caches make the printed
+    form of a result depend on what else the process derived before, so a module must
+    give the same bytes whether it is derived alone or with all the others.
     """
     written = []
-    context = multiprocessing.get_context("spawn")
+    # A fork server that has imported SymPy (and derived nothing) starts every worker
+    # in the state a fresh interpreter reaches after the same imports, without paying
+    # for them each time.
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload(["sympy", "derivations.common", "derivations._runner"])
     workers = max(1, min(len(names), os.cpu_count() or 1))
     with ProcessPoolExecutor(workers, mp_context=context, max_tasks_per_child=1) as pool:
         futures = [pool.submit(derive_one, name, outdir) for name in longest_first(names)]

@@ -29,6 +29,7 @@ here against the damper module's c(R_load) and m' before the model uses the symb
 
 from __future__ import annotations
 
+import functools
 import importlib
 import pkgutil
 import random
@@ -186,6 +187,7 @@ MAXIMUM_DAMPING = Arg(sympy.Symbol("c_max", positive=True, real=True),
                       "maximum_damping")
 
 
+@functools.cache
 def damper_laws():
     """The harvesting coefficient c_h(c) of Ch. 2 in terms of c and c_max.
 
