@@ -361,7 +361,8 @@ class Model:
             c_opt = self._call("power_optimum_design", args, maximum_damping=maximum_damping,
                                **({"tire_cutoff": self._road_extra(road)["tire_cutoff"]}
                                   if "tire_cutoff" in self._optimum_arguments else {}))
-            return np.minimum(c_opt, maximum_damping, out=c_opt)
+            # c_h(c_max) = 0 and E_P > 0 inside: the maximum is interior, c_opt < c_max
+            return c_opt
         coeffs = np.stack(self._call("power_stationarity", params,
                                      maximum_damping=maximum_damping,
                                      **self._road_extra(road)), axis=-1)
