@@ -91,14 +91,17 @@ def closed_form_entry(car, road) -> dict:
     p = qc.vehicle_parameters(car)
     p.update(spring_constant=ks, electrical_damping=cs)
     c_h = car.call(qc._damper.harvesting_coefficient, electrical_damping=cs)
-    result = qc.design_metrics(car, road, ks, cs)          # warm-up and the out= target
+    fields = ("rms_body_acceleration", "E_P")    # what the baseline integrates
+    result = qc.design_metrics(car, road, ks, cs, fields=fields)   # warm-up, out= target
 
     def engine():
-        return qc.design_metrics(car, road, ks, cs, out=result)
+        return qc.design_metrics(car, road, ks, cs, out=result, fields=fields)
 
     t_engine = min(_timed(engine) for _ in range(REPEATS)) / ks.size / cs.size
-    t_alloc = min(_timed(lambda: qc.design_metrics(car, road, ks, cs))
+    t_alloc = min(_timed(lambda: qc.design_metrics(car, road, ks, cs, fields=fields))
                   for _ in range(REPEATS)) / ks.size / cs.size
+    t_all = min(_timed(lambda: qc.design_metrics(car, road, ks, cs))
+                for _ in range(REPEATS)) / ks.size / cs.size
     e_a2, e_p = result.rms_body_acceleration**2, result.E_P
     rng = np.random.default_rng(5)
     points = [(int(i), int(j)) for i, j in zip(rng.integers(0, N_SIDE, SUBSAMPLE),
@@ -126,11 +129,13 @@ def closed_form_entry(car, road) -> dict:
         _quad(fa, chosen), chj * _quad(fv, chosen)
     t_quad = (time.perf_counter() - t0) / len(dens)
     return {"ratio": t_quad / t_engine, "ns_per_point": t_engine * 1e9,
-            "symsusp": "design_metrics(car, road, ks, cs, out=result): all seven metrics "
-                       "(thesis-weighted body acceleration, travel, tyre deflection and load, "
-                       "E[ż²], E_P, P_damper) from the factored closed forms, checks on, into "
+            "symsusp": "design_metrics(car, road, ks, cs, out=result, fields=(RMS body "
+                       "acceleration (thesis weighting), E_P)): the two closed forms the "
+                       "baseline integrates, from the factored forms, checks on, into "
                        "preallocated result arrays; best of 5",
             "allocating_ns_per_point": t_alloc * 1e9,
+            "all_seven_metrics_ns_per_point": t_all * 1e9,
+            "ratio_all_seven_metrics": t_quad / t_all,
             "ratio_allocating": t_quad / t_alloc,
             "baseline": f"per-point scipy quad of both densities, epsrel {chosen:g}",
             "baseline_us_per_point": t_quad * 1e6, "engine_worst_error": worst_cf,

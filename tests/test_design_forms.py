@@ -114,3 +114,20 @@ def test_out_and_fused_checks():
             with pytest.raises(InputError):
                 qc.design_metrics(car, ROAD, kk, cc)
             qc.design_metrics(car, ROAD, kk, cc, check=False)     # unchecked: no error
+
+
+def test_fields_compute_only_what_is_asked():
+    car = qc.example_car()
+    k = np.linspace(2e4, 6e4, 50)
+    c = np.linspace(100.0, 3000.0, 50)
+    both = qc.design_metrics(car, ROAD, k, c, fields=("rms_body_acceleration", "E_P"))
+    full = qc.design_metrics(car, ROAD, k, c)
+    assert both.rms_suspension_travel is None and set(both.arrays()) == {
+        "rms_body_acceleration", "E_P"}
+    np.testing.assert_array_equal(both.rms_body_acceleration, full.rms_body_acceleration)
+    np.testing.assert_allclose(both.E_P, full.E_P, rtol=1e-15)
+    again = qc.design_metrics(car, ROAD, k[::-1], c, fields=("rms_body_acceleration", "E_P"),
+                              out=both)
+    assert again is both
+    with pytest.raises(InputError, match="fields"):
+        qc.design_metrics(car, ROAD, k, c, fields=("comfort",))

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize as _optimize
 
-from symsusp.core.errors import InputError, require_range
+from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.result import Result
 from symsusp.core.units import STANDARD_GRAVITY
 from symsusp.generated import damper as _damper
@@ -153,7 +153,8 @@ class QuarterCarDesignMetrics(Result):
     Attributes
     ----------
     rms_body_acceleration : numpy.ndarray
-        RMS body acceleration, m/s², weighted as asked.
+        RMS body acceleration, m/s², weighted as asked (each field None where not asked
+        for with ``fields``).
     rms_suspension_travel : numpy.ndarray
         RMS suspension travel, m.
     rms_tyre_deflection : numpy.ndarray
@@ -177,8 +178,9 @@ class QuarterCarDesignMetrics(Result):
     P_damper: np.ndarray
 
     def arrays(self) -> dict:
-        """{field: array}, the arrays themselves."""
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
+        """{field: array} of the computed fields, the arrays themselves."""
+        return {f: getattr(self, f) for f in self.__dataclass_fields__
+                if getattr(self, f) is not None}
 
 
 _DESIGN_KEYS = {"rms_suspension_travel": "suspension_travel",
@@ -188,8 +190,8 @@ _DESIGN_KEYS = {"rms_suspension_travel": "suspension_travel",
 
 
 def design_metrics(rig, road, spring_constant, electrical_damping, weighting: str = "thesis",
-                   check: bool = True, out: QuarterCarDesignMetrics | None = None
-                   ) -> QuarterCarDesignMetrics:
+                   check: bool = True, out: QuarterCarDesignMetrics | None = None,
+                   fields=None) -> QuarterCarDesignMetrics:
     """The quarter car's metrics at scattered designs (k, c) (arrays broadcast).
 
     With c_t = 0 and point contact (what the model's design tables are derived for) every
@@ -212,31 +214,40 @@ def design_metrics(rig, road, spring_constant, electrical_damping, weighting: st
         Check stability and finiteness (default).
     out : QuarterCarDesignMetrics, optional
         A result of the points' shape whose arrays are overwritten and returned.
+    fields : sequence of str, optional
+        Compute only these metrics (field names of :class:`QuarterCarDesignMetrics`); the
+        others are None. Default: all.
     """
+    all_fields = tuple(QuarterCarDesignMetrics.__dataclass_fields__)
+    fields = all_fields if fields is None else tuple(fields)
+    for name in fields:
+        require_choice("fields", name, all_fields)
     p = vehicle_parameters(rig)          # the fixed parameters, validated once; (k, c) are
     p.update(spring_constant=spring_constant,       # checked in the fused block loop
              electrical_damping=electrical_damping)
     body = "body_acceleration" if weighting == "none" else f"body_acceleration_{weighting}"
-    keys = (body,) + tuple(_DESIGN_KEYS.values())
+    key_of = dict(_DESIGN_KEYS, rms_body_acceleration=body)
+    keys = tuple(key_of[f] for f in fields)
     if not MODEL._design_applies(road, p, keys):
         p = vehicle_parameters(rig, spring_constant, electrical_damping)
-        return _design_metrics_general(rig, road, p, weighting)
-    fields = ("rms_body_acceleration",) + tuple(_DESIGN_KEYS)
+        general = _design_metrics_general(rig, road, p, weighting)
+        return QuarterCarDesignMetrics(**{f: (getattr(general, f) if f in fields else None)
+                                          for f in all_fields})
     shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(electrical_damping))
     if out is None:
         block = np.empty((len(fields),) + shape)
         arrays = {f: block[i:i + 1].reshape(shape) for i, f in enumerate(fields)}
     else:
-        arrays = out.arrays()
+        arrays = {f: a for f, a in out.arrays().items() if f in fields}
         for name, a in arrays.items():
             if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
                     and a.flags.c_contiguous and a.flags.writeable):
                 raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} "
                                  "is outside the allowed range: a writeable C-contiguous "
                                  f"float64 array of shape {shape}")
-    targets = {body: arrays["rms_body_acceleration"]}
-    targets.update({key: arrays[f] for f, key in _DESIGN_KEYS.items()})
-    rms = (body, "suspension_travel", "tyre_deflection", "dynamic_tyre_load")
+    targets = {key_of[f]: arrays[f] for f in fields}
+    rms = tuple(key for key in (body, "suspension_travel", "tyre_deflection",
+                                "dynamic_tyre_load") if key in targets)
 
     def roots(flat, sl):
         for key in rms:
@@ -246,7 +257,8 @@ def design_metrics(rig, road, spring_constant, electrical_damping, weighting: st
     MODEL._design_variances(keys, road, p, check=check, out=targets,
                             maximum_damping=rig.maximum_damping,
                             scales=(("harvested_power", kappa),), after=roots)
-    return out if out is not None else QuarterCarDesignMetrics(**arrays)
+    return out if out is not None else QuarterCarDesignMetrics(
+        **{f: arrays.get(f) for f in all_fields})
 
 
 def _design_metrics_general(rig, road, p, weighting):
