@@ -11,7 +11,6 @@ on the same subsample. The ratio is per point.
 
 from __future__ import annotations
 
-import math
 import time
 from collections import Counter
 
@@ -19,6 +18,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
+from bench._timing import alternating, stream_alone
 from symsusp.generated import harmonic as _h
 from symsusp.harmonic.analysis import BLOCK_SIZE, band_indices, band_indices_general
 from symsusp.harmonic.optimize import harmonic_ranges
@@ -56,28 +56,6 @@ def _quad_point(m, inertance, k, c_eq, c_h, w_lo, w_hi):
 
 SCATTERED = 1_000_000
 SCATTERED_REPEATS = 15
-
-
-def _stream_alone(x, y, out, repeats=45):
-    """Best time of the streaming pass run on its own, back to back (its floor: the
-    arrays stay hot). The ratios use the faster of this and the alternating time."""
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        np.add(x, y, out=out)
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
-def _alternating(fns, repeats=SCATTERED_REPEATS):
-    """Best wall time of each function, measured in alternation (same machine state)."""
-    best = [np.inf] * len(fns)
-    for _ in range(repeats):
-        for i, fn in enumerate(fns):
-            t0 = time.perf_counter()
-            fn()
-            best[i] = min(best[i], time.perf_counter() - t0)
-    return best
 
 
 def _hand_written(rig, k, c, w_lo, w_hi):
@@ -136,14 +114,14 @@ def scattered_entry(rig):
     w_lo, w_hi = 4 * np.pi, 18 * np.pi
     result = band_indices(rig, k, c)                           # warm-up, and the out= target
     stream_out = np.empty(SCATTERED)
-    t_sym, t_alloc, t_stream, t_hand = _alternating([
+    t_sym, t_alloc, t_stream, t_hand = alternating([
         lambda: band_indices(rig, k, c, out=result),
         lambda: band_indices(rig, k, c),
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written(rig, k, c, w_lo, w_hi),
-    ])
+    ], SCATTERED_REPEATS)
     t_stream_alternating = t_stream
-    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
+    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
     general = band_indices_general(rig, k, c)
     deviation = {f: float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))

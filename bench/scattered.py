@@ -34,11 +34,10 @@ Entries:
 
 from __future__ import annotations
 
-import math
-import time
 
 import numpy as np
 
+from bench._timing import alternating, stream_alone
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.generated import stochastic as gen
 from symsusp.stochastic import analysis as st
@@ -46,28 +45,6 @@ from symsusp.stochastic import quarter_car as qc
 
 N = 1_000_000
 REPEATS = 15
-
-
-def _stream_alone(x, y, out, repeats=45):
-    """Best time of the streaming pass run on its own, back to back (its floor: the
-    arrays stay hot). The ratios use the faster of this and the alternating time."""
-    best = math.inf
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        np.add(x, y, out=out)
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
-def _alternating(fns, repeats=REPEATS):
-    """Best wall time of each function, measured in alternation (same machine state)."""
-    best = [math.inf] * len(fns)
-    for _ in range(repeats):
-        for i, fn in enumerate(fns):
-            t0 = time.perf_counter()
-            fn()
-            best[i] = min(best[i], time.perf_counter() - t0)
-    return best
 
 
 def _hand_written(forms, names, k, c):
@@ -112,15 +89,15 @@ def metrics_entry(rig):
     forms = st._RIG_MODEL._design_forms(road, params, rig.maximum_damping, (
         ("harvested_power", rig.back_emf_constant / rig.torque_constant),))
     stream_out = np.empty(N)
-    t_sym, t_alloc, t_nocheck, t_stream, t_hand = _alternating([
+    t_sym, t_alloc, t_nocheck, t_stream, t_hand = alternating([
         lambda: st.metrics(rig, road, k, c, out=result),
         lambda: st.metrics(rig, road, k, c),
         lambda: st.metrics(rig, road, k, c, check=False, out=result),
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written_metrics(forms, k, c),
-    ])
+    ], REPEATS)
     t_stream_alternating = t_stream
-    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
+    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     general = st._metrics_general(rig, road, k, c, "thesis", check=False)
     hand = _hand_written_metrics(forms, k, c)
     deviation = max(float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
@@ -178,13 +155,13 @@ def c_opt_entry(rig):
         inside = np.where((real > 0) & (real < c_max), real, -np.inf)
         return inside.max(axis=1)
 
-    t_sym, t_stream, t_hand = _alternating([
+    t_sym, t_stream, t_hand = alternating([
         lambda: st.power_optimal_damping(rig, road, k),
         lambda: np.add(k, V, out=stream_out),
         hand_written,
-    ])
+    ], REPEATS)
     t_stream_alternating = t_stream
-    t_stream = min(t_stream, _stream_alone(k, V, stream_out))
+    t_stream = min(t_stream, stream_alone(k, V, stream_out))
     t_hand *= N / 10_000
     hand = hand_written()
     deviation = float(np.nanmax(np.abs(hand / c_opt[sub] - 1)))
@@ -237,14 +214,14 @@ def quarter_car_metrics_entry():
             out[key] = np.sqrt(out[key])
         return out
 
-    t_sym, t_alloc, t_stream, t_hand = _alternating([
+    t_sym, t_alloc, t_stream, t_hand = alternating([
         lambda: qc.design_metrics(car, road, k, c, out=result),
         lambda: qc.design_metrics(car, road, k, c),
         lambda: np.add(k, c, out=stream_out),
         hand_written,
-    ])
+    ], REPEATS)
     t_stream_alternating = t_stream
-    t_stream = min(t_stream, _stream_alone(k, c, stream_out))
+    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     sub = slice(0, 20_000)
     saved = qc.MODEL.design
     qc.MODEL.design = None
@@ -295,13 +272,13 @@ def quarter_car_c_opt_entry():
     c_max = car.maximum_damping
     stream_out = np.empty(N)
     c_f = p["inherent_damping"]
-    t_sym, t_stream, t_hand = _alternating([
+    t_sym, t_stream, t_hand = alternating([
         lambda: qc.MODEL.power_optimal_damping(road, c_max, **p),
         lambda: np.add(p["spring_constant"], c_f, out=stream_out),
         lambda: np.minimum(np.sqrt(c_f * (c_f + c_max)) - c_f, c_max),
-    ])
+    ], REPEATS)
     t_stream_alternating = t_stream
-    t_stream = min(t_stream, _stream_alone(p["spring_constant"], c_f, stream_out))
+    t_stream = min(t_stream, stream_alone(p["spring_constant"], c_f, stream_out))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
         "what": "Model.power_optimal_damping for 10⁶ random example-car variants (m_s, m_u, k, "

@@ -339,8 +339,7 @@ def _design_analyses(model: LinearModel, A, road, uses_footprint):
     for q in [den.coeff_monomial(s**i) for i in range(den.degree() + 1)] + \
             _hurwitz_minors([den.coeff_monomial(s**i) for i in range(den.degree() + 1)]):
         poly = sympy.Poly(sympy.expand(q.xreplace({c: c_eq - c_f})), k, c_eq)
-        require_positive = all(t.is_positive for t in poly.coeffs())
-        if not require_positive:
+        if not all(t.is_positive for t in poly.coeffs()):
             raise ModelError(f"{model.name}: a Hurwitz minor is not positive for k, c_eq > 0")
     weight_num, weight_den = sympy.fraction(THESIS_WEIGHTING)
     named, units = {}, {}

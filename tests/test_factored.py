@@ -94,7 +94,7 @@ def test_block_size_does_not_change_a_bit(monkeypatch):
     road = st.situation("city").road()
     k, c = _points(70_001)
     reference = st.metrics(DEFAULT_RIG, road, k, c)
-    monkeypatch.setattr(factored.FactoredForms.evaluate, "__defaults__", (None, None, 999))
+    monkeypatch.setattr(factored, "BLOCK_POINTS", 999)
     other = st.metrics(DEFAULT_RIG, road, k, c)
     for name, value in reference.arrays().items():
         np.testing.assert_array_equal(value, getattr(other, name))

@@ -206,7 +206,7 @@ class FactoredForms:
     def evaluate(self, x, y, names: Sequence[str], outputs: Mapping[str, np.ndarray],
                  check: Callable[[np.ndarray, np.ndarray, slice], None] | None = None,
                  finish: Callable[[slice], None] | None = None,
-                 block: int = BLOCK_POINTS) -> None:
+                 block: int | None = None) -> None:
         """Write the responses ``names`` at the points (x, y) into ``outputs``.
 
         Parameters
@@ -223,13 +223,13 @@ class FactoredForms:
         finish : callable, optional
             ``finish(sl)`` called on every block after its outputs are written (while
             they are in cache).
-        block : int
-            Points per block.
+        block : int, optional
+            Points per block (default :data:`BLOCK_POINTS`, read at the call).
         """
         names = tuple(names)
         steps, registers = self.program(names)
         n = x.shape[0]
-        size = max(1, min(block, n))
+        size = max(1, min(BLOCK_POINTS if block is None else block, n))
         aliases = [f"out_{i}" for i in range(len(names))]
         runner = BlockRunner(steps, registers, {}, ("x", "y"), aliases, size)
         for start in range(0, n, size):

@@ -13,6 +13,9 @@ from __future__ import annotations
 
 import dataclasses
 
+import numpy as np
+
+from symsusp.core.errors import InputError
 from symsusp.core.output import to_jsonable
 
 
@@ -35,8 +38,49 @@ class Result:
         """Plain JSON-ready data: field names as keys, SI units as documented."""
         return to_jsonable(plain(self))
 
+    def arrays(self) -> dict:
+        """{field: array} of the fields that hold NumPy arrays (the arrays themselves, not
+        copied: what ``out=`` of the analysis that made this result overwrites)."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                if isinstance(getattr(self, f.name), np.ndarray)}
+
+
+def output_arrays(fields, shape, out=None) -> dict:
+    """{field: array of ``shape``} to write results into.
+
+    Parameters
+    ----------
+    fields : sequence of str
+        The outputs.
+    shape : tuple of int
+        Shape of the points.
+    out : mapping of str -> numpy.ndarray, optional
+        Arrays from an earlier call (e.g. ``result.arrays()``) to overwrite; each must be a
+        writeable C-contiguous float64 array of ``shape``. Without it the arrays are views
+        of one fresh allocation.
+
+    Raises
+    ------
+    InputError
+        An array of ``out`` is missing or of the wrong kind.
+    """
+    shape = tuple(shape)
+    if out is None:
+        block = np.empty((len(fields),) + shape)
+        return {f: block[i:i + 1].reshape(shape) for i, f in enumerate(fields)}
+    arrays = {}
+    for name in fields:
+        a = out.get(name)
+        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
+                and a.flags.c_contiguous and a.flags.writeable):
+            raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} is "
+                             "outside the allowed range: a writeable C-contiguous float64 "
+                             f"array of shape {shape}")
+        arrays[name] = a
+    return arrays
+
 
 #: ``dataclasses.field`` metadata of a field that ``to_dict()`` leaves out.
 NOT_IN_DICT = {"to_dict": False}
 
-__all__ = ["NOT_IN_DICT", "Result", "plain"]
+__all__ = ["NOT_IN_DICT", "Result", "output_arrays", "plain"]

@@ -29,6 +29,7 @@ import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_finite
 from symsusp.core.factored import FactoredForms
+from symsusp.core.result import output_arrays
 from symsusp.generated import model_golden_car as _golden_car
 from symsusp.generated import model_quarter_car as _quarter_car
 from symsusp.generated import model_rig as _rig
@@ -274,9 +275,7 @@ class Model:
         shape = np.broadcast_shapes(k_in.shape, c_in.shape)
         k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
         c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
-        if out is None:
-            block = np.empty((len(keys),) + shape)
-            out = {key: block[i:i + 1].reshape(shape) for i, key in enumerate(keys)}
+        out = output_arrays(keys, shape, out)
         flat = {key: out[key].reshape(-1) for key in keys}
         minimum_c = -float(params["inherent_damping"])
         sentinel = flat[keys[0]]

@@ -20,7 +20,7 @@ import numpy as np
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
 from symsusp.core.errors import InputError, require_choice, require_finite, require_range
-from symsusp.core.result import Result
+from symsusp.core.result import Result, output_arrays
 from symsusp.core.rig import ENVELOPE
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
@@ -187,10 +187,6 @@ class StochasticMetrics(Result):
     E_P: np.ndarray
     rms_relative_displacement: np.ndarray
 
-    def arrays(self) -> dict:
-        """{field: array}, the arrays themselves (not copied, not converted)."""
-        return {f: getattr(self, f) for f in self.__dataclass_fields__}
-
 
 _METRIC_FIELDS = tuple(StochasticMetrics.__dataclass_fields__)
 _RIG_MODEL = _get_model("rig")
@@ -267,20 +263,10 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
 
 
 def _output_arrays(out, shape):
-    if out is None:
-        block = np.empty((len(_METRIC_FIELDS),) + shape)     # one allocation, five views
-        return {name: block[i:i + 1].reshape(shape) for i, name in enumerate(_METRIC_FIELDS)}
-    if not isinstance(out, StochasticMetrics):
+    if out is not None and not isinstance(out, StochasticMetrics):
         raise InputError(f"out = {type(out).__name__} is outside the allowed range: a "
                          "StochasticMetrics of the points' shape")
-    arrays = out.arrays()
-    for name, a in arrays.items():
-        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
-                and a.flags.c_contiguous and a.flags.writeable):
-            raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} is "
-                             "outside the allowed range: a writeable C-contiguous float64 "
-                             f"array of shape {shape}")
-    return arrays
+    return output_arrays(_METRIC_FIELDS, shape, None if out is None else out.arrays())
 
 
 def _raise_for_block(rig, road, k, c):
@@ -302,8 +288,8 @@ def _metrics_general(rig, road, spring_constant, electrical_damping, weighting, 
                                 footprint=road.footprint, **_chain(rig))
     e_a2 = resp.E_a2 if weighting == "thesis" else _weighted_acceleration_iso(
         rig, road, spring_constant, electrical_damping)
-    return StochasticMetrics(rms_a=np.sqrt(e_a2), E_a2=e_a2, E_zdot2=resp.E_zdot2, E_P=power,
-                             rms_relative_displacement=np.sqrt(resp.E_z2))
+    return StochasticMetrics(**{name: np.asarray(v, dtype=float) for name, v in zip(
+        _METRIC_FIELDS, (np.sqrt(e_a2), e_a2, resp.E_zdot2, power, np.sqrt(resp.E_z2)))})
 
 
 _GRID_BLOCK = 1 << 15

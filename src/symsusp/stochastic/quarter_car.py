@@ -17,7 +17,7 @@ import numpy as np
 from scipy import optimize as _optimize
 
 from symsusp.core.errors import InputError, require_choice, require_range
-from symsusp.core.result import Result
+from symsusp.core.result import Result, output_arrays
 from symsusp.core.units import STANDARD_GRAVITY
 from symsusp.generated import damper as _damper
 from symsusp.models import get_model
@@ -177,11 +177,6 @@ class QuarterCarDesignMetrics(Result):
     E_P: np.ndarray
     P_damper: np.ndarray
 
-    def arrays(self) -> dict:
-        """{field: array} of the computed fields, the arrays themselves."""
-        return {f: getattr(self, f) for f in self.__dataclass_fields__
-                if getattr(self, f) is not None}
-
 
 _DESIGN_KEYS = {"rms_suspension_travel": "suspension_travel",
                 "rms_tyre_deflection": "tyre_deflection",
@@ -234,17 +229,7 @@ def design_metrics(rig, road, spring_constant, electrical_damping, weighting: st
         return QuarterCarDesignMetrics(**{f: (getattr(general, f) if f in fields else None)
                                           for f in all_fields})
     shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(electrical_damping))
-    if out is None:
-        block = np.empty((len(fields),) + shape)
-        arrays = {f: block[i:i + 1].reshape(shape) for i, f in enumerate(fields)}
-    else:
-        arrays = {f: a for f, a in out.arrays().items() if f in fields}
-        for name, a in arrays.items():
-            if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
-                    and a.flags.c_contiguous and a.flags.writeable):
-                raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} "
-                                 "is outside the allowed range: a writeable C-contiguous "
-                                 f"float64 array of shape {shape}")
+    arrays = output_arrays(fields, shape, None if out is None else out.arrays())
     targets = {key_of[f]: arrays[f] for f in fields}
     rms = tuple(key for key in (body, "suspension_travel", "tyre_deflection",
                                 "dynamic_tyre_load") if key in targets)

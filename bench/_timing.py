@@ -1,0 +1,31 @@
+"""Timing helpers shared by the scattered-point benchmarks (not a benchmark itself)."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+
+def stream_alone(x, y, out, repeats=45):
+    """Best time of the streaming pass ``np.add(x, y, out=out)`` run on its own, back to
+    back (its floor: the arrays stay hot). The ratios use the faster of this and the time
+    measured in alternation."""
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        np.add(x, y, out=out)
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def alternating(fns, repeats):
+    """Best wall time of each function, measured in alternation (same machine state)."""
+    best = [math.inf] * len(fns)
+    for _ in range(repeats):
+        for i, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t0)
+    return best
