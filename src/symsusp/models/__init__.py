@@ -254,7 +254,7 @@ class Model:
 
     def _design_variances(self, keys, road, params, check: bool = True, out=None,
                           maximum_damping=None, scales=(), after=None,
-                          on_failed_check=None) -> dict:
+                          on_failed_check=None, roots=None) -> dict:
         """{key: E[r²]} at the points (k, c) of ``params`` from the factored closed forms,
         block by block with the stability and finiteness checks fused into the loop.
 
@@ -265,7 +265,9 @@ class Model:
         result (folded into its gain); ``after(flat, sl)`` runs on every block once its
         results are written (``flat``: key → flat output array);
         ``on_failed_check(k_block, c_block)`` replaces the exact stability and finiteness
-        tests of a block that failed the fused check (it must raise).
+        tests of a block that failed the fused check (it must raise); ``roots`` maps keys
+        to preallocated arrays that receive √E[r²] instead (RMS values: those keys are
+        not in ``out`` nor in the returned dict).
         """
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
@@ -275,10 +277,11 @@ class Model:
         shape = np.broadcast_shapes(k_in.shape, c_in.shape)
         k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
         c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
-        out = output_arrays(keys, shape, out)
-        flat = {key: out[key].reshape(-1) for key in keys}
+        roots = {} if roots is None else output_arrays(tuple(roots), shape, roots)
+        out = output_arrays(tuple(key for key in keys if key not in roots), shape, out)
+        flat = {key: out[key].reshape(-1) for key in out}
+        flat_roots = {key: roots[key].reshape(-1) for key in roots}
         minimum_c = -float(params["inherent_damping"])
-        sentinel = flat[keys[0]]
 
         def check_block(kb, cb, sl):
             # k > 0 and c_f + c > 0 make every Hurwitz minor positive (proved in the
@@ -290,21 +293,24 @@ class Model:
                 _spectral._require_hurwitz(self.denominator(**block_params),
                                            f"{self.title} denominator")
 
+        def nonfinite(sl):
+            # the values of keys[0] in the block do not sum to a finite number
+            if on_failed_check is not None:
+                on_failed_check(k[sl], c[sl])
+            require_finite(spring, k[sl])
+            require_finite(damping, c[sl])
+            raise InputError(f"{spring} in [{k[sl].min():g}, {k[sl].max():g}], {damping} "
+                             f"in [{c[sl].min():g}, {c[sl].max():g}]: the closed forms "
+                             "overflow float64 there")
+
         def finish(sl):
-            if check and not np.isfinite(np.add.reduce(sentinel[sl])):
-                if on_failed_check is not None:
-                    on_failed_check(k[sl], c[sl])
-                require_finite(spring, k[sl])
-                require_finite(damping, c[sl])
-                raise InputError(f"{spring} in [{k[sl].min():g}, {k[sl].max():g}], {damping} "
-                                 f"in [{c[sl].min():g}, {c[sl].max():g}]: the closed forms "
-                                 "overflow float64 there")
-            if after is not None:
-                after(flat, sl)
+            after(flat, sl)
 
         with np.errstate(all="ignore"):
             self._design_forms(road, params, maximum_damping, scales).evaluate(
-                k, c, keys, flat, check=check_block if check else None, finish=finish)
+                k, c, keys, flat, check=check_block if check else None,
+                finish=finish if after is not None else None, roots=flat_roots,
+                nonfinite=nonfinite if check else None)
         return out
 
     def harvested_power(self, road, rig, **params):

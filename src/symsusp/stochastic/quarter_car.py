@@ -230,18 +230,15 @@ def design_metrics(rig, road, spring_constant, electrical_damping, weighting: st
                                           for f in all_fields})
     shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(electrical_damping))
     arrays = output_arrays(fields, shape, None if out is None else out.arrays())
-    targets = {key_of[f]: arrays[f] for f in fields}
-    rms = tuple(key for key in (body, "suspension_travel", "tyre_deflection",
-                                "dynamic_tyre_load") if key in targets)
-
-    def roots(flat, sl):
-        for key in rms:
-            np.sqrt(flat[key][sl], out=flat[key][sl])
-
+    # the RMS metrics are written as the square roots of their variances, computed in
+    # the block loop (the variances themselves are not stored)
+    rms = {f for f in fields if f.startswith("rms_")}
+    targets = {key_of[f]: arrays[f] for f in fields if f not in rms}
+    roots = {key_of[f]: arrays[f] for f in fields if f in rms}
     kappa = rig.back_emf_constant / rig.torque_constant          # c_h = κ c (1 − c/c_max)
     MODEL._design_variances(keys, road, p, check=check, out=targets,
                             maximum_damping=rig.maximum_damping,
-                            scales=(("harvested_power", kappa),), after=roots)
+                            scales=(("harvested_power", kappa),), roots=roots)
     return out if out is not None else QuarterCarDesignMetrics(
         **{f: arrays.get(f) for f in all_fields})
 
