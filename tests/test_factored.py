@@ -54,6 +54,58 @@ def test_programs_match_term_by_term_evaluation(tables, seed, block):
         np.testing.assert_allclose(outputs[name], expected[name], rtol=1e-12, err_msg=name)
 
 
+@settings(max_examples=60, deadline=None)
+@given(tables=hs.lists(_table, min_size=1, max_size=4), seed=hs.integers(0, 2**32 - 1),
+       block=hs.sampled_from([1, 7, 64, 1000]))
+def test_roots_multiples_and_constants_match_term_by_term_evaluation(tables, seed, block):
+    rng = np.random.default_rng(seed)
+    names = [f"f{i}" for i in range(len(tables))]
+    tables = dict(zip(names, tables))
+    plans = {}
+    for r in range(3):
+        picks = rng.choice(names, size=rng.integers(1, len(names) + 1), replace=False)
+        plans[f"r{r}"] = (float(rng.uniform(-3, 3)),
+                          [(f, int(rng.choice([-2, -1, 1, 2]))) for f in picks])
+    plans["multiple"] = (float(rng.uniform(0.1, 3)) * np.sign(plans["r1"][0]),
+                         plans["r1"][1])                       # a constant multiple of r1
+    plans["constant"] = (float(rng.uniform(0.1, 3)), [])
+    order = list(rng.permutation(list(plans)))
+    kinds = {n: rng.choice(["value", "root", "both"]) for n in order}
+    x, y = rng.uniform(0.5, 2.0, (2, 300))
+    outputs = {n: np.full(300, -7.0) for n in order if kinds[n] != "root"}
+    roots = {n: np.full(300, -7.0) for n in order if kinds[n] != "value"}
+    seen = []
+    with np.errstate(invalid="ignore"):                  # √ of a negative response: NaN
+        FactoredForms(tables, plans).evaluate(x, y, order, outputs, block=block, roots=roots,
+                                              nonfinite=seen.append)
+    assert not seen
+    expected = _direct(tables, plans, x, y)
+    for n in order:
+        if n in outputs:
+            np.testing.assert_allclose(outputs[n], expected[n], rtol=1e-12, err_msg=n)
+        if n in roots:
+            with np.errstate(invalid="ignore"):
+                root = np.sqrt(expected[n])
+            np.testing.assert_allclose(roots[n], root, rtol=1e-12, err_msg=n)
+
+
+@pytest.mark.parametrize("root_only", [False, True])
+def test_nonfinite_hook_sees_the_first_response_of_each_block(root_only):
+    forms = FactoredForms({"f": [[1.0, 2.0], [3.0]]},
+                          {"r": (1.0, [("f", -1)]), "s": (2.0, [("f", 1)])})
+    x = np.linspace(1.0, 2.0, 10)
+    y = np.zeros(10)
+    x[6] = np.nan
+    out = {"s": np.empty(10)} if root_only else {"r": np.empty(10), "s": np.empty(10)}
+    roots = {"r": np.empty(10)}
+    seen = []
+    forms.evaluate(x, y, ["r", "s"], out, block=4, roots=roots, nonfinite=seen.append)
+    assert seen == [slice(4, 8)]
+    good = ~np.isnan(x)
+    np.testing.assert_allclose(roots["r"][good], np.sqrt(1 / (1 + 3 * x[good])), rtol=1e-15)
+    np.testing.assert_allclose(out["s"][good], 2 * (1 + 3 * x[good]), rtol=1e-15)
+
+
 def test_check_and_finish_hooks():
     forms = FactoredForms({"f": [[1.0, 2.0], [3.0]]}, {"r": (1.0, [("f", -1)])})
     x, y = np.array([1.0, 2.0, 3.0]), np.array([0.5, 0.25, 0.0])

@@ -167,7 +167,7 @@ class FactoredForms:
         for n in order:
             rooted_base = base.get(n, (None, None))[0] in roots
             if (n in base and not base[n][1] and n in roots and n not in values
-                    and rooted_base and gains[n] > 0):
+                    and n != sentinel and rooted_base and gains[n] > 0):
                 # √(ratio × v) as √ratio × √v: the base's RMS value times a constant
                 code.op(_MUL, ("root", base[n][0]), math.sqrt(gains[n]), out=("root", n))
                 continue
