@@ -66,6 +66,29 @@ def _force_rule(strategy, p, z, zd, yd, stored, draw_if_negative):
     raise ValueError(strategy)
 
 
+def _ch2_power(rig, load_resistance):
+    """ż ↦ the Ch. 2 harvested power (W) of ``generated.damper.electrical_response`` at
+    one stroke velocity (m/s), for a right-hand side called ~10⁵ times per run.
+
+    The kernel's arguments other than ż are converted once; each call runs the kernel's
+    body on the same 0-d float64 arrays the kernel's own ``evaluate`` would pass it (so
+    the value is the kernel's to the last bit), without the per-call argument mapping.
+    """
+    kernel = _damper.electrical_response
+    kwargs = rig.kernel_args(kernel, load_resistance=load_resistance, zdot=0.0)
+    names = kernel.arg_names
+    fixed = [np.asarray(kwargs[n], dtype=float) for n in names]
+    slot = names.index("zdot")
+    body = _damper._electrical_response_block
+    power = kernel.output_names.index("power")
+
+    def ch2_power(zdot):
+        args = fixed.copy()
+        args[slot] = np.asarray(zdot, dtype=float)
+        return float(body(*args)[power])
+    return ch2_power
+
+
 @dataclass(frozen=True)
 class ReferenceRun(Result):
     """A per-period solve_ivp run of one strategy on the period grid.
@@ -125,9 +148,11 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
     sp = strategy == "self-powered"
     cap = params.battery_capacity if sp else math.inf
 
+    ch2_power = _ch2_power(rig, r_load)
+
     def rhs_factory(rule, t_mid):
         def rhs(t, w):
-            z, zd = w[0], w[1]
+            z, zd = float(w[0]), float(w[1])   # Python floats: the same IEEE arithmetic
             # one-sided input at the period ends: ÿ may jump at a breakpoint there
             _, yd, ydd = excitation.evaluate(t, side=1 if t < t_mid else -1)
             yd, ydd = float(yd), float(ydd)
@@ -136,9 +161,7 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
             a = zdd + ydd
             I = F / KF
             p_term = KE * zd * I - I * I * rint
-            p_ch2 = float(rig.call(_damper.electrical_response, load_resistance=r_load,
-                                  zdot=zd).power)
-            return [zd, zdd, a * a, p_term, p_ch2]
+            return [zd, zdd, a * a, p_term, ch2_power(zd)]
         return rhs
 
     def run_period(rule, t0, w0, tol=rtol):

@@ -19,37 +19,57 @@ from symsusp.generated import control as _ctl
 
 
 def rk4(rig, laws, excitation, step):
-    """RK4 over (B, 2) states; returns times (N+1,), states (B, N+1, 2), accelerations."""
+    """RK4 over (B, 2) states; returns times (N+1,), states (B, N+1, 2), accelerations.
+
+    Per stage the work is one excitation evaluation (the two mid-step stages share
+    theirs), one law selection and the generated ``accelerations`` kernel's body, called on
+    the arrays its ``evaluate`` would pass it (the same values to the last bit, without
+    the per-call argument handling: the stages are ~10⁵ small calls).
+    """
     gains = np.stack([t.gains for t in laws])                  # (B, J, 3)
     cols = law_columns(laws)
     B = len(laws)
     N = int(round(excitation.duration / step))
     h = excitation.duration / N
-    m, k, cf, mi = rig.sprung_mass, rig.spring_constant, rig.inherent_damping, rig.inertance
     rows = np.arange(B)
     funded = np.ones((B, 1), dtype=bool)
+    kernel = _ctl.accelerations
+    names = kernel.arg_names
+    fixed = [np.asarray(v, dtype=float) for v in rig.kernel_args(
+        kernel, stroke=0.0, stroke_velocity=0.0, base_acceleration=0.0,
+        damper_force=0.0).values()]
+    slots = [names.index(n) for n in ("stroke", "stroke_velocity", "base_acceleration",
+                                      "damper_force")]
+    body = _ctl._accelerations_block
+    stroke_acceleration = kernel.output_names.index("stroke_acceleration")
 
-    def force(s, yd):
-        mode = select_modes(cols, s[:, 0:1], s[:, 1:2], np.full((B, 1), yd), funded)[:, 0]
-        g = gains[rows, mode]
-        return g[:, 0] * s[:, 0] + g[:, 1] * s[:, 1] + g[:, 2] * yd
-
-    def rhs(t, s):
+    def inputs(t):
         _, yd, ydd = (float(v) for v in excitation.evaluate(t))
-        F = force(s, yd)
-        zdd = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
-                                 inertance=mi, stroke=s[:, 0], stroke_velocity=s[:, 1],
-                                 base_acceleration=ydd, damper_force=F).stroke_acceleration
-        return np.stack([s[:, 1], zdd], axis=1)
+        return np.full((B, 1), yd), yd, np.asarray(ydd, dtype=float)
+
+    def rhs(inp, s):
+        yd_column, yd, ydd = inp
+        z, zd = s[:, 0], s[:, 1]
+        mode = select_modes(cols, s[:, 0:1], s[:, 1:2], yd_column, funded)[:, 0]
+        g = gains[rows, mode]
+        F = g[:, 0] * z + g[:, 1] * zd + g[:, 2] * yd
+        args = fixed.copy()
+        for slot, value in zip(slots, (z, zd, ydd, F)):
+            args[slot] = value
+        rate = np.empty((B, 2))
+        rate[:, 0] = zd
+        rate[:, 1] = body(*args)[stroke_acceleration]
+        return rate
 
     s = np.zeros((B, 2))
     out = np.zeros((B, N + 1, 2))
     for n in range(N):
         t = n * h
-        k1 = rhs(t, s)
-        k2 = rhs(t + h / 2, s + h / 2 * k1)
-        k3 = rhs(t + h / 2, s + h / 2 * k2)
-        k4 = rhs(t + h, s + h * k3)
+        mid = inputs(t + h / 2)
+        k1 = rhs(inputs(t), s)
+        k2 = rhs(mid, s + h / 2 * k1)
+        k3 = rhs(mid, s + h / 2 * k2)
+        k4 = rhs(inputs(t + h), s + h * k3)
         s = s + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         out[:, n + 1] = s
     return h * np.arange(N + 1), out
