@@ -251,7 +251,10 @@ def quarter_car_metrics_entry():
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
         "max_relative_deviation_from_general_path": deviation,
-        "per_point_work": dict(forms.work(names), square_roots=4, check_reductions=3),
+        # the RMS metrics are square roots written from the variances in the program
+        "per_point_work": dict(forms.work(names, roots=tuple(
+            key for f, key in QUARTER_CAR_FIELDS.items() if f.startswith("rms_"))),
+            check_reductions=3),
         "general_path": "Model.variance by Åström's recursion on the generated transfer "
                         "functions, 2·10⁴ of the points",
         "max_relative_deviation_hand_written": hand_deviation,
