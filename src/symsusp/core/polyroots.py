@@ -274,6 +274,312 @@ def upper_root_two_real(e0, e1, e2, e3, workspace: QuarticWorkspace, out, g=None
     out -= P
 
 
-__all__ = ["QuarticWorkspace", "companion_roots", "monic_quartic_real_roots",
-           "monic_quartic_roots", "newton_polish", "polyval_ascending",
+
+
+# -- all roots of a real quartic, and the real roots of a polynomial on an interval -------
+
+def quartic_roots(coeffs):
+    """All four roots of real quartics Σ coeffs[..., i] xⁱ, complex, with a flag of trust.
+
+    The quartic is scaled to x = ρ y with ρ = |a₀/a₄|^¼ (coefficients of comparable size),
+    factored into two real quadratics by Ferrari's method in real arithmetic (the largest
+    real root μ ≥ 0 of the resolvent cubic), and each root is refined by one Newton step
+    on the scaled quartic, in complex arithmetic.
+
+    Parameters
+    ----------
+    coeffs : numpy.ndarray, shape (N, 5)
+        Ascending real coefficients, a₄ ≠ 0 and a₀ ≠ 0.
+
+    Returns
+    -------
+    roots : numpy.ndarray, complex, shape (N, 4)
+        The roots (the two of each quadratic factor side by side).
+    trusted : numpy.ndarray of bool, shape (N,)
+        The Newton step of every root was below 10⁻⁸ of its modulus (the error left is
+        then at rounding level for simple roots) and every root is finite. Where False the
+        caller must solve otherwise (e.g. :func:`companion_roots`).
+    """
+    c = np.asarray(coeffs, dtype=float)
+    roots, trusted = quartic_roots_rows(*(np.ascontiguousarray(c[:, k]) for k in range(5)))
+    return roots.T, trusted
+
+
+def quartic_roots_rows(a0, a1, a2, a3, a4):
+    """:func:`quartic_roots` on coefficient rows (1-D arrays, a_k the coefficient of
+    x^k); returns the roots as rows (4, N) and the trust flag (N,)."""
+    with np.errstate(all="ignore"):
+        rho = np.sqrt(np.sqrt(np.abs(a0 / a4)))
+        inv = 1.0 / (a4 * rho)
+        e3 = a3 * inv                                  # monic in y = x / ρ
+        inv /= rho
+        e2 = a2 * inv
+        inv /= rho
+        e1 = a1 * inv
+        e0 = a0 * (inv / rho)
+        h = 0.25 * e3
+        h2 = h * h
+        p = e2 - 6.0 * h2
+        q = e1 + h * (8.0 * h2 - 2.0 * e2)
+        r = e0 + h * (-e1 + h * (e2 - 3.0 * h2))
+        p2 = p * p
+        mu = _largest_real_cubic_root(-p2 / 12.0 - r,
+                                      p * (r / 3.0 - p2 / 108.0) - q * q / 8.0) - p / 3.0
+        w = np.sqrt(np.maximum(2.0 * mu, 0.0))
+        half_q_w = np.where(w > 0, 0.5 * q / w, 0.0)
+        base = 0.5 * p + mu
+        y = np.empty((4, a0.size), dtype=complex)
+        # y² ∓ w y + (p/2 + μ ± q/(2w)): roots (±w ± √(w² − 4·const))/2
+        for row, sign in ((0, 1.0), (2, -1.0)):
+            disc = w * w - 4.0 * (base + sign * half_q_w)
+            half = 0.5 * np.sqrt(np.abs(disc))
+            real = disc >= 0
+            centre = 0.5 * sign * w - h
+            spread = np.where(real, half, 0.0)
+            imag = np.where(real, 0.0, half)
+            y[row].real = centre + spread
+            y[row].imag = imag
+            y[row + 1].real = centre - spread
+            y[row + 1].imag = -imag
+        f = (((y + e3) * y + e2) * y + e1) * y + e0
+        f /= ((4.0 * y + 3.0 * e3) * y + 2.0 * e2) * y + e1
+        y -= f
+        trusted = np.all(np.isfinite(y) & (np.abs(f) <= 1e-8 * np.abs(y)), axis=0)
+        y *= rho
+    return y, trusted
+
+
+def _horner(rows, x):
+    """Σ rows[i] x^i for coefficient rows (d + 1, M) and points x (M,)."""
+    out = rows[-1].copy()
+    for i in range(rows.shape[0] - 2, -1, -1):
+        out *= x
+        out += rows[i]
+    return out
+
+
+def _bracketed_roots(rows, lo, hi, f_lo, tol=1e-10, max_steps=120, burst=3):
+    """The root in [lo, hi] of each monotone polynomial (coefficient rows (d + 1, M),
+    f(lo) and f(hi) of opposite sign): Newton's method safeguarded by bisection inside the
+    shrinking bracket. A root is done when its Newton correction is below ``tol`` times
+    its bracket's scale (the corrected point is then accurate to ~ tol², i.e. to
+    rounding, by quadratic convergence) or its bracket is narrower than 10⁻¹⁵ of that
+    scale; the finished ones are dropped every ``burst`` steps."""
+    deriv = rows[1:] * np.arange(1, rows.shape[0])[:, None]
+    lower_negative = f_lo < 0                         # orientation of each bracket
+    scale = np.maximum(np.abs(lo), np.abs(hi))
+    width = 1e-15 * scale
+    scale *= tol
+    lo, hi = lo.copy(), hi.copy()
+    f_hi = _horner(rows, hi)
+    x = lo - f_lo * (hi - lo) / (f_hi - f_lo)         # start: the regula falsi point
+    x = np.where((x >= lo) & (x <= hi), x, 0.5 * (lo + hi))
+    out = np.empty_like(x)
+    active = np.arange(x.size)
+    f, fp, mid = np.empty_like(x), np.empty_like(x), np.empty_like(x)
+    below = np.empty(x.shape, dtype=bool)
+    inside = np.empty(x.shape, dtype=bool)
+    for _ in range(0, max_steps, burst):
+        for _ in range(burst):
+            f[:] = rows[-1]                           # Horner: f and f′ in place
+            fp[:] = deriv[-1]
+            for i in range(rows.shape[0] - 2, -1, -1):
+                f *= x
+                f += rows[i]
+            for i in range(deriv.shape[0] - 2, -1, -1):
+                fp *= x
+                fp += deriv[i]
+            np.less(f, 0.0, out=below)
+            np.equal(below, lower_negative, out=below)   # the root is above x
+            np.copyto(lo, x, where=below)
+            np.logical_not(below, out=below)
+            np.copyto(hi, x, where=below)
+            f /= fp                                   # the Newton correction
+            np.add(lo, hi, out=mid)
+            mid *= 0.5
+            x -= f
+            np.greater_equal(x, lo, out=inside)
+            np.logical_and(inside, x <= hi, out=inside)
+            np.logical_not(inside, out=inside)
+            np.copyto(x, mid, where=inside)           # bisect where Newton leaves
+        done = (np.abs(f) <= scale) | (hi - lo <= width)
+        out[active[done]] = x[done]
+        keep = ~done
+        if not np.any(keep):
+            return out
+        active, x, lo, hi = active[keep], x[keep], lo[keep], hi[keep]
+        rows, deriv = rows[:, keep], deriv[:, keep]
+        lower_negative, scale, width = lower_negative[keep], scale[keep], width[keep]
+        f, fp, mid = f[keep], fp[keep], mid[keep]
+        below, inside = below[keep], inside[keep]
+    out[active] = x
+    return out
+
+
+def _quadratic_real_roots(c0, c1, c2, lo, hi):
+    """Real roots in [lo, hi] of c₀ + c₁x + c₂x² (rows), sorted, NaN elsewhere, shape
+    (N, 2) (the stable form of the quadratic formula; the linear root where c₂ = 0)."""
+    disc = c1 * c1 - 4.0 * c0 * c2
+    q = -0.5 * (c1 + np.copysign(np.sqrt(disc), c1))
+    x1 = np.where(c2 != 0, q / c2, -c0 / c1)
+    x2 = np.where(c2 != 0, c0 / q, np.nan)
+    both = np.stack([x1, x2], axis=1)
+    both = np.where(((both >= lo) & (both <= hi) & (disc >= 0)[:, None]), both, np.nan)
+    return np.sort(both, axis=1)
+
+
+def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
+    """Real roots in [lo, hi] of c₀ + c₁x + c₂x² + c₃x³ (rows of N), sorted, NaN elsewhere,
+    shape (N, 3), by the trigonometric / Cardano formulas and one Newton step, and which
+    rows to trust: c₃ not small against the other coefficients, every root finite and its
+    Newton step below 10⁻⁸ of max(|x|, 1) (x ∈ [lo, hi] has size ~1, the caller's
+    scaling)."""
+    size = np.maximum(np.maximum(np.abs(c0), np.abs(c1)), np.abs(c2))
+    trusted = np.abs(c3) > 1e-6 * size
+    inv = 1.0 / c3
+    e2, e1, e0 = c2 * inv, c1 * inv, c0 * inv
+    shift = e2 / 3.0
+    P = e1 - e2 * shift                               # y³ + P y + Q, x = y − e₂/3
+    Q = e0 - shift * (e1 - 2.0 * shift * shift)
+    D = 0.25 * Q * Q + P * P * P / 27.0
+    out = np.full((c0.size, 3), np.nan)
+    # one real root (D > 0): Cardano without cancellation
+    u = np.cbrt(-0.5 * Q - np.copysign(np.sqrt(np.maximum(D, 0.0)), Q))
+    out[:, 0] = np.where(u != 0, u - P / (3.0 * u), 0.0) - shift
+    three = np.nonzero(D <= 0)[0]
+    if three.size:                                    # three real roots: trigonometric
+        m = np.sqrt(np.maximum(-P[three] / 3.0, 0.0))
+        m_safe = np.where(m == 0, 1.0, m)
+        angle = np.arccos(np.clip(-0.5 * Q[three] / (m_safe * m_safe * m_safe), -1.0, 1.0))
+        for k in range(3):
+            out[three, k] = 2.0 * m * np.cos((angle - 2.0 * np.pi * k) / 3.0) - shift[three]
+    # one Newton step on the original cubic
+    x = out
+    f = ((c3[:, None] * x + c2[:, None]) * x + c1[:, None]) * x + c0[:, None]
+    fp = (3.0 * c3[:, None] * x + 2.0 * c2[:, None]) * x + c1[:, None]
+    step = f / fp
+    x = x - step
+    found = ~np.isnan(out)
+    trusted &= np.all(~found | (np.isfinite(x)
+                                & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))), axis=1)
+    x = np.where((x >= lo) & (x <= hi), x, np.nan)
+    return np.sort(x, axis=1), trusted
+
+
+def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi):
+    """Real roots in [lo, hi] of Σ c_k x^k, k ≤ 4 (rows of N), sorted, NaN elsewhere,
+    shape (N, 4), by Ferrari's method in real arithmetic and one Newton step, and which
+    rows to trust: c₄ not small against the other coefficients, every root found finite
+    with a Newton step below 10⁻⁸ of max(|x|, 1), and as many roots in [lo, hi] as the
+    signs at lo and hi allow (an odd count where they differ, even where they agree)."""
+    size = np.maximum(np.maximum(np.abs(c0), np.abs(c1)),
+                      np.maximum(np.abs(c2), np.abs(c3)))
+    trusted = np.abs(c4) > 1e-6 * size
+    inv = 1.0 / c4
+    x = np.stack(_real_quartic_block(c0 * inv, c1 * inv, c2 * inv, c3 * inv), axis=1)
+    C = [c[:, None] for c in (c0, c1, c2, c3, c4)]
+    f = (((C[4] * x + C[3]) * x + C[2]) * x + C[1]) * x + C[0]
+    fp = ((4.0 * C[4] * x + 3.0 * C[3]) * x + 2.0 * C[2]) * x + C[1]
+    step = f / fp
+    x = x - step
+    found = ~np.isnan(x)
+    trusted &= np.all(~found | (np.isfinite(x)
+                                & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))), axis=1)
+    x = np.where((x >= lo) & (x <= hi), x, np.nan)
+    def at(t):
+        return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
+    odd = (at(lo) > 0) != (at(hi) > 0)
+    trusted &= (np.sum(~np.isnan(x), axis=1) % 2 == 1) == odd
+    return np.sort(x, axis=1), trusted
+
+
+def _falling(rows, roots):
+    """NaN where the polynomial (coefficient rows) rises through a root (its slope ≥ 0)."""
+    d = rows.shape[0] - 1
+    slope = np.zeros_like(roots)
+    for i in range(d, 0, -1):
+        slope *= roots
+        slope += i * rows[i][:, None]
+    return np.where(slope < 0, roots, np.nan)
+
+
+def interval_real_roots(coeffs, lo, hi, falling_only=False):
+    """Every real root in [lo, hi] of real polynomials, sorted, NaN-padded; shape (N, d).
+
+    Exact up to rounding, for any degree d: between consecutive real roots of the
+    derivative (found the same way, recursively; degrees ≤ 4 in closed form, the cubic
+    and quartic ones polished by one Newton step, the bracketing below where that is not
+    trusted) the polynomial is monotone, so each such piece of [lo, hi] whose ends differ in sign
+    holds exactly one root, found by safeguarded Newton iteration
+    (:func:`_bracketed_roots`) on the flat list of those pieces only. A double root (a
+    touch without sign change) is not reported; nor is a pair of roots so close that they
+    straddle a derivative root known only to rounding.
+
+    Parameters
+    ----------
+    coeffs : numpy.ndarray, shape (N, d + 1)
+        Ascending real coefficients (the leading ones may vanish).
+    lo, hi : float
+        The interval, lo < hi.
+    falling_only : bool
+        Only the roots where the polynomial falls through zero (from > 0 to ≤ 0); for the
+        maxima of a function whose derivative has the sign of the polynomial.
+    """
+    rows = np.ascontiguousarray(np.asarray(coeffs, dtype=float).T)
+    with np.errstate(all="ignore"):
+        return _interval_roots(rows, float(lo), float(hi), falling_only)
+
+
+def _interval_roots(rows, lo, hi, falling_only):
+    d, n = rows.shape[0] - 1, rows.shape[1]
+    if d < 1:
+        return np.full((n, 0), np.nan)
+    if d <= 2 and not falling_only:
+        c2 = rows[2] if d == 2 else np.zeros(n)
+        return _quadratic_real_roots(rows[0], rows[1], c2, lo, hi)[:, :d]
+    if d == 3 and not falling_only:
+        roots, trusted = _cubic_real_roots(*rows, lo, hi)
+        if not np.all(trusted):
+            rest = ~trusted
+            roots[rest] = _bracketed_interval_roots(rows[:, rest], lo, hi, False)
+        return roots
+    if d == 4:
+        roots, trusted = _quartic_real_roots(*rows, lo, hi)
+        if falling_only:
+            roots = np.sort(_falling(rows, roots), axis=1)
+        if not np.all(trusted):
+            rest = ~trusted
+            roots[rest] = _bracketed_interval_roots(rows[:, rest], lo, hi, falling_only)
+        return roots
+    return _bracketed_interval_roots(rows, lo, hi, falling_only)
+
+
+def _bracketed_interval_roots(rows, lo, hi, falling_only):
+    d, n = rows.shape[0] - 1, rows.shape[1]
+    out = np.full((n, d), np.nan)
+    crit = _interval_roots(rows[1:] * np.arange(1, d + 1)[:, None], lo, hi, False)
+    edges = np.empty((n, d + 1))
+    edges[:, 0] = lo
+    edges[:, 1:-1] = np.where(np.isnan(crit), hi, crit)
+    edges[:, -1] = hi
+    values = np.empty_like(edges)
+    values[:] = rows[-1][:, None]
+    for i in range(d - 1, -1, -1):
+        values *= edges
+        values += rows[i][:, None]
+    positive = values > 0
+    change = positive[:, :-1] & ~positive[:, 1:]
+    if not falling_only:
+        change |= ~positive[:, :-1] & positive[:, 1:]
+    point, piece = np.nonzero(change)
+    if point.size:
+        out[point, piece] = _bracketed_roots(rows[:, point], edges[point, piece],
+                                             edges[point, piece + 1], values[point, piece])
+    # pieces are in increasing order: keep the roots sorted, NaN last
+    return np.sort(out, axis=1)
+
+
+__all__ = ["QuarticWorkspace", "companion_roots", "interval_real_roots",
+           "monic_quartic_real_roots", "monic_quartic_roots", "newton_polish",
+           "polyval_ascending", "quartic_roots", "quartic_roots_rows",
            "real_quartic_roots_block", "upper_root_two_real"]

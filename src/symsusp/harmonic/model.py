@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize as _optimize
 
+from symsusp.core import polyroots as _polyroots
 from symsusp.core.errors import require_positive, require_range
 from symsusp.core.result import Result
 from symsusp.core.rig import ENVELOPE
@@ -118,11 +119,11 @@ def band_maximum(model, response, omega_low, omega_high, **params):
     """max |H(iω)| over [ω_low, ω_high] (rad/s), exact and vectorised over the parameters.
 
     |H|² = R(σ)/Q(σ) in σ = ω² is smooth on the band, so its maximum is at an edge or
-    at a root of R′Q − RQ′. In the scaled variable t = σ/ω_high² (coefficients of
-    comparable size) all roots of that polynomial come from one batched companion
-    eigenvalue solve; |H| is evaluated at both edges and at the real part of every root
-    inside the band (a complex root only adds an in-band candidate, never a value above
-    the maximum), so a root's rounding error δ changes the maximum by O(δ²) only.
+    at a real root of R′Q − RQ′ inside the band. In the scaled variable t = σ/ω_high²
+    (coefficients of comparable size) those roots are found by
+    :func:`symsusp.core.polyroots.interval_real_roots` (monotone pieces between the roots
+    of the derivatives, safeguarded Newton iteration to rounding level); a root's
+    rounding error δ changes the maximum by O(δ²) only.
 
     Parameters
     ----------
@@ -139,35 +140,93 @@ def band_maximum(model, response, omega_low, omega_high, **params):
     numpy.ndarray
         The band maximum of |H| (unit of the response per m of road), broadcast shape.
     """
-    edges, inner, _, _ = _band_candidates(model, response, omega_low, omega_high, params)
+    edges, inner, _, _ = _band_candidates(model, response, omega_low, omega_high, params,
+                                          falling_only=True)
+    return _maximum(edges, inner)
+
+
+def _maximum(edges, inner):
     return np.maximum(np.max(edges, axis=-1), np.max(inner, axis=-1, initial=0.0))
 
 
-NEAR_REAL = 1e-6
-"""|Im t| (t = ω²/ω_high²) below which a stationary point of |H|² counts as real."""
-
-
-def _band_candidates(model, response, omega_low, omega_high, params):
-    """|H| at the band edges (..., 2) and at the real part of every root of R′Q − RQ′
-    inside the band (..., n; 0 elsewhere), and which roots are real (..., n)."""
+def _band_candidates(model, response, omega_low, omega_high, params, falling_only=False):
+    """|H| at the band edges (..., 2) and at every real root of R′Q − RQ′ inside the band
+    (..., n; 0 elsewhere), which of the n slots hold a root, and the roots t = ω²/ω_high²
+    (..., n; 1 in the empty slots)."""
     num, den = model.transfer(response, **params)
+    shape = np.broadcast_shapes(num.shape[:-1], den.shape[:-1])
+    rows = lambda c: [np.broadcast_to(c[..., k], shape).ravel()  # noqa: E731
+                      for k in range(c.shape[-1])]
+    edges, inner, real, t = _candidates(rows(num), rows(den), omega_low, omega_high,
+                                        falling_only)
+    return tuple(v.reshape(shape + v.shape[1:]) for v in (edges, inner, real, t))
+
+
+def _candidates(num, den, omega_low, omega_high, falling_only=False):
+    """:func:`_band_candidates` on coefficient rows (``num[k]``, ``den[k]``: the
+    coefficients of s^k, 1-D arrays of N points); results (N, 2), (N, n), (N, n), (N, n).
+    ``falling_only``: the local maxima of |H| only (enough for the band maximum), n then
+    the most any point has."""
     scale = float(omega_high) ** 2
-    r = _square_in_sigma(num)
-    q = _square_in_sigma(den)
-    r = r * scale ** np.arange(r.shape[-1])
-    q = q * scale ** np.arange(q.shape[-1])
-    r = r / np.max(np.abs(r), axis=-1, keepdims=True)
-    q = q / np.max(np.abs(q), axis=-1, keepdims=True)
-    roots = P.roots_any_degree(_stationarity(r, q))
+    n_points = den[-1].shape[0]
+
+    def scaled(rows):
+        rows = [None if c is None else c * scale**k for k, c in enumerate(rows)]
+        size = np.zeros(n_points)
+        for c in rows:
+            if c is not None:
+                np.maximum(size, np.abs(c), out=size)
+        return [None if c is None else c / size for c in rows]
+
+    r = scaled(P.square_rows(P._nonzero_rows(num)))
+    q = scaled(P.square_rows(den))
+    # R′Q − RQ′ = Σ (i − j) r_i q_j t^(i+j−1): the top power cancels when the degrees agree
+    stationary = [None] * (len(r) + len(q) - 2)
+    for i, ri in enumerate(r):
+        for j, qj in enumerate(q):
+            if i != j and i + j >= 1 and ri is not None and qj is not None:
+                term = (i - j) * ri * qj
+                k = i + j - 1
+                stationary[k] = term if stationary[k] is None else stationary[k] + term
+    # powers that vanish at every point: the top one when deg R = deg Q, the lowest ones
+    # when R has a multiple zero at σ = 0 (roots t = 0, outside the band)
+    stationary = [None if c is None or not np.any(c) else c for c in stationary]
+    while len(stationary) > 1 and stationary[-1] is None:
+        stationary.pop()
+    while len(stationary) > 1 and stationary[0] is None:
+        stationary.pop(0)
     t_low = (float(omega_low) / float(omega_high)) ** 2
-    t = np.real(roots)
-    inside = np.isfinite(t) & (t >= t_low) & (t <= 1.0)
-    real = inside & (np.abs(np.imag(roots)) <= NEAR_REAL)
-    t = np.concatenate([np.broadcast_to([t_low, 1.0], t.shape[:-1] + (2,)),
-                        np.where(inside, t, 1.0)], axis=-1)
-    s = 1j * float(omega_high) * np.sqrt(t)
-    h = np.abs(P.polyval(num[..., None, :], s) / P.polyval(den[..., None, :], s))
-    return h[..., :2], np.where(inside, h[..., 2:], 0.0), real, t[..., 2:]
+    matrix = np.stack([np.zeros(n_points) if c is None else c for c in stationary], axis=1)
+    roots = _polyroots.interval_real_roots(matrix, t_low, 1.0, falling_only)
+    real = np.isfinite(roots)
+    if falling_only:                       # sorted, NaN last: drop the slots none uses
+        roots = roots[:, :int(np.max(np.sum(real, axis=1), initial=0))]
+        real = real[:, :roots.shape[1]]
+    t = np.empty((n_points, 2 + roots.shape[1]))
+    t[:, 0], t[:, 1] = t_low, 1.0
+    t[:, 2:] = np.where(real, roots, 1.0)
+    h = _magnitude(num, den, scale * t)
+    return h[:, :2], np.where(real, h[:, 2:], 0.0), real, t[:, 2:]
+
+
+def _magnitude(num, den, sigma):
+    """|N(iω)/A(iω)| at σ = ω² (shape (N, j)) for coefficient rows (N,), in real
+    arithmetic: C(iω) = E(σ) + iω O(σ) with E, O the even and odd parts, signs folded in."""
+    def horner(rows):
+        out = np.zeros_like(sigma)
+        for c in reversed(rows):
+            out *= sigma
+            if c is not None:
+                out += c[:, None]
+        return out
+
+    def square(rows):
+        signed = [None if c is None else (c if (k // 2) % 2 == 0 else -c)
+                  for k, c in enumerate(rows)]
+        even, odd = horner(signed[0::2]), horner(signed[1::2])
+        return even * even + sigma * odd * odd
+
+    return np.sqrt(square(num) / square(den))
 
 
 def band_peaks(model, response, omega_low, omega_high, **params):
@@ -179,7 +238,8 @@ def band_peaks(model, response, omega_low, omega_high, **params):
     -------
     numpy.ndarray, shape (..., 2 + n)
         |H(iω_low)|, |H(iω_high)|, then |H| at the real stationary points of |H|² inside
-        the band in order of frequency, NaN-padded (n: the degree of R′Q − RQ′).
+        the band in order of frequency, NaN-padded (n: the degree of R′Q − RQ′ less the
+        powers whose coefficients vanish at every point).
     """
     edges, inner, real, t = _band_candidates(model, response, omega_low, omega_high, params)
     order = np.argsort(np.where(real, t, np.inf), axis=-1)
@@ -267,22 +327,59 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
     w1, w2 = band_rad(f_low, f_high)
     params = design_parameters(model, rig, spring_constant, electrical_damping)
     k, c = params["spring_constant"], params[model.damping_name]
-
-    def mean(response):
-        return model.band_mean_square(response, w1, w2, **params)
-
-    c_h = rig.harvesting_coefficient(c)
+    shape = k.shape
     tyre = TYRE_RESPONSE in model.responses
+    fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda") + (
+        ("rms_tyre_deflection", "max_tyre_deflection") if tyre else ())
+    out = {name: np.empty(k.size) for name in fields}
+    flat = {name: np.broadcast_to(value, shape).ravel() for name, value in params.items()}
+    c_h = np.broadcast_to(rig.harvesting_coefficient(c), shape).ravel()
+    for start in range(0, k.size, BLOCK_POINTS):
+        block = slice(start, start + BLOCK_POINTS)
+        values = _block_indices(model, {name: v[block] for name, v in flat.items()}, w1, w2,
+                                tyre)
+        values["avg_p"] *= 0.5 * c_h[block]
+        for name in fields:
+            out[name][block] = values[name]
+    out = {name: v.reshape(shape) for name, v in out.items()}
     return ModelBandIndices(
-        rms_a=np.sqrt(mean("body_acceleration")),
-        avg_p=0.5 * c_h * mean(model.stroke_velocity),
-        rms_lambda=np.sqrt(mean(model.stroke)),
-        max_lambda=band_maximum(model, model.stroke, w1, w2, **params),
-        rms_tyre_deflection=np.sqrt(mean(TYRE_RESPONSE)) if tyre else None,
-        max_tyre_deflection=(band_maximum(model, TYRE_RESPONSE, w1, w2, **params)
-                             if tyre else None),
-        spring_constant=k, electrical_damping=c)
+        rms_a=out["rms_a"], avg_p=out["avg_p"], rms_lambda=out["rms_lambda"],
+        max_lambda=out["max_lambda"], rms_tyre_deflection=out.get("rms_tyre_deflection"),
+        max_tyre_deflection=out.get("max_tyre_deflection"), spring_constant=k,
+        electrical_damping=c)
 
 
-__all__ = ["ModelBandIndices", "ModelHarmonicSummary", "TYRE_RESPONSE", "band_indices",
-           "band_maximum", "band_peaks", "design_parameters", "max_transmissibility", "summary"]
+BLOCK_POINTS = 65536
+"""Points per block of :func:`band_indices` (its temporaries stay in cache)."""
+
+
+def _rows(values, size):
+    """Coefficient rows of one block as contiguous arrays of ``size`` points."""
+    return [np.ascontiguousarray(np.broadcast_to(v, (size,)), dtype=float) for v in values]
+
+
+def _block_indices(model, params, w1, w2, tyre):
+    """The band indices of one block of points (1-D parameter arrays): one denominator,
+    one set of poles and moments for every band mean (:func:`P.band_mean_squares_rows`),
+    the band maxima from the falling roots of R′Q − RQ′ only."""
+    size = params["spring_constant"].shape[0]
+    den = _rows(model._call("denominator", params), size)
+    responses = ["body_acceleration", model.stroke_velocity, model.stroke]
+    if tyre:
+        responses.append(TYRE_RESPONSE)
+    nums = {name: _rows(model._call(f"{name}_numerator", params), size)
+            for name in responses}
+    a, b = np.full(size, float(w1)), np.full(size, float(w2))
+    means = P.band_mean_squares_rows([nums[name] for name in responses], den, a, b)
+    values = {"rms_a": np.sqrt(means[0]), "avg_p": means[1], "rms_lambda": np.sqrt(means[2]),
+              "max_lambda": _maximum(*_candidates(nums[model.stroke], den, w1, w2, True)[:2])}
+    if tyre:
+        values["rms_tyre_deflection"] = np.sqrt(means[3])
+        values["max_tyre_deflection"] = _maximum(
+            *_candidates(nums[TYRE_RESPONSE], den, w1, w2, True)[:2])
+    return values
+
+
+__all__ = ["BLOCK_POINTS", "ModelBandIndices", "ModelHarmonicSummary", "TYRE_RESPONSE",
+           "band_indices", "band_maximum", "band_peaks", "design_parameters",
+           "max_transmissibility", "summary"]

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from symsusp.core import polyroots as _polyroots
 from symsusp.core.errors import InputError
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
@@ -185,6 +186,36 @@ def descending_root(coeffs, upper, iterations=40):
     return root, count
 
 
+def poles(den):
+    """The roots of batched denominators A(s) (ascending coefficients), complex (..., n).
+
+    Quartics (the quarter car) use the closed form of
+    :func:`symsusp.core.polyroots.quartic_roots` (Ferrari, one Newton step), with companion
+    eigenvalues (:func:`roots`) wherever that is not trusted; other degrees use
+    :func:`roots`.
+    """
+    den = np.asarray(den, dtype=float)
+    if den.shape[-1] != 5:
+        return roots(den)
+    flat = den.reshape(-1, 5)
+    out = poles_rows([flat[:, k] for k in range(5)])
+    return np.moveaxis(out, 0, -1).reshape(den.shape[:-1] + (4,))
+
+
+def poles_rows(den):
+    """:func:`poles` on coefficient rows (``den[k]`` the coefficient of s^k, arrays of
+    one shape); returns (n, ...) complex."""
+    shape = np.shape(den[-1])
+    rows = [np.broadcast_to(c, shape).ravel() for c in den]
+    if len(rows) != 5:
+        out = roots(np.stack(rows, axis=-1)).T
+    else:
+        out, trusted = _polyroots.quartic_roots_rows(*rows)
+        if not np.all(trusted):
+            out[:, ~trusted] = roots(np.stack(rows, axis=-1)[~trusted]).T
+    return out.reshape((len(rows) - 1,) + shape)
+
+
 def band_mean_square(num, den, omega_low, omega_high):
     """Mean of |N(iω)/A(iω)|² over [ω_low, ω_high], rad/s (exact; see Model.band_mean_square).
 
@@ -195,47 +226,168 @@ def band_mean_square(num, den, omega_low, omega_high):
     omega_low, omega_high : array_like
         Band edges, rad/s, 0 < ω_low < ω_high.
     """
+    return band_mean_squares([num], den, omega_low, omega_high)[0]
+
+
+def band_mean_squares(nums, den, omega_low, omega_high, pole_values=None):
+    """Band means of |N_i(iω)/A(iω)|² for several numerators over one denominator.
+
+    |N/A|² = P(σ)/Q(σ) in σ = ω² is a polynomial plus R(σ)/Q(σ), deg R < n, and
+    R/Q = Σ_j R(σ_j)/(Q′(σ_j)(σ − σ_j)) over the roots σ_j = −p_j² of Q (p_j the poles,
+    Q′(σ_j) = a_n² Π_{i≠j}(σ_j − σ_i)), with
+    ∫_a^b dω/(ω² − σ_j) = F_j = atan((b − a) r_j/(r_j² + ab))/r_j, r_j = −p_j. So
+    ∫ R/Q dω = Σ_k R_k M_k with the real moments M_k = Re Σ_j σ_j^k F_j/Q′(σ_j), shared
+    by every numerator: the poles, the arctangents and the moments are computed once.
+    The complex arctangent is taken in real arithmetic (atan2 and log). Where two σ_j
+    nearly coincide the partial fractions lose accuracy and composite Gauss–Legendre
+    quadrature is used instead (those points only).
+
+    Parameters
+    ----------
+    nums : sequence of numpy.ndarray, shapes (..., m_i + 1)
+        Ascending numerator coefficients.
+    den : numpy.ndarray, shape (..., n + 1)
+        Ascending denominator coefficients; A must be Hurwitz.
+    omega_low, omega_high : array_like
+        Band edges, rad/s, 0 < ω_low < ω_high.
+    pole_values : numpy.ndarray, optional
+        The roots of A (:func:`poles`), if the caller has them.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        One band mean per numerator, the broadcast shape.
+    """
     a = np.asarray(omega_low, dtype=float)
     b = np.asarray(omega_high, dtype=float)
-    num = np.asarray(num, dtype=float)
+    nums = [np.asarray(num, dtype=float) for num in nums]
     den = np.asarray(den, dtype=float)
-    shape = np.broadcast_shapes(num.shape[:-1], den.shape[:-1], a.shape, b.shape)
-    num = np.broadcast_to(num, shape + num.shape[-1:])
-    den = np.broadcast_to(den, shape + den.shape[-1:])
-    a, b = np.broadcast_to(a, shape), np.broadcast_to(b, shape)
-    P = _even_odd_square(num)                      # |N|² in σ
-    Q = _even_odd_square(den)                      # |A|² in σ, degree n
+    shape = np.broadcast_shapes(den.shape[:-1], a.shape, b.shape,
+                                *(num.shape[:-1] for num in nums))
+    rows = lambda c: [np.broadcast_to(c[..., k], shape) for k in range(c.shape[-1])]  # noqa
     n = den.shape[-1] - 1
-    # polynomial part of P/Q, integrated term by term
-    total = np.zeros(shape)
-    R = P.copy()
-    for k in range(R.shape[-1] - 1, n - 1, -1):    # long division from the top
-        q = R[..., k] / Q[..., n]
-        R[..., k - n:k + 1] -= q[..., None] * Q
-        power = 2 * (k - n) + 1                    # ∫ σ^(k-n) dω = ω^(2(k-n)+1)/(2(k-n)+1)
-        total += q * (b**power - a**power) / power
-    R = R[..., :n]
-    poles = roots(den)                             # p_j, Re < 0
-    sig = -(poles**2)                              # σ_j = −p_j², roots of Q
-    dQ = Q[..., 1:] * np.arange(1, Q.shape[-1])
+    if pole_values is not None:
+        pole_rows = np.moveaxis(np.broadcast_to(pole_values, shape + (n,)), -1, 0)
+    else:
+        pole_rows = None
+    return band_mean_squares_rows([rows(num) for num in nums], rows(den),
+                                  np.broadcast_to(a, shape), np.broadcast_to(b, shape),
+                                  pole_rows)
+
+
+def square_rows(rows):
+    """|C(iω)|² = E(σ)² + σ O(σ)² as coefficient rows in σ = ω² (C(iω) = E + iω O).
+
+    ``rows[k]`` is the coefficient of s^k (an array, or None where it vanishes); the
+    result has the same form (None: a power whose coefficient vanishes everywhere).
+    """
+    signed = [None if c is None else (c if (k // 2) % 2 == 0 else -c)
+              for k, c in enumerate(rows)]
+    even, odd = signed[0::2], signed[1::2]
+    size = max(2 * len(even) - 1, 2 * len(odd))
+    out = [None] * size
+
+    def add(index, value):
+        out[index] = value if out[index] is None else out[index] + value
+
+    for part, shift in ((even, 0), (odd, 1)):
+        for i, ci in enumerate(part):
+            if ci is None:
+                continue
+            add(2 * i + shift, ci * ci)
+            for j in range(i + 1, len(part)):
+                if part[j] is not None:
+                    add(i + j + shift, 2.0 * ci * part[j])
+    return out
+
+
+def _nonzero_rows(rows):
+    """The rows with None where a coefficient vanishes at every point."""
+    return [None if (c is None or not np.any(c)) else c for c in rows]
+
+
+def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
+    """:func:`band_mean_squares` on coefficient rows: ``nums[i][k]`` and ``den[k]`` the
+    coefficients of s^k (arrays of one shape, contiguous for speed), ``a``, ``b`` band
+    edges of that shape, ``pole_rows`` (n, ...) the poles if known. The fast path of
+    :func:`symsusp.harmonic.model.band_indices`."""
+    shape = np.shape(den[-1])
+    n = len(den) - 1
+    if pole_rows is None:
+        pole_rows = poles_rows(den)
+    r = -np.asarray(pole_rows)                     # √(−σ_j) with Re r > 0, (n, ...)
+    r2 = r * r                                     # −σ_j
+    width, product = b - a, a * b
+    lead = den[n] * den[n]
+    moments = np.zeros((n,) + shape)
     with np.errstate(invalid="ignore", divide="ignore"):
-        resid = polyval(R[..., None, :], sig) / polyval(dQ[..., None, :], sig)
-        r = -poles                                 # √(−σ_j) with Re r > 0
-        F = np.arctan((b - a)[..., None] * r / (r**2 + (a * b)[..., None])) / r
-    total = total + np.real(np.sum(resid * F, axis=-1))
-    close = _poles_close(sig)
-    if np.any(close):
-        total = np.where(close, _quadrature(num, den, a, b), total)
-    return total / (b - a)
+        for j in range(n):
+            # Q'(σ_j) = a_n² Π_{i≠j} (σ_j − σ_i) = a_n² Π_{i≠j} (r_i² − r_j²)
+            dQ = lead
+            for i in range(n):
+                if i != j:
+                    dQ = dQ * (r2[i] - r2[j])
+            w = _complex_arctan(width * r[j] / (r2[j] + product)) / (r[j] * dQ)
+            moments[0] += w.real
+            for k in range(1, n):
+                w *= -r2[j]
+                moments[k] += w.real
+    close = _poles_close(r2)
+    any_close = bool(np.any(close))
+    Q = None
+    out = []
+    for num in nums:
+        P = square_rows(_nonzero_rows(num))         # |N|² in σ
+        total = np.zeros(shape)
+        if len(P) > n and any(c is not None for c in P[n:]):
+            # polynomial part by long division, integrated term by term
+            if Q is None:
+                Q = [np.zeros(shape) if c is None else c for c in square_rows(den)]
+            P = [np.zeros(shape) if c is None else c.copy() for c in P]
+            for k in range(len(P) - 1, n - 1, -1):
+                if not np.any(P[k]):
+                    continue
+                q = P[k] / Q[n]
+                for i in range(n + 1):
+                    P[k - n + i] -= q * Q[i]
+                power_k = 2 * (k - n) + 1          # ∫ σ^(k-n) dω = ω^(2(k-n)+1)/(2(k-n)+1)
+                total += q * (b**power_k - a**power_k) / power_k
+        for k in range(min(len(P), n)):
+            if P[k] is not None:
+                total += P[k] * moments[k]
+        if any_close:
+            stack = lambda rows: np.stack([np.zeros(shape) if c is None else  # noqa: E731
+                                           np.broadcast_to(c, shape) for c in rows], axis=-1)
+            total[close] = _quadrature(stack(num)[close], stack(den)[close], a[close],
+                                       b[close])
+        out.append(total / width)
+    return out
 
 
-def _poles_close(sig):
-    n = sig.shape[-1]
+def _complex_arctan(z):
+    """Principal arctan of complex z in real arithmetic: Re = ½ atan2(2x, 1 − x² − y²),
+    Im = ¼ log((x² + (1 + y)²)/(x² + (1 − y)²)) = ¼ log1p(4y/(x² + (1 − y)²))."""
+    x, y = z.real, z.imag
+    x2 = x * x
+    re = 0.5 * np.arctan2(2.0 * x, (1.0 - x2) - y * y)
+    im = 0.25 * np.log1p(4.0 * y / (x2 + (1.0 - y) ** 2))
+    return re + 1j * im
+
+
+def _poles_close(minus_sig):
+    """Where two roots σ_j of Q lie within 10⁻³ of the largest |σ_j| (rows: (n, ...))."""
+    n = minus_sig.shape[0]
+    close = np.zeros(minus_sig.shape[1:], dtype=bool)
     if n < 2:
-        return np.zeros(sig.shape[:-1], dtype=bool)
-    diff = np.where(np.eye(n, dtype=bool), np.inf, np.abs(sig[..., :, None] - sig[..., None, :]))
-    scale = np.max(np.abs(sig), axis=-1)
-    return np.min(diff, axis=(-1, -2)) < _CLOSE_POLES * scale
+        return close
+    size = np.abs(minus_sig[0])
+    for j in range(1, n):
+        size = np.maximum(size, np.abs(minus_sig[j]))
+    limit = _CLOSE_POLES * size
+    for j in range(n):
+        for i in range(j):
+            close |= np.abs(minus_sig[j] - minus_sig[i]) < limit
+    return close
 
 
 def _quadrature(num, den, a, b):
@@ -251,5 +403,7 @@ def _quadrature(num, den, a, b):
     return (b - a) * np.sum(w * np.abs(h) ** 2, axis=-1)
 
 
-__all__ = ["band_mean_square", "descending_root", "orient_increasing", "polymul", "polyval",
-           "real_roots", "roots", "roots_any_degree", "trim_to_proper"]
+__all__ = ["band_mean_square", "band_mean_squares", "band_mean_squares_rows",
+           "descending_root", "orient_increasing", "poles", "poles_rows", "polymul",
+           "polyval", "real_roots", "roots", "roots_any_degree", "square_rows",
+           "trim_to_proper"]
