@@ -131,3 +131,16 @@ def test_fields_compute_only_what_is_asked():
     assert again is both
     with pytest.raises(InputError, match="fields"):
         qc.design_metrics(car, ROAD, k, c, fields=("comfort",))
+
+
+def test_design_metrics_program_work():
+    # what bounds the scattered path: one division (1/f1 = f3 / (f1 f3)), three square
+    # roots (√E[x_t²] = √(E[x_t²]/E[F_t²]) · √E[F_t²]), P_damper a constant fill
+    car = qc.example_car()
+    p = qc.vehicle_parameters(car)
+    forms = MODEL._design_forms(ROAD, p, car.maximum_damping, (("harvested_power", 1.0),))
+    keys = ("body_acceleration_thesis", "suspension_travel", "tyre_deflection",
+            "dynamic_tyre_load", "stroke_velocity", "harvested_power", "damper_power")
+    work = forms.work(keys, roots=keys[:4])
+    assert work["divisions"] == 1 and work["square_roots"] == 3 and work["fills"] == 1
+    assert "copies" not in work
