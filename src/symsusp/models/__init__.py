@@ -266,8 +266,9 @@ class Model:
         results are written (``flat``: key → flat output array);
         ``on_failed_check(k_block, c_block)`` replaces the exact stability and finiteness
         tests of a block that failed the fused check (it must raise); ``roots`` maps keys
-        to preallocated arrays that receive √E[r²] instead (RMS values: those keys are
-        not in ``out`` nor in the returned dict).
+        to preallocated arrays that receive √E[r²] (RMS values, computed in the block
+        loop): a key in ``roots`` has E[r²] itself written (and returned) only if it is
+        in ``out`` too.
         """
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
@@ -278,7 +279,8 @@ class Model:
         k = np.ascontiguousarray(np.broadcast_to(k_in, shape)).reshape(-1)
         c = np.ascontiguousarray(np.broadcast_to(c_in, shape)).reshape(-1)
         roots = {} if roots is None else output_arrays(tuple(roots), shape, roots)
-        out = output_arrays(tuple(key for key in keys if key not in roots), shape, out)
+        out = output_arrays(tuple(key for key in keys if key not in roots
+                                  or (out is not None and key in out)), shape, out)
         flat = {key: out[key].reshape(-1) for key in out}
         flat_roots = {key: roots[key].reshape(-1) for key in roots}
         minimum_c = -float(params["inherent_damping"])
