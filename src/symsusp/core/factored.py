@@ -21,13 +21,13 @@ responses asked for, a short straight-line program of ufunc calls:
 
 The program is written in single assignment and then given registers by liveness, so that
 nearly every call is in place (``a = a ∘ b``: measured about half the time of a call that
-writes a third array); only a call that writes an output does not reuse an operand.
+writes a third array); the others start a value from an input or write an output.
 
 The program runs on blocks of points that fit in cache in
 :class:`symsusp.core.program.BlockRunner` (the runner of the derived band-index program
 too), into preallocated registers: no temporary array is allocated per block. The
-finiteness check reduces the first response's values of each block while they are in
-cache (before their square root is written).
+finiteness check sums the first response's values of each block while they are in cache
+(computed last, in a register of their own where only their square root is written).
 """
 
 from __future__ import annotations
@@ -41,8 +41,8 @@ import numpy as np
 from symsusp.core.program import BlockRunner
 
 #: Points per block: the registers plus the inputs and outputs of 16384 float64 values
-#: (about 2 MiB) stay in the 2 MiB L2 cache of a core (bench/scattered.py; 8192 and 32768
-#: measured slower).
+#: stay in the 2 MiB L2 cache of a core (bench/scattered.py; 8192 measured slower, 24576
+#: and 32768 no faster).
 BLOCK_POINTS = 16384
 
 _MUL, _ADD, _DIV, _SQRT, _COPY = "mul", "add", "div", "sqrt", "copy"
