@@ -416,12 +416,13 @@ def hb_sweeps(pr: PiecewiseRig, frequency_hz, harmonics=15, samples=512):
 
 def _rhs(pr: PiecewiseRig, w):
     """Right-hand side (u, u') → (u', u'') of eq. 136 at ω01 = w, for ``odeint``."""
-    z1, rho, w21, dl = pr.ratios()
+    z1, rho, w21, dl = (float(r) for r in pr.ratios())
+    w = float(w)
     c, k2 = 2 * z1, w21**2
     F = rho * w * w
 
     def rhs(y, t):
-        u, v = y
+        u, v = y.tolist()   # Python floats: the same IEEE arithmetic as NumPy scalars, faster
         extra = k2 * (u - dl) if u > dl else (k2 * (u + dl) if u < -dl else 0.0)
         return [v, F * math.sin(w * t) - c * v - u - extra]
     return rhs
