@@ -284,7 +284,8 @@ def quartic_roots(coeffs):
     The quartic is scaled to x = ρ y with ρ = |a₀/a₄|^¼ (coefficients of comparable size),
     factored into two real quadratics by Ferrari's method in real arithmetic (the largest
     real root μ ≥ 0 of the resolvent cubic), and each root is refined by one Newton step
-    on the scaled quartic, in complex arithmetic.
+    on the original quartic, in complex arithmetic (two where the first exceeds 10⁻¹¹ of
+    the root: close roots).
 
     Parameters
     ----------
@@ -341,11 +342,22 @@ def quartic_roots_rows(a0, a1, a2, a3, a4):
             y[row].imag = imag
             y[row + 1].real = centre - spread
             y[row + 1].imag = -imag
-        f = (((y + e3) * y + e2) * y + e1) * y + e0
-        f /= ((4.0 * y + 3.0 * e3) * y + 2.0 * e2) * y + e1
+        # Newton on the original coefficients (the scaled ones carry the rounding of
+        # the scaling, which moves clustered roots)
+        y *= rho
+        f = (((a4 * y + a3) * y + a2) * y + a1) * y + a0
+        f /= ((4.0 * a4 * y + 3.0 * a3) * y + 2.0 * a2) * y + a1
         y -= f
         trusted = np.all(np.isfinite(y) & (np.abs(f) <= 1e-8 * np.abs(y)), axis=0)
-        y *= rho
+        # a second step where the first was large enough to leave more than rounding
+        # (close roots: the error after a step is ~ step² / separation)
+        again = np.nonzero(trusted & np.any(np.abs(f) > 1e-11 * np.abs(y), axis=0))[0]
+        if again.size:
+            z = y[:, again]
+            c4, c3, c2, c1, c0 = a4[again], a3[again], a2[again], a1[again], a0[again]
+            g = (((c4 * z + c3) * z + c2) * z + c1) * z + c0
+            g /= ((4.0 * c4 * z + 3.0 * c3) * z + 2.0 * c2) * z + c1
+            y[:, again] = z - g
     return y, trusted
 
 

@@ -349,7 +349,7 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
         electrical_damping=c)
 
 
-BLOCK_POINTS = 65536
+BLOCK_POINTS = 4096
 """Points per block of :func:`band_indices` (its temporaries stay in cache)."""
 
 

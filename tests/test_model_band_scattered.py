@@ -1,0 +1,233 @@
+"""The quarter car's band indices at scattered points (symsusp.harmonic.model.band_indices,
+symsusp.models.polynomials.band_mean_squares, symsusp.core.polyroots quartic and interval
+roots).
+
+Independent methods: adaptive quadrature (scipy quad) of |H|² with H from Newton's law
+written out by hand (symsusp.reference.quarter_car), a dense frequency sweep of the same
+direct solve refined by bounded Brent, companion-matrix eigenvalues (numpy.roots) and
+polynomials built from known roots.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy import integrate
+
+from symsusp.core import polyroots as PR
+from symsusp.core.rig import Rig
+from symsusp.harmonic import model as HM
+from symsusp.models import get_model
+from symsusp.models import polynomials as P
+from symsusp.reference.quarter_car import (frequency_responses, newton_matrices,
+                                           random_vehicles)
+
+CAR = Rig.from_toml(Path(__file__).resolve().parent.parent / "examples" / "rigs"
+                    / "passenger_car.toml")
+QC = get_model("quarter-car")
+
+
+def _stacked(vehicles):
+    return {name: np.array([v[name] for v in vehicles]) for name in vehicles[0]}
+
+
+def _point(params, i):
+    shape = np.broadcast_shapes(*(np.shape(v) for v in params.values()))
+    return {name: float(np.broadcast_to(v, shape)[i]) for name, v in params.items()}
+
+
+def _quad_mean(p, response, w1, w2, velocity=False):
+    """Band mean of |H|² (|ωH|² for ``velocity``) by adaptive quadrature of the direct
+    solve of Newton's law."""
+    def f(w):
+        h = getattr(frequency_responses(p, w), response)
+        return abs(w * h if velocity else h) ** 2
+    value, _ = integrate.quad(f, w1, w2, epsabs=0.0, epsrel=1e-13, limit=400)
+    return value / (w2 - w1)
+
+
+def _dense_maximum(p, response, w1, w2, n=40001):
+    """max |H| on a dense grid, H from Newton's law solved at every frequency at once."""
+    M, C, K, Ky, Cy = newton_matrices(p)
+    w = np.linspace(w1, w2, n)
+    dyn = -(w[:, None, None] ** 2) * M + 1j * w[:, None, None] * C + K
+    X = np.linalg.solve(dyn, (Ky + 1j * w[:, None] * Cy)[..., None])[..., 0]
+    h = {"body_acceleration": -(w**2) * X[:, 0], "suspension_travel": X[:, 0] - X[:, 1],
+         "tyre_deflection": X[:, 1] - 1,
+         "dynamic_tyre_load": (p["tyre_stiffness"] + 1j * w * p["tyre_damping"])
+         * (X[:, 1] - 1)}[response]
+    return float(np.max(np.abs(h)))
+
+
+def test_scattered_band_indices_match_quadrature(monkeypatch):
+    """Three cars, 1500 scattered (k, c) each, over several blocks; 5 points of each
+    against quadrature and the dense sweep."""
+    monkeypatch.setattr(HM, "BLOCK_POINTS", 256)
+    rng = np.random.default_rng(131)
+    worst_mean, worst_max = 0.0, 0.0
+    for _ in range(3):
+        rig = CAR.replace(sprung_mass=rng.uniform(200, 600), unsprung_mass=rng.uniform(20, 70),
+                          tyre_stiffness=rng.uniform(1.2e5, 3.5e5),
+                          tyre_damping=rng.choice([0.0, rng.uniform(10, 300)]))
+        k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, 1500)
+        c = rng.uniform(0.0, 1.0, 1500) * rig.maximum_damping
+        f1, f2 = rng.uniform(0.3, 3.0), rng.uniform(6.0, 25.0)
+        w1, w2 = 2 * math.pi * f1, 2 * math.pi * f2
+        ind = HM.band_indices(QC, rig, k, c, f1, f2)
+        params = HM.design_parameters(QC, rig, k, c)
+        for i in rng.choice(k.size, 5, replace=False):
+            p = _point(params, i)
+            c_h = float(rig.harvesting_coefficient(c[i]))
+            pairs = [(ind.rms_a[i], math.sqrt(_quad_mean(p, "body_acceleration", w1, w2))),
+                     (ind.avg_p[i],
+                      0.5 * c_h * _quad_mean(p, "suspension_travel", w1, w2, velocity=True)),
+                     (ind.rms_lambda[i], math.sqrt(_quad_mean(p, "suspension_travel", w1, w2))),
+                     (ind.rms_tyre_deflection[i],
+                      math.sqrt(_quad_mean(p, "tyre_deflection", w1, w2)))]
+            worst_mean = max(worst_mean, *(abs(mine / ref - 1) for mine, ref in pairs
+                                           if ref > 0))
+            for mine, response in ((ind.max_lambda[i], "suspension_travel"),
+                                   (ind.max_tyre_deflection[i], "tyre_deflection")):
+                dense = _dense_maximum(p, response, w1, w2)
+                assert dense <= mine * (1 + 1e-12)
+                brent = HM.max_transmissibility(QC, response, w1, w2, **p)
+                worst_max = max(worst_max, abs(mine / brent - 1))
+    assert worst_mean < 1e-10, worst_mean
+    assert worst_max < 1e-9, worst_max
+
+
+@pytest.mark.parametrize("response", ["suspension_travel", "tyre_deflection",
+                                      "body_acceleration", "dynamic_tyre_load"])
+def test_vectorised_band_maxima_over_random_vehicles(response):
+    """band_maximum over 400 random vehicles in one call (masses, springs, tyre damping,
+    inertance all varying) against the dense sweep and Brent, and the band means of the
+    same call against quadrature."""
+    rng = np.random.default_rng(hash(response) % 2**32)
+    params = _stacked(random_vehicles(rng, 400))
+    w1, w2 = 2 * math.pi * 0.7, 2 * math.pi * 18.0
+    exact = HM.band_maximum(QC, response, w1, w2, **params)
+    peaks = HM.band_peaks(QC, response, w1, w2, **params)
+    assert np.nanmax(peaks, axis=-1) == pytest.approx(exact, rel=1e-12)
+    num, den = QC.transfer(response, **params)
+    (mean,) = P.band_mean_squares([num], den, w1, w2)
+    for i in rng.choice(400, 8, replace=False):
+        p = _point(params, i)
+        dense = _dense_maximum(p, response, w1, w2)
+        assert dense <= exact[i] * (1 + 1e-12)
+        assert exact[i] == pytest.approx(HM.max_transmissibility(QC, response, w1, w2, **p),
+                                         rel=1e-9)
+        assert mean[i] == pytest.approx(_quad_mean(p, response, w1, w2), rel=1e-10)
+
+
+def test_blocks_do_not_change_the_result(monkeypatch):
+    rng = np.random.default_rng(5)
+    k = rng.uniform(CAR.spring_constant_low, CAR.spring_constant_high, 3000)
+    c = rng.uniform(0.0, 1.0, 3000) * CAR.maximum_damping
+    whole = HM.band_indices(QC, CAR, k, c)
+    monkeypatch.setattr(HM, "BLOCK_POINTS", 97)
+    blocks = HM.band_indices(QC, CAR, k, c)
+    for name in ("rms_a", "avg_p", "rms_lambda", "max_lambda", "rms_tyre_deflection",
+                 "max_tyre_deflection"):
+        assert np.array_equal(getattr(whole, name), getattr(blocks, name)), name
+    grid = HM.band_indices(QC, CAR, k[:40, None], c[None, :30])
+    assert grid.rms_a.shape == (40, 30)
+    assert np.array_equal(grid.max_tyre_deflection[7, 3],
+                          HM.band_indices(QC, CAR, k[7], c[3]).max_tyre_deflection)
+
+
+def test_overdamped_car_with_real_poles():
+    """Damping so heavy that some poles are real: the real-pair branch of the quartic
+    solver and the real-argument arctangent."""
+    p = dict(sprung_mass=300.0, unsprung_mass=40.0, spring_constant=2e4,
+             inherent_damping=100.0, electrical_damping=np.array([6e3, 2e4, 8e4]),
+             inertance=10.0, tyre_stiffness=2e5, tyre_damping=0.0)
+    den = QC.denominator(**p)
+    poles = P.poles(den)
+    for i in range(3):
+        ref = np.roots(den[i][::-1])
+        assert np.sort_complex(poles[i]) == pytest.approx(np.sort_complex(ref), rel=1e-12)
+    assert np.any(np.abs(poles.imag) < 1e-9 * np.abs(poles))
+    w1, w2 = 2 * math.pi * 1.0, 2 * math.pi * 15.0
+    for response in ("body_acceleration", "suspension_travel", "tyre_deflection"):
+        mine = QC.band_mean_square(response, w1, w2, **p)
+        for i in range(3):
+            ref = _quad_mean(_point(p, i), response, w1, w2)
+            assert mine[i] == pytest.approx(ref, rel=1e-10), (response, i)
+
+
+def test_quartic_roots_match_companion_eigenvalues():
+    rng = np.random.default_rng(11)
+    n = 3000
+    kinds = rng.integers(0, 3, n)                  # 0: two pairs, 1: pair + two real, 2: real
+    roots = np.empty((n, 4), dtype=complex)
+    for i, kind in enumerate(kinds):
+        re = -rng.uniform(0.1, 100, 4)
+        im = rng.uniform(0.1, 100, 2)
+        if kind == 0:
+            roots[i] = [re[0] + 1j * im[0], re[0] - 1j * im[0], re[1] + 1j * im[1],
+                        re[1] - 1j * im[1]]
+        elif kind == 1:
+            roots[i] = [re[0] + 1j * im[0], re[0] - 1j * im[0], re[1], re[2]]
+        else:
+            roots[i] = re
+    coeffs = np.array([np.real(np.poly(r))[::-1] for r in roots]) * rng.uniform(1e-3, 1e6,
+                                                                                (n, 1))
+    got, trusted = PR.quartic_roots(coeffs)
+    companion = [np.roots(c[::-1]) for c in coeffs]
+    assert np.mean(trusted) > 0.99
+
+    def error(found, true):
+        """Largest relative distance of each true root to its nearest found root."""
+        return max(min(abs(x - y) for y in found) / abs(x) for x in true)
+
+    def condition(c, true):
+        """Largest relative condition number of the roots under relative perturbations
+        of the coefficients, Σ|c_k||x|^k / |x p′(x)| (rounding moves a root by ~ κ ε)."""
+        return max(sum(abs(a) * abs(x) ** k for k, a in enumerate(c))
+                   / abs(x * sum(k * a * x ** (k - 1) for k, a in enumerate(c) if k))
+                   for x in true)
+
+    eps = np.finfo(float).eps
+    for i in np.nonzero(trusted)[0]:
+        # at rounding level: as accurate as the companion eigenvalues or within a few
+        # rounding errors of the conditioning (clustered roots are ill-conditioned)
+        limit = max(10 * error(companion[i], roots[i]), 8 * eps * condition(coeffs[i], roots[i]))
+        assert error(got[i], roots[i]) <= limit, i
+    # poles() solves every row, trusted or not (companion eigenvalues for the rest),
+    # e.g. the biquadratic (s² + 1)(s² + 4) where the resolvent root is 0
+    hard = np.vstack([coeffs[:5], [4.0, 0.0, 5.0, 0.0, 1.0]])
+    assert np.sort_complex(P.poles(hard)[-1]) == pytest.approx([-2j, -1j, 1j, 2j], abs=1e-12)
+
+
+def _with_roots(rng, real, pairs):
+    roots = list(real) + [complex(a, b) for a, b in pairs] + [complex(a, -b) for a, b in pairs]
+    return np.real(np.poly(roots))[::-1] * rng.uniform(-3, 3)
+
+
+@pytest.mark.parametrize("degree", [1, 2, 3, 4, 5, 6])
+def test_interval_real_roots_of_polynomials_with_known_roots(degree):
+    rng = np.random.default_rng(degree)
+    rows, want = [], []
+    while len(rows) < 1500:
+        n_pairs = rng.integers(0, degree // 2 + 1)
+        real = rng.uniform(-0.5, 1.5, degree - 2 * n_pairs)
+        pairs = [(rng.uniform(-0.5, 1.5), rng.uniform(1e-2, 1.0)) for _ in range(n_pairs)]
+        if real.size > 1 and np.min(np.diff(np.sort(real))) < 1e-2:
+            continue                           # keep the roots apart (conditioning)
+        rows.append(_with_roots(rng, real, pairs))
+        inside = np.sort(real[(real >= 0.1) & (real <= 1.0)])
+        want.append(np.concatenate([inside, np.full(degree - inside.size, np.nan)]))
+    coeffs, want = np.array(rows), np.array(want)
+    got = PR.interval_real_roots(coeffs, 0.1, 1.0)
+    assert got.shape == want.shape
+    assert np.array_equal(np.isnan(got), np.isnan(want))
+    assert np.nanmax(np.abs(got - want), initial=0.0) < 1e-10
+    falling = PR.interval_real_roots(coeffs, 0.1, 1.0, falling_only=True)
+    slope = sum(k * coeffs[:, k:k + 1] * np.nan_to_num(want) ** (k - 1)
+                for k in range(1, degree + 1))
+    expected = np.sort(np.where(slope < 0, want, np.nan), axis=1)
+    assert np.array_equal(np.isnan(falling), np.isnan(expected))
+    assert np.nanmax(np.abs(falling - expected), initial=0.0) < 1e-10
