@@ -105,7 +105,7 @@ def test_vectorised_band_maxima_over_random_vehicles(response):
     """band_maximum over 400 random vehicles in one call (masses, springs, tyre damping,
     inertance all varying) against the dense sweep and Brent, and the band means of the
     same call against quadrature."""
-    rng = np.random.default_rng(hash(response) % 2**32)
+    rng = np.random.default_rng(sum(map(ord, response)))
     params = _stacked(random_vehicles(rng, 400))
     w1, w2 = 2 * math.pi * 0.7, 2 * math.pi * 18.0
     exact = HM.band_maximum(QC, response, w1, w2, **params)

@@ -14,7 +14,8 @@ from symsusp.core.errors import InputError
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
 _GL_PANELS = 32
 _CLOSE_POLES = 1e-3
-"""Relative pole separation below which the partial fractions give way to quadrature."""
+"""Separation of two roots of Q, relative to the larger, below which the partial fractions
+give way to quadrature."""
 
 
 def polyval(coeffs, x):
@@ -375,18 +376,15 @@ def _complex_arctan(z):
 
 
 def _poles_close(minus_sig):
-    """Where two roots σ_j of Q lie within 10⁻³ of the largest |σ_j| (rows: (n, ...))."""
+    """Where two roots σ_i, σ_j of Q lie within 10⁻³ of the larger of |σ_i|, |σ_j| (rows:
+    (n, ...)): their partial fractions cancel to that relative accuracy."""
     n = minus_sig.shape[0]
     close = np.zeros(minus_sig.shape[1:], dtype=bool)
-    if n < 2:
-        return close
-    size = np.abs(minus_sig[0])
-    for j in range(1, n):
-        size = np.maximum(size, np.abs(minus_sig[j]))
-    limit = _CLOSE_POLES * size
+    size = [np.abs(minus_sig[j]) for j in range(n)]
     for j in range(n):
         for i in range(j):
-            close |= np.abs(minus_sig[j] - minus_sig[i]) < limit
+            close |= (np.abs(minus_sig[j] - minus_sig[i])
+                      < _CLOSE_POLES * np.maximum(size[i], size[j]))
     return close
 
 
