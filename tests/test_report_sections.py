@@ -8,15 +8,12 @@ from __future__ import annotations
 import ast
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 import symsusp.report
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.nonlinear import piecewise as P
 from symsusp.nonlinear import sensitivity
-from symsusp.reference import duffing as RD
-from symsusp.reference import piecewise as RP
 
 FORBIDDEN = ("scipy.integrate", "scipy.optimize")
 
@@ -112,23 +109,27 @@ def test_chapter_4_numbers(built):
     _roundoff(_check(s, "E[a²], E[ż²], E[z²]").worst_error, 2.2304380564719395e-13)
 
 
-def test_chapter_5_validators():
-    _close(RP.least_squares_fit_error()[0], 7.748756961408323e-09, 1e-5)
-    _close(RP.jacobian_fd_error(P.PiecewiseRig(DEFAULT_RIG.replace(inherent_damping=50.0))),
-           4.837398678480948e-10, 1e-5)
-    _close(RP.small_parameter_error(0.01), 0.00010851704153057075, 1e-8)
-    pr = P.PiecewiseRig(DEFAULT_RIG)
-    _close(RP.hb_vs_time_error(pr, np.array([3.0, 4.2, 6.0, 8.0, 9.3])),
-           2.8240500904327277e-05, 1e-6)
-    err, points = RP.road_integration_error(pr)
-    assert points == 2000
-    _close(err, 1.3446477822244838e-05, 1e-6)
-    _roundoff(RP.averaged_flow_quadrature_error(), 1.7763568394002505e-15)
-    _, _, worst_fsolve, worst_small, n = RD.duffing_checks()
-    _roundoff(worst_fsolve, 8.449950316671159e-15)
-    assert n == 11
-    _close(worst_small, 0.07968468183661759, 1e-9)
-    _roundoff(RD.average_power_formula_error(DEFAULT_RIG), 1.1693478968922654e-15)
+def test_chapter_5_validators(thesis_report):
+    """The Ch. 5 checks as ch5_nonlinear computes them inside the report run
+    (tests/conftest.py): ``RP.least_squares_fit_error()``, ``RP.jacobian_fd_error`` at
+    c_f = 50 N·s/m, ``RP.small_parameter_error(0.01)``, ``RP.hb_vs_time_error`` at 3, 4.2,
+    6, 8, 9.3 Hz, ``RP.road_integration_error``, ``RP.averaged_flow_quadrature_error()``,
+    ``RD.duffing_checks()`` and ``RD.average_power_formula_error`` on Table 2.1."""
+    s = thesis_report.sections["ch5_nonlinear"]
+    _close(_check(s, "least-squares fit").worst_error, 7.748756961408323e-09, 1e-5)
+    _close(_check(s, "det J of eqs. 164-167").worst_error, 4.837398678480948e-10, 1e-5)
+    _close(_check(s, "averaging amplitude, small-parameter").worst_error,
+           0.00010851704153057075, 1e-8)
+    _close(_check(s, "harmonic balance sweep").worst_error, 2.8240500904327277e-05, 1e-6)
+    road = _check(s, "City-road stroke")
+    assert road.points == 2000
+    _close(road.worst_error, 1.3446477822244838e-05, 1e-6)
+    _roundoff(_check(s, "averaged flow eqs. 151-152").worst_error, 1.7763568394002505e-15)
+    _roundoff(_check(s, "foci of eqs. 110-111").worst_error, 8.449950316671159e-15)
+    small = _check(s, "multiple-scales amplitudes")
+    assert small.points == 11
+    _close(small.worst_error, 0.07968468183661759, 1e-9)
+    _roundoff(_check(s, "average powers eqs. 127-128").worst_error, 1.1693478968922654e-15)
 
 
 def test_table_5_2_numbers():

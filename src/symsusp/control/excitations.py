@@ -44,6 +44,12 @@ class Excitation:
         return {"excitation": self.name}
 
 
+def _scalars(*values, kind=np.asarray):
+    """``values`` as the types the array path returns for a scalar time: 0-d float64
+    arrays (``kind=np.asarray``) or float64 scalars (``kind=np.float64``)."""
+    return tuple(kind(v) for v in values)
+
+
 def _require_duration(duration):
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise InputError(f"duration = {duration!r} s is an excitation of zero length; "
@@ -95,13 +101,18 @@ class SpeedHump(Excitation):
         return (0.0, tc) if tc < self.duration else (0.0,)
 
     def evaluate(self, t, side: int = 1):
-        t = np.asarray(t, dtype=float)
+        scalar = isinstance(t, float)   # one time (an integrator's call): no array set-up
+        if not scalar:
+            t = np.asarray(t, dtype=float)
         tc = self.crossing_time
         eps = 1e-9 * tc     # grid times carry rounding; breakpoints are matched within eps
         inside = (t >= -eps) & (t < tc - eps) if side > 0 else (t > eps) & (t <= tc + eps)
         w = math.pi * self.speed / self.width
         s, c = np.sin(w * t), np.cos(w * t)
         h = self.height
+        if scalar:
+            return _scalars(*((h * s * s, h * w * 2 * s * c, 2 * h * w * w * (c * c - s * s))
+                              if inside else (0.0, 0.0, 0.0)))
         y = np.where(inside, h * s * s, 0.0)
         yd = np.where(inside, h * w * 2 * s * c, 0.0)
         ydd = np.where(inside, 2 * h * w * w * (c * c - s * s), 0.0)
@@ -137,10 +148,13 @@ class Harmonic(Excitation):
         _require_duration(self.duration)
 
     def evaluate(self, t, side: int = 1):
-        t = np.asarray(t, dtype=float)
+        scalar = isinstance(t, float)   # one time (an integrator's call): no array set-up
+        if not scalar:
+            t = np.asarray(t, dtype=float)
         w = 2 * math.pi * self.frequency
         s, c = np.sin(w * t), np.cos(w * t)
-        return self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s
+        out = self.amplitude * s, self.amplitude * w * c, -self.amplitude * w * w * s
+        return _scalars(*out, kind=np.float64) if scalar else out
 
     def describe(self):
         return {"excitation": "harmonic", "frequency": self.frequency,
@@ -177,14 +191,17 @@ class Chirp(Excitation):
         _require_duration(self.duration)
 
     def evaluate(self, t, side: int = 1):
-        t = np.asarray(t, dtype=float)
+        scalar = isinstance(t, float)   # one time (an integrator's call): no array set-up
+        if not scalar:
+            t = np.asarray(t, dtype=float)
         two_pi = 2 * math.pi
         phase = two_pi * (self.start_frequency * t + 0.5 * self.sweep_rate * t * t)
         dphase = two_pi * (self.start_frequency + self.sweep_rate * t)
         ddphase = two_pi * self.sweep_rate
         s, c = np.sin(phase), np.cos(phase)
         Y = self.amplitude
-        return Y * s, Y * dphase * c, Y * (ddphase * c - dphase * dphase * s)
+        out = Y * s, Y * dphase * c, Y * (ddphase * c - dphase * dphase * s)
+        return _scalars(*out, kind=np.float64) if scalar else out
 
     def frequency_at(self, t):
         """Instantaneous frequency f0 + r t, Hz."""
@@ -251,18 +268,23 @@ class RandomRoad(Excitation):
         object.__setattr__(self, "_table", (2 * math.pi * n * self.speed, amp, phase))
 
     def evaluate(self, t, side: int = 1):
-        t = np.asarray(t, dtype=float)
+        scalar = isinstance(t, float)   # one time (an integrator's call): no array set-up
+        if not scalar:
+            t = np.asarray(t, dtype=float)
         omega, amp, phase = self._table
-        y = np.zeros(t.shape)
-        yd = np.zeros(t.shape)
-        ydd = np.zeros(t.shape)
+        if scalar:
+            y = yd = ydd = 0.0
+        else:
+            y = np.zeros(t.shape)
+            yd = np.zeros(t.shape)
+            ydd = np.zeros(t.shape)
         for w, a, p in zip(omega, amp, phase):   # loop over components, vectorised in t
             arg = w * t + p
             c, s = np.cos(arg), np.sin(arg)
             y += a * c
             yd -= a * w * s
             ydd -= a * w * w * c
-        return y, yd, ydd
+        return _scalars(y, yd, ydd) if scalar else (y, yd, ydd)
 
     def describe(self):
         return {"excitation": "road", "road_class": self.road_class, "speed": self.speed,

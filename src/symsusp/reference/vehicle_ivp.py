@@ -159,7 +159,7 @@ def simulate(rig, strategy, params, excitation, time_step, n_periods=None, rtol=
 
     def rhs_factory(rule, t_mid):
         def rhs(t, w):
-            xs, xu, vs, vu = w[:4]
+            xs, xu, vs, vu = w[:4].tolist()   # Python floats: the same IEEE arithmetic
             y, yd, _ = (float(v) for v in excitation.evaluate(t, side=1 if t < t_mid else -1))
             F = rule(xs, xu, vs, vu)
             a_s, a_u, tyre = accelerations(xs, xu, vs, vu, y, yd, F)
