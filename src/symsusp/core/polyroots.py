@@ -306,6 +306,14 @@ def quartic_roots(coeffs):
     return roots.T, trusted
 
 
+def _newton_quartic(z, a0, a1, a2, a3, a4):
+    """One Newton step on Σ a_k z^k from complex z (rows broadcasting against the
+    coefficients); returns the new points and |step|."""
+    f = (((a4 * z + a3) * z + a2) * z + a1) * z + a0
+    f /= ((4.0 * a4 * z + 3.0 * a3) * z + 2.0 * a2) * z + a1
+    return z - f, np.abs(f)
+
+
 def quartic_roots_rows(a0, a1, a2, a3, a4):
     """:func:`quartic_roots` on coefficient rows (1-D arrays, a_k the coefficient of
     x^k); returns the roots as rows (4, N) and the trust flag (N,)."""
@@ -330,6 +338,7 @@ def quartic_roots_rows(a0, a1, a2, a3, a4):
         half_q_w = np.where(w > 0, 0.5 * q / w, 0.0)
         base = 0.5 * p + mu
         y = np.empty((4, a0.size), dtype=complex)
+        real_pair = []
         # y² ∓ w y + (p/2 + μ ± q/(2w)): roots (±w ± √(w² − 4·const))/2
         for row, sign in ((0, 1.0), (2, -1.0)):
             disc = w * w - 4.0 * (base + sign * half_q_w)
@@ -342,22 +351,28 @@ def quartic_roots_rows(a0, a1, a2, a3, a4):
             y[row].imag = imag
             y[row + 1].real = centre - spread
             y[row + 1].imag = -imag
-        # Newton on the original coefficients (the scaled ones carry the rounding of
-        # the scaling, which moves clustered roots)
+            real_pair.append(np.nonzero(real)[0])
+        # Newton on the original coefficients (the scaled ones carry the rounding of the
+        # scaling, which moves clustered roots); a complex pair's second root is the
+        # conjugate of its first (real arithmetic is symmetric under conjugation), a real
+        # pair's gets its own step
         y *= rho
-        f = (((a4 * y + a3) * y + a2) * y + a1) * y + a0
-        f /= ((4.0 * a4 * y + 3.0 * a3) * y + 2.0 * a2) * y + a1
-        y -= f
-        trusted = np.all(np.isfinite(y) & (np.abs(f) <= 1e-8 * np.abs(y)), axis=0)
+        partners = [(row, idx, y[row, idx]) for row, idx in ((1, real_pair[0]),
+                                                               (3, real_pair[1])) if idx.size]
+        step = np.empty((4, a0.size))
+        y[0::2], step[0::2] = _newton_quartic(y[0::2], a0, a1, a2, a3, a4)
+        np.conjugate(y[0::2], out=y[1::2])
+        step[1::2] = step[0::2]
+        for row, idx, z in partners:
+            y[row, idx], step[row, idx] = _newton_quartic(z, a0[idx], a1[idx], a2[idx],
+                                                          a3[idx], a4[idx])
+        trusted = np.all(np.isfinite(y) & (step <= 1e-8 * np.abs(y)), axis=0)
         # a second step where the first was large enough to leave more than rounding
         # (close roots: the error after a step is ~ step² / separation)
-        again = np.nonzero(trusted & np.any(np.abs(f) > 1e-11 * np.abs(y), axis=0))[0]
+        again = np.nonzero(trusted & np.any(step > 1e-11 * np.abs(y), axis=0))[0]
         if again.size:
-            z = y[:, again]
-            c4, c3, c2, c1, c0 = a4[again], a3[again], a2[again], a1[again], a0[again]
-            g = (((c4 * z + c3) * z + c2) * z + c1) * z + c0
-            g /= ((4.0 * c4 * z + 3.0 * c3) * z + 2.0 * c2) * z + c1
-            y[:, again] = z - g
+            y[:, again], _ = _newton_quartic(y[:, again], a0[again], a1[again], a2[again],
+                                             a3[again], a4[again])
     return y, trusted
 
 
@@ -428,6 +443,24 @@ def _bracketed_roots(rows, lo, hi, f_lo, tol=1e-10, max_steps=120, burst=3):
     return out
 
 
+_NETWORKS = {1: (), 2: ((0, 1),), 3: ((0, 1), (1, 2), (0, 1)),
+             4: ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2))}
+
+
+def _sort_rows(x):
+    """Each row of x (N, m) ascending with NaN last; small m by a sorting network of
+    column minima and maxima (much faster than np.sort along a short axis)."""
+    m = x.shape[1]
+    if m not in _NETWORKS:
+        return np.sort(x, axis=1)
+    cols = [np.where(np.isnan(x[:, j]), np.inf, x[:, j]) for j in range(m)]
+    for i, j in _NETWORKS[m]:
+        cols[i], cols[j] = np.minimum(cols[i], cols[j]), np.maximum(cols[i], cols[j])
+    out = np.stack(cols, axis=1)
+    out[out == np.inf] = np.nan
+    return out
+
+
 def _quadratic_real_roots(c0, c1, c2, lo, hi):
     """Real roots in [lo, hi] of c₀ + c₁x + c₂x² (rows), sorted, NaN elsewhere, shape
     (N, 2) (the stable form of the quadratic formula; the linear root where c₂ = 0)."""
@@ -437,7 +470,7 @@ def _quadratic_real_roots(c0, c1, c2, lo, hi):
     x2 = np.where(c2 != 0, c0 / q, np.nan)
     both = np.stack([x1, x2], axis=1)
     both = np.where(((both >= lo) & (both <= hi) & (disc >= 0)[:, None]), both, np.nan)
-    return np.sort(both, axis=1)
+    return _sort_rows(both)
 
 
 def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
@@ -475,7 +508,7 @@ def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
     trusted &= np.all(~found | (np.isfinite(x)
                                 & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))), axis=1)
     x = np.where((x >= lo) & (x <= hi), x, np.nan)
-    return np.sort(x, axis=1), trusted
+    return _sort_rows(x), trusted
 
 
 def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi):
@@ -502,7 +535,7 @@ def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi):
         return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
     odd = (at(lo) > 0) != (at(hi) > 0)
     trusted &= (np.sum(~np.isnan(x), axis=1) % 2 == 1) == odd
-    return np.sort(x, axis=1), trusted
+    return _sort_rows(x), trusted
 
 
 def _falling(rows, roots):
@@ -558,7 +591,7 @@ def _interval_roots(rows, lo, hi, falling_only):
     if d == 4:
         roots, trusted = _quartic_real_roots(*rows, lo, hi)
         if falling_only:
-            roots = np.sort(_falling(rows, roots), axis=1)
+            roots = _sort_rows(_falling(rows, roots))
         if not np.all(trusted):
             rest = ~trusted
             roots[rest] = _bracketed_interval_roots(rows[:, rest], lo, hi, falling_only)
@@ -588,7 +621,7 @@ def _bracketed_interval_roots(rows, lo, hi, falling_only):
         out[point, piece] = _bracketed_roots(rows[:, point], edges[point, piece],
                                              edges[point, piece + 1], values[point, piece])
     # pieces are in increasing order: keep the roots sorted, NaN last
-    return np.sort(out, axis=1)
+    return _sort_rows(out)
 
 
 __all__ = ["QuarticWorkspace", "companion_roots", "interval_real_roots",

@@ -313,26 +313,50 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
     edges of that shape, ``pole_rows`` (n, ...) the poles if known. The fast path of
     :func:`symsusp.harmonic.model.band_indices`."""
     shape = np.shape(den[-1])
+    flat = lambda rows: [None if c is None else np.reshape(c, -1) for c in rows]  # noqa
+    if shape != (np.size(den[-1]),):               # work on 1-D rows
+        out = band_mean_squares_rows(
+            [flat(num) for num in nums], flat(den), np.reshape(a, -1), np.reshape(b, -1),
+            None if pole_rows is None else np.reshape(pole_rows, (len(den) - 1, -1)))
+        return [v.reshape(shape) for v in out]
     n = len(den) - 1
     if pole_rows is None:
         pole_rows = poles_rows(den)
-    r = -np.asarray(pole_rows)                     # √(−σ_j) with Re r > 0, (n, ...)
+    r = -np.asarray(pole_rows)                     # √(−σ_j) with Re r > 0, (n, N)
     r2 = r * r                                     # −σ_j
     width, product = b - a, a * b
     lead = den[n] * den[n]
     moments = np.zeros((n,) + shape)
+
+    def add(j, sel, factor):
+        """Moments += factor · Re σ_j^k F_j/Q′(σ_j) at the points ``sel``."""
+        rows = r2[:, sel]
+        # Q'(σ_j) = a_n² Π_{i≠j} (σ_j − σ_i) = a_n² Π_{i≠j} (r_i² − r_j²)
+        dQ = lead[sel]
+        for i in range(n):
+            if i != j:
+                dQ = dQ * (rows[i] - rows[j])
+        w = _complex_arctan(width[sel] * r[j][sel] / (rows[j] + product[sel])) / (r[j][sel]
+                                                                                  * dQ)
+        if factor is not None:
+            w *= factor
+        for k in range(n):
+            if k:
+                w *= -rows[j]
+            moments[k][sel] += w.real
+
+    # a complex-conjugate pair of poles (rows j, j + 1, as the quartic solver and LAPACK
+    # give them) contributes twice the real part of its first pole
     with np.errstate(invalid="ignore", divide="ignore"):
+        everywhere = slice(None)
         for j in range(n):
-            # Q'(σ_j) = a_n² Π_{i≠j} (σ_j − σ_i) = a_n² Π_{i≠j} (r_i² − r_j²)
-            dQ = lead
-            for i in range(n):
-                if i != j:
-                    dQ = dQ * (r2[i] - r2[j])
-            w = _complex_arctan(width * r[j] / (r2[j] + product)) / (r[j] * dQ)
-            moments[0] += w.real
-            for k in range(1, n):
-                w *= -r2[j]
-                moments[k] += w.real
+            if j % 2 == 0 and j + 1 < n:
+                paired = (r[j + 1] == np.conj(r[j])) & (r[j].imag != 0)
+                add(j, everywhere, np.where(paired, 2.0, 1.0))
+            elif j % 2 == 1 and np.any(~paired):
+                add(j, ~paired, None)
+            elif j % 2 == 0:
+                add(j, everywhere, None)
     close = _poles_close(r2)
     any_close = bool(np.any(close))
     Q = None
