@@ -97,6 +97,27 @@ def run_laws(rig, laws, excitations, time_step=1e-3):
     return C.post_process(rig, traj)
 
 
+@dataclass(frozen=True)
+class Motion:
+    """What the window-averaged readings use of a member: its excitation, the period
+    boundaries (s) and the stroke velocity there (m/s)."""
+
+    excitation: object
+    times: np.ndarray
+    stroke_velocity: np.ndarray
+
+
+def motions(rig, laws, excitations, time_step=1e-3):
+    """The members of one batched run of explicit law tables as :class:`Motion`: the
+    trajectory only, without the post-processing (accelerations at the Gauss nodes,
+    ledger) that :func:`symsusp.control.runs.window_averaged_acceleration` does not read;
+    the same stroke velocities as :func:`run_laws`."""
+    from symsusp.control.engine import integrate
+    traj = integrate(rig, laws, excitations, time_step=time_step)
+    return [Motion(e, traj.times, traj.states[b, :, 1])
+            for b, e in enumerate(traj.excitations)]
+
+
 def active_off_law(params):
     """Eq. 182 read with the full skyhook force c_sky ẋ where ẋ(ẋ − ẏ) < 0 (not the
     default reading)."""
@@ -188,8 +209,9 @@ def modified_skyhook_readings(rig, params, bump, fine, by, natural_frequency):
     def short(r):
         return np.array(C.averaged_bump_peaks(r, 2e-4))
     p_avg = C.percent_change(avg(fine[msk]), avg(fine["passive"]))
-    finest = {r.strategy: r for r in C.simulate_strategies(rig, ("passive", msk), [bump],
-                                                           params, time_step=1e-5)}
+    finest = dict(zip(("passive", msk), motions(
+        rig, [law_table("passive", params), law_table(msk, params)], [bump, bump],
+        time_step=1e-5)))
     p_avg_100k = C.percent_change(avg(finest[msk]), avg(finest["passive"]))
     p_avg_short = C.percent_change(short(finest[msk]), short(finest["passive"]))
     passive = np.array(C.bump_peaks(by["passive"]))
@@ -206,7 +228,7 @@ def modified_skyhook_readings(rig, params, bump, fine, by, natural_frequency):
     excs = [Harmonic(frequency=f, amplitude=0.02, duration=6.0) for f in freqs]
     laws = [law_table("passive", params), law_table(msk, params), active_off_law(params)]
     members = [(law, e) for law in laws for e in excs]
-    res = run_laws(rig, [m[0] for m in members], [m[1] for m in members], time_step=1e-4)
+    res = motions(rig, [m[0] for m in members], [m[1] for m in members], time_step=1e-4)
     tr = np.array([averaged_transmissibility(r) for r in res]).reshape(3, len(freqs))
     return ModifiedSkyhookReadings(
         averaged=np.asarray(p_avg), averaged_100k=np.asarray(p_avg_100k),
@@ -217,6 +239,7 @@ def modified_skyhook_readings(rig, params, bump, fine, by, natural_frequency):
         low_ratio_full_skyhook_force=tr[2] / tr[0])
 
 
-__all__ = ["BumpProfileErratum", "ModifiedSkyhookReadings", "active_off_law",
+__all__ = ["BumpProfileErratum", "ModifiedSkyhookReadings", "Motion", "active_off_law",
            "averaged_transmissibility", "battery_draw_ratio", "bump_profile_erratum",
-           "ledger_closure_error", "modified_skyhook_readings", "printed_bump", "run_laws"]
+           "ledger_closure_error", "modified_skyhook_readings", "motions", "printed_bump",
+           "run_laws"]
