@@ -447,6 +447,14 @@ _NETWORKS = {1: (), 2: ((0, 1),), 3: ((0, 1), (1, 2), (0, 1)),
              4: ((0, 1), (2, 3), (0, 2), (1, 3), (1, 2))}
 
 
+def _all_columns(x):
+    """np.all(x, axis=1) for a short second axis, by folding columns (faster)."""
+    out = x[:, 0].copy()
+    for j in range(1, x.shape[1]):
+        out &= x[:, j]
+    return out
+
+
 def _sort_rows(x):
     """Each row of x (N, m) ascending with NaN last; small m by a sorting network of
     column minima and maxima (much faster than np.sort along a short axis)."""
@@ -505,8 +513,8 @@ def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
     step = f / fp
     x = x - step
     found = ~np.isnan(out)
-    trusted &= np.all(~found | (np.isfinite(x)
-                                & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))), axis=1)
+    trusted &= _all_columns(~found | (np.isfinite(x)
+                                      & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))))
     x = np.where((x >= lo) & (x <= hi), x, np.nan)
     return _sort_rows(x), trusted
 
@@ -528,13 +536,16 @@ def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi):
     step = f / fp
     x = x - step
     found = ~np.isnan(x)
-    trusted &= np.all(~found | (np.isfinite(x)
-                                & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))), axis=1)
+    trusted &= _all_columns(~found | (np.isfinite(x)
+                                      & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))))
     x = np.where((x >= lo) & (x <= hi), x, np.nan)
     def at(t):
         return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
     odd = (at(lo) > 0) != (at(hi) > 0)
-    trusted &= (np.sum(~np.isnan(x), axis=1) % 2 == 1) == odd
+    count_odd = np.zeros(x.shape[0], dtype=bool)
+    for j in range(x.shape[1]):
+        count_odd ^= ~np.isnan(x[:, j])
+    trusted &= count_odd == odd
     return _sort_rows(x), trusted
 
 

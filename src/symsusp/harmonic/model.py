@@ -146,7 +146,12 @@ def band_maximum(model, response, omega_low, omega_high, **params):
 
 
 def _maximum(edges, inner):
-    return np.maximum(np.max(edges, axis=-1), np.max(inner, axis=-1, initial=0.0))
+    """The largest of the candidates (..., 2) and (..., n) (columns folded: faster than a
+    reduction along a short last axis)."""
+    out = np.maximum(edges[..., 0], edges[..., 1])
+    for j in range(inner.shape[-1]):
+        out = np.maximum(out, inner[..., j])
+    return out
 
 
 def _band_candidates(model, response, omega_low, omega_high, params, falling_only=False):
@@ -200,7 +205,10 @@ def _candidates(num, den, omega_low, omega_high, falling_only=False):
     roots = _polyroots.interval_real_roots(matrix, t_low, 1.0, falling_only)
     real = np.isfinite(roots)
     if falling_only:                       # sorted, NaN last: drop the slots none uses
-        roots = roots[:, :int(np.max(np.sum(real, axis=1), initial=0))]
+        used = 0
+        while used < roots.shape[1] and np.any(real[:, used]):
+            used += 1
+        roots = roots[:, :used]
         real = real[:, :roots.shape[1]]
     t = np.empty((n_points, 2 + roots.shape[1]))
     t[:, 0], t[:, 1] = t_low, 1.0
