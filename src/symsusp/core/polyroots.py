@@ -519,44 +519,36 @@ def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
     return _sort_rows(x), trusted
 
 
-def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi):
+def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi, falling_only=False):
     """Real roots in [lo, hi] of Σ c_k x^k, k ≤ 4 (rows of N), sorted, NaN elsewhere,
     shape (N, 4), by Ferrari's method in real arithmetic and one Newton step, and which
     rows to trust: c₄ not small against the other coefficients, every root found finite
     with a Newton step below 10⁻⁸ of max(|x|, 1), and as many roots in [lo, hi] as the
-    signs at lo and hi allow (an odd count where they differ, even where they agree)."""
+    signs at lo and hi allow (an odd count where they differ, even where they agree).
+    ``falling_only``: only the roots where the slope is negative."""
     size = np.maximum(np.maximum(np.abs(c0), np.abs(c1)),
                       np.maximum(np.abs(c2), np.abs(c3)))
     trusted = np.abs(c4) > 1e-6 * size
     inv = 1.0 / c4
-    x = np.stack(_real_quartic_block(c0 * inv, c1 * inv, c2 * inv, c3 * inv), axis=1)
-    C = [c[:, None] for c in (c0, c1, c2, c3, c4)]
-    f = (((C[4] * x + C[3]) * x + C[2]) * x + C[1]) * x + C[0]
-    fp = ((4.0 * C[4] * x + 3.0 * C[3]) * x + 2.0 * C[2]) * x + C[1]
-    step = f / fp
-    x = x - step
-    found = ~np.isnan(x)
-    trusted &= _all_columns(~found | (np.isfinite(x)
-                                      & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))))
-    x = np.where((x >= lo) & (x <= hi), x, np.nan)
+    d4, d3, d2 = 4.0 * c4, 3.0 * c3, 2.0 * c2
+    count_odd = np.zeros(c0.shape[0], dtype=bool)
+    columns = []
+    for x in _real_quartic_block(c0 * inv, c1 * inv, c2 * inv, c3 * inv):
+        f = (((c4 * x + c3) * x + c2) * x + c1) * x + c0
+        fp = ((d4 * x + d3) * x + d2) * x + c1
+        f /= fp                                       # the Newton step
+        x = x - f
+        # a root not found (NaN) is fine; one found must have converged
+        trusted &= ~(np.abs(f) > 1e-8 * np.maximum(np.abs(x), 1.0))
+        inside = (x >= lo) & (x <= hi)
+        count_odd ^= inside
+        if falling_only:
+            inside &= fp < 0
+        columns.append(np.where(inside, x, np.nan))
     def at(t):
         return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
-    odd = (at(lo) > 0) != (at(hi) > 0)
-    count_odd = np.zeros(x.shape[0], dtype=bool)
-    for j in range(x.shape[1]):
-        count_odd ^= ~np.isnan(x[:, j])
-    trusted &= count_odd == odd
-    return _sort_rows(x), trusted
-
-
-def _falling(rows, roots):
-    """NaN where the polynomial (coefficient rows) rises through a root (its slope ≥ 0)."""
-    d = rows.shape[0] - 1
-    slope = np.zeros_like(roots)
-    for i in range(d, 0, -1):
-        slope *= roots
-        slope += i * rows[i][:, None]
-    return np.where(slope < 0, roots, np.nan)
+    trusted &= count_odd == ((at(lo) > 0) != (at(hi) > 0))
+    return _sort_rows(np.stack(columns, axis=1)), trusted
 
 
 def interval_real_roots(coeffs, lo, hi, falling_only=False):
@@ -600,9 +592,7 @@ def _interval_roots(rows, lo, hi, falling_only):
             roots[rest] = _bracketed_interval_roots(rows[:, rest], lo, hi, False)
         return roots
     if d == 4:
-        roots, trusted = _quartic_real_roots(*rows, lo, hi)
-        if falling_only:
-            roots = _sort_rows(_falling(rows, roots))
+        roots, trusted = _quartic_real_roots(*rows, lo, hi, falling_only)
         if not np.all(trusted):
             rest = ~trusted
             roots[rest] = _bracketed_interval_roots(rows[:, rest], lo, hi, falling_only)
