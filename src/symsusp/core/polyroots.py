@@ -573,7 +573,13 @@ def interval_real_roots(coeffs, lo, hi, falling_only=False):
         Only the roots where the polynomial falls through zero (from > 0 to ≤ 0); for the
         maxima of a function whose derivative has the sign of the polynomial.
     """
-    rows = np.ascontiguousarray(np.asarray(coeffs, dtype=float).T)
+    return interval_real_roots_rows(np.asarray(coeffs, dtype=float).T, lo, hi, falling_only)
+
+
+def interval_real_roots_rows(rows, lo, hi, falling_only=False):
+    """:func:`interval_real_roots` with the coefficients as rows (d + 1, N) (``rows[k]``
+    the coefficient of x^k); returns (N, d)."""
+    rows = np.ascontiguousarray(rows, dtype=float)
     with np.errstate(all="ignore"):
         return _interval_roots(rows, float(lo), float(hi), falling_only)
 
@@ -626,6 +632,7 @@ def _bracketed_interval_roots(rows, lo, hi, falling_only):
 
 
 __all__ = ["QuarticWorkspace", "companion_roots", "interval_real_roots",
+           "interval_real_roots_rows",
            "monic_quartic_real_roots", "monic_quartic_roots", "newton_polish",
            "polyval_ascending", "quartic_roots", "quartic_roots_rows",
            "real_quartic_roots_block", "upper_root_two_real"]

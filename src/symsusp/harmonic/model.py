@@ -167,24 +167,15 @@ def _band_candidates(model, response, omega_low, omega_high, params, falling_onl
     return tuple(v.reshape(shape + v.shape[1:]) for v in (edges, inner, real, t))
 
 
-def _candidates(num, den, omega_low, omega_high, falling_only=False):
+def _candidates(num, den, omega_low, omega_high, falling_only=False, q=None):
     """:func:`_band_candidates` on coefficient rows (``num[k]``, ``den[k]``: the
     coefficients of s^k, 1-D arrays of N points); results (N, 2), (N, n), (N, n), (N, n).
     ``falling_only``: the local maxima of |H| only (enough for the band maximum), n then
-    the most any point has."""
-    scale = float(omega_high) ** 2
+    the most any point has. ``q``: :func:`_scaled_square` of ``den``, if known."""
     n_points = den[-1].shape[0]
-
-    def scaled(rows):
-        rows = [None if c is None else c * scale**k for k, c in enumerate(rows)]
-        size = np.zeros(n_points)
-        for c in rows:
-            if c is not None:
-                np.maximum(size, np.abs(c), out=size)
-        return [None if c is None else c / size for c in rows]
-
-    r = scaled(P.square_rows(P._nonzero_rows(num)))
-    q = scaled(P.square_rows(den))
+    r = _scaled_square(num, omega_high)
+    if q is None:
+        q = _scaled_square(den, omega_high)
     # R′Q − RQ′ = Σ (i − j) r_i q_j t^(i+j−1): the top power cancels when the degrees agree
     stationary = [None] * (len(r) + len(q) - 2)
     for i, ri in enumerate(r):
@@ -201,8 +192,8 @@ def _candidates(num, den, omega_low, omega_high, falling_only=False):
     while len(stationary) > 1 and stationary[0] is None:
         stationary.pop(0)
     t_low = (float(omega_low) / float(omega_high)) ** 2
-    matrix = np.stack([np.zeros(n_points) if c is None else c for c in stationary], axis=1)
-    roots = _polyroots.interval_real_roots(matrix, t_low, 1.0, falling_only)
+    roots = _polyroots.interval_real_roots_rows(
+        [np.zeros(n_points) if c is None else c for c in stationary], t_low, 1.0, falling_only)
     real = np.isfinite(roots)
     if falling_only:                       # sorted, NaN last: drop the slots none uses
         used = 0
@@ -213,8 +204,21 @@ def _candidates(num, den, omega_low, omega_high, falling_only=False):
     t = np.empty((n_points, 2 + roots.shape[1]))
     t[:, 0], t[:, 1] = t_low, 1.0
     t[:, 2:] = np.where(real, roots, 1.0)
-    h = _magnitude(num, den, scale * t)
+    h = _magnitude(num, den, float(omega_high) ** 2 * t)
     return h[:, :2], np.where(real, h[:, 2:], 0.0), real, t[:, 2:]
+
+
+def _scaled_square(rows, omega_high):
+    """|C(iω)|² in t = ω²/ω_high² as coefficient rows, each point divided by its largest
+    coefficient (None: a power that vanishes everywhere)."""
+    scale = float(omega_high) ** 2
+    rows = [None if c is None else c * scale**k
+            for k, c in enumerate(P.square_rows(P._nonzero_rows(rows)))]
+    size = None
+    for c in rows:
+        if c is not None:
+            size = np.abs(c) if size is None else np.maximum(size, np.abs(c))
+    return [None if c is None else c / size for c in rows]
 
 
 def _magnitude(num, den, sigma):
@@ -379,12 +383,14 @@ def _block_indices(model, params, w1, w2, tyre):
             for name in responses}
     a, b = np.full(size, float(w1)), np.full(size, float(w2))
     means = P.band_mean_squares_rows([nums[name] for name in responses], den, a, b)
+    q = _scaled_square(den, w2)
     values = {"rms_a": np.sqrt(means[0]), "avg_p": means[1], "rms_lambda": np.sqrt(means[2]),
-              "max_lambda": _maximum(*_candidates(nums[model.stroke], den, w1, w2, True)[:2])}
+              "max_lambda": _maximum(*_candidates(nums[model.stroke], den, w1, w2, True,
+                                                  q)[:2])}
     if tyre:
         values["rms_tyre_deflection"] = np.sqrt(means[3])
         values["max_tyre_deflection"] = _maximum(
-            *_candidates(nums[TYRE_RESPONSE], den, w1, w2, True)[:2])
+            *_candidates(nums[TYRE_RESPONSE], den, w1, w2, True, q)[:2])
     return values
 
 
