@@ -9,7 +9,8 @@ transmissibility. Band means are exact (partial fractions of |H(iω)|²,
 is exact and vectorised in :func:`band_maximum` (the stationary points of |H|² are the
 roots of a polynomial in ω²); :func:`max_transmissibility` finds it for one point on a
 dense grid refined by bounded scalar optimisation (the independent check).
-:func:`band_indices` gives every index of Ch. 3 over a (k, c) grid at once.
+:func:`band_indices` gives every index of Ch. 3 over a (k, c) grid or scattered points at
+once.
 """
 
 from __future__ import annotations
@@ -319,6 +320,13 @@ def design_parameters(model, rig, spring_constant, electrical_damping) -> dict:
 def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
                  f_high=9.0) -> ModelBandIndices:
     """Every band index of Ch. 3 for ``model`` at designs (k, c) of ``rig``, vectorised.
+
+    Works through the broadcast points in blocks of :data:`BLOCK_POINTS` (temporaries
+    stay in cache): per block one denominator, one set of poles and band moments for all
+    four band means (:func:`symsusp.models.polynomials.band_mean_squares_rows`) and the
+    local maxima of λ and of the tyre deflection from the falling real roots of
+    R′Q − RQ′ on the band; no eigenvalue solve unless the closed-form roots are not
+    trusted. The results do not depend on the block size.
 
     Parameters
     ----------
