@@ -253,7 +253,7 @@ class Model:
         return _design_forms_cached(self._gen, fixed, cutoff, float(scale), tuple(scales))
 
     def _design_variances(self, keys, road, params, check: bool = True, out=None,
-                          maximum_damping=None, scales=(), after=None,
+                          maximum_damping=None, scales=(),
                           on_failed_check=None, roots=None) -> dict:
         """{key: E[r²]} at the points (k, c) of ``params`` from the factored closed forms,
         block by block with the stability and finiteness checks fused into the loop.
@@ -262,13 +262,11 @@ class Model:
         ``harvested_power`` (E_P k_t/k_e, W: needs ``maximum_damping``) and
         ``damper_power`` (W); ``out`` maps keys to preallocated C-contiguous float64
         arrays of the points' shape; ``scales`` are (key, factor) pairs multiplying a
-        result (folded into its gain); ``after(flat, sl)`` runs on every block once its
-        results are written (``flat``: key → flat output array);
-        ``on_failed_check(k_block, c_block)`` replaces the exact stability and finiteness
-        tests of a block that failed the fused check (it must raise); ``roots`` maps keys
-        to preallocated arrays that receive √E[r²] (RMS values, computed in the block
-        loop): a key in ``roots`` has E[r²] itself written (and returned) only if it is
-        in ``out`` too.
+        result (folded into its gain); ``on_failed_check(k_block, c_block)`` replaces
+        the exact stability and finiteness tests of a block that failed the fused check
+        (it must raise); ``roots`` maps keys to preallocated arrays that receive √E[r²]
+        (RMS values, computed in the block loop): a key in ``roots`` has E[r²] itself
+        written (and returned) only if it is in ``out`` too.
         """
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
@@ -305,13 +303,10 @@ class Model:
                              f"in [{c[sl].min():g}, {c[sl].max():g}]: the closed forms "
                              "overflow float64 there")
 
-        def finish(sl):
-            after(flat, sl)
-
         with np.errstate(all="ignore"):
             self._design_forms(road, params, maximum_damping, scales).evaluate(
                 k, c, keys, flat, check=check_block if check else None,
-                finish=finish if after is not None else None, roots=flat_roots,
+                roots=flat_roots,
                 nonfinite=nonfinite if check else None)
         return out
 

@@ -237,24 +237,23 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
             "rms_relative_displacement": "stroke"}
     if weighting == "thesis":
         keys["E_a2"] = "body_acceleration_thesis"
-    targets = {key: arrays[name] for name, key in keys.items()}
+    targets = {key: arrays[name] for name, key in keys.items()
+               if name != "rms_relative_displacement"}
+    # RMS values written by the program as square roots of the variances (no pass after)
+    roots = {"stroke": arrays["rms_relative_displacement"]}
     params = {"sprung_mass": rig.sprung_mass, "inherent_damping": rig.inherent_damping,
               "inertance": rig.inertance, "spring_constant": spring_constant,
               "electrical_damping": electrical_damping}
 
-    def roots(flat, sl):
-        z = flat["stroke"][sl]
-        np.sqrt(z, out=z)
-        if weighting == "thesis":
-            np.sqrt(flat["body_acceleration_thesis"][sl], out=arrays["rms_a"].reshape(-1)[sl])
-
+    if weighting == "thesis":
+        roots["body_acceleration_thesis"] = arrays["rms_a"]
     # the sentinel (first key, E[a²] with the thesis weighting) is NaN for a NaN or ±inf
-    order = tuple(sorted(targets, key=lambda key: key != "body_acceleration_thesis"))
+    order = tuple(sorted((*targets, "stroke"), key=lambda key: key != "body_acceleration_thesis"))
     _RIG_MODEL._design_variances(
         order, road, params, check=check, out=targets,
         maximum_damping=rig.maximum_damping,
         scales=(("harvested_power", rig.back_emf_constant / rig.torque_constant),),
-        after=roots, on_failed_check=lambda kb, cb: _raise_for_block(rig, road, kb, cb))
+        roots=roots, on_failed_check=lambda kb, cb: _raise_for_block(rig, road, kb, cb))
     if weighting != "thesis":
         e_a2 = _weighted_acceleration_iso(rig, road, spring_constant, electrical_damping)
         np.copyto(arrays["E_a2"], e_a2)
