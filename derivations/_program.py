@@ -138,16 +138,23 @@ class Program:
                     return f"r{physical[x.index]}" if x.index is not None else x.name
                 return float(x)
             args = tuple(name(x) for x in operands)
-            # registers whose value dies at this step are free for its output
+            # registers whose value dies at this step are free for its output; the first
+            # of them is taken (the call runs in place, ``a = a ∘ b``: it reads the cache
+            # lines it writes, measured about half the time of writing a third array)
+            dying = []
             for x in operands:
                 if (isinstance(x, Value) and x.index is not None and last_use[x.index] == i
                         and physical[x.index] not in free):
                     free.append(physical[x.index])
+                    dying.append(physical[x.index])
             if out in out_names:
                 target = out_names[out]
             else:
                 require(out in last_use, detail=f"step {i} ({ufunc}) is never used")
-                if free:
+                if dying:
+                    physical[out] = dying[0]
+                    free.remove(dying[0])
+                elif free:
                     free.sort()
                     physical[out] = free.pop(0)
                 else:
