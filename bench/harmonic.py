@@ -381,7 +381,7 @@ def _qc_stages(model, car, k, c, w_lo, w_hi):
             num[model.stroke], den, w_lo, w_hi, True),
         "tyre-deflection maximum (quintic R'Q - RQ')": lambda: HM._candidates(
             num[HM.TYRE_RESPONSE], den, w_lo, w_hi, True),
-        "whole block": lambda: HM._block_indices(model, params, w_lo, w_hi, True),
+        "whole block": lambda: HM._block_indices(model, params, w_lo, w_hi, True, n),
     }
     return {name: 1e9 * min(alternating([fn], 5)) / n for name, fn in stages.items()}
 

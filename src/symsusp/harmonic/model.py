@@ -352,12 +352,15 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
     fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda") + (
         ("rms_tyre_deflection", "max_tyre_deflection") if tyre else ())
     out = {name: np.empty(k.size) for name in fields}
-    flat = {name: np.broadcast_to(value, shape).ravel() for name, value in params.items()}
+    # the parameters that vary, flattened (the machine and vehicle constants stay scalars)
+    flat = {name: (np.broadcast_to(value, shape).ravel() if np.ndim(value) else value)
+            for name, value in params.items()}
     c_h = np.broadcast_to(rig.harvesting_coefficient(c), shape).ravel()
     for start in range(0, k.size, BLOCK_POINTS):
         block = slice(start, start + BLOCK_POINTS)
-        values = _block_indices(model, {name: v[block] for name, v in flat.items()}, w1, w2,
-                                tyre)
+        size = min(BLOCK_POINTS, k.size - start)
+        values = _block_indices(model, {name: (v[block] if np.ndim(v) else v)
+                                        for name, v in flat.items()}, w1, w2, tyre, size)
         values["avg_p"] *= 0.5 * c_h[block]
         for name in fields:
             out[name][block] = values[name]
@@ -378,11 +381,11 @@ def _rows(values, size):
     return [np.ascontiguousarray(np.broadcast_to(v, (size,)), dtype=float) for v in values]
 
 
-def _block_indices(model, params, w1, w2, tyre):
-    """The band indices of one block of points (1-D parameter arrays): one denominator,
-    one set of poles and moments for every band mean (:func:`P.band_mean_squares_rows`),
-    the band maxima from the falling roots of R′Q − RQ′ only."""
-    size = params["spring_constant"].shape[0]
+def _block_indices(model, params, w1, w2, tyre, size):
+    """The band indices of one block of ``size`` points (1-D parameter arrays or scalars):
+    one denominator, one set of poles and moments for every band mean
+    (:func:`P.band_mean_squares_rows`), the band maxima from the falling roots of
+    R′Q − RQ′ only."""
     den = _rows(model._call("denominator", params), size)
     responses = ["body_acceleration", model.stroke_velocity, model.stroke]
     if tyre:
