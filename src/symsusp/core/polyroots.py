@@ -555,14 +555,16 @@ def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi, falling_only=False):
 def interval_real_roots(coeffs, lo, hi, falling_only=False):
     """Every real root in [lo, hi] of real polynomials, sorted, NaN-padded; shape (N, d).
 
-    Exact up to rounding, for any degree d: between consecutive real roots of the
-    derivative (found the same way, recursively; degrees ≤ 4 in closed form, the cubic
-    and quartic ones polished by one Newton step, the bracketing below where that is not
-    trusted) the polynomial is monotone, so each such piece of [lo, hi] whose ends differ in sign
-    holds exactly one root, found by safeguarded Newton iteration
-    (:func:`_bracketed_roots`) on the flat list of those pieces only. A double root (a
-    touch without sign change) is not reported; nor is a pair of roots so close that they
-    straddle a derivative root known only to rounding.
+    Exact up to rounding, for any degree d. From degree 5, Budan–Fourier's count (sign
+    changes of the derivatives at lo and at hi) settles the rows with no root or exactly
+    one root in the band (then [lo, hi] is its bracket). Elsewhere, between consecutive
+    real roots of the derivative (found the same way, recursively; degrees ≤ 4 in closed
+    form, the cubic and quartic ones polished by one Newton step, the bracketing below
+    where that is not trusted) the polynomial is monotone, so each such piece of
+    [lo, hi] whose ends differ in sign holds exactly one root, found by safeguarded Newton
+    iteration (:func:`_bracketed_roots`) on the flat list of those pieces only. A double
+    root (a touch without sign change) is not reported; nor is a pair of roots so close
+    that they straddle a derivative root known only to rounding.
 
     Parameters
     ----------
@@ -592,6 +594,57 @@ def _interval_roots(rows, lo, hi, falling_only):
     if d <= 2 and not falling_only:
         c2 = rows[2] if d == 2 else np.zeros(n)
         return _quadratic_real_roots(rows[0], rows[1], c2, lo, hi)[:, :d]
+    if d < 5:                         # closed forms: cheaper than counting first
+        return _solved_interval_roots(rows, lo, hi, falling_only)
+    # Budan–Fourier: at most V(lo) − V(hi) roots in (lo, hi], of that parity; rows with
+    # none or exactly one (a sign change of p over the band) need no partition
+    v_lo, f_lo, sure_lo = _sign_variations(rows, lo)
+    v_hi, _, sure_hi = _sign_variations(rows, hi)
+    count = v_lo - v_hi
+    sure = sure_lo & sure_hi & (count <= 1)
+    out = np.full((n, d), np.nan)
+    one = sure & (count == 1)
+    if falling_only:
+        one &= f_lo > 0
+    one = np.nonzero(one)[0]
+    if one.size:
+        out[one, 0] = _bracketed_roots(rows[:, one], np.full(one.size, lo),
+                                       np.full(one.size, hi), f_lo[one])
+    rest = np.nonzero(~sure)[0]
+    if rest.size:
+        out[rest] = _solved_interval_roots(rows[:, rest], lo, hi, falling_only)
+    return out
+
+
+def _sign_variations(rows, x):
+    """Sign changes in p(x), p′(x), …, p⁽ᵈ⁾(x) (the Taylor coefficients of p at x, by
+    repeated synthetic division), p(x), and where every one of them is clearly non-zero
+    (above 10⁻⁹ of the largest, far above their rounding, ≲ d² ε (1 + |x|)^d of it for
+    coefficients of comparable size; else the count is not trusted)."""
+    coeffs = list(rows)
+    taylor = []
+    while coeffs:
+        value = coeffs[-1].copy()
+        quotient = [None] * (len(coeffs) - 1)
+        for i in range(len(coeffs) - 2, -1, -1):
+            quotient[i] = value
+            value = value * x + coeffs[i]
+        taylor.append(value)
+        coeffs = quotient
+    size = np.abs(taylor[0])
+    for t in taylor[1:]:
+        size = np.maximum(size, np.abs(t))
+    limit = 1e-9 * size
+    sure = np.abs(taylor[0]) > limit
+    count = np.zeros(rows.shape[1], dtype=np.int64)
+    for previous, t in zip(taylor[:-1], taylor[1:]):
+        sure &= np.abs(t) > limit
+        count += (previous > 0) != (t > 0)
+    return count, taylor[0], sure
+
+
+def _solved_interval_roots(rows, lo, hi, falling_only):
+    d = rows.shape[0] - 1
     if d == 3 and not falling_only:
         roots, trusted = _cubic_real_roots(*rows, lo, hi)
         if not np.all(trusted):
