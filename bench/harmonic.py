@@ -440,18 +440,24 @@ def quarter_car_scattered_entry():
         "ratio_hand_written": t_hand / t_sym,
         "max_relative_deviation_hand_written": hand_deviation,
         "stage_ns_per_point": _qc_stages(model, car, k, c, w_lo, w_hi),
-        "per_point_work": "poles: resolvent cubic (1 cbrt + 1 sqrt, or arccos + cos where "
-                          "it has three real roots), 3 sqrt, one complex Newton step "
-                          "(4 complex divisions); band means: per pole 1 complex division, "
-                          "atan2 + log1p (the complex arctangent) and 1 complex division, "
-                          "shared by the 4 responses (each then a 4-term dot product with "
-                          "the moments); each band maximum: R'Q - RQ' assembled (~25 "
-                          "products), real roots on the band by Ferrari (1 cbrt, 3 sqrt) + "
-                          "one Newton step, for the quintic of the tyre deflection those of "
-                          "its derivative and safeguarded Newton on the monotone pieces "
-                          "where the sign changes (few points), |H| at edges and roots "
-                          "(1 sqrt, 1 division each); 4 sqrt; ~10³ NumPy passes over blocks "
-                          f"of {HM.BLOCK_POINTS} points",
+        "per_point_work": "poles: Ferrari in real arithmetic (resolvent cubic: 1 cbrt + 1 "
+                          "sqrt, or arccos + 3 cos where it has three real roots; 2 sqrt "
+                          "for the scale, 3 for the factors) and one complex Newton step per "
+                          "conjugate pair (2 complex divisions); band means: per conjugate "
+                          "pair 2 complex divisions and atan2 + log1p (the complex "
+                          "arctangent), shared by the 4 responses (each then a 4-term dot "
+                          "product with the moments; one long-division step for the body "
+                          "acceleration); bounce maximum: R'Q - RQ' (a quartic in t = "
+                          "ω²/ω_high², ~25 products) and its real roots on the band by "
+                          "Ferrari (1 cbrt, 3 sqrt) + one Newton step (4 divisions); "
+                          "tyre-deflection maximum: a quintic, Budan-Fourier sign counts at "
+                          "both band edges settle ~3/4 of the points (no root, or one root "
+                          "bracketed by the band: safeguarded Newton), the rest split at "
+                          "the Ferrari roots of its derivative; |H| at the edges and at the "
+                          "maxima (1 sqrt, 1 division each); 4 sqrt. All as NumPy passes "
+                          f"over blocks of {HM.BLOCK_POINTS} points (cache-resident): the "
+                          "time is the number of elementwise passes, ~1 ns per element "
+                          "each, against 1 pass for the streaming add",
         "points": SCATTERED,
         "timing": f"best of {QC_REPEATS}, timed in alternation; time.perf_counter; the "
                   "baseline once over its subsample",
