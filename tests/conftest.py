@@ -230,22 +230,21 @@ def cli():
 
 SLOW = {
     # the report, built once for test_report.py and test_report_sections.py
-    "tests/test_report.py": 45.0,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[heavy": 15.0,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[readme": 13.2,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 9.6,
-    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 3.9,
-    "tests/test_report_sections.py::test_chapter_5_validators": 2.3,
+    "tests/test_report.py": 33.0,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[heavy": 8.0,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[readme": 10.8,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 7.6,
+    "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 2.6,
     "tests/test_wheel.py": 6.0,               # only where CI or SYMSUSP_WHEEL_TEST is set
     "tests/test_campaign.py": 11.5,           # a Dask cluster per module
     "tests/test_readme.py::test_readme_cli_line_runs": 0.8,    # 20 CLI subprocesses
     "tests/test_cli_properties.py": 8.2,      # Hypothesis over every CLI command
-    "tests/test_control.py::test_engine_matches_solve_ivp": 3.6,
-    "tests/test_control.py::test_ledger_closes_every_strategy_and_excitation": 1.2,
-    "tests/test_control_quarter_car.py::test_bump_against_solve_ivp": 0.45,
+    "tests/test_control.py::test_engine_matches_solve_ivp": 1.5,
+    "tests/test_control.py::test_ledger_closes_every_strategy_and_excitation": 1.5,
+    "tests/test_control_quarter_car.py::test_bump_against_solve_ivp": 0.2,
     "tests/test_control_quarter_car.py::test_cli_contract": 2.3,
-    "tests/test_control_quarter_car.py::test_road_and_chirp_against_solve_ivp": 1.1,
-    "tests/test_piecewise.py::test_turning_points_vs_time_sweep_and_stability": 6.3,
+    "tests/test_control_quarter_car.py::test_road_and_chirp_against_solve_ivp": 0.35,
+    "tests/test_piecewise.py::test_turning_points_vs_time_sweep_and_stability": 3.6,
     "tests/test_piecewise.py::test_averaging_sweep_matches_slow_flow_integration": 1.1,
     "tests/test_piecewise_road.py::test_piecewise_rig_matches_adaptive_integration": 2.4,
     "tests/test_duffing.py::test_turning_points_vs_time_sweep_jumps": 3.3,
