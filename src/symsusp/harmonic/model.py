@@ -214,7 +214,7 @@ def _scaled_square(rows, omega_high):
     coefficient (None: a power that vanishes everywhere)."""
     scale = float(omega_high) ** 2
     rows = [None if c is None else c * scale**k
-            for k, c in enumerate(P.square_rows(P._nonzero_rows(rows)))]
+            for k, c in enumerate(P.square_rows(P.nonzero_rows(rows)))]
     size = None
     for c in rows:
         if c is not None:

@@ -302,7 +302,7 @@ def square_rows(rows):
     return out
 
 
-def _nonzero_rows(rows):
+def nonzero_rows(rows):
     """The rows with None where a coefficient vanishes at every point."""
     return [None if (c is None or not np.any(c)) else c for c in rows]
 
@@ -362,7 +362,7 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
     Q = None
     out = []
     for num in nums:
-        P = square_rows(_nonzero_rows(num))         # |N|² in σ
+        P = square_rows(nonzero_rows(num))         # |N|² in σ
         total = np.zeros(shape)
         if len(P) > n and any(c is not None for c in P[n:]):
             # polynomial part by long division, integrated term by term
@@ -427,5 +427,5 @@ def _quadrature(num, den, a, b):
 
 __all__ = ["band_mean_square", "band_mean_squares", "band_mean_squares_rows",
            "descending_root", "orient_increasing", "poles", "poles_rows", "polymul",
-           "polyval", "real_roots", "roots", "roots_any_degree", "square_rows",
-           "trim_to_proper"]
+           "nonzero_rows", "polyval", "real_roots", "roots", "roots_any_degree",
+           "square_rows", "trim_to_proper"]
