@@ -66,6 +66,19 @@ def test_quarter_car_frequency_response_matches_direct_solve():
                 assert abs(h - value) <= 1e-11 * abs(value), (name, h, value)
 
 
+def test_coefficient_rows_are_the_transfer_functions_rows():
+    p = random_vehicle(RNG)
+    p["spring_constant"] = RNG.uniform(1e4, 5e4, 7)
+    for name in QC.responses:
+        num, den = QC.transfer(name, **p)
+        rows = [np.broadcast_to(r, (7,)) for r in QC.coefficient_rows(name, **p)]
+        assert np.array_equal(np.stack(rows, axis=-1), num)
+        rows = [np.broadcast_to(r, (7,)) for r in QC.coefficient_rows(None, **p)]
+        assert np.array_equal(np.stack(rows, axis=-1), den)
+    with pytest.raises(InputError, match="response"):
+        QC.coefficient_rows("no_such_response", **p)
+
+
 def test_state_space_reproduces_transfer_functions():
     for model in MODELS.values():
         names = list(model.responses)

@@ -386,11 +386,11 @@ def _block_indices(model, params, w1, w2, tyre, size):
     one denominator, one set of poles and moments for every band mean
     (:func:`P.band_mean_squares_rows`), the band maxima from the falling roots of
     R′Q − RQ′ only."""
-    den = _rows(model._call("denominator", params), size)
+    den = _rows(model.coefficient_rows(None, **params), size)
     responses = ["body_acceleration", model.stroke_velocity, model.stroke]
     if tyre:
         responses.append(TYRE_RESPONSE)
-    nums = {name: _rows(model._call(f"{name}_numerator", params), size)
+    nums = {name: _rows(model.coefficient_rows(name, **params), size)
             for name in responses}
     a, b = np.full(size, float(w1)), np.full(size, float(w2))
     means = P.band_mean_squares_rows([nums[name] for name in responses], den, a, b)

@@ -132,6 +132,15 @@ class Model:
         """Coefficients of A(s), ascending powers, shape (..., n + 1)."""
         return np.stack(self._call("denominator", params), axis=-1)
 
+    def coefficient_rows(self, response: str | None = None, **params) -> tuple:
+        """The coefficients of the numerator of ``response`` (None: of A(s)) as separate
+        arrays of the parameters' broadcast shape (or floats), ascending powers of s: what
+        :meth:`transfer` stacks, for callers that work row by row."""
+        if response is None:
+            return tuple(self._call("denominator", params))
+        self._response(response)
+        return tuple(self._call(f"{response}_numerator", params))
+
     def transfer(self, response: str, **params) -> tuple[np.ndarray, np.ndarray]:
         """(N, A): coefficients of H(s) = N(s)/A(s) from the road displacement, ascending
         powers of s, shapes (..., m + 1) and (..., n + 1)."""
