@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import mpmath
 import numpy as np
 import pytest
 from scipy import integrate
@@ -231,3 +232,55 @@ def test_interval_real_roots_of_polynomials_with_known_roots(degree):
     expected = np.sort(np.where(slope < 0, want, np.nan), axis=1)
     assert np.array_equal(np.isnan(falling), np.isnan(expected))
     assert np.nanmax(np.abs(falling - expected), initial=0.0) < 1e-10
+
+
+def _mp_band_mean(num, den, a, b, breaks=()):
+    """Band mean of |N(iω)/A(iω)|² by mpmath quadrature at 30 digits, split at ``breaks``."""
+    mpmath.mp.dps = 30
+    n, d = [mpmath.mpf(float(v)) for v in num[::-1]], [mpmath.mpf(float(v)) for v in den[::-1]]
+    points = sorted({a, b, *(x for x in breaks if a < x < b)})
+    value = mpmath.quad(lambda w: abs(mpmath.polyval(n, 1j * w) / mpmath.polyval(d, 1j * w))
+                        ** 2, points)
+    return float(value) / (b - a)
+
+
+@pytest.mark.parametrize("zeta", [1e-3, 1e-4, 1e-6])
+def test_band_mean_of_a_lightly_damped_mode(zeta):
+    """A mode of damping ratio ζ (its two roots of Q within 4ζ of each other) at either
+    band edge and inside the band: partial fractions (the panel quadrature misses the
+    peak of width ζω₀: 10 % off at ζ = 10⁻⁴) against mpmath quadrature split at the peak."""
+    w0 = 10.0
+    den = np.convolve([w0**2, 2 * zeta * w0, 1.0], [4.0, 1.2, 1.0])
+    num = np.array([1.0, 0.5])
+    peak = [w0 + m * zeta * w0 for m in (-30, -3, 0, 3, 30)]
+    for a, b in ((w0, 30.0), (2.0, w0), (3.0, 20.0), (12.0, 30.0)):
+        ref = _mp_band_mean(num, den, a, b, peak)
+        assert P.band_mean_square(num, den, a, b) == pytest.approx(ref, rel=max(1e-12,
+                                                                             1e-15 / zeta))
+
+
+def test_band_mean_near_critical_damping_falls_back_to_quadrature():
+    """Two nearly equal real poles or a mode 10⁻⁹ from critical damping: the panel
+    quadrature that replaces the partial fractions there, against mpmath."""
+    num = np.array([1.0, 0.5])
+    for zeta in (1 - 1e-9, 1 + 1e-9):
+        den = np.convolve([100.0, 20.0 * zeta, 1.0], [4.0, 1.2, 1.0])
+        r = -P.poles(den)
+        assert P._poles_close(np.moveaxis(r * r, -1, 0)[:, None])[0]
+        for a, b in ((10.0, 30.0), (2.0, 10.0)):
+            assert P.band_mean_square(num, den, a, b) == pytest.approx(
+                _mp_band_mean(num, den, a, b), rel=1e-13)
+
+
+def test_complex_arctan_near_the_branch_points():
+    """The real-arithmetic arctangent of the band means against mpmath.atan near ±i (an
+    undamped pole at a band edge), on the real and imaginary axes and elsewhere."""
+    mpmath.mp.dps = 30
+    rng = np.random.default_rng(3)
+    centres = [1j, -1j, 0.0, 3 + 2j, -1.5j, 0.5j, -2 - 0.3j]
+    z = np.concatenate([c + d * (rng.normal(size=40) + 1j * rng.normal(size=40))
+                        for c in centres for d in (1e-2, 1e-6, 1e-11)])
+    mine = P._complex_arctan(z)
+    for zi, m in zip(z, mine):
+        ref = complex(mpmath.atan(mpmath.mpc(zi.real, zi.imag)))
+        assert abs(m - ref) <= 1e-15 * abs(ref), zi

@@ -15,7 +15,8 @@ _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
 _GL_PANELS = 32
 _CLOSE_POLES = 1e-3
 """Separation of two roots of Q, relative to the larger, below which the partial fractions
-give way to quadrature."""
+give way to quadrature (not for the two roots of one lightly damped mode: see
+:func:`_poles_close`)."""
 
 
 def polyval(coeffs, x):
@@ -239,9 +240,11 @@ def band_mean_squares(nums, den, omega_low, omega_high, pole_values=None):
     ∫_a^b dω/(ω² − σ_j) = F_j = atan((b − a) r_j/(r_j² + ab))/r_j, r_j = −p_j. So
     ∫ R/Q dω = Σ_k R_k M_k with the real moments M_k = Re Σ_j σ_j^k F_j/Q′(σ_j), shared
     by every numerator: the poles, the arctangents and the moments are computed once.
-    The complex arctangent is taken in real arithmetic (atan2 and log). Where two σ_j
-    nearly coincide the partial fractions lose accuracy and composite Gauss–Legendre
-    quadrature is used instead (those points only).
+    The complex arctangent is taken in real arithmetic (atan2 and log1p). Where two σ_j
+    of different modes nearly coincide (or the two of a mode near critical damping) the
+    partial fractions lose accuracy and composite Gauss–Legendre quadrature is used
+    instead (those points only); the two σ_j of a lightly damped mode keep the partial
+    fractions (:func:`_poles_close`).
 
     Parameters
     ----------
@@ -390,30 +393,44 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
 
 
 def _complex_arctan(z):
-    """Principal arctan of complex z in real arithmetic: Re = ½ atan2(2x, 1 − x² − y²),
-    Im = ¼ log((x² + (1 + y)²)/(x² + (1 − y)²)) = ¼ log1p(4y/(x² + (1 − y)²))."""
+    """Principal arctan of complex z = x + iy in real arithmetic, accurate near the
+    branch points ±i (an undamped pole at a band edge) as well:
+    Re = ½ atan2(2x, (1 − |y|)(1 + |y|) − x²) and, odd in y,
+    Im = ±¼ log((x² + (1 + |y|)²)/(x² + (1 − |y|)²)) = ±¼ log1p(4|y|/(x² + (1 − |y|)²)),
+    whose argument is ≥ 0 (no cancellation in 1 − |y| by Sterbenz's lemma near |y| = 1)."""
     x, y = z.real, z.imag
     x2 = x * x
-    re = 0.5 * np.arctan2(2.0 * x, (1.0 - x2) - y * y)
-    im = 0.25 * np.log1p(4.0 * y / (x2 + (1.0 - y) ** 2))
+    ay = np.abs(y)
+    gap = 1.0 - ay
+    re = 0.5 * np.arctan2(2.0 * x, gap * (1.0 + ay) - x2)
+    im = np.copysign(0.25 * np.log1p(4.0 * ay / (x2 + gap * gap)), y)
     return re + 1j * im
 
 
 def _poles_close(minus_sig):
-    """Where two roots σ_i, σ_j of Q lie within 10⁻³ of the larger of |σ_i|, |σ_j| (rows:
-    (n, ...)): their partial fractions cancel to that relative accuracy."""
+    """Where two roots σ_i, σ_j of Q lie within 10⁻³ of the larger of |σ_i|, |σ_j| (rows
+    of −σ: (n, ...)): their partial fractions cancel to that relative accuracy, and the
+    integrand is smooth enough for the quadrature of :func:`_quadrature`.
+
+    Not a conjugate pair σ_j ≈ σ̄_i with Re σ > 0: the two roots of one lightly damped
+    mode (damping ratio ζ ≈ |σ_i − σ_j|/(4|σ|) < 2.5·10⁻⁴), whose resonance peak, of width
+    ~ζω₀, the fixed panels cannot resolve (10 % off at ζ = 10⁻⁴), while its partial
+    fractions lose only ~ε/ζ.
+    """
     n = minus_sig.shape[0]
     close = np.zeros(minus_sig.shape[1:], dtype=bool)
     size = [np.abs(minus_sig[j]) for j in range(n)]
     for j in range(n):
         for i in range(j):
-            close |= (np.abs(minus_sig[j] - minus_sig[i])
-                      < _CLOSE_POLES * np.maximum(size[i], size[j]))
+            apart = np.abs(minus_sig[j] - minus_sig[i])
+            one_mode = ((np.abs(minus_sig[j] - np.conj(minus_sig[i])) < apart)
+                        & (minus_sig[j].real < 0))
+            close |= (apart < _CLOSE_POLES * np.maximum(size[i], size[j])) & ~one_mode
     return close
 
 
 def _quadrature(num, den, a, b):
-    """Composite Gauss–Legendre ∫_a^b |N/A|² dω (used only where poles nearly coincide)."""
+    """Composite Gauss–Legendre ∫_a^b |N/A|² dω (used only where :func:`_poles_close`)."""
     edges = np.linspace(0.0, 1.0, _GL_PANELS + 1)
     t = ((edges[:-1, None] + edges[1:, None]) / 2
          + (edges[1:, None] - edges[:-1, None]) / 2 * _GL_NODES).ravel()
