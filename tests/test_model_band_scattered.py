@@ -10,6 +10,7 @@ polynomials built from known roots.
 
 from __future__ import annotations
 
+import itertools
 import math
 from pathlib import Path
 
@@ -284,3 +285,27 @@ def test_complex_arctan_near_the_branch_points():
     for zi, m in zip(z, mine):
         ref = complex(mpmath.atan(mpmath.mpc(zi.real, zi.imag)))
         assert abs(m - ref) <= 1e-15 * abs(ref), zi
+
+
+@pytest.mark.parametrize("degree", [1, 2, 3, 4, 5, 6])
+def test_interval_real_roots_at_the_band_edges(degree):
+    """Simple roots exactly at lo and hi (dyadic roots: the coefficients, and p(lo) = 0,
+    are exact), rising and falling, every closed form and the bracketing: each root is
+    reported, against the roots the polynomial was built from."""
+    lo, hi = 0.25, 1.0
+    pool = [0.25, 0.5, 0.625, 1.0, 2.0, -3.0, 1.5, -0.5]
+    rows, want, want_falling = [], [], []
+    for roots in itertools.combinations(pool, degree):
+        if lo not in roots and hi not in roots:
+            continue
+        for sign in (1.0, -1.0):
+            rows.append(sign * np.real(np.poly(roots))[::-1])
+            inside = sorted(r for r in roots if lo <= r <= hi)
+            falling = [r for r in inside
+                       if sign * np.prod([r - q for q in roots if q != r]) < 0]
+            want.append(inside + [np.nan] * (degree - len(inside)))
+            want_falling.append(falling + [np.nan] * (degree - len(falling)))
+    coeffs = np.array(rows)
+    for falling_only, expected in ((False, want), (True, want_falling)):
+        got = PR.interval_real_roots(coeffs, lo, hi, falling_only=falling_only)
+        np.testing.assert_allclose(got, np.array(expected), rtol=0, atol=1e-12)

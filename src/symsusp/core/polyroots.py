@@ -385,15 +385,16 @@ def _horner(rows, x):
     return out
 
 
-def _bracketed_roots(rows, lo, hi, f_lo, tol=1e-10, max_steps=120, burst=3):
+def _bracketed_roots(rows, lo, hi, f_lo, tol=1e-10, max_steps=120, burst=3, rising=None):
     """The root in [lo, hi] of each monotone polynomial (coefficient rows (d + 1, M),
-    f(lo) and f(hi) of opposite sign): Newton's method safeguarded by bisection inside the
-    shrinking bracket. A root is done when its Newton correction is below ``tol`` times
+    f(lo) and f(hi) of opposite sign, or one of them zero; ``rising``: where f increases,
+    default f(lo) < 0): Newton's method safeguarded by bisection inside the shrinking
+    bracket. A root is done when its Newton correction is below ``tol`` times
     its bracket's scale (the corrected point is then accurate to ~ tol², i.e. to
     rounding, by quadratic convergence) or its bracket is narrower than 10⁻¹⁵ of that
     scale; the finished ones are dropped every ``burst`` steps."""
     deriv = rows[1:] * np.arange(1, rows.shape[0])[:, None]
-    lower_negative = f_lo < 0                         # orientation of each bracket
+    lower_negative = f_lo < 0 if rising is None else rising    # orientation of each bracket
     scale = np.maximum(np.abs(lo), np.abs(hi))
     width = 1e-15 * scale
     scale *= tol
@@ -487,7 +488,8 @@ def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
     shape (N, 3), by the trigonometric / Cardano formulas and one Newton step, and which
     rows to trust: c₃ not small against the other coefficients, every root finite and its
     Newton step below 10⁻⁸ of max(|x|, 1) (x ∈ [lo, hi] has size ~1, the caller's
-    scaling)."""
+    scaling), and as many roots in [lo, hi] as the signs at lo and hi allow
+    (:func:`_count_agrees_with_edges`)."""
     size = np.maximum(np.maximum(np.abs(c0), np.abs(c1)), np.abs(c2))
     trusted = np.abs(c3) > 1e-6 * size
     inv = 1.0 / c3
@@ -516,8 +518,25 @@ def _cubic_real_roots(c0, c1, c2, c3, lo, hi):
     found = ~np.isnan(out)
     trusted &= _all_columns(~found | (np.isfinite(x)
                                       & (np.abs(step) <= 1e-8 * np.maximum(np.abs(x), 1.0))))
-    x = np.where((x >= lo) & (x <= hi), x, np.nan)
-    return _sort_rows(x), trusted
+    inside = (x >= lo) & (x <= hi)
+    trusted &= _count_agrees_with_edges((c0, c1, c2, c3), np.logical_xor.reduce(inside, axis=1),
+                                        lo, hi)
+    return _sort_rows(np.where(inside, x, np.nan)), trusted
+
+
+def _count_agrees_with_edges(coeffs, count_odd, lo, hi):
+    """Where the number of roots found in [lo, hi] has the parity the signs of the
+    polynomial (coefficient rows ``coeffs``) at lo and hi require (odd where they differ)
+    and neither is zero (a root at the edge itself, which rounding may have put just
+    outside the band)."""
+    def at(t):
+        value = coeffs[-1] * t
+        for c in coeffs[-2:0:-1]:
+            value += c
+            value *= t
+        return value + coeffs[0]
+    p_lo, p_hi = at(lo), at(hi)
+    return (count_odd == ((p_lo > 0) != (p_hi > 0))) & (p_lo != 0) & (p_hi != 0)
 
 
 def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi, falling_only=False):
@@ -525,7 +544,7 @@ def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi, falling_only=False):
     shape (N, 4), by Ferrari's method in real arithmetic and one Newton step, and which
     rows to trust: c₄ not small against the other coefficients, every root found finite
     with a Newton step below 10⁻⁸ of max(|x|, 1), and as many roots in [lo, hi] as the
-    signs at lo and hi allow (an odd count where they differ, even where they agree).
+    signs at lo and hi allow (:func:`_count_agrees_with_edges`).
     ``falling_only``: only the roots where the slope is negative."""
     size = np.maximum(np.maximum(np.abs(c0), np.abs(c1)),
                       np.maximum(np.abs(c2), np.abs(c3)))
@@ -546,9 +565,7 @@ def _quartic_real_roots(c0, c1, c2, c3, c4, lo, hi, falling_only=False):
         if falling_only:
             inside &= fp < 0
         columns.append(np.where(inside, x, np.nan))
-    def at(t):
-        return (((c4 * t + c3) * t + c2) * t + c1) * t + c0
-    trusted &= count_odd == ((at(lo) > 0) != (at(hi) > 0))
+    trusted &= _count_agrees_with_edges((c0, c1, c2, c3, c4), count_odd, lo, hi)
     return _sort_rows(np.stack(columns, axis=1)), trusted
 
 
@@ -674,13 +691,22 @@ def _bracketed_interval_roots(rows, lo, hi, falling_only):
         values *= edges
         values += rows[i][:, None]
     positive = values > 0
+    # a simple root exactly at lo or hi is the sign change it is: p = 0 there counts with
+    # the sign p has just outside the band (positive at lo where p falls, at hi where it
+    # rises); inside, p = 0 at an edge is a multiple root (the edges are roots of p′)
+    for column, outside in ((0, -1.0), (-1, 1.0)):
+        zero = np.nonzero(values[:, column] == 0)[0]
+        if zero.size:
+            slope = _horner(rows[1:, zero] * np.arange(1, d + 1)[:, None], edges[zero, column])
+            positive[zero, column] = outside * slope > 0
     change = positive[:, :-1] & ~positive[:, 1:]
     if not falling_only:
         change |= ~positive[:, :-1] & positive[:, 1:]
     point, piece = np.nonzero(change)
     if point.size:
         out[point, piece] = _bracketed_roots(rows[:, point], edges[point, piece],
-                                             edges[point, piece + 1], values[point, piece])
+                                             edges[point, piece + 1], values[point, piece],
+                                             rising=~positive[point, piece])
     # pieces are in increasing order: keep the roots sorted, NaN last
     return _sort_rows(out)
 
