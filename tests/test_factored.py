@@ -26,6 +26,17 @@ def _direct(tables, plans, x, y):
     return out
 
 
+def _random_plans(rng, factors, most, gains):
+    """Three responses r0, r1, r2: a gain drawn from ``gains`` (low, high) times up to
+    ``most`` of ``factors``, each to a power ±1 or ±2."""
+    plans = {}
+    for r in range(3):
+        picks = rng.choice(factors, size=rng.integers(1, most + 1), replace=False)
+        plans[f"r{r}"] = (float(rng.uniform(*gains)),
+                          [(f, int(rng.choice([-2, -1, 1, 2]))) for f in picks])
+    return plans
+
+
 _row = hs.lists(hs.floats(0.1, 10.0), min_size=1, max_size=4)
 _table = hs.lists(_row, min_size=1, max_size=4)
 
@@ -38,12 +49,7 @@ def test_programs_match_term_by_term_evaluation(tables, seed, block):
     names = [f"f{i}" for i in range(len(tables))]
     tables = dict(zip(names, tables))
     tables["y"] = [[0.0, 1.0]]                                   # a factor equal to y
-    plans = {}
-    for r in range(3):
-        picks = rng.choice(list(tables), size=rng.integers(1, min(4, len(tables)) + 1),
-                           replace=False)
-        plans[f"r{r}"] = (float(rng.uniform(-3, 3)),
-                          [(f, int(rng.choice([-2, -1, 1, 2]))) for f in picks])
+    plans = _random_plans(rng, list(tables), min(4, len(tables)), gains=(-3.0, 3.0))
     plans["extended"] = (2.5, list(plans["r0"][1]) + [("y", 1)])   # r0 × y: reuses r0
     x, y = rng.uniform(0.5, 2.0, (2, 300))
     forms = FactoredForms(tables, plans)
@@ -61,13 +67,10 @@ def test_roots_multiples_and_constants_match_term_by_term_evaluation(tables, see
     rng = np.random.default_rng(seed)
     names = [f"f{i}" for i in range(len(tables))]
     tables = dict(zip(names, tables))
-    plans = {}
-    for r in range(3):
-        picks = rng.choice(names, size=rng.integers(1, len(names) + 1), replace=False)
-        plans[f"r{r}"] = (float(rng.uniform(-3, 3)),
-                          [(f, int(rng.choice([-2, -1, 1, 2]))) for f in picks])
-    plans["multiple"] = (float(rng.uniform(0.1, 3)) * np.sign(plans["r1"][0]),
-                         plans["r1"][1])                       # a constant multiple of r1
+    # positive gains (the factors are positive at these points): every square root is a
+    # number to compare, not NaN against NaN
+    plans = _random_plans(rng, names, len(names), gains=(0.1, 3.0))
+    plans["multiple"] = (float(rng.uniform(0.1, 3)), plans["r1"][1])   # a multiple of r1
     plans["constant"] = (float(rng.uniform(0.1, 3)), [])
     order = list(rng.permutation(list(plans)))
     kinds = {n: rng.choice(["value", "root", "both"]) for n in order}
@@ -75,7 +78,7 @@ def test_roots_multiples_and_constants_match_term_by_term_evaluation(tables, see
     outputs = {n: np.full(300, -7.0) for n in order if kinds[n] != "root"}
     roots = {n: np.full(300, -7.0) for n in order if kinds[n] != "value"}
     seen = []
-    with np.errstate(invalid="ignore"):                  # √ of a negative response: NaN
+    with np.errstate(invalid="raise"):
         FactoredForms(tables, plans).evaluate(x, y, order, outputs, block=block, roots=roots,
                                               nonfinite=seen.append)
     assert not seen
@@ -84,9 +87,7 @@ def test_roots_multiples_and_constants_match_term_by_term_evaluation(tables, see
         if n in outputs:
             np.testing.assert_allclose(outputs[n], expected[n], rtol=1e-12, err_msg=n)
         if n in roots:
-            with np.errstate(invalid="ignore"):
-                root = np.sqrt(expected[n])
-            np.testing.assert_allclose(roots[n], root, rtol=1e-12, err_msg=n)
+            np.testing.assert_allclose(roots[n], np.sqrt(expected[n]), rtol=1e-12, err_msg=n)
 
 
 @pytest.mark.parametrize("root_only", [False, True])
