@@ -26,6 +26,12 @@ def _direct(tables, plans, x, y):
     return out
 
 
+def _named(tables):
+    """Factor names f0, f1, … and the tables by name."""
+    names = [f"f{i}" for i in range(len(tables))]
+    return names, dict(zip(names, tables))
+
+
 def _random_plans(rng, factors, most, gains):
     """Three responses r0, r1, r2: a gain drawn from ``gains`` (low, high) times up to
     ``most`` of ``factors``, each to a power ±1 or ±2."""
@@ -41,13 +47,17 @@ _row = hs.lists(hs.floats(0.1, 10.0), min_size=1, max_size=4)
 _table = hs.lists(_row, min_size=1, max_size=4)
 
 
-@settings(max_examples=60, deadline=None)
-@given(tables=hs.lists(_table, min_size=1, max_size=4), seed=hs.integers(0, 2**32 - 1),
-       block=hs.sampled_from([1, 7, 64, 1000]))
+def _random_cases(test):
+    """Hypothesis cases: up to four factor tables, a seed for the plans, a block size."""
+    return settings(max_examples=60, deadline=None)(given(
+        tables=hs.lists(_table, min_size=1, max_size=4), seed=hs.integers(0, 2**32 - 1),
+        block=hs.sampled_from([1, 7, 64, 1000]))(test))
+
+
+@_random_cases
 def test_programs_match_term_by_term_evaluation(tables, seed, block):
     rng = np.random.default_rng(seed)
-    names = [f"f{i}" for i in range(len(tables))]
-    tables = dict(zip(names, tables))
+    names, tables = _named(tables)
     tables["y"] = [[0.0, 1.0]]                                   # a factor equal to y
     plans = _random_plans(rng, list(tables), min(4, len(tables)), gains=(-3.0, 3.0))
     plans["extended"] = (2.5, list(plans["r0"][1]) + [("y", 1)])   # r0 × y: reuses r0
@@ -60,13 +70,10 @@ def test_programs_match_term_by_term_evaluation(tables, seed, block):
         np.testing.assert_allclose(outputs[name], expected[name], rtol=1e-12, err_msg=name)
 
 
-@settings(max_examples=60, deadline=None)
-@given(tables=hs.lists(_table, min_size=1, max_size=4), seed=hs.integers(0, 2**32 - 1),
-       block=hs.sampled_from([1, 7, 64, 1000]))
+@_random_cases
 def test_roots_multiples_and_constants_match_term_by_term_evaluation(tables, seed, block):
     rng = np.random.default_rng(seed)
-    names = [f"f{i}" for i in range(len(tables))]
-    tables = dict(zip(names, tables))
+    names, tables = _named(tables)
     # positive gains (the factors are positive at these points): every square root is a
     # number to compare, not NaN against NaN
     plans = _random_plans(rng, names, len(names), gains=(0.1, 3.0))
