@@ -161,8 +161,10 @@ def _band_candidates(model, response, omega_low, omega_high, params, falling_onl
     (..., n; 1 in the empty slots)."""
     num, den = model.transfer(response, **params)
     shape = np.broadcast_shapes(num.shape[:-1], den.shape[:-1])
-    rows = lambda c: [np.broadcast_to(c[..., k], shape).ravel()  # noqa: E731
-                      for k in range(c.shape[-1])]
+
+    def rows(c):
+        return [np.broadcast_to(c[..., k], shape).ravel() for k in range(c.shape[-1])]
+
     edges, inner, real, t = _candidates(rows(num), rows(den), omega_low, omega_high,
                                         falling_only)
     return tuple(v.reshape(shape + v.shape[1:]) for v in (edges, inner, real, t))
@@ -234,9 +236,7 @@ def _magnitude(num, den, sigma):
         return out
 
     def square(rows):
-        signed = [None if c is None else (c if (k // 2) % 2 == 0 else -c)
-                  for k, c in enumerate(rows)]
-        even, odd = horner(signed[0::2]), horner(signed[1::2])
+        even, odd = (horner(part) for part in P.even_odd_rows(rows))
         return even * even + sigma * odd * odd
 
     return np.sqrt(square(num) / square(den))

@@ -58,25 +58,6 @@ def trim_to_proper(num, den, what="the transfer function"):
     return num
 
 
-def _even_odd_square(coeffs):
-    """|C(iω)|² as a polynomial in σ = ω²: E(σ)² + σ O(σ)² with C(iω) = E + iω O."""
-    k = coeffs.shape[-1]
-    signs = np.array([(-1.0) ** (j // 2) for j in range(k)])
-    signed = coeffs * signs
-    even, odd = signed[..., 0::2], signed[..., 1::2]
-    square = polymul(even, even)
-    if odd.shape[-1]:
-        odd_sq = polymul(odd, odd)
-        shifted = np.concatenate([np.zeros(odd_sq.shape[:-1] + (1,)), odd_sq], axis=-1)
-        size = max(square.shape[-1], shifted.shape[-1])
-        square = _pad(square, size) + _pad(shifted, size)
-    return square
-
-
-def _pad(c, size):
-    return np.concatenate([c, np.zeros(c.shape[:-1] + (size - c.shape[-1],))], axis=-1)
-
-
 def roots(coeffs):
     """All roots of batched polynomials (companion-matrix eigenvalues), complex (..., n)."""
     coeffs = np.asarray(coeffs, dtype=float)
@@ -268,7 +249,10 @@ def band_mean_squares(nums, den, omega_low, omega_high, pole_values=None):
     den = np.asarray(den, dtype=float)
     shape = np.broadcast_shapes(den.shape[:-1], a.shape, b.shape,
                                 *(num.shape[:-1] for num in nums))
-    rows = lambda c: [np.broadcast_to(c[..., k], shape) for k in range(c.shape[-1])]  # noqa
+
+    def rows(c):
+        return [np.broadcast_to(c[..., k], shape) for k in range(c.shape[-1])]
+
     n = den.shape[-1] - 1
     if pole_values is not None:
         pole_rows = np.moveaxis(np.broadcast_to(pole_values, shape + (n,)), -1, 0)
@@ -285,9 +269,7 @@ def square_rows(rows):
     ``rows[k]`` is the coefficient of s^k (an array, or None where it vanishes); the
     result has the same form (None: a power whose coefficient vanishes everywhere).
     """
-    signed = [None if c is None else (c if (k // 2) % 2 == 0 else -c)
-              for k, c in enumerate(rows)]
-    even, odd = signed[0::2], signed[1::2]
+    even, odd = even_odd_rows(rows)
     size = max(2 * len(even) - 1, 2 * len(odd))
     out = [None] * size
 
@@ -305,6 +287,15 @@ def square_rows(rows):
     return out
 
 
+def even_odd_rows(rows):
+    """C(iω) = E(σ) + iω O(σ), σ = ω²: the coefficient rows of E and O in σ from those of
+    C in s (``rows[k]`` the coefficient of s^k, None where it vanishes; (iω)^k =
+    (−1)^(k//2) σ^(k//2) (iω)^(k mod 2))."""
+    signed = [None if c is None else (c if (k // 2) % 2 == 0 else -c)
+              for k, c in enumerate(rows)]
+    return signed[0::2], signed[1::2]
+
+
 def nonzero_rows(rows):
     """The rows with None where a coefficient vanishes at every point."""
     return [None if (c is None or not np.any(c)) else c for c in rows]
@@ -316,8 +307,10 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
     edges of that shape, ``pole_rows`` (n, ...) the poles if known. The fast path of
     :func:`symsusp.harmonic.model.band_indices`."""
     shape = np.shape(den[-1])
-    flat = lambda rows: [None if c is None else np.reshape(c, -1) for c in rows]  # noqa
     if shape != (np.size(den[-1]),):               # work on 1-D rows
+        def flat(rows):
+            return [None if c is None else np.reshape(c, -1) for c in rows]
+
         out = band_mean_squares_rows(
             [flat(num) for num in nums], flat(den), np.reshape(a, -1), np.reshape(b, -1),
             None if pole_rows is None else np.reshape(pole_rows, (len(den) - 1, -1)))
@@ -384,12 +377,17 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
             if P[k] is not None:
                 total += P[k] * moments[k]
         if any_close:
-            stack = lambda rows: np.stack([np.zeros(shape) if c is None else  # noqa: E731
-                                           np.broadcast_to(c, shape) for c in rows], axis=-1)
-            total[close] = _quadrature(stack(num)[close], stack(den)[close], a[close],
-                                       b[close])
+            total[close] = _quadrature(_stacked(num, shape)[close], _stacked(den, shape)[close],
+                                       a[close], b[close])
         out.append(total / width)
     return out
+
+
+def _stacked(rows, shape):
+    """Coefficient rows (arrays broadcasting to ``shape``, None: zero) stacked on a last
+    axis."""
+    return np.stack([np.zeros(shape) if c is None else np.broadcast_to(c, shape)
+                     for c in rows], axis=-1)
 
 
 def _complex_arctan(z):
@@ -443,6 +441,6 @@ def _quadrature(num, den, a, b):
 
 
 __all__ = ["band_mean_square", "band_mean_squares", "band_mean_squares_rows",
-           "descending_root", "orient_increasing", "poles", "poles_rows", "polymul",
-           "nonzero_rows", "polyval", "real_roots", "roots", "roots_any_degree",
+           "descending_root", "even_odd_rows", "nonzero_rows", "orient_increasing", "poles",
+           "poles_rows", "polymul", "polyval", "real_roots", "roots", "roots_any_degree",
            "square_rows", "trim_to_proper"]
