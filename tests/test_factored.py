@@ -114,6 +114,17 @@ def test_nonfinite_hook_sees_the_first_response_of_each_block(root_only):
     np.testing.assert_allclose(out["s"][good], 2 * (1 + 3 * x[good]), rtol=1e-15)
 
 
+def test_a_zero_gain_is_no_base():
+    # b = 2 g h / f is a multiple of a = 0 × g / f in its factors, but not a value of a
+    tables = {"f": [[1.0, 2.0], [3.0]], "g": [[2.0], [1.0]], "h": [[0.0, 1.0]]}
+    plans = {"a": (0.0, [("g", 1), ("f", -1)]), "b": (2.0, [("f", -1), ("g", 1), ("h", 1)])}
+    x, y = np.linspace(1.0, 2.0, 5), np.linspace(0.5, 1.5, 5)
+    out = {"a": np.empty(5), "b": np.empty(5)}
+    FactoredForms(tables, plans).evaluate(x, y, ["a", "b"], out)
+    assert np.all(out["a"] == 0.0)
+    np.testing.assert_allclose(out["b"], 2 * (2 + x) * y / (1 + 2 * y + 3 * x), rtol=1e-15)
+
+
 def test_check_and_finish_hooks():
     forms = FactoredForms({"f": [[1.0, 2.0], [3.0]]}, {"r": (1.0, [("f", -1)])})
     x, y = np.array([1.0, 2.0, 3.0]), np.array([0.5, 0.25, 0.0])

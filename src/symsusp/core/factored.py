@@ -93,13 +93,15 @@ class FactoredForms:
         constants = {n: self.plans[n][0] for n in names
                      if not numerators[n] and not denominators[n]}
         names = tuple(n for n in names if n not in constants)
-        # responses that are another response times extra numerator factors
+        # responses that are another response times extra numerator factors (and the ratio
+        # of the gains: not of a base whose gain is zero)
         base, bases = {}, set()                   # no chains: a base is computed directly
         for n in names:
             if n in bases:
                 continue
             for other in names:
-                if other == n or other in base or denominators[other] != denominators[n]:
+                if (other == n or other in base or denominators[other] != denominators[n]
+                        or self.plans[other][0] == 0.0):
                     continue
                 extra = numerators[n] - numerators[other]    # empty: a multiple of other
                 if numerators[other] and not (numerators[other] - numerators[n]):
