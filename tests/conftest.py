@@ -16,8 +16,16 @@ import traceback
 import warnings
 from pathlib import Path
 
-import numpy as np
-import pytest
+# On xdist workers (`make test`: two workers on two cores) NumPy's and SciPy's OpenBLAS run
+# one thread each: a threaded product would start 2 × 2 threads that spin-wait for each
+# other (measured on the report, corner-rig, control and sweep tests on -n 2: 11 % less CPU,
+# 7 % less wall time). Set before NumPy is imported (OpenBLAS reads it when it loads); an
+# explicit setting wins.
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 
