@@ -93,40 +93,9 @@ class FactoredForms:
         constants = {n: self.plans[n][0] for n in names
                      if not numerators[n] and not denominators[n]}
         names = tuple(n for n in names if n not in constants)
-        # responses that are another response times extra numerator factors (and the ratio
-        # of the gains: not of a base whose gain is zero)
-        base, bases = {}, set()                   # no chains: a base is computed directly
-        for n in names:
-            if n in bases:
-                continue
-            for other in names:
-                if (other == n or other in base or denominators[other] != denominators[n]
-                        or self.plans[other][0] == 0.0):
-                    continue
-                extra = numerators[n] - numerators[other]    # empty: a multiple of other
-                if numerators[other] and not (numerators[other] - numerators[n]):
-                    base[n] = (other, extra)
-                    bases.add(other)
-                    break
+        base, bases = self._bases(names, numerators, denominators)
         order = [n for n in names if n not in base] + [n for n in names if n in base]
-        uses = Counter()                          # responses that read each factor
-        for n in names:
-            own = base[n][1] if n in base else numerators[n]
-            uses.update({f: 1 for f in set(own) | {f for f, _ in denominators[n]}})
-        tables = dict(self.tables)
-        folded = set()
-        gains = {}
-        for n in order:                           # fold the gain into a single-use factor
-            own = base[n][1] if n in base else numerators[n]
-            scale = (self.plans[n][0] / self.plans[base[n][0]][0] if n in base
-                     else self.plans[n][0])
-            single = [f for f in sorted(own) if uses[f] == 1 and own[f] == 1 and f not in folded]
-            if single and scale != 1.0:
-                f = single[0]
-                tables[f] = [[v * scale for v in row] for row in tables[f]]
-                folded.add(f)
-                scale = 1.0
-            gains[n] = scale
+        tables, gains = self._fold_gains(order, base, numerators, denominators)
 
         code = _Code()
         # each factor and reciprocal emitted where it is first needed (fewer registers
@@ -204,6 +173,49 @@ class FactoredForms:
             own = register[kept]
             program = [tuple((_SENTINEL,) if v == own else v for v in op) for op in program]
         return program, registers, constants
+
+    def _bases(self, names, numerators, denominators):
+        """({response: (base, extra factors)}, the set of bases): the responses that are
+        another response (of non-zero gain, same denominator) times extra numerator
+        factors, or a constant multiple of it (no extra factors). No chains: a base is
+        computed directly."""
+        base, bases = {}, set()
+        for n in names:
+            if n in bases:
+                continue
+            for other in names:
+                if (other == n or other in base or denominators[other] != denominators[n]
+                        or self.plans[other][0] == 0.0):
+                    continue
+                if numerators[other] and not (numerators[other] - numerators[n]):
+                    base[n] = (other, numerators[n] - numerators[other])
+                    bases.add(other)
+                    break
+        return base, bases
+
+    def _fold_gains(self, order, base, numerators, denominators):
+        """(tables, {response: gain left to multiply}): each response's gain (relative
+        to its base's) folded into the table of a factor only it reads, to the power one,
+        where there is one."""
+        uses = Counter()                          # responses that read each factor
+        for n in order:
+            own = base[n][1] if n in base else numerators[n]
+            uses.update({f: 1 for f in set(own) | {f for f, _ in denominators[n]}})
+        tables = dict(self.tables)
+        folded = set()
+        gains = {}
+        for n in order:
+            own = base[n][1] if n in base else numerators[n]
+            scale = (self.plans[n][0] / self.plans[base[n][0]][0] if n in base
+                     else self.plans[n][0])
+            single = [f for f in sorted(own) if uses[f] == 1 and own[f] == 1 and f not in folded]
+            if single and scale != 1.0:
+                f = single[0]
+                tables[f] = [[v * scale for v in row] for row in tables[f]]
+                folded.add(f)
+                scale = 1.0
+            gains[n] = scale
+        return tables, gains
 
     def work(self, names: Sequence[str], roots: Sequence[str] = ()) -> dict:
         """Ufunc calls per point of the program for ``names`` (``roots``: those written as

@@ -579,9 +579,12 @@ def interval_real_roots(coeffs, lo, hi, falling_only=False):
     form, the cubic and quartic ones polished by one Newton step, the bracketing below
     where that is not trusted) the polynomial is monotone, so each such piece of
     [lo, hi] whose ends differ in sign holds exactly one root, found by safeguarded Newton
-    iteration (:func:`_bracketed_roots`) on the flat list of those pieces only. A double
-    root (a touch without sign change) is not reported; nor is a pair of roots so close
-    that they straddle a derivative root known only to rounding.
+    iteration (:func:`_bracketed_roots`) on the flat list of those pieces only. A simple
+    root exactly at lo or hi is reported. A root of even multiplicity (a touch without
+    sign change) may or may not be reported (the closed forms may find it, the bracketing
+    does not); a pair of roots closer than the rounding of p allows to resolve (~√(ε/|p″|)
+    relative) is reported to that accuracy, or not at all, or, for a complex pair that
+    close to the axis, as two real roots where the computed p changes sign.
 
     Parameters
     ----------
@@ -592,6 +595,11 @@ def interval_real_roots(coeffs, lo, hi, falling_only=False):
     falling_only : bool
         Only the roots where the polynomial falls through zero (from > 0 to ≤ 0); for the
         maxima of a function whose derivative has the sign of the polynomial.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, d)
+        Each row's real roots in [lo, hi] in increasing order, then NaN.
     """
     return interval_real_roots_rows(np.asarray(coeffs, dtype=float).T, lo, hi, falling_only)
 
