@@ -245,19 +245,24 @@ def _mp_band_mean(num, den, a, b, breaks=()):
     return float(value) / (b - a)
 
 
-@pytest.mark.parametrize("zeta", [1e-3, 1e-4, 1e-6])
+@pytest.mark.parametrize("zeta", [1e-3, 1e-4, 1e-6, 1e-12])
 def test_band_mean_of_a_lightly_damped_mode(zeta):
-    """A mode of damping ratio ζ (its two roots of Q within 4ζ of each other) at either
-    band edge and inside the band: partial fractions (the panel quadrature misses the
-    peak of width ζω₀: 10 % off at ζ = 10⁻⁴) against mpmath quadrature split at the peak."""
+    """A mode of damping ratio ζ (its two roots of Q within 4ζ of each other), against
+    mpmath quadrature split at the peak. At either band edge or inside the band: partial
+    fractions, losing ~ε/ζ (the panel quadrature misses the peak of width ζω₀: 10 % off
+    at ζ = 10⁻⁴). Away from the band: the panel quadrature (the partial fractions lose
+    ~ε/ζ, 10⁻⁴ at ζ = 10⁻¹²)."""
     w0 = 10.0
     den = np.convolve([w0**2, 2 * zeta * w0, 1.0], [4.0, 1.2, 1.0])
     num = np.array([1.0, 0.5])
     peak = [w0 + m * zeta * w0 for m in (-30, -3, 0, 3, 30)]
-    for a, b in ((w0, 30.0), (2.0, w0), (3.0, 20.0), (12.0, 30.0)):
+    for a, b in ((w0, 30.0), (2.0, w0), (3.0, 20.0), (12.0, 30.0), (1.0, 8.0)):
+        near = a <= w0 <= b
+        if near and zeta < 1e-6:
+            continue                                   # ε/ζ: no accuracy to test
         ref = _mp_band_mean(num, den, a, b, peak)
-        assert P.band_mean_square(num, den, a, b) == pytest.approx(ref, rel=max(1e-12,
-                                                                             1e-15 / zeta))
+        rel = max(1e-12, 1e-15 / zeta) if near else 1e-13
+        assert P.band_mean_square(num, den, a, b) == pytest.approx(ref, rel=rel), (a, b)
 
 
 def test_band_mean_near_critical_damping_falls_back_to_quadrature():
@@ -267,7 +272,7 @@ def test_band_mean_near_critical_damping_falls_back_to_quadrature():
     for zeta in (1 - 1e-9, 1 + 1e-9):
         den = np.convolve([100.0, 20.0 * zeta, 1.0], [4.0, 1.2, 1.0])
         r = -P.poles(den)
-        assert P._poles_close(np.moveaxis(r * r, -1, 0)[:, None])[0]
+        assert P._poles_close(r[:, None], np.array([1.0]), np.array([2.0]))[0]
         for a, b in ((10.0, 30.0), (2.0, 10.0)):
             assert P.band_mean_square(num, den, a, b) == pytest.approx(
                 _mp_band_mean(num, den, a, b), rel=1e-13)

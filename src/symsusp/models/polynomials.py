@@ -353,7 +353,7 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
                 add(j, ~paired, None)
             elif j % 2 == 0:
                 add(j, everywhere, None)
-    close = _poles_close(r2)
+    close = _poles_close(r, a, b)
     any_close = bool(np.any(close))
     Q = None
     out = []
@@ -405,25 +405,34 @@ def _complex_arctan(z):
     return re + 1j * im
 
 
-def _poles_close(minus_sig):
-    """Where two roots σ_i, σ_j of Q lie within 10⁻³ of the larger of |σ_i|, |σ_j| (rows
-    of −σ: (n, ...)): their partial fractions cancel to that relative accuracy, and the
-    integrand is smooth enough for the quadrature of :func:`_quadrature`.
+def _poles_close(r, a, b):
+    """Where the band mean takes the panel quadrature instead of the partial fractions
+    (rows r = √(−σ_j), the negated poles, (n, ...); band edges a, b, rad/s).
 
-    Not a conjugate pair σ_j ≈ σ̄_i with Re σ > 0: the two roots of one lightly damped
-    mode (damping ratio ζ ≈ |σ_i − σ_j|/(4|σ|) < 2.5·10⁻⁴), whose resonance peak, of width
-    ~ζω₀, the fixed panels cannot resolve (10 % off at ζ = 10⁻⁴), while its partial
-    fractions lose only ~ε/ζ.
+    Two roots σ_i, σ_j of Q within 10⁻³ of the larger of |σ_i|, |σ_j|: their partial
+    fractions cancel, losing ~ε|σ|/|σ_i − σ_j|. For two of different modes, or the two
+    of one mode near critical damping, the integrand is smooth and the quadrature is
+    used. The two of one lightly damped mode (σ_j ≈ σ̄_i, Re σ > 0; damping ratio
+    ζ ≈ |σ_i − σ_j|/(4|σ|) < 2.5·10⁻⁴) are so only where its poles in ω, iω = p, lie half
+    a panel's width or more from the band (24 Gauss nodes then converge as
+    (1 + √2)⁻⁴⁸ ≈ 10⁻¹⁸ or faster): nearer, the resonance peak of width ~ζω₀ is more
+    than the fixed panels resolve (10 % off at ζ = 10⁻⁴), and the partial fractions,
+    losing ~ε/ζ, are kept.
     """
-    n = minus_sig.shape[0]
+    n = r.shape[0]
+    minus_sig = r * r
     close = np.zeros(minus_sig.shape[1:], dtype=bool)
     size = [np.abs(minus_sig[j]) for j in range(n)]
+    omega = 1j * r                                 # the poles as frequencies, rad/s
+    away = np.maximum(np.maximum(a - omega.real, omega.real - b), 0.0)
+    far = np.hypot(away, omega.imag) >= 0.5 * (b - a) / _GL_PANELS
     for j in range(n):
         for i in range(j):
             apart = np.abs(minus_sig[j] - minus_sig[i])
             one_mode = ((np.abs(minus_sig[j] - np.conj(minus_sig[i])) < apart)
                         & (minus_sig[j].real < 0))
-            close |= (apart < _CLOSE_POLES * np.maximum(size[i], size[j])) & ~one_mode
+            close |= ((apart < _CLOSE_POLES * np.maximum(size[i], size[j]))
+                      & (~one_mode | (far[i] & far[j])))
     return close
 
 
