@@ -423,10 +423,26 @@ def _poles_close(r, a, b):
     minus_sig = r * r
     close = np.zeros(minus_sig.shape[1:], dtype=bool)
     size = [np.abs(minus_sig[j]) for j in range(n)]
+    for j in range(n):
+        for i in range(j):
+            close |= (np.abs(minus_sig[j] - minus_sig[i])
+                      < _CLOSE_POLES * np.maximum(size[i], size[j]))
+    some = np.nonzero(close)                       # usually none: refine those only
+    if some[0].size:
+        close[some] = _close_not_one_sharp_mode(r[(slice(None),) + some], a[some], b[some])
+    return close
+
+
+def _close_not_one_sharp_mode(r, a, b):
+    """:func:`_poles_close` at points (rows r (n, M), a, b (M,)) where two roots of Q are
+    within 10⁻³ of each other."""
+    minus_sig = r * r
+    size = np.abs(minus_sig)
     omega = 1j * r                                 # the poles as frequencies, rad/s
     away = np.maximum(np.maximum(a - omega.real, omega.real - b), 0.0)
     far = np.hypot(away, omega.imag) >= 0.5 * (b - a) / _GL_PANELS
-    for j in range(n):
+    close = np.zeros(r.shape[1:], dtype=bool)
+    for j in range(r.shape[0]):
         for i in range(j):
             apart = np.abs(minus_sig[j] - minus_sig[i])
             one_mode = ((np.abs(minus_sig[j] - np.conj(minus_sig[i])) < apart)
