@@ -99,8 +99,17 @@ def run_laws(rig, laws, excitations, time_step=1e-3):
 
 @dataclass(frozen=True)
 class Motion:
-    """What the window-averaged readings use of a member: its excitation, the period
-    boundaries (s) and the stroke velocity there (m/s)."""
+    """What the window-averaged readings use of a member of a batched run.
+
+    Attributes
+    ----------
+    excitation : symsusp.control.excitations.Excitation
+        The member's excitation.
+    times : numpy.ndarray
+        Period boundaries, s (N + 1).
+    stroke_velocity : numpy.ndarray
+        ż at the period boundaries, m/s (N + 1).
+    """
 
     excitation: object
     times: np.ndarray
