@@ -129,11 +129,12 @@ def test_blocks_do_not_change_the_result(monkeypatch):
     k = rng.uniform(CAR.spring_constant_low, CAR.spring_constant_high, 3000)
     c = rng.uniform(0.0, 1.0, 3000) * CAR.maximum_damping
     whole = HM.band_indices(QC, CAR, k, c)
-    monkeypatch.setattr(HM, "BLOCK_POINTS", 97)
-    blocks = HM.band_indices(QC, CAR, k, c)
-    for name in ("rms_a", "avg_p", "rms_lambda", "max_lambda", "rms_tyre_deflection",
-                 "max_tyre_deflection"):
-        assert np.array_equal(getattr(whole, name), getattr(blocks, name)), name
+    for block in (97, 2999):                   # 2999: a last block of one point
+        monkeypatch.setattr(HM, "BLOCK_POINTS", block)
+        blocks = HM.band_indices(QC, CAR, k, c)
+        for name in ("rms_a", "avg_p", "rms_lambda", "max_lambda", "rms_tyre_deflection",
+                     "max_tyre_deflection"):
+            assert np.array_equal(getattr(whole, name), getattr(blocks, name)), (block, name)
     grid = HM.band_indices(QC, CAR, k[:40, None], c[None, :30])
     assert grid.rms_a.shape == (40, 30)
     assert np.array_equal(grid.max_tyre_deflection[7, 3],

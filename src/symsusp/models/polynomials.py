@@ -336,9 +336,12 @@ def band_mean_squares_rows(nums, den, a, b, pole_rows=None):
                                                                                   * dQ)
         if factor is not None:
             w *= factor
+        sigma = -rows[j]
         for k in range(n):
             if k:
-                w *= -rows[j]
+                # not in place: NumPy's in-place complex multiply rounds differently on
+                # an array of one element (a block of one point would change the result)
+                w = w * sigma
             moments[k][sel] += w.real
 
     # a complex-conjugate pair of poles (rows j, j + 1, as the quartic solver and LAPACK
