@@ -176,6 +176,16 @@ def poles(den):
     :func:`symsusp.core.polyroots.quartic_roots` (Ferrari, one Newton step), with companion
     eigenvalues (:func:`roots`) wherever that is not trusted; other degrees use
     :func:`roots`.
+
+    Parameters
+    ----------
+    den : array_like, shape (..., n + 1)
+        Ascending coefficients of A(s), finite, a_n ≠ 0.
+
+    Returns
+    -------
+    numpy.ndarray, complex, shape (..., n)
+        The poles, rad/s; a complex pair's two poles side by side.
     """
     den = np.asarray(den, dtype=float)
     if den.shape[-1] != 5:
