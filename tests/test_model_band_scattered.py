@@ -315,3 +315,22 @@ def test_interval_real_roots_at_the_band_edges(degree):
     for falling_only, expected in ((False, want), (True, want_falling)):
         got = PR.interval_real_roots(coeffs, lo, hi, falling_only=falling_only)
         np.testing.assert_allclose(got, np.array(expected), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("inherent_damping", [0.0, 1e-6])
+def test_undamped_car_with_its_modes_outside_the_band(inherent_damping):
+    """The envelope's undamped corner (no tyre or electrical damping, c = 0, inherent
+    damping 0 or ζ ~ 10⁻¹⁰): both modes, at 1.1-1.7 and 10-10.7 Hz, lie outside the
+    2-9 Hz band, so the band means are finite; against quadrature of Newton's law."""
+    rig = CAR.replace(inherent_damping=inherent_damping, tyre_damping=0.0)
+    k = np.array([2e4, 3e4, 5e4])
+    ind = HM.band_indices(QC, rig, k, np.zeros(3))
+    params = HM.design_parameters(QC, rig, k, np.zeros(3))
+    w1, w2 = HM.band_rad(2.0, 9.0)
+    for i in range(3):
+        p = _point(params, i)
+        for mine, response in ((ind.rms_a[i], "body_acceleration"),
+                               (ind.rms_lambda[i], "suspension_travel"),
+                               (ind.rms_tyre_deflection[i], "tyre_deflection")):
+            assert mine == pytest.approx(math.sqrt(_quad_mean(p, response, w1, w2)),
+                                         rel=1e-12), (i, response)
