@@ -140,15 +140,9 @@ def test_cli_errors(capsys, argv, flag):
     assert len(err.strip().splitlines()) == 1 and flag in err, err
 
 
-def test_report_section(tmp_path):
-    from symsusp.core.rig import DEFAULT_RIG
+def test_report_section_uses_a_rig_with_a_wheel_as_given(tmp_path):
+    # (the section on the thesis rig is checked on the report run: test_report_sections)
     from symsusp.report.sections import ch7_quarter_car
 
-    section = ch7_quarter_car.build(tmp_path, DEFAULT_RIG, quiet=True)
-    for fig in section.figures:
-        assert (tmp_path / fig.filename).stat().st_size > 1000
-    assert all(check.passed for check in section.checks)
-    assert len(section.tables[0].rows) == 4 and section.tables[1].rows
-    # a rig with a wheel is used as given
     own = ch7_quarter_car.build(tmp_path, CAR.replace(sprung_mass=420.0), quiet=True)
     assert "the report's rig" in own.text

@@ -97,6 +97,32 @@ def test_chapter_3_numbers(built):
     _roundoff(_check(s, "band means").worst_error, 9.170442183403793e-14)
 
 
+def _figures_written(thesis_report, section):
+    figures = thesis_report.path.parent / "figures"
+    return all((figures / f.filename).stat().st_size > 1000 for f in section.figures)
+
+
+def test_chapter_3_section(thesis_report):
+    """Ch. 3 as built on Table 2.1 inside the report run: its figures, checks, Table 3.1
+    and the eq. 24 erratum."""
+    s = thesis_report.sections["ch3_harmonic"]
+    assert {f.thesis for f in s.figures} >= {"Fig. 2.7", "Fig. 2.8", "Fig. 2.9", "Fig. 3.2",
+                                            "Fig. 3.3", "Fig. 3.4", "Fig. 3.5", "Fig. 3.6"}
+    assert _figures_written(thesis_report, s)
+    assert all(c.passed for c in s.checks), [(c.closed_form, c.worst_error) for c in s.checks]
+    assert next(e for e in s.errata if e.equation == "24").status == "differs"
+    assert [r[0] for r in _table(s, "Table 3.1").rows] == [490, 60, 40, 10]
+
+
+def test_chapter_7_section(thesis_report):
+    """The quarter-car chapter as built on Table 2.1 inside the report run (the example
+    car): figures written, checks passed, both tables filled."""
+    s = thesis_report.sections["ch7_quarter_car"]
+    assert s.figures and _figures_written(thesis_report, s)
+    assert all(check.passed for check in s.checks)
+    assert len(s.tables[0].rows) == 4 and s.tables[1].rows
+
+
 def test_chapter_4_numbers(built):
     s = built["ch4_stochastic"]
     t42 = _table(s, "Table 4.2").rows
