@@ -334,3 +334,46 @@ def test_undamped_car_with_its_modes_outside_the_band(inherent_damping):
                                (ind.rms_tyre_deflection[i], "tyre_deflection")):
             assert mine == pytest.approx(math.sqrt(_quad_mean(p, response, w1, w2)),
                                          rel=1e-12), (i, response)
+
+
+def test_undamped_mode_inside_the_band_is_infinite():
+    """No damping at all (c_f = c_t = c = 0) and a natural frequency inside 2-9 Hz: the
+    band means and maxima of the responses that see the mode are infinite, AVG_p is 0
+    (c_h(0) = 0). The finite limit is approached as 1/√c: the RMS values of the lightly
+    damped plant grow by √10 when c falls tenfold (partial fractions, checked against
+    quadrature here at c = 1 N·s/m, ζ ≈ 7·10⁻⁵, beside a sharp wheel mode above the
+    band that once sent the point to the panel quadrature: 80 % low)."""
+    rig = CAR.replace(inherent_damping=0.0, tyre_damping=0.0)
+    k = np.array([1.5e5, 2e4])                    # body mode at ~3.3 Hz, ~1.2 Hz
+    ind = HM.band_indices(QC, rig, k, np.zeros(2))
+    for field in ("rms_a", "rms_lambda", "max_lambda", "rms_tyre_deflection",
+                  "max_tyre_deflection"):
+        values = getattr(ind, field)
+        assert values[0] == np.inf and np.isfinite(values[1]), field
+    assert ind.avg_p[0] == 0.0
+    w1, w2 = HM.band_rad(2.0, 9.0)
+    light = [HM.band_indices(QC, rig, k[0], c) for c in (1.0, 0.1)]
+    p = _point(HM.design_parameters(QC, rig, k[:1], 1.0), 0)
+    assert light[0].rms_a == pytest.approx(
+        math.sqrt(_quad_mean(p, "body_acceleration", w1, w2)), rel=1e-9)
+    for field in ("rms_a", "rms_lambda", "rms_tyre_deflection"):
+        ratio = getattr(light[1], field) / getattr(light[0], field)
+        assert ratio == pytest.approx(math.sqrt(10.0), rel=1e-3), field
+
+
+def test_undamped_rig_model_with_its_resonance_in_the_band():
+    """The 1-DOF rig model on the envelope's undamped corner at c = 0: its one mode at
+    √(k/m_eq)/2π inside the band makes the indices infinite; outside it they stay finite
+    and equal quadrature of |H|² from the transfer function."""
+    rig_model = get_model("rig")
+    rig = Rig(inherent_damping=0.0)
+    k = np.array([2e4, 1e3])                      # 3.75 Hz, 0.84 Hz
+    ind = HM.band_indices(rig_model, rig, k, np.zeros(2))
+    assert ind.rms_a[0] == ind.max_lambda[0] == ind.rms_lambda[0] == np.inf
+    assert ind.avg_p[0] == 0.0
+    w1, w2 = HM.band_rad(2.0, 9.0)
+    params = HM.design_parameters(rig_model, rig, k[1], 0.0)
+    num, den = rig_model.transfer("body_acceleration", **params)
+    h2 = lambda w: abs(np.polyval(num[::-1], 1j * w) / np.polyval(den[::-1], 1j * w))**2  # noqa: E731
+    mean, _ = integrate.quad(h2, w1, w2, epsabs=0.0, epsrel=1e-13, limit=200)
+    assert ind.rms_a[1] == pytest.approx(math.sqrt(mean / (w2 - w1)), rel=1e-11)

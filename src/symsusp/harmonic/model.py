@@ -365,6 +365,7 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
         for name in fields:
             out[name][block] = values[name]
     out = {name: v.reshape(shape) for name, v in out.items()}
+    _undamped_resonances(model, params, w1, w2, out)
     return ModelBandIndices(
         rms_a=out["rms_a"], avg_p=out["avg_p"], rms_lambda=out["rms_lambda"],
         max_lambda=out["max_lambda"], rms_tyre_deflection=out.get("rms_tyre_deflection"),
@@ -374,6 +375,50 @@ def band_indices(model, rig, spring_constant, electrical_damping, f_low=2.0,
 
 BLOCK_POINTS = 4096
 """Points per block of :func:`band_indices` (its temporaries stay in cache)."""
+
+CANCELLED = 1e-9
+"""|N(iω₀)| relative to Σ|n_j|ω₀^j below which a response's numerator counts as
+vanishing at an undamped natural frequency ω₀ (the mode is not seen in that response)."""
+
+
+def _undamped_resonances(model, params, w1, w2, out):
+    """Set the band indices of designs with no damping at all and a natural frequency
+    ω₀ in [w1, w2] (rad/s) to their exact values: the band mean and maximum of every
+    response that sees the mode are infinite (|H|² ~ 1/(ω − ω₀)² is not integrable), and
+    AVG_p is 0 (no damping: c = 0, so c_h = 0 and the harvested power vanishes at every
+    frequency). The partial fractions and the stationary points would return a large but
+    finite number there. ``out`` (field -> array of the designs' shape) is overwritten.
+
+    A(s) has no odd coefficient exactly when the plant has no damping; its roots are then
+    ±iω_j with ω_j² the real roots of A(iω) = Σ a_2j (−ω²)^j.
+    """
+    den = model.denominator(**params)
+    undamped = np.all(den[..., 1::2] == 0.0, axis=-1)
+    if not np.any(undamped):
+        return
+    even = den[undamped][:, 0::2] * (-1.0) ** np.arange(den[..., 0::2].shape[-1])
+    sigma = _polyroots.interval_real_roots(even, float(w1)**2, float(w2)**2)
+    resonant = np.isfinite(sigma).any(axis=-1)
+    if not np.any(resonant):
+        return
+    where = np.flatnonzero(undamped.reshape(-1))[resonant]
+    omega0 = np.sqrt(sigma[resonant])                       # (points, roots), NaN-padded
+    flat_params = {name: (np.broadcast_to(v, undamped.shape).reshape(-1)[where]
+                          if np.ndim(v) else v) for name, v in params.items()}
+    responses = {"rms_a": "body_acceleration", "rms_lambda": model.stroke,
+                 "max_lambda": model.stroke}
+    if TYRE_RESPONSE in model.responses:
+        responses.update(rms_tyre_deflection=TYRE_RESPONSE, max_tyre_deflection=TYRE_RESPONSE)
+    for field, response in responses.items():
+        num = model.transfer(response, **flat_params)[0]
+        num = np.broadcast_to(num, (len(where), num.shape[-1]))[:, None, :]
+        j = np.arange(num.shape[-1])
+        powers = np.nan_to_num(omega0)[..., None] ** j                # ω₀^j
+        value = np.abs(np.sum(num * 1j**j * powers, axis=-1))          # |N(iω₀)|
+        size = np.sum(np.abs(num) * powers, axis=-1)
+        sees = np.any(np.isfinite(omega0) & (value > CANCELLED * size), axis=-1)
+        out[field].reshape(-1)[where[sees]] = np.inf
+    out["avg_p"].reshape(-1)[where] = 0.0
 
 
 def _rows(values, size):

@@ -430,7 +430,7 @@ def _poles_close(r, a, b):
     a panel's width or more from the band (24 Gauss nodes then converge as
     (1 + √2)⁻⁴⁸ ≈ 10⁻¹⁸ or faster): nearer, the resonance peak of width ~ζω₀ is more
     than the fixed panels resolve (10 % off at ζ = 10⁻⁴), and the partial fractions,
-    losing ~ε/ζ, are kept.
+    losing ~ε/ζ, are kept, at that point for every pair.
     """
     n = r.shape[0]
     minus_sig = r * r
@@ -455,14 +455,18 @@ def _close_not_one_sharp_mode(r, a, b):
     away = np.maximum(np.maximum(a - omega.real, omega.real - b), 0.0)
     far = np.hypot(away, omega.imag) >= 0.5 * (b - a) / _GL_PANELS
     close = np.zeros(r.shape[1:], dtype=bool)
+    sharp_near = np.zeros(r.shape[1:], dtype=bool)
     for j in range(r.shape[0]):
         for i in range(j):
             apart = np.abs(minus_sig[j] - minus_sig[i])
             one_mode = ((np.abs(minus_sig[j] - np.conj(minus_sig[i])) < apart)
                         & (minus_sig[j].real < 0))
-            close |= ((apart < _CLOSE_POLES * np.maximum(size[i], size[j]))
-                      & (~one_mode | (far[i] & far[j])))
-    return close
+            pair = apart < _CLOSE_POLES * np.maximum(size[i], size[j])
+            close |= pair & (~one_mode | (far[i] & far[j]))
+            sharp_near |= pair & one_mode & ~(far[i] & far[j])
+    # a sharp mode near the band is more than the panels resolve, whatever else is close
+    # (a sharp wheel mode beyond the band beside a sharp body mode inside it, say)
+    return close & ~sharp_near
 
 
 def _quadrature(num, den, a, b):
