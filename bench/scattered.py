@@ -23,13 +23,15 @@ Entries:
   worst relative deviation from the general generated kernels (``stochastic_response``,
   ``expected_power``) over all points.
 * ``stochastic_c_opt_scattered_1e6``: :func:`symsusp.stochastic.analysis.power_optimal_damping`
-  at 10⁶ random (k, V, W); the hand-written version is NumPy's batched companion-matrix
-  roots of the generated quartic (``np.linalg.eigvals``) on a 10⁴-point subsample.
+  at 10⁶ random (k, V, W), into ``out=``; the hand-written version is NumPy's batched
+  companion-matrix roots of the generated quartic (``np.linalg.eigvals``) on a 10⁴-point
+  subsample.
 * ``quarter_car_metrics_scattered_1e6``: :func:`symsusp.stochastic.quarter_car.design_metrics`
   (seven metrics) of the example car at 10⁶ random (k, c); accuracy against the general
   path (Åström's recursion) on 2·10⁴ of the points.
 * ``quarter_car_c_opt_scattered_1e6``: :meth:`symsusp.models.Model.power_optimal_damping`
-  for 10⁶ random variants of the example car (c_t = 0: the derived closed form).
+  for 10⁶ random variants of the example car (c_t = 0: the derived closed form), into
+  ``out=``.
 """
 
 from __future__ import annotations
@@ -155,7 +157,9 @@ def c_opt_entry(rig):
         inside = np.where((real > 0) & (real < c_max), real, -np.inf)
         return inside.max(axis=1)
 
-    t_sym, t_stream, t_hand = alternating([
+    result = np.empty(N)
+    t_sym, t_alloc, t_stream, t_hand = alternating([
+        lambda: st.power_optimal_damping(rig, road, k, out=result),
         lambda: st.power_optimal_damping(rig, road, k),
         lambda: np.add(k, V, out=stream_out),
         hand_written,
@@ -167,9 +171,10 @@ def c_opt_entry(rig):
     deviation = float(np.nanmax(np.abs(hand / c_opt[sub] - 1)))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
-        "what": "power_optimal_damping(rig, Road(G_d, V, W), k) at 10⁶ random (k, V, W), "
-                "thesis rig, 10-150 km/h, W 0.05-0.5 m",
+        "what": "power_optimal_damping(rig, Road(G_d, V, W), k, out=result) at 10⁶ random "
+                "(k, V, W), thesis rig, 10-150 km/h, W 0.05-0.5 m",
         "ns_per_point": ns(t_sym),
+        "allocating_ns_per_point": ns(t_alloc),
         "streaming_ns_per_point": ns(t_stream),
         "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
@@ -274,8 +279,10 @@ def quarter_car_c_opt_entry():
              tyre_stiffness=rng.uniform(1.5e5, 3e5, N), inherent_damping=rng.uniform(20, 500, N))
     c_max = car.maximum_damping
     stream_out = np.empty(N)
+    result = np.empty(N)
     c_f = p["inherent_damping"]
-    t_sym, t_stream, t_hand = alternating([
+    t_sym, t_alloc, t_stream, t_hand = alternating([
+        lambda: qc.MODEL.power_optimal_damping(road, c_max, out=result, **p),
         lambda: qc.MODEL.power_optimal_damping(road, c_max, **p),
         lambda: np.add(p["spring_constant"], c_f, out=stream_out),
         lambda: np.minimum(np.sqrt(c_f * (c_f + c_max)) - c_f, c_max),
@@ -284,9 +291,10 @@ def quarter_car_c_opt_entry():
     t_stream = min(t_stream, stream_alone(p["spring_constant"], c_f, stream_out))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
-        "what": "Model.power_optimal_damping for 10⁶ random example-car variants (m_s, m_u, k, "
-                "k_t, c_f), c_t = 0: the derived closed form",
+        "what": "Model.power_optimal_damping(road, c_max, out=result, ...) for 10⁶ random "
+                "example-car variants (m_s, m_u, k, k_t, c_f), c_t = 0: the derived closed form",
         "ns_per_point": ns(t_sym),
+        "allocating_ns_per_point": ns(t_alloc),
         "streaming_ns_per_point": ns(t_stream),
         "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,

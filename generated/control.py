@@ -61,6 +61,7 @@ def motor_constants(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> MotorConstantsResult:
     """Back-EMF constant K_E (E_m = K_E ż) and force constant K_F (F_d = K_F I) of the damper
     (thesis eqs. 1-9, 27).
@@ -79,6 +80,8 @@ def motor_constants(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -89,7 +92,7 @@ def motor_constants(
     """
     _args = (back_emf_constant, torque_constant, gear_ratio, gearhead_efficiency, screw_lead,
              screw_efficiency,)
-    return MotorConstantsResult(*evaluate(_motor_constants_block, _args, float, 2))
+    return MotorConstantsResult(*evaluate(_motor_constants_block, _args, float, 2, out=out))
 
 
 motor_constants.arg_names = ("back_emf_constant", "torque_constant", "gear_ratio",
@@ -128,6 +131,7 @@ def mode_state_space(
     displacement_gain: ArrayLike,
     velocity_gain: ArrayLike,
     base_velocity_gain: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ModeStateSpaceResult:
     """First-order form z̈ = a21 z + a22 ż + b1 ẏ + b2 ÿ for a damper force F_d = α z + β ż + γ ẏ
     (thesis eqs. 42-43 with F_d).
@@ -148,6 +152,8 @@ def mode_state_space(
         mode gain β of F_d on ż, N·s/m
     base_velocity_gain : array_like
         mode gain γ of F_d on ẏ, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -160,7 +166,7 @@ def mode_state_space(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, inertance, displacement_gain,
              velocity_gain, base_velocity_gain,)
-    return ModeStateSpaceResult(*evaluate(_mode_state_space_block, _args, float, 4))
+    return ModeStateSpaceResult(*evaluate(_mode_state_space_block, _args, float, 4, out=out))
 
 
 mode_state_space.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "inertance",
@@ -197,6 +203,7 @@ def accelerations(
     stroke_velocity: ArrayLike,
     base_acceleration: ArrayLike,
     damper_force: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AccelerationsResult:
     """Absolute acceleration ẍ and stroke acceleration z̈ for a damper force F_d (thesis eqs.
     42-43).
@@ -219,6 +226,8 @@ def accelerations(
         base (road) acceleration ÿ, m/s²
     damper_force : array_like
         electrical damper force F_d (on the stroke), N
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -229,7 +238,7 @@ def accelerations(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, inertance, stroke, stroke_velocity,
              base_acceleration, damper_force,)
-    return AccelerationsResult(*evaluate(_accelerations_block, _args, float, 2))
+    return AccelerationsResult(*evaluate(_accelerations_block, _args, float, 2, out=out))
 
 
 accelerations.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "inertance",
@@ -285,6 +294,7 @@ def electrical_power(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ElectricalPowerResult:
     """Current, back-EMF and power flows of the machine for a damper force F_d at a stroke velocity
     ż (thesis eqs. 27, 184, 186).
@@ -309,6 +319,8 @@ def electrical_power(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -324,7 +336,7 @@ def electrical_power(
     """
     _args = (damper_force, stroke_velocity, back_emf_constant, torque_constant, internal_resistance,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return ElectricalPowerResult(*evaluate(_electrical_power_block, _args, float, 6))
+    return ElectricalPowerResult(*evaluate(_electrical_power_block, _args, float, 6, out=out))
 
 
 electrical_power.arg_names = ("damper_force", "stroke_velocity", "back_emf_constant",
@@ -356,6 +368,7 @@ def synthesised_load_resistance(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Load resistance a passive resistor would need to give F_d at ż (negative: motoring) (thesis
     eq. 183).
@@ -380,6 +393,8 @@ def synthesised_load_resistance(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -388,7 +403,7 @@ def synthesised_load_resistance(
     """
     _args = (damper_force, stroke_velocity, back_emf_constant, torque_constant, internal_resistance,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_synthesised_load_resistance_block, _args, float, 1)[0]
+    return evaluate(_synthesised_load_resistance_block, _args, float, 1, out=out)[0]
 
 
 synthesised_load_resistance.arg_names = ("damper_force", "stroke_velocity", "back_emf_constant",
@@ -419,6 +434,7 @@ def generated_power(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Power generated into a passive load resistance (eq. 186) (thesis eq. 186).
 
@@ -442,6 +458,8 @@ def generated_power(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -450,7 +468,7 @@ def generated_power(
     """
     _args = (load_resistance, stroke_velocity, back_emf_constant, torque_constant,
              internal_resistance, gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_generated_power_block, _args, float, 1)[0]
+    return evaluate(_generated_power_block, _args, float, 1, out=out)[0]
 
 
 generated_power.arg_names = ("load_resistance", "stroke_velocity", "back_emf_constant",
@@ -476,6 +494,7 @@ def mechanical_energy(
     stroke: ArrayLike,
     stroke_velocity: ArrayLike,
     base_velocity: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Kinetic energy of sprung and rotating mass plus spring energy.
 
@@ -493,6 +512,8 @@ def mechanical_energy(
         stroke velocity ż, m/s
     base_velocity : array_like
         base (road) velocity ẏ, m/s
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -500,7 +521,7 @@ def mechanical_energy(
         ½mẋ² + ½m'ż² + ½kz², J
     """
     _args = (sprung_mass, spring_constant, inertance, stroke, stroke_velocity, base_velocity,)
-    return evaluate(_mechanical_energy_block, _args, float, 1)[0]
+    return evaluate(_mechanical_energy_block, _args, float, 1, out=out)[0]
 
 
 mechanical_energy.arg_names = ("sprung_mass", "spring_constant", "inertance", "stroke",
@@ -520,6 +541,7 @@ def base_power(
     sprung_mass: ArrayLike,
     absolute_acceleration: ArrayLike,
     base_velocity: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Mechanical power the road puts into the rig.
 
@@ -531,6 +553,8 @@ def base_power(
         absolute acceleration of the sprung mass ẍ, m/s²
     base_velocity : array_like
         base (road) velocity ẏ, m/s
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -538,7 +562,7 @@ def base_power(
         m ẍ ẏ, W
     """
     _args = (sprung_mass, absolute_acceleration, base_velocity,)
-    return evaluate(_base_power_block, _args, float, 1)[0]
+    return evaluate(_base_power_block, _args, float, 1, out=out)[0]
 
 
 base_power.arg_names = ("sprung_mass", "absolute_acceleration", "base_velocity",)

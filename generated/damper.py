@@ -55,6 +55,7 @@ def electrical_damping(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Electrical damping coefficient c(R_load) (thesis eq. 14).
 
@@ -76,6 +77,8 @@ def electrical_damping(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -84,7 +87,7 @@ def electrical_damping(
     """
     _args = (load_resistance, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_electrical_damping_block, _args, float, 1)[0]
+    return evaluate(_electrical_damping_block, _args, float, 1, out=out)[0]
 
 
 electrical_damping.arg_names = ("load_resistance", "back_emf_constant", "torque_constant",
@@ -113,6 +116,7 @@ def load_resistance(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Load resistance that realises an electrical damping c (thesis eq. 29).
 
@@ -134,6 +138,8 @@ def load_resistance(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -142,7 +148,7 @@ def load_resistance(
     """
     _args = (electrical_damping, back_emf_constant, torque_constant, internal_resistance,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_load_resistance_block, _args, float, 1)[0]
+    return evaluate(_load_resistance_block, _args, float, 1, out=out)[0]
 
 
 load_resistance.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
@@ -169,6 +175,7 @@ def maximum_damping(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Largest electrical damping the machine can give (R_load = 0).
 
@@ -188,6 +195,8 @@ def maximum_damping(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -196,7 +205,7 @@ def maximum_damping(
     """
     _args = (back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_maximum_damping_block, _args, float, 1)[0]
+    return evaluate(_maximum_damping_block, _args, float, 1, out=out)[0]
 
 
 maximum_damping.arg_names = ("back_emf_constant", "torque_constant", "internal_resistance",
@@ -222,6 +231,7 @@ def inertance(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Inertance m' of motor, gearhead and ball screw (thesis eq. 16, 44).
 
@@ -241,6 +251,8 @@ def inertance(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -249,7 +261,7 @@ def inertance(
     """
     _args = (motor_inertia, gearhead_inertia, screw_inertia, gear_ratio, gearhead_efficiency,
              screw_lead, screw_efficiency,)
-    return evaluate(_inertance_block, _args, float, 1)[0]
+    return evaluate(_inertance_block, _args, float, 1, out=out)[0]
 
 
 inertance.arg_names = ("motor_inertia", "gearhead_inertia", "screw_inertia", "gear_ratio",
@@ -289,6 +301,7 @@ def equivalent_parameters(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> EquivalentParametersResult:
     """Equivalent mass, damping and damping ratio (thesis eqs. 16-18).
 
@@ -304,6 +317,8 @@ def equivalent_parameters(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -315,7 +330,8 @@ def equivalent_parameters(
         ``natural_frequency``: ω_n = √(k/m_eq), rad/s
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return EquivalentParametersResult(*evaluate(_equivalent_parameters_block, _args, float, 4))
+    return EquivalentParametersResult(*evaluate(_equivalent_parameters_block, _args, float, 4,
+                                                 out=out))
 
 
 equivalent_parameters.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -348,6 +364,7 @@ def harvesting_coefficient(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Harvesting coefficient c_h = P_inst / ż² from c (thesis eq. 30).
 
@@ -369,6 +386,8 @@ def harvesting_coefficient(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -377,7 +396,7 @@ def harvesting_coefficient(
     """
     _args = (electrical_damping, back_emf_constant, torque_constant, internal_resistance,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_harvesting_coefficient_block, _args, float, 1)[0]
+    return evaluate(_harvesting_coefficient_block, _args, float, 1, out=out)[0]
 
 
 harvesting_coefficient.arg_names = ("electrical_damping", "back_emf_constant", "torque_constant",
@@ -427,6 +446,7 @@ def electrical_response(
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
     zdot: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ElectricalResponseResult:
     """Current, back-EMF, terminal voltage and power at a stroke velocity (thesis eqs. 2, 20,
     27-28).
@@ -451,6 +471,8 @@ def electrical_response(
         efficiency of the ball screw η_b, 1
     zdot : array_like
         stroke velocity ż, m/s
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -464,7 +486,7 @@ def electrical_response(
     """
     _args = (load_resistance, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency, zdot,)
-    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 5))
+    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 5, out=out))
 
 
 electrical_response.arg_names = ("load_resistance", "back_emf_constant", "torque_constant",

@@ -61,6 +61,7 @@ def cubic_stiffness(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Cubic stiffness k_N realised by the inductor (Table 5.1) (thesis Table 5.1, eq. 123).
 
@@ -84,6 +85,8 @@ def cubic_stiffness(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -92,7 +95,7 @@ def cubic_stiffness(
     """
     _args = (inductor_nonlinearity, load_resistance, back_emf_constant, torque_constant,
              internal_resistance, gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_cubic_stiffness_block, _args, float, 1)[0]
+    return evaluate(_cubic_stiffness_block, _args, float, 1, out=out)[0]
 
 
 cubic_stiffness.arg_names = ("inductor_nonlinearity", "load_resistance", "back_emf_constant",
@@ -139,6 +142,7 @@ def nondimensional_parameters(
     base_amplitude: ArrayLike,
     displacement_scale: ArrayLike,
     epsilon: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> NondimensionalParametersResult:
     """ω0, ζ and the scaled μ, k_N*, f (eqs. 84, 89-91) (thesis eqs. 84, 89-91).
 
@@ -160,6 +164,8 @@ def nondimensional_parameters(
         displacement scale z0, m
     epsilon : array_like
         small parameter ε, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -174,7 +180,7 @@ def nondimensional_parameters(
     _args = (equivalent_mass, total_damping, spring_constant, cubic_stiffness_si, sprung_mass,
              base_amplitude, displacement_scale, epsilon,)
     return NondimensionalParametersResult(*evaluate(_nondimensional_parameters_block, _args, float,
-                                                     5))
+                                                     5, out=out))
 
 
 nondimensional_parameters.arg_names = ("equivalent_mass", "total_damping", "spring_constant",
@@ -207,6 +213,7 @@ def modulation(
     mu: ArrayLike,
     forcing: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ModulationResult:
     """Right-hand sides of the slow flow a', γ' (multiple scales) (thesis eqs. 110-111).
 
@@ -224,6 +231,8 @@ def modulation(
         scaled forcing f = F*/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -233,7 +242,7 @@ def modulation(
         ``gamma_rate``: dγ/dT1, rad
     """
     _args = (amplitude, gamma, sigma, mu, forcing, cubic_stiffness,)
-    return ModulationResult(*evaluate(_modulation_block, _args, float, 2))
+    return ModulationResult(*evaluate(_modulation_block, _args, float, 2, out=out))
 
 
 modulation.arg_names = ("amplitude", "gamma", "sigma", "mu", "forcing", "cubic_stiffness",)
@@ -265,6 +274,7 @@ def frequency_response(
     mu: ArrayLike,
     forcing: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> FrequencyResponseResult:
     """The two detunings σ(a) of a steady amplitude a (thesis eq. 114).
 
@@ -280,6 +290,8 @@ def frequency_response(
         scaled forcing f = F*/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -289,7 +301,7 @@ def frequency_response(
         ``sigma_minus``: σ on the left branch, 1
     """
     _args = (amplitude, mu, forcing, cubic_stiffness,)
-    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, float, 2))
+    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, float, 2, out=out))
 
 
 frequency_response.arg_names = ("amplitude", "mu", "forcing", "cubic_stiffness",)
@@ -322,6 +334,7 @@ def amplitude_cubic(
     mu: ArrayLike,
     forcing: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AmplitudeCubicResult:
     """Coefficients of the cubic in a² whose roots are the steady amplitudes at σ (thesis eq. 114
     squared).
@@ -336,6 +349,8 @@ def amplitude_cubic(
         scaled forcing f = F*/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -347,7 +362,7 @@ def amplitude_cubic(
         ``c0``: coefficient of (a²)^0, 1
     """
     _args = (sigma, mu, forcing, cubic_stiffness,)
-    return AmplitudeCubicResult(*evaluate(_amplitude_cubic_block, _args, float, 4))
+    return AmplitudeCubicResult(*evaluate(_amplitude_cubic_block, _args, float, 4, out=out))
 
 
 amplitude_cubic.arg_names = ("sigma", "mu", "forcing", "cubic_stiffness",)
@@ -376,6 +391,7 @@ def phase_response(
     mu: ArrayLike,
     forcing: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PhaseResponseResult:
     """Detuning σ of a steady state with phase γ (thesis eqs. 112, 115).
 
@@ -389,6 +405,8 @@ def phase_response(
         scaled forcing f = F*/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -398,7 +416,7 @@ def phase_response(
         ``amplitude``: a = f sin γ/(2μ), 1
     """
     _args = (gamma, mu, forcing, cubic_stiffness,)
-    return PhaseResponseResult(*evaluate(_phase_response_block, _args, float, 2))
+    return PhaseResponseResult(*evaluate(_phase_response_block, _args, float, 2, out=out))
 
 
 phase_response.arg_names = ("gamma", "mu", "forcing", "cubic_stiffness",)
@@ -421,6 +439,7 @@ def steady_phase(
     mu: ArrayLike,
     forcing: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Phase γ of a steady state (a, σ) from eqs. 112-113 (thesis eqs. 112-113).
 
@@ -436,6 +455,8 @@ def steady_phase(
         scaled forcing f = F*/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -443,7 +464,7 @@ def steady_phase(
         γ in (0, π), rad
     """
     _args = (amplitude, sigma, mu, forcing, cubic_stiffness,)
-    return evaluate(_steady_phase_block, _args, float, 1)[0]
+    return evaluate(_steady_phase_block, _args, float, 1, out=out)[0]
 
 
 steady_phase.arg_names = ("amplitude", "sigma", "mu", "forcing", "cubic_stiffness",)
@@ -472,6 +493,7 @@ def stability(
     sigma: ArrayLike,
     mu: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StabilityResult:
     """Jacobian determinant and trace at a steady state (thesis eqs. 119-122).
 
@@ -485,6 +507,8 @@ def stability(
         scaled damping μ = ζ/ε, 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -494,7 +518,7 @@ def stability(
         ``trace``: tr J = −2μ, 1
     """
     _args = (amplitude, sigma, mu, cubic_stiffness,)
-    return StabilityResult(*evaluate(_stability_block, _args, float, 2))
+    return StabilityResult(*evaluate(_stability_block, _args, float, 2, out=out))
 
 
 stability.arg_names = ("amplitude", "sigma", "mu", "cubic_stiffness",)
@@ -519,6 +543,7 @@ def first_order_solution(
     epsilon: ArrayLike,
     sigma: ArrayLike,
     cubic_stiffness: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """First-order multiple-scales solution u(t*) (thesis eq. 118).
 
@@ -536,6 +561,8 @@ def first_order_solution(
         detuning σ (ω* = 1 + εσ), 1
     cubic_stiffness : array_like
         scaled cubic stiffness k_N* = k_N z0²/(k ε), 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -543,7 +570,7 @@ def first_order_solution(
         u = z/z0, 1
     """
     _args = (time, amplitude, gamma, epsilon, sigma, cubic_stiffness,)
-    return evaluate(_first_order_solution_block, _args, float, 1)[0]
+    return evaluate(_first_order_solution_block, _args, float, 1, out=out)[0]
 
 
 first_order_solution.arg_names = ("time", "amplitude", "gamma", "epsilon", "sigma",
@@ -625,6 +652,7 @@ def electrical_response(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ElectricalResponseResult:
     """Current, voltage and power: physical spring vs inductor (thesis Section 5.3 tables, eqs.
     124-125).
@@ -653,6 +681,8 @@ def electrical_response(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -669,7 +699,7 @@ def electrical_response(
     _args = (stroke, stroke_velocity, inductor_nonlinearity, load_resistance, back_emf_constant,
              torque_constant, internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
              screw_efficiency,)
-    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 7))
+    return ElectricalResponseResult(*evaluate(_electrical_response_block, _args, float, 7, out=out))
 
 
 electrical_response.arg_names = ("stroke", "stroke_velocity", "inductor_nonlinearity",
@@ -716,6 +746,7 @@ def average_power(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AveragePowerResult:
     """Average power per cycle for z = A cos(ωt − γ) (thesis eqs. 126-128).
 
@@ -743,6 +774,8 @@ def average_power(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -754,7 +787,7 @@ def average_power(
     _args = (stroke_amplitude, omega, inductor_nonlinearity, load_resistance, back_emf_constant,
              torque_constant, internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
              screw_efficiency,)
-    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2))
+    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2, out=out))
 
 
 average_power.arg_names = ("stroke_amplitude", "omega", "inductor_nonlinearity", "load_resistance",

@@ -69,6 +69,7 @@ def relative_displacement_coefficients(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> RelativeDisplacementCoefficientsResult:
     """Coefficients of (Z_s − Z_u)/Y of the Golden Car, ascending powers of s.
 
@@ -85,6 +86,8 @@ def relative_displacement_coefficients(
         suspension damping per unit sprung mass c, s⁻¹ (E1926: 6.0)
     mu : array_like
         unsprung to sprung mass ratio μ, 1 (E1926: 0.15)
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -102,7 +105,7 @@ def relative_displacement_coefficients(
     """
     _args = (k1, k2, c, mu,)
     return RelativeDisplacementCoefficientsResult(*evaluate(
-        _relative_displacement_coefficients_block, _args, float, 9))
+        _relative_displacement_coefficients_block, _args, float, 9, out=out))
 
 
 relative_displacement_coefficients.arg_names = ("k1", "k2", "c", "mu",)
@@ -124,6 +127,7 @@ def relative_velocity_variance_integral(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """I₄ = ∫|(Z_s − Z_u)/Y (iω)|² dω over the real line, rad/s.
 
@@ -137,6 +141,8 @@ def relative_velocity_variance_integral(
         suspension damping per unit sprung mass c, s⁻¹ (E1926: 6.0)
     mu : array_like
         unsprung to sprung mass ratio μ, 1 (E1926: 0.15)
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -144,7 +150,7 @@ def relative_velocity_variance_integral(
         spectral integral I₄, rad/s
     """
     _args = (k1, k2, c, mu,)
-    return evaluate(_relative_velocity_variance_integral_block, _args, float, 1)[0]
+    return evaluate(_relative_velocity_variance_integral_block, _args, float, 1, out=out)[0]
 
 
 relative_velocity_variance_integral.arg_names = ("k1", "k2", "c", "mu",)
@@ -167,6 +173,7 @@ def expected_iri_point(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Expected IRI of an ISO 8608 road (w = 2), point contact, m/km.
 
@@ -187,6 +194,8 @@ def expected_iri_point(
         suspension damping per unit sprung mass c, s⁻¹ (E1926: 6.0)
     mu : array_like
         unsprung to sprung mass ratio μ, 1 (E1926: 0.15)
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -194,7 +203,7 @@ def expected_iri_point(
         1000·√(2/π)·σ/V with σ² = πG0V·I₄, m/km
     """
     _args = (road_roughness, speed, k1, k2, c, mu,)
-    return evaluate(_expected_iri_point_block, _args, float, 1)[0]
+    return evaluate(_expected_iri_point_block, _args, float, 1, out=out)[0]
 
 
 expected_iri_point.arg_names = ("road_roughness", "speed", "k1", "k2", "c", "mu",)
@@ -216,6 +225,7 @@ def roughness_for_iri_point(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """G_d(n0) of the ISO 8608 road (w = 2) whose point-contact IRI is given, m³.
 
@@ -233,6 +243,8 @@ def roughness_for_iri_point(
         suspension damping per unit sprung mass c, s⁻¹ (E1926: 6.0)
     mu : array_like
         unsprung to sprung mass ratio μ, 1 (E1926: 0.15)
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -240,7 +252,7 @@ def roughness_for_iri_point(
         G_d(n0), m³
     """
     _args = (iri, speed, k1, k2, c, mu,)
-    return evaluate(_roughness_for_iri_point_block, _args, float, 1)[0]
+    return evaluate(_roughness_for_iri_point_block, _args, float, 1, out=out)[0]
 
 
 roughness_for_iri_point.arg_names = ("iri", "speed", "k1", "k2", "c", "mu",)

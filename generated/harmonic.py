@@ -161,6 +161,7 @@ def frequency_response(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> FrequencyResponseResult:
     """Complex frequency responses per unit base displacement (thesis eqs. 24, 32, 37 (before |·|)).
 
@@ -181,6 +182,8 @@ def frequency_response(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -192,7 +195,7 @@ def frequency_response(
         ``stroke_velocity``: Ż/Y, 1/s
     """
     _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, complex, 4))
+    return FrequencyResponseResult(*evaluate(_frequency_response_block, _args, complex, 4, out=out))
 
 
 frequency_response.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -239,6 +242,7 @@ def transmissibilities(
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
     harvesting_coefficient: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> TransmissibilitiesResult:
     """Transmissibilities a, v, λ and p at a frequency (thesis eqs. 24, 32, 33, 37).
 
@@ -258,6 +262,8 @@ def transmissibilities(
         inertance of the damper m', kg
     harvesting_coefficient : array_like
         harvesting coefficient c_h (P = c_h·ż²), N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -270,7 +276,7 @@ def transmissibilities(
     """
     _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,
              harvesting_coefficient,)
-    return TransmissibilitiesResult(*evaluate(_transmissibilities_block, _args, float, 4))
+    return TransmissibilitiesResult(*evaluate(_transmissibilities_block, _args, float, 4, out=out))
 
 
 transmissibilities.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -310,6 +316,7 @@ def characteristic_roots(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> CharacteristicRootsResult:
     """Midpoint and squared half-difference of the roots of D(σ).
 
@@ -328,6 +335,8 @@ def characteristic_roots(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -338,7 +347,8 @@ def characteristic_roots(
         ``root_product``: s₁ s₂ = k²/m_eq², rad⁴/s⁴
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return CharacteristicRootsResult(*evaluate(_characteristic_roots_block, _args, float, 3))
+    return CharacteristicRootsResult(*evaluate(_characteristic_roots_block, _args, float, 3,
+                                                out=out))
 
 
 characteristic_roots.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -378,6 +388,7 @@ def band_divided_differences(
     omega_high: ArrayLike,
     root_one: ArrayLike,
     root_two: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BandDividedDifferencesResult:
     """Divided differences of F(σ) and σF(σ) over two distinct real roots.
 
@@ -396,6 +407,8 @@ def band_divided_differences(
         real root s₁ < 0 of D(σ), rad²/s²
     root_two : array_like
         real root s₂ < 0 of D(σ) (≠ s₁), rad²/s²
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -405,7 +418,8 @@ def band_divided_differences(
         ``dd_H``: [s₁F(s₁) − s₂F(s₂)]/(s₁ − s₂), s/rad
     """
     _args = (omega_low, omega_high, root_one, root_two,)
-    return BandDividedDifferencesResult(*evaluate(_band_divided_differences_block, _args, float, 2))
+    return BandDividedDifferencesResult(*evaluate(_band_divided_differences_block, _args, float, 2,
+                                                   out=out))
 
 
 band_divided_differences.arg_names = ("omega_low", "omega_high", "root_one", "root_two",)
@@ -449,6 +463,7 @@ def band_divided_differences_conjugate(
     omega_high: ArrayLike,
     root_p: ArrayLike,
     root_q: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BandDividedDifferencesConjugateResult:
     """Divided differences of F(σ) and σF(σ) over a conjugate root pair (real arithmetic).
 
@@ -465,6 +480,8 @@ def band_divided_differences_conjugate(
         real part p > 0 of r = √(−s₁), rad/s
     root_q : array_like
         imaginary part q of r = √(−s₁) (|q| > 0), rad/s
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -475,7 +492,7 @@ def band_divided_differences_conjugate(
     """
     _args = (omega_low, omega_high, root_p, root_q,)
     return BandDividedDifferencesConjugateResult(*evaluate(
-        _band_divided_differences_conjugate_block, _args, float, 2))
+        _band_divided_differences_conjugate_block, _args, float, 2, out=out))
 
 
 band_divided_differences_conjugate.arg_names = ("omega_low", "omega_high", "root_p", "root_q",)
@@ -596,6 +613,7 @@ def band_divided_differences_coalesced(
     omega_high: ArrayLike,
     root_mean: ArrayLike,
     root_half_difference: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BandDividedDifferencesCoalescedResult:
     """Divided differences of F(σ) and σF(σ) as a Taylor series (near-equal roots).
 
@@ -611,6 +629,8 @@ def band_divided_differences_coalesced(
         midpoint s̄ = (s₁ + s₂)/2 of the roots of D(σ), rad²/s²
     root_half_difference : array_like
         half-difference δ = (s₁ − s₂)/2, rad²/s² (|δ| ≪ |s̄|)
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -621,7 +641,7 @@ def band_divided_differences_coalesced(
     """
     _args = (omega_low, omega_high, root_mean, root_half_difference,)
     return BandDividedDifferencesCoalescedResult(*evaluate(
-        _band_divided_differences_coalesced_block, _args, complex, 2))
+        _band_divided_differences_coalesced_block, _args, complex, 2, out=out))
 
 
 band_divided_differences_coalesced.arg_names = ("omega_low", "omega_high", "root_mean",
@@ -690,6 +710,7 @@ def band_means(
     harvesting_coefficient: ArrayLike,
     dd_F: ArrayLike,
     dd_H: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BandMeansResult:
     """Band means of a², p and λ² from the divided differences (thesis eqs. 25, 34).
 
@@ -717,6 +738,8 @@ def band_means(
         divided difference of F over the roots (from band_divided_differences), s³/rad³
     dd_H : array_like
         divided difference of σF(σ) over the roots, rad/s
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -728,7 +751,7 @@ def band_means(
     """
     _args = (omega_low, omega_high, sprung_mass, spring_constant, total_damping, inertance,
              harvesting_coefficient, dd_F, dd_H,)
-    return BandMeansResult(*evaluate(_band_means_block, _args, float, 3))
+    return BandMeansResult(*evaluate(_band_means_block, _args, float, 3, out=out))
 
 
 band_means.arg_names = ("omega_low", "omega_high", "sprung_mass", "spring_constant",
@@ -759,6 +782,7 @@ def stroke_transmissibility(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Relative-displacement transmissibility λ alone (thesis eq. 37).
 
@@ -776,6 +800,8 @@ def stroke_transmissibility(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -783,7 +809,7 @@ def stroke_transmissibility(
         λ = |Z/Y|, 1
     """
     _args = (omega, sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return evaluate(_stroke_transmissibility_block, _args, float, 1)[0]
+    return evaluate(_stroke_transmissibility_block, _args, float, 1, out=out)[0]
 
 
 stroke_transmissibility.arg_names = ("omega", "sprung_mass", "spring_constant", "inherent_damping",
@@ -820,6 +846,7 @@ def bounce_peak_frequency(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BouncePeakFrequencyResult:
     """Squared frequency of the interior maximum of λ(ω) (thesis eq. 37).
 
@@ -835,6 +862,8 @@ def bounce_peak_frequency(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -844,7 +873,8 @@ def bounce_peak_frequency(
         ``peak_stroke_squared``: λ(ω*)², 1 (valid where ω*² > 0)
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return BouncePeakFrequencyResult(*evaluate(_bounce_peak_frequency_block, _args, float, 2))
+    return BouncePeakFrequencyResult(*evaluate(_bounce_peak_frequency_block, _args, float, 2,
+                                                out=out))
 
 
 bounce_peak_frequency.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -903,6 +933,7 @@ def cycle_energies(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> CycleEnergiesResult:
     """Energies per steady-state cycle of harmonic excitation (thesis eq. 19).
 
@@ -922,6 +953,8 @@ def cycle_energies(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -936,7 +969,7 @@ def cycle_energies(
     """
     _args = (omega, amplitude, sprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance,)
-    return CycleEnergiesResult(*evaluate(_cycle_energies_block, _args, float, 6))
+    return CycleEnergiesResult(*evaluate(_cycle_energies_block, _args, float, 6, out=out))
 
 
 cycle_energies.arg_names = ("omega", "amplitude", "sprung_mass", "spring_constant",
@@ -1024,6 +1057,7 @@ def band_index_coefficients(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BandIndexCoefficientsResult:
     """Scalar coefficients of the band-index program (evaluated once per call) (thesis eqs. 25, 34,
     37).
@@ -1057,6 +1091,8 @@ def band_index_coefficients(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1085,7 +1121,8 @@ def band_index_coefficients(
     _args = (omega_low, omega_high, sprung_mass, inertance, inherent_damping, back_emf_constant,
              torque_constant, internal_resistance, gear_ratio, gearhead_efficiency, screw_lead,
              screw_efficiency,)
-    return BandIndexCoefficientsResult(*evaluate(_band_index_coefficients_block, _args, float, 19))
+    return BandIndexCoefficientsResult(*evaluate(_band_index_coefficients_block, _args, float, 19,
+                                                  out=out))
 
 
 band_index_coefficients.arg_names = ("omega_low", "omega_high", "sprung_mass", "inertance",

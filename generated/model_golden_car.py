@@ -75,6 +75,7 @@ def denominator(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DenominatorResult:
     """Characteristic polynomial A(s) = det D(s) of the ASTM E1926 Golden Car (per unit sprung
     mass).
@@ -89,6 +90,8 @@ def denominator(
         suspension damping per unit sprung mass c, 1/s
     mu : array_like
         unsprung / sprung mass μ, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -101,7 +104,7 @@ def denominator(
         ``a_4``: coefficient of s^4, unit of A
     """
     _args = (k1, k2, c, mu,)
-    return DenominatorResult(*evaluate(_denominator_block, _args, float, 5))
+    return DenominatorResult(*evaluate(_denominator_block, _args, float, 5, out=out))
 
 
 denominator.arg_names = ("k1", "k2", "c", "mu",)
@@ -135,6 +138,7 @@ def relative_velocity_numerator(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> RelativeVelocityNumeratorResult:
     """Numerator N(s) of the transfer function relative_velocity/road displacement.
 
@@ -151,6 +155,8 @@ def relative_velocity_numerator(
         suspension damping per unit sprung mass c, 1/s
     mu : array_like
         unsprung / sprung mass μ, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -163,7 +169,7 @@ def relative_velocity_numerator(
     """
     _args = (k1, k2, c, mu,)
     return RelativeVelocityNumeratorResult(*evaluate(_relative_velocity_numerator_block, _args,
-                                                      float, 4))
+                                                      float, 4, out=out))
 
 
 relative_velocity_numerator.arg_names = ("k1", "k2", "c", "mu",)
@@ -195,6 +201,7 @@ def suspension_travel_numerator(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> SuspensionTravelNumeratorResult:
     """Numerator N(s) of the transfer function suspension_travel/road displacement.
 
@@ -210,6 +217,8 @@ def suspension_travel_numerator(
         suspension damping per unit sprung mass c, 1/s
     mu : array_like
         unsprung / sprung mass μ, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -221,7 +230,7 @@ def suspension_travel_numerator(
     """
     _args = (k1, k2, c, mu,)
     return SuspensionTravelNumeratorResult(*evaluate(_suspension_travel_numerator_block, _args,
-                                                      float, 3))
+                                                      float, 3, out=out))
 
 
 suspension_travel_numerator.arg_names = ("k1", "k2", "c", "mu",)
@@ -255,6 +264,7 @@ def body_acceleration_numerator(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyAccelerationNumeratorResult:
     """Numerator N(s) of the transfer function body_acceleration/road displacement.
 
@@ -270,6 +280,8 @@ def body_acceleration_numerator(
         suspension damping per unit sprung mass c, 1/s
     mu : array_like
         unsprung / sprung mass μ, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -282,7 +294,7 @@ def body_acceleration_numerator(
     """
     _args = (k1, k2, c, mu,)
     return BodyAccelerationNumeratorResult(*evaluate(_body_acceleration_numerator_block, _args,
-                                                      float, 4))
+                                                      float, 4, out=out))
 
 
 body_acceleration_numerator.arg_names = ("k1", "k2", "c", "mu",)
@@ -408,6 +420,7 @@ def state_space(
     k2: ArrayLike,
     c: ArrayLike,
     mu: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StateSpaceResult:
     """State-space matrices (x = displacements, velocities; w = y, ẏ, ÿ[, u]).
 
@@ -421,6 +434,8 @@ def state_space(
         suspension damping per unit sprung mass c, 1/s
     mu : array_like
         unsprung / sprung mass μ, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -477,7 +492,7 @@ def state_space(
         ``D_body_acceleration_2``: feedthrough of body_acceleration
     """
     _args = (k1, k2, c, mu,)
-    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 49))
+    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 49, out=out))
 
 
 state_space.arg_names = ("k1", "k2", "c", "mu",)

@@ -166,6 +166,7 @@ def denominator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DenominatorResult:
     """Characteristic polynomial A(s) = det D(s) of the 2-DOF quarter car with the regenerative
     damper.
@@ -188,6 +189,8 @@ def denominator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -201,7 +204,7 @@ def denominator(
     """
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
-    return DenominatorResult(*evaluate(_denominator_block, _args, float, 5))
+    return DenominatorResult(*evaluate(_denominator_block, _args, float, 5, out=out))
 
 
 denominator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant", "inherent_damping",
@@ -247,6 +250,7 @@ def body_acceleration_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyAccelerationNumeratorResult:
     """Numerator N(s) of the transfer function body_acceleration/road displacement.
 
@@ -270,6 +274,8 @@ def body_acceleration_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -285,7 +291,7 @@ def body_acceleration_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return BodyAccelerationNumeratorResult(*evaluate(_body_acceleration_numerator_block, _args,
-                                                      float, 6))
+                                                      float, 6, out=out))
 
 
 body_acceleration_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -329,6 +335,7 @@ def body_acceleration_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyAccelerationControlNumeratorResult:
     """Numerator of the transfer function body_acceleration/controlled force.
 
@@ -350,6 +357,8 @@ def body_acceleration_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -364,7 +373,7 @@ def body_acceleration_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return BodyAccelerationControlNumeratorResult(*evaluate(
-        _body_acceleration_control_numerator_block, _args, float, 5))
+        _body_acceleration_control_numerator_block, _args, float, 5, out=out))
 
 
 body_acceleration_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -406,6 +415,7 @@ def suspension_travel_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> SuspensionTravelNumeratorResult:
     """Numerator N(s) of the transfer function suspension_travel/road displacement.
 
@@ -430,6 +440,8 @@ def suspension_travel_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -443,7 +455,7 @@ def suspension_travel_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return SuspensionTravelNumeratorResult(*evaluate(_suspension_travel_numerator_block, _args,
-                                                      float, 4))
+                                                      float, 4, out=out))
 
 
 suspension_travel_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -483,6 +495,7 @@ def suspension_travel_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> SuspensionTravelControlNumeratorResult:
     """Numerator of the transfer function suspension_travel/controlled force.
 
@@ -504,6 +517,8 @@ def suspension_travel_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -516,7 +531,7 @@ def suspension_travel_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return SuspensionTravelControlNumeratorResult(*evaluate(
-        _suspension_travel_control_numerator_block, _args, float, 3))
+        _suspension_travel_control_numerator_block, _args, float, 3, out=out))
 
 
 suspension_travel_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -558,6 +573,7 @@ def stroke_velocity_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StrokeVelocityNumeratorResult:
     """Numerator N(s) of the transfer function stroke_velocity/road displacement.
 
@@ -581,6 +597,8 @@ def stroke_velocity_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -595,7 +613,7 @@ def stroke_velocity_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return StrokeVelocityNumeratorResult(*evaluate(_stroke_velocity_numerator_block, _args, float,
-                                                    5))
+                                                    5, out=out))
 
 
 stroke_velocity_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -637,6 +655,7 @@ def stroke_velocity_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StrokeVelocityControlNumeratorResult:
     """Numerator of the transfer function stroke_velocity/controlled force.
 
@@ -658,6 +677,8 @@ def stroke_velocity_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -671,7 +692,7 @@ def stroke_velocity_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return StrokeVelocityControlNumeratorResult(*evaluate(_stroke_velocity_control_numerator_block,
-                                                           _args, float, 4))
+                                                           _args, float, 4, out=out))
 
 
 stroke_velocity_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -714,6 +735,7 @@ def tyre_deflection_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> TyreDeflectionNumeratorResult:
     """Numerator N(s) of the transfer function tyre_deflection/road displacement.
 
@@ -737,6 +759,8 @@ def tyre_deflection_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -751,7 +775,7 @@ def tyre_deflection_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return TyreDeflectionNumeratorResult(*evaluate(_tyre_deflection_numerator_block, _args, float,
-                                                    5))
+                                                    5, out=out))
 
 
 tyre_deflection_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -791,6 +815,7 @@ def tyre_deflection_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> TyreDeflectionControlNumeratorResult:
     """Numerator of the transfer function tyre_deflection/controlled force.
 
@@ -812,6 +837,8 @@ def tyre_deflection_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -824,7 +851,7 @@ def tyre_deflection_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return TyreDeflectionControlNumeratorResult(*evaluate(_tyre_deflection_control_numerator_block,
-                                                           _args, float, 3))
+                                                           _args, float, 3, out=out))
 
 
 tyre_deflection_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -878,6 +905,7 @@ def dynamic_tyre_load_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DynamicTyreLoadNumeratorResult:
     """Numerator N(s) of the transfer function dynamic_tyre_load/road displacement.
 
@@ -902,6 +930,8 @@ def dynamic_tyre_load_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -917,7 +947,7 @@ def dynamic_tyre_load_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return DynamicTyreLoadNumeratorResult(*evaluate(_dynamic_tyre_load_numerator_block, _args,
-                                                     float, 6))
+                                                     float, 6, out=out))
 
 
 dynamic_tyre_load_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -959,6 +989,7 @@ def dynamic_tyre_load_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DynamicTyreLoadControlNumeratorResult:
     """Numerator of the transfer function dynamic_tyre_load/controlled force.
 
@@ -980,6 +1011,8 @@ def dynamic_tyre_load_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -993,7 +1026,7 @@ def dynamic_tyre_load_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return DynamicTyreLoadControlNumeratorResult(*evaluate(
-        _dynamic_tyre_load_control_numerator_block, _args, float, 4))
+        _dynamic_tyre_load_control_numerator_block, _args, float, 4, out=out))
 
 
 dynamic_tyre_load_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -1041,6 +1074,7 @@ def wheel_acceleration_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> WheelAccelerationNumeratorResult:
     """Numerator N(s) of the transfer function wheel_acceleration/road displacement.
 
@@ -1064,6 +1098,8 @@ def wheel_acceleration_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1079,7 +1115,7 @@ def wheel_acceleration_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return WheelAccelerationNumeratorResult(*evaluate(_wheel_acceleration_numerator_block, _args,
-                                                       float, 6))
+                                                       float, 6, out=out))
 
 
 wheel_acceleration_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -1123,6 +1159,7 @@ def wheel_acceleration_control_numerator(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> WheelAccelerationControlNumeratorResult:
     """Numerator of the transfer function wheel_acceleration/controlled force.
 
@@ -1144,6 +1181,8 @@ def wheel_acceleration_control_numerator(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1158,7 +1197,7 @@ def wheel_acceleration_control_numerator(
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
     return WheelAccelerationControlNumeratorResult(*evaluate(
-        _wheel_acceleration_control_numerator_block, _args, float, 5))
+        _wheel_acceleration_control_numerator_block, _args, float, 5, out=out))
 
 
 wheel_acceleration_control_numerator.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -1371,6 +1410,7 @@ def state_space(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StateSpaceResult:
     """State-space matrices (x = displacements, velocities; w = y, ẏ, ÿ[, u]).
 
@@ -1392,6 +1432,8 @@ def state_space(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1480,7 +1522,7 @@ def state_space(
     """
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
-    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 80))
+    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 80, out=out))
 
 
 state_space.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant", "inherent_damping",
@@ -2208,6 +2250,7 @@ def power_stationarity(
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerStationarityResult:
     """Polynomial in c whose roots are the stationary points of E_P(c).
 
@@ -2229,6 +2272,8 @@ def power_stationarity(
         tyre damping c_t, N·s/m
     maximum_damping : array_like
         largest electrical damping c_max (R_load = 0), N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2244,7 +2289,7 @@ def power_stationarity(
     """
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, inertance,
              tyre_stiffness, tyre_damping, maximum_damping,)
-    return PowerStationarityResult(*evaluate(_power_stationarity_block, _args, float, 7))
+    return PowerStationarityResult(*evaluate(_power_stationarity_block, _args, float, 7, out=out))
 
 
 power_stationarity.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant",
@@ -2337,6 +2382,7 @@ def damper_power(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     tyre_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Expected power dissipated in the damper, per unit π G_d(n0) n0² V.
 
@@ -2360,6 +2406,8 @@ def damper_power(
         tyre stiffness k_t, N/m
     tyre_damping : array_like
         tyre damping c_t, N·s/m
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2368,7 +2416,7 @@ def damper_power(
     """
     _args = (sprung_mass, unsprung_mass, spring_constant, inherent_damping, electrical_damping,
              inertance, tyre_stiffness, tyre_damping,)
-    return evaluate(_damper_power_block, _args, float, 1)[0]
+    return evaluate(_damper_power_block, _args, float, 1, out=out)[0]
 
 
 damper_power.arg_names = ("sprung_mass", "unsprung_mass", "spring_constant", "inherent_damping",
@@ -2813,6 +2861,7 @@ def design_factor_coefficients(
     inertance: ArrayLike,
     tyre_stiffness: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DesignFactorCoefficientsResult:
     """Variances on an ISO 8608 road as products of small polynomials in (k, c).
 
@@ -2835,6 +2884,8 @@ def design_factor_coefficients(
         tyre stiffness k_t, N/m
     maximum_damping : array_like
         largest electrical damping c_max (R_load = 0), N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2897,7 +2948,7 @@ def design_factor_coefficients(
     _args = (sprung_mass, unsprung_mass, inherent_damping, inertance, tyre_stiffness,
              maximum_damping,)
     return DesignFactorCoefficientsResult(*evaluate(_design_factor_coefficients_block, _args, float,
-                                                     51))
+                                                     51, out=out))
 
 
 design_factor_coefficients.arg_names = ("sprung_mass", "unsprung_mass", "inherent_damping",
@@ -2929,6 +2980,7 @@ def power_optimum_design(
     *,
     inherent_damping: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """The power-optimal electrical damping in closed form.
 
@@ -2941,6 +2993,8 @@ def power_optimum_design(
         inherent viscous damping c_f, N·s/m
     maximum_damping : array_like
         largest electrical damping c_max (R_load = 0), N·s/m
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2948,7 +3002,7 @@ def power_optimum_design(
         c maximising E_P, N·s/m
     """
     _args = (inherent_damping, maximum_damping,)
-    return evaluate(_power_optimum_design_block, _args, float, 1)[0]
+    return evaluate(_power_optimum_design_block, _args, float, 1, out=out)[0]
 
 
 power_optimum_design.arg_names = ("inherent_damping", "maximum_damping",)

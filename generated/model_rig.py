@@ -125,6 +125,7 @@ def denominator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DenominatorResult:
     """Characteristic polynomial A(s) = det D(s) of the 1-DOF regenerative rig.
 
@@ -140,6 +141,8 @@ def denominator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -150,7 +153,7 @@ def denominator(
         ``a_2``: coefficient of s^2, unit of A
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return DenominatorResult(*evaluate(_denominator_block, _args, float, 3))
+    return DenominatorResult(*evaluate(_denominator_block, _args, float, 3, out=out))
 
 
 denominator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "electrical_damping",
@@ -189,6 +192,7 @@ def body_acceleration_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyAccelerationNumeratorResult:
     """Numerator N(s) of the transfer function body_acceleration/road displacement.
 
@@ -206,6 +210,8 @@ def body_acceleration_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -219,7 +225,7 @@ def body_acceleration_numerator(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
     return BodyAccelerationNumeratorResult(*evaluate(_body_acceleration_numerator_block, _args,
-                                                      float, 5))
+                                                      float, 5, out=out))
 
 
 body_acceleration_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -254,6 +260,7 @@ def body_acceleration_control_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyAccelerationControlNumeratorResult:
     """Numerator of the transfer function body_acceleration/controlled force.
 
@@ -269,6 +276,8 @@ def body_acceleration_control_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -280,7 +289,7 @@ def body_acceleration_control_numerator(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
     return BodyAccelerationControlNumeratorResult(*evaluate(
-        _body_acceleration_control_numerator_block, _args, float, 3))
+        _body_acceleration_control_numerator_block, _args, float, 3, out=out))
 
 
 body_acceleration_control_numerator.arg_names = ("sprung_mass", "spring_constant",
@@ -316,6 +325,7 @@ def body_displacement_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> BodyDisplacementNumeratorResult:
     """Numerator N(s) of the transfer function body_displacement/road displacement.
 
@@ -333,6 +343,8 @@ def body_displacement_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -344,7 +356,7 @@ def body_displacement_numerator(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
     return BodyDisplacementNumeratorResult(*evaluate(_body_displacement_numerator_block, _args,
-                                                      float, 3))
+                                                      float, 3, out=out))
 
 
 body_displacement_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -368,6 +380,7 @@ def body_displacement_control_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Numerator of the transfer function body_displacement/controlled force.
 
@@ -383,6 +396,8 @@ def body_displacement_control_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -390,7 +405,7 @@ def body_displacement_control_numerator(
         coefficient of s^0, unit of A·m/N
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return evaluate(_body_displacement_control_numerator_block, _args, float, 1)[0]
+    return evaluate(_body_displacement_control_numerator_block, _args, float, 1, out=out)[0]
 
 
 body_displacement_control_numerator.arg_names = ("sprung_mass", "spring_constant",
@@ -425,6 +440,7 @@ def stroke_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StrokeNumeratorResult:
     """Numerator N(s) of the transfer function stroke/road displacement.
 
@@ -442,6 +458,8 @@ def stroke_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -452,7 +470,7 @@ def stroke_numerator(
         ``b_2``: coefficient of s^2, unit of A·m/m
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return StrokeNumeratorResult(*evaluate(_stroke_numerator_block, _args, float, 3))
+    return StrokeNumeratorResult(*evaluate(_stroke_numerator_block, _args, float, 3, out=out))
 
 
 stroke_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -475,6 +493,7 @@ def stroke_control_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Numerator of the transfer function stroke/controlled force.
 
@@ -490,6 +509,8 @@ def stroke_control_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -497,7 +518,7 @@ def stroke_control_numerator(
         coefficient of s^0, unit of A·m/N
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return evaluate(_stroke_control_numerator_block, _args, float, 1)[0]
+    return evaluate(_stroke_control_numerator_block, _args, float, 1, out=out)[0]
 
 
 stroke_control_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -533,6 +554,7 @@ def stroke_velocity_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StrokeVelocityNumeratorResult:
     """Numerator N(s) of the transfer function stroke_velocity/road displacement.
 
@@ -550,6 +572,8 @@ def stroke_velocity_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -562,7 +586,7 @@ def stroke_velocity_numerator(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
     return StrokeVelocityNumeratorResult(*evaluate(_stroke_velocity_numerator_block, _args, float,
-                                                    4))
+                                                    4, out=out))
 
 
 stroke_velocity_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -595,6 +619,7 @@ def stroke_velocity_control_numerator(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StrokeVelocityControlNumeratorResult:
     """Numerator of the transfer function stroke_velocity/controlled force.
 
@@ -610,6 +635,8 @@ def stroke_velocity_control_numerator(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -620,7 +647,7 @@ def stroke_velocity_control_numerator(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
     return StrokeVelocityControlNumeratorResult(*evaluate(_stroke_velocity_control_numerator_block,
-                                                           _args, float, 2))
+                                                           _args, float, 2, out=out))
 
 
 stroke_velocity_control_numerator.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -725,6 +752,7 @@ def state_space(
     inherent_damping: ArrayLike,
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StateSpaceResult:
     """State-space matrices (x = displacements, velocities; w = y, ẏ, ÿ[, u]).
 
@@ -740,6 +768,8 @@ def state_space(
         electrical damping coefficient c, N·s/m
     inertance : array_like
         inertance of the damper m', kg
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -783,7 +813,7 @@ def state_space(
         ``D_stroke_velocity_3``: feedthrough of stroke_velocity
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,)
-    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 36))
+    return StateSpaceResult(*evaluate(_state_space_block, _args, float, 36, out=out))
 
 
 state_space.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "electrical_damping",
@@ -856,6 +886,7 @@ def power_stationarity(
     inertance: ArrayLike,
     tire_cutoff: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerStationarityResult:
     """Polynomial in c whose roots are the stationary points of E_P(c).
 
@@ -873,6 +904,8 @@ def power_stationarity(
         tire-footprint cut-off ω_c = 0.8 π V/W, rad/s
     maximum_damping : array_like
         largest electrical damping c_max (R_load = 0), N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -886,7 +919,7 @@ def power_stationarity(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, inertance, tire_cutoff,
              maximum_damping,)
-    return PowerStationarityResult(*evaluate(_power_stationarity_block, _args, float, 5))
+    return PowerStationarityResult(*evaluate(_power_stationarity_block, _args, float, 5, out=out))
 
 
 power_stationarity.arg_names = ("sprung_mass", "spring_constant", "inherent_damping", "inertance",
@@ -913,6 +946,7 @@ def damper_power(
     electrical_damping: ArrayLike,
     inertance: ArrayLike,
     tire_cutoff: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Expected power dissipated in the damper, per unit π G_d(n0) n0² V.
 
@@ -933,6 +967,8 @@ def damper_power(
         inertance of the damper m', kg
     tire_cutoff : array_like
         tire-footprint cut-off ω_c = 0.8 π V/W, rad/s
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -941,7 +977,7 @@ def damper_power(
     """
     _args = (sprung_mass, spring_constant, inherent_damping, electrical_damping, inertance,
              tire_cutoff,)
-    return evaluate(_damper_power_block, _args, float, 1)[0]
+    return evaluate(_damper_power_block, _args, float, 1, out=out)[0]
 
 
 damper_power.arg_names = ("sprung_mass", "spring_constant", "inherent_damping",
@@ -1204,6 +1240,7 @@ def design_factor_coefficients(
     inertance: ArrayLike,
     tire_cutoff: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> DesignFactorCoefficientsResult:
     """Variances on an ISO 8608 road as products of small polynomials in (k, c).
 
@@ -1224,6 +1261,8 @@ def design_factor_coefficients(
         tire-footprint cut-off ω_c = 0.8 π V/W, rad/s
     maximum_damping : array_like
         largest electrical damping c_max (R_load = 0), N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1271,7 +1310,7 @@ def design_factor_coefficients(
     """
     _args = (sprung_mass, inherent_damping, inertance, tire_cutoff, maximum_damping,)
     return DesignFactorCoefficientsResult(*evaluate(_design_factor_coefficients_block, _args, float,
-                                                     37))
+                                                     37, out=out))
 
 
 design_factor_coefficients.arg_names = ("sprung_mass", "inherent_damping", "inertance",

@@ -67,6 +67,7 @@ def least_squares_fit(
     *,
     cubic_stiffness: ArrayLike,
     maximum_displacement: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> LeastSquaresFitResult:
     """Piecewise fit (k1, k2, x_d) of k_N x³ on [0, x_max] (thesis eq. 130).
 
@@ -78,6 +79,8 @@ def least_squares_fit(
         cubic stiffness k_N, N/m³
     maximum_displacement : array_like
         largest displacement of the fit x_max, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -88,7 +91,7 @@ def least_squares_fit(
         ``clearance``: x_d, m
     """
     _args = (cubic_stiffness, maximum_displacement,)
-    return LeastSquaresFitResult(*evaluate(_least_squares_fit_block, _args, float, 3))
+    return LeastSquaresFitResult(*evaluate(_least_squares_fit_block, _args, float, 3, out=out))
 
 
 least_squares_fit.arg_names = ("cubic_stiffness", "maximum_displacement",)
@@ -157,6 +160,7 @@ def fit_at_clearance(
     cubic_stiffness: ArrayLike,
     maximum_displacement: ArrayLike,
     fit_clearance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> FitAtClearanceResult:
     """Least-squares (k1, k2) of k_N x³ at a fixed clearance (thesis eq. 130).
 
@@ -168,6 +172,8 @@ def fit_at_clearance(
         largest displacement of the fit x_max, m
     fit_clearance : array_like
         clearance x_d of the fit, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -178,7 +184,7 @@ def fit_at_clearance(
         ``mean_square_error``: mean of (F_est − k_N x³)² over [0, x_max], N²
     """
     _args = (cubic_stiffness, maximum_displacement, fit_clearance,)
-    return FitAtClearanceResult(*evaluate(_fit_at_clearance_block, _args, float, 3))
+    return FitAtClearanceResult(*evaluate(_fit_at_clearance_block, _args, float, 3, out=out))
 
 
 fit_at_clearance.arg_names = ("cubic_stiffness", "maximum_displacement", "fit_clearance",)
@@ -220,6 +226,7 @@ def nondimensional_parameters(
     second_stiffness: ArrayLike,
     base_amplitude: ArrayLike,
     clearance: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> NondimensionalParametersResult:
     """ζ1, ρ, ω1, ω21, δ of eqs. 134-137 (thesis eqs. 134-137).
 
@@ -239,6 +246,8 @@ def nondimensional_parameters(
         base displacement amplitude Y, m
     clearance : array_like
         clearance Δ of the second spring, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -253,7 +262,7 @@ def nondimensional_parameters(
     _args = (sprung_mass, equivalent_mass, total_damping, first_stiffness, second_stiffness,
              base_amplitude, clearance,)
     return NondimensionalParametersResult(*evaluate(_nondimensional_parameters_block, _args, float,
-                                                     5))
+                                                     5, out=out))
 
 
 nondimensional_parameters.arg_names = ("sprung_mass", "equivalent_mass", "total_damping",
@@ -296,6 +305,7 @@ def averaged_flow(
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AveragedFlowResult:
     """Averaged slow flow a', β' with the spring engaged (a > δ) (thesis eqs. 151-152).
 
@@ -315,6 +325,8 @@ def averaged_flow(
         mass ratio ρ = m/m_eq, 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -325,7 +337,7 @@ def averaged_flow(
     """
     _args = (amplitude, phase, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
              stiffness_frequency_ratio,)
-    return AveragedFlowResult(*evaluate(_averaged_flow_block, _args, float, 2))
+    return AveragedFlowResult(*evaluate(_averaged_flow_block, _args, float, 2, out=out))
 
 
 averaged_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "clearance_ratio",
@@ -359,6 +371,7 @@ def linear_flow(
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> LinearFlowResult:
     """Averaged slow flow a', β' in the free range (a ≤ δ) (thesis eqs. 151-152 with φ0 = π/2).
 
@@ -376,6 +389,8 @@ def linear_flow(
         mass ratio ρ = m/m_eq, 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -386,7 +401,7 @@ def linear_flow(
     """
     _args = (amplitude, phase, frequency_ratio, damping_ratio, mass_ratio,
              stiffness_frequency_ratio,)
-    return LinearFlowResult(*evaluate(_linear_flow_block, _args, float, 2))
+    return LinearFlowResult(*evaluate(_linear_flow_block, _args, float, 2, out=out))
 
 
 linear_flow.arg_names = ("amplitude", "phase", "frequency_ratio", "damping_ratio", "mass_ratio",
@@ -440,6 +455,7 @@ def response_coefficients(
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ResponseCoefficientsResult:
     """H1..H5 and the discriminant of the response quadratic (thesis eqs. 155-161).
 
@@ -457,6 +473,8 @@ def response_coefficients(
         mass ratio ρ = m/m_eq, 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -470,7 +488,8 @@ def response_coefficients(
         ``discriminant``: H4² − 4 H3 H5 (≥ 0: real roots), 1
     """
     _args = (amplitude, clearance_ratio, damping_ratio, mass_ratio, stiffness_frequency_ratio,)
-    return ResponseCoefficientsResult(*evaluate(_response_coefficients_block, _args, float, 6))
+    return ResponseCoefficientsResult(*evaluate(_response_coefficients_block, _args, float, 6,
+                                                 out=out))
 
 
 response_coefficients.arg_names = ("amplitude", "clearance_ratio", "damping_ratio", "mass_ratio",
@@ -516,6 +535,7 @@ def amplitude_residual(
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Squared-sum residual of eqs. 153-154 at (a, ω01) (thesis eq. 155).
 
@@ -533,6 +553,8 @@ def amplitude_residual(
         mass ratio ρ = m/m_eq, 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -541,7 +563,7 @@ def amplitude_residual(
     """
     _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
              stiffness_frequency_ratio,)
-    return evaluate(_amplitude_residual_block, _args, float, 1)[0]
+    return evaluate(_amplitude_residual_block, _args, float, 1, out=out)[0]
 
 
 amplitude_residual.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -573,6 +595,7 @@ def linear_amplitude(
     frequency_ratio: ArrayLike,
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> LinearAmplitudeResult:
     """Amplitude and phase of the free (linear) response (thesis eq. 155 with φ0 = π/2).
 
@@ -584,6 +607,8 @@ def linear_amplitude(
         damping ratio ζ1 = c_eq/(2√(m_eq k1)), 1
     mass_ratio : array_like
         mass ratio ρ = m/m_eq, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -593,7 +618,7 @@ def linear_amplitude(
         ``phase``: β, rad
     """
     _args = (frequency_ratio, damping_ratio, mass_ratio,)
-    return LinearAmplitudeResult(*evaluate(_linear_amplitude_block, _args, float, 2))
+    return LinearAmplitudeResult(*evaluate(_linear_amplitude_block, _args, float, 2, out=out))
 
 
 linear_amplitude.arg_names = ("frequency_ratio", "damping_ratio", "mass_ratio",)
@@ -624,6 +649,7 @@ def steady_phase(
     damping_ratio: ArrayLike,
     mass_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Phase β of an engaged steady state (quadrant-correct) (thesis eq. 163).
 
@@ -641,6 +667,8 @@ def steady_phase(
         mass ratio ρ = m/m_eq, 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -649,7 +677,7 @@ def steady_phase(
     """
     _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, mass_ratio,
              stiffness_frequency_ratio,)
-    return evaluate(_steady_phase_block, _args, float, 1)[0]
+    return evaluate(_steady_phase_block, _args, float, 1, out=out)[0]
 
 
 steady_phase.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -704,6 +732,7 @@ def stability(
     clearance_ratio: ArrayLike,
     damping_ratio: ArrayLike,
     stiffness_frequency_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StabilityResult:
     """Jacobian p, q, determinant and trace at an engaged steady state (thesis eqs. 164-167).
 
@@ -719,6 +748,8 @@ def stability(
         damping ratio ζ1 = c_eq/(2√(m_eq k1)), 1
     stiffness_frequency_ratio : array_like
         frequency ratio ω21 = ω2/ω1 = √(k2/k1), 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -730,7 +761,7 @@ def stability(
         ``trace``: tr J = −2ζ1, 1
     """
     _args = (amplitude, frequency_ratio, clearance_ratio, damping_ratio, stiffness_frequency_ratio,)
-    return StabilityResult(*evaluate(_stability_block, _args, float, 4))
+    return StabilityResult(*evaluate(_stability_block, _args, float, 4, out=out))
 
 
 stability.arg_names = ("amplitude", "frequency_ratio", "clearance_ratio", "damping_ratio",
@@ -776,6 +807,7 @@ def average_power(
     omega: ArrayLike,
     base_amplitude: ArrayLike,
     amplitude: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AveragePowerResult:
     """Average harvested power and its normalisation by (ωY)² (thesis eqs. 168-169).
 
@@ -803,6 +835,8 @@ def average_power(
         base displacement amplitude Y, m
     amplitude : array_like
         amplitude a = |z|/Y, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -814,7 +848,7 @@ def average_power(
     _args = (electrical_damping, internal_resistance, back_emf_constant, torque_constant,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency, omega, base_amplitude,
              amplitude,)
-    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2))
+    return AveragePowerResult(*evaluate(_average_power_block, _args, float, 2, out=out))
 
 
 average_power.arg_names = ("electrical_damping", "internal_resistance", "back_emf_constant",

@@ -41,6 +41,7 @@ def spectral_integral_1(
     a0: ArrayLike,
     a1: ArrayLike,
     b0: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 1 (thesis eqs. 52-53).
 
@@ -55,6 +56,8 @@ def spectral_integral_1(
         denominator coefficient of s^1, any consistent unit
     b0 : array_like
         numerator coefficient of s^0, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -62,7 +65,7 @@ def spectral_integral_1(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, b0,)
-    return evaluate(_spectral_integral_1_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_1_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_1.arg_names = ("a0", "a1", "b0",)
@@ -83,6 +86,7 @@ def spectral_integral_2(
     a2: ArrayLike,
     b0: ArrayLike,
     b1: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 2 (thesis eqs. 52-53).
 
@@ -101,6 +105,8 @@ def spectral_integral_2(
         numerator coefficient of s^0, any consistent unit
     b1 : array_like
         numerator coefficient of s^1, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -108,7 +114,7 @@ def spectral_integral_2(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, a2, b0, b1,)
-    return evaluate(_spectral_integral_2_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_2_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_2.arg_names = ("a0", "a1", "a2", "b0", "b1",)
@@ -132,6 +138,7 @@ def spectral_integral_3(
     b0: ArrayLike,
     b1: ArrayLike,
     b2: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 3 (thesis eqs. 52-53, 56,
     65).
@@ -155,6 +162,8 @@ def spectral_integral_3(
         numerator coefficient of s^1, any consistent unit
     b2 : array_like
         numerator coefficient of s^2, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -162,7 +171,7 @@ def spectral_integral_3(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, a2, a3, b0, b1, b2,)
-    return evaluate(_spectral_integral_3_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_3_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_3.arg_names = ("a0", "a1", "a2", "a3", "b0", "b1", "b2",)
@@ -194,6 +203,7 @@ def spectral_integral_4(
     b1: ArrayLike,
     b2: ArrayLike,
     b3: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 4 (thesis eqs. 52-53).
 
@@ -220,6 +230,8 @@ def spectral_integral_4(
         numerator coefficient of s^2, any consistent unit
     b3 : array_like
         numerator coefficient of s^3, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -227,7 +239,7 @@ def spectral_integral_4(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, a2, a3, a4, b0, b1, b2, b3,)
-    return evaluate(_spectral_integral_4_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_4_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_4.arg_names = ("a0", "a1", "a2", "a3", "a4", "b0", "b1", "b2", "b3",)
@@ -291,6 +303,7 @@ def spectral_integral_5(
     b2: ArrayLike,
     b3: ArrayLike,
     b4: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 5 (thesis eqs. 52-53, 56,
     65).
@@ -322,6 +335,8 @@ def spectral_integral_5(
         numerator coefficient of s^3, any consistent unit
     b4 : array_like
         numerator coefficient of s^4, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -329,7 +344,7 @@ def spectral_integral_5(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, a2, a3, a4, a5, b0, b1, b2, b3, b4,)
-    return evaluate(_spectral_integral_5_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_5_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_5.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "b0", "b1", "b2", "b3", "b4",)
@@ -433,6 +448,7 @@ def spectral_integral_6(
     b3: ArrayLike,
     b4: ArrayLike,
     b5: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """∫_{-∞}^{∞} |B(iω)/A(iω)|² dω for a Hurwitz denominator of degree 6 (thesis eqs. 52-53).
 
@@ -467,6 +483,8 @@ def spectral_integral_6(
         numerator coefficient of s^4, any consistent unit
     b5 : array_like
         numerator coefficient of s^5, any consistent unit
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -474,7 +492,7 @@ def spectral_integral_6(
         ∫|B(iω)/A(iω)|² dω over the real line (unit of (b/a)² · rad/s)
     """
     _args = (a0, a1, a2, a3, a4, a5, a6, b0, b1, b2, b3, b4, b5,)
-    return evaluate(_spectral_integral_6_block, _args, float, 1)[0]
+    return evaluate(_spectral_integral_6_block, _args, float, 1, out=out)[0]
 
 
 spectral_integral_6.arg_names = ("a0", "a1", "a2", "a3", "a4", "a5", "a6", "b0", "b1", "b2", "b3",

@@ -89,6 +89,7 @@ def tire_cutoff(
     *,
     speed: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Cut-off angular frequency of the tire-footprint low-pass (thesis eq. 47).
 
@@ -98,6 +99,8 @@ def tire_cutoff(
         vehicle speed V, m/s
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -105,7 +108,7 @@ def tire_cutoff(
         ω_c = 0.8πV/W, rad/s
     """
     _args = (speed, footprint,)
-    return evaluate(_tire_cutoff_block, _args, float, 1)[0]
+    return evaluate(_tire_cutoff_block, _args, float, 1, out=out)[0]
 
 
 tire_cutoff.arg_names = ("speed", "footprint",)
@@ -178,6 +181,7 @@ def acceleration_spectrum_coefficients(
     inertance: ArrayLike,
     speed: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AccelerationSpectrumCoefficientsResult:
     """Coefficients of the weighted-acceleration response to the road velocity (thesis eqs. 54-55).
 
@@ -200,6 +204,8 @@ def acceleration_spectrum_coefficients(
         vehicle speed V, m/s
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -220,7 +226,7 @@ def acceleration_spectrum_coefficients(
     _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
              footprint,)
     return AccelerationSpectrumCoefficientsResult(*evaluate(
-        _acceleration_spectrum_coefficients_block, _args, float, 11))
+        _acceleration_spectrum_coefficients_block, _args, float, 11, out=out))
 
 
 acceleration_spectrum_coefficients.arg_names = ("spring_constant", "electrical_damping",
@@ -276,6 +282,7 @@ def acceleration_raw_coefficients(
     inertance: ArrayLike,
     speed: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> AccelerationRawCoefficientsResult:
     """Coefficients of the unweighted acceleration response to the road velocity.
 
@@ -298,6 +305,8 @@ def acceleration_raw_coefficients(
         vehicle speed V, m/s
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -315,7 +324,7 @@ def acceleration_raw_coefficients(
     _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
              footprint,)
     return AccelerationRawCoefficientsResult(*evaluate(_acceleration_raw_coefficients_block, _args,
-                                                        float, 8))
+                                                        float, 8, out=out))
 
 
 acceleration_raw_coefficients.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -367,6 +376,7 @@ def velocity_spectrum_coefficients(
     inertance: ArrayLike,
     speed: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> VelocitySpectrumCoefficientsResult:
     """Coefficients of the relative-velocity response to the road velocity (thesis eqs. 64, 66).
 
@@ -386,6 +396,8 @@ def velocity_spectrum_coefficients(
         vehicle speed V, m/s
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -402,7 +414,7 @@ def velocity_spectrum_coefficients(
     _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
              footprint,)
     return VelocitySpectrumCoefficientsResult(*evaluate(_velocity_spectrum_coefficients_block,
-                                                         _args, float, 7))
+                                                         _args, float, 7, out=out))
 
 
 velocity_spectrum_coefficients.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -512,6 +524,7 @@ def stochastic_response(
     speed: ArrayLike,
     road_roughness: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> StochasticResponseResult:
     """Variances of weighted acceleration, relative velocity and displacement on an ISO 8608 road (w
     = 2) (thesis eqs. 56, 65).
@@ -537,6 +550,8 @@ def stochastic_response(
         road roughness G_d(n0) at n0 = 0.1 cycle/m, m³
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -548,7 +563,7 @@ def stochastic_response(
     """
     _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
              road_roughness, footprint,)
-    return StochasticResponseResult(*evaluate(_stochastic_response_block, _args, float, 3))
+    return StochasticResponseResult(*evaluate(_stochastic_response_block, _args, float, 3, out=out))
 
 
 stochastic_response.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -598,6 +613,7 @@ def expected_power(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> numpy.ndarray:
     """Expected harvested power E_P = c_h E[ż²] on an ISO 8608 road (thesis eqs. 60, 67).
 
@@ -633,6 +649,8 @@ def expected_power(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray, optional
+        Preallocated output of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -642,7 +660,7 @@ def expected_power(
     _args = (spring_constant, electrical_damping, sprung_mass, inherent_damping, inertance, speed,
              road_roughness, footprint, back_emf_constant, torque_constant, internal_resistance,
              gear_ratio, gearhead_efficiency, screw_lead, screw_efficiency,)
-    return evaluate(_expected_power_block, _args, float, 1)[0]
+    return evaluate(_expected_power_block, _args, float, 1, out=out)[0]
 
 
 expected_power.arg_names = ("spring_constant", "electrical_damping", "sprung_mass",
@@ -1257,6 +1275,7 @@ def comfort_power_rational_coefficients(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ComfortPowerRationalCoefficientsResult:
     """E[a²] and E_P as rational functions of the electrical damping c.
 
@@ -1293,6 +1312,8 @@ def comfort_power_rational_coefficients(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -1320,7 +1341,7 @@ def comfort_power_rational_coefficients(
              footprint, back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency,)
     return ComfortPowerRationalCoefficientsResult(*evaluate(
-        _comfort_power_rational_coefficients_block, _args, float, 17))
+        _comfort_power_rational_coefficients_block, _args, float, 17, out=out))
 
 
 comfort_power_rational_coefficients.arg_names = ("spring_constant", "sprung_mass",
@@ -1951,6 +1972,7 @@ def comfort_power_bivariate_coefficients(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ComfortPowerBivariateCoefficientsResult:
     """E[a²] and E_P as rational functions of c with coefficients polynomial in k.
 
@@ -1986,6 +2008,8 @@ def comfort_power_bivariate_coefficients(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2035,7 +2059,7 @@ def comfort_power_bivariate_coefficients(
              back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency,)
     return ComfortPowerBivariateCoefficientsResult(*evaluate(
-        _comfort_power_bivariate_coefficients_block, _args, float, 39))
+        _comfort_power_bivariate_coefficients_block, _args, float, 39, out=out))
 
 
 comfort_power_bivariate_coefficients.arg_names = ("sprung_mass", "inherent_damping", "inertance",
@@ -2129,6 +2153,7 @@ def power_optimum_polynomial(
     gearhead_efficiency: ArrayLike,
     screw_lead: ArrayLike,
     screw_efficiency: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerOptimumPolynomialResult:
     """Coefficients of the quartic in c with the sign of ∂E_P/∂c (thesis eqs. 69-71).
 
@@ -2160,6 +2185,8 @@ def power_optimum_polynomial(
         lead of the ball screw l, m/rev
     screw_efficiency : array_like
         efficiency of the ball screw η_b, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2174,7 +2201,8 @@ def power_optimum_polynomial(
     _args = (spring_constant, sprung_mass, inherent_damping, inertance, speed, footprint,
              back_emf_constant, torque_constant, internal_resistance, gear_ratio,
              gearhead_efficiency, screw_lead, screw_efficiency,)
-    return PowerOptimumPolynomialResult(*evaluate(_power_optimum_polynomial_block, _args, float, 5))
+    return PowerOptimumPolynomialResult(*evaluate(_power_optimum_polynomial_block, _args, float, 5,
+                                                   out=out))
 
 
 power_optimum_polynomial.arg_names = ("spring_constant", "sprung_mass", "inherent_damping",
@@ -2221,6 +2249,7 @@ def power_optimum_monic(
     inherent_damping: ArrayLike,
     omega_c: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerOptimumMonicResult:
     """Monic quartic in x = c/c_max whose root where it rises is the power optimum (thesis eqs.
     69-71).
@@ -2240,6 +2269,8 @@ def power_optimum_monic(
         tire cut-off ω_c, rad/s
     maximum_damping : array_like
         largest electrical damping c_max, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2251,7 +2282,7 @@ def power_optimum_monic(
         ``e_3``: coefficient of x^3, 1
     """
     _args = (spring_constant, equivalent_mass, inherent_damping, omega_c, maximum_damping,)
-    return PowerOptimumMonicResult(*evaluate(_power_optimum_monic_block, _args, float, 4))
+    return PowerOptimumMonicResult(*evaluate(_power_optimum_monic_block, _args, float, 4, out=out))
 
 
 power_optimum_monic.arg_names = ("spring_constant", "equivalent_mass", "inherent_damping",
@@ -2288,6 +2319,7 @@ def power_optimum_reduced(
     stiffness_number: ArrayLike,
     mass_number: ArrayLike,
     damping_ratio: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerOptimumReducedResult:
     """The power-optimum monic quartic in x = c/c_max from three dimensionless numbers (thesis eqs.
     69-71).
@@ -2303,6 +2335,8 @@ def power_optimum_reduced(
         b = m_eq ω_c/c_max, 1
     damping_ratio : array_like
         φ = c_f/c_max, 1
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2314,7 +2348,8 @@ def power_optimum_reduced(
         ``e_3``: coefficient of x^3, 1
     """
     _args = (stiffness_number, mass_number, damping_ratio,)
-    return PowerOptimumReducedResult(*evaluate(_power_optimum_reduced_block, _args, float, 4))
+    return PowerOptimumReducedResult(*evaluate(_power_optimum_reduced_block, _args, float, 4,
+                                                out=out))
 
 
 power_optimum_reduced.arg_names = ("stiffness_number", "mass_number", "damping_ratio",)
@@ -2407,6 +2442,7 @@ def power_optimum_table(
     equivalent_mass: ArrayLike,
     inherent_damping: ArrayLike,
     maximum_damping: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> PowerOptimumTableResult:
     """Coefficients of the power-optimum monic quartic on monomials of σ = V/W and λ = k W/V (thesis
     eqs. 69-71).
@@ -2425,6 +2461,8 @@ def power_optimum_table(
         inherent viscous damping c_f, N·s/m
     maximum_damping : array_like
         largest electrical damping c_max, N·s/m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -2457,7 +2495,7 @@ def power_optimum_table(
         ``t_4_4``: coefficient of λ^0 σ^0 in g, (N·s/m)^-0 s^0
     """
     _args = (equivalent_mass, inherent_damping, maximum_damping,)
-    return PowerOptimumTableResult(*evaluate(_power_optimum_table_block, _args, float, 25))
+    return PowerOptimumTableResult(*evaluate(_power_optimum_table_block, _args, float, 25, out=out))
 
 
 power_optimum_table.arg_names = ("equivalent_mass", "inherent_damping", "maximum_damping",)
@@ -3323,6 +3361,7 @@ def comfort_optimum_polynomial(
     inertance: ArrayLike,
     speed: ArrayLike,
     footprint: ArrayLike,
+    out: numpy.ndarray | tuple[numpy.ndarray, ...] | None = None,
 ) -> ComfortOptimumPolynomialResult:
     """Coefficients of the polynomial in c with the sign of ∂E[a²]/∂c.
 
@@ -3343,6 +3382,8 @@ def comfort_optimum_polynomial(
         vehicle speed V, m/s
     footprint : array_like
         tire footprint length W, m
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs of the broadcast shape, written in place and returned.
 
     Returns
     -------
@@ -3358,7 +3399,7 @@ def comfort_optimum_polynomial(
     """
     _args = (spring_constant, sprung_mass, inherent_damping, inertance, speed, footprint,)
     return ComfortOptimumPolynomialResult(*evaluate(_comfort_optimum_polynomial_block, _args, float,
-                                                     7))
+                                                     7, out=out))
 
 
 comfort_optimum_polynomial.arg_names = ("spring_constant", "sprung_mass", "inherent_damping",

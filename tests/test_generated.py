@@ -93,7 +93,9 @@ def test_kernels_are_keyword_only_and_typed(module):
     for kname, spec in data["kernels"].items():
         func = getattr(mod, kname)
         hints = func.__annotations__
-        params = inspect.signature(func).parameters
+        params = dict(inspect.signature(func).parameters)
+        out = params.pop("out")                     # preallocated outputs, last, optional
+        assert out.default is None and out.kind is inspect.Parameter.KEYWORD_ONLY, kname
         assert [p.name for p in params.values()] == [a[0] for a in spec["args"]]
         assert list(func.arg_names) == [a[0] for a in spec["args"]]
         assert all(p.kind is inspect.Parameter.KEYWORD_ONLY for p in params.values()), kname

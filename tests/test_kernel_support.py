@@ -72,3 +72,27 @@ def test_block_evaluation_is_bit_identical_to_the_whole_array(module, kernel, sp
         assert a.shape == b.shape and a.dtype == b.dtype
         assert np.array_equal(a, b, equal_nan=True), f"{module}.{kernel}.{oname}"
         assert a.tobytes() == b.tobytes(), f"{module}.{kernel}.{oname}: not bit-identical"
+    # preallocated outputs (out=): written in place, the same bits, returned as given
+    out = tuple(np.full(a.shape, -1.0, dtype=a.dtype) for a in whole)
+    into = func(**args, out=out if len(out) > 1 else out[0])
+    into = into if len(spec["outputs"]) > 1 else (into,)
+    for (oname, _), a, b, target in zip(spec["outputs"], whole, into, out):
+        assert b is target and a.tobytes() == b.tobytes(), f"{module}.{kernel}.{oname}: out="
+
+
+@pytest.mark.parametrize("size", [5, 40_000])          # the one-block and the blocked path
+def test_out_must_be_writeable_arrays_of_the_shape(size):
+    from symsusp.generated import damper
+    kernel = damper.load_resistance
+    data = json.loads((GENERATED / "damper.json").read_text())["kernels"]["load_resistance"]
+    rng = np.random.default_rng(5)
+    args = {name: rng.uniform(lo, hi, size) for name, _, lo, hi in data["args"]}
+    want = kernel(**args)
+    frozen = np.empty(size)
+    frozen.flags.writeable = False
+    for bad in (np.empty(size + 1), np.empty(size, dtype=np.float32), frozen,
+                (np.empty(size), np.empty(size)), [1.0] * size):
+        with pytest.raises(ValueError, match="out"):
+            kernel(**args, out=bad)
+    out = np.empty(size)
+    assert kernel(**args, out=out) is out and np.array_equal(out, want)

@@ -184,6 +184,25 @@ def test_power_optimum_broadcasts():
                                     rel=1e-13)
 
 
+@pytest.mark.parametrize("tyre_damping", [0.0, 150.0])      # closed form, general path
+def test_power_optimum_into_a_preallocated_array(tyre_damping):
+    road = st.Road.from_class("C", 15.0, footprint=0.0)
+    p = random_vehicle(RNG)
+    p.update(tyre_damping=tyre_damping, spring_constant=np.linspace(1.5e4, 6e4, 5),
+             inherent_damping=np.linspace(30.0, 400.0, 5))
+    want = QC.power_optimal_damping(road, 5000.0, **p)
+    out = np.full(5, np.nan)
+    assert QC.power_optimal_damping(road, 5000.0, out=out, **p) is out
+    assert np.array_equal(out, want)
+    scalar_cf = dict(p, inherent_damping=120.0)              # c_opt(c_f) broadcast into out
+    got = QC.power_optimal_damping(road, 5000.0, out=out, **scalar_cf)
+    assert got is out and np.array_equal(out, np.broadcast_to(
+        QC.power_optimal_damping(road, 5000.0, **scalar_cf), (5,)))
+    for bad in (np.empty(4), np.empty(5, dtype=np.float32), [0.0] * 5):
+        with pytest.raises(InputError, match="out"):
+            QC.power_optimal_damping(road, 5000.0, out=bad, **p)
+
+
 def test_damper_power_is_independent_of_the_suspension_without_tyre_damping():
     """Derived: with c_t = 0 the damper dissipates π² G_d n0² V k_t (one-sided ISO 8608
     convention), whatever c, k, m_s, m_u and m' (and the numerical variance agrees)."""

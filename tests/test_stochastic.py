@@ -412,3 +412,19 @@ def test_power_optimum_several_interior_maxima_with_road_arrays(rng):
     got = st.expected_power(rig, st.Road(1e-4, V[finite], W[finite]), k[finite],
                             together[finite])
     assert np.all(got >= best[finite] * (1 - 1e-9))
+
+
+def test_power_optimal_damping_into_a_preallocated_array(rng):
+    """out= gets the same bits as the allocating call, on the fast and the general path
+    (c_f = 0 sends some points there), and a wrong array is refused."""
+    rig = DEFAULT_RIG.replace(inherent_damping=0.0)
+    k = rng.uniform(rig.spring_constant_low, rig.spring_constant_high, (40, 50))
+    road = st.Road(1e-4, rng.uniform(10, 150, (40, 1)) / 3.6, 0.2)
+    want = st.power_optimal_damping(rig, road, k)
+    out = np.full((40, 50), -1.0)
+    assert st.power_optimal_damping(rig, road, k, out=out) is out
+    np.testing.assert_array_equal(out, want)
+    for bad in (np.empty((50, 40)), np.empty((40, 50), dtype=np.float32),
+                np.empty((50, 40)).T):
+        with pytest.raises(InputError, match="out"):
+            st.power_optimal_damping(rig, road, k, out=bad)

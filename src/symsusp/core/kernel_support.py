@@ -92,8 +92,24 @@ def _part(array: numpy.ndarray, index: tuple[slice, ...]) -> numpy.ndarray:
     return array[tuple(s if n != 1 else slice(None) for s, n in zip(own, array.shape))]
 
 
+def _checked_out(out, shape, dtype, n_outputs) -> tuple[numpy.ndarray, ...]:
+    """``out`` (an array, or a tuple of ``n_outputs`` arrays) as a tuple, each checked to
+    be a writeable array of ``shape`` and ``dtype``."""
+    arrays = out if isinstance(out, (tuple, list)) else (out,)
+    if len(arrays) != n_outputs:
+        raise ValueError(f"out: {len(arrays)} arrays given, the kernel has {n_outputs} "
+                         "outputs")
+    for a in arrays:
+        if not (isinstance(a, numpy.ndarray) and a.shape == shape
+                and a.dtype == numpy.dtype(dtype) and a.flags.writeable):
+            raise ValueError(f"out = {type(a).__name__} {getattr(a, 'shape', '')} is outside "
+                             f"the allowed range: a writeable {numpy.dtype(dtype)} array of "
+                             f"shape {shape}")
+    return tuple(arrays)
+
+
 def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
-             n_outputs: int) -> tuple[numpy.ndarray, ...]:
+             n_outputs: int, out=None) -> tuple[numpy.ndarray, ...]:
     """Evaluate a generated kernel body over the broadcast shape of ``args``.
 
     Parameters
@@ -107,18 +123,35 @@ def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
         ``float`` or ``complex``: arguments are converted to it, outputs have it.
     n_outputs : int
         Number of outputs ``block`` returns.
+    out : numpy.ndarray or tuple of numpy.ndarray, optional
+        Preallocated outputs (one array, or one per output) of the broadcast shape and
+        ``dtype``: written in place and returned (no full-size allocation: a fresh array
+        costs its page faults on first write, about as much as a streaming pass).
 
     Returns
     -------
     tuple of numpy.ndarray
         The outputs, each of the broadcast shape (see the module docstring: identical to
         the whole-array evaluation to the last bit).
+
+    Raises
+    ------
+    ValueError
+        An array of ``out`` is not a writeable array of the broadcast shape and dtype.
     """
     arrays = [numpy.asarray(a, dtype=dtype) for a in args]
     shape = numpy.broadcast_shapes(*(a.shape for a in arrays))
+    if out is not None:
+        out = _checked_out(out, shape, dtype, n_outputs)
     if math.prod(shape) <= BLOCK_SIZE:
-        return tuple(as_output(v, shape, dtype) for v in block(*arrays))
-    outputs = tuple(numpy.empty(shape, dtype=dtype) for _ in range(n_outputs))
+        values = tuple(as_output(v, shape, dtype) for v in block(*arrays))
+        if out is None:
+            return values
+        for target, value in zip(out, values, strict=True):
+            numpy.copyto(target, value)
+        return out
+    outputs = out if out is not None else tuple(numpy.empty(shape, dtype=dtype)
+                                                for _ in range(n_outputs))
     for index in blocks(shape):
         for out, value in zip(outputs, block(*[_part(a, index) for a in arrays]), strict=True):
             out[index] = value

@@ -80,7 +80,27 @@ def output_arrays(fields, shape, out=None) -> dict:
     return arrays
 
 
+def output_array(shape, out=None) -> np.ndarray:
+    """The array of ``shape`` to write one result into: ``out`` (checked to be a writeable
+    C-contiguous float64 array of ``shape``), or a fresh one.
+
+    Raises
+    ------
+    InputError
+        ``out`` is of the wrong kind.
+    """
+    shape = tuple(shape)
+    if out is None:
+        return np.empty(shape)
+    if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape == shape
+            and out.flags.c_contiguous and out.flags.writeable):
+        raise InputError(f"out = {type(out).__name__} {getattr(out, 'shape', '')} is outside "
+                         "the allowed range: a writeable C-contiguous float64 array of shape "
+                         f"{shape}")
+    return out
+
+
 #: ``dataclasses.field`` metadata of a field that ``to_dict()`` leaves out.
 NOT_IN_DICT = {"to_dict": False}
 
-__all__ = ["NOT_IN_DICT", "Result", "output_arrays", "plain"]
+__all__ = ["NOT_IN_DICT", "Result", "output_array", "output_arrays", "plain"]

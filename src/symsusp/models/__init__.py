@@ -20,7 +20,6 @@ model's parameters as keyword arrays that broadcast:
 from __future__ import annotations
 
 import functools
-import inspect
 import math
 from dataclasses import dataclass
 from types import ModuleType
@@ -29,7 +28,7 @@ import numpy as np
 
 from symsusp.core.errors import InputError, require_choice, require_finite
 from symsusp.core.factored import FactoredForms
-from symsusp.core.result import output_arrays
+from symsusp.core.result import output_array, output_arrays
 from symsusp.generated import model_golden_car as _golden_car
 from symsusp.generated import model_quarter_car as _quarter_car
 from symsusp.generated import model_rig as _rig
@@ -353,27 +352,41 @@ class Model:
             return {"tire_cutoff": 0.8 * math.pi * road.speed / road.footprint}
         return {}
 
-    def power_optimal_damping(self, road, maximum_damping, **params):
+    def power_optimal_damping(self, road, maximum_damping, out=None, **params):
         """The electrical damping c in (0, c_max] that maximises E_P, N·s/m.
 
-        The generated polynomial has the sign of dE_P/dc up to a factor free of c, fixed
-        here by E_P rising from c = 0 (its coefficients depend on the machine only
-        through c_max). Where it
-        falls through zero once on (0, c_max] that root is the maximum; where it stays
-        positive, c_max is. Points with several candidate maxima are settled exactly: all
-        real roots (companion eigenvalues) and c_max are compared by their E_P.
-        Arrays broadcast.
+        Where the model's design tables give it in closed form (e.g. the quarter car
+        without tyre damping: √(c_f² + c_f c_max) − c_f), that form is evaluated.
+        Otherwise the generated polynomial has the sign of dE_P/dc up to a factor free of
+        c, fixed here by E_P rising from c = 0 (its coefficients depend on the machine
+        only through c_max). Where it falls through zero once on (0, c_max] that root is
+        the maximum; where it stays positive, c_max is. Points with several candidate
+        maxima are settled exactly: all real roots (companion eigenvalues) and c_max are
+        compared by their E_P. Arrays broadcast.
+
+        ``out``, a writeable C-contiguous float64 array of the broadcast shape of the
+        parameters and c_max, receives the result (returned; the closed form writes it in place).
         """
         self._check_footprint(road)
         params = {k: v for k, v in params.items() if k != self.damping_name}
+        if out is not None:
+            shape = np.broadcast_shapes(np.shape(maximum_damping),
+                                        *(np.shape(v) for v in params.values()))
+            output_array(shape, out)
         if self._closed_form_optimum_applies(params):
             args = {name: params[name] for name in self._optimum_arguments
                     if name not in ("maximum_damping", "tire_cutoff")}
+            extra = ({"tire_cutoff": self._road_extra(road)["tire_cutoff"]}
+                     if "tire_cutoff" in self._optimum_arguments else {})
+            own = np.broadcast_shapes(np.shape(maximum_damping),
+                                      *(np.shape(v) for v in args.values()))
+            if out is not None and own == out.shape:
+                return self._call("power_optimum_design", args, maximum_damping=maximum_damping,
+                                  out=out, **extra)
             c_opt = self._call("power_optimum_design", args, maximum_damping=maximum_damping,
-                               **({"tire_cutoff": self._road_extra(road)["tire_cutoff"]}
-                                  if "tire_cutoff" in self._optimum_arguments else {}))
+                               **extra)
             # c_h(c_max) = 0 and E_P > 0 inside: the maximum is interior, c_opt < c_max
-            return c_opt
+            return c_opt if out is None else _copied(out, c_opt)
         coeffs = np.stack(self._call("power_stationarity", params,
                                      maximum_damping=maximum_damping,
                                      **self._road_extra(road)), axis=-1)
@@ -389,11 +402,11 @@ class Model:
             best = np.array(best, dtype=float)
             best[unsure] = self._compare_stationary_points(road, coeffs[unsure], c_max[unsure],
                                                            sub)
-        return best
+        return best if out is None else _copied(out, best)
 
     @functools.cached_property
     def _optimum_arguments(self) -> tuple[str, ...]:
-        return tuple(inspect.signature(self._gen.power_optimum_design).parameters)
+        return tuple(self._gen.power_optimum_design.arg_names)
 
     def _closed_form_optimum_applies(self, params) -> bool:
         """Whether the closed-form optimum of the design tables covers these parameters
@@ -442,7 +455,7 @@ def _design_forms_cached(module, fixed, cutoff, scale, scales=()) -> FactoredFor
     design = module.MODEL["design"]
     extra = {} if cutoff is None else {"tire_cutoff": cutoff}
     fixed = dict(fixed)
-    if "maximum_damping" in inspect.signature(module.design_factor_coefficients).parameters:
+    if "maximum_damping" in module.design_factor_coefficients.arg_names:
         # only harvested_power's factor uses c_max; without it that factor is NaN, unused
         fixed.setdefault("maximum_damping", math.nan)
     co = module.design_factor_coefficients(**fixed, **extra)
@@ -460,6 +473,11 @@ MODELS = {"rig": Model(_rig), "quarter-car": Model(_quarter_car),
           "golden-car": Model(_golden_car)}
 """The models by their name (the CLI's ``--model`` takes rig and quarter-car; the Golden
 Car of ASTM E1926 has no regenerative damper)."""
+
+
+def _copied(out, value):
+    np.copyto(out, value)
+    return out
 
 
 def get_model(name: str) -> Model:

@@ -20,7 +20,7 @@ import numpy as np
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
 from symsusp.core.errors import InputError, require_choice, require_finite, require_range
-from symsusp.core.result import Result, output_arrays
+from symsusp.core.result import Result, output_array, output_arrays
 from symsusp.core.rig import ENVELOPE
 from symsusp.generated import damper as _damper
 from symsusp.generated import stochastic as _gen
@@ -446,7 +446,7 @@ def _c_opt_block(table, c_max, k, speed, footprint, ws, out):
     return inside
 
 
-def power_optimal_damping(rig, road: Road, spring_constant):
+def power_optimal_damping(rig, road: Road, spring_constant, out=None):
     """Electrical damping c that maximises E_P for each k (closed form, vectorised).
 
     ∂E_P/∂c = 0 is a monic quartic in x = c/c_max whose coefficients, and the square
@@ -468,11 +468,14 @@ def power_optimal_damping(rig, road: Road, spring_constant):
         Speed and footprint may be arrays broadcasting with ``spring_constant``.
     spring_constant : array_like
         k, N/m.
+    out : numpy.ndarray, optional
+        A writeable C-contiguous float64 array of the broadcast shape that receives c_opt
+        (no output allocation).
 
     Returns
     -------
     numpy.ndarray
-        c_opt, N·s/m (NaN where no interior maximum exists).
+        c_opt, N·s/m (NaN where no interior maximum exists); ``out`` if given.
     """
     road.require_closed_form()
     shape = np.broadcast_shapes(np.shape(spring_constant), np.shape(road.speed),
@@ -486,7 +489,8 @@ def power_optimal_damping(rig, road: Road, spring_constant):
                                               maximum_damping=c_max),
                      dtype=float).reshape(5, -1)
     ws = _PowerOptimumWorkspace(min(n, _BLOCK))
-    out = np.empty(n)
+    result = output_array(shape, out)
+    out = result.reshape(-1)
     fallback = []
     with np.errstate(all="ignore"):
         for start in range(0, n, _BLOCK):
@@ -498,7 +502,7 @@ def power_optimal_damping(rig, road: Road, spring_constant):
         idx = np.concatenate(fallback)
         sub = Road(road.roughness, flat[1][idx], flat[2][idx], road.waviness)
         out[idx] = _power_optimal_damping_general(rig, sub, flat[0][idx])
-    return out.reshape(shape)
+    return result
 
 
 def _power_optimal_damping_general(rig, road: Road, spring_constant):
