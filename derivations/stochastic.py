@@ -30,6 +30,9 @@ import functools
 
 import sympy
 from sympy import Rational
+from sympy.polys.polyerrors import CoercionFailed, PolynomialError
+from sympy.polys.polyutils import _sort_gens
+from sympy.polys.rings import ring
 
 from derivations import damper, spectral
 from derivations.models import rig as rig_model
@@ -106,6 +109,26 @@ def variance(H, cache):
     return sympy.pi * G0 * V * cache[n].xreplace(subs), num_c, den_c
 
 
+def _poly_over_the_rest(expr, variable):
+    """``sympy.Poly(expr, variable)``: the same polynomial over ZZ[the other symbols and
+    π], converted through a sparse polynomial ring in all of them (the domain's generators
+    in SymPy's own order) and those then moved into the domain. ``Poly(expr, variable)``
+    expands ``expr`` in that domain itself: 8.9 s against 0.07 s on the power-optimum
+    derivative, the largest step of ``make derive``. Anything the ring cannot hold
+    (another constant, a non-polynomial term) takes SymPy's own construction.
+    """
+    rest = _sort_gens(list(expr.free_symbols - {variable})
+                      + sorted(expr.atoms(sympy.NumberSymbol), key=str))
+    try:
+        R, *_ = ring([variable, *rest], sympy.ZZ)
+        terms = R(expr).to_dict()
+    except (CoercionFailed, PolynomialError, ValueError):
+        return sympy.Poly(expr, variable)
+    if not rest:
+        return sympy.Poly.from_dict(terms, variable, domain=sympy.ZZ)
+    return sympy.Poly.from_dict(terms, variable, *rest, domain=sympy.ZZ).eject(*rest)
+
+
 def _strip_positive_factors(expr, variable):
     """Sign-preserving polynomial part of ``expr`` in ``variable``.
 
@@ -119,7 +142,7 @@ def _strip_positive_factors(expr, variable):
     irreducibility does not matter here, is never factored (that was most of the
     derivation's run time).
     """
-    content, primitive = sympy.Poly(expr, variable).primitive()
+    content, primitive = _poly_over_the_rest(expr, variable).primitive()
     coeff, factors = sympy.factor_list(primitive.domain.to_sympy(content))
     for f, mult in factors:
         require(not f.has(variable), detail=f)
