@@ -299,7 +299,7 @@ def quarter_car_c_opt_entry():
         "streaming_alternating_ns_per_point": ns(t_stream_alternating),
         "ratio_to_streaming_pass": t_sym / t_stream,
         "target_ratio_to_streaming_pass": 40.0,
-        "baseline": "hand-written NumPy of the same closed form √(c_f (c_f + c_max)) − c_f",
+        "baseline": "hand-written NumPy of the same closed form, √(c_f·(c_f + c_max)) − c_f",
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
         "points": N,
