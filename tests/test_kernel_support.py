@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from symsusp.core import kernel_support
+from symsusp.core.errors import InputError
 from symsusp.core.kernel_support import as_output
 
 GENERATED = Path(__file__).resolve().parent.parent / "generated"
@@ -92,7 +93,7 @@ def test_out_must_be_writeable_arrays_of_the_shape(size):
     frozen.flags.writeable = False
     for bad in (np.empty(size + 1), np.empty(size, dtype=np.float32), frozen,
                 (np.empty(size), np.empty(size)), [1.0] * size):
-        with pytest.raises(ValueError, match="out"):
+        with pytest.raises(InputError, match="out"):
             kernel(**args, out=bad)
     out = np.empty(size)
     assert kernel(**args, out=out) is out and np.array_equal(out, want)

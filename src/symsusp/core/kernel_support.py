@@ -28,6 +28,8 @@ from collections.abc import Callable, Iterator, Sequence
 import numpy
 from numpy.typing import DTypeLike
 
+from symsusp.core.errors import InputError
+
 #: Elements per block: 8192 float64 values are 64 KiB per temporary, so the few dozen
 #: temporaries a kernel keeps alive fit in a 1-4 MiB L2 cache (bench/kernels.py).
 BLOCK_SIZE = 8192
@@ -97,12 +99,12 @@ def _checked_out(out, shape, dtype, n_outputs) -> tuple[numpy.ndarray, ...]:
     be a writeable array of ``shape`` and ``dtype``."""
     arrays = out if isinstance(out, (tuple, list)) else (out,)
     if len(arrays) != n_outputs:
-        raise ValueError(f"out: {len(arrays)} arrays given, the kernel has {n_outputs} "
-                         "outputs")
+        raise InputError(f"out = {len(arrays)} arrays is outside the allowed range: the "
+                         f"kernel has {n_outputs} outputs")
     for a in arrays:
         if not (isinstance(a, numpy.ndarray) and a.shape == shape
                 and a.dtype == numpy.dtype(dtype) and a.flags.writeable):
-            raise ValueError(f"out = {type(a).__name__} {getattr(a, 'shape', '')} is outside "
+            raise InputError(f"out = {type(a).__name__} {getattr(a, 'shape', '')} is outside "
                              f"the allowed range: a writeable {numpy.dtype(dtype)} array of "
                              f"shape {shape}")
     return tuple(arrays)
@@ -136,7 +138,7 @@ def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
 
     Raises
     ------
-    ValueError
+    InputError
         An array of ``out`` is not a writeable array of the broadcast shape and dtype.
     """
     arrays = [numpy.asarray(a, dtype=dtype) for a in args]
