@@ -151,7 +151,7 @@ def test_out_overwrites_an_earlier_result(rng):
     fresh = H.band_indices(rig, k[::-1].copy(), c[::-1].copy())
     for name in FIELDS:
         np.testing.assert_array_equal(getattr(again, name), getattr(fresh, name))
-    with pytest.raises(ValueError, match="shape"):
+    with pytest.raises(InputError, match=r"out\.rms_lambda = ndarray \(1000,\)"):
         H.band_indices(rig, k[:10], c[:10], out=first)
 
 

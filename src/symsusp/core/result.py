@@ -68,21 +68,13 @@ def output_arrays(fields, shape, out=None) -> dict:
     if out is None:
         block = np.empty((len(fields),) + shape)
         return {f: block[i:i + 1].reshape(shape) for i, f in enumerate(fields)}
-    arrays = {}
-    for name in fields:
-        a = out.get(name)
-        if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
-                and a.flags.c_contiguous and a.flags.writeable):
-            raise InputError(f"out.{name} = {type(a).__name__} {getattr(a, 'shape', '')} is "
-                             "outside the allowed range: a writeable C-contiguous float64 "
-                             f"array of shape {shape}")
-        arrays[name] = a
-    return arrays
+    return {name: _checked_output(out.get(name), shape, f"out.{name}") for name in fields}
 
 
-def output_array(shape, out=None) -> np.ndarray:
+def output_array(shape, out=None, name: str = "out") -> np.ndarray:
     """The array of ``shape`` to write one result into: ``out`` (checked to be a writeable
-    C-contiguous float64 array of ``shape``), or a fresh one.
+    C-contiguous float64 array of ``shape``; ``name`` is what the error calls it), or a
+    fresh one.
 
     Raises
     ------
@@ -90,14 +82,16 @@ def output_array(shape, out=None) -> np.ndarray:
         ``out`` is of the wrong kind.
     """
     shape = tuple(shape)
-    if out is None:
-        return np.empty(shape)
-    if not (isinstance(out, np.ndarray) and out.dtype == np.float64 and out.shape == shape
-            and out.flags.c_contiguous and out.flags.writeable):
-        raise InputError(f"out = {type(out).__name__} {getattr(out, 'shape', '')} is outside "
+    return np.empty(shape) if out is None else _checked_output(out, shape, name)
+
+
+def _checked_output(a, shape, name):
+    if not (isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == shape
+            and a.flags.c_contiguous and a.flags.writeable):
+        raise InputError(f"{name} = {type(a).__name__} {getattr(a, 'shape', '')} is outside "
                          "the allowed range: a writeable C-contiguous float64 array of shape "
                          f"{shape}")
-    return out
+    return a
 
 
 #: ``dataclasses.field`` metadata of a field that ``to_dict()`` leaves out.

@@ -24,7 +24,7 @@ import numpy as np
 from symsusp.core.errors import InputError, require_positive, require_range
 from symsusp.core.limits import FREQUENCY
 from symsusp.core.rig import ENVELOPE
-from symsusp.core.result import Result
+from symsusp.core.result import Result, output_arrays
 from symsusp.generated import damper as _damper
 from symsusp.generated import harmonic as _h
 from symsusp.core.program import BlockRunner
@@ -331,14 +331,8 @@ def band_indices(rig, spring_constant=None, electrical_damping=None, f_low=2.0, 
         _check_plant(rig, k, electrical_damping)      # not numbers: the check says which
         raise
     shape = k_b.shape
-    if out is None:
-        arrays = {name: np.empty(shape) for name in _h.BAND_INDEX_OUTPUTS}
-    else:
-        arrays = {name: getattr(out, name) for name in _h.BAND_INDEX_OUTPUTS}
-        for name, array in arrays.items():
-            if array.shape != shape or array.dtype != float or not array.flags.c_contiguous:
-                raise ValueError(f"out.{name} must be a C-contiguous float array of shape "
-                                 f"{shape}")
+    arrays = output_arrays(_h.BAND_INDEX_OUTPUTS, shape, None if out is None else
+                           {name: getattr(out, name) for name in _h.BAND_INDEX_OUTPUTS})
     _band_indices_blocked(rig, w_lo, w_hi, np.ascontiguousarray(k_b).reshape(-1),
                           np.ascontiguousarray(c_b).reshape(-1),
                           {name: a.reshape(-1) for name, a in arrays.items()})

@@ -367,14 +367,8 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
         # for the next call instead of being unmapped and re-zeroed page by page.
         rms_a, e_p = np.empty((2, k.size, c.size))
     else:
-        rms_a, e_p = out
-        for name, array in (("out[0]", rms_a), ("out[1]", e_p)):
-            if not (isinstance(array, np.ndarray) and array.dtype == np.float64
-                    and array.shape == (k.size, c.size) and array.flags.c_contiguous):
-                raise InputError(f"{name} = {type(array).__name__} "
-                                 f"{getattr(array, 'shape', '')} is outside the allowed "
-                                 f"range: a C-contiguous float64 array of shape "
-                                 f"({k.size}, {c.size})")
+        rms_a, e_p = (output_array((k.size, c.size), array, f"out[{i}]")
+                      for i, array in enumerate(out))
     rows = max(1, _GRID_BLOCK // max(1, c.size))    # a block of rows stays in cache
     work = np.empty(len(names) * rows * c.size)
     for start in range(0, k.size, rows):
