@@ -29,3 +29,8 @@ def alternating(fns, repeats):
             fn()
             best[i] = min(best[i], time.perf_counter() - t0)
     return best
+
+
+def relative_deviation(got, want) -> float:
+    """Largest |got/want − 1| over the points (accuracy of one result against another)."""
+    return float(np.max(np.abs(np.asarray(got) / np.asarray(want) - 1)))

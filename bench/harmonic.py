@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from bench._timing import alternating, stream_alone
+from bench._timing import alternating, relative_deviation, stream_alone
 from symsusp.generated import harmonic as _h
 from symsusp.harmonic import model as HM
 from symsusp.harmonic.analysis import BLOCK_SIZE, band_indices, band_indices_general, band_rad
@@ -134,11 +134,9 @@ def scattered_entry(rig):
     t_stream = min(t_stream, stream_alone(k, c, stream_out))
     fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
     general = band_indices_general(rig, k, c)
-    deviation = {f: float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
-                 for f in fields}
+    deviation = {f: relative_deviation(getattr(result, f), getattr(general, f)) for f in fields}
     hand = _hand_written(rig, k, c, w_lo, w_hi)
-    hand_deviation = max(float(np.max(np.abs(hand[f] / getattr(result, f) - 1)))
-                         for f in fields)
+    hand_deviation = max(relative_deviation(hand[f], getattr(result, f)) for f in fields)
     ns = lambda t: 1e9 * t / SCATTERED                        # noqa: E731
     return {
         "what": "band_indices(rig, k, c, out=result): RMS_a, AVG_p, RMS λ and max λ over "
@@ -408,7 +406,7 @@ def quarter_car_scattered_entry():
     t_stream = min(t_stream, stream_alone(k, c, stream_out))
     t_hand *= SCATTERED / QC_HAND_POINTS
     hand_values = _qc_hand_written(model, hand_params, w_lo, w_hi, c_h)
-    hand_deviation = {f: float(np.max(np.abs(hand_values[f] / getattr(result, f)[hand] - 1)))
+    hand_deviation = {f: relative_deviation(hand_values[f], getattr(result, f)[hand])
                       for f in QC_FIELDS}
     picks = rng.choice(SCATTERED, QC_SUBSAMPLE, replace=False)
     t0 = time.perf_counter()

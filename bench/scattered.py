@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bench._timing import alternating, stream_alone
+from bench._timing import alternating, relative_deviation, stream_alone
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.generated import stochastic as gen
 from symsusp.stochastic import analysis as st
@@ -102,11 +102,9 @@ def metrics_entry(rig):
     t_stream = min(t_stream, stream_alone(k, c, stream_out))
     general = st._metrics_general(rig, road, k, c, "thesis", check=False)
     hand = _hand_written_metrics(forms, k, c)
-    deviation = max(float(np.max(np.abs(getattr(result, f) / getattr(general, f) - 1)))
-                    for f in ("rms_a", "E_a2", "E_zdot2", "E_P", "rms_relative_displacement"))
-    hand_deviation = max(float(np.max(np.abs(h / getattr(result, f) - 1))) for h, f in
-                         zip(hand, ("rms_a", "E_a2", "E_zdot2", "E_P",
-                                    "rms_relative_displacement")))
+    fields = ("rms_a", "E_a2", "E_zdot2", "E_P", "rms_relative_displacement")
+    deviation = max(relative_deviation(getattr(result, f), getattr(general, f)) for f in fields)
+    hand_deviation = max(relative_deviation(h, getattr(result, f)) for h, f in zip(hand, fields))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
         "what": "metrics(rig, road, k, c, out=result): RMS_a, E[a²], E[ż²], E_P, RMS stroke "
@@ -234,10 +232,10 @@ def quarter_car_metrics_entry():
         general = qc.design_metrics(car, road, k[sub], c[sub])
     finally:
         qc.MODEL.design = saved
-    deviation = max(float(np.max(np.abs(getattr(result, f)[sub] / getattr(general, f) - 1)))
+    deviation = max(relative_deviation(getattr(result, f)[sub], getattr(general, f))
                     for f in QUARTER_CAR_FIELDS)
     hand = hand_written()
-    hand_deviation = max(float(np.max(np.abs(hand[key] / getattr(result, f) - 1)))
+    hand_deviation = max(relative_deviation(hand[key], getattr(result, f))
                          for f, key in QUARTER_CAR_FIELDS.items())
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
