@@ -371,6 +371,8 @@ def test_undamped_rig_model_with_its_resonance_in_the_band():
     ind = HM.band_indices(rig_model, rig, k, np.zeros(2))
     assert ind.rms_a[0] == ind.max_lambda[0] == ind.rms_lambda[0] == np.inf
     assert ind.avg_p[0] == 0.0
+    one = HM.band_indices(rig_model, rig, float(k[0]), 0.0)      # a single design
+    assert one.rms_a == np.inf and one.avg_p == 0.0
     w1, w2 = HM.band_rad(2.0, 9.0)
     params = HM.design_parameters(rig_model, rig, k[1], 0.0)
     num, den = rig_model.transfer("body_acceleration", **params)

@@ -392,19 +392,23 @@ def _undamped_resonances(model, params, w1, w2, out):
     A(s) has no odd coefficient exactly when the plant has no damping; its roots are then
     ±iω_j with ω_j² the real roots of A(iω) = Σ a_2j (−ω²)^j.
     """
-    den = model.denominator(**params)
-    undamped = np.all(den[..., 1::2] == 0.0, axis=-1)
-    if not np.any(undamped):
+    shape = np.shape(params[model.damping_name])
+    where = np.flatnonzero(np.reshape(params[model.damping_name], -1) == 0.0)
+    if not where.size:                       # no damping at all needs c = 0
         return
-    even = den[undamped][:, 0::2] * (-1.0) ** np.arange(den[..., 0::2].shape[-1])
+    flat_params = {name: (np.broadcast_to(v, shape).reshape(-1)[where]
+                          if isinstance(v, np.ndarray) else v) for name, v in params.items()}
+    den = model.denominator(**flat_params)
+    undamped = np.all(den[:, 1::2] == 0.0, axis=-1)
+    even = den[undamped][:, 0::2] * (-1.0) ** np.arange(den[:, 0::2].shape[-1])
     sigma = _polyroots.interval_real_roots(even, float(w1)**2, float(w2)**2)
     resonant = np.isfinite(sigma).any(axis=-1)
     if not np.any(resonant):
         return
-    where = np.flatnonzero(undamped.reshape(-1))[resonant]
+    keep = np.flatnonzero(undamped)[resonant]
+    where = where[keep]
+    flat_params = {name: (v[keep] if np.ndim(v) else v) for name, v in flat_params.items()}
     omega0 = np.sqrt(sigma[resonant])                       # (points, roots), NaN-padded
-    flat_params = {name: (np.broadcast_to(v, undamped.shape).reshape(-1)[where]
-                          if np.ndim(v) else v) for name, v in params.items()}
     responses = {"rms_a": "body_acceleration", "rms_lambda": model.stroke,
                  "max_lambda": model.stroke}
     if TYRE_RESPONSE in model.responses:
