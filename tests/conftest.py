@@ -36,6 +36,28 @@ def rng():
     return np.random.default_rng(20261214)
 
 
+def _result_contract(result, keys=None):
+    import dataclasses
+
+    from symsusp.core.result import Result
+    assert isinstance(result, Result) and dataclasses.is_dataclass(result)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setattr(result, dataclasses.fields(result)[0].name, 0.0)
+    data = result.to_dict()
+    json.dumps(data, allow_nan=False)          # plain data, NaN already None
+    if keys is not None:
+        assert list(data) == keys
+    return data
+
+
+@pytest.fixture
+def frozen_result():
+    """``frozen_result(result, keys=None)``: assert ``result`` is a frozen
+    :class:`~symsusp.core.result.Result` whose ``to_dict()`` is JSON-ready (with exactly
+    ``keys``, in order, if given: the CLI's JSON keys) and return that dict."""
+    return _result_contract
+
+
 _WARNING_FILTERS = warnings.filters[:]     # the interpreter's, before any test changes them
 
 

@@ -2,30 +2,17 @@
 
 from __future__ import annotations
 
-import dataclasses
-import json
-
 import numpy as np
 import pytest
 
-from symsusp.core.result import Result
 from symsusp.reference import quarter_car as ref
 from symsusp.stochastic.analysis import Road
 
 
-def _frozen(result):
-    assert isinstance(result, Result)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        setattr(result, dataclasses.fields(result)[0].name, 0.0)
-    data = result.to_dict()
-    json.dumps(data, allow_nan=False)
-    return data
-
-
-def test_frequency_responses_result():
+def test_frequency_responses_result(frozen_result):
     p = ref.random_vehicles(np.random.default_rng(3), 1)[0]
     h = ref.frequency_responses(p, 12.0)
-    data = _frozen(h)
+    data = frozen_result(h)
     assert list(data) == ["body_acceleration", "suspension_travel", "tyre_deflection",
                           "dynamic_tyre_load"]
     assert data["tyre_deflection"] == {"real": h.tyre_deflection.real,
@@ -36,10 +23,10 @@ def test_frequency_responses_result():
 
 
 @pytest.mark.parametrize("tyre_damping", [False, True])
-def test_lyapunov_variances_result(tyre_damping):
+def test_lyapunov_variances_result(tyre_damping, frozen_result):
     p = ref.random_vehicles(np.random.default_rng(4), 1, tyre_damping)[0]
     v = ref.lyapunov_variances(p, Road.from_class("C", 15.0, footprint=0.0))
-    data = _frozen(v)
+    data = frozen_result(v)
     assert list(data) == ["suspension_travel", "stroke_velocity", "tyre_deflection",
                           "body_acceleration"]
     finite = dict(v.finite())

@@ -108,30 +108,14 @@ def test_control_engine_passive_matches_time_domain(setting):
 
 
 
-def _frozen_with_keys(result, keys):
-    """``result`` is a frozen :class:`~symsusp.core.result.Result` whose ``to_dict()`` has
-    ``keys`` (the keys of the dict it replaced, the CLI's JSON keys), JSON-ready."""
-    import dataclasses
-    import json
-
-    from symsusp.core.result import Result
-    assert isinstance(result, Result)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        setattr(result, dataclasses.fields(result)[0].name, 0.0)
-    data = result.to_dict()
-    assert list(data) == keys
-    json.dumps(data, allow_nan=False)
-    return data
-
-
-def test_results_are_frozen_with_the_cli_keys(setting):
+def test_results_are_frozen_with_the_cli_keys(setting, frozen_result):
     import matplotlib
     matplotlib.use("Agg")
     rig, k, c, speed = setting
     profile = pr.generate("C", 400.0, 0.05, 2)
     result = measured.compare(rig, profile, speed, k, c)
-    data = _frozen_with_keys(result, ["closed_form", "fitted_in_band", "measured_psd",
-                                      "time_domain"])
+    data = frozen_result(result, ["closed_form", "fitted_in_band", "measured_psd",
+                                  "time_domain"])
     assert list(data["closed_form"]) == list(measured.METRICS) + ["roughness"]
     for path in ("fitted_in_band", "measured_psd", "time_domain"):
         assert list(data[path]) == list(measured.METRICS), path
@@ -141,7 +125,7 @@ def test_results_are_frozen_with_the_cli_keys(setting):
     control = measured.control_strategies(rig, profile, speed, ("passive", "skyhook-active"),
                                           40.0, duration=0.5)
     assert control.strategies == ("passive", "skyhook-active")
-    data = _frozen_with_keys(control, ["passive", "skyhook-active"])
+    data = frozen_result(control, ["passive", "skyhook-active"])
     assert list(data["passive"]) == ["mean_power", "rms_acceleration", "energy_generated",
                                      "energy_consumed", "duration"]
     assert data["passive"]["duration"] == control["passive"].duration == 0.5

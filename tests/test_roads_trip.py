@@ -168,35 +168,19 @@ def test_quarter_car_trip_time_domain_matches_closed_forms(car):
     assert td.rms_a == pytest.approx(result.rms_a, rel=0.03)
 
 
-def _frozen_with_keys(result, keys):
-    """``result`` is a frozen :class:`~symsusp.core.result.Result` whose ``to_dict()`` has
-    ``keys`` (the keys of the dict it replaced, the CLI's JSON keys), JSON-ready."""
-    import dataclasses
-    import json
-
-    from symsusp.core.result import Result
-    assert isinstance(result, Result)
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        setattr(result, dataclasses.fields(result)[0].name, 0.0)
-    data = result.to_dict()
-    assert list(data) == keys
-    json.dumps(data, allow_nan=False)
-    return data
-
-
-def test_trip_results_are_frozen_with_the_cli_keys(setting):
+def test_trip_results_are_frozen_with_the_cli_keys(setting, frozen_result):
     rig, k, c = setting
     tr = trip.SpeedTrace(np.array([0.0, 5.0, 20.0]), np.array([0.0, 10.0, 10.0]))
     qs = trip.quasi_stationary(rig, 256e-6, tr, k, c)
-    assert _frozen_with_keys(qs, ["energy", "mean_power", "rms_a"])["energy"] == qs.energy
+    assert frozen_result(qs, ["energy", "mean_power", "rms_a"])["energy"] == qs.energy
     profile = pr.generate("C", 300.0, 0.05, 4)
     td = trip.time_domain(rig, profile, tr, k, c)
     assert isinstance(td, trip.TripEnergy)
-    assert _frozen_with_keys(td, ["energy", "mean_power", "rms_a", "notes"])["notes"] == []
+    assert frozen_result(td, ["energy", "mean_power", "rms_a", "notes"])["notes"] == []
     result = trip.trip(rig, tr, k, c, road_class="C", seed=2)
-    data = _frozen_with_keys(result, ["energy_wh", "energy_wh_per_km", "distance_km", "rms_a",
-                                      "mean_power", "duration_s", "roughness", "model",
-                                      "time_domain"])
+    data = frozen_result(result, ["energy_wh", "energy_wh_per_km", "distance_km", "rms_a",
+                                  "mean_power", "duration_s", "roughness", "model",
+                                  "time_domain"])
     assert list(data["time_domain"]) == ["energy_wh", "energy_wh_per_km", "rms_a",
                                          "mean_power", "notes"]
     assert data["time_domain"]["energy_wh"] == result.time_domain.energy_wh
