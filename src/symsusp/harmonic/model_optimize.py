@@ -344,12 +344,7 @@ def model_optimize(model, rig, ranges=None, bounce_limit=2.0, k_count=8, tyre_li
     for goal in GOALS:
         best = model_global_optimum(model, rig, goal, ranges, bounce_limit, tyre_limit, grid,
                                     scores=scores)
-        choices = tuple(LocalChoice(
-            k=e.k, c=getattr(e, f"{goal}_c"), comfort_c=e.comfort_c, power_c=e.power_c,
-            rms_a=e.comfort_rms_a if goal == "comfort" else None,
-            avg_p=e.power_avg_p if goal == "power" else None,
-            max_lambda=getattr(e, f"{goal}_max_lambda"),
-            on_boundary=getattr(e, f"{goal}_on_boundary")) for e in local)
+        choices = tuple(LocalChoice.of(e, goal) for e in local)
         goals[goal] = ModelGoalOptimum(**{f: getattr(best, f) for f in
                                           best.__dataclass_fields__}, local=choices)
     return ModelHarmonicOptimization(

@@ -248,6 +248,17 @@ class LocalChoice(Result):
     max_lambda: float
     on_boundary: bool
 
+    @classmethod
+    def of(cls, local, goal: str) -> LocalChoice:
+        """The entry of a local optimum (a :class:`LocalOptimum` or the model's) under
+        ``goal`` ("comfort" or "power")."""
+        return cls(k=local.k, c=getattr(local, f"{goal}_c"), comfort_c=local.comfort_c,
+                   power_c=local.power_c,
+                   rms_a=local.comfort_rms_a if goal == "comfort" else None,
+                   avg_p=local.power_avg_p if goal == "power" else None,
+                   max_lambda=getattr(local, f"{goal}_max_lambda"),
+                   on_boundary=getattr(local, f"{goal}_on_boundary"))
+
 
 @dataclass(frozen=True)
 class GoalOptimum(HarmonicOptimum):
@@ -376,12 +387,7 @@ def harmonic_optimize(rig, ranges=None, bounce_limit=2.0, k_count=8):
     goals = {}
     for goal in ("comfort", "power"):
         best = harmonic_global_optimum(rig, goal, ranges, bounce_limit)
-        choices = tuple(LocalChoice(
-            k=e.k, c=getattr(e, f"{goal}_c"), comfort_c=e.comfort_c, power_c=e.power_c,
-            rms_a=e.comfort_rms_a if goal == "comfort" else None,
-            avg_p=e.power_avg_p if goal == "power" else None,
-            max_lambda=getattr(e, f"{goal}_max_lambda"),
-            on_boundary=getattr(e, f"{goal}_on_boundary")) for e in local)
+        choices = tuple(LocalChoice.of(e, goal) for e in local)
         goals[goal] = GoalOptimum(**dataclasses.asdict(best), local=choices)
     return HarmonicOptimization(comfort=goals["comfort"], power=goals["power"],
                                 bounce_limit=float(bounce_limit),
