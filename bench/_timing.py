@@ -34,3 +34,14 @@ def alternating(fns, repeats):
 def relative_deviation(got, want) -> float:
     """Largest |got/want − 1| over the points (accuracy of one result against another)."""
     return float(np.max(np.abs(np.asarray(got) / np.asarray(want) - 1)))
+
+
+def versus_streaming(t_sym, t_stream_alternating, x, y, out, points, target) -> dict:
+    """The streaming-pass fields of an entry: the pass ``np.add(x, y, out=out)`` timed on
+    its own here and the faster of that and its time in the alternation
+    (``t_stream_alternating``) as the floor; times in s for ``points`` points."""
+    t_stream = min(t_stream_alternating, stream_alone(x, y, out))
+    return {"streaming_ns_per_point": 1e9 * t_stream / points,
+            "streaming_alternating_ns_per_point": 1e9 * t_stream_alternating / points,
+            "ratio_to_streaming_pass": t_sym / t_stream,
+            "target_ratio_to_streaming_pass": target}

@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import quad
 from scipy.optimize import minimize_scalar
 
-from bench._timing import alternating, relative_deviation, stream_alone
+from bench._timing import alternating, relative_deviation, versus_streaming
 from symsusp.generated import harmonic as _h
 from symsusp.harmonic import model as HM
 from symsusp.harmonic.analysis import BLOCK_SIZE, band_indices, band_indices_general, band_rad
@@ -130,8 +130,6 @@ def scattered_entry(rig):
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written(rig, k, c, w_lo, w_hi),
     ], SCATTERED_REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     fields = ("rms_a", "avg_p", "rms_lambda", "max_lambda")
     general = band_indices_general(rig, k, c)
     deviation = {f: relative_deviation(getattr(result, f), getattr(general, f)) for f in fields}
@@ -144,10 +142,7 @@ def scattered_entry(rig):
                 "checks on (block extremes of k and c)",
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 30.0,
+        **versus_streaming(t_sym, t_stream, k, c, stream_out, SCATTERED, 30.0),
         "baseline": "hand-written NumPy: the same closed forms (arctan2 phase difference, "
                     "np.where of arctanh/arctan, moment recursion, clipped bounce point) as "
                     "whole-array expressions, no checks",
@@ -402,8 +397,6 @@ def quarter_car_scattered_entry():
         lambda: np.add(k, c, out=stream_out),
         lambda: _qc_hand_written(model, hand_params, w_lo, w_hi, c_h),
     ], QC_REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     t_hand *= SCATTERED / QC_HAND_POINTS
     hand_values = _qc_hand_written(model, hand_params, w_lo, w_hi, c_h)
     hand_deviation = {f: relative_deviation(hand_values[f], getattr(result, f)[hand])
@@ -420,10 +413,7 @@ def quarter_car_scattered_entry():
                 "RMS_a, AVG_p, RMS λ, max λ (bounce), RMS and max tyre deflection over 2-9 "
                 "Hz at 10⁶ random (k, c), c in (0.02, 0.99) c_max, input checks on",
         "ns_per_point": ns(t_sym),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 30.0,
+        **versus_streaming(t_sym, t_stream, k, c, stream_out, SCATTERED, 30.0),
         "baseline": f"per-point scipy quad (epsrel 1e-10) of the four band integrals and a "
                     f"{QC_GRID}-point grid + bounded Brent for the two band maxima, transfer "
                     f"functions in plain Python complex arithmetic, {QC_SUBSAMPLE} random "

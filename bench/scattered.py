@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bench._timing import alternating, relative_deviation, stream_alone
+from bench._timing import alternating, relative_deviation, versus_streaming
 from symsusp.core.rig import DEFAULT_RIG
 from symsusp.generated import stochastic as gen
 from symsusp.stochastic import analysis as st
@@ -98,8 +98,6 @@ def metrics_entry(rig):
         lambda: np.add(k, c, out=stream_out),
         lambda: _hand_written_metrics(forms, k, c),
     ], REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     general = st._metrics_general(rig, road, k, c, "thesis", check=False)
     hand = _hand_written_metrics(forms, k, c)
     fields = ("rms_a", "E_a2", "E_zdot2", "E_P", "rms_relative_displacement")
@@ -113,10 +111,7 @@ def metrics_entry(rig):
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
         "checks_off_ns_per_point": ns(t_nocheck),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 30.0,
+        **versus_streaming(t_sym, t_stream, k, c, stream_out, N, 30.0),
         "baseline": "hand-written NumPy: the same factored closed forms as whole-array "
                     "polynomial expressions (no checks)",
         "baseline_ns_per_point": ns(t_hand),
@@ -162,8 +157,6 @@ def c_opt_entry(rig):
         lambda: np.add(k, V, out=stream_out),
         hand_written,
     ], REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(k, V, stream_out))
     t_hand *= N / 10_000
     hand = hand_written()
     deviation = float(np.nanmax(np.abs(hand / c_opt[sub] - 1)))
@@ -173,10 +166,7 @@ def c_opt_entry(rig):
                 "(k, V, W), thesis rig, 10-150 km/h, W 0.05-0.5 m",
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 40.0,
+        **versus_streaming(t_sym, t_stream, k, V, stream_out, N, 40.0),
         "baseline": "hand-written NumPy: batched companion-matrix eigenvalues of the generated "
                     "quartic (np.linalg.eigvals), the largest real root in (0, c_max); "
                     "timed on 10⁴ points and scaled",
@@ -223,8 +213,6 @@ def quarter_car_metrics_entry():
         lambda: np.add(k, c, out=stream_out),
         hand_written,
     ], REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(k, c, stream_out))
     sub = slice(0, 20_000)
     saved = qc.MODEL.design
     qc.MODEL.design = None
@@ -245,10 +233,7 @@ def quarter_car_metrics_entry():
                 "contact, checks on",
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 30.0,
+        **versus_streaming(t_sym, t_stream, k, c, stream_out, N, 30.0),
         "baseline": "hand-written NumPy: the same factored closed forms as whole-array "
                     "polynomial expressions (no checks)",
         "baseline_ns_per_point": ns(t_hand),
@@ -285,18 +270,13 @@ def quarter_car_c_opt_entry():
         lambda: np.add(p["spring_constant"], c_f, out=stream_out),
         lambda: np.minimum(np.sqrt(c_f * (c_f + c_max)) - c_f, c_max),
     ], REPEATS)
-    t_stream_alternating = t_stream
-    t_stream = min(t_stream, stream_alone(p["spring_constant"], c_f, stream_out))
     ns = lambda t: 1e9 * t / N                                   # noqa: E731
     return {
         "what": "Model.power_optimal_damping(road, c_max, out=result, ...) for 10⁶ random "
                 "example-car variants (m_s, m_u, k, k_t, c_f), c_t = 0: the derived closed form",
         "ns_per_point": ns(t_sym),
         "allocating_ns_per_point": ns(t_alloc),
-        "streaming_ns_per_point": ns(t_stream),
-        "streaming_alternating_ns_per_point": ns(t_stream_alternating),
-        "ratio_to_streaming_pass": t_sym / t_stream,
-        "target_ratio_to_streaming_pass": 40.0,
+        **versus_streaming(t_sym, t_stream, p["spring_constant"], c_f, stream_out, N, 40.0),
         "baseline": "hand-written NumPy of the same closed form, √(c_f·(c_f + c_max)) − c_f",
         "baseline_ns_per_point": ns(t_hand),
         "ratio": t_hand / t_sym,
