@@ -1,17 +1,34 @@
 """Report sections present numbers computed elsewhere: they import no integrator or
 optimiser, and their thesis tables and validation checks give the numbers they gave
 before the validators moved to symsusp.reference (pinned below, computed on Table 2.1
-with the code as it was before the move; not thesis values)."""
+with the code as it was before the move; not thesis values).
+
+Each comparison's tolerance follows from what is compared, never from a solver's last
+digits (numpy, scipy or BLAS releases move those):
+
+* closed forms and their round-off errors: 1e-10 relative, or round-off itself;
+* an optimum's location: within its conditioning (``_argmin_resolution``) of an
+  independent numerical optimisation;
+* the worst error of a check whose reference is a solver run at a requested tolerance
+  (an ODE integration, an optimiser, a fit, finite differences): only its bound is
+  reproducible, so it must stay within the check's tolerance (``_within_bound``);
+* a seeded sampling error (Monte Carlo, Welch): reproducible to the round-off of the long
+  sums that form it, 1e-9 absolute on an error of order 1e-2.
+"""
 
 from __future__ import annotations
 
 import ast
 from pathlib import Path
 
+import numpy as np
 import pytest
+from scipy.optimize import minimize_scalar
 
 import symsusp.report
 from symsusp.core.rig import DEFAULT_RIG
+from symsusp.harmonic import analysis as H
+from symsusp.harmonic.optimize import harmonic_ranges
 from symsusp.nonlinear import piecewise as P
 from symsusp.nonlinear import sensitivity
 
@@ -51,9 +68,54 @@ def _close(got, want, rtol=1e-10):
     assert got == pytest.approx(want, rel=rtol, abs=0.0)
 
 
+def _close_abs(got, want, atol):
+    assert abs(got - want) <= atol, (got, want, atol)
+
+
 def _roundoff(got, want):
     """A check whose worst error is at round-off level stays there."""
     assert abs(got - want) <= 1e-12
+
+
+def _within_bound(check):
+    """The worst error of a solver-referenced check: positive, finite and inside the
+    check's own tolerance (its digits are the solver's)."""
+    assert 0.0 <= check.worst_error <= check.tolerance, (check.closed_form, check.worst_error)
+
+
+#: Relative noise of one band-index evaluation (closed forms agree with quad to 1.2e-14).
+BAND_NOISE = 64 * np.finfo(float).eps
+
+
+def _argmin_resolution(objective, x):
+    """How far the argmin x of a smooth objective is determined by evaluations whose
+    relative noise is BAND_NOISE: f(x ± δ) − f(x) = BAND_NOISE·|f(x)| at
+    δ = sqrt(2·BAND_NOISE·|f(x)| / f''(x)), f'' by central differences (step 1e-3 x)."""
+    h = 1e-3 * x
+    curvature = (objective(x + h) - 2 * objective(x) + objective(x - h)) / h**2
+    assert curvature > 0, "not a minimum"
+    return float(np.sqrt(2 * BAND_NOISE * abs(objective(x)) / curvature))
+
+
+def _band_objective(goal, *, k=None, c=None):
+    """RMS_a (comfort) or −AVG_p (power) on Table 2.1 over 2-9 Hz as a function of the
+    one design variable (c or k) not given, 1/s² or W/m²."""
+    def objective(x):
+        ind = H.band_indices(DEFAULT_RIG, x if k is None else k, x if c is None else c,
+                             2.0, 9.0)
+        return float(ind.rms_a if goal == "comfort" else -ind.avg_p)
+    return objective
+
+
+def _is_argmin(found, objective, bracket):
+    """``found`` is the minimum of ``objective`` as an independent optimiser (unbounded
+    Brent from a bracket, not the bounded search symsusp uses) finds it, to within the
+    argmin's conditioning, and no worse in value than that optimum beyond the noise."""
+    ref = minimize_scalar(objective, bracket=bracket, method="brent",
+                          options={"xtol": 1e-12}).x
+    resolution = _argmin_resolution(objective, ref)
+    assert abs(found - ref) <= 2 * resolution, (found, ref, resolution)
+    assert objective(found) <= objective(ref) + 2 * BAND_NOISE * abs(objective(ref))
 
 
 @pytest.fixture(scope="module")
@@ -85,14 +147,23 @@ def test_chapter_3_numbers(built):
     _close(t31[0][2], 10.158962491657311)
     _close(t31[1][4], 10.136082386869916)
     _close(t31[2][6], 14.232872162550276)
+    # The optima are optimiser outputs: each is checked against an independent optimiser
+    # within its conditioning (about 2e-7 of the value here), not pinned to its digits.
+    k = DEFAULT_RIG.spring_constant
     optima = _table(s, "Sec. 3.4").rows
-    # optimiser outputs (band indices by BAND_INDEX_PROGRAM since issue 13; the 40-digit
-    # argmins at the rig's k are 81.2894456497 and 690.1058270364 N·s/m)
-    _close(optima[0][3], 81.28944264645408, 1e-8)
-    _close(optima[1][3], 690.1058276721917, 1e-8)
+    _is_argmin(optima[0][3], _band_objective("comfort", k=k), (70.0, 80.0, 100.0))
+    _is_argmin(optima[1][3], _band_objective("power", k=k), (500.0, 690.0, 900.0))
+    assert [r[5] for r in optima] == ["interior", "interior"]
+    ranges = harmonic_ranges(DEFAULT_RIG)
+    (k_lo, k_hi), (c_lo, _) = ranges.k_range, ranges.c_range
     glob = _table(s, "Fig. 3.2").rows
-    _close(glob[0][2], 12712.526616464998, 1e-8)
-    _close(glob[1][3], 359.16271075529187, 1e-8)
+    # comfort: the softest damping of the box, k interior; power: the hardest spring, c
+    # interior (both with max λ inside the bounce limit 2, so the limit is not active)
+    assert glob[0][3] == pytest.approx(c_lo, rel=1e-12) and k_lo < glob[0][2] < k_hi
+    _is_argmin(glob[0][2], _band_objective("comfort", c=c_lo), (11000.0, 12700.0, 20000.0))
+    assert glob[1][2] == pytest.approx(k_hi, rel=1e-12)
+    _is_argmin(glob[1][3], _band_objective("power", k=k_hi), (200.0, 360.0, 600.0))
+    assert max(glob[0][7], glob[1][7]) < 2.0
     _roundoff(_check(s, "energies per cycle").worst_error, 2.1005419625907962e-13)
     _roundoff(_check(s, "band means").worst_error, 9.170442183403793e-14)
 
@@ -129,9 +200,9 @@ def test_chapter_4_numbers(built):
     _close(t42[1][6], 11.401661508987623)
     _close(t42[2][2], 12.358508172859214)
     _close(_table(s, "Fig. 4.2").rows[0][1], 1583.1538971078244)
-    _close(_check(s, "power-optimal damping").worst_error, 3.8786101774768156e-08, 1e-5)
-    _close(_check(s, "E_P and RMS_a").worst_error, 0.007401164802801619, 1e-8)
-    _close(_check(s, "generated road profile").worst_error, 0.011815647739673807, 1e-8)
+    _within_bound(_check(s, "power-optimal damping"))       # golden-section reference
+    _close_abs(_check(s, "E_P and RMS_a").worst_error, 0.007401164802801619, 1e-9)
+    _close_abs(_check(s, "generated road profile").worst_error, 0.011815647739673807, 1e-9)
     _roundoff(_check(s, "E[a²], E[ż²], E[z²]").worst_error, 2.2304380564719395e-13)
 
 
@@ -142,19 +213,23 @@ def test_chapter_5_validators(thesis_report):
     6, 8, 9.3 Hz, ``RP.road_integration_error``, ``RP.averaged_flow_quadrature_error()``,
     ``RD.duffing_checks()`` and ``RD.average_power_formula_error`` on Table 2.1."""
     s = thesis_report.sections["ch5_nonlinear"]
-    _close(_check(s, "least-squares fit").worst_error, 7.748756961408323e-09, 1e-5)
-    _close(_check(s, "det J of eqs. 164-167").worst_error, 4.837398678480948e-10, 1e-5)
-    _close(_check(s, "averaging amplitude, small-parameter").worst_error,
-           0.00010851704153057075, 1e-8)
-    _close(_check(s, "harmonic balance sweep").worst_error, 2.8240500904327277e-05, 1e-6)
-    road = _check(s, "City-road stroke")
+    _within_bound(_check(s, "least-squares fit"))                 # Nelder-Mead reference
+    _within_bound(_check(s, "det J of eqs. 164-167"))             # central differences
+    # averaging vs harmonic balance at ε = 0.01: a method error of O(ε²) (the check's text
+    # gives the ratio to ε = 0.005); harmonic balance converges by Newton to 1e-11 of the
+    # state, so the error is reproducible far below 1e-8 absolute
+    _close_abs(_check(s, "averaging amplitude, small-parameter").worst_error,
+               0.00010851704153057075, 1e-8)
+    _within_bound(_check(s, "harmonic balance sweep"))            # odeint, rtol 1e-10
+    road = _check(s, "City-road stroke")                          # DOP853 on a kinked force
     assert road.points == 2000
-    _close(road.worst_error, 1.3446477822244838e-05, 1e-6)
+    _within_bound(road)
     _roundoff(_check(s, "averaged flow eqs. 151-152").worst_error, 1.7763568394002505e-15)
     _roundoff(_check(s, "foci of eqs. 110-111").worst_error, 8.449950316671159e-15)
     small = _check(s, "multiple-scales amplitudes")
     assert small.points == 11
-    _close(small.worst_error, 0.07968468183661759, 1e-9)
+    # multiple scales vs harmonic balance (Newton to 1e-11): a method error of O(ε)
+    _close_abs(small.worst_error, 0.07968468183661759, 1e-8)
     _roundoff(_check(s, "average powers eqs. 127-128").worst_error, 1.1693478968922654e-15)
 
 
@@ -162,8 +237,13 @@ def test_table_5_2_numbers():
     s = P.summary(P.PiecewiseRig(DEFAULT_RIG), 2, 10, "averaging")
     _close(s.linear.bandwidth_hz, 1.54279276935257)
     _close(s.nonlinear.E_p, 14.021869006862332)
-    _close(sensitivity.damping_for_linear_bandwidth(DEFAULT_RIG, 1.39, 50.0, xtol=0.01),
-           210.50178633471805)
+    # a root found by brentq to xtol = 0.01 N·s/m lies within that of the root found to
+    # 1e-9 (brentq's bound; the value between is the solver's, not the rig's)
+    coarse = sensitivity.damping_for_linear_bandwidth(DEFAULT_RIG, 1.39, 50.0, xtol=0.01)
+    fine = sensitivity.damping_for_linear_bandwidth(DEFAULT_RIG, 1.39, 50.0, xtol=1e-9)
+    assert abs(coarse - fine) <= 0.01 + 4 * np.finfo(float).eps * fine
+    assert sensitivity.summary_at(DEFAULT_RIG, fine).linear.bandwidth_hz == pytest.approx(
+        1.39, rel=1e-8)
     low = sensitivity.summary_at(DEFAULT_RIG, 50.0)
     _close(low.nonlinear.E_p, 51.61864941366332)
     assert low.nonlinear.up.f_jump == pytest.approx(9.86, abs=5e-3)
