@@ -222,6 +222,16 @@ TIRE_CUTOFF = Arg(sympy.Symbol(r"\omega_c", positive=True, real=True),
 """The corner frequency of the tire-footprint low-pass ω_c/(s + ω_c) (thesis eq. 47)."""
 
 
+def _stroke_transfer(model: LinearModel, A, road):
+    """N_z = N_ż/s and whether the stroke needs the tire-footprint low-pass (N_z/A not
+    strictly proper) for a finite stroke-velocity variance."""
+    num = road[model.stroke_velocity]
+    quotient, remainder = sympy.div(num, sympy.Poly(s, s))
+    if not remainder.is_zero:
+        raise ModelError(f"{model.name}: the stroke velocity must vanish at s = 0")
+    return quotient, quotient.degree() >= A.degree()
+
+
 def stroke_velocity_variance(model: LinearModel, A, road):
     """E[ż²]/(π G_d(n0) n0² V) = ∫|N_z/A|² dω on an ISO 8608 road (w = 2), closed form.
 
@@ -236,12 +246,8 @@ def stroke_velocity_variance(model: LinearModel, A, road):
     variance : sympy.Expr
     uses_footprint : bool
     """
-    num = road[model.stroke_velocity]
-    quotient, remainder = sympy.div(num, sympy.Poly(s, s))
-    if not remainder.is_zero:
-        raise ModelError(f"{model.name}: the stroke velocity must vanish at s = 0")
+    quotient, uses_footprint = _stroke_transfer(model, A, road)
     den = A
-    uses_footprint = quotient.degree() >= A.degree()
     if uses_footprint:
         wc = TIRE_CUTOFF.symbol
         quotient = quotient * sympy.Poly(wc, s)
@@ -510,9 +516,40 @@ def _power_analyses(model, A, road):
     return kernels, equations, meta
 
 
-def derive_model(model: LinearModel) -> Module:
-    """Everything :mod:`derivations.linear` derives for one model, as a codegen Module."""
+def _state_space_kernel(model: LinearModel, params) -> Kernel:
+    A_ss, B_ss, outs = state_space(model)
+    ss_outputs = [Output(f"A_{i}_{j}", A_ss[i, j], "state matrix entry")
+                  for i in range(A_ss.rows) for j in range(A_ss.cols)]
+    ss_outputs += [Output(f"B_{i}_{j}", B_ss[i, j], "input matrix entry")
+                   for i in range(B_ss.rows) for j in range(B_ss.cols)]
+    for name, (Crow, Drow) in outs.items():
+        ss_outputs += [Output(f"C_{name}_{j}", Crow[0, j], f"output row of {name}")
+                       for j in range(Crow.cols)]
+        ss_outputs += [Output(f"D_{name}_{j}", Drow[0, j], f"feedthrough of {name}")
+                       for j in range(Drow.cols)]
+    return Kernel("state_space", "State-space matrices (x = displacements, "
+                  "velocities; w = y, ẏ, ÿ[, u])", params, tuple(ss_outputs))
+
+
+def derive_model(model: LinearModel, design: bool = True, power: bool = True,
+                 source: str | None = None) -> Module:
+    """Everything :mod:`derivations.linear` derives for one model, as a codegen Module.
+
+    ``design=False`` leaves out the factored closed forms at scattered design points, and
+    ``power=False`` the closed-form power-stationarity polynomial and damper power (both
+    take minutes and megabytes for a 3-mass model; the run time computes the same
+    numbers from the transfer functions); ``source`` says where the model came from
+    (default: ``derivations/models/<name>.py``).
+
+    Raises
+    ------
+    ModelError
+        The model is singular (det D(s) ≡ 0: a node nothing ties to the others).
+    """
     A, road, control = transfer_functions(model)
+    if A.is_zero:
+        raise ModelError(f"model {model.name} is singular: det D(s) ≡ 0 (a node that no "
+                         "mass, spring, damper or inerter ties down)")
     check_transfer_functions(model, A, road)
     params = model.parameters
     kernels = [Kernel("denominator", f"Characteristic polynomial A(s) = det D(s) of the "
@@ -532,27 +569,23 @@ def derive_model(model: LinearModel) -> Module:
                 f"Numerator of the transfer function {resp.name}/controlled force",
                 params, _coefficient_outputs("b", control[resp.name],
                                              "unit of A·" + units[resp.name] + "/N")))
-    A_ss, B_ss, outs = state_space(model)
-    ss_outputs = [Output(f"A_{i}_{j}", A_ss[i, j], "state matrix entry")
-                  for i in range(A_ss.rows) for j in range(A_ss.cols)]
-    ss_outputs += [Output(f"B_{i}_{j}", B_ss[i, j], "input matrix entry")
-                   for i in range(B_ss.rows) for j in range(B_ss.cols)]
-    for name, (Crow, Drow) in outs.items():
-        ss_outputs += [Output(f"C_{name}_{j}", Crow[0, j], f"output row of {name}")
-                       for j in range(Crow.cols)]
-        ss_outputs += [Output(f"D_{name}_{j}", Drow[0, j], f"feedthrough of {name}")
-                       for j in range(Drow.cols)]
-    kernels.append(Kernel("state_space", "State-space matrices (x = displacements, "
-                          "velocities; w = y, ẏ, ÿ[, u])", params, tuple(ss_outputs)))
+    has_state_space = A.degree() == 2 * len(model.nodes)
+    if has_state_space:     # every node has inertia: x = (displacements, velocities)
+        kernels.append(_state_space_kernel(model, params))
 
     equations = [Equation(f"{model.name}:A", sympy.Symbol("A(s)"), sympy.factor(A.as_expr()),
                           "")]
     power_meta, design_meta = {}, None
-    if model.damper is not None:
+    if model.damper is not None and not power:
+        # E_P and c_opt from the transfer functions at run time (the closed forms of a
+        # 3-mass model run to megabytes)
+        power_meta = {"damper_power_depends_on": None,
+                      "footprint": _stroke_transfer(model, A, road)[1]}
+    elif model.damper is not None:
         power_kernels, power_equations, power_meta = _power_analyses(model, A, road)
         kernels += power_kernels
         equations += power_equations
-        if "spring_constant" in {a.pyname for a in params}:
+        if design and "spring_constant" in {a.pyname for a in params}:
             design_kernels, design_meta = _design_analyses(model, A, road,
                                                            power_meta["footprint"])
             kernels += design_kernels
@@ -572,12 +605,14 @@ def derive_model(model: LinearModel) -> Module:
         "damper_power_depends_on": power_meta.get("damper_power_depends_on"),
         "footprint": power_meta.get("footprint", False),
         "design": design_meta,
+        "state_space": has_state_space,
+        "power_closed_form": model.damper is not None and power,
     }
+    source = source or f"derivations/models/{model.name}.py"
     return Module(
         name=f"model_{model.name}", title=model.title,
         doc=(f"Transfer functions, state space and power optimum of the {model.title},\n"
-             "derived by derivations/linear.py from derivations/models/"
-             f"{model.name}.py."),
+             f"derived by derivations/linear.py from {source}."),
         kernels=kernels, equations=equations, constants={"MODEL": (meta, "model description")})
 
 

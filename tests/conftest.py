@@ -24,6 +24,12 @@ from pathlib import Path
 if os.environ.get("PYTEST_XDIST_WORKER"):
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+# Model files derived by the tests (and the CLI processes they start) go to a cache of the
+# test session's own, never the user's ~/.cache/symsusp.
+if not os.environ.get("SYMSUSP_CACHE"):
+    import tempfile
+    os.environ["SYMSUSP_CACHE"] = tempfile.mkdtemp(prefix="symsusp-test-cache-")
+
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 

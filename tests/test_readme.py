@@ -35,6 +35,7 @@ def _cli_lines():
 def test_readme_cli_line_runs(cli, tmp_path, line):
     import shlex
     import shutil
-    shutil.copytree(README.parent / "examples" / "rigs", tmp_path / "examples" / "rigs")
+    for folder in ("rigs", "models"):
+        shutil.copytree(README.parent / "examples" / folder, tmp_path / "examples" / folder)
     proc = cli(*shlex.split(line)[1:], cwd=tmp_path)
     assert proc.returncode == 0, proc.stderr

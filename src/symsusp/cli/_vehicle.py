@@ -39,11 +39,58 @@ LABELS = {"model": ("model", ""), "road_class": ("ISO 8608 road class", ""),
 """Table labels and units of the quarter car's ``stochastic`` and ``optimize`` results."""
 
 
-def add_model_option(parser) -> None:
+def add_model_option(parser, files: bool = False) -> None:
+    more = (" or a model file (FILE.toml, derived on first use: see symsusp model derive; "
+            "--rig then gives the machine)") if files else ""
     parser.add_argument("--model", default="rig", metavar="MODEL",
                         help="rig (the thesis' 1-DOF rig, default) or quarter-car (2-DOF: "
                              "needs unsprung_mass and tyre_stiffness in --rig, e.g. "
-                             f"{EXAMPLE_RIG})")
+                             f"{EXAMPLE_RIG}){more}")
+    if files:
+        parser.add_argument("--cache", metavar="DIR", default=None,
+                            help="kernel cache of model files (default: $SYMSUSP_CACHE, "
+                                 "else ~/.cache/symsusp)")
+
+
+def is_model_file(args) -> bool:
+    """Whether ``--model`` names a model file (TOML) rather than a shipped model."""
+    from symsusp.models.spec import looks_like_file
+    return looks_like_file(args.model)
+
+
+def run_model_file(args) -> None:
+    """``symsusp stochastic --model FILE.toml``: the metrics of one design of a model file."""
+    from symsusp.models import user
+    from symsusp.stochastic import model as stochastic_model
+    require_choice("--weighting", args.weighting, WEIGHTINGS)
+    model = user.load(args.model, args.cache)
+    rig = load_rig(args.rig)
+    footprint_given = args.footprint is not None
+    if not footprint_given and model.uses_footprint:
+        from symsusp.roads.iso8608 import DEFAULT_FOOTPRINT
+        args.footprint = DEFAULT_FOOTPRINT
+    road = _road(args)
+    values = {}
+    if args.k is not None:
+        if "spring_constant" not in model.parameter_names:
+            raise InputError(parameter="--k", value=args.k, detail="has no parameter "
+                             f"spring_constant to set in the {model.title}")
+        check("--k", args.k, ENVELOPE["spring_constant"])
+        values["spring_constant"] = args.k
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+        values["electrical_damping"] = float(rig.electrical_damping(args.R_load))
+    else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping, low_open=False,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        values["electrical_damping"] = args.c
+    result = stochastic_model.metrics(model, road=road, rig=rig, weighting=args.weighting,
+                                      **values).to_dict()
+    result = {"model": result.pop("model"), "model_file": str(args.model),
+              "road_class": road_class_name(args), "speed": road.speed, **result}
+    labels = dict(stochastic_model.units(model), model_file=("model file", ""),
+                  road_class=LABELS["road_class"], speed=LABELS["speed"])
+    emit(result, args.json, table_rows(result, labels))
 
 
 def vehicle_rig(args) -> Rig:
@@ -136,5 +183,9 @@ def run_optimize(args) -> None:
 
 
 def is_quarter_car(args) -> bool:
+    if is_model_file(args):
+        raise InputError(parameter="--model", value=args.model,
+                         detail="is a model file: model files work with `symsusp stochastic` "
+                                "for now (here: rig or quarter-car)")
     require_choice("--model", args.model, MODELS)
     return args.model == "quarter-car"

@@ -64,7 +64,7 @@ def register(commands, optimize, chart):
                    help="electrical damping c, N·s/m (c_eq = c_f + c)")
     p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="thesis (eq. 49), iso2631 (W_k) or none (quarter car)")
-    _vehicle.add_model_option(p)
+    _vehicle.add_model_option(p, files=True)
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_stochastic)
@@ -134,6 +134,8 @@ def _road_from_args(args):
 
 
 def run_stochastic(args):
+    if _vehicle.is_model_file(args):
+        return _vehicle.run_model_file(args)
     if _vehicle.is_quarter_car(args):
         return _vehicle.run_stochastic(args)
     from symsusp.roads import iso8608 as road_mod

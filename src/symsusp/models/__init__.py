@@ -38,6 +38,8 @@ from symsusp.stochastic import spectral as _spectral
 
 ROAD_WEIGHTINGS = ("none", "thesis", "iso2631")
 """Comfort weightings a response variance can be taken with."""
+MACHINE_PARAMETERS = ("inherent_damping", "inertance")
+"""Parameters of the regenerative damper that the machine record (rig) supplies."""
 
 
 @dataclass(frozen=True)
@@ -71,8 +73,14 @@ class Model:
         ``symsusp.generated.model_<name>``.
     """
 
-    def __init__(self, module: ModuleType):
+    def __init__(self, module: ModuleType, spec=None):
         self._gen = module
+        self.spec = spec
+        """The checked model file (:class:`symsusp.models.spec.ModelSpec`), None for a
+        shipped model."""
+        self.defaults: dict = {} if spec is None else spec.defaults()
+        """Parameter values of the model file (SI units); a shipped model takes them from
+        the rig."""
         meta = module.MODEL
         self.name: str = meta["name"]
         self.title: str = meta["title"]
@@ -89,13 +97,17 @@ class Model:
             None if meta["damper_power_depends_on"] is None
             else tuple(meta["damper_power_depends_on"]))
         self.design: dict | None = meta.get("design")
+        self.has_state_space: bool = meta["state_space"]
+        self.power_closed_form: bool = meta["power_closed_form"]
 
     def __repr__(self) -> str:
         return f"<Model {self.name}: {self.title}>"
 
     # -- parameters -----------------------------------------------------------------------
     def parameters(self, rig=None, **values) -> dict:
-        """The model's parameters from ``rig`` (attributes of the same name) and ``values``.
+        """The model's parameters from ``values``, else (a model file's) :attr:`defaults`,
+        else ``rig`` (attributes of the same name). The regenerative damper's machine
+        parameters (inherent damping, inertance) always come from the rig when one is given.
 
         Raises
         ------
@@ -104,10 +116,13 @@ class Model:
         """
         out = {}
         for name in self.parameter_names:
+            from_rig = rig is not None and not callable(getattr(rig, name, None)) \
+                and hasattr(rig, name)
             if name in values:
                 value = values[name]
-            elif rig is not None and not callable(getattr(rig, name, None)) \
-                    and hasattr(rig, name):
+            elif name in self.defaults and not (from_rig and name in MACHINE_PARAMETERS):
+                value = self.defaults[name]       # a model file's vehicle, the rig's machine
+            elif from_rig:
                 value = getattr(rig, name)
             else:
                 raise InputError(f"{name} is missing: the {self.title} needs "
@@ -331,11 +346,18 @@ class Model:
 
     def damper_power(self, road, **params):
         """Expected power dissipated in the whole damper, (c_f + c) E[ż²], W (closed form)."""
+        if not self.power_closed_form:
+            return self._damper_power_general(road, params)
         self._check_footprint(road)
         extra = self._road_extra(road)
         per_unit = self._call("damper_power", params, **extra)
         g0 = road.roughness * _road.REFERENCE_SPATIAL_FREQUENCY**2
         return math.pi * g0 * road.speed * per_unit
+
+    def _damper_power_general(self, road, params):
+        """(c_f + c) E[ż²] from the stroke velocity's variance (no closed form), W."""
+        damping = params[self.damping_name] + params["inherent_damping"]
+        return damping * self.variance(self.stroke_velocity, road, **params)
 
     def _check_footprint(self, road):
         road.require_closed_form(point_contact=True)
@@ -367,6 +389,9 @@ class Model:
         ``out``, a writeable C-contiguous float64 array of the broadcast shape of the
         parameters and c_max, receives the result (returned; the closed form writes it in place).
         """
+        if not self.power_closed_form:
+            result = self._power_optimum_search(road, maximum_damping, params)
+            return result if out is None else _copied(output_array(result.shape, out), result)
         self._check_footprint(road)
         params = {k: v for k, v in params.items() if k != self.damping_name}
         if out is not None:
@@ -404,6 +429,32 @@ class Model:
                                                            sub)
         return best if out is None else _copied(out, best)
 
+    def _power_optimum_search(self, road, maximum_damping, params, grid=256):
+        """c_opt where the model has no closed-form power polynomial: E_P ∝ c (1 − c/c_max)
+        E[ż²](c) on a grid of ``grid`` points over (0, c_max], then a bounded Brent search
+        between the best point's neighbours (to 1e-12 c_max). Point by point; N·s/m."""
+        from scipy.optimize import minimize_scalar
+        params = {k: v for k, v in params.items() if k != self.damping_name}
+        shape = np.broadcast_shapes(np.shape(maximum_damping),
+                                    *(np.shape(v) for v in params.values()))
+        c_max = np.broadcast_to(np.asarray(maximum_damping, dtype=float), shape)
+        flat = {k: np.broadcast_to(np.asarray(v, dtype=float), shape) for k, v in params.items()}
+        best = np.empty(shape)
+        for index in np.ndindex(shape):
+            point = {k: float(v[index]) for k, v in flat.items()}
+            top = float(c_max[index])
+
+            def power(c, point=point, top=top):
+                return c * (1 - c / top) * self.variance(
+                    self.stroke_velocity, road, **point, **{self.damping_name: c})
+            cs = top * np.arange(1, grid + 1) / grid
+            j = int(np.argmax(power(cs)))
+            lo, hi = cs[max(j - 1, 0)] if j else 0.0, cs[min(j + 1, grid - 1)]
+            found = minimize_scalar(lambda c: -float(power(c)), bounds=(lo, hi),
+                                    method="bounded", options={"xatol": 1e-12 * top})
+            best[index] = found.x if -found.fun >= power(cs[j]) else cs[j]
+        return best
+
     @functools.cached_property
     def _optimum_arguments(self) -> tuple[str, ...]:
         return tuple(self._gen.power_optimum_design.arg_names)
@@ -433,7 +484,18 @@ class Model:
 
     # -- time domain ----------------------------------------------------------------------
     def state_space(self, **params) -> StateSpace:
-        """The state-space matrices (see :class:`StateSpace`)."""
+        """The state-space matrices (see :class:`StateSpace`).
+
+        Raises
+        ------
+        InputError
+            The model has a node without inertia (no state space of displacements and
+            velocities).
+        """
+        if not self.has_state_space:
+            raise InputError(f"the {self.title} has a node without mass or inertance: it has "
+                             "no state space of displacements and velocities (the transfer "
+                             "functions and every frequency-domain analysis work)")
         out = self._call("state_space", params)._asdict()
         n2 = 2 * len(self.nodes)
         n_w = len(self.inputs)

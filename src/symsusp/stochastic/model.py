@@ -1,0 +1,167 @@
+"""ISO 8608 road metrics of any model (shipped or a user's model file), one path.
+
+:func:`metrics` takes a :class:`~symsusp.models.Model`, the machine record (a rig) and
+the model's parameters, and returns the RMS of every response the model declares, the
+mean-square stroke velocity, the harvested power E_P, the power dissipated in the damper
+and the power-optimal damping, all from the model's generated transfer functions (the
+variances by Åström's recursion; see :meth:`Model.variance`).
+
+Keys (``to_dict``): ``rms_<response>`` (unit of the response), ``E_zdot2`` (m²/s²),
+``E_P``, ``P_damper``, ``E_P_max`` (W), ``c``, ``c_opt`` (N·s/m), and the assumptions:
+``weighting``, ``weighted`` (the responses it applies to), ``footprint`` (m, 0 = point
+contact).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.result import Result
+from symsusp.models import ROAD_WEIGHTINGS, Model
+
+ACCELERATION_UNIT = "m/s²"
+
+
+@dataclass(frozen=True)
+class ModelStochasticMetrics(Result):
+    """A model's metrics on an ISO 8608 road (waviness 2), SI units.
+
+    Attributes
+    ----------
+    model : str
+        The model's name.
+    rms : dict of str -> float or None
+        RMS of each declared response, in its unit; None where it is infinite on this
+        road (an absolute displacement, or a response that follows the road's velocity).
+    E_zdot2 : float
+        Mean-square damper stroke velocity E[ż²], m²/s².
+    E_P : float
+        Mean harvested electrical power, W.
+    P_damper : float
+        Mean power dissipated in the whole damper, (c_f + c) E[ż²], W.
+    c : float
+        Electrical damping of this design, N·s/m.
+    c_opt : float
+        Power-optimal electrical damping at these parameters, N·s/m.
+    E_P_max : float
+        E_P at ``c_opt``, W.
+    weighting : str
+        Comfort weighting of the acceleration responses ("none", "thesis", "iso2631").
+    weighted : tuple of str
+        The responses the weighting applies to.
+    footprint : float
+        Tyre footprint length of the road's low-pass, m (0: point contact).
+    """
+
+    model: str
+    rms: dict
+    E_zdot2: float
+    E_P: float
+    P_damper: float
+    c: float
+    c_opt: float
+    E_P_max: float
+    weighting: str
+    weighted: tuple
+    footprint: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready data with one key ``rms_<response>`` per response."""
+        data = super().to_dict()
+        rms = data.pop("rms")
+        name = data.pop("model")
+        return {"model": name, **{f"rms_{k}": v for k, v in rms.items()}, **data}
+
+
+def _rms(model, response, road, weighting, params):
+    try:
+        return math.sqrt(float(model.variance(response, road, weighting, **params)))
+    except InputError as exc:
+        if "infinite" in str(exc) or "proper" in str(exc):
+            return None
+        raise
+
+
+def metrics(model: Model, *, road, rig, weighting: str = "none",
+            **values) -> ModelStochasticMetrics:
+    """Metrics of one design of ``model`` on an ISO 8608 road.
+
+    Parameters
+    ----------
+    model : symsusp.models.Model
+    road : symsusp.stochastic.analysis.Road
+        Roughness, speed (m/s) and footprint (m; 0 = point contact), waviness 2.
+    rig : symsusp.core.rig.Rig
+        The machine record: c_max, the harvesting coefficient, the inertance and the
+        inherent damping of the regenerative damper (and, for a shipped model, the vehicle
+        parameters the model needs).
+    weighting : {"none", "thesis", "iso2631"}
+        Comfort weighting of the acceleration responses.
+    **values
+        Model parameters (SI units); ``electrical_damping`` (N·s/m, in [0, c_max]) is
+        required.
+
+    Returns
+    -------
+    ModelStochasticMetrics
+
+    Raises
+    ------
+    InputError
+        A parameter is missing, unknown or out of range; the model has no regenerative
+        damper; the design is unstable.
+    """
+    require_choice("weighting", weighting, ROAD_WEIGHTINGS)
+    if model.damping_name is None:
+        raise InputError(f"the {model.title} has no regenerative damper: no harvested power")
+    if model.damping_name not in values:
+        raise InputError(f"{model.damping_name} is missing: give the electrical damping c "
+                         "(N·s/m)")
+    c = values[model.damping_name]
+    require_range(model.damping_name, c, 0.0, rig.maximum_damping, low_open=False,
+                  unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+    params = model.parameters(rig, **values)
+    road.require_closed_form(point_contact=True)
+    if model.uses_footprint and road.footprint <= 0:
+        raise InputError(parameter="footprint", value=road.footprint,
+                         detail=f"is outside (0, inf) m: the {model.title} needs the "
+                                "tire-footprint low-pass for a finite stroke-velocity variance")
+    declared = ([r.name for r in model.spec.responses] if model.spec is not None
+                else list(model.responses))
+    weighted = tuple(r for r in declared if model.responses[r]["unit"] == ACCELERATION_UNIT)
+    rms = {r: _rms(model, r, road, weighting if r in weighted else "none", params)
+           for r in declared}
+    e_zdot2 = float(model.variance(model.stroke_velocity, road, **params))
+    e_p = float(rig.harvesting_coefficient(float(c))) * e_zdot2
+    p_damper = float(model.damper_power(road, **params))
+    c_opt = float(model.power_optimal_damping(road, rig.maximum_damping, **params))
+    at_opt = dict(params, **{model.damping_name: c_opt})
+    e_p_max = float(rig.harvesting_coefficient(c_opt)) * float(
+        model.variance(model.stroke_velocity, road, **at_opt))
+    return ModelStochasticMetrics(model.name, rms, e_zdot2, e_p, p_damper, float(c), c_opt,
+                                  e_p_max, weighting, weighted, float(road.footprint))
+
+
+def units(model: Model) -> dict:
+    """{key of :meth:`ModelStochasticMetrics.to_dict`: (label, unit)} for a table."""
+    declared = ([r.name for r in model.spec.responses] if model.spec is not None
+                else list(model.responses))
+    rows = {"model": ("model", "")}
+    for r in declared:
+        meta = model.responses[r]
+        rows[f"rms_{r}"] = (f"RMS {meta['doc']}", meta["unit"])
+    rows.update({
+        "E_zdot2": ("mean-square stroke velocity E[ż²]", "m²/s²"),
+        "E_P": ("mean harvested power E_P", "W"),
+        "P_damper": ("mean power dissipated in the damper", "W"),
+        "c": ("electrical damping c", "N·s/m"),
+        "c_opt": ("power-optimal damping c_opt", "N·s/m"),
+        "E_P_max": ("mean harvested power at c_opt", "W"),
+        "weighting": ("comfort weighting of accelerations", ""),
+        "footprint": ("tyre footprint length W (0: point contact)", "m")})
+    return rows
+
+
+__all__ = ["ModelStochasticMetrics", "metrics", "units"]
