@@ -80,11 +80,13 @@ class Derived:
         return self.folder / f"model_{self.spec.name}.py"
 
 
-def _derivations_path() -> str | None:
-    """The folder that holds the ``derivations`` package: already importable (None), or
-    the clone this package was installed from in editable mode."""
-    if importlib.util.find_spec("derivations") is not None:
-        return None
+def _derivations_path() -> str:
+    """The folder that holds the ``derivations`` package (for the deriving interpreter's
+    PYTHONPATH): where this interpreter finds it, else the clone this package was
+    installed from in editable mode."""
+    found = importlib.util.find_spec("derivations")
+    if found is not None and found.submodule_search_locations:
+        return str(Path(list(found.submodule_search_locations)[0]).resolve().parent)
     clone = Path(__file__).resolve().parents[3]
     if (clone / "derivations" / "_user_model.py").is_file():
         return str(clone)
@@ -123,10 +125,9 @@ def derive(path, cache=None, force: bool = False) -> Derived:
                          f"{exc.strerror or exc}") from None
     if importlib.util.find_spec("sympy") is None:
         raise InputError("deriving a model file needs SymPy: pip install 'symsusp[derive]'")
-    extra = _derivations_path()
     env = dict(os.environ, PYTHONHASHSEED="0")
-    if extra:
-        env["PYTHONPATH"] = os.pathsep.join(p for p in (extra, env.get("PYTHONPATH")) if p)
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (_derivations_path(),
+                                                    env.get("PYTHONPATH")) if p)
     staging = Path(tempfile.mkdtemp(prefix=".derive-", dir=root))
     started = time.perf_counter()
     try:
