@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import fields
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -26,6 +27,7 @@ from symsusp.reference.quarter_car import (frequency_responses, lyapunov_varianc
 from symsusp.roads.iso8608 import REFERENCE_SPATIAL_FREQUENCY as N0
 from symsusp.stochastic import analysis as st
 
+ROOT = Path(__file__).resolve().parents[1]
 RNG = np.random.default_rng(20261216)
 QC = MODELS["quarter-car"]
 
@@ -251,3 +253,14 @@ def test_golden_car_model_agrees_with_the_iri_derivation():
             engine = 1000 * math.sqrt(2 / math.pi) * sigma / speed
             assert engine == pytest.approx(iri.expected_iri_point(road.roughness, speed),
                                            rel=1e-12)
+
+
+def test_models_are_discovered_from_what_was_generated():
+    """Every generated ``model_<name>`` module is a model under its CLI name, and the
+    models package lists none by hand."""
+    import symsusp.models as models
+    generated = sorted(p.stem for p in (ROOT / "generated").glob("model_*.py"))
+    assert sorted(f"model_{name.replace('-', '_')}" for name in MODELS) == generated
+    assert all(MODELS[models.cli_name(g)].name == g.removeprefix("model_") for g in generated)
+    source = Path(models.__file__).read_text(encoding="utf-8")
+    assert "generated import model_" not in source

@@ -14,7 +14,9 @@ model's parameters as keyword arrays that broadcast:
   :meth:`Model.damper_power` — expected powers and the power-optimal damping c;
 * :meth:`Model.state_space` — matrices for time-domain simulation.
 
-``MODELS`` maps the CLI names (``rig``, ``quarter-car``) to the models.
+``MODELS`` maps the CLI names (``rig``, ``quarter-car``, ``golden-car``) to the models,
+discovered from what ``make derive`` generated; :mod:`symsusp.models.user` loads model
+files users write.
 """
 
 from __future__ import annotations
@@ -29,9 +31,6 @@ import numpy as np
 from symsusp.core.errors import InputError, require_choice, require_finite
 from symsusp.core.factored import FactoredForms
 from symsusp.core.result import output_array, output_arrays
-from symsusp.generated import model_golden_car as _golden_car
-from symsusp.generated import model_quarter_car as _quarter_car
-from symsusp.generated import model_rig as _rig
 from symsusp.models import polynomials as P
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
@@ -531,10 +530,27 @@ def _design_forms_cached(module, fixed, cutoff, scale, scales=()) -> FactoredFor
     return FactoredForms(tables, plans)
 
 
-MODELS = {"rig": Model(_rig), "quarter-car": Model(_quarter_car),
-          "golden-car": Model(_golden_car)}
-"""The models by their name (the CLI's ``--model`` takes rig and quarter-car; the Golden
-Car of ASTM E1926 has no regenerative damper)."""
+def cli_name(module_name: str) -> str:
+    """The command-line name of a generated model: ``model_quarter_car`` → ``quarter-car``."""
+    return module_name.removeprefix("model_").replace("_", "-")
+
+
+def _discover() -> dict:
+    """{CLI name: Model} of every ``model_<name>`` module in :mod:`symsusp.generated`,
+    sorted by name: what ``make derive`` generated, not a list kept by hand."""
+    import importlib
+    import pkgutil
+
+    import symsusp.generated as generated
+    names = sorted(info.name for info in pkgutil.iter_modules(generated.__path__)
+                   if info.name.startswith("model_"))
+    return {cli_name(name): Model(importlib.import_module(f"symsusp.generated.{name}"))
+            for name in names}
+
+
+MODELS = _discover()
+"""The shipped models by their CLI name (``rig``, ``quarter-car``, ``golden-car``: the
+Golden Car of ASTM E1926 has no regenerative damper), discovered from ``generated/``."""
 
 
 def _copied(out, value):
@@ -543,9 +559,10 @@ def _copied(out, value):
 
 
 def get_model(name: str) -> Model:
-    """The model called ``name`` ("rig", "quarter-car" or "golden-car")."""
+    """The shipped model called ``name`` (a key of :data:`MODELS`: "rig", "quarter-car",
+    "golden-car"); for a model file see :func:`symsusp.models.user.load`."""
     require_choice("model", name, tuple(MODELS))
     return MODELS[name]
 
 
-__all__ = ["MODELS", "Model", "ROAD_WEIGHTINGS", "StateSpace", "get_model"]
+__all__ = ["MODELS", "Model", "ROAD_WEIGHTINGS", "StateSpace", "cli_name", "get_model"]
