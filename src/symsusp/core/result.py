@@ -38,6 +38,35 @@ class Result:
         """Plain JSON-ready data: field names as keys, SI units as documented."""
         return to_jsonable(plain(self))
 
+    def to_pandas(self):
+        """The result as a ``pandas.DataFrame`` (the convention of python-control's
+        ``TimeResponseData.to_pandas``): one row per design point where the result holds
+        arrays of designs (every array field flattened to a column; scalar fields repeated
+        on every row), one row otherwise; columns are the keys of :meth:`to_dict`. Nested
+        results and lists of another length are left out.
+
+        Raises
+        ------
+        InputError
+            pandas is not installed (``pip install 'symsusp[tables]'``).
+        """
+        try:
+            import pandas as pd
+        except ImportError:
+            raise InputError("to_pandas needs pandas: pip install 'symsusp[tables]'") from None
+        data = self.to_dict()
+        arrays = {key: column for key, value in data.items()
+                  if (column := _numeric_column(value)) is not None}
+        rows = max((a.size for a in arrays.values()), default=1)
+        columns = {}
+        for key, value in data.items():
+            if key in arrays:
+                if arrays[key].size == rows:
+                    columns[key] = arrays[key]
+            elif not isinstance(value, (dict, list)):
+                columns[key] = [np.nan if value is None else value] * rows
+        return pd.DataFrame(columns)
+
     def arrays(self) -> dict:
         """{field: array} of the fields that hold NumPy arrays (the arrays themselves, not
         copied: what ``out=`` of the analysis that made this result overwrites)."""
@@ -92,6 +121,20 @@ def _checked_output(a, shape, name):
                          "the allowed range: a writeable C-contiguous float64 array of shape "
                          f"{shape}")
     return a
+
+
+def _numeric_column(value):
+    """A (nested) list of numbers and None as a flat float array (None → NaN), else None."""
+    if not isinstance(value, list):
+        return None
+    try:
+        flat = np.array(value, dtype=object).reshape(-1)
+    except ValueError:                                   # ragged
+        return None
+    if not all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool))
+               for v in flat):
+        return None
+    return np.array([np.nan if v is None else v for v in flat], dtype=float)
 
 
 #: ``dataclasses.field`` metadata of a field that ``to_dict()`` leaves out.

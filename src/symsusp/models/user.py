@@ -178,4 +178,16 @@ def load(path, cache=None) -> Model:
     return Model(module, spec=derived.spec)
 
 
-__all__ = ["CACHE_ENV", "Derived", "cache_key", "cache_root", "derive", "load"]
+def load_model(model, cache=None) -> Model:
+    """A model by its name or its file: a shipped model (a key of
+    :data:`symsusp.models.MODELS`, e.g. ``"quarter-car"``) or a model file (``.toml``,
+    derived and cached on first use, see :func:`load`)."""
+    from symsusp.models import MODELS, get_model
+    if isinstance(model, Model):
+        return model
+    if str(model) in MODELS or not _spec.looks_like_file(model):
+        return get_model(str(model))
+    return load(model, cache)
+
+
+__all__ = ["CACHE_ENV", "Derived", "cache_key", "cache_root", "derive", "load", "load_model"]
