@@ -337,3 +337,59 @@ def test_parameters_of_a_file_model(cache):
     with pytest.raises(InputError, match="seat_mas is not a parameter"):
         model.parameters(DEFAULT_RIG, electrical_damping=100.0, seat_mas=90.0)
     assert np.isfinite(model.variance("seat_acceleration", _road(), **params))
+
+
+# -- harmonic base excitation, one path ------------------------------------------------
+def test_rig_through_the_generic_harmonic_path_equals_the_thesis_path():
+    from symsusp.harmonic.analysis import harmonic_summary
+    from symsusp.harmonic.model_metrics import metrics as band_metrics
+    from symsusp.models import get_model
+    rig_model = get_model("rig")
+    for k, c in ((25220.0, 69.6), (40000.0, 693.9), (12000.0, 1700.0)):
+        thesis = harmonic_summary(DEFAULT_RIG, c, k, 2.0, 9.0, 0.01)
+        got = band_metrics(rig_model, rig=DEFAULT_RIG, f_low=2.0, f_high=9.0, amplitude=0.01,
+                           spring_constant=k, electrical_damping=c)
+        assert got.rms["body_acceleration"] == pytest.approx(thesis.rms_acceleration,
+                                                             rel=1e-10)
+        assert got.rms["stroke"] == pytest.approx(thesis.rms_relative_displacement, rel=1e-10)
+        assert got.maximum["stroke"] == pytest.approx(thesis.max_lambda * 0.01, rel=1e-10)
+        assert got.avg_power == pytest.approx(thesis.avg_power, rel=1e-10)
+        # the rig's poles: |p| = √(k/(m + m')) for the underdamped pair, and the
+        # geometric mean of two real poles (overdamped) is that too
+        m_eq = DEFAULT_RIG.sprung_mass + DEFAULT_RIG.inertance
+        natural = math.sqrt(k / m_eq) / (2 * math.pi)
+        assert math.prod(got.pole_frequencies_hz) ** (1 / len(got.pole_frequencies_hz)) \
+            == pytest.approx(natural, rel=1e-12)
+        assert got.band == "given"
+
+
+def test_seat_car_band_indices_against_quadrature(cache):
+    from symsusp.harmonic.model_metrics import metrics as band_metrics
+    model = user.load(SEAT_CAR, cache)
+    got = band_metrics(model, rig=DEFAULT_RIG, amplitude=0.02, electrical_damping=700.0)
+    assert got.band == "poles" and len(got.pole_frequencies_hz) == 3
+    assert got.f_low == pytest.approx(got.pole_frequencies_hz[0] / 2)
+    assert got.f_high == pytest.approx(2 * got.pole_frequencies_hz[-1])
+    values = model.parameters(DEFAULT_RIG, electrical_damping=700.0)
+    w1, w2 = 2 * math.pi * got.f_low, 2 * math.pi * got.f_high
+    for r in model.spec.responses:
+        mean = ref.band_mean_square(model.spec, values, r.name, w1, w2)
+        assert got.rms[r.name] == pytest.approx(0.02 * math.sqrt(mean), rel=1e-9), r.name
+        top = ref.band_maximum(model.spec, values, r.name, w1, w2)
+        assert got.maximum[r.name] == pytest.approx(0.02 * top, rel=1e-9), r.name
+    power = ref.band_mean_square(model.spec, values, "stroke_velocity", w1, w2)
+    assert got.avg_power == pytest.approx(
+        0.5 * float(DEFAULT_RIG.harvesting_coefficient(700.0)) * power * 0.02**2, rel=1e-9)
+
+
+def test_harmonic_cli_on_a_model_file(capsys, cache):
+    out = _cli_json(capsys, "harmonic", "--model", SEAT_CAR, "--cache", cache, "--c", 700,
+                    "--json")
+    assert out["band"] == "poles" and len(out["pole_frequencies_hz"]) == 3
+    assert {"rms_seat_acceleration", "max_suspension_travel", "avg_power"} <= set(out)
+    out = _cli_json(capsys, "harmonic", "--model", SEAT_CAR, "--cache", cache, "--c", 700,
+                    "--f-low", 0.5, "--f-high", 20, "--json")
+    assert out["band"] == "given" and out["f_low"] == 0.5
+    assert main(["harmonic", "--model", str(SEAT_CAR), "--cache", str(cache), "--c", "700",
+                 "--f-low", "1"]) == 2
+    assert "--f-high is missing" in capsys.readouterr().err

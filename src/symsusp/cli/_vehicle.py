@@ -185,7 +185,8 @@ def run_optimize(args) -> None:
 def is_quarter_car(args) -> bool:
     if is_model_file(args):
         raise InputError(parameter="--model", value=args.model,
-                         detail="is a model file: model files work with `symsusp stochastic` "
-                                "for now (here: rig or quarter-car)")
+                         detail="is a model file: model files work with `symsusp "
+                                "stochastic` and `symsusp harmonic` for now (here: rig or "
+                                "quarter-car)")
     require_choice("--model", args.model, MODELS)
     return args.model == "quarter-car"

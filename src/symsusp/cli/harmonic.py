@@ -19,11 +19,13 @@ _ALIASES = dict(spring_constant="k", electrical_damping="c", load_resistance="R_
                 f_low="f_low", f_high="f_high", amplitude="amplitude")
 
 
-def _band_options(p):
-    p.add_argument("--f-low", dest="f_low", type=number, default=2.0, metavar="HZ",
-                   help="lower band edge, Hz (default 2)")
-    p.add_argument("--f-high", dest="f_high", type=number, default=9.0, metavar="HZ",
-                   help="upper band edge, Hz (default 9)")
+def _band_options(p, files=False):
+    more = ("; a model file: half its lowest to twice its highest pole frequency |p|/2π"
+            if files else "")
+    p.add_argument("--f-low", dest="f_low", type=number, default=None if files else 2.0,
+                   metavar="HZ", help=f"lower band edge, Hz (default 2{more})")
+    p.add_argument("--f-high", dest="f_high", type=number, default=None if files else 9.0,
+                   metavar="HZ", help=f"upper band edge, Hz (default 9{more})")
 
 
 def _range_options(p):
@@ -58,10 +60,10 @@ def register(commands, optimize, chart):
                    help="electrical damping c, N·s/m (0 < c ≤ c_max)")
     p.add_argument("--k", dest="k", type=number, metavar="N_PER_M",
                    help="spring constant, N/m (default: the rig's)")
-    _band_options(p)
+    _band_options(p, files=True)
     p.add_argument("--amplitude", type=number, default=0.01, metavar="M",
                    help="base excitation amplitude Y, m (default 0.01)")
-    _vehicle.add_model_option(p)
+    _vehicle.add_model_option(p, files=True)
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_harmonic)
@@ -98,6 +100,10 @@ def _check_band(args):
 
 def run_harmonic(args):
     from symsusp.harmonic.analysis import harmonic_summary
+    if _vehicle.is_model_file(args):
+        return _run_model_file(args)
+    args.f_low = 2.0 if args.f_low is None else args.f_low
+    args.f_high = 9.0 if args.f_high is None else args.f_high
     _check_band(args)
     check("--amplitude", args.amplitude, limits.AMPLITUDE)
     if args.k is not None:
@@ -125,6 +131,44 @@ def run_harmonic(args):
         result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
     data = result.to_dict()
     emit(data, args.json, table_rows(data, LABELS))
+
+
+def _run_model_file(args):
+    """``symsusp harmonic --model FILE.toml``: band indices of every declared response."""
+    from symsusp.harmonic import model_metrics
+    from symsusp.models import user
+    if (args.f_low is None) != (args.f_high is None):
+        missing = "--f-low" if args.f_low is None else "--f-high"
+        raise InputError(f"{missing} is missing: give both band edges, or neither (the "
+                         "band from the model's poles)")
+    if args.f_low is not None:
+        _check_band(args)
+    check("--amplitude", args.amplitude, limits.AMPLITUDE)
+    model = user.load(args.model, args.cache)
+    rig = load_rig(args.rig)
+    values = {}
+    if args.k is not None:
+        if "spring_constant" not in model.parameter_names:
+            raise InputError(parameter="--k", value=args.k, detail="has no parameter "
+                             f"spring_constant to set in the {model.title}")
+        check("--k", args.k, ENVELOPE["spring_constant"])
+        values["spring_constant"] = args.k
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+        values["electrical_damping"] = float(rig.electrical_damping(args.R_load))
+    else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping, low_open=False,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        values["electrical_damping"] = args.c
+    result = model_metrics.metrics(model, rig=rig, f_low=args.f_low, f_high=args.f_high,
+                                   amplitude=args.amplitude, **values)
+    data = result.to_dict()
+    data = {"model": data.pop("model"), "model_file": str(args.model), **data}
+    rows = table_rows({k: v for k, v in data.items() if k != "pole_frequencies_hz"},
+                      dict(model_metrics.units(model), model_file=("model file", "")))
+    rows.append(("pole frequencies |p|/2π", ", ".join(
+        f"{f:.3g}" for f in data["pole_frequencies_hz"]), "Hz"))
+    emit(data, args.json, rows)
 
 
 LABELS = {"model": ("model", ""), "k": ("spring constant k", "N/m"),

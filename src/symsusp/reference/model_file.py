@@ -130,33 +130,61 @@ def lyapunov_variances(spec, values, roughness, speed):
     return out
 
 
-def quadrature_variance(spec, values, response, roughness, speed, footprint=0.0):
-    """E[r²] of ``response`` by adaptive quadrature of |H(iω)/(iω)|² |F(iω)|² S over
-    ω ∈ (0, ∞), H solved from D(iω) X = F(iω) point by point (massless nodes allowed);
-    F is the tire-footprint low-pass ω_c/(s + ω_c), ω_c = 0.8 π V / W (none at W = 0).
-    ``response`` is a declared response or ``"stroke_velocity"`` (the damper's)."""
+def _response(spec, name):
+    if name == "stroke_velocity":
+        from symsusp.models.spec import ResponseSpec
+        return ResponseSpec(name, "velocity", spec.damper.nodes)
+    return next(x for x in spec.responses if x.name == name)
+
+
+def transmissibility(spec, values, response, omega):
+    """H(iω) of ``response`` per unit road displacement at one ω (rad/s), from a direct
+    solve of D(iω) X = F(iω) (massless nodes allowed); ``response`` is a declared
+    response or ``"stroke_velocity"`` (the regenerative damper's)."""
     M, C, K, road = matrices(spec, values)
     index = {n: i for i, n in enumerate(spec.nodes)}
-    if response == "stroke_velocity":
-        from symsusp.models.spec import ResponseSpec
-        r = ResponseSpec(response, "velocity", spec.damper.nodes)
-    else:
-        r = next(x for x in spec.responses if x.name == response)
-    cutoff = 0.8 * math.pi * speed / footprint if footprint > 0 else math.inf
+    r = _response(spec, response)
     order = {"displacement": 0, "velocity": 1, "acceleration": 2}[r.kind]
+    s = 1j * omega
+    X = np.linalg.solve(M * s**2 + C * s + K, road["m"] * s**2 + road["c"] * s + road["k"])
+    where = sum(sign * (X[index[n]] if n in index else float(n == "road"))
+                for n, sign in zip(r.of, (1.0, -1.0)))
+    return s**order * where
+
+
+def quadrature_variance(spec, values, response, roughness, speed, footprint=0.0):
+    """E[r²] of ``response`` by adaptive quadrature of |H(iω)/(iω)|² |F(iω)|² S over
+    ω ∈ (0, ∞) (:func:`transmissibility`); F is the tire-footprint low-pass
+    ω_c/(s + ω_c), ω_c = 0.8 π V / W (none at W = 0)."""
+    cutoff = 0.8 * math.pi * speed / footprint if footprint > 0 else math.inf
 
     def gain(omega):
-        s = 1j * omega
-        D = M * s**2 + C * s + K
-        X = np.linalg.solve(D, road["m"] * s**2 + road["c"] * s + road["k"])   # per unit Y
-        where = sum(sign * (X[index[n]] if n in index else float(n == "road"))
-                    for n, sign in zip(r.of, (1.0, -1.0)))
-        H = s**order * where
         low_pass = 1.0 if math.isinf(cutoff) else cutoff**2 / (omega**2 + cutoff**2)
-        return abs(H / s) ** 2 * low_pass
+        return abs(transmissibility(spec, values, response, omega) / (1j * omega)) ** 2 \
+            * low_pass
     density = math.pi * roughness * N0**2 * speed
     total = 0.0
     edges = [0.0, 1.0, 10.0, 100.0, 1e3, 1e4, np.inf]
     for lo, hi in zip(edges[:-1], edges[1:]):
         total += quad(gain, lo, hi, limit=400, epsabs=0.0, epsrel=1e-12)[0]
     return 2 * density * total
+
+
+def band_mean_square(spec, values, response, omega_low, omega_high):
+    """Mean of |H(iω)|² over [ω_low, ω_high] (rad/s) by adaptive quadrature."""
+    value = quad(lambda w: abs(transmissibility(spec, values, response, w)) ** 2,
+                 omega_low, omega_high, limit=400, epsabs=0.0, epsrel=1e-13)[0]
+    return value / (omega_high - omega_low)
+
+
+def band_maximum(spec, values, response, omega_low, omega_high, grid=4001):
+    """max |H(iω)| over the band: a dense grid, refined by bounded Brent around the best
+    point."""
+    from scipy.optimize import minimize_scalar
+    w = np.linspace(omega_low, omega_high, grid)
+    mag = np.array([abs(transmissibility(spec, values, response, x)) for x in w])
+    i = int(np.argmax(mag))
+    lo, hi = w[max(i - 1, 0)], w[min(i + 1, grid - 1)]
+    found = minimize_scalar(lambda x: -abs(transmissibility(spec, values, response, x)),
+                            bounds=(lo, hi), method="bounded", options={"xatol": 1e-12 * hi})
+    return float(max(mag[i], -found.fun))

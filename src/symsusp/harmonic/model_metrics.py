@@ -1,0 +1,165 @@
+"""Harmonic base excitation of any model (shipped or a model file), one path: the band
+indices of Ch. 3 for every response the model declares, over a band that follows the
+model's own poles unless one is given.
+
+For a base amplitude Y (m) over the band [f_low, f_high] (Hz): ``rms_<response>`` is the
+band RMS of the response's amplitude, Y · √(mean |H(iω)|²) (eq. 25 for the body
+acceleration; a time RMS is 1/√2 of it), ``max_<response>`` its band maximum
+Y · max |H(iω)| (eq. 37 for the stroke), ``avg_power`` the band mean of the harvested
+power ½ c_h |Ż|² (eq. 34 times Y²), in W. Band means are exact (partial fractions,
+:meth:`symsusp.models.Model.band_mean_square`), maxima exact (:func:`band_maximum`).
+
+Default band: from half the lowest to twice the highest pole frequency of the design
+(|p|/2π of the poles p of A(s): one per complex pair, the natural frequency of an
+underdamped mode, and one per real pole), so that every mode lies inside; the thesis
+rig's 2-9 Hz is what the rig's own commands keep.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.result import Result
+from symsusp.harmonic.analysis import band_rad
+from symsusp.harmonic.model import band_maximum
+from symsusp.models import Model
+from symsusp.models import polynomials as P
+
+
+@dataclass(frozen=True)
+class ModelBandMetrics(Result):
+    """One design of a model under harmonic base excitation, SI units.
+
+    Attributes
+    ----------
+    model : str
+        The model's name.
+    rms, maximum : dict of str -> float
+        Band RMS and band maximum of each declared response's amplitude at ``amplitude``,
+        in the response's unit (``rms_<response>``, ``max_<response>`` in ``to_dict``).
+    avg_power : float
+        Band mean of the harvested power at ``amplitude``, W.
+    c : float
+        Electrical damping, N·s/m.
+    f_low, f_high : float
+        The band, Hz.
+    band : str
+        "poles" (the default from the pole frequencies) or "given".
+    pole_frequencies_hz : list of float
+        |p|/2π of the design's poles (one per complex pair: the natural frequency of an
+        underdamped mode; one per real pole), Hz, ascending.
+    amplitude : float
+        Base amplitude Y, m.
+    """
+
+    model: str
+    rms: dict
+    maximum: dict
+    avg_power: float
+    c: float
+    f_low: float
+    f_high: float
+    band: str
+    pole_frequencies_hz: list
+    amplitude: float
+
+    def to_dict(self) -> dict:
+        """JSON-ready data with ``rms_<response>`` and ``max_<response>`` keys."""
+        data = super().to_dict()
+        rms, maximum, name = data.pop("rms"), data.pop("maximum"), data.pop("model")
+        return {"model": name, **{f"rms_{k}": v for k, v in rms.items()},
+                **{f"max_{k}": v for k, v in maximum.items()}, **data}
+
+
+def pole_frequencies(model: Model, **params) -> list[float]:
+    """|p|/2π (Hz, ascending) of the poles p of A(s) of one design: one per complex pair
+    (the natural frequency of an underdamped mode), one per real pole."""
+    den = np.asarray(model.denominator(**params), dtype=float)
+    if den.ndim != 1:
+        raise InputError("natural_frequencies takes one design (scalar parameters)")
+    poles = [p for p in P.poles(den) if p.imag >= 0 and abs(p) > 0]
+    return sorted(float(abs(p)) / (2 * math.pi) for p in poles)
+
+
+def pole_band(pole_frequencies_hz) -> tuple[float, float]:
+    """(f_low, f_high), Hz: half the lowest and twice the highest pole frequency."""
+    if not pole_frequencies_hz:
+        raise InputError("the design has no pole to set a band from: give f_low and f_high")
+    return 0.5 * min(pole_frequencies_hz), 2.0 * max(pole_frequencies_hz)
+
+
+def _declared(model):
+    return ([r.name for r in model.spec.responses] if model.spec is not None
+            else list(model.responses))
+
+
+def metrics(model: Model, *, rig, f_low=None, f_high=None, amplitude: float = 0.01,
+            **values) -> ModelBandMetrics:
+    """Band indices of one design of ``model`` (see the module docstring).
+
+    Parameters
+    ----------
+    model : symsusp.models.Model
+    rig : symsusp.core.rig.Rig
+        The machine record (c_max, harvesting coefficient, m', c_f).
+    f_low, f_high : float, optional
+        The band, Hz; both or neither (default: from the design's poles).
+    amplitude : float
+        Base amplitude Y, m.
+    **values
+        Model parameters, SI units; ``electrical_damping`` (N·s/m) is required.
+
+    Raises
+    ------
+    InputError
+        A parameter is missing or out of range, only one band edge is given, or the
+        model has no regenerative damper.
+    """
+    require_positive("amplitude", amplitude, "m")
+    if model.damping_name is None:
+        raise InputError(f"the {model.title} has no regenerative damper: no harvested power")
+    if model.damping_name not in values:
+        raise InputError(f"{model.damping_name} is missing: give the electrical damping c "
+                         "(N·s/m)")
+    c = float(values[model.damping_name])
+    require_range(model.damping_name, c, 0.0, rig.maximum_damping, low_open=False,
+                  unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+    params = model.parameters(rig, **values)
+    poles = pole_frequencies(model, **params)
+    if (f_low is None) != (f_high is None):
+        raise InputError("give both f_low and f_high, or neither (the band from the poles)")
+    band = "given" if f_low is not None else "poles"
+    if f_low is None:
+        f_low, f_high = pole_band(poles)
+    w1, w2 = band_rad(f_low, f_high)
+    rms, maximum = {}, {}
+    for r in _declared(model):
+        rms[r] = amplitude * math.sqrt(float(model.band_mean_square(r, w1, w2, **params)))
+        maximum[r] = amplitude * float(band_maximum(model, r, w1, w2, **params))
+    c_h = float(rig.harvesting_coefficient(c))
+    power = 0.5 * c_h * float(model.band_mean_square(model.stroke_velocity, w1, w2, **params))
+    return ModelBandMetrics(model.name, rms, maximum, power * amplitude**2, c, float(f_low),
+                            float(f_high), band, poles, float(amplitude))
+
+
+def units(model: Model) -> dict:
+    """{key of :meth:`ModelBandMetrics.to_dict`: (label, unit)} for a table."""
+    rows = {"model": ("model", "")}
+    for r in _declared(model):
+        meta = model.responses[r]
+        rows[f"rms_{r}"] = (f"band RMS of the amplitude: {meta['doc']}", meta["unit"])
+    for r in _declared(model):
+        meta = model.responses[r]
+        rows[f"max_{r}"] = (f"band maximum of the amplitude: {meta['doc']}", meta["unit"])
+    rows.update({"avg_power": ("mean harvested power over the band", "W"),
+                 "c": ("electrical damping c", "N·s/m"),
+                 "f_low": ("band from f_low", "Hz"), "f_high": ("band to f_high", "Hz"),
+                 "band": ("band set by", ""), "amplitude": ("base amplitude Y", "m")})
+    return rows
+
+
+__all__ = ["ModelBandMetrics", "metrics", "pole_band", "pole_frequencies", "units"]
