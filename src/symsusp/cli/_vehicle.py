@@ -58,18 +58,8 @@ def is_model_file(args) -> bool:
     return looks_like_file(args.model)
 
 
-def run_model_file(args) -> None:
-    """``symsusp stochastic --model FILE.toml``: the metrics of one design of a model file."""
-    from symsusp.models import user
-    from symsusp.stochastic import model as stochastic_model
-    require_choice("--weighting", args.weighting, WEIGHTINGS)
-    model = user.load(args.model, args.cache)
-    rig = load_rig(args.rig)
-    footprint_given = args.footprint is not None
-    if not footprint_given and model.uses_footprint:
-        from symsusp.roads.iso8608 import DEFAULT_FOOTPRINT
-        args.footprint = DEFAULT_FOOTPRINT
-    road = _road(args)
+def design_values(args, model, rig) -> dict:
+    """The model parameters that ``--k`` and ``--R-load`` or ``--c`` set, SI units."""
     values = {}
     if args.k is not None:
         if "spring_constant" not in model.parameter_names:
@@ -84,8 +74,23 @@ def run_model_file(args) -> None:
         require_range("--c", args.c, 0.0, rig.maximum_damping, low_open=False,
                       unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
         values["electrical_damping"] = args.c
+    return values
+
+
+def run_model_file(args) -> None:
+    """``symsusp stochastic --model FILE.toml``: the metrics of one design of a model file."""
+    from symsusp.models import user
+    from symsusp.stochastic import model as stochastic_model
+    require_choice("--weighting", args.weighting, WEIGHTINGS)
+    model = user.load(args.model, args.cache)
+    rig = load_rig(args.rig)
+    footprint_given = args.footprint is not None
+    if not footprint_given and model.uses_footprint:
+        from symsusp.roads.iso8608 import DEFAULT_FOOTPRINT
+        args.footprint = DEFAULT_FOOTPRINT
+    road = _road(args)
     result = stochastic_model.metrics(model, road=road, rig=rig, weighting=args.weighting,
-                                      **values).to_dict()
+                                      **design_values(args, model, rig)).to_dict()
     result = {"model": result.pop("model"), "model_file": str(args.model),
               "road_class": road_class_name(args), "speed": road.speed, **result}
     labels = dict(stochastic_model.units(model), model_file=("model file", ""),

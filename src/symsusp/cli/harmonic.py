@@ -146,22 +146,9 @@ def _run_model_file(args):
     check("--amplitude", args.amplitude, limits.AMPLITUDE)
     model = user.load(args.model, args.cache)
     rig = load_rig(args.rig)
-    values = {}
-    if args.k is not None:
-        if "spring_constant" not in model.parameter_names:
-            raise InputError(parameter="--k", value=args.k, detail="has no parameter "
-                             f"spring_constant to set in the {model.title}")
-        check("--k", args.k, ENVELOPE["spring_constant"])
-        values["spring_constant"] = args.k
-    if args.R_load is not None:
-        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
-        values["electrical_damping"] = float(rig.electrical_damping(args.R_load))
-    else:
-        require_range("--c", args.c, 0.0, rig.maximum_damping, low_open=False,
-                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
-        values["electrical_damping"] = args.c
     result = model_metrics.metrics(model, rig=rig, f_low=args.f_low, f_high=args.f_high,
-                                   amplitude=args.amplitude, **values)
+                                   amplitude=args.amplitude,
+                                   **_vehicle.design_values(args, model, rig))
     data = result.to_dict()
     data = {"model": data.pop("model"), "model_file": str(args.model), **data}
     rows = table_rows({k: v for k, v in data.items() if k != "pole_frequencies_hz"},

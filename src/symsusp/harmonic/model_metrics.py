@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.errors import InputError, require_positive
 from symsusp.core.result import Result
 from symsusp.harmonic.analysis import band_rad
 from symsusp.harmonic.model import band_maximum
@@ -92,11 +92,6 @@ def pole_band(pole_frequencies_hz) -> tuple[float, float]:
     return 0.5 * min(pole_frequencies_hz), 2.0 * max(pole_frequencies_hz)
 
 
-def _declared(model):
-    return ([r.name for r in model.spec.responses] if model.spec is not None
-            else list(model.responses))
-
-
 def metrics(model: Model, *, rig, f_low=None, f_high=None, amplitude: float = 0.01,
             **values) -> ModelBandMetrics:
     """Band indices of one design of ``model`` (see the module docstring).
@@ -120,15 +115,8 @@ def metrics(model: Model, *, rig, f_low=None, f_high=None, amplitude: float = 0.
         model has no regenerative damper.
     """
     require_positive("amplitude", amplitude, "m")
-    if model.damping_name is None:
-        raise InputError(f"the {model.title} has no regenerative damper: no harvested power")
-    if model.damping_name not in values:
-        raise InputError(f"{model.damping_name} is missing: give the electrical damping c "
-                         "(N·s/m)")
-    c = float(values[model.damping_name])
-    require_range(model.damping_name, c, 0.0, rig.maximum_damping, low_open=False,
-                  unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
-    params = model.parameters(rig, **values)
+    params = model.design_parameters(rig, **values)
+    c = float(params[model.damping_name])
     poles = pole_frequencies(model, **params)
     if (f_low is None) != (f_high is None):
         raise InputError("give both f_low and f_high, or neither (the band from the poles)")
@@ -137,7 +125,7 @@ def metrics(model: Model, *, rig, f_low=None, f_high=None, amplitude: float = 0.
         f_low, f_high = pole_band(poles)
     w1, w2 = band_rad(f_low, f_high)
     rms, maximum = {}, {}
-    for r in _declared(model):
+    for r in model.declared_responses:
         rms[r] = amplitude * math.sqrt(float(model.band_mean_square(r, w1, w2, **params)))
         maximum[r] = amplitude * float(band_maximum(model, r, w1, w2, **params))
     c_h = float(rig.harvesting_coefficient(c))
@@ -149,10 +137,10 @@ def metrics(model: Model, *, rig, f_low=None, f_high=None, amplitude: float = 0.
 def units(model: Model) -> dict:
     """{key of :meth:`ModelBandMetrics.to_dict`: (label, unit)} for a table."""
     rows = {"model": ("model", "")}
-    for r in _declared(model):
+    for r in model.declared_responses:
         meta = model.responses[r]
         rows[f"rms_{r}"] = (f"band RMS of the amplitude: {meta['doc']}", meta["unit"])
-    for r in _declared(model):
+    for r in model.declared_responses:
         meta = model.responses[r]
         rows[f"max_{r}"] = (f"band maximum of the amplitude: {meta['doc']}", meta["unit"])
     rows.update({"avg_power": ("mean harvested power over the band", "W"),

@@ -28,7 +28,7 @@ from types import ModuleType
 
 import numpy as np
 
-from symsusp.core.errors import InputError, require_choice, require_finite
+from symsusp.core.errors import InputError, require_choice, require_finite, require_range
 from symsusp.core.factored import FactoredForms
 from symsusp.core.result import output_array, output_arrays
 from symsusp.models import polynomials as P
@@ -133,6 +133,34 @@ class Model:
             raise InputError(f"{unknown[0]} is not a parameter of the {self.title} "
                              f"(parameters: {', '.join(self.parameter_names)})")
         return out
+
+    @property
+    def declared_responses(self) -> tuple[str, ...]:
+        """The responses to report: a model file's own (not the damper's stroke it adds),
+        or every response of a shipped model."""
+        if self.spec is not None:
+            return tuple(r.name for r in self.spec.responses)
+        return tuple(self.responses)
+
+    def design_parameters(self, rig, **values) -> dict:
+        """:meth:`parameters` for one design with the regenerative damper: ``values`` must
+        hold the electrical damping c (N·s/m), in [0, c_max] of ``rig``.
+
+        Raises
+        ------
+        InputError
+            The model has no regenerative damper, c is missing or out of range, or a
+            parameter is missing or unknown.
+        """
+        if self.damping_name is None:
+            raise InputError(f"the {self.title} has no regenerative damper: no harvested "
+                             "power")
+        if self.damping_name not in values:
+            raise InputError(f"{self.damping_name} is missing: give the electrical damping "
+                             "c (N·s/m)")
+        require_range(self.damping_name, values[self.damping_name], 0.0, rig.maximum_damping,
+                      low_open=False, unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        return self.parameters(rig, **values)
 
     def _call(self, kernel_name, params, **extra):
         return getattr(self._gen, kernel_name)(**params, **extra)

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.errors import InputError, require_choice
 from symsusp.core.result import Result
 from symsusp.models import ROAD_WEIGHTINGS, Model
 
@@ -114,22 +114,14 @@ def metrics(model: Model, *, road, rig, weighting: str = "none",
         damper; the design is unstable.
     """
     require_choice("weighting", weighting, ROAD_WEIGHTINGS)
-    if model.damping_name is None:
-        raise InputError(f"the {model.title} has no regenerative damper: no harvested power")
-    if model.damping_name not in values:
-        raise InputError(f"{model.damping_name} is missing: give the electrical damping c "
-                         "(N·s/m)")
-    c = values[model.damping_name]
-    require_range(model.damping_name, c, 0.0, rig.maximum_damping, low_open=False,
-                  unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
-    params = model.parameters(rig, **values)
+    params = model.design_parameters(rig, **values)
+    c = params[model.damping_name]
     road.require_closed_form(point_contact=True)
     if model.uses_footprint and road.footprint <= 0:
         raise InputError(parameter="footprint", value=road.footprint,
                          detail=f"is outside (0, inf) m: the {model.title} needs the "
                                 "tire-footprint low-pass for a finite stroke-velocity variance")
-    declared = ([r.name for r in model.spec.responses] if model.spec is not None
-                else list(model.responses))
+    declared = model.declared_responses
     weighted = tuple(r for r in declared if model.responses[r]["unit"] == ACCELERATION_UNIT)
     rms = {r: _rms(model, r, road, weighting if r in weighted else "none", params)
            for r in declared}
@@ -146,10 +138,8 @@ def metrics(model: Model, *, road, rig, weighting: str = "none",
 
 def units(model: Model) -> dict:
     """{key of :meth:`ModelStochasticMetrics.to_dict`: (label, unit)} for a table."""
-    declared = ([r.name for r in model.spec.responses] if model.spec is not None
-                else list(model.responses))
     rows = {"model": ("model", "")}
-    for r in declared:
+    for r in model.declared_responses:
         meta = model.responses[r]
         rows[f"rms_{r}"] = (f"RMS {meta['doc']}", meta["unit"])
     rows.update({
