@@ -126,6 +126,7 @@ def test_seat_car_stochastic_equals_a_lyapunov_solve(capsys, cache):
     assert out["P_damper"] == pytest.approx((rig.inherent_damping + 1500.0) * e_zdot2,
                                             rel=1e-9)
     assert out["weighting"] == "none" and out["footprint"] == 0.0
+    assert out["c_opt_at_bound"] is False
     assert out["weighted"] == ["seat_acceleration"]
 
     # c_opt: an independent maximisation of E_P(c) = c_h(c) E[ż²](c) by Lyapunov solves

@@ -106,6 +106,12 @@ class InputError(ValueError):
         return f"{text} {self.unit}" if self.unit else text
 
 
+
+class InfiniteVarianceError(InputError):
+    """A response whose variance on the road at hand is infinite (it does not vanish at
+    zero frequency, or does not fall off fast enough at high frequency): an analysis that
+    reports several responses reports this one as missing instead of failing."""
+
 def require_finite(name: str, value) -> None:
     """Raise :class:`InputError` unless every element of ``value`` is a finite number."""
     try:

@@ -35,8 +35,21 @@ class Result:
     """Mixin for analysis results (frozen dataclasses)."""
 
     def to_dict(self) -> dict:
-        """Plain JSON-ready data: field names as keys, SI units as documented."""
-        return to_jsonable(plain(self))
+        """Plain JSON-ready data: field names as keys, SI units as documented; a dict
+        field declared with ``metadata=keys_with_prefix("rms_")`` becomes one key per
+        entry (``rms_<name>``) in its place."""
+        data = to_jsonable(plain(self))
+        prefixes = {f.name: f.metadata["prefix"] for f in dataclasses.fields(self)
+                    if "prefix" in f.metadata}
+        if not prefixes:
+            return data
+        out = {}
+        for key, value in data.items():
+            if key in prefixes:
+                out.update({f"{prefixes[key]}{name}": v for name, v in value.items()})
+            else:
+                out[key] = value
+        return out
 
     def to_pandas(self):
         """The result as a ``pandas.DataFrame`` (the convention of python-control's
@@ -137,7 +150,14 @@ def _numeric_column(value):
     return np.array([np.nan if v is None else v for v in flat], dtype=float)
 
 
+def keys_with_prefix(prefix: str) -> dict:
+    """``dataclasses.field`` metadata of a dict field that ``to_dict()`` spreads into one
+    key per entry, ``prefix + name`` (``rms_seat_acceleration``)."""
+    return {"prefix": prefix}
+
+
 #: ``dataclasses.field`` metadata of a field that ``to_dict()`` leaves out.
 NOT_IN_DICT = {"to_dict": False}
 
-__all__ = ["NOT_IN_DICT", "Result", "output_array", "output_arrays", "plain"]
+__all__ = ["NOT_IN_DICT", "Result", "keys_with_prefix", "output_array", "output_arrays",
+           "plain"]

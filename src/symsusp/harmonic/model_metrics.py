@@ -18,12 +18,12 @@ rig's 2-9 Hz is what the rig's own commands keep.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive
-from symsusp.core.result import Result
+from symsusp.core.result import Result, keys_with_prefix
 from symsusp.harmonic.analysis import band_rad
 from symsusp.harmonic.model import band_maximum
 from symsusp.models import Model
@@ -57,8 +57,8 @@ class ModelBandMetrics(Result):
     """
 
     model: str
-    rms: dict
-    maximum: dict
+    rms: dict = field(metadata=keys_with_prefix("rms_"))
+    maximum: dict = field(metadata=keys_with_prefix("max_"))
     avg_power: float
     c: float
     f_low: float
@@ -66,13 +66,6 @@ class ModelBandMetrics(Result):
     band: str
     pole_frequencies_hz: list
     amplitude: float
-
-    def to_dict(self) -> dict:
-        """JSON-ready data with ``rms_<response>`` and ``max_<response>`` keys."""
-        data = super().to_dict()
-        rms, maximum, name = data.pop("rms"), data.pop("maximum"), data.pop("model")
-        return {"model": name, **{f"rms_{k}": v for k, v in rms.items()},
-                **{f"max_{k}": v for k, v in maximum.items()}, **data}
 
 
 def pole_frequencies(model: Model, **params) -> list[float]:

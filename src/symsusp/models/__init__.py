@@ -28,7 +28,8 @@ from types import ModuleType
 
 import numpy as np
 
-from symsusp.core.errors import InputError, require_choice, require_finite, require_range
+from symsusp.core.errors import (InfiniteVarianceError, InputError, require_choice,
+                                 require_finite, require_range)
 from symsusp.core.factored import FactoredForms
 from symsusp.core.result import output_array, output_arrays
 from symsusp.models import polynomials as P
@@ -261,9 +262,10 @@ class Model:
             return self._design_variances((key,), road, params)[key]
         num, den = self.transfer(response, **params)
         if np.any(num[..., 0] != 0):
-            raise InputError(f"response {response} does not vanish at zero frequency: its "
-                             "variance on an ISO 8608 road (white road velocity) is "
-                             "infinite; choose a relative or acceleration response")
+            raise InfiniteVarianceError(
+                f"response {response} does not vanish at zero frequency: its variance on an "
+                "ISO 8608 road (white road velocity) is infinite; choose a relative or "
+                "acceleration response")
         num = num[..., 1:]                                   # H(s)/s
         num, den = self._road_filters(num, den, road, weighting)
         num = P.trim_to_proper(num, den, what=f"response {response} on this road")

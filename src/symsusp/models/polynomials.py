@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from symsusp.core import polyroots as _polyroots
-from symsusp.core.errors import InputError
+from symsusp.core.errors import InfiniteVarianceError
 
 _GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(24)
 _GL_PANELS = 32
@@ -51,9 +51,9 @@ def trim_to_proper(num, den, what="the transfer function"):
     n = den.shape[-1] - 1
     if num.shape[-1] > n:
         if np.any(num[..., n:] != 0):
-            raise InputError(f"{what} has an infinite variance: it does not fall off with "
-                             "frequency (add the tire-footprint filter, --footprint > 0, or "
-                             "a comfort weighting)")
+            raise InfiniteVarianceError(
+                f"{what} has an infinite variance: it does not fall off with frequency (add "
+                "the tire-footprint filter, --footprint > 0, or a comfort weighting)")
         num = num[..., :n]
     return num
 

@@ -7,18 +7,18 @@ and the power-optimal damping, all from the model's generated transfer functions
 variances by Åström's recursion; see :meth:`Model.variance`).
 
 Keys (``to_dict``): ``rms_<response>`` (unit of the response), ``E_zdot2`` (m²/s²),
-``E_P``, ``P_damper``, ``E_P_max`` (W), ``c``, ``c_opt`` (N·s/m), and the assumptions:
-``weighting``, ``weighted`` (the responses it applies to), ``footprint`` (m, 0 = point
-contact).
+``E_P``, ``P_damper``, ``E_P_max`` (W), ``c``, ``c_opt`` (N·s/m), ``c_opt_at_bound``, and
+the assumptions: ``weighting``, ``weighted`` (the responses it applies to),
+``footprint`` (m, 0 = point contact).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from symsusp.core.errors import InputError, require_choice
-from symsusp.core.result import Result
+from symsusp.core.errors import InfiniteVarianceError, InputError, require_choice
+from symsusp.core.result import Result, keys_with_prefix
 from symsusp.models import ROAD_WEIGHTINGS, Model
 
 ACCELERATION_UNIT = "m/s²"
@@ -45,6 +45,9 @@ class ModelStochasticMetrics(Result):
         Electrical damping of this design, N·s/m.
     c_opt : float
         Power-optimal electrical damping at these parameters, N·s/m.
+    c_opt_at_bound : bool
+        ``c_opt`` is the largest damping the machine realises, c_max (R_load = 0): E_P
+        still rises there, so a stronger machine would harvest more.
     E_P_max : float
         E_P at ``c_opt``, W.
     weighting : str
@@ -56,32 +59,24 @@ class ModelStochasticMetrics(Result):
     """
 
     model: str
-    rms: dict
+    rms: dict = field(metadata=keys_with_prefix("rms_"))
     E_zdot2: float
     E_P: float
     P_damper: float
     c: float
     c_opt: float
+    c_opt_at_bound: bool
     E_P_max: float
     weighting: str
     weighted: tuple
     footprint: float
 
-    def to_dict(self) -> dict:
-        """JSON-ready data with one key ``rms_<response>`` per response."""
-        data = super().to_dict()
-        rms = data.pop("rms")
-        name = data.pop("model")
-        return {"model": name, **{f"rms_{k}": v for k, v in rms.items()}, **data}
-
 
 def _rms(model, response, road, weighting, params):
     try:
         return math.sqrt(float(model.variance(response, road, weighting, **params)))
-    except InputError as exc:
-        if "infinite" in str(exc) or "proper" in str(exc):
-            return None
-        raise
+    except InfiniteVarianceError:
+        return None
 
 
 def metrics(model: Model, *, road, rig, weighting: str = "none",
@@ -132,8 +127,10 @@ def metrics(model: Model, *, road, rig, weighting: str = "none",
     at_opt = dict(params, **{model.damping_name: c_opt})
     e_p_max = float(rig.harvesting_coefficient(c_opt)) * float(
         model.variance(model.stroke_velocity, road, **at_opt))
+    at_bound = bool(c_opt >= rig.maximum_damping * (1 - 1e-9))
     return ModelStochasticMetrics(model.name, rms, e_zdot2, e_p, p_damper, float(c), c_opt,
-                                  e_p_max, weighting, weighted, float(road.footprint))
+                                  at_bound, e_p_max, weighting, weighted,
+                                  float(road.footprint))
 
 
 def units(model: Model) -> dict:
@@ -148,6 +145,7 @@ def units(model: Model) -> dict:
         "P_damper": ("mean power dissipated in the damper", "W"),
         "c": ("electrical damping c", "N·s/m"),
         "c_opt": ("power-optimal damping c_opt", "N·s/m"),
+        "c_opt_at_bound": ("c_opt at the machine's largest damping c_max", ""),
         "E_P_max": ("mean harvested power at c_opt", "W"),
         "weighting": ("comfort weighting of accelerations", ""),
         "footprint": ("tyre footprint length W (0: point contact)", "m")})
