@@ -109,3 +109,21 @@ def test_cli_errors_name_the_flag_not_the_api_parameter(cli):
     proc = cli("harmonic", "--R-load", "40", "--f-low", "9", "--f-high", "2")
     assert proc.returncode == 2
     assert proc.stderr.startswith("symsusp: error: --f-high = 2 ")
+
+
+def test_misspelt_names_are_refused_with_a_suggestion(tmp_path):
+    from symsusp.generated import damper
+    with pytest.raises(InputError, match=r"gear_ratoi is not an argument of "
+                       r"electrical_damping \(did you mean 'gear_ratio'\?\)"):
+        DEFAULT_RIG.call(damper.electrical_damping, gear_ratoi=20)
+    path = tmp_path / "typo.toml"
+    path.write_text("gear_ratoi = 20\n", encoding="utf-8")
+    with pytest.raises(InputError) as info:
+        Rig.from_toml(path)
+    message = str(info.value)
+    assert "unknown key 'gear_ratoi' (did you mean 'gear_ratio'?)" in message
+    assert message.count(str(path)) == 1
+    from symsusp.models import get_model
+    with pytest.raises(InputError, match=r"sprung_mas is not a parameter of the .* \(did "
+                       r"you mean 'sprung_mass'\?\)"):
+        get_model("rig").parameters(DEFAULT_RIG, electrical_damping=100.0, sprung_mas=30.0)

@@ -112,6 +112,13 @@ class InfiniteVarianceError(InputError):
     zero frequency, or does not fall off fast enough at high frequency): an analysis that
     reports several responses reports this one as missing instead of failing."""
 
+
+def did_you_mean(name: str, known) -> str:
+    """`` (did you mean 'gear_ratio'?)`` for a misspelt ``name`` among ``known``, else ``""``."""
+    import difflib
+    close = difflib.get_close_matches(str(name), [str(k) for k in known], n=1, cutoff=0.75)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
 def require_finite(name: str, value) -> None:
     """Raise :class:`InputError` unless every element of ``value`` is a finite number."""
     try:

@@ -51,7 +51,8 @@ from pathlib import Path
 
 import numpy as np
 
-from symsusp.core.errors import InputError, format_bounds, format_number, require_range
+from symsusp.core.errors import (InputError, did_you_mean, format_bounds, format_number,
+                                 require_range)
 from symsusp.core.limits import Interval
 from symsusp.generated import damper as _damper
 
@@ -246,19 +247,22 @@ class Rig:
             raise InputError(f"rig file {str(path)!r} cannot be read: "
                              f"{exc.strerror or exc}") from None
         try:
-            return cls.from_mapping(data, source=str(path))
+            return cls.from_mapping(data, source=None)
         except InputError as exc:
             raise InputError(f"rig file {str(path)!r}: {exc}", parameter=exc.parameter,
                              value=exc.value, detail=exc.detail, bounds=exc.bounds,
                              unit=exc.unit) from None
 
     @classmethod
-    def from_mapping(cls, data: dict, source: str = "rig") -> "Rig":
-        """Build a rig from a mapping of field names to values (others keep defaults)."""
+    def from_mapping(cls, data: dict, source: str | None = "rig") -> "Rig":
+        """Build a rig from a mapping of field names to values (others keep defaults);
+        ``source`` starts the message of an unknown key (None: nothing)."""
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
-            raise InputError(f"{source}: unknown key {unknown[0]!r}; allowed keys: "
+            where = "" if source is None else f"{source}: "
+            raise InputError(f"{where}unknown key {unknown[0]!r}"
+                             f"{did_you_mean(unknown[0], known)}; allowed keys: "
                              f"{', '.join(sorted(known))}")
         return cls(**data)
 
@@ -273,6 +277,11 @@ class Rig:
     def kernel_args(self, kernel, **overrides) -> dict:
         """The keyword arguments of a generated kernel (``{name: value}`` in
         ``kernel.arg_names`` order), taken from this rig unless overridden."""
+        unknown = sorted(set(overrides) - set(kernel.arg_names))
+        if unknown:
+            raise InputError(f"{unknown[0]} is not an argument of {kernel.__name__}"
+                             f"{did_you_mean(unknown[0], kernel.arg_names)} (arguments: "
+                             f"{', '.join(kernel.arg_names)})")
         values = {}
         for name in kernel.arg_names:
             if name in overrides:

@@ -28,8 +28,8 @@ from types import ModuleType
 
 import numpy as np
 
-from symsusp.core.errors import (InfiniteVarianceError, InputError, require_choice,
-                                 require_finite, require_range)
+from symsusp.core.errors import (InfiniteVarianceError, InputError, did_you_mean,
+                                 require_choice, require_finite, require_range)
 from symsusp.core.factored import FactoredForms
 from symsusp.core.result import output_array, output_arrays
 from symsusp.models import polynomials as P
@@ -131,7 +131,8 @@ class Model:
             out[name] = value
         unknown = sorted(set(values) - set(self.parameter_names))
         if unknown:
-            raise InputError(f"{unknown[0]} is not a parameter of the {self.title} "
+            raise InputError(f"{unknown[0]} is not a parameter of the {self.title}"
+                             f"{did_you_mean(unknown[0], self.parameter_names)} "
                              f"(parameters: {', '.join(self.parameter_names)})")
         return out
 

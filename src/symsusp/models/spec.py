@@ -48,7 +48,7 @@ import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
-from symsusp.core.errors import InputError
+from symsusp.core.errors import InputError, did_you_mean
 
 ELEMENT_TYPES = ("mass", "spring", "damper", "inerter", "regenerative_damper")
 """The element types of a model file."""
@@ -250,8 +250,9 @@ def _element(source, i, raw, nodes, parameters) -> ElementSpec:
             raise _fail(source, where, f"({kind}) has no value (a parameter name)")
         value = raw["value"]
         if value not in parameters:
-            raise _fail(source, f"{where} value", f"= {value!r} is not a parameter "
-                        f"(parameters: {', '.join(parameters)})")
+            raise _fail(source, f"{where} value", f"= {value!r} is not a parameter"
+                        f"{did_you_mean(value, parameters)} (parameters: "
+                        f"{', '.join(parameters)})")
     return ElementSpec(kind, at, value)
 
 
