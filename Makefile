@@ -57,7 +57,7 @@ test-latest:  ## the test suite against the newest versions pyproject.toml allow
 	rm -rf $(LATEST)
 	$(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/pip install -q --upgrade pip
-	$(LATEST)/bin/pip install -q --upgrade --upgrade-strategy eager -e '.[test]'
+	$(LATEST)/bin/pip install -q --upgrade --upgrade-strategy eager -e '.[test,docs]'
 	@$(LATEST)/bin/python -c "import numpy, scipy, sympy; print('newest allowed: numpy', numpy.__version__, '· scipy', scipy.__version__, '· sympy', sympy.__version__)"
 	$(LATEST)/bin/python -m pytest $(XDIST) -m "not derivation"
 
