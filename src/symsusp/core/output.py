@@ -114,6 +114,7 @@ def check_output_path(path, parameter: str = "--out", formats=None, directory=Fa
     if path.is_dir() and not directory:
         raise InputError(parameter=parameter, value=text,
                          detail="cannot be written: it is an existing directory")
+    _require_regular_or_new(path, parameter)
     if directory and path.exists() and not path.is_dir():
         raise InputError(parameter=parameter, value=text,
                          detail="cannot be written: it is an existing file, not a directory")
@@ -126,6 +127,20 @@ def check_output_path(path, parameter: str = "--out", formats=None, directory=Fa
                          detail=f"cannot be written: the directory {str(ancestor)!r} is "
                                 "not writable")
     return path
+
+
+def _require_regular_or_new(path: Path, parameter: str) -> None:
+    """Refuse to replace what is not a regular file (a FIFO, a device, a socket): renaming
+    a finished file onto it would turn it into one."""
+    try:
+        exists = path.exists() or path.is_symlink()
+    except OSError:
+        return
+    if exists and not (path.is_file() or path.is_dir()):     # folders: the callers' checks
+        raise InputError(parameter=parameter, value=str(path),
+                         detail="cannot be written: it is not a regular file (a FIFO, a "
+                                "device, a socket or a dangling link), which symsusp does not "
+                                "replace")
 
 
 @contextmanager
@@ -146,6 +161,7 @@ def atomic_path(path, parameter: str = "out"):
         Name for error messages (the CLI maps ``out`` to ``--out``).
     """
     path = Path(path)
+    _require_regular_or_new(path, parameter)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(prefix=f".{path.stem[:100]}-", suffix=path.suffix[:50],

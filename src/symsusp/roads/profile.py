@@ -35,6 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.limits import ROAD_SAMPLES
 from symsusp.core.output import atomic_path
 
 SPACING_TOLERANCE = 0.01
@@ -183,6 +184,43 @@ def from_samples(distance, elevation, source: str = "", lines=None, resample: bo
     return Profile(y, float(mean), float(x[0]), source, notes)
 
 
+MAX_PROFILE_BYTES = 64 * ROAD_SAMPLES
+"""Largest profile file read, bytes (64 per sample of at most ROAD_SAMPLES)."""
+
+
+def _decode(data: bytes, path: Path) -> str:
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise InputError(f"profile = {str(path)!r} is not UTF-8 text (byte {exc.start} "
+                         f"is 0x{data[exc.start]:02x}): save it as UTF-8 (or ASCII) CSV or "
+                         "ERD") from None
+
+
+def _read_text(path: Path) -> str:
+    """The text of a profile file: a regular file of at most :data:`MAX_PROFILE_BYTES`
+    and :data:`~symsusp.core.limits.ROAD_SAMPLES` lines, strictly UTF-8."""
+    try:
+        if not path.is_file():
+            if not path.exists():
+                raise InputError(f"profile = {str(path)!r} does not exist")
+            raise InputError(f"profile = {str(path)!r} is not a regular file")
+        size = path.stat().st_size
+        if size > MAX_PROFILE_BYTES:
+            raise InputError(f"profile = {str(path)!r} has {size} bytes, more than the "
+                             f"{MAX_PROFILE_BYTES} a profile of at most {ROAD_SAMPLES:.0e} "
+                             "samples may have")
+        data = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    text = _decode(data, path)
+    lines = text.count("\n")
+    if lines > ROAD_SAMPLES + 100:
+        raise InputError(f"profile = {str(path)!r} has {lines} lines, more than the "
+                         f"{ROAD_SAMPLES:.0e} samples a profile may have")
+    return text
+
+
 def read_csv(path, resample: bool = False) -> Profile:
     """Read a CSV profile with the header ``distance_m,elevation_m`` (or ``elevation_mm``).
 
@@ -200,10 +238,7 @@ def read_csv(path, resample: bool = False) -> Profile:
         :func:`from_samples`.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    text = _read_text(path)
     header = None
     dist, elev, lines = [], [], []
     scale = 1.0
@@ -304,10 +339,7 @@ def read_erd(path, channel: int = 1, resample: bool = False) -> Profile:
         header, a non-numeric or NaN value (with its line number).
     """
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
-    except OSError as exc:
-        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    lines = _read_text(path).splitlines()
     nchan, nsamp, dx, keywords, end = _erd_header(lines, path.name)
     require_range("channel", channel, 1, nchan, low_open=False)
     x_scale = _unit(f"{path.name}: XUNITS", keywords.get("XUNITS", "m") or "m")
@@ -343,13 +375,27 @@ def read_erd(path, channel: int = 1, resample: bool = False) -> Profile:
                         resample, notes=(note,))
 
 
+def _head(path: Path, count: int) -> list[str]:
+    """The first ``count`` lines of a profile file (strict UTF-8, a regular file)."""
+    try:
+        if path.exists() and not path.is_file():
+            raise InputError(f"profile = {str(path)!r} is not a regular file")
+        with path.open("rb") as fh:
+            data = b"".join(fh.readline(1 << 16) for _ in range(count))
+    except OSError as exc:
+        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    try:
+        return data.decode("utf-8-sig").splitlines()
+    except UnicodeDecodeError as exc:
+        if exc.end >= len(data) - 3 and exc.reason == "unexpected end of data":
+            return data[:exc.start].decode("utf-8-sig").splitlines()   # a cut character
+        return _decode(data, path).splitlines()
+
+
 def channel_count(path) -> int:
     """Number of channels (wheel paths) of a profile file: NCHAN of an ERD file, 1 for CSV."""
     path = Path(path)
-    try:
-        lines = path.read_text(encoding="utf-8", errors="replace").splitlines()[:2]
-    except OSError as exc:
-        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    lines = _head(path, 2)
     if not lines or not lines[0].strip().upper().startswith("ERDFILEV2"):
         return 1
     fields = [f.strip() for f in (lines[1] if len(lines) > 1 else "").split(",") if f.strip()]
@@ -363,11 +409,7 @@ def channel_count(path) -> int:
 def read_profile(path, channel: int = 1, resample: bool = False) -> Profile:
     """Read a CSV or ERD profile, by content (an ERD file starts with ``ERDFILEV2``)."""
     path = Path(path)
-    try:
-        with path.open("r", encoding="utf-8", errors="replace") as fh:
-            head = fh.readline()
-    except OSError as exc:
-        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
+    head = (_head(path, 1) or [""])[0]
     if head.strip().upper().startswith("ERDFILEV2"):
         return read_erd(path, channel, resample)
     return read_csv(path, resample)
