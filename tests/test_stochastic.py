@@ -267,13 +267,20 @@ def test_waviness_other_than_2_refused_by_closed_forms():
         st.power_optimal_damping(DEFAULT_RIG, road, 25220.0)
 
 
-@pytest.mark.parametrize("k, c", [(-1000.0, 500.0), (25220.0, -300.0), (0.0, 100.0)])
-def test_non_hurwitz_is_refused(k, c):
+@pytest.mark.parametrize("k, c, name", [(-1000.0, 500.0, "spring_constant"),
+                                        (25220.0, -300.0, "electrical_damping"),
+                                        (0.0, 100.0, "spring_constant")])
+def test_non_hurwitz_is_refused(k, c, name):
+    """Unstable designs are refused: by the range a spring and a load resistance realise
+    (k > 0, 0 ≤ c ≤ c_max, inside which the rig is always stable), and by the Hurwitz test
+    itself."""
     road = st.situation("city").road()
-    with pytest.raises(InputError, match="Hurwitz"):
+    with pytest.raises(InputError, match=f"{name} = .* is outside the allowed range"):
         st.metrics(DEFAULT_RIG, road, k, c)
-    with pytest.raises(InputError, match="Hurwitz"):
+    with pytest.raises(InputError, match=f"{name} = .* is outside the allowed range"):
         st.metrics(DEFAULT_RIG, road, np.array([25220.0, k]), np.array([500.0, c]))
+    with pytest.raises(InputError, match="Hurwitz"):
+        st.check_hurwitz(DEFAULT_RIG, road, k, c)
 
 
 def test_unknown_weighting():
@@ -428,3 +435,24 @@ def test_power_optimal_damping_into_a_preallocated_array(rng):
                 np.empty((50, 40)).T):
         with pytest.raises(InputError, match="out"):
             st.power_optimal_damping(rig, road, k, out=bad)
+
+
+@pytest.mark.parametrize("c", [-100.0, -1e-9, "10 c_max"])
+def test_metrics_refuse_damping_no_load_resistance_realises(c):
+    """c < 0 or c > c_max gave E_P < 0 (−5.9 W at −100 N·s/m, −3112 W at 10 c_max)."""
+    c = 10 * DEFAULT_RIG.maximum_damping if c == "10 c_max" else c
+    road = st.Road.from_class("C", 50 / 3.6)
+    with pytest.raises(InputError, match="electrical_damping = .* is outside the allowed "
+                       r"range \[0, "):
+        st.metrics(DEFAULT_RIG, road, 25220.0, c)
+    with pytest.raises(InputError, match="electrical_damping"):
+        st.metrics(DEFAULT_RIG, road, np.array([25220.0, 3e4]), np.array([300.0, c]))
+    edge = st.metrics(DEFAULT_RIG, road, 25220.0, np.array([0.0, DEFAULT_RIG.maximum_damping]))
+    assert np.all(edge.E_P >= 0) and edge.E_P[1] == pytest.approx(0.0, abs=1e-9)
+
+
+@pytest.mark.parametrize("k", [-5.0, 0.0, np.nan])
+def test_power_optimal_damping_refuses_a_spring_that_is_not_positive(k):
+    road = st.Road.from_class("C", 50 / 3.6)
+    with pytest.raises(InputError, match="spring_constant"):
+        st.power_optimal_damping(DEFAULT_RIG, road, np.array([2e4, k]))

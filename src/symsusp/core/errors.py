@@ -119,6 +119,7 @@ def did_you_mean(name: str, known) -> str:
     close = difflib.get_close_matches(str(name), [str(k) for k in known], n=1, cutoff=0.75)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
+
 def require_finite(name: str, value) -> None:
     """Raise :class:`InputError` unless every element of ``value`` is a finite number."""
     try:

@@ -307,7 +307,7 @@ class Model:
 
     def _design_variances(self, keys, road, params, check: bool = True, out=None,
                           maximum_damping=None, scales=(),
-                          on_failed_check=None, roots=None) -> dict:
+                          on_failed_check=None, roots=None, damping_range=None) -> dict:
         """{key: E[r²]} at the points (k, c) of ``params`` from the factored closed forms,
         block by block with the stability and finiteness checks fused into the loop.
 
@@ -319,7 +319,8 @@ class Model:
         the exact stability and finiteness tests of a block that failed the fused check
         (it must raise); ``roots`` maps keys to preallocated arrays that receive √E[r²]
         (RMS values, computed in the block loop): a key in ``roots`` has E[r²] itself
-        written (and returned) only if it is in ``out`` too.
+        written (and returned) only if it is in ``out`` too; ``damping_range`` (low, high)
+        makes a block with c outside it fail the fused check too.
         """
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
@@ -335,11 +336,14 @@ class Model:
         flat = {key: out[key].reshape(-1) for key in out}
         flat_roots = {key: roots[key].reshape(-1) for key in roots}
         minimum_c = -float(params["inherent_damping"])
+        c_low, c_high = (minimum_c, math.inf) if damping_range is None else damping_range
 
         def check_block(kb, cb, sl):
             # k > 0 and c_f + c > 0 make every Hurwitz minor positive (proved in the
             # derivation); elsewhere the exact test decides
-            if not (kb.min() > 0 and cb.min() > minimum_c):
+            c_min = cb.min()
+            if not (kb.min() > 0 and c_min > minimum_c and c_min >= c_low
+                    and cb.max() <= c_high):
                 if on_failed_check is not None:
                     on_failed_check(kb, cb)
                 block_params = dict(params, **{spring: kb, damping: cb})

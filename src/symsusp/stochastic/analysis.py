@@ -19,7 +19,8 @@ import numpy as np
 
 from symsusp.roads import iso8608 as _road
 from symsusp.stochastic import spectral as _spectral
-from symsusp.core.errors import InputError, require_choice, require_finite, require_range
+from symsusp.core.errors import (InputError, require_choice, require_finite, require_positive,
+                                 require_range)
 from symsusp.core.result import Result, output_array, output_arrays
 from symsusp.core.rig import ENVELOPE
 from symsusp.generated import damper as _damper
@@ -253,7 +254,8 @@ def metrics(rig, road: Road, spring_constant, electrical_damping, weighting: str
         order, road, params, check=check, out=targets,
         maximum_damping=rig.maximum_damping,
         scales=(("harvested_power", rig.back_emf_constant / rig.torque_constant),),
-        roots=roots, on_failed_check=lambda kb, cb: _raise_for_block(rig, road, kb, cb))
+        roots=roots, on_failed_check=lambda kb, cb: _raise_for_block(rig, road, kb, cb),
+        damping_range=(0.0, rig.maximum_damping) if check else None)
     if weighting != "thesis":
         e_a2 = _weighted_acceleration_iso(rig, road, spring_constant, electrical_damping)
         np.copyto(arrays["E_a2"], e_a2)
@@ -270,15 +272,25 @@ def _output_arrays(out, shape):
 
 def _raise_for_block(rig, road, k, c):
     """The error for a block that failed the fused check (the full checks, on the block)."""
+    _require_design(rig, k, c)
     check_hurwitz(rig, road, k, c)                 # raises for non-finite or unstable points
     raise InputError(f"spring_constant in [{k.min():g}, {k.max():g}] N/m, electrical_damping "
                      f"in [{c.min():g}, {c.max():g}] N·s/m: the closed forms overflow "
                      "float64 there; allowed: the rig envelope (symsusp.core.rig.ENVELOPE)")
 
 
+def _require_design(rig, spring_constant, electrical_damping):
+    """k > 0 (N/m) and c in [0, c_max] (N·s/m): what a spring and a load resistance
+    R_load ≥ 0 realise (c < 0 or c > c_max would harvest negative power)."""
+    require_positive("spring_constant", spring_constant, "N/m")
+    require_range("electrical_damping", electrical_damping, 0.0, rig.maximum_damping,
+                  low_open=False, unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+
+
 def _metrics_general(rig, road, spring_constant, electrical_damping, weighting, check):
     """:func:`metrics` for arrays of roads: the general generated kernels."""
     if check:
+        _require_design(rig, spring_constant, electrical_damping)
         check_hurwitz(rig, road, spring_constant, electrical_damping)
     mech = _mech(rig, spring_constant, electrical_damping)
     resp = _gen.stochastic_response(**mech, speed=road.speed, road_roughness=road.roughness,
@@ -489,6 +501,8 @@ def power_optimal_damping(rig, road: Road, spring_constant, out=None):
     with np.errstate(all="ignore"):
         for start in range(0, n, _BLOCK):
             sl = slice(start, start + _BLOCK)
+            if not flat[0][sl].min() > 0:          # also NaN: k > 0 and finite, N/m
+                require_positive("spring_constant", flat[0][sl], "N/m")
             ok = _c_opt_block(table, c_max, *(f[sl] for f in flat), ws, out[sl])
             if not ok.all():
                 fallback.append(start + np.flatnonzero(~ok))
