@@ -113,20 +113,29 @@ class PathComparison(Result):
 def closed_form(rig, profile: Profile, speed, spring_constant, electrical_damping,
                 footprint=iso8608.DEFAULT_FOOTPRINT, roughness=None,
                 model="rig") -> ClosedFormMetrics:
-    """Metrics from the closed forms on the fitted w = 2 spectrum (path 1).
+    """Metrics from the closed forms on the fitted w = 2 spectrum (path 1), for any model
+    with a regenerative damper and a ``body_acceleration`` response (one path: the model's
+    own variances, the body acceleration with the thesis weighting).
 
-    ``roughness`` (m³) replaces the fit of ``profile``; ``speed`` m/s.
+    ``roughness`` (m³) replaces the fit of ``profile``; ``speed`` m/s. The footprint
+    low-pass is applied where the model needs it for a finite stroke-velocity variance
+    (the 1-DOF rig); a model with a tyre runs on point contact.
     """
-    from symsusp.stochastic.analysis import Road, metrics
+    from symsusp.models.user import load_model
+    from symsusp.stochastic.analysis import Road
     g = fitted_roughness(profile) if roughness is None else roughness
-    if model == "quarter-car":
-        from symsusp.stochastic import quarter_car
-        q = quarter_car.metrics(rig, Road(g, speed, 0.0), spring_constant, electrical_damping)
-        return ClosedFormMetrics(float(q.rms_body_acceleration), float(q.E_P),
-                                 float(q.E_zdot2), float(q.rms_suspension_travel), float(g))
-    m = metrics(rig, Road(g, speed, footprint), spring_constant, electrical_damping)
-    return ClosedFormMetrics(float(m.rms_a), float(m.E_P), float(m.E_zdot2),
-                             float(m.rms_relative_displacement), float(g))
+    m = load_model(model)
+    if "body_acceleration" not in m.responses:
+        raise InputError(f"the {m.title} has no body_acceleration response to rate comfort")
+    road = Road(g, speed, footprint if m.uses_footprint else 0.0)
+    params = m.design_parameters(rig, spring_constant=spring_constant,
+                                 electrical_damping=electrical_damping)
+    e_a2 = float(m.variance("body_acceleration", road, "thesis", **params))
+    e_zdot2 = float(m.variance(m.stroke_velocity, road, **params))
+    e_z2 = float(m.variance(m.stroke, road, **params))
+    c_h = float(rig.harvesting_coefficient(electrical_damping))
+    return ClosedFormMetrics(float(np.sqrt(e_a2)), c_h * e_zdot2, e_zdot2,
+                             float(np.sqrt(e_z2)), float(g))
 
 
 def _system(rig, spring_constant, electrical_damping, speed, footprint, model):
