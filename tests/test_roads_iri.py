@@ -154,3 +154,33 @@ def test_iri_result_is_a_frozen_result_with_the_cli_keys():
     json.dumps(data, allow_nan=False)
     ax = result.plot()
     assert ax.get_ylabel() == "IRI, m/km" and len(ax.lines) == 3 + 3   # RS, 3 steps, mean, key
+
+
+def _segments_by_mask(position, rs, start, end, length):
+    """The segment rule written out with masks, point by point (the reference)."""
+    out = []
+    for a in np.arange(start, end, length):
+        b = min(a + length, end)
+        sel = (position >= a) & (position < b)
+        if b == end:
+            sel |= position == end
+        if sel.any():
+            out.append({"start_m": float(a), "end_m": float(b),
+                        "iri": float(1000.0 * rs[sel].mean())})
+    return out
+
+
+@pytest.mark.parametrize("length", [0.05, 0.3, 7.0, 100.0, 250.0])
+def test_segments_by_bisection_equal_the_mask_rule(length):
+    rng = np.random.default_rng(5)
+    position = np.sort(np.concatenate([rng.uniform(0, 200, 3000), np.arange(0, 200.01, 0.05)]))
+    rs = rng.uniform(0, 0.01, position.size)
+    got = iri.segments(position, rs, 0.0, 200.0, length)
+    assert got == _segments_by_mask(position, rs, 0.0, 200.0, length)
+
+
+def test_a_segment_length_giving_too_many_segments_is_refused():
+    """--segment-m 1e-3 on a long profile hung (a mask per segment)."""
+    position = np.linspace(0, 10_000, 200_001)
+    with pytest.raises(InputError, match="segment_m = 0.001 gives 10000000 segments"):
+        iri.segments(position, np.zeros_like(position), 0.0, 10_000.0, 1e-3)

@@ -52,6 +52,8 @@ MAX_SPACING = 0.305
 
 DEFAULT_SEGMENT = 100.0
 """Default segment length for segment IRI values, m."""
+MAX_SEGMENTS = 1_000_000
+"""Most segments of one IRI evaluation."""
 
 
 def state_space(k1=GOLDEN_CAR["k1"], k2=GOLDEN_CAR["k2"], c=GOLDEN_CAR["c"],
@@ -179,16 +181,27 @@ def segments(position, rs, start, end, segment_length=DEFAULT_SEGMENT):
     segment holding no RS value is omitted.
     """
     require_positive("segment_m", segment_length, "m")
+    count = math.ceil((end - start) / segment_length) if end > start else 0
+    if count > MAX_SEGMENTS:
+        raise InputError(parameter="segment_m", value=segment_length,
+                         detail=f"gives {count} segments over {end - start:g} m, more than "
+                                f"{MAX_SEGMENTS}: choose at least "
+                                f"{(end - start) / MAX_SEGMENTS:g} m", unit="m")
     edges = np.arange(start, end, segment_length)
+    ends = np.minimum(edges + segment_length, end)
+    position, rs = np.asarray(position, dtype=float), np.asarray(rs, dtype=float)
+    order = np.argsort(position, kind="stable")
+    position, rs = position[order], rs[order]
+    # [a, b) for each segment, the last one closed at ``end``: index ranges by bisection
+    lo = np.searchsorted(position, edges, side="left")
+    hi = np.searchsorted(position, ends, side="left")
+    last = ends == end
+    hi[last] = np.searchsorted(position, ends[last], side="right")
     out = []
-    for a in edges:
-        b = min(a + segment_length, end)
-        sel = (position >= a) & (position < b)
-        if b == end:
-            sel |= position == end
-        if sel.any():
+    for a, b, i, j in zip(edges, ends, lo, hi):
+        if j > i:
             out.append({"start_m": float(a), "end_m": float(b),
-                        "iri": float(1000.0 * rs[sel].mean())})
+                        "iri": float(1000.0 * rs[i:j].mean())})
     return out
 
 
