@@ -196,3 +196,22 @@ def test_varying_speed_simulation_is_a_simulation(setting):
     assert sim.power.shape == v.shape
     np.testing.assert_allclose(sim.power, rig.harvesting_coefficient(c) * sim.stroke_velocity**2,
                                rtol=1e-12)
+
+
+@pytest.mark.parametrize("rows, message", [
+    ("0,50\n0.000001,50\n", r"duration = 1e-06 s is outside the allowed range \[1, ∞\) s"),
+    ("0,5000\n10,5000\n", r"line 2: speed_kmh = 5000 is outside the allowed range \[0, 360\]"),
+])
+def test_speed_traces_outside_the_envelope_are_refused(tmp_path, rows, message):
+    """A 1 µs trace was a ZeroDivisionError; a 5000 km/h trace was driven."""
+    path = tmp_path / "trace.csv"
+    path.write_text("time_s,speed_kmh\n" + rows, encoding="utf-8")
+    with pytest.raises(InputError, match=message):
+        trip.read_speed_trace(path)
+
+
+def test_a_speed_trace_that_is_not_utf8_is_one_line(tmp_path):
+    path = tmp_path / "trace.csv"
+    path.write_bytes("time_s,speed_kmh\n0,50\n10,50\n".encode("utf-16"))
+    with pytest.raises(InputError, match="speed trace = .* is not UTF-8 text"):
+        trip.read_speed_trace(path)

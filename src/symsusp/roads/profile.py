@@ -188,36 +188,38 @@ MAX_PROFILE_BYTES = 64 * ROAD_SAMPLES
 """Largest profile file read, bytes (64 per sample of at most ROAD_SAMPLES)."""
 
 
-def _decode(data: bytes, path: Path) -> str:
+def _decode(data: bytes, path: Path, what: str = "profile") -> str:
     try:
         return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise InputError(f"profile = {str(path)!r} is not UTF-8 text (byte {exc.start} "
-                         f"is 0x{data[exc.start]:02x}): save it as UTF-8 (or ASCII) CSV or "
-                         "ERD") from None
+        raise InputError(f"{what} = {str(path)!r} is not UTF-8 text (byte {exc.start} "
+                         f"is 0x{data[exc.start]:02x}): save it as UTF-8 (or ASCII) text") \
+            from None
 
 
-def _read_text(path: Path) -> str:
-    """The text of a profile file: a regular file of at most :data:`MAX_PROFILE_BYTES`
-    and :data:`~symsusp.core.limits.ROAD_SAMPLES` lines, strictly UTF-8."""
+def read_text(path, what: str = "profile") -> str:
+    """The text of a data file (a profile, a speed trace): a regular file of at most
+    :data:`MAX_PROFILE_BYTES` and :data:`~symsusp.core.limits.ROAD_SAMPLES` lines,
+    strictly UTF-8; ``what`` names it in the one-line errors."""
+    path = Path(path)
     try:
         if not path.is_file():
             if not path.exists():
-                raise InputError(f"profile = {str(path)!r} does not exist")
-            raise InputError(f"profile = {str(path)!r} is not a regular file")
+                raise InputError(f"{what} = {str(path)!r} does not exist")
+            raise InputError(f"{what} = {str(path)!r} is not a regular file")
         size = path.stat().st_size
         if size > MAX_PROFILE_BYTES:
-            raise InputError(f"profile = {str(path)!r} has {size} bytes, more than the "
-                             f"{MAX_PROFILE_BYTES} a profile of at most {ROAD_SAMPLES:.0e} "
+            raise InputError(f"{what} = {str(path)!r} has {size} bytes, more than the "
+                             f"{MAX_PROFILE_BYTES} a file of at most {ROAD_SAMPLES:.0e} "
                              "samples may have")
         data = path.read_bytes()
     except OSError as exc:
-        raise InputError(f"profile = {str(path)!r} cannot be read ({exc.strerror})") from None
-    text = _decode(data, path)
+        raise InputError(f"{what} = {str(path)!r} cannot be read ({exc.strerror})") from None
+    text = _decode(data, path, what)
     lines = text.count("\n")
     if lines > ROAD_SAMPLES + 100:
-        raise InputError(f"profile = {str(path)!r} has {lines} lines, more than the "
-                         f"{ROAD_SAMPLES:.0e} samples a profile may have")
+        raise InputError(f"{what} = {str(path)!r} has {lines} lines, more than the "
+                         f"{ROAD_SAMPLES:.0e} samples a file may have")
     return text
 
 
@@ -238,7 +240,7 @@ def read_csv(path, resample: bool = False) -> Profile:
         :func:`from_samples`.
     """
     path = Path(path)
-    text = _read_text(path)
+    text = read_text(path)
     header = None
     dist, elev, lines = [], [], []
     scale = 1.0
@@ -339,7 +341,7 @@ def read_erd(path, channel: int = 1, resample: bool = False) -> Profile:
         header, a non-numeric or NaN value (with its line number).
     """
     path = Path(path)
-    lines = _read_text(path).splitlines()
+    lines = read_text(path).splitlines()
     nchan, nsamp, dx, keywords, end = _erd_header(lines, path.name)
     require_range("channel", channel, 1, nchan, low_open=False)
     x_scale = _unit(f"{path.name}: XUNITS", keywords.get("XUNITS", "m") or "m")

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from symsusp.core.errors import InputError, require_positive
+from symsusp.core.limits import SPEED
 from symsusp.core.result import Result
 from symsusp.roads import iso8608
 from symsusp.roads.profile import Profile
@@ -71,6 +72,10 @@ class SpeedTrace:
         return np.interp(time, self.time, self.speed)
 
 
+MIN_TRACE_DURATION = 1.0
+"""Shortest speed trace, s (a 1 µs trace divided its energy by a zero duration)."""
+
+
 def read_speed_trace(path) -> SpeedTrace:
     """Read a CSV speed trace with the header ``time_s,speed_kmh`` (km/h converted to m/s).
 
@@ -80,12 +85,9 @@ def read_speed_trace(path) -> SpeedTrace:
         Missing header, a malformed or missing value, NaN, a negative speed or a time that
         does not increase (with the line number), fewer than 2 samples.
     """
+    from symsusp.roads.profile import read_text
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise InputError(f"speed trace = {str(path)!r} cannot be read ({exc.strerror})") \
-            from None
+    text = read_text(path, "speed trace")
     header = None
     times, speeds = [], []
     for number, raw in enumerate(text.splitlines(), start=1):
@@ -109,9 +111,9 @@ def read_speed_trace(path) -> SpeedTrace:
                 from None
         if not (math.isfinite(t) and math.isfinite(v)):
             raise InputError(f"{path.name}: line {number}: {line!r} must be finite numbers")
-        if v < 0:
+        if not 0 <= v <= SPEED.high * 3.6:
             raise InputError(f"{path.name}: line {number}: speed_kmh = {v:g} is outside the "
-                             "allowed range [0, ∞)")
+                             f"allowed range [0, {SPEED.high * 3.6:g}] km/h")
         if times and t <= times[-1]:
             raise InputError(f"{path.name}: line {number}: time_s = {t:g} is outside the "
                              f"allowed range ({times[-1]:g}, ∞) s (must increase)")
@@ -122,6 +124,9 @@ def read_speed_trace(path) -> SpeedTrace:
     if len(times) < 2:
         raise InputError(f"{path.name}: samples = {len(times)} is outside the allowed range "
                          "[2, ∞)")
+    if times[-1] - times[0] < MIN_TRACE_DURATION:
+        raise InputError(f"{path.name}: duration = {times[-1] - times[0]:g} s is outside the "
+                         f"allowed range [{MIN_TRACE_DURATION:g}, ∞) s")
     return SpeedTrace(np.array(times), np.array(speeds))
 
 
