@@ -7,9 +7,8 @@ always did); with ``--distance-based --length-m L`` it writes a profile
 
 from __future__ import annotations
 
-import math
 
-from symsusp.cli import COUNT, DIMENSIONLESS, common_options, flag_aliases, number
+from symsusp.cli import COUNT, DIMENSIONLESS, check, common_options, flag_aliases, number
 from symsusp.core import limits
 from symsusp.core.errors import (InputError, require_choice, require_integer, require_positive,
                                  require_range)
@@ -150,13 +149,13 @@ def _rig_point_options(p):
 def _rig_point(args):
     from symsusp.core.rig import load_rig
     from symsusp.roads import iso8608
+    from symsusp.core.rig import ENVELOPE
     rig = load_rig(args.rig)
     k = rig.spring_constant if args.k is None else args.k
-    require_positive("--k", k, "N/m")
-    require_range("--R-load", args.R_load, 0.0, math.inf, low_open=False, high_open=True,
-                  unit="Ω")
+    check("--k", k, ENVELOPE["spring_constant"])
+    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
     footprint = iso8608.DEFAULT_FOOTPRINT if args.footprint is None else args.footprint
-    require_positive("--footprint", footprint, "m")
+    check("--footprint", footprint, limits.FOOTPRINT)     # 1e-9 m gave E_P = 2e9 W
     return rig, k, float(rig.electrical_damping(args.R_load)), footprint
 
 
