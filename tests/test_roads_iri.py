@@ -184,3 +184,11 @@ def test_a_segment_length_giving_too_many_segments_is_refused():
     position = np.linspace(0, 10_000, 200_001)
     with pytest.raises(InputError, match="segment_m = 0.001 gives 10000000 segments"):
         iri.segments(position, np.zeros_like(position), 0.0, 10_000.0, 1e-3)
+
+
+@pytest.mark.parametrize("name", ["k1", "k2", "c", "mu"])
+def test_golden_car_parameters_must_be_positive(name):
+    """A negative parameter gave an IRI of 3e78 m/km."""
+    profile = pr.from_samples(np.arange(4000) * 0.05, np.zeros(4000))
+    with pytest.raises(InputError, match=f"{name} = -1 is outside the allowed range"):
+        iri.iri(profile, **{name: -1.0})

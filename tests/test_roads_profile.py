@@ -165,3 +165,9 @@ def test_generated_profile_variance_matches_iso_band():
     values = [np.var(pr.generate(roughness, 2000.0, 0.05, seed).elevation)
               for seed in range(1, 9)]
     assert np.mean(values) == pytest.approx(variance, rel=0.1)
+
+
+def test_from_samples_needs_one_elevation_per_distance():
+    """400 distances and 200 elevations gave a profile of 200 samples."""
+    with pytest.raises(InputError, match=r"shapes \(400,\) and \(200,\)"):
+        pr.from_samples(np.arange(400) * 0.05, np.zeros(200), "x")

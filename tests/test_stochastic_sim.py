@@ -58,3 +58,12 @@ def test_simulation_is_a_result():
     assert out.plot(quantity="power") is not None
     with pytest.raises(ValueError, match="quantity"):
         out.plot(quantity="speed")
+
+
+@pytest.mark.parametrize("dt, velocity, name", [(-1e-3, np.zeros(10), "dt"),
+                                                (0.0, np.zeros(10), "dt"),
+                                                (1e-3, np.array([0.0, np.nan]), "velocity")])
+def test_simulate_refuses_a_step_that_is_not_positive_and_nan_input(dt, velocity, name):
+    from symsusp.core.errors import InputError
+    with pytest.raises(InputError, match=f"^{name} = "):
+        simulate(DEFAULT_RIG, 25220.0, 300.0, 10.0, 0.1, velocity, dt)

@@ -62,7 +62,14 @@ def state_space(k1=GOLDEN_CAR["k1"], k2=GOLDEN_CAR["k2"], c=GOLDEN_CAR["c"],
 
     Written from the equations of motion in the module docstring (per unit sprung mass).
     Driven by the slope y' instead of y, the same (A, B) gives states divided by V.
+
+    Raises
+    ------
+    InputError
+        A parameter that is not a finite positive number (a negative one gave IRI 3e78).
     """
+    for name, value in (("k1", k1), ("k2", k2), ("c", c), ("mu", mu)):
+        require_positive(name, value, "per unit sprung mass")
     A = np.array([[0.0, 1.0, 0.0, 0.0],
                   [-k2, -c, k2, c],
                   [0.0, 0.0, 0.0, 1.0],

@@ -137,6 +137,9 @@ def from_samples(distance, elevation, source: str = "", lines=None, resample: bo
     y = np.asarray(elevation, dtype=float)
     lines = np.arange(1, x.size + 1) if lines is None else np.asarray(lines)
     where = f"{source}: " if source else ""
+    if x.ndim != 1 or y.shape != x.shape:
+        raise InputError(f"{where}distance and elevation have shapes {x.shape} and {y.shape}: "
+                         "one elevation per distance (1-D) is required")
     if x.size < 16:
         raise InputError(f"{where}samples = {x.size} is outside the allowed range [16, ∞)")
     for name, values in (("distance", x), ("elevation", y)):

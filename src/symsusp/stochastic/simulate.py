@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from symsusp.core.errors import require_finite, require_positive
 from symsusp.core.result import Result
 
 from symsusp.roads import iso8608 as _road
@@ -141,6 +142,8 @@ def simulate(rig, spring_constant, electrical_damping, speed, footprint, velocit
     """
     from scipy.linalg import expm
     from scipy.signal import lfilter
+    require_positive("dt", dt, "s")
+    require_finite("velocity", velocity)
     A, B, C, D = state_space(rig, spring_constant, electrical_damping, speed, footprint,
                              weighting)
     n = A.shape[0]
