@@ -42,6 +42,14 @@ MACHINE_PARAMETERS = ("inherent_damping", "inertance")
 """Parameters of the regenerative damper that the machine record (rig) supplies."""
 
 
+FAST_PATHS = {
+    "rig": {"road_state_space": "symsusp.stochastic.simulate:rig_road_state_space"},
+}
+"""{model name: {analysis: "module:function"}}: closed forms a model brings for an
+analysis of the generic path (each tested equal to it). The thesis rig's relative
+coordinates avoid the generic path's integrator of the road elevation."""
+
+
 @dataclass(frozen=True)
 class StateSpace:
     """ẋ = A x + B w, r = C[r] x + D[r] w; x = (displacements, velocities) in m, m/s;
@@ -163,6 +171,16 @@ class Model:
         require_range(self.damping_name, values[self.damping_name], 0.0, rig.maximum_damping,
                       low_open=False, unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
         return self.parameters(rig, **values)
+
+    def fast_path(self, analysis: str):
+        """The faster implementation of ``analysis`` this model registers
+        (:data:`FAST_PATHS`), or None: the generic path serves it."""
+        target = FAST_PATHS.get(self.name, {}).get(analysis)
+        if target is None:
+            return None
+        import importlib
+        module, _, function = target.partition(":")
+        return getattr(importlib.import_module(module), function)
 
     def _call(self, kernel_name, params, **extra):
         return getattr(self._gen, kernel_name)(**params, **extra)
@@ -600,4 +618,5 @@ def get_model(name: str) -> Model:
     return MODELS[name]
 
 
-__all__ = ["MODELS", "Model", "ROAD_WEIGHTINGS", "StateSpace", "cli_name", "get_model"]
+__all__ = ["FAST_PATHS", "MODELS", "Model", "ROAD_WEIGHTINGS", "StateSpace", "cli_name",
+           "get_model"]

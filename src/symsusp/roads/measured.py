@@ -139,13 +139,14 @@ def closed_form(rig, profile: Profile, speed, spring_constant, electrical_dampin
 
 
 def _system(rig, spring_constant, electrical_damping, speed, footprint, model):
-    from symsusp.core.errors import require_choice
-    require_choice("model", model, MODELS)
-    if model == "quarter-car":
-        from symsusp.roads.trip import quarter_car_state_space
-        return quarter_car_state_space(rig, spring_constant, electrical_damping)
-    from symsusp.stochastic.simulate import state_space
-    return state_space(rig, spring_constant, electrical_damping, speed, footprint)
+    """(A, B, C, D) of ``model`` driven by the road velocity (one path: the model's own
+    state space with the footprint low-pass where the model needs it)."""
+    from symsusp.models.user import load_model
+    from symsusp.stochastic.road_state import road_state_space
+    m = load_model(model)
+    params = m.design_parameters(rig, spring_constant=spring_constant,
+                                 electrical_damping=electrical_damping)
+    return road_state_space(m, params, speed, footprint if m.uses_footprint else 0.0)
 
 
 def frequency_response(rig, spring_constant, electrical_damping, speed, footprint, omega,
@@ -193,27 +194,22 @@ def road_velocity(profile: Profile, speed):
 def time_domain(rig, profile: Profile, speed, spring_constant, electrical_damping,
                 footprint=iso8608.DEFAULT_FOOTPRINT, settle=5.0,
                 model="rig") -> PathMetrics:
-    """Metrics from driving the rig over the profile at constant speed (path 3); the
-    first ``settle`` seconds are discarded."""
-    from symsusp.stochastic.simulate import simulate
+    """Metrics from driving the model over the profile at constant speed (path 3): its
+    road state space (:func:`symsusp.stochastic.road_state.road_state_space`) discretised
+    exactly; the first ``settle`` seconds are discarded."""
     v, dt = road_velocity(profile, speed)
     skip = int(round(settle / dt))
     if skip >= v.size // 2:
         raise InputError(f"profile length = {profile.length:g} m is outside the allowed "
                          f"range [{2 * settle * speed:g}, ∞) m for {settle:g} s of settling "
                          f"at {speed:g} m/s")
-    if model == "quarter-car":
-        from symsusp.roads import trip
-        matrices = _system(rig, spring_constant, electrical_damping, speed, footprint, model)
-        modal = trip._discretise_expm(matrices, dt)
-        outputs, _ = trip._propagate(modal, np.zeros(modal[0].size), v)
-        c_h = float(rig.harvesting_coefficient(electrical_damping))
-        out = {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2],
-               "power": c_h * outputs[1] ** 2}
-    else:
-        sim = simulate(rig, spring_constant, electrical_damping, speed, footprint, v, dt)
-        out = {"a_w": sim.weighted_acceleration, "zdot": sim.stroke_velocity, "z": sim.stroke,
-               "power": sim.power}
+    from symsusp.roads import trip
+    matrices = _system(rig, spring_constant, electrical_damping, speed, footprint, model)
+    modal = trip._discretise_expm(matrices, dt)
+    outputs, _ = trip._propagate(modal, np.zeros(modal[0].size), v)
+    c_h = float(rig.harvesting_coefficient(electrical_damping))
+    out = {"a_w": outputs[0], "zdot": outputs[1], "z": outputs[2],
+           "power": c_h * outputs[1] ** 2}
     return PathMetrics(rms_a=float(np.sqrt(np.mean(out["a_w"][skip:] ** 2))),
                        E_P=float(np.mean(out["power"][skip:])),
                        E_zdot2=float(np.mean(out["zdot"][skip:] ** 2)),

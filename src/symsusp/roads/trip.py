@@ -256,55 +256,14 @@ def _discretise_expm(matrices, dt):
 
 
 def quarter_car_state_space(rig, spring_constant, electrical_damping):
-    """(A, B, C, D) of the quarter car driven by the road velocity v = ẏ, outputs
-    (a_w, ż, z, ẍ_s) like :func:`symsusp.stochastic.simulate.state_space`.
-
-    The model engine's state space (:meth:`symsusp.models.Model.state_space`, inputs y,
-    ẏ, ÿ) is augmented with the road elevation y (ẏ = v) and the thesis comfort filter
-    (eq. 49, controllable canonical form) driven by the body acceleration.
-
-    Raises
-    ------
-    InputError
-        If the model needs ÿ as an input (not with a road velocity held over each step).
-    """
+    """(A, B, C, D) of the quarter car driven by the road velocity v = ẏ at point contact,
+    outputs (a_w, ż, z, ẍ_s) like :func:`symsusp.stochastic.simulate.state_space`: the
+    generic :func:`symsusp.stochastic.road_state.road_state_space` of the quarter-car
+    model (thesis comfort filter)."""
     from symsusp.stochastic import quarter_car
-    ss = quarter_car.MODEL.state_space(**quarter_car.vehicle_parameters(
-        rig, spring_constant, electrical_damping))
-    names = ("body_acceleration", "stroke_velocity", "suspension_travel")
-    if np.any(ss.B[:, 2] != 0) or any(ss.D[r][2] != 0 for r in names):
-        raise InputError("model = quarter-car needs the road acceleration as an input here; "
-                         "the time domain drives it with the road velocity only")
-    wnum, wden = iso8608.weighting("thesis")
-    wnum = np.asarray(wnum, dtype=float) / wden[-1]
-    wden = np.asarray(wden, dtype=float) / wden[-1]
-    n = ss.A.shape[0]
-    size = n + 1 + 2                           # x, y, comfort filter (2 states)
-    A = np.zeros((size, size))
-    B = np.zeros((size, 1))
-    A[:n, :n] = ss.A
-    A[:n, n] = ss.B[:, 0]
-    B[:n, 0] = ss.B[:, 1]
-    B[n, 0] = 1.0                              # ẏ = v
-
-    def row(response):
-        r = np.zeros(size)
-        r[:n] = ss.C[response]
-        r[n] = ss.D[response][0]
-        return r, float(ss.D[response][1])
-
-    accel, accel_v = row("body_acceleration")
-    A[n + 1, n + 2] = 1.0
-    A[n + 2, n + 1:] -= wden[:2]
-    A[n + 2, :] += accel
-    B[n + 2, 0] += accel_v
-    C = np.zeros((4, size))
-    D = np.zeros((4, 1))
-    C[0, n + 1:n + 1 + wnum.size] = wnum
-    for i, response in ((1, "stroke_velocity"), (2, "suspension_travel")):
-        C[i], D[i, 0] = row(response)
-    C[3], D[3, 0] = accel, accel_v
-    return A, B, C, D
+    from symsusp.stochastic.road_state import road_state_space
+    return road_state_space(quarter_car.MODEL, quarter_car.vehicle_parameters(
+        rig, spring_constant, electrical_damping), 0.0, 0.0)
 
 
 def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, speed, dt,

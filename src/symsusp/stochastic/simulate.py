@@ -28,8 +28,26 @@ def state_space(rig, spring_constant, electrical_damping, speed, footprint,
     Outputs (rows of C): weighted acceleration a_w (m/s²), stroke velocity ż (m/s), stroke
     z (m), absolute acceleration ẍ (m/s²).
     """
-    m, mi = rig.sprung_mass, rig.inertance
-    meq, ceq, k = m + mi, rig.inherent_damping + electrical_damping, spring_constant
+    return relative_state_space(rig.sprung_mass, rig.inertance, rig.inherent_damping,
+                                spring_constant, electrical_damping, speed, footprint,
+                                weighting)
+
+
+def rig_road_state_space(params, speed, footprint, weighting="thesis"):
+    """The thesis rig's fast path of :func:`symsusp.stochastic.road_state.road_state_space`
+    (registered on the rig model): :func:`relative_state_space` from the model's
+    parameters."""
+    return relative_state_space(params["sprung_mass"], params["inertance"],
+                                params["inherent_damping"], params["spring_constant"],
+                                params["electrical_damping"], speed, footprint, weighting)
+
+
+def relative_state_space(sprung_mass, inertance, inherent_damping, spring_constant,
+                         electrical_damping, speed, footprint, weighting="thesis"):
+    """:func:`state_space` from the rig's parameters (SI units), in the stroke coordinates
+    (z, ż) and the filtered road velocity u: no integrator of the road elevation."""
+    m, mi = sprung_mass, inertance
+    meq, ceq, k = m + mi, inherent_damping + electrical_damping, spring_constant
     wc = float(_road.tire_cutoff(speed, footprint))
     wnum, wden = _road.weighting(weighting)
     wden = np.asarray(wden, dtype=float) / wden[-1]
