@@ -264,3 +264,19 @@ def test_models_are_discovered_from_what_was_generated():
     assert all(MODELS[models.cli_name(g)].name == g.removeprefix("model_") for g in generated)
     source = Path(models.__file__).read_text(encoding="utf-8")
     assert "generated import model_" not in source
+
+
+def test_variance_over_arrays_of_roads_with_the_footprint_low_pass():
+    """One cut-off per road along the leading axes: equal to one road at a time, and to
+    the rig's generated kernels for arrays of roads."""
+    model = get_model("rig")
+    p = model.parameters(RIG, spring_constant=25220.0, electrical_damping=300.0)
+    speed = np.array([3.0, 11.0, 27.0])
+    many = model.variance("body_acceleration", st.Road(1e-5, speed, 0.1), "thesis", **p)
+    one = [model.variance("body_acceleration", st.Road(1e-5, v, 0.1), "thesis", **p)
+           for v in speed]
+    np.testing.assert_allclose(many, one, rtol=1e-13, atol=0)
+    kernels = st.metrics(RIG, st.Road(1e-5, speed, 0.1), 25220.0, 300.0).E_a2
+    np.testing.assert_allclose(many, kernels, rtol=1e-12, atol=0)
+    with pytest.raises(InputError, match="one kind of contact"):
+        model.variance("stroke", st.Road(1e-5, speed, np.array([0.0, 0.1, 0.1])), **p)

@@ -239,9 +239,14 @@ class Model:
     # -- ISO 8608 roads -------------------------------------------------------------------
     def _road_filters(self, num, den, road, weighting):
         """Append the footprint low-pass and the comfort weighting to (num, den)."""
-        if road.footprint > 0:
-            wc = 0.8 * math.pi * road.speed / road.footprint
-            num, den = P.polymul(num, [wc]), P.polymul(den, [wc, 1.0])
+        if np.any(np.asarray(road.footprint) > 0):
+            if not np.all(np.asarray(road.footprint) > 0):
+                raise InputError("footprint: an array of roads takes one kind of contact "
+                                 "(all > 0, or all 0)")
+            # arrays of roads: one cut-off per road, along the leading axes
+            wc = np.asarray(0.8 * math.pi * road.speed / road.footprint, dtype=float)[..., None]
+            num = num * wc
+            den = P.polymul(den, np.concatenate([wc, np.ones_like(wc)], axis=-1))
         if weighting == "thesis":
             w_num, w_den = _road.THESIS_WEIGHTING
             num, den = P.polymul(num, w_num), P.polymul(den, w_den)

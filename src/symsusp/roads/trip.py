@@ -137,17 +137,17 @@ quarter car of :mod:`symsusp.stochastic.quarter_car` (point contact)."""
 
 def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_damping,
                         footprint, model):
-    """E_P (W) and E[a_w²] (m²/s⁴, thesis weighting) at the speeds ``speed`` (array)."""
-    from symsusp.stochastic.analysis import Road, metrics
-    if model == "rig":
-        m = metrics(rig, Road(roughness, speed, footprint), spring_constant,
-                    electrical_damping)
-        return m.E_P, m.E_a2
-    from symsusp.stochastic import quarter_car
-    road = Road(roughness, speed, 0.0)
-    p = quarter_car.vehicle_parameters(rig, spring_constant, electrical_damping)
-    e_a2 = quarter_car.MODEL.variance("body_acceleration", road, weighting="thesis", **p)
-    return quarter_car.expected_power(rig, road, spring_constant, electrical_damping), e_a2
+    """E_P (W) and E[a_w²] (m²/s⁴, thesis weighting) at the speeds ``speed`` (array): the
+    model's own variances (one path), with the footprint low-pass where it needs it."""
+    from symsusp.models.user import load_model
+    from symsusp.stochastic.analysis import Road
+    m = load_model(model)
+    road = Road(roughness, speed, footprint if m.uses_footprint else 0.0)
+    params = m.design_parameters(rig, spring_constant=spring_constant,
+                                 electrical_damping=electrical_damping)
+    e_a2 = m.variance("body_acceleration", road, "thesis", **params)
+    e_zdot2 = m.variance(m.stroke_velocity, road, **params)
+    return float(rig.harvesting_coefficient(electrical_damping)) * e_zdot2, e_a2
 
 
 @dataclass(frozen=True)
