@@ -224,6 +224,8 @@ def _discretise(matrices, dt):
     """
     A, B, C, D = matrices
     lam_c, vec = np.linalg.eig(A)
+    if np.min(np.abs(lam_c)) <= 1e-12 * max(1.0, np.max(np.abs(lam_c))):
+        return _discretise_expm(matrices, dt)          # an integrator (the road elevation)
     lam = np.exp(lam_c * dt)
     beta = (lam - 1.0) / lam_c * np.linalg.solve(vec, B[:, 0].astype(complex))
     return lam, vec, beta, C @ vec, D
@@ -267,14 +269,17 @@ def quarter_car_state_space(rig, spring_constant, electrical_damping):
 
 
 def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, speed, dt,
-                           footprint=iso8608.DEFAULT_FOOTPRINT, block=BLOCK_SECONDS):
-    """The rig of :func:`symsusp.stochastic.simulate.simulate` at a changing speed.
+                           footprint=iso8608.DEFAULT_FOOTPRINT, block=BLOCK_SECONDS,
+                           model="rig"):
+    """A model (default: the thesis rig of :func:`symsusp.stochastic.simulate.simulate`)
+    at a changing speed, on its road state space
+    (:func:`symsusp.stochastic.road_state.road_state_space`).
 
     The state-space model depends on the speed only through the footprint cut-off
-    ω_c = 0.8πV/W; it is discretised exactly (zero-order hold) for each block of
-    ``block`` seconds at the block's mean speed (rounded to :data:`SPEED_STEP`), and the
-    state carries over from block to block. At a constant speed on the step grid this is
-    :func:`~symsusp.stochastic.simulate.simulate`.
+    ω_c = 0.8πV/W (a model on point contact not at all); it is discretised exactly
+    (zero-order hold) for each block of ``block`` seconds at the block's mean speed
+    (rounded to :data:`SPEED_STEP`), and the state carries over from block to block. At
+    a constant speed on the step grid this is :func:`~symsusp.stochastic.simulate.simulate`.
 
     Parameters
     ----------
@@ -291,7 +296,13 @@ def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, s
         ``weighted_acceleration`` a_w (m/s²), ``stroke_velocity`` ż (m/s), ``stroke`` z
         (m), ``acceleration`` ẍ (m/s²), ``power`` (W), one value per step ``dt``.
     """
-    from symsusp.stochastic.simulate import Simulation, state_space
+    from symsusp.models.user import load_model
+    from symsusp.stochastic.road_state import road_state_space
+    from symsusp.stochastic.simulate import Simulation
+    m = load_model(model)
+    params = m.design_parameters(rig, spring_constant=spring_constant,
+                                 electrical_damping=electrical_damping)
+    contact = footprint if m.uses_footprint else 0.0
     v = np.asarray(velocity, dtype=float)
     per = max(1, int(round(block / dt)))
     outputs = np.empty((4, v.size))
@@ -299,10 +310,10 @@ def simulate_varying_speed(rig, spring_constant, electrical_damping, velocity, s
     cache = {}
     for start in range(0, v.size, per):
         sl = slice(start, min(start + per, v.size))
-        key = max(1, int(round(float(np.mean(speed[sl])) / SPEED_STEP)))
+        key = max(1, int(round(float(np.mean(speed[sl])) / SPEED_STEP))) if contact else 1
         if key not in cache:
-            cache[key] = _discretise(state_space(rig, spring_constant, electrical_damping,
-                                                 key * SPEED_STEP, footprint), dt)
+            cache[key] = _discretise(road_state_space(m, params, key * SPEED_STEP, contact),
+                                     dt)
         if state is None:
             state = np.zeros(cache[key][0].size)
         outputs[:, sl], state = _propagate(cache[key], state, v[sl])
@@ -352,16 +363,9 @@ def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, elect
                      profile.distance - profile.start, y)
     dt = 1.0 / sample_rate
     velocity = np.diff(road) / dt
-    if model == "rig":
-        sim = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity,
-                                     v[:-1], dt, footprint)
-        a_w, power = sim.weighted_acceleration, sim.power
-    else:
-        modal = _discretise_expm(quarter_car_state_space(rig, spring_constant,
-                                                         electrical_damping), dt)
-        outputs, _ = _propagate(modal, np.zeros(modal[0].size), velocity)
-        c_h = float(rig.harvesting_coefficient(electrical_damping))
-        a_w, power = outputs[0], c_h * outputs[1] ** 2
+    sim = simulate_varying_speed(rig, spring_constant, electrical_damping, velocity,
+                                 v[:-1], dt, footprint, model=model)
+    a_w, power = sim.weighted_acceleration, sim.power
     energy = float(np.sum(power) * dt)
     duration = velocity.size * dt
     return SimulatedTripEnergy(energy=energy, mean_power=energy / duration,
