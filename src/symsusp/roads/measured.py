@@ -10,16 +10,18 @@
    included), over the bins of the estimate (0 < n < 1/(2Δx)).
 3. **Time domain**: the profile driven at speed V, road velocity
    v_i = V (y[i+1] − y[i])/Δx held over Δt = Δx/V (exact for a piecewise-linear
-   profile), through :func:`symsusp.stochastic.simulate.simulate`; the first
-   ``settle`` seconds are discarded.
+   profile), through the model's road state space
+   (:func:`symsusp.stochastic.road_state.road_state_space`, discretised exactly); the
+   first ``settle`` seconds are discarded.
 
 Only the closed form assumes the spectrum is a w = 2 power law; 2 and 3 use the road as
 measured.
 
-``model="quarter-car"`` runs the 2-DOF quarter car of :mod:`symsusp.stochastic.quarter_car`
-instead (point contact; ``rms_a`` is the body acceleration with the thesis weighting,
-``rms_relative_displacement`` the suspension travel), through the state space of
-:func:`symsusp.roads.trip.quarter_car_state_space` for paths 2 and 3.
+Every path takes the model by name (``model="rig"`` or ``"quarter-car"``) and runs on the
+model's own variances and state space: ``rms_a`` is the body acceleration with the
+thesis weighting, ``rms_relative_displacement`` the damper's stroke (the quarter car's
+suspension travel); the footprint low-pass applies where the model needs it (the rig),
+a model with a tyre runs on point contact.
 """
 
 from __future__ import annotations

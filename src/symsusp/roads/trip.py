@@ -337,9 +337,9 @@ def time_domain(rig, profile: Profile, trace: SpeedTrace, spring_constant, elect
         Hz; default: fine enough that one step covers at most half a profile sample at
         the trace's top speed, and at least 2 kHz.
     model : str
-        "rig" (:func:`simulate_varying_speed`) or "quarter-car"
-        (:func:`quarter_car_state_space`, point contact: no speed dependence, one exact
-        discretisation).
+        A model with a regenerative damper and a body acceleration ("rig", "quarter-car"),
+        driven on its road state space by :func:`simulate_varying_speed` (a model on
+        point contact does not depend on the speed: one exact discretisation).
     """
     top = float(np.max(trace.speed))
     if sample_rate is None:
