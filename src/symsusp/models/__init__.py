@@ -78,17 +78,23 @@ class Model:
     Parameters
     ----------
     module : module
-        ``symsusp.generated.model_<name>``.
+        ``symsusp.generated.model_<name>``, or a model file's cached kernels.
+    spec : symsusp.models.spec.ModelSpec, optional
+        The checked model file the kernels were derived from (None: a shipped model).
+
+    Attributes
+    ----------
+    spec : ModelSpec or None
+        As given.
+    defaults : dict
+        Parameter values of the model file, SI units (empty for a shipped model, which
+        takes them from the rig).
     """
 
     def __init__(self, module: ModuleType, spec=None):
         self._gen = module
         self.spec = spec
-        """The checked model file (:class:`symsusp.models.spec.ModelSpec`), None for a
-        shipped model."""
         self.defaults: dict = {} if spec is None else spec.defaults()
-        """Parameter values of the model file (SI units); a shipped model takes them from
-        the rig."""
         meta = module.MODEL
         self.name: str = meta["name"]
         self.title: str = meta["title"]
