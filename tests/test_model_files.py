@@ -394,3 +394,30 @@ def test_harmonic_cli_on_a_model_file(capsys, cache):
     assert main(["harmonic", "--model", str(SEAT_CAR), "--cache", str(cache), "--c", "700",
                  "--f-low", "1"]) == 2
     assert "--f-high is missing" in capsys.readouterr().err
+
+
+# -- the road commands take model files too --------------------------------------------
+def test_road_analyze_and_trip_on_a_model_file_equal_the_shipped_quarter_car(
+        capsys, files, tmp_path):
+    profile = tmp_path / "profile.csv"
+    assert main(["road", "--class", "C", "--distance-based", "--length-m", "300", "--seed",
+                 "3", "--out", str(profile), "--quiet"]) == 0
+    trace = tmp_path / "trace.csv"
+    trace.write_text("time_s,speed_kmh\n0,40\n20,60\n", encoding="utf-8")
+    capsys.readouterr()
+    common = ["--rig", str(PASSENGER_CAR), "--json"]
+    for command in (["road", "analyze", "--profile", str(profile), "--speed-kmh", "50"],
+                    ["trip", "--speed-trace", str(trace), "--profile", str(profile)]):
+        shipped = _cli_json(capsys, *command, "--model", "quarter-car", *common)
+        from_file = _cli_json(capsys, *command, "--model", files["corner"], *common)
+        for key, value in shipped.items():
+            if key in ("model", "notes"):
+                continue
+            if isinstance(value, dict):
+                for name, number in value.items():
+                    assert from_file[key][name] == pytest.approx(number, rel=1e-9), (key, name)
+            elif isinstance(value, float):
+                assert from_file[key] == pytest.approx(value, rel=1e-9), key
+    assert main(["road", "analyze", "--profile", str(profile), "--speed-kmh", "50",
+                 "--model", str(SEAT_CAR)]) == 2
+    assert "body_acceleration" in capsys.readouterr().err

@@ -191,7 +191,7 @@ def is_quarter_car(args) -> bool:
     if is_model_file(args):
         raise InputError(parameter="--model", value=args.model,
                          detail="is a model file: model files work with `symsusp "
-                                "stochastic` and `symsusp harmonic` for now (here: rig or "
-                                "quarter-car)")
+                                "stochastic`, `harmonic`, `road analyze` and `trip` for now "
+                                "(here: rig or quarter-car)")
     require_choice("--model", args.model, MODELS)
     return args.model == "quarter-car"

@@ -104,7 +104,8 @@ def register(commands, optimize, chart):
     a.add_argument("--speed-kmh", dest="analyze_speed_kmh", type=number, required=True,
                    metavar="KMH", help="vehicle speed, km/h (> 0)")
     a.add_argument("--model", default="rig", metavar="MODEL",
-                   help="rig (default) or quarter-car (point contact; --rig with a wheel)")
+                   help="rig (default), quarter-car (point contact; --rig with a wheel) or "
+                        "a model file (FILE.toml with a body_acceleration response)")
     a.add_argument("--strategies", default=None, metavar="LIST",
                    help="also drive these control strategies of Ch. 6 over the profile "
                         "(comma-separated, e.g. passive,skyhook-active; the rig only)")
@@ -129,9 +130,10 @@ def register(commands, optimize, chart):
     t.add_argument("--no-time-domain", dest="time_domain", action="store_false",
                    help="quasi-stationary closed forms only")
     t.add_argument("--model", default="rig", metavar="MODEL",
-                   help="rig (the thesis' 1-DOF rig, default) or quarter-car (2-DOF, point "
+                   help="rig (the thesis' 1-DOF rig, default), quarter-car (2-DOF, point "
                         "contact: needs unsprung_mass and tyre_stiffness in --rig, e.g. "
-                        "examples/rigs/passenger_car.toml)")
+                        "examples/rigs/passenger_car.toml) or a model file (FILE.toml with a "
+                        "body_acceleration response)")
     _rig_point_options(t)
     common_options(t)
     t.set_defaults(func=run_trip)
@@ -364,12 +366,29 @@ def _strategy_names(args):
     return names
 
 
+def _road_model(args, shipped):
+    """The model of ``--model``: a shipped one of ``shipped`` or a model file (derived on
+    first use)."""
+    from symsusp.models import get_model
+    from symsusp.models.spec import looks_like_file
+    if looks_like_file(args.model):
+        from symsusp.models.user import load
+        model = load(args.model)
+        if "body_acceleration" not in model.responses or model.damping_name is None:
+            raise InputError(parameter="--model", value=args.model,
+                             detail="needs a regenerative damper and a body_acceleration "
+                                    "response for the road commands")
+        return model
+    require_choice("--model", args.model, shipped)
+    return get_model(args.model)
+
+
 def run_analyze(args):
     from symsusp.roads import measured
     names = _strategy_names(args)
     profile = _read_profile(args)
     require_positive("--speed-kmh", args.analyze_speed_kmh, "km/h")
-    require_choice("--model", args.model, measured.MODELS)
+    _road_model(args, measured.MODELS)
     rig, k, c, footprint = _rig_point(args)
     try:
         result = measured.compare(rig, profile, args.analyze_speed_kmh / 3.6, k, c, footprint,
@@ -399,10 +418,10 @@ def run_analyze(args):
 
 def run_trip(args):
     from symsusp.roads import trip
-    require_choice("--model", args.model, trip.MODELS)
-    if args.model == "quarter-car" and args.footprint is not None:
+    model = _road_model(args, trip.MODELS)
+    if args.footprint is not None and not model.uses_footprint:
         raise InputError(f"--footprint = {args.footprint:g} is not used by --model "
-                         "quarter-car (point contact); leave it out")
+                         f"{args.model} (point contact); leave it out")
     trace = trip.read_speed_trace(args.speed_trace)
     rig, k, c, footprint = _rig_point(args)
     road = {}

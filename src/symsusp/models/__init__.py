@@ -617,6 +617,14 @@ MODELS = _discover()
 Golden Car of ASTM E1926 has no regenerative damper), discovered from ``generated/``."""
 
 
+def road_models() -> tuple[str, ...]:
+    """CLI names of the shipped models a road simulation can drive: a regenerative damper,
+    a ``body_acceleration`` response and a state space (``rig``, ``quarter-car``)."""
+    return tuple(name for name, m in MODELS.items()
+                 if m.damping_name is not None and "body_acceleration" in m.responses
+                 and m.has_state_space)
+
+
 def _copied(out, value):
     np.copyto(out, value)
     return out
@@ -630,4 +638,4 @@ def get_model(name: str) -> Model:
 
 
 __all__ = ["FAST_PATHS", "MODELS", "Model", "ROAD_WEIGHTINGS", "StateSpace", "cli_name",
-           "get_model"]
+           "get_model", "road_models"]

@@ -32,6 +32,7 @@ import numpy as np
 
 from symsusp.core.errors import InputError, require_positive
 from symsusp.core.result import NOT_IN_DICT, Result
+from symsusp.models import road_models
 from symsusp.roads import iso8608
 from symsusp.roads.classify import classify, spatial_psd_estimate
 from symsusp.roads.profile import Profile
@@ -45,7 +46,9 @@ def fitted_roughness(profile: Profile) -> float:
     return classify(profile, waviness=2.0).roughness
 
 
-MODELS = ("rig", "quarter-car")
+MODELS = road_models()
+"""The shipped models every path takes (discovered: a damper, a body acceleration and a
+state space); a model file (``.toml``) with those is taken too."""
 
 
 @dataclass(frozen=True)

@@ -36,6 +36,7 @@ import numpy as np
 from symsusp.core.errors import InputError, require_positive
 from symsusp.core.limits import SPEED
 from symsusp.core.result import Result
+from symsusp.models import road_models
 from symsusp.roads import iso8608
 from symsusp.roads.profile import Profile
 
@@ -130,9 +131,10 @@ def read_speed_trace(path) -> SpeedTrace:
     return SpeedTrace(np.array(times), np.array(speeds))
 
 
-MODELS = ("rig", "quarter-car")
-"""Models a trip can be driven with: the thesis' 1-DOF rig (footprint filter) or the 2-DOF
-quarter car of :mod:`symsusp.stochastic.quarter_car` (point contact)."""
+MODELS = road_models()
+"""The shipped models a trip can be driven with (discovered: a damper, a body acceleration
+and a state space; the rig with its footprint filter, the quarter car on point contact); a
+model file (``.toml``) with those is taken too."""
 
 
 def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_damping,
@@ -188,11 +190,12 @@ def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electri
 
     ``roughness`` G_d(n0) m³, ``footprint`` m.
 
-    ``model`` "rig" (the footprint filter of width ``footprint``) or "quarter-car" (point
-    contact; body acceleration with the thesis weighting).
+    ``model``: a road model (:data:`MODELS`, or a model file): the rig with the footprint
+    filter of width ``footprint``, a model with a tyre on point contact; body acceleration
+    with the thesis weighting.
     """
-    from symsusp.core.errors import require_choice
-    require_choice("model", model, MODELS)
+    from symsusp.models.user import load_model
+    load_model(model)                              # an unknown name: one line, before work
     n = max(2, int(math.ceil(trace.duration * QUASI_STATIONARY_RATE)) + 1)
     t = np.linspace(trace.time[0], trace.time[-1], n)
     v = trace.at(t)
