@@ -146,3 +146,22 @@ def test_report_section_uses_a_rig_with_a_wheel_as_given(tmp_path):
 
     own = ch7_quarter_car.build(tmp_path, CAR.replace(sprung_mass=420.0), quiet=True)
     assert "the report's rig" in own.text
+
+
+def test_design_chart_with_no_feasible_design_warns_of_nothing(tmp_path):
+    """With limits no design meets, the chart has no optimum to label: no legend, and no
+    matplotlib warning on the user's terminal (reproduce --rig with a heavy corner)."""
+    import warnings
+
+    from symsusp.plotting.quarter_car import design_chart
+    from symsusp.stochastic import quarter_car as qc
+    from symsusp.stochastic.analysis import Road
+    car = qc.example_car()
+    road = Road.from_class("C", 50 / 3.6, 0.0)
+    optimum = qc.optimize(car, road, travel_limit=1e-6, n_k=5, n_c=7)
+    assert optimum.comfort is None and optimum.power is None
+    grid = qc.design_grid(car, road, n_k=5, n_c=7)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        design_chart(grid, optimum=optimum, path=tmp_path / "chart.png")
+    assert (tmp_path / "chart.png").stat().st_size > 1000

@@ -39,7 +39,8 @@ def design_chart(grid, ax=None, optimum=None, path=None):
                                       (optimum.power, "s", "power optimum")):
             if design is not None:
                 ax.plot(design.k / 1e3, design.c, marker, color="k", mfc="w", label=label)
-        ax.legend(fontsize=8, loc="upper right")
+        if optimum.comfort is not None or optimum.power is not None:
+            ax.legend(fontsize=8, loc="upper right")   # none feasible: nothing to label
     ax.set_xscale("log")
     from matplotlib.ticker import ScalarFormatter
     ax.xaxis.set_major_formatter(ScalarFormatter())
