@@ -317,7 +317,7 @@ def test_cli_refusals(capsys, cache, tmp_path):
     assert "model file" in capsys.readouterr().err
 
 
-def test_deriving_without_the_derivations_package_says_how(monkeypatch, tmp_path):
+def test_deriving_without_sympy_says_how(monkeypatch, tmp_path):
     monkeypatch.setattr(user.importlib.util, "find_spec", lambda name: None)
     with pytest.raises(InputError, match="SymPy"):
         user.derive(SEAT_CAR, tmp_path)
@@ -420,4 +420,4 @@ def test_road_analyze_and_trip_on_a_model_file_equal_the_shipped_quarter_car(
                 assert from_file[key] == pytest.approx(value, rel=1e-9), key
     assert main(["road", "analyze", "--profile", str(profile), "--speed-kmh", "50",
                  "--model", str(SEAT_CAR)]) == 2
-    assert "body_acceleration" in capsys.readouterr().err
+    assert "has no body_acceleration response" in capsys.readouterr().err

@@ -84,8 +84,7 @@ def run_model_file(args) -> None:
     require_choice("--weighting", args.weighting, WEIGHTINGS)
     model = user.load(args.model, args.cache)
     rig = load_rig(args.rig)
-    footprint_given = args.footprint is not None
-    if not footprint_given and model.uses_footprint:
+    if args.footprint is None and model.uses_footprint:     # the low-pass it needs
         from symsusp.roads.iso8608 import DEFAULT_FOOTPRINT
         args.footprint = DEFAULT_FOOTPRINT
     road = _road(args)

@@ -2,7 +2,8 @@
 
 A model file (TOML; :mod:`symsusp.models.spec`) is derived once with SymPy, with the
 templates of ``make derive``, and cached by content hash (:mod:`symsusp.models.user`);
-``--model FILE`` of ``symsusp stochastic`` then uses the cached kernels.
+``--model FILE`` of ``stochastic``, ``harmonic``, ``road analyze`` and ``trip`` then uses
+the cached kernels.
 """
 
 from __future__ import annotations

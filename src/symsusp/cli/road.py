@@ -371,13 +371,11 @@ def _road_model(args, shipped):
     first use)."""
     from symsusp.models import get_model
     from symsusp.models.spec import looks_like_file
+    from symsusp.stochastic.road_state import require_road_model
     if looks_like_file(args.model):
         from symsusp.models.user import load
         model = load(args.model)
-        if "body_acceleration" not in model.responses or model.damping_name is None:
-            raise InputError(parameter="--model", value=args.model,
-                             detail="needs a regenerative damper and a body_acceleration "
-                                    "response for the road commands")
+        require_road_model(model)
         return model
     require_choice("--model", args.model, shipped)
     return get_model(args.model)

@@ -73,7 +73,7 @@ def pole_frequencies(model: Model, **params) -> list[float]:
     (the natural frequency of an underdamped mode), one per real pole."""
     den = np.asarray(model.denominator(**params), dtype=float)
     if den.ndim != 1:
-        raise InputError("natural_frequencies takes one design (scalar parameters)")
+        raise InputError("pole_frequencies takes one design (scalar parameters)")
     poles = [p for p in P.poles(den) if p.imag >= 0 and abs(p) > 0]
     return sorted(float(abs(p)) / (2 * math.pi) for p in poles)
 

@@ -128,10 +128,10 @@ def closed_form(rig, profile: Profile, speed, spring_constant, electrical_dampin
     """
     from symsusp.models.user import load_model
     from symsusp.stochastic.analysis import Road
+    from symsusp.stochastic.road_state import require_road_model
     g = fitted_roughness(profile) if roughness is None else roughness
     m = load_model(model)
-    if "body_acceleration" not in m.responses:
-        raise InputError(f"the {m.title} has no body_acceleration response to rate comfort")
+    require_road_model(m)
     road = Road(g, speed, footprint if m.uses_footprint else 0.0)
     params = m.design_parameters(rig, spring_constant=spring_constant,
                                  electrical_damping=electrical_damping)

@@ -24,6 +24,14 @@ COMFORT_RESPONSE = "body_acceleration"
 """The response whose (weighted) RMS rates ride comfort."""
 
 
+def require_road_model(model) -> None:
+    """Refuse a model the road analyses cannot rate: they need a regenerative damper (the
+    harvested power) and a ``body_acceleration`` response (the comfort)."""
+    if COMFORT_RESPONSE not in model.responses or model.stroke_velocity is None:
+        raise InputError(f"the {model.title} has no {COMFORT_RESPONSE} response or no "
+                         "regenerative damper: the road analyses rate both")
+
+
 def road_state_space(model, params, speed, footprint, weighting="thesis"):
     """Continuous (A, B, C, D) of ``model`` with input road velocity v (m/s).
 
@@ -53,9 +61,7 @@ def road_state_space(model, params, speed, footprint, weighting="thesis"):
     fast = model.fast_path("road_state_space")
     if fast is not None:
         return fast(params, speed, footprint, weighting)
-    if COMFORT_RESPONSE not in model.responses or model.stroke_velocity is None:
-        raise InputError(f"the {model.title} has no {COMFORT_RESPONSE} response or no "
-                         "regenerative damper: the time domain rates both")
+    require_road_model(model)
     ss = model.state_space(**params)
     names = (COMFORT_RESPONSE, model.stroke_velocity, model.stroke)
     needs_acceleration = np.any(ss.B[:, 2] != 0) or any(ss.D[r][2] != 0 for r in names)
@@ -112,4 +118,4 @@ def road_state_space(model, params, speed, footprint, weighting="thesis"):
     return A, B, C, D
 
 
-__all__ = ["COMFORT_RESPONSE", "road_state_space"]
+__all__ = ["COMFORT_RESPONSE", "require_road_model", "road_state_space"]
