@@ -27,7 +27,8 @@ from symsusp.stochastic.quarter_car import vehicle_parameters
 
 RIG = load_rig(ROOT / "examples/rigs/passenger_car.toml")
 # off the thesis defaults so that every clip, the c_min branch and the battery are used
-PARAMS = V.vehicle_control_parameters(RIG, skyhook_damping=1500.0, minimum_damping=100.0,
+PARAMS = V.vehicle_control_parameters(RIG, load_resistance=40.0, skyhook_damping=1500.0,
+                                      minimum_damping=100.0,
                                       maximum_damping=2500.0, groundhook_damping=1200.0,
                                       hybrid_weight=0.6, battery_capacity=1e4,
                                       initial_energy=5.0)
@@ -221,7 +222,7 @@ def test_input_errors():
 def test_unstable_law_is_reported_not_overflowed():
     """Eq. 182's negative force −c_sky ż (c_sky = c(40 Ω) > c_f) pumps the wheel hop: the
     run stops with an InputError naming the strategy instead of returning inf/NaN."""
-    p = V.vehicle_control_parameters(RIG)
+    p = V.vehicle_control_parameters(RIG, load_resistance=40.0)
     with pytest.raises(InputError, match="modified-skyhook.* diverges"):
         V.simulate_strategies(RIG, ["modified-skyhook"], [SpeedHump(duration=40.0)], p,
                               time_step=2e-3)

@@ -21,7 +21,8 @@ def test_harmonic_results(frozen_result):
     data = frozen_result(opt, ["comfort", "power", "bounce_limit", "k_range", "c_range", "f_low",
                                "f_high"])
     assert list(data["comfort"]) == ["k", "c", "R_load", "rms_a", "avg_p", "max_lambda",
-                                     "local"]
+                                     "on_bounds", "local"]
+    assert data["comfort"]["on_bounds"] == ["c_low"]        # the thesis' 490 Ω optimum
     assert len(data["power"]["local"]) == 2 and data["power"]["local"][0]["rms_a"] is None
 
 

@@ -32,10 +32,12 @@ def _options(p):
     p.add_argument("--strategy", default="all", metavar="NAME",
                    help="all | " + " | ".join(STRATEGIES) + " (--model quarter-car also: "
                    "groundhook-active | groundhook | hybrid)")
-    p.add_argument("--R-load", dest="R_load", type=number, default=40.0, metavar="OHM",
-                   help="load resistance setting c = c_sky = c_max = c(R_load), Ω (40)")
+    p.add_argument("--R-load", dest="R_load", type=number, default=None, metavar="OHM",
+                   help="load resistance setting c = c_sky = c_max = c(R_load), Ω (default: "
+                        "the thesis' damping ratio, c(40 Ω) on its rig, 0.364 of the "
+                        "critical 2√(k(m + m')) on any vehicle, at most c_max)")
     p.add_argument("--c-sky", dest="c_sky", type=number, metavar="NS_PER_M",
-                   help="skyhook damping c_sky, N·s/m (default c(R_load))")
+                   help="skyhook damping c_sky, N·s/m (default c, as --R-load)")
     p.add_argument("--c-min", dest="c_min", type=number, default=0.0, metavar="NS_PER_M",
                    help="minimum damping c_min, N·s/m (0)")
     p.add_argument("--c-max", dest="c_max", type=number, metavar="NS_PER_M",
@@ -104,7 +106,8 @@ def _check_flags(args):
     require_choice("--strategy", args.strategy, ("all",) + STRATEGIES)
     strategies = list(STRATEGIES) if args.strategy == "all" else [args.strategy]
     check("--time-step", args.time_step, TIME_STEP)
-    check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
     for flag, value in (("--c-sky", args.c_sky), ("--c-min", args.c_min),
                         ("--c-max", args.c_max)):
         if value is not None:
@@ -138,8 +141,10 @@ def _setup(args):
     strategies = _check_flags(args)
     vehicle = _vehicle.is_vehicle(args)
     rig = _vehicle.vehicle_rig(args) if vehicle else load_rig(args.rig)
+    c = (control.vehicle_damping(rig) if args.R_load is None else
+         float(rig.electrical_damping(args.R_load)))
     c_max = args.c_max if args.c_max is not None else (
-        args.c_sky if args.c_sky is not None else float(rig.electrical_damping(args.R_load)))
+        args.c_sky if args.c_sky is not None else c)
     require_range("--c-min", args.c_min, 0.0, c_max, low_open=False,
                   unit=f"N·s/m (c_min must not exceed c_max = {c_max:.6g} N·s/m: --c-max, "
                        "else --c-sky, else c(--R-load))")
@@ -278,7 +283,13 @@ def run(args):
                                        args.time_step, args.model)
     else:
         result = _control_json(rig, params, strategies, args.excitation, kw, args.time_step)
+    result["parameters"]["damping_from"] = ("R_load" if args.R_load is not None
+                                            else "damping_ratio")
     emit(result, args.json, control_rows(result))
+
+
+DAMPING_FROM = {"R_load": "--R-load",
+                "damping_ratio": "the thesis' damping ratio (see --R-load)"}
 
 
 def control_rows(result: dict) -> list:
@@ -322,6 +333,10 @@ def control_rows(result: dict) -> list:
                  ("passive: expected mean power, all frequencies (symsusp stochastic, "
                   f"footprint {e['all_frequencies_footprint']:g} m)",
                   e["all_frequencies"], "W")]
+    p = result["parameters"]
+    rows.append(("passive damping c", p["c"], "N·s/m"))
+    if "damping_from" in p:
+        rows.append(("damping set by", DAMPING_FROM[p["damping_from"]], ""))
     return rows
 
 

@@ -20,13 +20,27 @@ _ALIASES = dict(spring_constant="k", electrical_damping="c", load_resistance="R_
                 f_low="f_low", f_high="f_high", amplitude="amplitude")
 
 
-def _band_options(p, files=False):
-    more = ("; a model file: half its lowest to twice its highest pole frequency |p|/2π"
-            if files else "")
-    p.add_argument("--f-low", dest="f_low", type=number, default=None if files else 2.0,
-                   metavar="HZ", help=f"lower band edge, Hz (default 2{more})")
-    p.add_argument("--f-high", dest="f_high", type=number, default=None if files else 9.0,
-                   metavar="HZ", help=f"upper band edge, Hz (default 9{more})")
+def _band_options(p, box=False):
+    more = ("over the box's corners k_low and k_high" if box else "of the design")
+    default = (f"the thesis rig 2-9 Hz; a vehicle model: half its lowest to twice its "
+               f"highest pole frequency |p|/2π {more}")
+    p.add_argument("--f-low", dest="f_low", type=number, default=None, metavar="HZ",
+                   help=f"lower band edge, Hz (default: {default})")
+    p.add_argument("--f-high", dest="f_high", type=number, default=None, metavar="HZ",
+                   help="upper band edge, Hz (default: as --f-low)")
+
+
+def _thesis_band(args):
+    """The rig's band: 2-9 Hz (thesis Ch. 3) for an edge not given."""
+    args.f_low = 2.0 if args.f_low is None else args.f_low
+    args.f_high = 9.0 if args.f_high is None else args.f_high
+
+
+def _both_edges(args):
+    if (args.f_low is None) != (args.f_high is None):
+        missing = "--f-low" if args.f_low is None else "--f-high"
+        raise InputError(f"{missing} is missing: give both band edges, or neither (the "
+                         "band from the model's poles)")
 
 
 def _range_options(p):
@@ -36,10 +50,12 @@ def _range_options(p):
                    help="spring constants, N/m (default: the rig's k_low, k_high)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--c-range", dest="c_range", type=number, nargs=2, metavar=("A", "B"),
-                   help="electrical damping, N·s/m (default: what R_load 10-490 Ω realise)")
+                   help="electrical damping, N·s/m (default: the thesis rig what R_load "
+                        "10-490 Ω realise; a vehicle model c_max/1000 to c_max, what the "
+                        "machine realises)")
     g.add_argument("--R-range", dest="R_range", type=number, nargs=2, metavar=("A", "B"),
                    help="load resistances, Ω (alternative to --c-range)")
-    _band_options(p)
+    _band_options(p, box=True)
 
 
 def _model_options(p):
@@ -61,7 +77,7 @@ def register(commands, optimize, chart):
                    help="electrical damping c, N·s/m (0 < c ≤ c_max)")
     p.add_argument("--k", dest="k", type=number, metavar="N_PER_M",
                    help="spring constant, N/m (default: the rig's)")
-    _band_options(p, files=True)
+    _band_options(p)
     p.add_argument("--amplitude", type=number, default=0.01, metavar="M",
                    help="base excitation amplitude Y, m (default 0.01)")
     p.add_argument("--speed-kmh", dest="speed_kmh", type=number, default=None, metavar="KMH",
@@ -110,15 +126,18 @@ def run_harmonic(args):
         raise InputError(parameter="--speed-kmh", value=args.speed_kmh,
                          detail="is for a model file on several road inputs (--model "
                                 "FILE.toml); the shipped models have one")
-    args.f_low = 2.0 if args.f_low is None else args.f_low
-    args.f_high = 9.0 if args.f_high is None else args.f_high
-    _check_band(args)
+    vehicle = _vehicle.is_vehicle(args)
+    if vehicle:
+        _both_edges(args)
+    else:
+        _thesis_band(args)
+    if args.f_low is not None:
+        _check_band(args)
     check("--amplitude", args.amplitude, limits.AMPLITUDE)
     if args.k is not None:
         check("--k", args.k, ENVELOPE["spring_constant"])
     if args.R_load is not None:
         check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
-    vehicle = _vehicle.is_vehicle(args)
     rig = _vehicle.vehicle_rig(args) if vehicle else load_rig(args.rig)
     if args.R_load is not None:
         c = float(rig.electrical_damping(args.R_load))
@@ -132,11 +151,17 @@ def run_harmonic(args):
         k = rig.spring_constant if args.k is None else args.k
         params = model.parameters(rig, spring_constant=k, electrical_damping=c,
                                   inertance=rig.inertance)
+        band = "given"
+        if args.f_low is None:
+            from symsusp.harmonic.model_metrics import pole_band, pole_frequencies
+            args.f_low, args.f_high = pole_band(pole_frequencies(model, **params))
+            band = "poles"
         result = harmonic_model.summary(model, rig, params, args.f_low, args.f_high,
                                         args.amplitude)
+        data = {**result.to_dict(), "band": band}
     else:
-        result = harmonic_summary(rig, c, args.k, args.f_low, args.f_high, args.amplitude)
-    data = result.to_dict()
+        data = harmonic_summary(rig, c, args.k, args.f_low, args.f_high,
+                                args.amplitude).to_dict()
     emit(data, args.json, table_rows(data, LABELS))
 
 
@@ -144,10 +169,7 @@ def _run_model_file(args):
     """``symsusp harmonic --model FILE.toml``: band indices of every declared response."""
     from symsusp.harmonic import model_metrics
     from symsusp.models import user
-    if (args.f_low is None) != (args.f_high is None):
-        missing = "--f-low" if args.f_low is None else "--f-high"
-        raise InputError(f"{missing} is missing: give both band edges, or neither (the "
-                         "band from the model's poles)")
+    _both_edges(args)
     if args.f_low is not None:
         _check_band(args)
     check("--amplitude", args.amplitude, limits.AMPLITUDE)
@@ -193,8 +215,14 @@ LABELS = {"model": ("model", ""), "k": ("spring constant k", "N/m"),
           "rms_tyre_deflection": ("RMS tyre-deflection transmissibility |(x_u − y)/Y|",
                                   DIMENSIONLESS),
           "max_tyre_deflection": ("largest tyre-deflection transmissibility |(x_u − y)/Y|",
-                                  DIMENSIONLESS)}
+                                  DIMENSIONLESS),
+          "on_bounds": ("on the box's edges or limits", ""),
+          "band": ("band set by", "")}
 """Table labels and units of ``symsusp harmonic`` (the keys of its ``--json``)."""
+BAND_FROM = {"poles": "the model's modes (half the lowest, twice the highest pole)",
+             "given": "--f-low, --f-high"}
+BOX_FROM = {"machine": "what the machine realises (c_max/1000 to c_max = c(0 Ω))",
+            "given": "--c-range or --R-range", "load_range": "R_load 10-490 Ω"}
 
 
 def _check_pair(flag, pair, interval, unit):
@@ -208,19 +236,28 @@ def _check_pair(flag, pair, interval, unit):
 
 def _check_range_flags(args):
     check("--bounce-limit", args.bounce_limit, BOUNCE_LIMIT)
-    _check_band(args)
+    if _vehicle.is_vehicle(args):
+        _both_edges(args)
+    else:
+        _thesis_band(args)
+    if args.f_low is not None:
+        _check_band(args)
     _check_pair("--k-range", args.k_range, ENVELOPE["spring_constant"], "N/m")
     _check_pair("--R-range", args.R_range, limits.Interval(
         0.0, limits.LOAD_RESISTANCE.high, "Ω", note="R_load > 0"), "Ω")
     _check_pair("--c-range", args.c_range, limits.DAMPING, "N·s/m")
 
 
-def _ranges(args, rig):
+def _ranges(args, rig, model=None):
+    from symsusp.harmonic.model_optimize import model_ranges
     from symsusp.harmonic.optimize import harmonic_ranges
     if args.c_range is not None:
         for part, value in zip(("A", "B"), args.c_range):
             require_range(f"--c-range {part}", value, 0.0, rig.maximum_damping,
                           unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+    if model is not None:
+        return model_ranges(model, rig, args.k_range, args.c_range, args.R_range,
+                            args.f_low, args.f_high)
     return harmonic_ranges(rig, args.k_range, args.c_range, args.R_range, args.f_low,
                            args.f_high)
 
@@ -242,8 +279,8 @@ def run_optimize(args):
     _check_range_flags(args)
     require_integer("--k-count", args.k_count, 2, limits.HARMONIC_K_COUNT)
     model, rig = _model_rig(args)
-    ranges = _ranges(args, rig)
-    keys = ("k", "c", "R_load", "rms_a", "avg_p", "max_lambda")
+    ranges = _ranges(args, rig, model)
+    keys = ("k", "c", "R_load", "rms_a", "avg_p", "max_lambda", "on_bounds")
     if model is None:
         result = harmonic_optimize(rig, ranges, args.bounce_limit, args.k_count)
     else:
@@ -251,11 +288,18 @@ def run_optimize(args):
         result = model_optimize(model, rig, ranges, args.bounce_limit, args.k_count,
                                 args.tyre_limit)
         keys += ("rms_tyre_deflection", "max_tyre_deflection")
+    from symsusp.core.bounds import bounds_text
     rows = []
     for goal in ("comfort", "power"):
         b = getattr(result, goal)
-        rows += [(f"{goal} optimum: {LABELS[key][0]}", getattr(b, key), LABELS[key][1])
+        rows += [(f"{goal} optimum: {LABELS[key][0]}", bounds_text(b.on_bounds)
+                  if key == "on_bounds" else getattr(b, key), LABELS[key][1])
                  for key in keys]
+    rows += [("band", f"{ranges.f_low:.4g}-{ranges.f_high:.4g}", "Hz"),
+             ("damping range", f"{ranges.c_range[0]:.6g}-{ranges.c_range[1]:.6g}", "N·s/m")]
+    if model is not None:
+        rows += [("band set by", BAND_FROM[ranges.band], ""),
+                 ("damping range set by", BOX_FROM[ranges.box], "")]
     for e in result.comfort.local:
         rows += [(f"at k = {e.k:.0f} N/m: comfort-optimal c", e.comfort_c, "N·s/m"),
                  (f"at k = {e.k:.0f} N/m: power-optimal c", e.power_c, "N·s/m")]
@@ -268,7 +312,7 @@ def run_chart(args):
     require_choice("--figure", args.figure, FIGURES)
     _check_range_flags(args)
     model, rig = _model_rig(args)
-    ranges = _ranges(args, rig)
+    ranges = _ranges(args, rig, model)
     if model is not None:
         return _model_chart(args, model, rig, ranges)
     kwargs = {}

@@ -38,13 +38,30 @@ RIG_DISSIPATION = ("dissipated_inherent", "dissipated_internal", "conversion_los
 """The rig's ledger dissipations, in the order :func:`close_ledger` sums them."""
 
 
-def control_parameters(rig, load_resistance=DEFAULT_LOAD_RESISTANCE, skyhook_damping=None,
+def vehicle_damping(rig) -> float:
+    """The electrical damping c (N·s/m) that gives ``rig`` the thesis' damping ratio.
+
+    The thesis sets c = c_sky = c_max = c(40 Ω) on its rig (6.1.5), a damping ratio
+    ζ = c/(2√(k (m + m'))) of 0.364. A vehicle gets the same ratio of its own critical
+    damping, so that the laws act alike on a 20 kg bench mass and on a 2 t truck corner:
+    c = c(40 Ω)_thesis · √(k (m + m')) / √(k (m + m'))_thesis, at most the machine's
+    c_max (R_load = 0). On the thesis rig it is c(40 Ω) exactly.
+    """
+    from symsusp.core.rig import DEFAULT_RIG as thesis
+    ratio = math.sqrt(rig.spring_constant * rig.equivalent_mass
+                      / (thesis.spring_constant * thesis.equivalent_mass))
+    c = float(thesis.electrical_damping(DEFAULT_LOAD_RESISTANCE)) * ratio
+    return min(c, float(rig.maximum_damping))
+
+
+def control_parameters(rig, load_resistance=None, skyhook_damping=None,
                        minimum_damping=0.0, maximum_damping=None, battery_capacity=None,
                        initial_energy=0.0) -> ControlParameters:
-    """The thesis' choices unless overridden: c = c_sky = c_max = c(R_load), c_min = 0.
+    """The thesis' choices unless overridden: c = c_sky = c_max, c_min = 0.
 
-    ``load_resistance`` Ω; damping values N·s/m; battery capacity and initial energy J
-    (default 24 kWh and 0 J, thesis 6.3).
+    ``load_resistance`` Ω (default: the damping of :func:`vehicle_damping`, the thesis'
+    c(40 Ω) on its rig and the same damping ratio on any other vehicle); damping values
+    N·s/m; battery capacity and initial energy J (default 24 kWh and 0 J, thesis 6.3).
 
     Raises
     ------
@@ -53,9 +70,12 @@ def control_parameters(rig, load_resistance=DEFAULT_LOAD_RESISTANCE, skyhook_dam
         the semi-active / self-powered laws, capacity ≤ 0, initial energy outside
         [0, capacity].
     """
-    require_range("load_resistance", load_resistance, 0.0, math.inf, low_open=False,
-                  high_open=True, unit="Ω")
-    c = float(rig.electrical_damping(load_resistance))
+    if load_resistance is None:
+        c = vehicle_damping(rig)
+    else:
+        require_range("load_resistance", load_resistance, 0.0, math.inf, low_open=False,
+                      high_open=True, unit="Ω")
+        c = float(rig.electrical_damping(load_resistance))
     cs = c if skyhook_damping is None else skyhook_damping
     require_range("skyhook_damping", cs, 0.0, math.inf, low_open=False, high_open=True,
                   unit="N·s/m")

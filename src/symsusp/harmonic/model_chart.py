@@ -21,8 +21,8 @@ from symsusp.core.errors import InputError
 from symsusp.core.result import Result
 from symsusp.harmonic import model as HM
 from symsusp.harmonic.analysis import normalise
-from symsusp.harmonic.model_optimize import ModelHarmonicOptimization, feasible, model_optimize
-from symsusp.harmonic.optimize import harmonic_ranges
+from symsusp.harmonic.model_optimize import (ModelHarmonicOptimization, feasible, model_optimize,
+                                             model_ranges)
 
 INDICES = ("rms_a", "avg_p", "max_lambda", "rms_tyre_deflection", "max_tyre_deflection")
 """The chart's fields over the grid."""
@@ -124,8 +124,9 @@ def design_chart(model, rig, ranges=None, bounce_limit=2.0, tyre_limit=None, lin
     model : symsusp.models.Model
     rig : symsusp.core.rig.Rig
     ranges : symsusp.harmonic.optimize.DesignRanges, optional
-        Design box and band (default: the rig's k_low..k_high, c from R_load 10-490 Ω,
-        2-9 Hz).
+        Design box and band (default
+        :func:`symsusp.harmonic.model_optimize.model_ranges`: the vehicle's k_low..k_high,
+        c over what the machine realises, the band from the model's modes).
     bounce_limit : float
         Largest admitted max |Z/Y|, 1.
     tyre_limit : float, optional
@@ -148,7 +149,7 @@ def design_chart(model, rig, ranges=None, bounce_limit=2.0, tyre_limit=None, lin
     InputError
         No design of the box meets the limits.
     """
-    ranges = ranges or harmonic_ranges(rig)
+    ranges = ranges or model_ranges(model, rig)
     for name, value in (("lines", lines), ("line_step", line_step)):
         if not isinstance(value, (int, np.integer)) or not 2 <= value <= 64:
             raise InputError(f"{name} = {value!r} must be an integer in [2, 64]")

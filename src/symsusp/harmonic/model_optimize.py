@@ -20,10 +20,69 @@ from symsusp.core.errors import InputError, require_positive
 from symsusp.harmonic import model as HM
 from symsusp.harmonic.analysis import band_rad
 from symsusp.harmonic.optimize import (HarmonicOptimization, HarmonicOptimum, LocalChoice,
-                                       LocalOptimum, bracketed_minimum, harmonic_ranges,
-                                       harmonic_spring_constants, zoom_search)
+                                       DesignRanges, LocalOptimum, bracketed_minimum,
+                                       harmonic_ranges, harmonic_spring_constants,
+                                       optimum_bounds, zoom_search)
 
 GOALS = ("comfort", "power")
+MACHINE_FLOOR = 1e-3
+"""Lowest electrical damping of a vehicle's default box, as a fraction of c_max: R_load
+≈ 1000 R_int, all but the open circuit (c = 0, where an undamped wheel or body mode
+makes the band indices infinite)."""
+
+
+def model_ranges(model, rig, k_range=None, c_range=None, R_range=None, f_low=None,
+                 f_high=None) -> DesignRanges:
+    """The design box and band of a vehicle model, from the vehicle and its machine.
+
+    A model may register its own (:data:`symsusp.models.FAST_PATHS`, ``harmonic_ranges``:
+    the thesis rig keeps the bench's R_load 10-490 Ω and 2-9 Hz). Otherwise the defaults
+    are k ∈ [k_low, k_high] of the vehicle file; c over what the machine realises,
+    from :data:`MACHINE_FLOOR` · c_max (R_load ≈ 1000 R_int) to c_max (R_load = 0, a
+    short circuit), not the thesis bench's 10-490 Ω; the band from the model's modes:
+    half the lowest pole frequency at (k_low, c_low) to twice the highest at
+    (k_high, c_low) (:func:`symsusp.harmonic.model_metrics.pole_band`), so that every
+    mode of every design in the box lies inside (a car's 1.2 Hz body bounce too, which
+    the thesis' 2-9 Hz leaves out).
+
+    Parameters
+    ----------
+    model : symsusp.models.Model
+    rig : symsusp.core.rig.Rig
+        The vehicle and its machine.
+    k_range, c_range, R_range : (float, float), optional
+        As :func:`symsusp.harmonic.optimize.harmonic_ranges` (N/m, N·s/m, Ω).
+    f_low, f_high : float, optional
+        The band, Hz: both or neither.
+
+    Returns
+    -------
+    symsusp.harmonic.optimize.DesignRanges
+        ``band`` is ``"poles"`` or ``"given"``, ``box`` ``"machine"`` or ``"given"``.
+    """
+    from symsusp.harmonic.model_metrics import pole_band, pole_frequencies
+    own = model.fast_path("harmonic_ranges")
+    if own is not None:                 # a model's own box (the thesis bench's)
+        return own(model, rig, k_range, c_range, R_range, f_low, f_high)
+    if (f_low is None) != (f_high is None):
+        raise InputError("give both f_low and f_high, or neither (the band from the "
+                         "model's modes)")
+    box = "given"
+    if c_range is None and R_range is None:
+        c_range, box = (MACHINE_FLOOR * rig.maximum_damping, rig.maximum_damping), "machine"
+    band = "given"
+    if f_low is None:
+        k_lo, k_hi = k_range or (rig.spring_constant_low, rig.spring_constant_high)
+        c_lo = c_range[0] if c_range is not None else float(
+            rig.electrical_damping(max(R_range)))
+        poles = []
+        for k in (k_lo, k_hi):
+            poles += pole_frequencies(model, **HM.design_parameters(model, rig, k, c_lo))
+        f_low, f_high = pole_band(poles)
+        band = "poles"
+    ranges = harmonic_ranges(rig, k_range, c_range, R_range, f_low, f_high)
+    return DesignRanges(ranges.k_range, ranges.c_range, ranges.f_low, ranges.f_high,
+                        band=band, box=ranges.box if box == "given" else box)
 
 
 @dataclass(frozen=True)
@@ -63,10 +122,15 @@ class ModelHarmonicOptimization(HarmonicOptimization):
         Model name.
     tyre_deflection_limit : float or None
         Largest admitted band maximum of |(x_u − y)/Y|, 1 (None: not imposed).
+    band, box : str
+        Where the band and the damping range came from (see
+        :class:`symsusp.harmonic.optimize.DesignRanges`).
     """
 
     model: str
     tyre_deflection_limit: float | None
+    band: str = "given"
+    box: str = "given"
 
 
 def _check_limits(model, bounce_limit, tyre_limit):
@@ -231,12 +295,16 @@ def _objective(model, rig, goal, band, params):
     return -0.5 * c_h * model.band_mean_square(model.stroke_velocity, *band, **params)
 
 
-def _optimum(model, rig, ranges, k, c):
+def _optimum(model, rig, ranges, k, c, bounce_limit, tyre_limit):
     ind = HM.band_indices(model, rig, k, c, ranges.f_low, ranges.f_high)
     tyre = ind.rms_tyre_deflection is not None
+    limits = ({} if tyre_limit is None else
+              {"tyre_limit": (float(ind.max_tyre_deflection), tyre_limit)})
     return ModelHarmonicOptimum(
         k=float(k), c=float(c), R_load=float(rig.load_resistance(c)), rms_a=float(ind.rms_a),
         avg_p=float(ind.avg_p), max_lambda=float(ind.max_lambda),
+        on_bounds=optimum_bounds(ranges, float(k), float(c), float(ind.max_lambda),
+                                 bounce_limit, limits),
         rms_tyre_deflection=float(ind.rms_tyre_deflection) if tyre else None,
         max_tyre_deflection=float(ind.max_tyre_deflection) if tyre else None)
 
@@ -256,7 +324,7 @@ def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_l
         The vehicle (masses, tyre, machine constants).
     goal : {"comfort", "power"}
     ranges : symsusp.harmonic.optimize.DesignRanges, optional
-        Design box and band (default :func:`symsusp.harmonic.optimize.harmonic_ranges`).
+        Design box and band (default :func:`model_ranges`).
     bounce_limit : float
         Largest admitted max |Z/Y| over the band, 1.
     tyre_limit : float, optional
@@ -278,7 +346,7 @@ def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_l
     if goal not in GOALS:
         raise InputError(f"goal = {goal!r} is not one of comfort, power")
     _check_limits(model, bounce_limit, tyre_limit)
-    ranges = ranges or harmonic_ranges(rig)
+    ranges = ranges or model_ranges(model, rig)
     scores = scores or _Scores(model, rig, ranges, bounce_limit, tyre_limit)
     best = zoom_search(scores.score(goal), ranges.k_range, ranges.c_range, grid, refinements)
     if best is None:
@@ -287,7 +355,8 @@ def model_global_optimum(model, rig, goal, ranges=None, bounce_limit=2.0, tyre_l
                   f"tyre-limit = {tyre_limit:g} (with bounce-limit = {bounce_limit:g})")
         raise InputError(f"{limits}: no (k, c) in k ∈ [{k_lo:g}, {k_hi:g}] N/m, "
                          f"c ∈ [{c_lo:g}, {c_hi:g}] N·s/m meets it")
-    return _optimum(model, rig, ranges, *polish(scores, goal, ranges, best))
+    return _optimum(model, rig, ranges, *polish(scores, goal, ranges, best), bounce_limit,
+                    tyre_limit)
 
 
 def model_local_optimum(model, rig, spring_constant, ranges=None, grid=401) -> LocalOptimum:
@@ -300,7 +369,7 @@ def model_local_optimum(model, rig, spring_constant, ranges=None, grid=401) -> L
     -------
     symsusp.harmonic.optimize.LocalOptimum
     """
-    ranges = ranges or harmonic_ranges(rig)
+    ranges = ranges or model_ranges(model, rig)
     require_positive("spring_constant", spring_constant, "N/m")
     k = float(spring_constant)
     band = band_rad(ranges.f_low, ranges.f_high)
@@ -336,7 +405,7 @@ def model_optimize(model, rig, ranges=None, bounce_limit=2.0, k_count=8, tyre_li
         rig's ``optimize harmonic`` and the tyre's).
     """
     _check_limits(model, bounce_limit, tyre_limit)
-    ranges = ranges or harmonic_ranges(rig)
+    ranges = ranges or model_ranges(model, rig)
     local = [model_local_optimum(model, rig, k, ranges)
              for k in harmonic_spring_constants(ranges, k_count)]
     scores = _Scores(model, rig, ranges, bounce_limit, tyre_limit)
@@ -351,9 +420,10 @@ def model_optimize(model, rig, ranges=None, bounce_limit=2.0, k_count=8, tyre_li
         comfort=goals["comfort"], power=goals["power"], bounce_limit=float(bounce_limit),
         k_range=tuple(ranges.k_range), c_range=tuple(ranges.c_range), f_low=ranges.f_low,
         f_high=ranges.f_high, model=model.name,
-        tyre_deflection_limit=None if tyre_limit is None else float(tyre_limit))
+        tyre_deflection_limit=None if tyre_limit is None else float(tyre_limit),
+        band=ranges.band, box=ranges.box)
 
 
 __all__ = ["GOALS", "ModelGoalOptimum", "ModelHarmonicOptimization", "ModelHarmonicOptimum",
-           "feasible", "model_global_optimum", "polish", "model_local_optimum",
-           "model_optimize"]
+           "feasible", "model_global_optimum", "model_local_optimum", "model_optimize",
+           "model_ranges", "polish"]

@@ -18,7 +18,7 @@ import numpy as np
 
 from symsusp.core.errors import InputError, require_positive, require_range
 from symsusp.core.result import Result
-from symsusp.harmonic.analysis import band_indices, band_rad
+from symsusp.harmonic.analysis import DEFAULT_BAND_HZ, band_indices, band_rad
 
 DEFAULT_LOAD_RANGE = (10.0, 490.0)
 """Load resistances of the rig that set the default damping range, Ω."""
@@ -26,12 +26,21 @@ DEFAULT_LOAD_RANGE = (10.0, 490.0)
 
 @dataclass(frozen=True)
 class DesignRanges:
-    """The design box: spring constants (N/m), electrical damping (N·s/m), band (Hz)."""
+    """The design box: spring constants (N/m), electrical damping (N·s/m), band (Hz).
+
+    ``band`` says where the band came from: ``"given"`` (by the caller or the thesis'
+    2-9 Hz of the rig) or ``"poles"`` (from a vehicle model's poles, see
+    :func:`symsusp.harmonic.model_optimize.model_ranges`); ``box`` where the damping
+    range came from: ``"given"``, ``"load_range"`` (the load resistances of
+    :data:`DEFAULT_LOAD_RANGE`) or ``"machine"`` (what the machine realises).
+    """
 
     k_range: tuple[float, float]
     c_range: tuple[float, float]
     f_low: float
     f_high: float
+    band: str = "given"
+    box: str = "given"
 
 
 def _pair(name, pair, unit, low=0.0, high=math.inf):
@@ -65,12 +74,33 @@ def harmonic_ranges(rig, k_range=None, c_range=None, R_range=None, f_low=2.0, f_
         raise InputError("give either a damping range or a load-resistance range, not both")
     k_range = _pair("k-range", k_range or (rig.spring_constant_low, rig.spring_constant_high),
                     "N/m")
+    box = "given"
     if c_range is None:
+        box = "given" if R_range else "load_range"
         r_lo, r_hi = _pair("R-range", R_range or DEFAULT_LOAD_RANGE, "Ω")
         c_range = (float(rig.electrical_damping(r_hi)), float(rig.electrical_damping(r_lo)))
     c_range = _pair("c-range", c_range, "N·s/m (what a load resistance R_load ≥ 0 realises)",
                     high=rig.maximum_damping)
-    return DesignRanges(k_range, c_range, float(f_low), float(f_high))
+    return DesignRanges(k_range, c_range, float(f_low), float(f_high), box=box)
+
+
+def bench_ranges(model, rig, k_range=None, c_range=None, R_range=None, f_low=None,
+                 f_high=None) -> DesignRanges:
+    """:func:`harmonic_ranges` with the signature of
+    :func:`symsusp.harmonic.model_optimize.model_ranges`: the thesis rig's own box and
+    band (R_load 10-490 Ω, 2-9 Hz, thesis Ch. 3), registered on its model."""
+    return harmonic_ranges(rig, k_range, c_range, R_range,
+                           DEFAULT_BAND_HZ[0] if f_low is None else f_low,
+                           DEFAULT_BAND_HZ[1] if f_high is None else f_high)
+
+
+def optimum_bounds(ranges, k, c, max_lambda, bounce_limit, limits=None) -> tuple[str, ...]:
+    """The box edges and limits an optimum (k, c) lies on (:func:`symsusp.core.bounds.
+    on_bounds`): ``k_low``, ``k_high``, ``c_low``, ``c_high``, ``bounce_limit`` and any
+    of ``limits`` ({name: (value, limit)})."""
+    from symsusp.core.bounds import on_bounds
+    return on_bounds({"k": k, "c": c}, {"k": ranges.k_range, "c": ranges.c_range},
+                     {"bounce_limit": (max_lambda, bounce_limit), **(limits or {})})
 
 
 def _objective(ind, goal):
@@ -191,6 +221,10 @@ class HarmonicOptimum(Result):
         AVG_p there (eq. 34), W/m².
     max_lambda : float
         Largest stroke transmissibility over the band (eq. 37), 1.
+    on_bounds : tuple of str
+        The edges of the design box and the limits the optimum lies on (``k_low``,
+        ``k_high``, ``c_low``, ``c_high``, ``bounce_limit``, ``tyre_limit``); empty for
+        an interior optimum. On an edge, a wider box would do better.
     """
 
     k: float
@@ -199,6 +233,7 @@ class HarmonicOptimum(Result):
     rms_a: float
     avg_p: float
     max_lambda: float
+    on_bounds: tuple[str, ...]
 
 
 @dataclass(frozen=True)
@@ -329,7 +364,9 @@ def harmonic_global_optimum(rig, goal, ranges=None, bounce_limit=2.0, grid=201,
     ind = band_indices(rig, k0, c0, ranges.f_low, ranges.f_high)
     return HarmonicOptimum(k=float(k0), c=float(c0), R_load=float(rig.load_resistance(c0)),
                            rms_a=float(ind.rms_a), avg_p=float(ind.avg_p),
-                           max_lambda=float(ind.max_lambda))
+                           max_lambda=float(ind.max_lambda),
+                           on_bounds=optimum_bounds(ranges, k0, c0, float(ind.max_lambda),
+                                                    bounce_limit))
 
 
 def harmonic_local_optimum(rig, spring_constant, ranges=None, grid=401):
@@ -396,6 +433,6 @@ def harmonic_optimize(rig, ranges=None, bounce_limit=2.0, k_count=8):
 
 
 __all__ = ["DEFAULT_LOAD_RANGE", "DesignRanges", "GoalOptimum", "HarmonicOptimization",
-           "HarmonicOptimum", "LocalChoice", "LocalOptimum", "bracketed_minimum",
+           "HarmonicOptimum", "LocalChoice", "LocalOptimum", "bench_ranges", "bracketed_minimum",
            "harmonic_global_optimum", "harmonic_local_optimum", "harmonic_optimize",
-           "harmonic_ranges", "harmonic_spring_constants", "zoom_search"]
+           "harmonic_ranges", "harmonic_spring_constants", "optimum_bounds", "zoom_search"]
