@@ -18,17 +18,17 @@ help:  ## list the targets
 $(VENV)/.installed: pyproject.toml $(LOCK)
 	$(PYTHON) -m venv $(VENV)
 	$(PIP) install -q -c $(LOCK) --upgrade pip
-	$(PIP) install -q -c $(LOCK) -e '.[test]'
+	$(PIP) install -q -c $(LOCK) -e '.[test,jit]'
 	touch $@
 
-install: $(VENV)/.installed  ## create .venv and install symsusp with SymPy and pytest, versions from requirements.lock
+install: $(VENV)/.installed  ## create .venv and install symsusp with SymPy, pytest and numba, versions from requirements.lock
 
 LOCK_VENV := /tmp/symsusp-lock-venv
 lock:  ## write requirements.lock anew: the newest versions pyproject.toml allows (all extras), resolved in a fresh venv
 	rm -rf $(LOCK_VENV)
 	$(PYTHON) -m venv $(LOCK_VENV)
 	$(LOCK_VENV)/bin/pip install -q --upgrade pip
-	$(LOCK_VENV)/bin/pip install -q '.[test,docs]'
+	$(LOCK_VENV)/bin/pip install -q '.[test,docs,jit]'
 	{ echo "# Exact versions for make install, make docs and CI (CPython 3.11, Linux)."; \
 	  echo "# Written by 'make lock' (the newest versions pyproject.toml allows); do not edit."; \
 	  $(LOCK_VENV)/bin/pip freeze --all --exclude symsusp --exclude setuptools --exclude wheel; } > $(LOCK).tmp
@@ -51,9 +51,10 @@ XDIST := -n 2 --dist loadgroup --no-loadscope-reorder
 test: install  ## run the test suite on 2 workers, ≤ 2 min (the re-derivation is check-generated's job)
 	PIP_CONSTRAINT=$(CURDIR)/$(LOCK) $(PY) -m pytest $(XDIST) -m "not derivation"
 
-# A venv of its own, made anew on every run: what a user who installs today gets.
+# A venv of its own, made anew on every run: what a user who installs today gets. Without
+# the jit extra, so the suite also runs on the NumPy back end alone (no numba installed).
 LATEST := .venv-latest
-test-latest:  ## the test suite against the newest versions pyproject.toml allows (no lock; fresh .venv-latest)
+test-latest:  ## the test suite against the newest versions pyproject.toml allows, without numba (no lock; fresh .venv-latest)
 	rm -rf $(LATEST)
 	$(PYTHON) -m venv $(LATEST)
 	$(LATEST)/bin/pip install -q --upgrade pip

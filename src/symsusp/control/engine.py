@@ -22,6 +22,8 @@ is sequential (the next mode depends on the state), so:
 * a switching law (``method="auto"``, default) is stepped period by period in plain
   Python floats over precomputed lists, a few multiply-adds and one comparison per
   period (~0.5-1 µs: the 70 s chirp at 1 kHz in 40-110 ms);
+* with the numba back end (:mod:`symsusp.core.backend`, ``method="auto"``), every member
+  is stepped so, in the compiled loop of :mod:`symsusp.control.jit` (a few ns per period);
 * a law with one mode, and every member with ``method="chunks"``, advances in speculative
   chunks of K periods assuming its current mode stays: s_{n+k} = Φ^k s_n +
   Σ_{i<k} Φ^{k-1-i} g_{n+i} (a doubling scan over positive powers of Φ, stable for a
@@ -290,6 +292,8 @@ class Trajectory:
     gains: np.ndarray          # (B, J, 3)
     excitations: list
     laws: list
+    node_inputs: tuple = None   # ẏ, ÿ at the Gauss nodes, (B, N, Q) each (m/s, m/s²)
+    grid_inputs: tuple = None   # ẏ, ÿ at the period boundaries (right limits), (B, N+1)
 
 
 def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state=None,
@@ -544,11 +548,46 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
         e_cur[b] = E
         m_cur[b] = m
 
+    def compiled_steps(b):
+        """As ``plain_steps(b, N, None)``, in the compiled loop of :mod:`symsusp.control.jit`."""
+        from symsusp.control.jit import compiled_step_member, empty_forms
+        J = g.shape[1]
+        battery = bool(laws[b].self_powered and energy_forms is not None)
+        if battery:
+            Qm, qv, r = energy_forms
+            used = used_modes(laws[b])
+            forms = (np.ascontiguousarray(Qm[b].reshape(J, 4)),
+                     np.ascontiguousarray(qv[b, ..., 0]), np.ascontiguousarray(qv[b, ..., 1]),
+                     np.ascontiguousarray(r[b]),
+                     np.array([j in used and bool(laws[b].gains[j].any())
+                               for j in range(J)]))
+        else:
+            forms = empty_forms(J, N)
+        wsky, wrs, cont, _, csky, cmin, cmax = flags[b]
+        z, zd, m, E, spill = compiled_step_member()(
+            np.ascontiguousarray(phi1[b].reshape(J, 4)), np.ascontiguousarray(g[b, ..., 0]),
+            np.ascontiguousarray(g[b, ..., 1]), np.ascontiguousarray(yd_grid[b]),
+            int(pos[b]), float(s_cur[b, 0]), float(s_cur[b, 1]), int(m_cur[b]),
+            float(wsky), float(wrs), bool(cont), float(csky), float(cmin), float(cmax),
+            battery, float(e_cur[b]), float(capacity[b]), *forms, states[b], modes[b],
+            stored[b])
+        pos[b] = N
+        s_cur[b] = (z, zd)
+        e_cur[b] = E
+        m_cur[b] = m
+        spilled[b] += spill
+
     if method not in ("auto", "chunks", "sequential"):
         raise ValueError(f"method = {method!r}; allowed auto, chunks, sequential")
     if method != "chunks":
+        from symsusp.core.backend import backend
+        compiled = backend() == "numba"
         for b, t in enumerate(laws):
-            if np.ptp(t.gains, axis=0).any() and pos[b] < N:   # the law has >1 mode
+            if pos[b] >= N:
+                continue
+            if compiled:                 # every member: the loop is cheaper than chunks
+                compiled_steps(b)
+            elif np.ptp(t.gains, axis=0).any():                  # the law has >1 mode
                 plain_steps(b, N, None)
     plain_cache.clear()
 
@@ -623,11 +662,15 @@ def integrate(rig, laws, excitations, time_step=1e-3, chunk=CHUNK, initial_state
     else:
         stored[~self_powered] = stored[~self_powered, :1]
     return Trajectory(h, times, states, modes, stored, spilled, iterations, pl, gains,
-                      list(excitations), list(laws))
+                      list(excitations), list(laws), (yd_q, ydd_q), grid)
 
 
-def node_states(pl, mode_idx, members, excitations, h, t0, s0):
+def node_states(pl, mode_idx, members, excitations, h, t0, s0, inputs=None):
     """States at the Gauss nodes t0 + hξ_q of periods starting at ``t0`` in state ``s0``.
+
+    ``inputs``: (ẏ, ÿ at the nodes (M, P, Q), ẏ, ÿ at the period starts and the end
+    (M, P + 1), right limits) if already evaluated (the run's own, sliced), else the
+    excitations are evaluated here.
 
     Parameters
     ----------
@@ -647,15 +690,31 @@ def node_states(pl, mode_idx, members, excitations, h, t0, s0):
     -------
     z, zdot : (M, P, Q) arrays (m, m/s); ydot, yddot at the nodes (M, P, Q)
     """
+    from symsusp.core.backend import backend
     rows = np.arange(members.size)[:, None]
     tau = h * XI
     a21m, a22m = pl.a21[members], pl.a22[members]                       # (M, J)
+    ends = np.append(t0, t0[-1] + h)
+    if inputs is None:
+        yd_q, ydd_q = _inputs(excitations, t0[:, None] + tau[None, :])  # (M, P, Q)
+        grid = None
+    else:
+        yd_q, ydd_q, grid = inputs[0], inputs[1], (inputs[2], inputs[3])
+    yd6, ydd6 = six_point_inputs(excitations, ends, yd_q, ydd_q, grid)
+    weights = node_response_weights(a21m, a22m, h)                      # (M, J, Q, 6, 2)
+    if backend() == "numba":
+        from symsusp.control.jit import compiled_node_states_member
+        loop = compiled_node_states_member()
+        phi_j = expm2(a21m[..., None], a22m[..., None], tau)            # (M, J, Q, 2, 2)
+        z = np.empty(mode_idx.shape + (tau.size,))
+        zd = np.empty_like(z)
+        b1, b2 = pl.b1[members], pl.b2[members]
+        for i in range(members.size):
+            loop(np.ascontiguousarray(mode_idx[i]), np.ascontiguousarray(s0[i]), phi_j[i],
+                 weights[i], b1[i], b2[i], yd6[i], ydd6[i], z[i], zd[i])
+        return z, zd, yd_q, ydd_q
     phi = expm2(a21m[..., None], a22m[..., None], tau)[rows, mode_idx]  # (M, P, Q, 2, 2)
     hom = (phi @ s0[:, :, None, :, None])[..., 0]
-    node_t = t0[:, None] + tau[None, :]
-    yd_q, ydd_q = _inputs(excitations, node_t)                          # (M, P, Q)
-    yd6, ydd6 = six_point_inputs(excitations, np.append(t0, t0[-1] + h), yd_q, ydd_q)
-    weights = node_response_weights(a21m, a22m, h)                      # (M, J, Q, 6, 2)
     part = particular_at_nodes(weights, pl.b1[members], pl.b2[members], yd6, ydd6)
     part = np.take_along_axis(part, mode_idx[:, None, :, None, None], axis=1)[:, 0]
     st = hom + part

@@ -56,6 +56,32 @@ def _require_duration(duration):
                          "allowed range (0, inf) s")
 
 
+GRID_MIN = 4096
+"""Fewest times for which :class:`RandomRoad` looks for a grid (below it the direct cosine
+sum is as fast)."""
+GRID_BLOCK_ELEMENTS = 1 << 18
+"""Complex products per block of :meth:`RandomRoad._evaluate_grid` (4 MB)."""
+GRID_RTOL = 1e-9
+"""Largest departure of a time from its progression, as a fraction of the step, that
+:func:`_progression` accepts (the first-order correction then leaves (ω δ)²/2 < 1e-14)."""
+
+
+def _progression(t):
+    """(start, step) if t[n, ...] = start[...] + n·step to :data:`GRID_RTOL` of one step
+    along the first axis (the periods of a simulation), else None."""
+    if t.ndim < 1 or t.shape[0] < 3:
+        return None
+    cols = t.reshape(t.shape[0], -1)
+    start = cols[0]
+    step = float(np.mean((cols[-1] - start) / (t.shape[0] - 1)))
+    if not step > 0:
+        return None
+    n = np.arange(t.shape[0])[:, None]
+    if np.max(np.abs(cols - (start[None, :] + step * n))) > GRID_RTOL * step:
+        return None
+    return start, step
+
+
 @dataclass(frozen=True)
 class SpeedHump(Excitation):
     """Speed hump y = h sin²(π V t / w) for 0 ≤ t ≤ w/V, else 0 (eq. 185 generalised).
@@ -271,6 +297,9 @@ class RandomRoad(Excitation):
         scalar = isinstance(t, float)   # one time (an integrator's call): no array set-up
         if not scalar:
             t = np.asarray(t, dtype=float)
+            grid = _progression(t) if t.size >= GRID_MIN else None
+            if grid is not None:
+                return self._evaluate_grid(t, *grid)
         omega, amp, phase = self._table
         if scalar:
             y = yd = ydd = 0.0
@@ -285,6 +314,41 @@ class RandomRoad(Excitation):
             yd -= a * w * s
             ydd -= a * w * w * c
         return _scalars(y, yd, ydd) if scalar else (y, yd, ydd)
+
+    def _evaluate_grid(self, t, start, step):
+        """:meth:`evaluate` at times t[n, ...] = start[...] + n step + δ (|δ| rounding-small).
+
+        By angle addition: with n = i B + j, e^{iω t} = e^{iω i B h} e^{iω j h} e^{iω t₀}, so
+        the cosine sum of every derivative is a matrix product per block of rows
+        (K (N/B + B + R) trigonometric evaluations instead of K N R), plus the first-order
+        term δ · (next derivative) for the rounding of the given times."""
+        omega, amp, phase = self._table
+        n_rows = t.shape[0]
+        cols = t.reshape(n_rows, -1)
+        width = cols.shape[1]
+        B = max(1, math.isqrt(n_rows))
+        powers = (1j * omega) ** np.arange(4)[:, None]                       # (4, K)
+        inner = np.exp(1j * np.outer(step * np.arange(B), omega))            # (B, K)
+        # Re(L Eᵀ) = Re L Re Eᵀ − Im L Im Eᵀ: two real products, half a complex one's work
+        inner_re, inner_im = np.ascontiguousarray(inner.real.T), np.ascontiguousarray(
+            -inner.imag.T)
+        lead = amp * np.exp(1j * (np.outer(start, omega) + phase))           # (R, K)
+        left = lead[:, None, :] * powers[None, :, :]                         # (R, 4, K)
+        out = np.empty((n_rows, width, 4))
+        per_block = max(1, GRID_BLOCK_ELEMENTS // (width * 4 * B))
+        for i0 in range(0, -(-n_rows // B), per_block):
+            i = np.arange(i0, min(i0 + per_block, -(-n_rows // B)))
+            outer = np.exp(1j * np.outer(step * B * i, omega))              # (I, K)
+            rows = (outer[:, None, None, :] * left[None]).reshape(-1, omega.size)
+            sums = (rows.real @ inner_re + rows.imag @ inner_im).reshape(i.size, width, 4, B)
+            first, last = i[0] * B, min((i[-1] + 1) * B, n_rows)
+            block = np.moveaxis(sums, 3, 1).reshape(i.size * B, width, 4)
+            out[first:last] = block[:last - first]
+        delta = cols - (start[None, :] + step * np.arange(n_rows)[:, None])
+        y = out[..., 0] + delta * out[..., 1]
+        yd = out[..., 1] + delta * out[..., 2]
+        ydd = out[..., 2] + delta * out[..., 3]
+        return y.reshape(t.shape), yd.reshape(t.shape), ydd.reshape(t.shape)
 
     def describe(self):
         return {"excitation": "road", "road_class": self.road_class, "speed": self.speed,

@@ -149,7 +149,13 @@ def post_process(rig, traj, members=None):
         stop = min(N, start + BLOCK)
         md = traj.modes[members, start:stop]
         s0 = traj.states[members, start:stop]
-        z, zd, yd, ydd = node_states(traj.plant, md, members, exc, h, times[start:stop], s0)
+        inputs = None
+        if traj.node_inputs is not None:
+            (yq, yddq), (yg, yddg) = traj.node_inputs, traj.grid_inputs
+            inputs = (yq[members, start:stop], yddq[members, start:stop],
+                      yg[members, start:stop + 1], yddg[members, start:stop + 1])
+        z, zd, yd, ydd = node_states(traj.plant, md, members, exc, h, times[start:stop], s0,
+                                     inputs)
         gm = traj.gains[members[:, None], md]                   # (M, P, 3)
         F = gm[..., 0, None] * z + gm[..., 1, None] * zd + gm[..., 2, None] * yd
         acc = _ctl.accelerations(sprung_mass=m, spring_constant=k, inherent_damping=cf,
@@ -175,8 +181,12 @@ def post_process(rig, traj, members=None):
         law = traj.laws[b]
         md = traj.modes[b]
         z, zd = traj.states[b, :, 0], traj.states[b, :, 1]
-        y_r, yd_r, ydd_r = e.evaluate(times, side=1)
-        y_l, yd_l, ydd_l = e.evaluate(times, side=-1)
+        if traj.grid_inputs is not None:
+            yd_r, ydd_r = traj.grid_inputs[0][b], traj.grid_inputs[1][b]
+        else:
+            yd_r, ydd_r = e.evaluate(times, side=1)[1:]
+        # left limits differ only at an excitation's breakpoints
+        yd_l, ydd_l = e.evaluate(times, side=-1)[1:] if e.breakpoints else (yd_r, ydd_r)
         mode_r = np.append(md, md[-1])
         mode_l = np.insert(md, 0, md[0])
         g_r, g_l = traj.gains[b, mode_r], traj.gains[b, mode_l]

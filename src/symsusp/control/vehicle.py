@@ -59,6 +59,7 @@ from symsusp.control.laws import CLIP, OFF, ON, UNFUNDED, ControlParameters
 from symsusp.control.runs import FrequencyResponse
 from symsusp.control.ledger import (ControlSummary, close_ledger, machine_outputs,
                                     motor_constants, summary_fields)
+from symsusp.core.backend import backend
 from symsusp.core.errors import InputError, require_choice, require_range
 from symsusp.core.limits import CONTROL_MEMBER_STEPS, require_size
 from symsusp.generated import control as _ctl
@@ -298,7 +299,9 @@ def _excitation_inputs(excitation, times, h):
     t0 = times[:-1]
     node_t = t0[:, None] + h * XI[None, :]
     inner_t = t0[:, None, None] + h * XI[None, :, None] * XI[None, None, :]
-    return _Inputs(_road_inputs(excitation, times, 1), _road_inputs(excitation, times, -1),
+    right = _road_inputs(excitation, times, 1)
+    left = _road_inputs(excitation, times, -1) if excitation.breakpoints else right
+    return _Inputs(right, left,
                    _road_inputs(excitation, node_t), _road_inputs(excitation, inner_t))
 
 
@@ -374,12 +377,16 @@ def integrate(rig, law, excitation, time_step=DEFAULT_TIME_STEP, plant=None, inp
     J = law.gains.shape[0]
     single = np.ptp(law.gains, axis=0).max() == 0
     used = [ON] if single else list(range(J))
-    PP = {j: tuple(maps.phi[j].ravel().tolist()) for j in used}
-    GG = {j: _period_input(maps, inp, j).ravel().tolist() for j in used}
-    select = _selector(law)
     states = np.zeros((N + 1, 4))
     modes = np.zeros(N, dtype=np.int64)
     stored = np.full(N + 1, float(law.initial_energy))
+    if backend() == "numba":
+        spilled = _compiled_run(rig, law, maps, inp, h, used, states, modes, stored)
+        _require_bounded(law, states, times)
+        return VehicleTrajectory(law, excitation, h, times, states, modes, stored, spilled)
+    PP = {j: tuple(maps.phi[j].ravel().tolist()) for j in used}
+    GG = {j: _period_input(maps, inp, j).ravel().tolist() for j in used}
+    select = _selector(law)
     spilled = 0.0
     x0 = x1 = v0 = v1 = 0.0
     out = []
@@ -448,6 +455,35 @@ def integrate(rig, law, excitation, time_step=DEFAULT_TIME_STEP, plant=None, inp
         modes[:] = mode_list
     _require_bounded(law, states, times)
     return VehicleTrajectory(law, excitation, h, times, states, modes, stored, spilled)
+
+
+SELECTORS = {"passive": 0, "skyhook-active": 0, "groundhook-active": 0,
+             "skyhook-continuous": 1, "skyhook-onoff": 2, "modified-skyhook": 2,
+             "modified-skyhook-zero": 2, "self-powered": 2, "rakheja-sankar": 3,
+             "rakheja-sankar-onoff": 3, "groundhook": 4, "hybrid": 5}
+"""The selector code of each law in :mod:`symsusp.control.jit` (as :func:`_selector`)."""
+
+
+def _compiled_run(rig, law, maps, inp, h, used, states, modes, stored):
+    """The loop of :func:`integrate` in :func:`symsusp.control.jit.vehicle_member`; returns
+    the spilled energy, J (``states``, ``modes``, ``stored`` written in place)."""
+    from symsusp.control.jit import compiled_vehicle_member
+    J, N = law.gains.shape[0], modes.size
+    P = np.zeros((J, 16))
+    G = np.zeros((J, 4 * N))
+    for j in used:
+        P[j] = maps.phi[j].ravel()
+        G[j] = _period_input(maps, inp, j).ravel()
+    Qm, q, r = np.zeros((J, 16)), np.zeros((J, 4 * N)), np.zeros((J, N))
+    if law.self_powered:
+        for j in (ON, OFF):
+            Qj, qj, rj = _energy_form(rig, maps, inp, law.gains, j, h)
+            Qm[j], q[j], r[j] = Qj.ravel(), qj.ravel(), rj
+    return compiled_vehicle_member()(
+        P, G, SELECTORS[law.strategy], float(law.c_sky), float(law.c_gnd),
+        float(law.c_min), float(law.c_max), float(law.weight), bool(law.self_powered),
+        float(law.initial_energy), float(law.battery_capacity), Qm, q, r, states, modes,
+        stored)
 
 
 DIVERGED = 1e50
