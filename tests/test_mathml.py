@@ -54,12 +54,31 @@ def test_dollar_delimited_math_and_escaped_prose():
 def test_undelimited_math_beside_prose():
     html = render_text(r"a = \frac{\omega^2}{\Delta} (from X/Y of eq. 42)")
     pieces = re.split(r"<math\b.*?</math>", html, flags=re.S)
-    assert html.count("<math") == 2 and pieces[1] == " (from " and pieces[2] == " of eq. 42)"
+    # X/Y without markup, away from math, is text
+    assert html.count("<math") == 1 and pieces == ["", " (from X/Y of eq. 42)"]
     # a Python name is code; a prose-style subscript is braced and upright
     html = render_text("off by I² R_load (generated power_optimum_polynomial)")
     assert "<code>power_optimum_polynomial</code>" in html
     assert 'mathvariant="normal">l<' in html
     assert render_text("no math here: 5 Ω, 12.6 km/h") == "no math here: 5 Ω, 12.6 km/h"
+
+
+def test_prose_stays_prose_beside_math():
+    """What only looks unusual is text: capitals, numbers with units, hyphenated terms,
+    module paths; a signed exponent stays one superscript."""
+    html = str(render_text("ISO 8608 class C road, E_P at 1e−6 m³ and 0.1m, a degree−6 "
+                           "polynomial in symsusp.roads.iso8608, (n/n0)^−2, R_load 490-10 Ω"))
+    outside = re.sub(r"<[^>]+>", "", _text_outside_math(html))
+    for words in ("ISO 8608 class C road,", "at 1e−6 m³ and 0.1m, a degree−6 polynomial in",
+                  "490-10 Ω"):
+        assert words in outside, words
+    assert "<code>symsusp.roads.iso8608</code>" in html
+    maths = [ET.fromstring(m) for m in re.findall(r"<math\b.*?</math>", html, flags=re.S)]
+    assert len(maths) == 3                                   # E_P, (n/n0)^−2, R_load
+    sup = maths[1].find(f".//{NS}msup")
+    assert "".join(sup[1].itertext()) == "−2"
+    # a command keeps its argument: \dot z is one formula
+    assert render_text(r"F_b = c\,\dot z + m'\ddot z with c").count("<math") == 1
 
 
 def test_no_raw_latex_in_any_erratum():

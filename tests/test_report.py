@@ -102,3 +102,12 @@ def test_latex_document_is_written(cli, tmp_path):
     text = (tmp_path / "symsusp-derivations.tex").read_text()
     assert text.startswith("\\documentclass") and text.rstrip().endswith("\\end{document}")
     assert "[thesis (14)]" in text
+
+
+def test_the_built_page_has_unique_ids_no_raw_latex_and_prose_as_text(report):
+    """issue 24, item 5: one check of the built HTML (symsusp.report.check)."""
+    from symsusp.report.check import html_problems
+    path, _, _ = report
+    html = path.read_text(encoding="utf-8")
+    assert html_problems(html) == []
+    assert html.count("<svg") >= 20 and html.count("<math") >= 100

@@ -80,3 +80,12 @@ def test_classification_is_a_frozen_result_with_the_cli_keys():
     assert data["bands_fitted"] == result.band_centres.size
     json.dumps(data, allow_nan=False)
     assert result.plot().get_xscale() == "log"
+
+
+def test_the_fits_known_bias_is_the_documented_one():
+    """docs/roads.md: the fitted G_d(n0) reads 2.2 % low on average (log-regression over
+    band averages); 100 profiles of class C, 1 km at 0.05 m."""
+    truth = iso8608.class_roughness("C")
+    ratios = [cl.classify(pr.generate("C", 1000.0, 0.05, seed)).roughness / truth
+              for seed in range(100)]
+    assert np.mean(ratios) == pytest.approx(0.978, abs=0.002)

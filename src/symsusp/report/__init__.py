@@ -6,6 +6,7 @@ import base64
 import fcntl
 import json
 import os
+import re
 import shutil
 import tempfile
 import time
@@ -30,11 +31,30 @@ _env = jinja2.Environment(loader=jinja2.PackageLoader("symsusp.report", "templat
 _env.filters["math"] = mathml.render_text  # LaTeX in errata → MathML (no raw LaTeX in text)
 
 
+_SVG_ID = re.compile(r'\bid="([^"]+)"')
+_SVG_REF = re.compile(r'(href="#|url\(#)([^")]+)')
+
+
+def unique_ids(svg: str, prefix: str) -> str:
+    """``svg`` with every id, and every reference to one (``href="#…"``, ``url(#…)``),
+    prefixed: matplotlib numbers its ids per figure (``patch_1``, glyph hashes), so two
+    inlined figures would share them.
+
+    Examples
+    --------
+    >>> unique_ids('<g id="a"/><use xlink:href="#a"/><path clip-path="url(#a)"/>', "f1-")
+    '<g id="f1-a"/><use xlink:href="#f1-a"/><path clip-path="url(#f1-a)"/>'
+    """
+    svg = _SVG_ID.sub(lambda m: f'id="{prefix}{m.group(1)}"', svg)
+    return _SVG_REF.sub(lambda m: f"{m.group(1)}{prefix}{m.group(2)}", svg)
+
+
 def _embed(path: Path) -> str:
-    """An inline SVG, or a PNG as a data URI, so the report opens offline on its own."""
+    """An inline SVG (its ids made unique to its file), or a PNG as a data URI, so the
+    report opens offline on its own."""
     if path.suffix == ".svg":
         text = path.read_text(encoding="utf-8")
-        return text[text.find("<svg"):]
+        return unique_ids(text[text.find("<svg"):], re.sub(r"\W", "-", path.stem) + "-")
     data = base64.b64encode(path.read_bytes()).decode()
     return f'<img alt="" src="data:image/png;base64,{data}">'
 

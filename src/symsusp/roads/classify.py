@@ -13,7 +13,10 @@ is fitted by least squares to the band averages over the standard's band
 at most a quarter of the sampling frequency 1/Δx). The class is the one whose bounds
 (a factor 2 either side of its geometric mean 16·4^i × 10⁻⁶ m³) contain G_d(n0); A is open
 below and H above. For w = 2 the band mean of n^-w over [a, b] is exactly the value at
-the geometric centre √(ab), so the band averaging adds no bias there.
+the geometric centre √(ab), so the band averaging adds no bias there. The regression on
+logarithms does: the fitted G_d(n0) reads about 2 % low on average (measured: 0.978 of the
+generating value over 800 profiles of 1 km at 0.05 m; the mean of the logarithm of a band
+average lies below the logarithm of its mean), far inside a class's factor-2 bounds.
 """
 
 from __future__ import annotations
