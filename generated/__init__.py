@@ -2,5 +2,5 @@
 """Kernels generated from the SymPy derivations in ``derivations/``.
 
 Modules: control, damper, duffing, golden_car, harmonic, model_golden_car,
-model_quarter_car, model_rig, piecewise, spectral, stochastic.
+model_quarter_car, model_rig, piecewise, random_nonlinear, spectral, stochastic.
 """

@@ -20,6 +20,12 @@ class KernelPrinter(NumPyPrinter):
         super().__init__({"fully_qualified_modules": True, "inline": True,
                           "allow_unknown_functions": False})
 
+    def _print_erfc(self, expr):  # NumPy has none; SciPy's is a vectorised ufunc
+        return f"scipy.special.erfc({self._print(expr.args[0])})"
+
+    def _print_erf(self, expr):
+        return f"scipy.special.erf({self._print(expr.args[0])})"
+
     def _print_Piecewise(self, expr):  # numpy.select evaluates every branch
         raise TypeError("Piecewise is not allowed in a generated kernel; "
                         "split it into separate kernels and select at run time")

@@ -99,12 +99,17 @@ def _kernel_context(kernel):
 def render_python(module: Module) -> str:
     """Return the source of ``generated/<module.name>.py``."""
     template = _env.get_template("kernels.py.j2")
+    kernels = [_kernel_context(k) for k in module.kernels]
+    printed = " ".join(rhs for kc in kernels
+                       for rhs in [r for _, r in kc["assignments"]]
+                       + [r for _, r in kc["returns"]])
     return template.render(
         module=module,
         generator=GENERATOR,
         sympy_version=sympy.__version__,
         source_hash=source_hash(module),
-        kernels=[_kernel_context(k) for k in module.kernels],
+        kernels=kernels,
+        scipy_special="scipy.special." in printed,
         named_tuples=any(len(k.outputs) > 1 for k in module.kernels),
         constants=sorted(module.constants.items()),
     )

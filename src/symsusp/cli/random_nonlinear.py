@@ -1,0 +1,157 @@
+"""``symsusp nonlinear random``: a nonlinear spring on an ISO 8608 road (thesis §7.2, future
+work 2): statistical linearisation, and Monte Carlo with confidence intervals beside it."""
+
+from __future__ import annotations
+
+from symsusp.cli import DIMENSIONLESS, check, common_options, flag_aliases, number, table_rows
+from symsusp.cli import stochastic as _stochastic
+from symsusp.core import limits
+from symsusp.core.errors import InputError, require_choice, require_integer, require_range
+from symsusp.core.output import emit, progress
+from symsusp.core.names import DEFAULT_MODEL
+from symsusp.core.rig import ENVELOPE, load_rig
+
+CUBIC = limits.Interval(0.0, 1e15, "N/m³", low_open=False,
+                        note="hardening cubic stiffness k₃ of F = k z + k₃ z³")
+GAP = limits.Interval(0.0, 1.0, "m", note="clearance Δ before the second spring")
+K_HIGH = limits.Interval(0.0, 1e8, "N/m", low_open=False,
+                         note="stiffness added beyond the clearance")
+MC_RUNS = limits.Interval(2.0, 1000.0, "1", low_open=False, note="independent roads")
+MC_DURATION = limits.Interval(1.0, 3600.0, "s", low_open=False, note="per road")
+_ALIASES = dict(spring_constant="k", electrical_damping="c", load_resistance="R_load",
+                cubic_stiffness="k3", gap="gap", second_stiffness="k_high", runs="monte_carlo",
+                duration="mc_duration")
+LABELS = {**_stochastic.LABELS,
+          "spring": ("nonlinear spring", ""), "k3": ("cubic stiffness k₃", "N/m³"),
+          "gap": ("clearance Δ", "m"), "k_high": ("stiffness added beyond Δ", "N/m"),
+          "k_eq": ("equivalent stiffness k_eq (Gaussian closure)", "N/m"),
+          "nonlinearity": ("(k_eq − k)/k", DIMENSIONLESS),
+          "weighting": ("comfort weighting", ""), "method": ("method", ""),
+          "mc_runs": ("Monte Carlo: independent roads", "(count)"),
+          "mc_seconds": ("Monte Carlo: simulated time per road", "s")}
+
+
+def register(commands, optimize, chart):
+    n = commands.add_parser("nonlinear", help="nonlinear springs on random roads (thesis "
+                            "§7.2): statistical linearisation and Monte Carlo")
+    sub = n.add_subparsers(dest="analysis", metavar="ANALYSIS", required=True)
+    p = sub.add_parser("random", help="a Duffing or piecewise spring on an ISO 8608 road: "
+                       "Gaussian-closure linearisation [and Monte Carlo]")
+    p.add_argument("--spring", required=True, metavar="NAME", help="duffing | piecewise")
+    p.add_argument("--k3", type=number, metavar="N_PER_M3",
+                   help="cubic stiffness k₃ of F = k z + k₃ z³, N/m³ (duffing; ≥ 0)")
+    p.add_argument("--gap", type=number, metavar="M",
+                   help="clearance Δ of the second spring, m (piecewise)")
+    p.add_argument("--k-high", dest="k_high", type=number, metavar="N_PER_M",
+                   help="stiffness added beyond the clearance, N/m (piecewise; k₂ of eq. 132)")
+    _stochastic._road_options(p)
+    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
+                   help="linear spring constant k (k₁ of the piecewise spring), N/m "
+                        "(default: the rig's)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
+                   help="load resistance R_load, Ω (≥ 0)")
+    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
+                   help="electrical damping c, N·s/m")
+    p.add_argument("--weighting", default="thesis", metavar="NAME",
+                   help="comfort weighting of rms_a: thesis (eq. 49), iso2631 or none")
+    p.add_argument("--model", default=DEFAULT_MODEL, metavar="MODEL",
+                   help=f"{DEFAULT_MODEL} (the thesis' 1-DOF rig, default; so far the only "
+                        "model with nonlinear springs on random roads)")
+    p.add_argument("--monte-carlo", dest="monte_carlo", type=int, default=None,
+                   metavar="RUNS", help="also simulate RUNS independent roads: each key as "
+                   "mc_<key> with its 95 %% confidence interval mc_<key>_ci95")
+    p.add_argument("--mc-duration", dest="mc_duration", type=number, default=60.0,
+                   metavar="S", help="simulated time per road after 5 s of settling, s (60)")
+    common_options(p)
+    flag_aliases(p, **_ALIASES)
+    p.set_defaults(func=run_random)
+
+
+def _spring(args):
+    from symsusp.nonlinear.random_road import SPRINGS, Spring
+    require_choice("--spring", args.spring, SPRINGS)
+    if args.spring == "duffing":
+        for flag, value in (("--gap", args.gap), ("--k-high", args.k_high)):
+            if value is not None:
+                raise InputError(parameter=flag, value=value,
+                                 detail="is for --spring piecewise")
+        if args.k3 is None:
+            raise InputError("--k3 is missing: the Duffing spring's cubic stiffness, N/m³")
+        check("--k3", args.k3, CUBIC)
+        return Spring("duffing", cubic_stiffness=args.k3)
+    if args.k3 is not None:
+        raise InputError(parameter="--k3", value=args.k3, detail="is for --spring duffing")
+    if args.gap is None or args.k_high is None:
+        missing = "--gap" if args.gap is None else "--k-high"
+        raise InputError(f"{missing} is missing: the piecewise spring needs --gap M and "
+                         "--k-high N_PER_M")
+    check("--gap", args.gap, GAP)
+    check("--k-high", args.k_high, K_HIGH)
+    return Spring("piecewise", gap=args.gap, second_stiffness=args.k_high)
+
+
+def run_random(args):
+    from symsusp.nonlinear.random_road import KEYS
+    from symsusp.roads import iso8608 as road_mod
+    from symsusp.models import command_models, get_model
+    require_choice("--model", args.model, command_models())
+    model = get_model(args.model)
+    linearise, monte_carlo = (model.fast_path("random_linearisation"),
+                              model.fast_path("random_monte_carlo"))
+    if linearise is None:
+        raise InputError(parameter="--model", value=args.model,
+                         detail=f"is not supported here yet: the {model.title} has no "
+                                "nonlinear spring on random roads (the thesis rig has)")
+    require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
+    spring = _spring(args)
+    _stochastic._check_road_flags(args)
+    if args.waviness != 2.0:
+        raise InputError(parameter="--waviness", value=args.waviness,
+                         detail="is outside the closed-form range [2, 2]")
+    if args.k is not None:
+        check("--k", args.k, ENVELOPE["spring_constant"])
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    if args.monte_carlo is not None:
+        require_integer("--monte-carlo", args.monte_carlo, 2, int(MC_RUNS.high))
+        check("--mc-duration", args.mc_duration, MC_DURATION)
+    road = _stochastic._road_from_args(args)
+    road.require_closed_form()
+    rig = load_rig(args.rig)
+    k = rig.spring_constant if args.k is None else args.k
+    if args.R_load is not None:
+        c = float(rig.electrical_damping(args.R_load))
+    else:
+        require_range("--c", args.c, 0.0, rig.maximum_damping,
+                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+        c = args.c
+    lin = linearise(rig, road, spring, spring_constant=k, electrical_damping=c,
+                    weighting=args.weighting)
+    result = {"road_class": _stochastic.road_class("--class", args.road_class),
+              "speed": road.speed, "footprint": road.footprint, **spring.describe(),
+              "weighting": args.weighting, **lin.to_dict()}
+    rows_extra = []
+    if args.monte_carlo is not None:
+        progress(f"nonlinear random: Monte Carlo, {args.monte_carlo} roads of "
+                 f"{args.mc_duration:g} s", args.quiet)
+        mc = monte_carlo(rig, road, spring, spring_constant=k, electrical_damping=c,
+                         runs=args.monte_carlo, duration=args.mc_duration,
+                         weighting=args.weighting)
+        result.update(mc_runs=mc.runs, mc_seconds=mc.seconds)
+        for key in KEYS:
+            low, high = mc.ci95[key]
+            result[f"mc_{key}"] = mc.estimates[key]
+            result[f"mc_{key}_ci95"] = [low, high]
+            label, unit = LABELS[key]
+            rows_extra += [(f"Monte Carlo: {label}", mc.estimates[key], unit),
+                           (f"Monte Carlo: {label}, 95 % interval",
+                            f"{low:.6g} to {high:.6g}", unit)]
+    labels = {**LABELS, **{f"mc_{key}": LABELS[key] for key in KEYS}}
+    rows = table_rows({key: value for key, value in result.items()
+                       if not (key.startswith("mc_") and key[3:].split("_ci95")[0] in KEYS)},
+                      labels)
+    emit(result, args.json, rows + rows_extra)
+
+
+__all__ = ["register"]
