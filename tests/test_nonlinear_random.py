@@ -79,11 +79,12 @@ def test_the_monte_carlo_integrator_is_the_exact_linear_simulation():
     rate = 4000.0
     v = white_noise_profile(ROAD.speed, ROAD.roughness, 3.0, rate, seed=3)[2]
     exact = simulate(DEFAULT_RIG, K, C40, ROAD.speed, ROAD.footprint, v, 1 / rate)
-    A0, B, C, D, g, h, _ = R._plant(DEFAULT_RIG, ROAD, K, C40, "thesis")
+    A0, B, C, D, g, h, _, stroke = R._plant(R._model(None), DEFAULT_RIG, ROAD, K, C40,
+                                            "thesis")
     states = np.empty((1, v.size, A0.shape[0]))
-    R._rk4_python(A0, B, g, (0, K, 0.0, math.inf, 0.0), v[None, :], 1 / rate, 1, states)
+    R._rk4_python(A0, B, g, (0, K, 0.0, math.inf, 0.0), v[None, :], 1 / rate, stroke, states)
     x = states[0]
-    out = x @ C.T + v[:, None] * D + (K * x[:, 1])[:, None] * h
+    out = x @ C.T + v[:, None] * D + (K * (x @ stroke))[:, None] * h
     for i, series in enumerate((exact.weighted_acceleration, exact.stroke_velocity,
                                 exact.stroke, exact.acceleration)):
         # RK4's error, ~ (h λ)⁴ with the footprint filter's λ = 559 1/s at 4 kHz
@@ -106,6 +107,45 @@ def test_linearisation_and_monte_carlo_agree_at_moderate_nonlinearity():
             assert low * 0.99 <= getattr(lin, key) <= high * 1.01, (spring, key)
 
 
+CAR_MODEL = "quarter-car"
+
+
+def _car():
+    from conftest import ROOT
+    from symsusp.core.rig import load_rig
+    from symsusp.models import get_model
+    return load_rig(ROOT / "examples/rigs/passenger_car.toml"), get_model(CAR_MODEL)
+
+
+def test_the_quarter_cars_linear_limit_is_its_closed_form():
+    car, model = _car()
+    c = float(car.electrical_damping(40.0))
+    lin = linearise(car, ROAD, Spring("piecewise", gap=0.01, second_stiffness=0.0),
+                    spring_constant=car.spring_constant, electrical_damping=c, model=model)
+    ref = model.fast_path("vehicle_metrics")(car, ROAD, car.spring_constant, c,
+                                             weighting="thesis")
+    assert lin.rms_a == pytest.approx(float(ref.rms_body_acceleration), rel=1e-9)
+    assert lin.E_P == pytest.approx(float(ref.E_P), rel=1e-9)
+
+
+@pytest.mark.parametrize("spring", [Spring("duffing", cubic_stiffness=3e7),
+                                    Spring("piecewise", gap=0.015, second_stiffness=4e4)],
+                         ids=["duffing", "piecewise"])
+def test_a_nonlinear_quarter_car_linearised_against_monte_carlo(spring):
+    """k_eq ≈ 1.7-2.1 k on the passenger-car corner (RMS stroke 15 mm): the closure's RMS
+    body acceleration and mean power within 5 % of Monte Carlo and inside its interval."""
+    car, model = _car()
+    c = float(car.electrical_damping(40.0))
+    kw = dict(spring_constant=car.spring_constant, electrical_damping=c, model=model)
+    lin = linearise(car, ROAD, spring, **kw)
+    mc = monte_carlo(car, ROAD, spring, runs=4, duration=20.0, **kw)
+    assert lin.k_eq > 1.6 * car.spring_constant
+    for key in ("rms_a", "E_P"):
+        low, high = mc.ci95[key]
+        assert getattr(lin, key) == pytest.approx(mc.estimates[key], rel=0.05), key
+        assert low <= getattr(lin, key) <= high, key
+
+
 def test_springs_are_validated():
     with pytest.raises(InputError, match="k3 = -1 is outside"):
         Spring("duffing", cubic_stiffness=-1.0)
@@ -126,6 +166,11 @@ def test_cli_contract(cli):
         low, high = data[f"mc_{key}_ci95"]
         assert low <= data[f"mc_{key}"] <= high
     assert data["spring"] == "piecewise" and data["k_eq"] > data["k"]
+    car = cli("nonlinear", "random", "--spring", "duffing", "--k3", "3e7", "--class", "C",
+              "--speed-kmh", "80", "--R-load", "40", "--model", CAR_MODEL, "--rig",
+              "examples/rigs/passenger_car.toml", "--json")
+    assert car.returncode == 0, car.stderr
+    assert json.loads(car.stdout)["k_eq"] > 2 * 20000.0
     for args, message in (
             (["--spring", "duffing"], "--k3 is missing"),
             (["--spring", "duffing", "--k3", "1e9", "--gap", "0.01"], "is for --spring "
@@ -133,7 +178,9 @@ def test_cli_contract(cli):
             (["--spring", "piecewise", "--gap", "0.01"], "--k-high is missing"),
             (["--spring", "duffing", "--k3", "-5"], "--k3 = -5 is outside"),
             (["--spring", "duffing", "--k3", "1e9", "--model", "quarter-car"],
-             "--model = quarter-car is not supported")):
+             "has no wheel: --model quarter-car needs"),
+            (["--spring", "duffing", "--k3", "1e9", "--model", "my_car.toml"],
+             "is a model file: not supported here yet")):
         bad = cli("nonlinear", "random", *args, "--class", "C", "--speed-kmh", "80",
                   "--R-load", "40")
         assert bad.returncode == 2 and message in bad.stderr, (args, bad.stderr)

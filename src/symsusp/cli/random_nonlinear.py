@@ -4,11 +4,11 @@ work 2): statistical linearisation, and Monte Carlo with confidence intervals be
 from __future__ import annotations
 
 from symsusp.cli import DIMENSIONLESS, check, common_options, flag_aliases, number, table_rows
+from symsusp.cli import _vehicle
 from symsusp.cli import stochastic as _stochastic
 from symsusp.core import limits
 from symsusp.core.errors import InputError, require_choice, require_integer, require_range
 from symsusp.core.output import emit, progress
-from symsusp.core.names import DEFAULT_MODEL
 from symsusp.core.rig import ENVELOPE, load_rig
 
 CUBIC = limits.Interval(0.0, 1e15, "N/m³", low_open=False,
@@ -55,9 +55,7 @@ def register(commands, optimize, chart):
                    help="electrical damping c, N·s/m")
     p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="comfort weighting of rms_a: thesis (eq. 49), iso2631 or none")
-    p.add_argument("--model", default=DEFAULT_MODEL, metavar="MODEL",
-                   help=f"{DEFAULT_MODEL} (the thesis' 1-DOF rig, default; so far the only "
-                        "model with nonlinear springs on random roads)")
+    _vehicle.add_model_option(p)
     p.add_argument("--monte-carlo", dest="monte_carlo", type=int, default=None,
                    metavar="RUNS", help="also simulate RUNS independent roads: each key as "
                    "mc_<key> with its 95 %% confidence interval mc_<key>_ci95")
@@ -66,6 +64,13 @@ def register(commands, optimize, chart):
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_random)
+
+
+def _models():
+    """The shipped models whose spring_constant can be made nonlinear."""
+    from symsusp.models import command_models, get_model
+    return tuple(name for name in command_models()
+                 if "spring_constant" in get_model(name).parameter_names)
 
 
 def _spring(args):
@@ -94,15 +99,12 @@ def _spring(args):
 def run_random(args):
     from symsusp.nonlinear.random_road import KEYS
     from symsusp.roads import iso8608 as road_mod
-    from symsusp.models import command_models, get_model
-    require_choice("--model", args.model, command_models())
-    model = get_model(args.model)
-    linearise, monte_carlo = (model.fast_path("random_linearisation"),
-                              model.fast_path("random_monte_carlo"))
-    if linearise is None:
+    from symsusp.nonlinear.random_road import linearise, monte_carlo
+    if _vehicle.is_model_file(args):
         raise InputError(parameter="--model", value=args.model,
-                         detail=f"is not supported here yet: the {model.title} has no "
-                                "nonlinear spring on random roads (the thesis rig has)")
+                         detail="is a model file: not supported here yet (the shipped "
+                                "models: " + ", ".join(_models()) + ")")
+    require_choice("--model", args.model, _models())
     require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
     spring = _spring(args)
     _stochastic._check_road_flags(args)
@@ -117,8 +119,10 @@ def run_random(args):
         require_integer("--monte-carlo", args.monte_carlo, 2, int(MC_RUNS.high))
         check("--mc-duration", args.mc_duration, MC_DURATION)
     road = _stochastic._road_from_args(args)
-    road.require_closed_form()
-    rig = load_rig(args.rig)
+    vehicle = _vehicle.is_vehicle(args)
+    road.require_closed_form(point_contact=vehicle)
+    rig = _vehicle.vehicle_rig(args) if vehicle else load_rig(args.rig)
+    model = _vehicle.vehicle_model(args) if vehicle else None     # None: the thesis rig
     k = rig.spring_constant if args.k is None else args.k
     if args.R_load is not None:
         c = float(rig.electrical_damping(args.R_load))
@@ -127,7 +131,7 @@ def run_random(args):
                       unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
         c = args.c
     lin = linearise(rig, road, spring, spring_constant=k, electrical_damping=c,
-                    weighting=args.weighting)
+                    weighting=args.weighting, model=model)
     result = {"road_class": _stochastic.road_class("--class", args.road_class),
               "speed": road.speed, "footprint": road.footprint, **spring.describe(),
               "weighting": args.weighting, **lin.to_dict()}
@@ -137,7 +141,7 @@ def run_random(args):
                  f"{args.mc_duration:g} s", args.quiet)
         mc = monte_carlo(rig, road, spring, spring_constant=k, electrical_damping=c,
                          runs=args.monte_carlo, duration=args.mc_duration,
-                         weighting=args.weighting)
+                         weighting=args.weighting, model=model)
         result.update(mc_runs=mc.runs, mc_seconds=mc.seconds)
         for key in KEYS:
             low, high = mc.ci95[key]

@@ -45,9 +45,7 @@ MACHINE_PARAMETERS = ("inherent_damping", "inertance")
 
 FAST_PATHS = {
     "rig": {"road_state_space": "symsusp.stochastic.simulate:rig_road_state_space",
-            "harmonic_ranges": "symsusp.harmonic.optimize:bench_ranges",
-            "random_linearisation": "symsusp.nonlinear.random_road:linearise",
-            "random_monte_carlo": "symsusp.nonlinear.random_road:monte_carlo"},
+            "harmonic_ranges": "symsusp.harmonic.optimize:bench_ranges"},
     "quarter-car": {"vehicle_metrics": "symsusp.stochastic.quarter_car:metrics",
                     "vehicle_optimum": "symsusp.stochastic.quarter_car:optimize",
                     "vehicle_parameters": "symsusp.stochastic.quarter_car:vehicle_parameters",
@@ -56,9 +54,7 @@ FAST_PATHS = {
 """{model name: {analysis: "module:function"}}: closed forms a model brings for an
 analysis of the generic path (each tested equal to it). The thesis rig's relative
 coordinates avoid the generic path's integrator of the road elevation, and its harmonic
-design box is the thesis bench's (R_load 10-490 Ω, 2-9 Hz), and its nonlinear springs on
-random roads (statistical linearisation, Monte Carlo) are so far its alone; the quarter
-car's factored
+design box is the thesis bench's (R_load 10-490 Ω, 2-9 Hz); the quarter car's factored
 design tables serve its metrics at scattered designs."""
 
 MODEL_MODULES = {

@@ -1,20 +1,24 @@
 """The nonlinear springs of Ch. 5 on ISO 8608 random roads (thesis §7.2, future work 2).
 
+For the thesis rig and every road model whose ``spring_constant`` is one spring across the
+damper's stroke (the quarter car): the closed forms' state space is affine in k with a
+rank-one term k g zᵀ, which the spring force F(z) replaces.
+
 Two estimates of the same expectations, side by side:
 
 * **Statistical linearisation** with Gaussian closure: the stroke is taken as Gaussian,
   z ~ N(0, σ²), and the spring force F(z) replaced by k_eq z with
   k_eq = E[z F(z)]/E[z²] (:mod:`symsusp.generated.random_nonlinear`: k + 3 k₃ σ² for the
   Duffing spring, k₁ + k₂ erfc(Δ/(σ√2)) for the piecewise one). σ² is in turn the stroke
-  variance of the linear rig with k_eq (the closed forms of Ch. 4,
-  :func:`symsusp.stochastic.analysis.metrics`), so k_eq is the root of
+  variance of the linear model with k_eq (the closed forms of Ch. 4,
+  :meth:`symsusp.models.Model.variance`), so k_eq is the root of
   s = E[z²](k_eq(s)) (Brent's method on a bracket, to rounding). Every
-  expectation (RMS acceleration, E[ż²], mean power, RMS stroke) is then the linear rig's
+  expectation (RMS acceleration, E[ż²], mean power, RMS stroke) is then the linear model's
   at k_eq.
 * **Monte Carlo**: the nonlinear equation of motion driven by the same road model as the
   closed forms (white road velocity of the ISO 8608 class through the tyre-footprint
-  low-pass, and the comfort filter on the absolute acceleration:
-  :func:`symsusp.stochastic.simulate.relative_state_space` with the spring taken out and
+  low-pass, and the comfort filter on the body acceleration:
+  :func:`symsusp.stochastic.road_state.road_state_space` with the spring taken out and
   F(z) put back), integrated by the classical Runge-Kutta method with the road velocity
   held over each sample, over ``runs`` independent roads; each estimate with its 95 %
   confidence interval (Student's t over the runs' means).
@@ -129,14 +133,35 @@ class Linearisation(Result):
     nonlinearity: float
 
 
-def _linear(rig, road, k, c, weighting):
-    from symsusp.stochastic.analysis import metrics
-    m = metrics(rig, road, k, c, weighting=weighting)
-    return {key: float(getattr(m, key)) for key in KEYS}
+def _model(model):
+    from symsusp.models import DEFAULT_MODEL, get_model
+    from symsusp.stochastic.road_state import require_road_model
+    model = get_model(DEFAULT_MODEL) if model is None else model
+    require_road_model(model)
+    if "spring_constant" not in model.parameter_names:
+        raise InputError(f"the {model.title} has no spring_constant: no spring to make "
+                         "nonlinear")
+    return model
+
+
+def _parameters(model, rig, k, c):
+    return model.design_parameters(rig, spring_constant=k, electrical_damping=c)
+
+
+def _linear(model, rig, road, k, c, weighting):
+    """The linear model's expectations at spring constant k (the closed forms of Ch. 4,
+    :meth:`symsusp.models.Model.variance`)."""
+    p = _parameters(model, rig, k, c)
+    e_zdot2 = float(model.variance(model.stroke_velocity, road, **p))
+    e_a2 = float(model.variance("body_acceleration", road, weighting, **p))
+    return {"rms_a": math.sqrt(e_a2), "E_a2": e_a2, "E_zdot2": e_zdot2,
+            "E_P": float(rig.harvesting_coefficient(c)) * e_zdot2,
+            "rms_relative_displacement": math.sqrt(float(model.variance(model.stroke, road,
+                                                                        **p)))}
 
 
 def linearise(rig, road, spring: Spring, *, spring_constant: float, electrical_damping: float,
-              weighting: str = "thesis") -> Linearisation:
+              weighting: str = "thesis", model=None) -> Linearisation:
     """The Gaussian-closure linearisation of ``spring`` on the rig (module docstring).
 
     Parameters
@@ -151,6 +176,10 @@ def linearise(rig, road, spring: Spring, *, spring_constant: float, electrical_d
         c, N·s/m.
     weighting : str
         Comfort weighting of ``rms_a`` ("thesis", "iso2631" or "none").
+    model : symsusp.models.Model, optional
+        A model with a regenerative damper, a ``body_acceleration`` response and a
+        ``spring_constant`` across the damper's stroke (default: the thesis rig; the
+        quarter car with ``rig`` a vehicle file).
 
     Returns
     -------
@@ -164,10 +193,12 @@ def linearise(rig, road, spring: Spring, *, spring_constant: float, electrical_d
     """
     from scipy.optimize import brentq
     require_positive("spring_constant", spring_constant, "N/m")
+    model = _model(model)
     k, c = float(spring_constant), float(electrical_damping)
 
     def variance(k_eq):
-        return _linear(rig, road, k_eq, c, weighting)["rms_relative_displacement"] ** 2
+        p = _parameters(model, rig, k_eq, c)
+        return float(model.variance(model.stroke, road, **p))
 
     s_lin = variance(k)
     k_of = lambda s: float(spring.equivalent_stiffness(k, s))      # noqa: E731
@@ -187,7 +218,7 @@ def linearise(rig, road, spring: Spring, *, spring_constant: float, electrical_d
                              "consistent stroke variance on this road")
         s = brentq(gap, low, high, xtol=1e-15 * s_lin, rtol=1e-15, maxiter=200)
     k_eq = k_of(s)
-    values = _linear(rig, road, k_eq, c, weighting)
+    values = _linear(model, rig, road, k_eq, c, weighting)
     return Linearisation(k=k, c=c, k_eq=k_eq, **values, nonlinearity=(k_eq - k) / k)
 
 
@@ -217,20 +248,29 @@ class MonteCarlo(Result):
     sample_rate: float
 
 
-def _plant(rig, road, k, c, weighting):
-    """(A₀, B, C, D, g, h, c_h): the rig's road state space without the spring (k = 0);
-    the spring force F(z) enters as g·F (state derivative) and h·F (outputs a_w, ż, z, ẍ)."""
-    from symsusp.stochastic.simulate import relative_state_space
-    A0, B, C, D = relative_state_space(rig.sprung_mass, rig.inertance, rig.inherent_damping,
-                                       0.0, c, road.speed, road.footprint, weighting)
-    Ak = relative_state_space(rig.sprung_mass, rig.inertance, rig.inherent_damping, 1.0, c,
-                              road.speed, road.footprint, weighting)
-    g = (Ak[0] - A0)[:, 1]          # a unit spring force per unit stroke: ∂ẋ/∂(k z)
-    h = (Ak[2] - C)[:, 1]
-    return A0, B[:, 0], C, D[:, 0], g, h, float(rig.harvesting_coefficient(c))
+def _plant(model, rig, road, k, c, weighting):
+    """(A₀, B, C, D, g, h, c_h) of the model on the road (:func:`symsusp.stochastic.
+    road_state.road_state_space`, outputs a_w, ż, z, ẍ) with the spring taken out: the
+    state space is affine in k with a rank-one term, k g zᵀ for the stroke z = C[2] x, so
+    the spring force F(z) enters as g F (state derivative) and h F (outputs)."""
+    from symsusp.stochastic.road_state import road_state_space
+    filt = "thesis" if weighting == "none" else weighting       # a_w unused for "none"
+    one = road_state_space(model, _parameters(model, rig, 1.0, c), road.speed, road.footprint,
+                           filt)
+    two = road_state_space(model, _parameters(model, rig, 2.0, c), road.speed, road.footprint,
+                           filt)
+    stroke = one[2][2]
+    w = stroke / float(stroke @ stroke)
+    dA, dC = two[0] - one[0], two[2] - one[2]
+    g, h = dA @ w, dC @ w
+    if np.abs(dA - np.outer(g, stroke)).max() > 1e-9 * np.abs(dA).max() or one[3][2, 0]:
+        raise InputError(f"the {model.title}'s spring_constant is not one spring across the "
+                         "damper's stroke: its force cannot be made nonlinear here")
+    return (one[0] - dA, one[1][:, 0], one[2] - dC, one[3][:, 0], g, h,
+            float(rig.harvesting_coefficient(c)), stroke)
 
 
-def _rk4_python(A0, B, g, spring_args, v, dt, x0_index, out_states):
+def _rk4_python(A0, B, g, spring_args, v, dt, stroke, out_states):
     """Classical RK4 for ẋ = A₀x + B v + g F(z), v held over each step; writes the state at
     the start of each step (from rest) into ``out_states`` (runs, steps, states)."""
     kind, k, k3, gap, k2 = spring_args
@@ -245,17 +285,17 @@ def _rk4_python(A0, B, g, spring_args, v, dt, x0_index, out_states):
     for n in range(v.shape[1]):
         out_states[:, n] = x            # the state at t_n, as symsusp.stochastic.simulate
         u = v[:, n:n + 1] * B[None, :]
-        f1 = x @ At + u + force(x[:, x0_index])[:, None] * g
+        f1 = x @ At + u + force(x @ stroke)[:, None] * g
         x2 = x + 0.5 * dt * f1
-        f2 = x2 @ At + u + force(x2[:, x0_index])[:, None] * g
+        f2 = x2 @ At + u + force(x2 @ stroke)[:, None] * g
         x3 = x + 0.5 * dt * f2
-        f3 = x3 @ At + u + force(x3[:, x0_index])[:, None] * g
+        f3 = x3 @ At + u + force(x3 @ stroke)[:, None] * g
         x4 = x + dt * f3
-        f4 = x4 @ At + u + force(x4[:, x0_index])[:, None] * g
+        f4 = x4 @ At + u + force(x4 @ stroke)[:, None] * g
         x = x + dt / 6.0 * (f1 + 2 * f2 + 2 * f3 + f4)
 
 
-def rk4_loops(A0, B, g, kind, k, k3, gap, k2, v, dt, z_index, out_states):
+def rk4_loops(A0, B, g, kind, k, k3, gap, k2, v, dt, stroke, out_states):
     """:func:`_rk4_python` as plain loops over runs, steps and states, for numba (the
     compiled back end, :mod:`symsusp.core.backend`): the same stages in the same order."""
     n = A0.shape[0]
@@ -274,7 +314,9 @@ def rk4_loops(A0, B, g, kind, k, k3, gap, k2, v, dt, z_index, out_states):
                     xs[:] = x + dt * f[2]
                 else:
                     xs[:] = x + 0.5 * dt * f[stage - 1]
-                z = xs[z_index]
+                z = 0.0
+                for j in range(n):
+                    z += stroke[j] * xs[j]
                 if kind == 0:
                     force = k * z + k3 * z**3
                 else:
@@ -291,26 +333,26 @@ def rk4_loops(A0, B, g, kind, k, k3, gap, k2, v, dt, z_index, out_states):
 _COMPILED = {}
 
 
-def _integrate(A0, B, g, spring_args, v, dt, out_states):
+def _integrate(A0, B, g, spring_args, v, dt, stroke, out_states):
     """RK4 over every run: compiled loops with numba, else the vectorised NumPy steps."""
     from symsusp.core.backend import backend
     if backend() == "numba":
         if "rk4" not in _COMPILED:
             import numba
             _COMPILED["rk4"] = numba.njit(cache=True, nogil=True)(rk4_loops)
-        _COMPILED["rk4"](A0, B, g, *spring_args, v, dt, 1, out_states)
+        _COMPILED["rk4"](A0, B, g, *spring_args, v, dt, stroke, out_states)
     else:
-        _rk4_python(A0, B, g, spring_args, v, dt, 1, out_states)
+        _rk4_python(A0, B, g, spring_args, v, dt, stroke, out_states)
 
 
 def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical_damping: float,
                 runs: int = 8, duration: float = 60.0, sample_rate: float = 4000.0,
-                settle: float = 5.0, weighting: str = "thesis") -> MonteCarlo:
+                settle: float = 5.0, weighting: str = "thesis", model=None) -> MonteCarlo:
     """Monte Carlo estimates of the expectations of :func:`linearise` (module docstring).
 
     Parameters
     ----------
-    rig, road, spring, spring_constant, electrical_damping, weighting
+    rig, road, spring, spring_constant, electrical_damping, weighting, model
         As :func:`linearise`.
     runs : int
         Independent roads (≥ 2, for a confidence interval).
@@ -328,8 +370,9 @@ def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical
     require_integer("runs", runs, 2, 10_000)
     require_positive("duration", duration, "s")
     require_positive("sample_rate", sample_rate, "Hz")
+    model = _model(model)
     k, c = float(spring_constant), float(electrical_damping)
-    A0, B, C, D, g, h, c_h = _plant(rig, road, k, c, weighting)
+    A0, B, C, D, g, h, c_h, stroke = _plant(model, rig, road, k, c, weighting)
     dt = 1.0 / sample_rate
     skip = int(round(settle * sample_rate))
     v = np.stack([_road.white_noise_profile(road.speed, road.roughness, duration + settle,
@@ -338,11 +381,12 @@ def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical
     states = np.empty(v.shape + (A0.shape[0],))
     spring_args = (0 if spring.kind == "duffing" else 1, k, float(spring.cubic_stiffness),
                    float(spring.gap), float(spring.second_stiffness))
-    _integrate(A0, B, g, spring_args, v, dt, states)
+    _integrate(A0, B, g, spring_args, v, dt, stroke, states)
     x = states[:, skip:]
-    F = spring.force(x[..., 1], k)
+    F = spring.force(x @ stroke, k)
     outputs = x @ C.T + v[:, skip:, None] * D + F[..., None] * h    # a_w, ż, z, ẍ
-    per = {"E_a2": np.mean(outputs[..., 0] ** 2, axis=1),
+    comfort = 3 if weighting == "none" else 0                       # ẍ unweighted
+    per = {"E_a2": np.mean(outputs[..., comfort] ** 2, axis=1),
            "E_zdot2": np.mean(outputs[..., 1] ** 2, axis=1),
            "E_z2": np.mean(outputs[..., 2] ** 2, axis=1)}
     per["E_P"] = c_h * per["E_zdot2"]

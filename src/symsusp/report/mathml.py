@@ -10,7 +10,7 @@ Two entry points:
   the report sections are written: ``$...$`` marks math where present; otherwise only
   what carries math markup (a backslash command, a sub- or superscript, braces) is math,
   together with the operators, numbers and single-letter symbols that join it to the next
-  piece of math (``a = \frac{1}{2} c_h``); everything else stays prose: words in capitals
+  piece of math (``a = \\frac{1}{2} c_h``); everything else stays prose: words in capitals
   (ISO), numbers with their units (1e−6 m³, 0.1 m), hyphenated terms (degree−6). A
   Python name (``power_optimum_polynomial``), a dotted module path
   (``symsusp.roads.iso8608``) or a file path is set as code; a function written by name
