@@ -14,6 +14,9 @@ over the run's largest stroke. ``target_ns_per_point`` is the issue's target.
 * ``backend_control_chirp_batch``: all nine strategies batched on the 70 s chirp.
 * ``backend_quarter_car_road_batch``: the passenger-car corner, all twelve quarter-car laws
   but eq. 182's diverging one on class C for 20 s.
+* ``backend_campaign_throughput``: ``campaign run --workers 1`` on 400 control runs of 20 s
+  (passive and skyhook on-off, class C at 50 km/h, 100 runs per task): runs per second of
+  compute time on each back end (``ns_per_point``: numba's per run and controller step).
 * ``backend_compile``: the first run on a machine compiles (an empty numba cache), a
   second process loads the cached code: the seconds of each, ratio first/cached.
 * ``road_synthesis_grid``: the random road (128 cosines) at the engine's Gauss-node times
@@ -88,6 +91,45 @@ def _compile_times() -> dict:
             "symsusp": "a second process: the compiled loop loaded from the disk cache"}
 
 
+CAMPAIGN = """
+[campaign]
+name = "throughput-400"
+seed = 2026
+analysis = "control"
+duration = 20.0
+batch = 100
+[grid]
+strategy = ["passive", "skyhook-onoff"]
+road_class = ["C"]
+speed_kmh = [50]
+[sample]
+replicates = 200
+"""
+
+
+def _campaign_throughput() -> dict:
+    from symsusp.campaign import spec as S
+    from symsusp.campaign.execute import run_campaign
+    rate = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "spec.toml")
+        with open(path, "w") as f:
+            f.write(CAMPAIGN)
+        spec = S.load_spec(path)
+        for backend in ("numpy", "numba"):
+            os.environ["SYMSUSP_BACKEND"] = backend     # the workers inherit it
+            result = run_campaign(spec, os.path.join(tmp, backend), workers=1, quiet=True)
+            rate[backend] = result.runs / result.compute_seconds
+        os.environ.pop("SYMSUSP_BACKEND")
+    steps = 20.0 / 1e-3
+    return {"ratio": rate["numba"] / rate["numpy"],
+            "baseline": "the NumPy back end (same spec, one worker)",
+            "runs_per_second_numba": rate["numba"], "runs_per_second_numpy": rate["numpy"],
+            "target_runs_per_second": 300.0, "runs": 400,
+            "ns_per_point": 1e9 / rate["numba"] / steps,
+            "symsusp": "campaign run --workers 1, 400 control runs of 20 s, 100 per task"}
+
+
 def run(quiet: bool = False) -> dict:
     if not numba_installed():
         return {}
@@ -118,6 +160,7 @@ def run(quiet: bool = False) -> dict:
     entries["backend_quarter_car_road_batch"].update(
         target_ns_per_point=50.0,
         symsusp=f"{len(names)} quarter-car laws, 20 s class C road at 1 ms")
+    entries["backend_campaign_throughput"] = _campaign_throughput()
     entries["backend_compile"] = _compile_times()
 
     h, n = 1e-3, 65000

@@ -198,3 +198,48 @@ def test_the_compiled_integrator_gives_the_numpy_one(monkeypatch):
     for key in KEYS:
         assert out["numba"].estimates[key] == pytest.approx(out["numpy"].estimates[key],
                                                             rel=1e-12)
+
+
+def test_the_pareto_mask_is_the_sorted_front_for_two_objectives():
+    from symsusp.nonlinear.random_road import non_dominated
+    from symsusp.stochastic.analysis import pareto_front
+    rng = np.random.default_rng(4)
+    rms_a, power = rng.uniform(1, 2, 300), rng.uniform(10, 60, 300)
+    mask = non_dominated([rms_a], [power])
+    assert set(np.flatnonzero(mask)) == set(pareto_front(rms_a, power))
+
+
+def test_a_design_grid_is_its_linearisations_and_its_front():
+    from symsusp.nonlinear.random_road import designs
+    grid = designs(DEFAULT_RIG, ROAD, "duffing", [0.0, 2e9], [20.0, 200.0],
+                   spring_constant=K)
+    assert grid.rms_a.shape == (4,) and grid.rms_dynamic_tyre_load is None
+    for i, (k3, load) in enumerate([(0.0, 20.0), (0.0, 200.0), (2e9, 20.0), (2e9, 200.0)]):
+        lin = linearise(DEFAULT_RIG, ROAD, Spring("duffing", cubic_stiffness=k3),
+                        spring_constant=K,
+                        electrical_damping=float(DEFAULT_RIG.electrical_damping(load)))
+        assert (grid.nonlinearity[i], grid.R_load[i]) == (k3, load)
+        assert grid.rms_a[i] == lin.rms_a and grid.E_P[i] == lin.E_P
+    for i in np.flatnonzero(~grid.pareto):      # each dominated design has a dominator
+        assert np.any((grid.rms_a <= grid.rms_a[i]) & (grid.E_P >= grid.E_P[i])
+                      & ((grid.rms_a < grid.rms_a[i]) | (grid.E_P > grid.E_P[i])))
+
+
+def test_pareto_cli(cli, tmp_path):
+    out = tmp_path / "front.svg"
+    run = cli("nonlinear", "pareto", "--spring", "piecewise", "--gap", "0.015",
+              "--k-high-range", "0", "60000", "--points", "3", "--class", "C", "--speed-kmh",
+              "80", "--model", CAR_MODEL, "--rig", "examples/rigs/passenger_car.toml",
+              "--out", out, "--json", "--quiet")
+    assert run.returncode == 0, run.stderr
+    data = json.loads(run.stdout)
+    assert len(data["rms_a"]) == 9 and data["pareto_count"] == sum(data["pareto"]) >= 1
+    assert all(v > 0 for v in data["rms_dynamic_tyre_load"])
+    assert out.read_text().lstrip().startswith("<?xml")
+    for args, message in ((["--spring", "duffing"], "--k3-range is missing"),
+                          (["--spring", "piecewise", "--k-high-range", "0", "1e4"],
+                           "--gap is missing"),
+                          (["--spring", "duffing", "--k3-range", "5", "1"],
+                           "--k3-range B = 1 must be above A = 5")):
+        bad = cli("nonlinear", "pareto", *args, "--class", "C", "--speed-kmh", "80")
+        assert bad.returncode == 2 and message in bad.stderr, (args, bad.stderr)

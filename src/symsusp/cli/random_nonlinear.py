@@ -1,5 +1,6 @@
-"""``symsusp nonlinear random``: a nonlinear spring on an ISO 8608 road (thesis §7.2, future
-work 2): statistical linearisation, and Monte Carlo with confidence intervals beside it."""
+"""``symsusp nonlinear random`` and ``symsusp nonlinear pareto``: a nonlinear spring on an
+ISO 8608 road (thesis §7.2, future work 2): statistical linearisation, Monte Carlo with
+confidence intervals beside it, and the Pareto set over nonlinearity and load resistance."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from symsusp.cli import DIMENSIONLESS, check, common_options, flag_aliases, numb
 from symsusp.cli import _vehicle
 from symsusp.cli import stochastic as _stochastic
 from symsusp.core import limits
-from symsusp.core.errors import InputError, require_choice, require_integer, require_range
+from symsusp.core.errors import InputError, require_choice, require_integer
 from symsusp.core.output import emit, progress
 from symsusp.core.rig import ENVELOPE, load_rig
 
@@ -45,14 +46,7 @@ def register(commands, optimize, chart):
     p.add_argument("--k-high", dest="k_high", type=number, metavar="N_PER_M",
                    help="stiffness added beyond the clearance, N/m (piecewise; k₂ of eq. 132)")
     _stochastic._road_options(p)
-    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
-                   help="linear spring constant k (k₁ of the piecewise spring), N/m "
-                        "(default: the rig's)")
-    g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
-                   help="load resistance R_load, Ω (≥ 0)")
-    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
-                   help="electrical damping c, N·s/m")
+    _stochastic.design_options(p, "linear spring constant k (k₁ of the piecewise spring)")
     p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="comfort weighting of rms_a: thesis (eq. 49), iso2631 or none")
     _vehicle.add_model_option(p)
@@ -64,6 +58,34 @@ def register(commands, optimize, chart):
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_random)
+
+    q = sub.add_parser("pareto", help="a grid of nonlinearities × load resistances on an "
+                       "ISO 8608 road, linearised: the Pareto set of comfort, power and "
+                       "road holding, and its chart")
+    q.add_argument("--spring", required=True, metavar="NAME", help="duffing | piecewise")
+    q.add_argument("--k3-range", dest="k3_range", type=number, nargs=2, metavar=("A", "B"),
+                   help="cubic stiffnesses k₃ from A to B, N/m³ (duffing)")
+    q.add_argument("--k-high-range", dest="k_high_range", type=number, nargs=2,
+                   metavar=("A", "B"), help="stiffness added beyond the clearance from A to "
+                   "B, N/m (piecewise)")
+    q.add_argument("--gap", type=number, metavar="M", help="clearance Δ, m (piecewise)")
+    q.add_argument("--R-range", dest="R_range", type=number, nargs=2, metavar=("A", "B"),
+                   default=(5.0, 640.0), help="load resistances from A to B (geometric), Ω "
+                   "(default 5 640)")
+    q.add_argument("--points", type=int, default=12, metavar="N",
+                   help="points per axis (default 12)")
+    _stochastic._road_options(q)
+    q.add_argument("--k", type=number, default=None, metavar="N_PER_M",
+                   help="linear spring constant k, N/m (default: the rig's)")
+    q.add_argument("--weighting", default="thesis", metavar="NAME",
+                   help="comfort weighting: thesis (eq. 49), iso2631 or none")
+    _vehicle.add_model_option(q)
+    q.add_argument("--out", metavar="FILE", default=None,
+                   help="write the chart (RMS acceleration against power, Pareto set "
+                        "ringed) to FILE (.svg, .png, .pdf)")
+    common_options(q)
+    flag_aliases(q, **_ALIASES)
+    q.set_defaults(func=run_pareto)
 
 
 def _models():
@@ -96,40 +118,108 @@ def _spring(args):
     return Spring("piecewise", gap=args.gap, second_stiffness=args.k_high)
 
 
-def run_random(args):
-    from symsusp.nonlinear.random_road import KEYS
-    from symsusp.roads import iso8608 as road_mod
-    from symsusp.nonlinear.random_road import linearise, monte_carlo
+def _model_and_rig(args, road):
     if _vehicle.is_model_file(args):
         raise InputError(parameter="--model", value=args.model,
                          detail="is a model file: not supported here yet (the shipped "
                                 "models: " + ", ".join(_models()) + ")")
     require_choice("--model", args.model, _models())
+    vehicle = _vehicle.is_vehicle(args)
+    road.require_closed_form(point_contact=vehicle)
+    rig = _vehicle.vehicle_rig(args) if vehicle else load_rig(args.rig)
+    return (_vehicle.vehicle_model(args) if vehicle else None), rig   # None: the thesis rig
+
+
+def _range(flag, pair, interval):
+    low, high = pair
+    check(f"{flag} A", low, interval)
+    check(f"{flag} B", high, interval)
+    if not high > low:
+        raise InputError(parameter=f"{flag} B", value=high,
+                         detail=f"must be above A = {low:g}")
+    return low, high
+
+
+def run_pareto(args):
+    import numpy as np
+    from symsusp.nonlinear.random_road import SPRINGS, designs
+    from symsusp.roads import iso8608 as road_mod
+    from symsusp.core.output import FIGURE_FORMATS, atomic_path, check_output_path
+    require_choice("--spring", args.spring, SPRINGS)
+    require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
+    if args.out is not None:
+        check_output_path(args.out, "--out", FIGURE_FORMATS)
+    require_integer("--points", args.points, 2, 60)
+    if args.spring == "duffing":
+        if args.k3_range is None:
+            raise InputError("--k3-range is missing: the cubic stiffnesses k₃, N/m³")
+        values = _range("--k3-range", args.k3_range, CUBIC)
+        gap = None
+    else:
+        if args.k_high_range is None or args.gap is None:
+            missing = "--gap" if args.gap is None else "--k-high-range"
+            raise InputError(f"{missing} is missing: the piecewise spring needs --gap M and "
+                             "--k-high-range A B")
+        values = _range("--k-high-range", args.k_high_range, K_HIGH)
+        check("--gap", args.gap, GAP)
+        gap = args.gap
+    loads = _range("--R-range", args.R_range, limits.LOAD_RESISTANCE)
+    if args.k is not None:
+        check("--k", args.k, ENVELOPE["spring_constant"])
+    _stochastic._check_road_flags(args)
+    road = _stochastic._road_from_args(args)
+    model, rig = _model_and_rig(args, road)
+    k = rig.spring_constant if args.k is None else args.k
+    n = args.points
+    grid_values = np.linspace(*values, n)
+    grid_loads = np.geomspace(max(loads[0], 1e-3), loads[1], n)
+    result = designs(rig, road, args.spring, grid_values, grid_loads, spring_constant=k,
+                     gap=gap, weighting=args.weighting, model=model,
+                     progress=lambda done, total: progress(
+                         f"nonlinear pareto: {done}/{total} nonlinearities", args.quiet)
+                     if done in (1, total // 2, total) else None)
+    if args.out is not None:
+        with atomic_path(args.out) as tmp:
+            result.plot(path=tmp)
+    data = result.to_dict()
+    front = np.flatnonzero(result.pareto)
+    data["pareto_count"] = int(front.size)
+    best_power = int(front[np.argmax(result.E_P[front])])
+    best_comfort = int(front[np.argmin(result.rms_a[front])])
+    name = "k3" if args.spring == "duffing" else "k_high"
+    rows = [("designs", result.rms_a.size, "(count)"),
+            ("Pareto set (comfort, power" + (", road holding)" if
+                                             result.rms_dynamic_tyre_load is not None
+                                             else ")"), front.size, "(count)")]
+    for what, i in (("most power", best_power), ("most comfort", best_comfort)):
+        rows += [(f"{what} on the Pareto set: {LABELS[name][0]}", result.nonlinearity[i],
+                  LABELS[name][1]),
+                 (f"{what} on the Pareto set: load resistance R_load", result.R_load[i], "Ω"),
+                 (f"{what} on the Pareto set: RMS acceleration", result.rms_a[i], "m/s²"),
+                 (f"{what} on the Pareto set: mean harvested power", result.E_P[i], "W")]
+    if args.out is not None:
+        data["out"] = str(args.out)
+        rows.append(("chart written to", str(args.out), ""))
+    emit(data, args.json, rows)
+
+
+def run_random(args):
+    from symsusp.nonlinear.random_road import KEYS
+    from symsusp.roads import iso8608 as road_mod
+    from symsusp.nonlinear.random_road import linearise, monte_carlo
     require_choice("--weighting", args.weighting, road_mod.WEIGHTINGS)
     spring = _spring(args)
     _stochastic._check_road_flags(args)
     if args.waviness != 2.0:
         raise InputError(parameter="--waviness", value=args.waviness,
                          detail="is outside the closed-form range [2, 2]")
-    if args.k is not None:
-        check("--k", args.k, ENVELOPE["spring_constant"])
-    if args.R_load is not None:
-        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    _stochastic.check_design_flags(args)
     if args.monte_carlo is not None:
         require_integer("--monte-carlo", args.monte_carlo, 2, int(MC_RUNS.high))
         check("--mc-duration", args.mc_duration, MC_DURATION)
     road = _stochastic._road_from_args(args)
-    vehicle = _vehicle.is_vehicle(args)
-    road.require_closed_form(point_contact=vehicle)
-    rig = _vehicle.vehicle_rig(args) if vehicle else load_rig(args.rig)
-    model = _vehicle.vehicle_model(args) if vehicle else None     # None: the thesis rig
-    k = rig.spring_constant if args.k is None else args.k
-    if args.R_load is not None:
-        c = float(rig.electrical_damping(args.R_load))
-    else:
-        require_range("--c", args.c, 0.0, rig.maximum_damping,
-                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
-        c = args.c
+    model, rig = _model_and_rig(args, road)
+    k, c = _stochastic.design_from_args(args, rig)
     lin = linearise(rig, road, spring, spring_constant=k, electrical_damping=c,
                     weighting=args.weighting, model=model)
     result = {"road_class": _stochastic.road_class("--class", args.road_class),

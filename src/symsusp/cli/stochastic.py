@@ -55,13 +55,7 @@ def register(commands, optimize, chart):
     p = commands.add_parser("stochastic", help="comfort, power and rattle space on an ISO 8608 "
                             "road (thesis Ch. 4, closed forms)")
     _road_options(p)
-    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
-                   help="spring constant k, N/m (default: the rig's)")
-    g = p.add_mutually_exclusive_group(required=True)
-    g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
-                   help="load resistance R_load, Ω (≥ 0)")
-    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
-                   help="electrical damping c, N·s/m (c_eq = c_f + c)")
+    design_options(p)
     p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="thesis (eq. 49), iso2631 (W_k) or none (quarter car)")
     _vehicle.add_model_option(p, files=True)
@@ -107,6 +101,35 @@ def _situation_options(p, required=True):
                    metavar=("LOW", "HIGH"), help="load resistances, Ω (default 5 640)")
 
 
+def design_options(p, spring="spring constant k"):
+    """``--k`` and one of ``--R-load`` / ``--c``: the design of a road command."""
+    p.add_argument("--k", type=number, default=None, metavar="N_PER_M",
+                   help=f"{spring}, N/m (default: the rig's)")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--R-load", dest="R_load", type=number, metavar="OHM",
+                   help="load resistance R_load, Ω (≥ 0)")
+    g.add_argument("--c", dest="c", type=number, metavar="NS_PER_M",
+                   help="electrical damping c, N·s/m (c_eq = c_f + c)")
+
+
+def check_design_flags(args) -> None:
+    """``--k`` in the rig envelope, ``--R-load`` ≥ 0 (before any work)."""
+    if args.k is not None:
+        check("--k", args.k, ENVELOPE["spring_constant"])
+    if args.R_load is not None:
+        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+
+
+def design_from_args(args, rig) -> tuple[float, float]:
+    """(k, c) of ``--k`` (default the rig's) and ``--R-load`` or ``--c`` (N/m, N·s/m)."""
+    k = rig.spring_constant if args.k is None else args.k
+    if args.R_load is not None:
+        return k, float(rig.electrical_damping(args.R_load))
+    require_range("--c", args.c, 0.0, rig.maximum_damping,
+                  unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
+    return k, args.c
+
+
 def road_class(flag: str, text: str) -> str:
     """An ISO 8608 class letter from the command line (``c`` or ``C``), upper case."""
     name = str(text).strip().upper()
@@ -147,19 +170,10 @@ def run_stochastic(args):
                          detail="is outside the closed-form range [2, 2] (the spectrum is "
                                 "not rational); use `symsusp road` and a time-domain "
                                 "simulation")
-    if args.k is not None:
-        check("--k", args.k, ENVELOPE["spring_constant"])
-    if args.R_load is not None:
-        check("--R-load", args.R_load, limits.LOAD_RESISTANCE)
+    check_design_flags(args)
     road = _road_from_args(args)
     rig = load_rig(args.rig)
-    k = rig.spring_constant if args.k is None else args.k
-    if args.R_load is not None:
-        c = float(rig.electrical_damping(args.R_load))
-    else:
-        require_range("--c", args.c, 0.0, rig.maximum_damping,
-                      unit="N·s/m (what a load resistance R_load ≥ 0 realises)")
-        c = args.c
+    k, c = design_from_args(args, rig)
     result = {"road_class": road_class("--class", args.road_class),
               "speed": road.speed, "footprint": road.footprint, "k": k, "c": c}
     result.update(summary(rig, road, k, c, weighting=args.weighting).to_dict())

@@ -407,5 +407,124 @@ def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical
                       int(runs), float(duration), float(sample_rate))
 
 
-__all__ = ["KEYS", "SPRINGS", "Linearisation", "MonteCarlo", "Spring", "linearise",
-           "monte_carlo"]
+TYRE_RESPONSE = "dynamic_tyre_load"
+"""The response that rates road holding, where a model has it (the quarter car)."""
+
+
+@dataclass(frozen=True)
+class NonlinearDesigns(Result):
+    """A grid of nonlinear springs × load resistances on one road, linearised (SI units).
+
+    Every array has one entry per design (the grid flattened, the nonlinearity varying
+    slowest).
+
+    Attributes
+    ----------
+    spring : str
+        "duffing" (``nonlinearity`` is k₃, N/m³) or "piecewise" (``nonlinearity`` is the
+        stiffness k₂ added beyond the clearance ``gap``, N/m).
+    gap : float or None
+        Δ of the piecewise spring, m.
+    k : float
+        The linear spring constant, N/m.
+    nonlinearity, R_load, c, k_eq : numpy.ndarray
+        k₃ or k₂; load resistance (Ω); electrical damping (N·s/m); equivalent stiffness
+        (N/m).
+    rms_a, E_P, rms_relative_displacement : numpy.ndarray
+        RMS (weighted) body acceleration (m/s²), mean harvested power (W), RMS stroke (m).
+    rms_dynamic_tyre_load : numpy.ndarray or None
+        RMS dynamic tyre load, N (None: the model has no tyre).
+    pareto : numpy.ndarray of bool
+        The non-dominated designs: none has lower RMS acceleration, higher power and (with
+        a tyre) lower RMS tyre load, one of them strictly.
+    """
+
+    spring: str
+    gap: float | None
+    k: float
+    nonlinearity: np.ndarray
+    R_load: np.ndarray
+    c: np.ndarray
+    k_eq: np.ndarray
+    rms_a: np.ndarray
+    E_P: np.ndarray
+    rms_relative_displacement: np.ndarray
+    rms_dynamic_tyre_load: np.ndarray | None
+    pareto: np.ndarray
+
+    def plot(self, ax=None, path=None):
+        """RMS acceleration against mean power, every design coloured by its nonlinearity,
+        the Pareto set ringed (:func:`symsusp.plotting.nonlinear.designs_axes`)."""
+        from symsusp.plotting.nonlinear import designs_axes, designs_figure
+        if path is not None:
+            return designs_figure(self, path)
+        return designs_axes(self, ax=ax)
+
+
+def non_dominated(minimise: list, maximise: list) -> np.ndarray:
+    """Boolean mask of the designs no other design dominates (lower or equal in every
+    ``minimise`` column, higher or equal in every ``maximise`` one, better in one)."""
+    cost = np.column_stack([np.asarray(c, float) for c in minimise]
+                           + [-np.asarray(c, float) for c in maximise])
+    keep = np.ones(cost.shape[0], dtype=bool)
+    for i in range(cost.shape[0]):
+        no_worse = np.all(cost <= cost[i], axis=1)
+        better = np.any(cost < cost[i], axis=1)
+        keep[i] = not np.any(no_worse & better)
+    return keep
+
+
+def designs(rig, road, kind: str, values, load_resistances, *, spring_constant: float,
+            gap: float | None = None, weighting: str = "thesis", model=None,
+            progress=None) -> NonlinearDesigns:
+    """The linearisation of :func:`linearise` over nonlinearities × load resistances, with
+    the Pareto set of comfort, power and (with a tyre) road holding.
+
+    Parameters
+    ----------
+    rig, road, spring_constant, weighting, model
+        As :func:`linearise`.
+    kind : {"duffing", "piecewise"}
+    values : array_like
+        k₃ (N/m³, duffing) or k₂ (N/m, piecewise) of each design row.
+    load_resistances : array_like
+        R_load of each design column, Ω (≥ 0).
+    gap : float, optional
+        Δ of the piecewise spring, m.
+    progress : callable, optional
+        ``progress(done, total)`` after each nonlinearity row.
+
+    Returns
+    -------
+    NonlinearDesigns
+    """
+    model = _model(model)
+    values = np.atleast_1d(np.asarray(values, dtype=float))
+    loads = np.atleast_1d(np.asarray(load_resistances, dtype=float))
+    if values.ndim != 1 or loads.ndim != 1 or not values.size or not loads.size:
+        raise InputError("values and load_resistances must be non-empty 1-D sequences")
+    tyre = TYRE_RESPONSE in model.responses
+    rows = []
+    for i, value in enumerate(values):
+        spring = (Spring("duffing", cubic_stiffness=value) if kind == "duffing" else
+                  Spring("piecewise", gap=math.inf if gap is None else gap,
+                         second_stiffness=value))
+        for load in loads:
+            c = float(rig.electrical_damping(load))
+            lin = linearise(rig, road, spring, spring_constant=spring_constant,
+                            electrical_damping=c, weighting=weighting, model=model)
+            tyre_load = (math.sqrt(float(model.variance(
+                TYRE_RESPONSE, road, **_parameters(model, rig, lin.k_eq, c))))
+                if tyre else math.nan)
+            rows.append((value, load, c, lin.k_eq, lin.rms_a, lin.E_P,
+                         lin.rms_relative_displacement, tyre_load))
+        if progress is not None:
+            progress(i + 1, values.size)
+    cols = np.array(rows).T
+    minimise = [cols[4]] + ([cols[7]] if tyre else [])
+    return NonlinearDesigns(kind, gap, float(spring_constant), *cols[:7],
+                            cols[7] if tyre else None, non_dominated(minimise, [cols[5]]))
+
+
+__all__ = ["KEYS", "SPRINGS", "Linearisation", "MonteCarlo", "NonlinearDesigns", "Spring",
+           "designs", "linearise", "monte_carlo", "non_dominated"]

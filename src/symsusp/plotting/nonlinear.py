@@ -263,3 +263,35 @@ def road_axes(response, ax=None, quantity="stroke"):
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=7)
     return ax
+
+
+# ---------------------------------------------------------------- random roads (§7.2)
+def designs_axes(designs, ax=None):
+    """RMS body acceleration against mean harvested power of
+    :class:`symsusp.nonlinear.random_road.NonlinearDesigns`, coloured by the nonlinearity,
+    the Pareto set ringed; returns ax."""
+    if ax is None:
+        _, ax = _plt().subplots(figsize=(6.4, 4.4))
+    label = "k₃, N/m³" if designs.spring == "duffing" else "k₂ beyond Δ, N/m"
+    points = ax.scatter(designs.E_P, designs.rms_a, c=designs.nonlinearity, s=14,
+                        cmap="viridis")
+    front = designs.pareto
+    ax.scatter(designs.E_P[front], designs.rms_a[front], s=60, facecolors="none",
+               edgecolors="crimson", linewidths=1.2, label="Pareto set")
+    ax.figure.colorbar(points, ax=ax, label=label)
+    ax.set_xlabel("mean harvested power E_P, W")
+    ax.set_ylabel("RMS body acceleration, m/s²")
+    title = (f"{designs.spring} spring (k = {designs.k:g} N/m"
+             + (f", Δ = {designs.gap * 1e3:g} mm" if designs.gap is not None else "") + ")")
+    ax.set_title(title + ", linearised", fontsize=10)
+    ax.legend(loc="best")
+    return ax
+
+
+def designs_figure(designs, path):
+    """:func:`designs_axes` written to ``path`` (format from the suffix)."""
+    fig, ax = _plt().subplots(figsize=(6.4, 4.4), layout="constrained")
+    designs_axes(designs, ax=ax)
+    _save(fig, path)
+    return path
+
