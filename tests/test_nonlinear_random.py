@@ -82,7 +82,7 @@ def test_the_monte_carlo_integrator_is_the_exact_linear_simulation():
     A0, B, C, D, g, h, _, stroke = R._plant(R._model(None), DEFAULT_RIG, ROAD, K, C40,
                                             "thesis")
     states = np.empty((1, v.size, A0.shape[0]))
-    R._rk4_python(A0, B, g, (0, K, 0.0, math.inf, 0.0), v[None, :], 1 / rate, stroke, states)
+    R._rk4_python(A0, B, g, lambda z: K * z, v[None, :], 1 / rate, stroke, states)
     x = states[0]
     out = x @ C.T + v[:, None] * D + (K * (x @ stroke))[:, None] * h
     for i, series in enumerate((exact.weighted_acceleration, exact.stroke_velocity,

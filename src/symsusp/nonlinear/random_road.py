@@ -270,16 +270,10 @@ def _plant(model, rig, road, k, c, weighting):
             float(rig.harvesting_coefficient(c)), stroke)
 
 
-def _rk4_python(A0, B, g, spring_args, v, dt, stroke, out_states):
-    """Classical RK4 for ẋ = A₀x + B v + g F(z), v held over each step; writes the state at
-    the start of each step (from rest) into ``out_states`` (runs, steps, states)."""
-    kind, k, k3, gap, k2 = spring_args
-
-    def force(z):
-        if kind == 0:
-            return k * z + k3 * z**3
-        return k * z + k2 * np.sign(z) * np.maximum(np.abs(z) - gap, 0.0)
-
+def _rk4_python(A0, B, g, force, v, dt, stroke, out_states):
+    """Classical RK4 for ẋ = A₀x + B v + g F(z), z = stroke·x, v held over each step, all
+    runs at once (``force``: F(z), N, for an array of strokes); writes the state at the
+    start of each step (from rest) into ``out_states`` (runs, steps, states)."""
     x = np.zeros((v.shape[0], A0.shape[0]))
     At = A0.T
     for n in range(v.shape[1]):
@@ -333,16 +327,18 @@ def rk4_loops(A0, B, g, kind, k, k3, gap, k2, v, dt, stroke, out_states):
 _COMPILED = {}
 
 
-def _integrate(A0, B, g, spring_args, v, dt, stroke, out_states):
+def _integrate(A0, B, g, spring, k, v, dt, stroke, out_states):
     """RK4 over every run: compiled loops with numba, else the vectorised NumPy steps."""
     from symsusp.core.backend import backend
     if backend() == "numba":
         if "rk4" not in _COMPILED:
             import numba
             _COMPILED["rk4"] = numba.njit(cache=True, nogil=True)(rk4_loops)
-        _COMPILED["rk4"](A0, B, g, *spring_args, v, dt, stroke, out_states)
+        _COMPILED["rk4"](A0, B, g, 0 if spring.kind == "duffing" else 1, k,
+                         float(spring.cubic_stiffness), float(spring.gap),
+                         float(spring.second_stiffness), v, dt, stroke, out_states)
     else:
-        _rk4_python(A0, B, g, spring_args, v, dt, stroke, out_states)
+        _rk4_python(A0, B, g, lambda z: spring.force(z, k), v, dt, stroke, out_states)
 
 
 def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical_damping: float,
@@ -379,9 +375,7 @@ def monte_carlo(rig, road, spring: Spring, *, spring_constant: float, electrical
                                             sample_rate, seed=seed)[2]
                   for seed in range(1, runs + 1)])
     states = np.empty(v.shape + (A0.shape[0],))
-    spring_args = (0 if spring.kind == "duffing" else 1, k, float(spring.cubic_stiffness),
-                   float(spring.gap), float(spring.second_stiffness))
-    _integrate(A0, B, g, spring_args, v, dt, stroke, states)
+    _integrate(A0, B, g, spring, k, v, dt, stroke, states)
     x = states[:, skip:]
     F = spring.force(x @ stroke, k)
     outputs = x @ C.T + v[:, skip:, None] * D + F[..., None] * h    # a_w, ż, z, ẍ
