@@ -40,8 +40,13 @@ def render(results: dict) -> str:
         if e.get("target"):
             ratio += f" (≥ {_number(e['target'])}){' ✓' if e['ratio'] >= e['target'] else ' ✗'}"
         baseline = str(e.get("baseline", "")).split(";")[0].split(" (")[0]
-        lines.append(f"| `{name}` | {_number(e.get('ns_per_point'))} | {ratio} | {streaming} | "
-                     f"{baseline} |")
+        ns = _number(e.get("ns_per_point"))
+        if e.get("ns_per_point_numpy") is not None:      # both back ends (bench/backends.py)
+            ns += f" (NumPy {_number(e['ns_per_point_numpy'])})"
+        if e.get("target_ns_per_point"):
+            goal = e["target_ns_per_point"]
+            ns += f" (≤ {goal:g}){' ✓' if e['ns_per_point'] <= goal else ' ✗'}"
+        lines.append(f"| `{name}` | {ns} | {ratio} | {streaming} | {baseline} |")
     return "\n".join(lines)
 
 

@@ -20,3 +20,11 @@ def test_render_marks_targets():
                               "baseline": "b"}})
     assert "| `x` | 3 | 2 | 31 (≤ 30) ✗ | quad |" in out
     assert "| `y` | 1 | 2e5 (≥ 1e5) ✓ | – | b |" in out
+
+
+def test_render_shows_both_back_ends_and_the_step_target():
+    out = table.render({"z": {"ratio": 2.1, "ns_per_point": 720.0,
+                              "ns_per_point_numpy": 1540.0, "target_ns_per_point": 200.0,
+                              "baseline": "the NumPy back end (same run)"}})
+    assert "| `z` | 720 (NumPy 1.54e3) (≤ 200) ✗ | 2.1 | – | the NumPy back end |" in out
+
