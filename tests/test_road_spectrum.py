@@ -53,3 +53,31 @@ def test_point_contact_and_the_road_spectrum():
     soft = road_displacement_psd(Road.from_class("C", 22.0, 0.1), 2.0)
     wc = float(iso8608.tire_cutoff(22.0, 0.1))
     assert soft == pytest.approx(g * wc**2 / ((4 * np.pi) ** 2 + wc**2), rel=1e-15)
+
+
+def test_the_bump_through_the_frequency_domain_is_the_time_domain_engine():
+    """The passive speed hump: F⁻¹[H · F[y]] equals the control engine's exact
+    per-period propagation, on the rig (stroke) and the quarter car (travel and body
+    acceleration); the rig's acceleration jumps with ÿ through its inertance, where a
+    Fourier series converges only away from the jumps, so it is left out."""
+    from symsusp.control import runs as C
+    from symsusp.control import vehicle as V
+    from symsusp.control.excitations import SpeedHump
+    from symsusp.harmonic.road_spectrum import transient_response
+    bump = SpeedHump(duration=1.0)
+    rig = get_model("rig")
+    p = C.control_parameters(DEFAULT_RIG)
+    (run,) = C.simulate_strategies(DEFAULT_RIG, ["passive"], [bump], p)
+    params = rig.design_parameters(DEFAULT_RIG, spring_constant=DEFAULT_RIG.spring_constant,
+                                   electrical_damping=p.passive_damping)
+    z = transient_response(rig, "stroke", bump, run.times, **params)
+    assert np.abs(z - run.stroke).max() <= 1e-8 * np.abs(run.stroke).max()   # seen 1.3e-9
+    car = get_model("quarter-car")
+    vp = V.vehicle_control_parameters(CAR, load_resistance=40.0)
+    (run,) = V.simulate_strategies(CAR, ["passive"], [bump], vp)
+    params = car.design_parameters(CAR, spring_constant=CAR.spring_constant,
+                                   electrical_damping=vp.base.passive_damping)
+    for response, series in (("suspension_travel", run.suspension_travel),
+                             ("body_acceleration", run.body_acceleration)):
+        got = transient_response(car, response, bump, run.times, **params)
+        assert np.abs(got - series).max() <= 1e-8 * np.abs(series).max(), response

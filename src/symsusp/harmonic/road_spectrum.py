@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from symsusp.core.errors import require_choice
+from symsusp.core.errors import InputError, require_choice
 from symsusp.roads import iso8608 as _road
 
 
@@ -90,4 +90,50 @@ def expectation(model, road, response: str, weighting: str = "none", **params) -
     return float(body + tail)
 
 
-__all__ = ["expectation", "road_displacement_psd"]
+def transient_response(model, response: str, excitation, times, *, oversample: int = 8,
+                       **params) -> np.ndarray:
+    """A response to a road displacement of finite extent (a speed hump), through the
+    frequency domain: r = F⁻¹[H_r(iω) · F[y]].
+
+    The excitation's elevation y(t) (zero before t = 0 and after it has passed) is sampled
+    ``oversample`` times finer than ``times`` over a window long enough for the model to
+    come to rest (30 time constants of its slowest pole beyond the last time), transformed
+    by the FFT, multiplied by the model's transmissibility and transformed back.
+
+    Parameters
+    ----------
+    model : symsusp.models.Model
+        A model on one road input.
+    response : str
+        A key of ``model.responses``.
+    excitation : symsusp.control.excitations.Excitation
+        Its ``evaluate(t)[0]`` is the road elevation y(t), m; zero after its duration.
+    times : array_like
+        Uniform times from 0, s.
+    oversample : int
+        Samples of y per step of ``times``.
+    **params
+        The model's parameters, SI units (scalars).
+
+    Returns
+    -------
+    numpy.ndarray
+        r at ``times``, in the response's unit.
+    """
+    from symsusp.models import polynomials as P
+    t = np.asarray(times, dtype=float)
+    h = float(t[1] - t[0])
+    if t[0] != 0 or np.max(np.abs(np.diff(t) - h)) > 1e-9 * h:
+        raise InputError("times must be uniform and start at 0")
+    slowest = min(-p.real for p in P.poles(model.denominator(**params)) if p.real < 0)
+    dt = h / oversample
+    n = 1 << int(math.ceil(math.log2((t[-1] + 30.0 / slowest) / dt)))
+    grid = dt * np.arange(n)
+    y = np.where(grid <= excitation.duration, excitation.evaluate(grid)[0], 0.0)
+    omega = 2 * math.pi * np.fft.rfftfreq(n, dt)
+    spectrum = np.fft.rfft(y) * model.frequency_response(response, omega, **params)
+    r = np.fft.irfft(spectrum, n)
+    return r[np.rint(t / dt).astype(int)]
+
+
+__all__ = ["expectation", "road_displacement_psd", "transient_response"]
