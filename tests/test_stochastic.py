@@ -358,8 +358,11 @@ def test_grid_metrics_matches_kernels_and_quadrature(rng):
     for i, j in zip(rng.integers(0, 40, 5), rng.integers(0, 50, 5)):
         q = quadrature(DEFAULT_RIG, road, ks[i], cs[j])
         assert rms_a[i, j] == pytest.approx(np.sqrt(q["E_a2"]), rel=1e-9)
-    with pytest.raises(InputError, match="Hurwitz"):
+    with pytest.raises(InputError, match="electrical_damping = -500 is outside the allowed"):
         st.grid_metrics(DEFAULT_RIG, road, ks, np.array([-500.0, 100.0]))
+    soft = DEFAULT_RIG.replace(inherent_damping=0.0)
+    with pytest.raises(InputError, match="Hurwitz"):
+        st.grid_metrics(soft, road, ks, np.array([0.0, 100.0]))
 
 
 def test_power_optimum_fast_path_matches_general_path(rng):

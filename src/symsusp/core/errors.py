@@ -120,8 +120,17 @@ def did_you_mean(name: str, known) -> str:
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
+def require_real(name: str, value) -> None:
+    """Raise :class:`InputError` for a complex ``value`` (NumPy would drop its imaginary
+    part with a warning, or fail with a TypeError)."""
+    if np.iscomplexobj(value):
+        raise InputError(parameter=name, value=value, detail="is not a real number (complex "
+                         "values are refused, not truncated to their real part)")
+
+
 def require_finite(name: str, value) -> None:
-    """Raise :class:`InputError` unless every element of ``value`` is a finite number."""
+    """Raise :class:`InputError` unless every element of ``value`` is a finite real number."""
+    require_real(name, value)
     try:
         arr = np.asarray(value, dtype=float)
     except (TypeError, ValueError):

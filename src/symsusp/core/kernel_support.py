@@ -18,10 +18,22 @@ never sliced, so a broadcast argument still has stride 0 and a contiguous one st
 contiguous). NumPy's arithmetic loops (+, −, ×, ÷, sqrt) are correctly rounded whatever
 the loop, and its transcendental loops are chosen by dtype and stride pattern, which the
 blocks preserve. ``tests/test_kernel_support.py`` checks the identity on every kernel.
+
+NaN arguments
+-------------
+A NaN argument is refused with an :class:`~symsusp.core.errors.InputError` naming the
+argument, instead of coming back as a NaN result that looks like a number. The check runs
+on each block while it is in cache, so it costs a small fraction of the chain it guards
+(``bench/kernels.py``). Infinities pass: some limits are meaningful (an open circuit,
+``load_resistance = inf``), and a kernel's own arithmetic decides what they give. Run-time
+code that passes a NaN on purpose, as a poison for an output it will not read, says so
+with :func:`nan_as_poison`.
 """
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import math
 from collections.abc import Callable, Iterator, Sequence
 
@@ -110,6 +122,41 @@ def _checked_out(out, shape, dtype, n_outputs) -> tuple[numpy.ndarray, ...]:
     return tuple(arrays)
 
 
+_NAN_AS_POISON = contextvars.ContextVar("nan_as_poison", default=False)
+
+
+@contextlib.contextmanager
+def nan_as_poison():
+    """Let NaN arguments through the kernels called inside the ``with`` block.
+
+    For run-time code that fills an argument it has no value for with NaN, so that the
+    outputs depending on it come back NaN and cannot be mistaken for numbers.
+    """
+    token = _NAN_AS_POISON.set(True)
+    try:
+        yield
+    finally:
+        _NAN_AS_POISON.reset(token)
+
+
+def _argument_names(block: Callable[..., Sequence]) -> tuple[str, ...]:
+    """The parameter names of a generated ``_<kernel>_block``: the kernel's arguments,
+    in order (the generator writes the block with exactly those names)."""
+    code = block.__code__
+    return code.co_varnames[:code.co_argcount]
+
+
+def _refuse_nan(names: Sequence[str], arrays: Sequence[numpy.ndarray]) -> None:
+    """Raise :class:`InputError` naming the first of ``arrays`` that holds a NaN."""
+    for name, array in zip(names, arrays):
+        # one pass, no temporary: a NaN makes the sum NaN, real or complex (so may +inf and
+        # -inf together, which the exact test then clears)
+        total = array.sum()
+        if total != total and numpy.isnan(array).any():
+            raise InputError(parameter=name, value=math.nan, detail="must be a number "
+                             "(a NaN argument is refused, not passed through)")
+
+
 def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
              n_outputs: int, out=None) -> tuple[numpy.ndarray, ...]:
     """Evaluate a generated kernel body over the broadcast shape of ``args``.
@@ -139,12 +186,21 @@ def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
     Raises
     ------
     InputError
-        An array of ``out`` is not a writeable array of the broadcast shape and dtype.
+        An argument holds a NaN (named), or an array of ``out`` is not a writeable array
+        of the broadcast shape and dtype.
     """
     arrays = [numpy.asarray(a, dtype=dtype) for a in args]
     shape = numpy.broadcast_shapes(*(a.shape for a in arrays))
     if out is not None:
         out = _checked_out(out, shape, dtype, n_outputs)
+    # NaN check: small arguments (scalars, grid axes) once here, large ones block by block
+    # while in cache (a call per argument and block would cost more than the chain)
+    checked = not _NAN_AS_POISON.get()
+    names = _argument_names(block)
+    large = [a.size > BLOCK_SIZE for a in arrays]
+    if checked:
+        _refuse_nan([n for n, big in zip(names, large) if not big],
+                    [a for a, big in zip(arrays, large) if not big])
     if math.prod(shape) <= BLOCK_SIZE:
         values = tuple(as_output(v, shape, dtype) for v in block(*arrays))
         if out is None:
@@ -155,9 +211,13 @@ def evaluate(block: Callable[..., Sequence], args: Sequence, dtype: DTypeLike,
     outputs = out if out is not None else tuple(numpy.empty(shape, dtype=dtype)
                                                 for _ in range(n_outputs))
     for index in blocks(shape):
-        for out, value in zip(outputs, block(*[_part(a, index) for a in arrays]), strict=True):
+        parts = [_part(a, index) for a in arrays]
+        if checked and any(large):
+            _refuse_nan([n for n, big in zip(names, large) if big],
+                        [p for p, big in zip(parts, large) if big])
+        for out, value in zip(outputs, block(*parts), strict=True):
             out[index] = value
     return outputs
 
 
-__all__ = ["BLOCK_SIZE", "as_output", "blocks", "evaluate"]
+__all__ = ["BLOCK_SIZE", "as_output", "blocks", "evaluate", "nan_as_poison"]

@@ -286,6 +286,12 @@ class Rig:
     def from_mapping(cls, data: dict, source: str | None = "rig") -> "Rig":
         """Build a rig from a mapping of field names to values (others keep defaults);
         ``source`` starts the message of an unknown key (None: nothing)."""
+        cls._refuse_unknown(data, source)
+        return cls(**data)
+
+    @classmethod
+    def _refuse_unknown(cls, data, source: str | None) -> None:
+        """Raise :class:`InputError` naming the first key of ``data`` that is no field."""
         known = {f.name for f in fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
@@ -293,10 +299,10 @@ class Rig:
             raise InputError(f"{where}unknown key {unknown[0]!r}"
                              f"{did_you_mean(unknown[0], known)}; allowed keys: "
                              f"{', '.join(sorted(known))}")
-        return cls(**data)
 
     def replace(self, **changes) -> "Rig":
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again; an unknown field is named)."""
+        self._refuse_unknown(changes, "Rig.replace")
         return dataclasses.replace(self, **changes)
 
     def as_dict(self) -> dict:

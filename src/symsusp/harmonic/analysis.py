@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from symsusp.core.errors import InputError, require_positive, require_range
+from symsusp.core.errors import InputError, require_finite, require_positive, require_range
 from symsusp.core.limits import FREQUENCY
 from symsusp.core.rig import ENVELOPE
 from symsusp.core.result import Result, output_arrays
@@ -554,6 +554,12 @@ def stroke_ode(rig, electrical_damping, frequency_hz, amplitude, spring_constant
     Returns ``f(t, state)`` for ``scipy.integrate.solve_ivp`` with state (z, ż) in m, m/s,
     for y = Y sin(2π f t).
     """
+    require_range("electrical_damping", electrical_damping, 0.0, math.inf, low_open=False,
+                  high_open=True, unit="N·s/m")
+    require_positive("frequency_hz", frequency_hz, "Hz")
+    require_finite("amplitude", amplitude)
+    if spring_constant is not None:
+        require_positive("spring_constant", spring_constant, "N/m")
     k = rig.spring_constant if spring_constant is None else spring_constant
     m, m_eq = rig.sprung_mass, rig.equivalent_mass
     c_eq = rig.inherent_damping + electrical_damping

@@ -29,8 +29,10 @@ from types import ModuleType
 import numpy as np
 
 from symsusp.core.errors import (InfiniteVarianceError, InputError, did_you_mean,
-                                 require_choice, require_finite, require_range)
+                                 require_choice, require_finite, require_range,
+                                 require_real)
 from symsusp.core.factored import FactoredForms
+from symsusp.core.kernel_support import nan_as_poison
 from symsusp.core.names import DEFAULT_MODEL
 from symsusp.core.result import output_array, output_arrays
 from symsusp.models import polynomials as P
@@ -488,6 +490,8 @@ class Model:
         spring, damping = self.design["variables"]
         if "harvested_power" in keys and maximum_damping is None:
             raise InputError("maximum_damping is missing: harvested_power needs c_max")
+        require_real(spring, params[spring])
+        require_real(damping, params[damping])
         k_in = np.asarray(params[spring], dtype=float)
         c_in = np.asarray(params[damping], dtype=float)
         shape = np.broadcast_shapes(k_in.shape, c_in.shape)
@@ -740,7 +744,8 @@ def _design_forms_cached(module, fixed, cutoff, scale, scales=()) -> FactoredFor
     if "maximum_damping" in module.design_factor_coefficients.arg_names:
         # only harvested_power's factor uses c_max; without it that factor is NaN, unused
         fixed.setdefault("maximum_damping", math.nan)
-    co = module.design_factor_coefficients(**fixed, **extra)
+    with nan_as_poison():
+        co = module.design_factor_coefficients(**fixed, **extra)
     tables = {f: [[float(getattr(co, f"{f}_{i}_{j}")) for j in range(length)]
                   for i, length in enumerate(lengths)]
               for f, lengths in design["factors"].items()}

@@ -84,6 +84,8 @@ def check_road(speed=None, footprint=None, waviness=None, roughness=None) -> Non
 def spatial_psd(spatial_frequency, roughness, waviness=DEFAULT_WAVINESS):
     """G_d(n) = G_d(n0) (n/n0)^-w, m³ (eq. 45); n in cycle/m."""
     check_road(waviness=waviness, roughness=roughness)
+    require_range("spatial_frequency", spatial_frequency, 0.0, math.inf, high_open=True,
+                  unit="cycle/m")
     n = np.asarray(spatial_frequency, dtype=float)
     return roughness * (n / REFERENCE_SPATIAL_FREQUENCY) ** (-waviness)
 

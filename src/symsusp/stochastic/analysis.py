@@ -349,8 +349,13 @@ def grid_metrics(rig, road: Road, spring_constants, dampings, check: bool = True
     if np.ndim(road.speed) or np.ndim(road.footprint):
         raise InputError("grid_metrics needs a scalar speed and footprint (one road); "
                          "use metrics() for arrays of roads")
+    for name, axis in (("spring_constants", spring_constants), ("dampings", dampings)):
+        if np.ndim(axis) > 1:
+            raise InputError(f"{name} = an array of shape {np.shape(axis)} is not a grid "
+                             "axis: one value or a 1-D array is allowed")
     k = np.asarray(spring_constants, dtype=float).ravel()
     c = np.asarray(dampings, dtype=float).ravel()
+    _require_design(rig, k, c)
     if check:
         check_hurwitz(rig, road, k[:, None], c[None, [0, -1]])
     tables = _bivariate_tables(rig, road)
@@ -615,7 +620,12 @@ def comfort_optimal_damping(rig, road: Road, spring_constant, upper=None):
 
 
 def load_resistance_for(rig, electrical_damping):
-    """R_load realising c (Ω), or NaN where c ∉ (0, c_max] (not realisable)."""
+    """R_load realising c (Ω), or NaN where c ∉ (0, c_max] (not realisable).
+
+    Raises :class:`~symsusp.core.errors.InputError` for a NaN or infinite ``c`` (the NaN
+    out marks a number that no load realises, never a number that was not one).
+    """
+    require_finite("electrical_damping", electrical_damping)
     c = np.asarray(electrical_damping, dtype=float)
     ok = (c > 0) & (c <= rig.maximum_damping)
     r = rig.call(_damper.load_resistance, electrical_damping=np.where(ok, c, 1.0))
