@@ -18,6 +18,8 @@ import pytest
 from symsusp.campaign import grid, spec as S, tasks
 from symsusp.core.errors import InputError
 from symsusp.core.rig import DEFAULT_RIG
+from symsusp.stochastic.analysis import Road
+from symsusp.stochastic.analysis import metrics as st_metrics
 
 ISSUE_SPEC = """
 [campaign]
@@ -247,6 +249,40 @@ def test_harmonic_rows_match_the_summary():
         assert row["electrical_damping"] == pytest.approx(c, rel=1e-15)
         for name in ("rms_acceleration", "avg_power", "max_lambda"):
             assert row[name] == pytest.approx(tasks.field(ref, name), rel=1e-12)
+
+
+def _mean_and_error(values):
+    values = np.asarray(values, dtype=float)
+    return values.mean(), values.std(ddof=1) / math.sqrt(values.size)
+
+
+def test_one_road_one_answer_in_campaigns():
+    """Issue 21, item 4: a campaign's sample means equal the closed forms on the spectrum
+    its road has, within four standard errors of eight replicates: the stochastic
+    analysis' white-noise road (all frequencies) against E_P and E[a_w²]; passive control
+    runs on the control road (0.5-20 Hz) against ``expected_passive_power``, which lies
+    far from the all-frequency E_P of the same design."""
+    spec = S.parse_spec({"campaign": {"analysis": "stochastic", "duration": 30.0, "batch": 8},
+                         "grid": {"road_class": ["C"], "R_load": [20]},
+                         "sample": {"replicates": 8}})
+    rows = tasks.compute_batch(spec, 0).to_pylist()
+    mean, error = _mean_and_error([r["mean_power"] for r in rows])
+    assert abs(mean - rows[0]["expected_power"]) < 4 * error
+    mean, error = _mean_and_error([r["rms_weighted_acceleration"] ** 2 for r in rows])
+    assert abs(mean - rows[0]["expected_rms_weighted_acceleration"] ** 2) < 4 * error
+
+    spec = S.parse_spec({"campaign": {"analysis": "control", "duration": 30.0, "batch": 8},
+                         "grid": {"strategy": ["passive"], "road_class": ["C"],
+                                  "speed_kmh": [36.0], "R_load": [40.0]},
+                         "sample": {"replicates": 8}})
+    rows = tasks.compute_batch(spec, 0).to_pylist()
+    mean, error = _mean_and_error([r["harvested_energy"] / 30.0 for r in rows])
+    expected = rows[0]["expected_passive_power"]
+    assert abs(mean - expected) < 4 * error
+    c = DEFAULT_RIG.electrical_damping(40.0)
+    all_frequencies = float(st_metrics(DEFAULT_RIG, Road.from_class("C", 10.0), DEFAULT_RIG
+                                       .spring_constant, c).E_P)
+    assert all_frequencies - expected > 100 * error
 
 
 def test_stochastic_rows_sample_the_closed_form():

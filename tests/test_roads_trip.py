@@ -99,9 +99,9 @@ def test_standstill_harvests_nothing(setting):
 
 
 def test_trip_time_domain_beside_quasi_stationary(setting):
-    """A stop-and-go trace on class C: the time domain (generated road to 50 cycle/m)
-    lies below the closed forms (road to n → ∞) by the share of the spectrum above the
-    profile's band, within 15 %; the Wh/km figure is energy over distance."""
+    """A stop-and-go trace on class C: the time domain (generated road to 10 cycle/m)
+    lies below the closed forms over all frequencies and close to the closed forms over
+    its band; the Wh/km figure is energy over distance."""
     rig, k, c = setting
     tr = trip.SpeedTrace(np.array([0.0, 10.0, 70.0, 80.0, 90.0]),
                          np.array([0.0, 50.0, 50.0, 0.0, 0.0]) / 3.6)
@@ -109,8 +109,91 @@ def test_trip_time_domain_beside_quasi_stationary(setting):
     td = result.time_domain
     assert result.distance_km == pytest.approx(tr.distance() / 1000.0)
     assert result.energy_wh_per_km == pytest.approx(result.energy_wh / result.distance_km)
-    assert 0.85 < td.energy_wh / result.energy_wh < 1.0
-    assert 0.9 < td.rms_a / result.rms_a < 1.0
+    assert td.spatial_band == trip.GENERATED_BAND
+    assert td.expected_energy_wh < result.energy_wh and td.energy_wh < result.energy_wh
+    assert td.energy_wh == pytest.approx(td.expected_energy_wh, rel=0.03)
+    assert td.rms_a == pytest.approx(td.expected_rms_a, rel=0.03)
+
+
+def _reconstructed_band_power(rig, k, c, speed, footprint, band, spacing, dt):
+    """E_P over the band by adaptive quadrature of the model's frequency response, the
+    road's power weighted by the time domain's two linear reconstructions (the profile
+    between its samples, sinc²(nΔ) in amplitude; the road velocity held over each step,
+    sinc²(f Δt)): a lower bound of what the simulation keeps (images are left out)."""
+    import math
+
+    from scipy.integrate import quad
+
+    from symsusp.models import get_model
+    model = get_model("rig")
+    p = model.design_parameters(rig, spring_constant=k, electrical_damping=c)
+    wc = 0.8 * math.pi * speed / footprint
+    g0 = iso8608.class_roughness("C") * iso8608.REFERENCE_SPATIAL_FREQUENCY ** 2
+
+    def integrand(w):
+        h = model.frequency_response(model.stroke_velocity, np.array([w]), **p)[0]
+        gain = (np.sinc(w / (2 * math.pi * speed) * spacing)
+                * np.sinc(w / (2 * math.pi) * dt)) ** 4
+        return abs(h / (1j * w) / (1 + 1j * w / wc)) ** 2 * gain
+
+    w1, w2 = (2 * math.pi * n * speed for n in band)
+    value = quad(integrand, w1, w2, limit=400, epsrel=1e-10)[0]
+    return float(rig.harvesting_coefficient(c)) * 2 * math.pi * g0 * speed * value
+
+
+def test_one_road_one_answer_for_the_time_domain(setting):
+    """Issue 21, item 4: at a constant 50 km/h on class C the time domain's mean power
+    over four seeds equals the closed forms over the generated road's band, within four
+    standard errors plus the loss of its linear road reconstruction (bounded by the
+    sinc⁴ quadrature); the closed forms over all frequencies lie outside that."""
+    rig, k, c = setting
+    speed, duration = 50 / 3.6, 120.0
+    tr = trip.SpeedTrace(np.array([0.0, duration]), np.array([speed, speed]))
+    results = [trip.trip(rig, tr, k, c, road_class="C", seed=s) for s in range(1, 5)]
+    power = np.array([r.time_domain.mean_power for r in results])
+    expected = results[0].time_domain.expected_energy_wh * 3600.0 / duration
+    error = power.std(ddof=1) / 2.0
+    rate = max(2000.0, 2 * speed / trip.GENERATED_SPACING)
+    bound = _reconstructed_band_power(rig, k, c, speed, iso8608.DEFAULT_FOOTPRINT,
+                                      trip.GENERATED_BAND, trip.GENERATED_SPACING, 1 / rate)
+    assert bound < power.mean() + 4 * error
+    assert power.mean() < expected + 4 * error
+    assert (expected - bound) / expected < 0.02           # the constant's docstring
+    assert results[0].mean_power - expected > 20 * (expected - bound)
+
+
+def test_band_variance_is_the_band_integral(setting, rng):
+    """Model.band_variance against adaptive quadrature of |H F / (iω)|² over the band,
+    random bands and designs, footprint and thesis weighting included."""
+    import math
+
+    from scipy.integrate import quad
+
+    from symsusp.models import get_model
+    rig, k, _ = setting
+    model = get_model("rig")
+    wnum, wden = iso8608.weighting("thesis")
+    for _ in range(4):
+        c = rng.uniform(100.0, 3000.0)
+        speed, footprint = rng.uniform(5.0, 35.0), rng.uniform(0.05, 0.3)
+        road = Road(iso8608.class_roughness("C"), speed, footprint)
+        low = rng.uniform(0.5, 20.0)
+        high = low * rng.uniform(1.5, 50.0)
+        p = model.design_parameters(rig, spring_constant=k, electrical_damping=c)
+        wc = 0.8 * math.pi * speed / footprint
+        g0 = road.roughness * iso8608.REFERENCE_SPATIAL_FREQUENCY ** 2
+        for response, weighting in (("stroke_velocity", "none"),
+                                    ("body_acceleration", "thesis")):
+            def integrand(w):
+                h = model.frequency_response(response, np.array([w]), **p)[0]
+                weight = (iso8608.frequency_response(wnum, wden, w)
+                          if weighting == "thesis" else 1.0)
+                return abs(h * weight / (1j * w) / (1 + 1j * w / wc)) ** 2
+
+            reference = 2 * math.pi * g0 * speed * quad(integrand, low, high, limit=400,
+                                                        epsrel=1e-12)[0]
+            value = model.band_variance(response, road, low, high, weighting, **p)
+            assert float(value) == pytest.approx(reference, rel=1e-9)
 
 
 def test_trip_from_iri_uses_the_inverse(setting):
@@ -182,7 +265,8 @@ def test_trip_results_are_frozen_with_the_cli_keys(setting, frozen_result):
                                   "mean_power", "duration_s", "roughness", "model",
                                   "time_domain"])
     assert list(data["time_domain"]) == ["energy_wh", "energy_wh_per_km", "rms_a",
-                                         "mean_power", "notes"]
+                                         "mean_power", "notes", "spatial_band",
+                                         "expected_energy_wh", "expected_rms_a"]
     assert data["time_domain"]["energy_wh"] == result.time_domain.energy_wh
     assert data["energy_wh"] == result.energy_wh and data["model"] == "rig"
 

@@ -6,11 +6,16 @@ public functions of its package:
 ``control``
     :func:`symsusp.control.runs.simulate_strategies` on a seeded ISO 8608
     :class:`~symsusp.control.excitations.RandomRoad` (the runs of a batch that share a
-    strategy and load resistance integrate in one vectorised call).
+    strategy and load resistance integrate in one vectorised call). The road is the
+    ISO 8608 spectrum over 0.5-20 Hz (128 cosines, point contact); the column
+    ``expected_passive_power`` is the passive design's closed-form mean power over that
+    band (:func:`symsusp.control.expectation.road_expectation`), what a passive run's
+    mean power tends to.
 ``stochastic``
     :func:`symsusp.stochastic.simulate.simulate` on a seeded white-noise road
-    (:func:`symsusp.roads.iso8608.white_noise_profile`), beside the closed-form
-    expectations of :func:`symsusp.stochastic.analysis.metrics`.
+    (:func:`symsusp.roads.iso8608.white_noise_profile`, all frequencies), beside the
+    closed-form expectations of :func:`symsusp.stochastic.analysis.metrics` (the same
+    spectrum; the sample means agree within sampling error, tested).
 ``harmonic``
     :func:`symsusp.harmonic.analysis.harmonic_summary` (closed-form band indices).
 a shipped vehicle model (``quarter-car``: :func:`symsusp.models.vehicle_models`)
@@ -39,7 +44,8 @@ METRICS = {
     "control": {
         "rms_acceleration": "m/s²", "peak_acceleration": "m/s²",
         "harvested_energy": "J", "consumed_energy": "J", "peak_stroke": "m",
-        "rms_stroke": "m", "min_stored_energy": "J", "energy_balance_error": "1"},
+        "rms_stroke": "m", "min_stored_energy": "J", "energy_balance_error": "1",
+        "expected_passive_power": "W"},
     "stochastic": {
         "rms_weighted_acceleration": "m/s²", "rms_acceleration": "m/s²",
         "peak_acceleration": "m/s²", "harvested_energy": "J", "mean_power": "W",
@@ -153,6 +159,7 @@ def check(spec: dict) -> None:
 def _control(spec, rig, runs_):
     from symsusp.control import runs as control
     from symsusp.control.excitations import RandomRoad
+    from symsusp.control.expectation import road_expectation
     s = spec["settings"]
     groups = {}
     for run in runs_:
@@ -166,9 +173,11 @@ def _control(spec, rig, runs_):
                             duration=s["duration"], seed=m.seed) for m in members]
         results = control.simulate_strategies(rig, [strategy], roads, params,
                                               time_step=s["time_step"])
-        for run, result in zip(members, results):
+        for run, road, result in zip(members, roads, results):
             summary = result.metrics
             stroke = np.asarray(field(result, "stroke"))
+            # the road's own band (0.5-20 Hz), not the stochastic analysis' all frequencies
+            expected = road_expectation(rig, road, params.passive_damping).in_band
             rows[run.index] = {
                 "rms_acceleration": field(summary, "rms_acceleration"),
                 "peak_acceleration": max(field(summary, "peak_acceleration")),
@@ -178,6 +187,7 @@ def _control(spec, rig, runs_):
                 "rms_stroke": float(np.sqrt(np.mean(stroke**2))),
                 "min_stored_energy": field(summary, "energy_stored_min"),
                 "energy_balance_error": field(summary, "energy_balance_error"),
+                "expected_passive_power": expected,
             }
     return [rows[run.index] for run in runs_]
 

@@ -440,6 +440,11 @@ def run_trip(args):
             ("RMS acceleration (weighted, over the trip)", result["rms_a"], "m/s²")]
     if result["time_domain"]:
         td = result["time_domain"]
+        low, high = td["spatial_band"]
         rows += [("harvested energy (time domain)", td["energy_wh"], "W·h"),
-                 ("RMS acceleration (time domain)", td["rms_a"], "m/s²")]
+                 ("RMS acceleration (time domain)", td["rms_a"], "m/s²"),
+                 (f"road band of the time domain, {low:.4g}-{high:.4g} cycle/m", "", ""),
+                 ("harvested energy (closed forms, that band)", td["expected_energy_wh"],
+                  "W·h"),
+                 ("RMS acceleration (closed forms, that band)", td["expected_rms_a"], "m/s²")]
     emit(result, args.json, rows)

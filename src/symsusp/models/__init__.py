@@ -411,6 +411,45 @@ class Model:
         g0 = road.roughness * _road.REFERENCE_SPATIAL_FREQUENCY**2
         return math.pi * g0 * road.speed * integral
 
+    def band_variance(self, response: str, road, omega_low, omega_high,
+                      weighting: str = "none", **params):
+        """E[r²] of a response from the part of an ISO 8608 road's spectrum between
+        ``omega_low`` and ``omega_high`` (rad/s, arrays broadcast), in (unit of r)².
+
+        :meth:`variance` with the road spectrum restricted to the band, the footprint
+        low-pass and the weighting kept:
+        2π G_d(n0) n0² V ∫_{ω_low}^{ω_high} |H(iω)/(iω) F(iω)|² dω, by the exact partial
+        fractions of :func:`symsusp.models.polynomials.band_mean_square`. What a time-domain
+        run on a road generated over that band tends to (a trip's generated road, the
+        control engine's cosine sum).
+
+        Raises
+        ------
+        InputError
+            A bad band, a non-finite parameter, a model with road inputs a distance
+            apart, or a response that does not vanish at zero frequency.
+        """
+        require_choice("weighting", weighting, ROAD_WEIGHTINGS)
+        road.require_closed_form(point_contact=True)
+        self._response(response)
+        if len(self.roads) > 1:
+            raise InputError(f"the {self.title} has road inputs a distance apart: its band "
+                             "variance is not implemented (variance() is exact over all "
+                             "frequencies)")
+        _require_band(omega_low, omega_high)
+        for name, value in params.items():
+            require_finite(name, value)
+        num, den = self.transfer(response, **params)
+        if np.any(num[..., 0] != 0):
+            raise InfiniteVarianceError(
+                f"response {response} does not vanish at zero frequency: choose a relative "
+                "or acceleration response")
+        num, den = self._road_filters(num[..., 1:], den, road, weighting)
+        low, high = np.asarray(omega_low, dtype=float), np.asarray(omega_high, dtype=float)
+        mean = P.band_mean_square(num, den, low, high)
+        g0 = road.roughness * _road.REFERENCE_SPATIAL_FREQUENCY**2
+        return 2 * math.pi * g0 * road.speed * (high - low) * mean
+
     def _delayed_variance(self, response, road, weighting, params):
         """E[r²] on one ISO 8608 road under several road inputs, each the first delayed by
         τ_j = d_j/V: with G_j = N_j/(s A)·F (filters F as in :meth:`variance`),
@@ -537,15 +576,18 @@ class Model:
                 nonfinite=nonfinite if check else None)
         return out
 
-    def harvested_power(self, road, rig, **params):
+    def harvested_power(self, road, rig, band=None, **params):
         """Expected harvested electrical power E_P = c_h(c) E[ż²], W.
 
-        ``rig`` supplies the machine constants of c_h(c) (eq. 30).
+        ``rig`` supplies the machine constants of c_h(c) (eq. 30); ``band``
+        (ω_low, ω_high) in rad/s restricts the road spectrum to a band
+        (:meth:`band_variance`; default: all frequencies).
         """
         from symsusp.generated import damper as _damper
         total = 0.0
         for damper in self.dampers:
-            e_zdot2 = self.variance(damper.stroke_velocity, road, **params)
+            e_zdot2 = (self.variance(damper.stroke_velocity, road, **params) if band is None
+                       else self.band_variance(damper.stroke_velocity, road, *band, **params))
             c_h = rig.call(_damper.harvesting_coefficient,
                            electrical_damping=params[damper.damping])
             total = total + c_h * e_zdot2

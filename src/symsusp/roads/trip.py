@@ -15,14 +15,17 @@ w = 2 for the closed forms).
   footprint cut-off ω_c = 0.8πV/W held over blocks of 0.1 s at the block's mean speed
   (:func:`simulate_varying_speed`; the term V̇·ỹ' that a spatial footprint filter would add
   at changing speed is below 10⁻³ of ÿ_f for everyday accelerations and is left out).
-  A generated road is drawn for the trip's length (seeded, spacing 0.02 m,
-  0.005-25 cycle/m); a measured profile shorter than the trip is repeated, its chord
+  A generated road is drawn for the trip's length (seeded, spacing 0.01 m,
+  0.005-10 cycle/m); a measured profile shorter than the trip is repeated, its chord
   (the straight line between its end points) removed so that the repeats join.
 
-The closed forms hold the road spectrum to n → ∞, the time domain only to the profile's
-highest frequency; with the first-order footprint filter the rig's stroke velocity still
-sees road content above a few cycle/m, so the time-domain energy is lower by that share
-(about 10 % at the default footprint for a generated road).
+The closed forms hold the road spectrum to n → ∞, the time domain only over the road's
+spatial band (a generated road's :data:`GENERATED_BAND`; a measured profile's from
+1/length to 1/(2·spacing)); with the first-order footprint filter the rig's stroke velocity
+still sees road content above a few cycle/m, so the time-domain energy is lower by that
+share (about 25 % at the default footprint for a generated road, at 50 km/h). The time-domain result
+states its band and the closed forms restricted to it (``expected_energy_wh``,
+``expected_rms_a``): what the simulation tends to, one road, one answer.
 """
 
 from __future__ import annotations
@@ -47,8 +50,12 @@ QUASI_STATIONARY_RATE = 10.0
 GENERATED_SPACING = 0.01
 """Spacing of a generated trip road, m."""
 
-GENERATED_BAND = (0.005, 50.0)
-"""Spatial band of a generated trip road, cycle/m."""
+GENERATED_BAND = (0.005, 10.0)
+"""Spatial band of a generated trip road, cycle/m: wavelengths from 200 m down to 0.1 m,
+the default footprint (its low-pass is at 0.4/W = 4 cycle/m). Kept a fifth of the
+profile's Nyquist frequency, so the time domain's linear reconstruction of the road costs
+less than 2 % of the band's power at 50 km/h (the sinc⁴ bound of
+``tests/test_roads_trip.py``; measured 0.9 %, where at 50 cycle/m it was 4.4 %)."""
 
 STANDSTILL = 0.05
 """Below this speed (m/s) the rig is taken to be at rest."""
@@ -139,17 +146,23 @@ model file (``.toml``) with those is taken too."""
 
 
 def _stationary_metrics(rig, roughness, speed, spring_constant, electrical_damping,
-                        footprint, model):
+                        footprint, model, spatial_band=None):
     """E_P (W) and E[a_w²] (m²/s⁴, thesis weighting) at the speeds ``speed`` (array): the
-    model's own variances (one path), with the footprint low-pass where it needs it."""
+    model's own variances (one path), with the footprint low-pass where it needs it;
+    ``spatial_band`` (cycle/m) restricts the road to a band (ω = 2π n V)."""
     from symsusp.models.user import load_model
     from symsusp.stochastic.analysis import Road
     m = load_model(model)
     road = Road(roughness, speed, footprint if m.uses_footprint else 0.0)
     params = m.design_parameters(rig, spring_constant=spring_constant,
                                  electrical_damping=electrical_damping)
-    e_a2 = m.variance("body_acceleration", road, "thesis", **params)
-    e_zdot2 = m.variance(m.stroke_velocity, road, **params)
+    if spatial_band is None:
+        e_a2 = m.variance("body_acceleration", road, "thesis", **params)
+        e_zdot2 = m.variance(m.stroke_velocity, road, **params)
+    else:
+        band = tuple(2 * math.pi * n * np.asarray(speed, dtype=float) for n in spatial_band)
+        e_a2 = m.band_variance("body_acceleration", road, *band, "thesis", **params)
+        e_zdot2 = m.band_variance(m.stroke_velocity, road, *band, **params)
     return float(rig.harvesting_coefficient(electrical_damping)) * e_zdot2, e_a2
 
 
@@ -186,10 +199,12 @@ class SimulatedTripEnergy(TripEnergy):
 
 
 def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electrical_damping,
-                     footprint=iso8608.DEFAULT_FOOTPRINT, model: str = DEFAULT_MODEL) -> TripEnergy:
+                     footprint=iso8608.DEFAULT_FOOTPRINT, model: str = DEFAULT_MODEL,
+                     spatial_band=None) -> TripEnergy:
     """Energy (J), mean power (W) and RMS weighted acceleration (m/s²) from the closed forms.
 
-    ``roughness`` G_d(n0) m³, ``footprint`` m.
+    ``roughness`` G_d(n0) m³, ``footprint`` m; ``spatial_band`` (n_low, n_high) in
+    cycle/m restricts the road spectrum to a band (default: all frequencies).
 
     ``model``: a road model (:data:`MODELS`, or a model file): the rig with the footprint
     filter of width ``footprint``, a model with a tyre on point contact; body acceleration
@@ -205,7 +220,8 @@ def quasi_stationary(rig, roughness, trace: SpeedTrace, spring_constant, electri
     e_a2 = np.zeros(n)
     if moving.any():
         e_p[moving], e_a2[moving] = _stationary_metrics(
-            rig, roughness, v[moving], spring_constant, electrical_damping, footprint, model)
+            rig, roughness, v[moving], spring_constant, electrical_damping, footprint, model,
+            spatial_band)
     energy = float(np.trapezoid(e_p, t))
     return TripEnergy(energy=energy, mean_power=energy / trace.duration,
                       rms_a=float(np.sqrt(np.trapezoid(e_a2, t) / trace.duration)))
@@ -398,6 +414,13 @@ class TripTimeDomain(Result):
         Energy over the duration, W.
     notes : tuple of str
         How the road was laid along the trip.
+    spatial_band : tuple of float
+        The road's spatial band (n_low, n_high), cycle/m: a generated road's
+        :data:`GENERATED_BAND`, a measured profile's 1/length to 1/(2·spacing).
+    expected_energy_wh, expected_rms_a : float
+        The closed forms (quasi-stationary) with the road spectrum restricted to
+        ``spatial_band``: what ``energy_wh`` and ``rms_a`` tend to on a long trip, W·h and
+        m/s² (for a measured profile: its fitted ISO 8608 spectrum over the band).
     """
 
     energy_wh: float
@@ -405,6 +428,9 @@ class TripTimeDomain(Result):
     rms_a: float
     mean_power: float
     notes: tuple
+    spatial_band: tuple
+    expected_energy_wh: float
+    expected_rms_a: float
 
 
 @dataclass(frozen=True)
@@ -470,9 +496,16 @@ def trip(rig, trace: SpeedTrace, spring_constant, electrical_damping, road_class
     if time_domain_path:
         td = time_domain(rig, road, trace, spring_constant, electrical_damping, footprint,
                          model=model)
+        band = (GENERATED_BAND if profile is None
+                else (1.0 / road.length, 0.5 / road.spacing))
+        in_band = quasi_stationary(rig, roughness, trace, spring_constant, electrical_damping,
+                                   footprint, model, spatial_band=band)
         simulated = TripTimeDomain(energy_wh=td.energy / 3600.0,
                                    energy_wh_per_km=td.energy / 3600.0 / km,
-                                   rms_a=td.rms_a, mean_power=td.mean_power, notes=td.notes)
+                                   rms_a=td.rms_a, mean_power=td.mean_power, notes=td.notes,
+                                   spatial_band=tuple(float(n) for n in band),
+                                   expected_energy_wh=in_band.energy / 3600.0,
+                                   expected_rms_a=in_band.rms_a)
     return Trip(energy_wh=qs.energy / 3600.0, energy_wh_per_km=qs.energy / 3600.0 / km,
                 distance_km=km, rms_a=qs.rms_a, mean_power=qs.mean_power,
                 duration_s=trace.duration, roughness=float(roughness), model=model,
