@@ -272,6 +272,8 @@ SLOW = {
     "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[no_inherent": 7.6,
     "tests/test_report_rigs.py::test_reproduce_on_a_corner_rig[envelope_heavy": 2.6,
     "tests/test_wheel.py": 6.0,               # only where CI or SYMSUSP_WHEEL_TEST is set
+    "tests/test_explore_browser.py": 6.0,     # Chromium and a server (skipped without)
+    "tests/test_explore.py::test_the_server_serves": 2.5,
     "tests/test_campaign.py": 11.5,           # a Dask cluster per module
     "tests/test_readme.py::test_readme_cli_line_runs": 0.8,    # 20 CLI subprocesses
     "tests/test_cli_properties.py": 8.2,      # Hypothesis over every CLI command

@@ -154,10 +154,11 @@ def _options(parser, prefix="symsusp"):
 
 def test_one_placeholder_style_for_every_flag():
     """Every value flag has an explicit upper-case placeholder: a unit (N_PER_M, HZ, OHM),
-    NUMBER for a dimensionless value, N for a count, NAME for a choice, FILE / DIR."""
+    NUMBER for a dimensionless value, N for a count, NAME for a choice, FILE / DIR,
+    NAME=VALUE for an assignment (``--param``)."""
     options = list(_options(cli.build_parser()))
     assert len(options) > 100
-    style = re.compile(r"^[A-Z][A-Z0-9_]*$|^A-H$")
+    style = re.compile(r"^[A-Z][A-Z0-9_]*$|^A-H$|^NAME=VALUE$")
     bad = [o for o in options if o[2] is None or not style.match(o[2])]
     assert bad == []
     assert not [o for o in options if "/" in str(o[2])]

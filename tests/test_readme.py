@@ -27,8 +27,11 @@ def _cli_lines():
     for block in re.findall(r"```sh\n(.*?)```", text, re.S):
         for line in block.splitlines():
             line = line.split("#")[0].strip()
-            if line.startswith("symsusp ") and " reproduce" not in line:
-                yield line  # `symsusp reproduce` is exercised by tests/test_report.py
+            # `symsusp reproduce` is exercised by tests/test_report.py, `symsusp explore`
+            # (a server until Ctrl-C) by tests/test_explore.py
+            if line.startswith("symsusp ") and " reproduce" not in line \
+                    and not line.startswith("symsusp explore"):
+                yield line
 
 
 @pytest.mark.parametrize("line", list(_cli_lines()))

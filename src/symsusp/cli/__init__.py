@@ -275,9 +275,9 @@ def _quiet_stdout() -> None:
         pass
 
 
-def _run(argv) -> int:
+def _run(argv, parser=None) -> int:
     tokens = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
+    parser = build_parser() if parser is None else parser
     try:
         args = parser.parse_args(tokens)
     except SystemExit as exc:      # argparse: --help (0) or a usage error (2)
@@ -302,13 +302,15 @@ def _run(argv) -> int:
     return 0 if code is None else code
 
 
-def main(argv=None) -> int:
+def main(argv=None, parser=None) -> int:
     """Run the command line on ``argv`` (default ``sys.argv[1:]``); return the exit status.
 
     0 success, 2 bad input (one line on stderr), 130 interrupted, 141 closed pipe.
+    ``parser``: one from :func:`build_parser` to reuse, for a program that runs many
+    commands in-process (building it takes about 9 ms).
     """
     try:
-        code = _run(argv)
+        code = _run(argv, parser)
         sys.stdout.flush()
         return code
     except KeyboardInterrupt:

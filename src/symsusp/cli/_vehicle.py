@@ -12,7 +12,7 @@ from __future__ import annotations
 from symsusp.cli import COUNT, DIMENSIONLESS, check, table_rows
 from symsusp.core import limits
 from symsusp.core.bounds import bounds_text
-from symsusp.core.errors import InputError, require_choice, require_range
+from symsusp.core.errors import InputError, did_you_mean, require_choice, require_range
 from symsusp.core.names import DEFAULT_MODEL
 from symsusp.core.output import emit
 from symsusp.core.rig import ENVELOPE, Rig, load_rig
@@ -63,9 +63,41 @@ def is_model_file(args) -> bool:
     return looks_like_file(args.model)
 
 
-def design_values(args, model, rig) -> dict:
-    """The model parameters that ``--k`` and ``--R-load`` or ``--c`` set, SI units."""
+def file_parameters(args, model) -> dict:
+    """The model file's parameters that ``--param NAME=VALUE`` sets (SI units), each
+    checked against the file's range; the damping and the machine's parameters are not
+    among them (``--R-load``/``--c`` and ``--rig`` set those)."""
+    import argparse
+
+    from symsusp.cli import number
+    from symsusp.models import MACHINE_PARAMETERS
     values = {}
+    settable = [n for n in model.spec.parameters
+                if n not in model.damping_names and n not in MACHINE_PARAMETERS]
+    for text in getattr(args, "param", None) or ():
+        name, sep, raw = str(text).partition("=")
+        name = name.strip()
+        if not sep or name not in settable:
+            raise InputError(parameter="--param", value=text,
+                             detail=f"is not NAME=VALUE with NAME one of {', '.join(settable)}"
+                                    f"{did_you_mean(name, settable)}")
+        try:
+            value = number(raw.strip())
+        except argparse.ArgumentTypeError:
+            raise InputError(parameter=f"--param {name}", value=raw.strip(),
+                             detail="is not a finite number") from None
+        spec = model.spec.parameters[name]
+        unit = "" if spec.unit in ("SI", "1") else spec.unit
+        require_range(f"--param {name}", value, spec.range[0], spec.range[1], low_open=False,
+                      unit=unit)
+        values[name] = value
+    return values
+
+
+def design_values(args, model, rig) -> dict:
+    """The model parameters that ``--param``, ``--k`` and ``--R-load`` or ``--c`` set, SI
+    units."""
+    values = file_parameters(args, model) if model.spec is not None else {}
     if args.k is not None:
         if "spring_constant" not in model.parameter_names:
             raise InputError(parameter="--k", value=args.k, detail="has no parameter "

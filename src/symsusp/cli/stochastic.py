@@ -59,6 +59,9 @@ def register(commands, optimize, chart):
     p.add_argument("--weighting", default="thesis", metavar="NAME",
                    help="thesis (eq. 49), iso2631 (W_k) or none (quarter car)")
     _vehicle.add_model_option(p, files=True)
+    p.add_argument("--param", action="append", default=[], metavar="NAME=VALUE",
+                   help="a parameter of a model file (--model FILE.toml), SI units, within "
+                        "the file's range; repeatable (e.g. --param seat_mass=90)")
     common_options(p)
     flag_aliases(p, **_ALIASES)
     p.set_defaults(func=run_stochastic)
@@ -159,6 +162,10 @@ def _road_from_args(args):
 def run_stochastic(args):
     if _vehicle.is_model_file(args):
         return _vehicle.run_model_file(args)
+    if args.param:
+        raise InputError(parameter="--param", value=args.param[0],
+                         detail="sets a parameter of a model file (--model FILE.toml); a "
+                                "shipped model takes its vehicle from --rig")
     if _vehicle.is_vehicle(args):
         return _vehicle.run_stochastic(args)
     from symsusp.roads import iso8608 as road_mod

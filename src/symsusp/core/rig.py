@@ -308,6 +308,17 @@ class Rig:
     def as_dict(self) -> dict:
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
+    def to_toml(self, title: str = "") -> str:
+        """The rig as a rig file (every field, SI units, with its unit as a comment), read
+        back by :meth:`from_toml` to the same floats (``repr`` round-trips)."""
+        lines = [f"# {line}" for line in title.splitlines()]
+        width = max(len(f.name) for f in fields(self))
+        for f in fields(self):
+            unit = self._UNITS[f.name]
+            lines.append(f"{f.name:<{width}} = {float(getattr(self, f.name))!r}"
+                         + (f"  # {unit}" if unit != "1" else ""))
+        return "\n".join(lines) + "\n"
+
     # -- kernel arguments ---------------------------------------------------------------
     def kernel_args(self, kernel, **overrides) -> dict:
         """The keyword arguments of a generated kernel (``{name: value}`` in
