@@ -215,6 +215,27 @@ def test_closed_pipe_in_a_real_process():
     assert p.wait(timeout=120) == 141 and err == "", err
 
 
+def test_an_interrupt_inside_an_extensions_initialisation_is_an_interrupt(capsys,
+                                                                          monkeypatch):
+    """Ctrl-C while a compiled module initialises arrives as an ImportError raised from
+    the KeyboardInterrupt (seen once: SciPy's HiGHS wrapper under load): still one line,
+    status 130; any other ImportError stays an error."""
+    def interrupted():
+        try:
+            raise KeyboardInterrupt
+        except KeyboardInterrupt as exc:
+            raise ImportError("initialization failed") from exc
+    monkeypatch.setattr(cli, "build_parser", interrupted)
+    assert cli.main(["damper", "--R-load", "40"]) == 130
+    assert capsys.readouterr().err == "symsusp: interrupted\n"
+
+    def broken():
+        raise ImportError("no module named x")
+    monkeypatch.setattr(cli, "build_parser", broken)
+    with pytest.raises(ImportError):
+        cli.main(["damper", "--R-load", "40"])
+
+
 @pytest.mark.parametrize("delay", [0.15, 0.4])
 def test_sigint_during_start_up_in_a_real_process(delay):
     p = subprocess.Popen([sys.executable, "-m", "symsusp", "optimize", "harmonic", "--json"],

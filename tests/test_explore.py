@@ -170,6 +170,27 @@ def test_the_page_updates_and_refuses_in_the_page():
     assert "<td>model</td>" in page.numbers.text
 
 
+def test_a_click_on_the_chart_moves_the_design_there():
+    pytest.importorskip("bokeh")
+    from types import SimpleNamespace
+
+    from bokeh.document import Document
+
+    from symsusp.explore.page import _Page
+    ex = Explorer("quarter-car", CAR)
+    page = _Page(Document(), ex)
+    page.build()
+    rig = ex.rig_for(page.setting)
+    page._on_tap(SimpleNamespace(x=31000.0, y=900.0))
+    page._compute()
+    design = json.loads(page.json.data["text"][0])
+    assert design["k"] == 31000.0 and page.widgets["spring_constant"].value == 31000.0
+    assert design["c"] == pytest.approx(900.0, rel=1e-12)
+    assert page.widgets["load_resistance"].value == pytest.approx(
+        float(rig.load_resistance(900.0)), rel=1e-12)
+    assert list(page.sources["design"].data["k"]) == [31000.0]
+
+
 def test_table_rows_split_the_command_lines_table():
     from symsusp.explore.page import power_levels, table_rows
     assert table_rows(["mean harvested power E_P   53.5 W", "model   rig"]) == [

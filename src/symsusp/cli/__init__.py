@@ -316,6 +316,13 @@ def main(argv=None, parser=None) -> int:
     except KeyboardInterrupt:
         print("symsusp: interrupted", file=sys.stderr)
         return 130
+    except ImportError as exc:
+        # Ctrl-C while a compiled extension initialises (SciPy's HiGHS, at start-up)
+        # surfaces as "ImportError: initialization failed" raised from the interrupt
+        if isinstance(exc.__cause__ or exc.__context__, KeyboardInterrupt):
+            print("symsusp: interrupted", file=sys.stderr)
+            return 130
+        raise
     except BrokenPipeError:
         _quiet_stdout()
         return 141

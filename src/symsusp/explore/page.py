@@ -36,6 +36,18 @@ from symsusp.explore.design import (CLASSES, CHART_POINTS, VEHICLE_FILE, WEIGHTI
 RESPONSE_FREQUENCIES = np.geomspace(0.1, 100.0, 300)
 """Frequencies of the response plot, Hz."""
 
+PAGE_TEMPLATE = """{% extends base %}
+{% block contents %}
+<div>{{ embed(roots.title) }}</div>
+<div style="display:grid;grid-template-columns:300px 640px 440px;align-items:start">
+  <div>{{ embed(roots.controls) }}</div>
+  <div>{{ embed(roots.chart) }}{{ embed(roots.key) }}{{ embed(roots.status) }}</div>
+  <div>{{ embed(roots.responses) }}{{ embed(roots.numbers) }}{{ embed(roots.export_panel) }}</div>
+</div>
+{% endblock %}
+"""
+"""Where the page's roots go (a Bokeh server template, jinja2)."""
+
 SLOW_UPDATE = 0.05
 """An update longer than this (s) makes the next change say "computing ..." at once."""
 
@@ -85,15 +97,17 @@ class _Page:
 
     # -- layout ---------------------------------------------------------------------------
     def build(self):
-        from bokeh.layouts import column, row
+        from bokeh.layouts import column
         from bokeh.models import ColumnDataSource, Div
         controls = self._controls()
         chart = self._chart()
         responses = self._responses()
-        # A Div's new text costs the browser a layout of the whole page (15 ms each,
-        # measured), so an update changes as few as it can: the table, the status, the
-        # key and the vehicle file link only when theirs change. (Bokeh's DataTable would
-        # cost less but did not redraw its rows on new data in Chromium 156.)
+        # A Div's new text costs the browser a layout of its root (15 ms each for one
+        # root holding the whole page, measured), so the page is several roots placed by
+        # PAGE_TEMPLATE, and an update changes as few texts as it can: the table, the
+        # status, the key and the vehicle file link only when theirs change. (Bokeh's
+        # DataTable would cost less but did not redraw its rows on new data in Chromium
+        # 156.)
         from bokeh.models import TextAreaInput
         table = Div(name="numbers", text="", width=430, height=420,
                     styles={"overflow-y": "auto", "font-size": "12px"})
@@ -113,13 +127,16 @@ class _Page:
                          f"<p>vehicle: {html.escape(self.ex.rig_path or 'thesis Table 2.1')}"
                          f" &middot; {CHART_POINTS} &times; {CHART_POINTS} designs, closed "
                          "forms on an ISO 8608 road</p>", width=1300)
-        layout = column(title, row(column(*controls, width=300),
-                                   column(chart, self.key, self.status),
-                                   column(responses, table, self.export,
-                                          self.command_line)))
-        self.doc.add_root(layout)
-        self.doc.add_root(self.json)
-        self.doc.add_root(self.command)
+        roots = {"title": title, "controls": column(*controls, width=300),
+                 "chart": chart, "key": self.key, "status": self.status,
+                 "responses": responses, "numbers": table,
+                 "export_panel": column(self.export, self.command_line)}
+        self.status.tags = [self.json, self.command]     # in the document, not on the page
+        for name, root in roots.items():
+            root.name = root.name or name
+            self.doc.add_root(root)
+        import jinja2
+        self.doc.template = jinja2.Template(PAGE_TEMPLATE)
         self.doc.title = f"symsusp explore: {model.name}"
         self._compute()
 
@@ -227,8 +244,7 @@ class _Page:
         k = min(max(float(event.x), k_lo), k_hi)
         c = min(max(float(event.y), rig.maximum_damping / CHART_POINTS), rig.maximum_damping)
         low, high = self.ex.load_range()
-        r_load = min(max(float(rig.load_resistance(c)), low),
-                     self.widgets["load_resistance"].end)
+        r_load = min(max(float(rig.load_resistance(c)), low), high)
         self.setting = self.setting.changed("spring_constant", k).changed("load_resistance",
                                                                           r_load)
         self.busy = True                  # the widgets follow; one update, not two
