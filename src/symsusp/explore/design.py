@@ -55,11 +55,8 @@ VEHICLE_FILE = "vehicle.toml"
 
 @dataclass(frozen=True)
 class Control:
-    """One numeric control of the page: a :class:`Setting` key, its label, unit and range.
-
-    ``log`` marks a range better read on a logarithmic scale (the page still moves it
-    linearly); ``step`` is the slider's resolution.
-    """
+    """One numeric control of the page: a :class:`Setting` key, its label, unit and range
+    (``low``, ``high``), and ``step``, the resolution of its slider or spinner."""
 
     name: str
     label: str

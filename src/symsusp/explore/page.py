@@ -98,7 +98,7 @@ class _Page:
     # -- layout ---------------------------------------------------------------------------
     def build(self):
         from bokeh.layouts import column
-        from bokeh.models import ColumnDataSource, Div
+        from bokeh.models import ColumnDataSource, Div, TextAreaInput
         controls = self._controls()
         chart = self._chart()
         responses = self._responses()
@@ -107,15 +107,12 @@ class _Page:
         # PAGE_TEMPLATE, and an update changes as few texts as it can: the table, the
         # status, the key and the vehicle file link only when theirs change. (Bokeh's
         # DataTable would cost less but did not redraw its rows on new data in Chromium
-        # 156.)
-        from bokeh.models import TextAreaInput
-        table = Div(name="numbers", text="", width=430, height=420,
-                    styles={"overflow-y": "auto", "font-size": "12px"})
-        self.numbers = table
+        # 156.) Fixed sizes keep each root in its place in the template's grid.
+        self.numbers = Div(name="numbers", text="", width=430, height=420,
+                           styles={"overflow-y": "auto", "font-size": "12px"})
         self.export = Div(name="export", text="", width=430, height=24)
         self.command_line = TextAreaInput(name="command-line", title="reproduce its numbers:",
                                           value="", rows=3, width=430)
-        # fixed sizes: a new text then needs no new layout of the page (tens of ms)
         self.key = Div(name="key", text="", width=600, height=40)
         self.status = Div(name="status", text="", width=600, height=24)
         # the design's JSON and command for programs (the browser test): data, not
@@ -129,7 +126,7 @@ class _Page:
                          "forms on an ISO 8608 road</p>", width=1300)
         roots = {"title": title, "controls": column(*controls, width=300),
                  "chart": chart, "key": self.key, "status": self.status,
-                 "responses": responses, "numbers": table,
+                 "responses": responses, "numbers": self.numbers,
                  "export_panel": column(self.export, self.command_line)}
         self.status.tags = [self.json, self.command]     # in the document, not on the page
         for name, root in roots.items():
