@@ -30,7 +30,7 @@ OPENED = {"rig": ("rig", None), "quarter-car": ("quarter-car", CAR),
 
 
 @pytest.fixture(scope="module", params=sorted(OPENED))
-def explorer(request, tmp_path_factory):
+def explorer(request):
     model, rig = OPENED[request.param]
     return Explorer(model, rig, cache=os.environ.get("SYMSUSP_CACHE"))
 
@@ -126,7 +126,7 @@ def test_controls_come_from_the_model_with_units_and_ranges(explorer):
     for name in explorer.parameters:
         assert name in controls
         c = controls[name]
-        assert c.low < explorer.default_setting().values[name] <= c.high or c.low == 0
+        assert c.low <= explorer.default_setting().values[name] <= c.high
     assert ("footprint" in controls) == explorer.model.uses_footprint
     assert ("tyre_load_limit" in controls) == explorer.has_tyre
     if explorer.is_file:
@@ -155,7 +155,6 @@ def test_the_page_updates_and_refuses_in_the_page():
     assert after["c"] != before["c"] and after["E_P"] != before["E_P"]
     assert json.loads(page.command.data["text"][0])[-1] == "15"
     assert page.last_update < 1.0
-    page.widgets["tyre_damping"].value = 0.0              # no change: nothing scheduled
     page.widgets["sprung_mass"].value = 351.0             # a quick page says nothing first
     assert "computing" not in page.status.text and page.pending
     page.widgets["sprung_mass"].value = 350.0
